@@ -1,0 +1,30 @@
+#pragma once
+/// @file occupancy_grid.h
+/// A 2D occupancy grid as ROS map_server keeps it: a PGM image plus a YAML with resolution,
+/// origin and thresholds. Row 0 of `cells` is the *bottom* row of the map (y = origin.y), i.e.
+/// the PGM's last row: indices follow the map frame, not the image.
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace vantage {
+
+struct OccupancyGrid2D {
+  enum class Cell : uint8_t { kFree = 0, kOccupied = 100, kUnknown = 255 };
+  int width = 0, height = 0;
+  double resolution_m = 0.05;
+  double origin_x_m = 0, origin_y_m = 0, origin_yaw_rad = 0;
+  std::vector<Cell> cells;  ///< width * height, row-major from the bottom row
+
+  Cell at(int ix, int iy) const { return cells[static_cast<size_t>(iy) * width + ix]; }
+  double cellCentreX(int ix) const { return origin_x_m + (ix + 0.5) * resolution_m; }
+  double cellCentreY(int iy) const { return origin_y_m + (iy + 0.5) * resolution_m; }
+};
+
+/// Reads a map_server YAML (image, resolution, origin, negate, occupied_thresh, free_thresh;
+/// mode trinary) and its PGM, classifying pixels as map_server does.
+/// @throws Error naming the file and the problem.
+OccupancyGrid2D readMapServerYaml(const std::filesystem::path& yaml_path);
+
+}  // namespace vantage

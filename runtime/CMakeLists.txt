@@ -1,0 +1,18 @@
+# The robot-side library: formats, geometry, and (later) the next-best-view runtime.
+# Never links Embree, OctoMap or CUDA.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenSSL REQUIRED)
+
+add_library(vantage_runtime STATIC
+  atomic_file.cpp
+  geometry.cpp
+  hash.cpp
+  occupancy_grid.cpp
+)
+add_library(vantage::runtime ALIAS vantage_runtime)
+target_include_directories(vantage_runtime PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(vantage_runtime
+  PUBLIC Eigen3::Eigen vantage::kernels
+  PRIVATE yaml-cpp OpenSSL::Crypto vantage_warnings)
+set_target_properties(vantage_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)

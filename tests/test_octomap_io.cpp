@@ -1,0 +1,100 @@
+// Reading the real OctoMaps of shared/data, round trips, and bad files.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <fstream>
+
+#include "test_support.h"
+#include "vantage/error.h"
+#include "vantage/precompute/octomap_io.h"
+
+namespace vantage {
+namespace {
+
+std::string errorOf(const std::filesystem::path& p) {
+  try {
+    readOctoMap(p);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct RealMap {
+  const char* file;
+  double res;
+  double min[3], max[3];  // SOURCES.md, rounded
+  const char* type;
+};
+
+TEST(OctoMapIo, ReadsTheRealFreiburgAndTumMaps) {
+  VANTAGE_REQUIRE_SHARED_DATA();
+  for (const RealMap& m : {RealMap{"geb079.bt", 0.08, {-8, -7.5, -0.3}, {31, 7.4, 2.8}, "OcTree"},
+                           RealMap{"fr_079.bt", 0.05, {-9.8, -10, -0.4}, {34, 8.2, 2.9}, "OcTree"},
+                           RealMap{"freiburg1_360.bt", 0.02, {-3.8, -4.7, -0.2}, {3.5, 3.2, 4.3},
+                                   "ColorOcTree"}}) {
+    std::string type;
+    const auto tree = readOctoMap(test::sharedData() / "octomap" / m.file, &type);
+    const MapStats s = computeMapStats(*tree);
+    EXPECT_EQ(type, m.type) << m.file;
+    EXPECT_NEAR(s.resolution_m, m.res, 1e-9) << m.file;
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(s.min_m[a], m.min[a], 0.3) << m.file << " axis " << a;
+      EXPECT_NEAR(s.max_m[a], m.max[a], 0.3) << m.file << " axis " << a;
+    }
+    EXPECT_GT(s.occupied_voxels, 10000) << m.file;
+    EXPECT_GT(s.free_voxels, s.occupied_voxels) << m.file;
+    EXPECT_GT(s.unknown_voxels, 0) << m.file;
+  }
+}
+
+TEST(OctoMapIo, RoundTripKeepsEveryLeaf) {
+  octomap::OcTree tree(0.05);
+  for (int i = 0; i < 200; ++i) {
+    tree.updateNode(octomap::point3d(0.05f * i, 0.1f, 0.2f), true);
+    tree.updateNode(octomap::point3d(0.05f * i, -0.4f, 0.2f), false);
+  }
+  tree.updateInnerOccupancy();
+  const auto dir = test::scratchDir();
+  for (const char* name : {"m.bt", "m.ot"}) {
+    writeOctoMap(tree, dir / name, false);
+    const auto back = readOctoMap(dir / name);
+    const MapStats a = computeMapStats(tree), b = computeMapStats(*back);
+    EXPECT_EQ(a.occupied_voxels, b.occupied_voxels) << name;
+    EXPECT_EQ(a.free_voxels, b.free_voxels) << name;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      const octomap::OcTreeNode* n = back->search(it.getKey(), it.getDepth());
+      ASSERT_NE(n, nullptr);
+      EXPECT_EQ(back->isNodeOccupied(n), tree.isNodeOccupied(*it));
+    }
+  }
+  EXPECT_THROW(writeOctoMap(tree, dir / "m.bt", false), Error);  // refuses to overwrite
+  EXPECT_NO_THROW(writeOctoMap(tree, dir / "m.bt", true));
+  EXPECT_THROW(writeOctoMap(tree, dir / "missing-folder/m.bt", true), Error);
+  size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 2u);  // no temporaries left behind
+}
+
+TEST(OctoMapIo, RejectsMissingForeignAndTruncatedFiles) {
+  const auto dir = test::scratchDir();
+  EXPECT_NE(errorOf(dir / "none.bt").find("does not exist"), std::string::npos);
+  test::writeText(dir / "text.bt", "hello, I am a text file\n");
+  EXPECT_NE(errorOf(dir / "text.bt").find("not an OctoMap file"), std::string::npos);
+  test::writeText(dir / "header.bt", "# Octomap OcTree binary file\nid OcTree\nsize 10\n");
+  EXPECT_NE(errorOf(dir / "header.bt").find("header"), std::string::npos);
+
+  octomap::OcTree tree(0.1);
+  for (int i = 0; i < 500; ++i) tree.updateNode(octomap::point3d(0.1f * i, 0.1f * (i % 7), 0), true);
+  tree.writeBinary((dir / "full.bt").string());
+  std::ifstream in(dir / "full.bt", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  test::writeText(dir / "cut.bt", bytes.substr(0, bytes.size() * 2 / 3));
+  const std::string e = errorOf(dir / "cut.bt");
+  EXPECT_NE(e.find("truncated"), std::string::npos) << e;
+  EXPECT_NE(e.find("cut.bt"), std::string::npos) << e;
+  EXPECT_EQ(errorOf(dir / "full.bt"), "");
+}
+
+}  // namespace
+}  // namespace vantage

@@ -1,0 +1,155 @@
+// vantage info FILE: describes a world (.yaml/.world/.sdf) or a map (.bt/.ot).
+#include <octomap/OcTree.h>
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+
+#include "commands.h"
+#include "vantage/error.h"
+#include "vantage/precompute/octomap_io.h"
+
+namespace vantage::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct InfoArgs {
+  std::string file;
+  std::vector<std::string> model_path;
+  bool json = false;
+};
+
+nlohmann::json aabbJson(const Aabb& b) {
+  return {{"min_m", {b.min.x(), b.min.y(), b.min.z()}}, {"max_m", {b.max.x(), b.max.y(), b.max.z()}}};
+}
+
+bool isSupportClass(const std::string& c) {
+  return c == "table" || c == "desk" || c == "counter" || c == "cabinet" || c == "shelf";
+}
+
+int worldInfo(const InfoArgs& a) {
+  SdfOptions sdf;
+  for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
+  const World w = loadWorld(a.file, sdf);
+  std::map<std::string, int> per_class;
+  for (const auto& o : w.objects) per_class[o.cls]++;
+  const Aabb b = w.bounds();
+  nlohmann::json j = {{"kind", "world"},          {"file", a.file},
+                      {"name", w.name},           {"objects", w.objects.size()},
+                      {"triangles", w.mesh.triangles.size()}, {"bounds", aabbJson(b)},
+                      {"classes", per_class},     {"warnings", w.warnings}};
+  for (const auto& [name, p] : w.start_poses)
+    j["start_poses"][name] = {p.x_m, p.y_m, p.yaw_rad};
+  for (const auto& pl : w.planes) j["planes"].push_back({{"name", pl.name}, {"z_m", pl.z_m}});
+  for (const auto& o : w.objects)
+    if (isSupportClass(o.cls))
+      j["support_surfaces"].push_back({{"name", o.name}, {"class", o.cls},
+                                       {"top_m", o.bounds.max.z()}, {"bounds", aabbJson(o.bounds)}});
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << std::fixed << std::setprecision(2);
+  std::cout << "world " << w.name << " (" << a.file << ")\n"
+            << "  objects    " << w.objects.size() << ", " << w.mesh.triangles.size()
+            << " triangles\n"
+            << "  bounds     x " << b.min.x() << " .. " << b.max.x() << ", y " << b.min.y()
+            << " .. " << b.max.y() << ", z " << b.min.z() << " .. " << b.max.z() << " m ("
+            << b.max.x() - b.min.x() << " x " << b.max.y() - b.min.y() << " m)\n"
+            << "  classes   ";
+  for (const auto& [c, n] : per_class) std::cout << " " << c << ":" << n;
+  std::cout << "\n";
+  for (const auto& pl : w.planes) std::cout << "  plane      " << pl.name << " z = " << pl.z_m << " m\n";
+  for (const auto& o : w.objects)
+    if (isSupportClass(o.cls))
+      std::cout << "  " << std::left << std::setw(10) << o.cls << " " << std::setw(28) << o.name
+                << std::right << " top " << o.bounds.max.z() << " m, "
+                << o.bounds.max.x() - o.bounds.min.x() << " x " << o.bounds.max.y() - o.bounds.min.y()
+                << " m at (" << (o.bounds.min.x() + o.bounds.max.x()) / 2 << ", "
+                << (o.bounds.min.y() + o.bounds.max.y()) / 2 << ")\n";
+  for (const auto& [name, p] : w.start_poses)
+    std::cout << "  start " << name << "    (" << p.x_m << ", " << p.y_m << "), yaw " << p.yaw_rad
+              << " rad\n";
+  for (const auto& warn : w.warnings) std::cout << "  warning    " << warn << "\n";
+  return 0;
+}
+
+int mapInfo(const InfoArgs& a) {
+  std::string type;
+  const auto tree = readOctoMap(a.file, &type);
+  MapStats s = computeMapStats(*tree);
+  s.tree_type = type;
+  s.file_bytes = fs::file_size(a.file);
+  nlohmann::json prov;
+  const fs::path meta = a.file + ".json";
+  std::error_code ec;
+  if (fs::exists(meta, ec)) {
+    std::ifstream in(meta);
+    prov = nlohmann::json::parse(in, nullptr, false);
+  }
+  const int64_t known = s.occupied_voxels + s.free_voxels;
+  const int64_t total = known + s.unknown_voxels;
+  nlohmann::json j = {{"kind", "map"},
+                      {"file", a.file},
+                      {"tree_type", s.tree_type},
+                      {"resolution_m", s.resolution_m},
+                      {"min_m", {s.min_m[0], s.min_m[1], s.min_m[2]}},
+                      {"max_m", {s.max_m[0], s.max_m[1], s.max_m[2]}},
+                      {"nodes", s.nodes},
+                      {"occupied_leaves", s.occupied_leaves},
+                      {"free_leaves", s.free_leaves},
+                      {"occupied_voxels", s.occupied_voxels},
+                      {"free_voxels", s.free_voxels},
+                      {"unknown_voxels", s.unknown_voxels},
+                      {"memory_bytes", s.memory_bytes},
+                      {"file_bytes", s.file_bytes}};
+  if (!prov.is_discarded() && !prov.is_null()) j["provenance"] = prov;
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  auto pct = [&](int64_t n) { return total ? 100.0 * static_cast<double>(n) / total : 0.0; };
+  std::cout << std::fixed << std::setprecision(2);
+  std::cout << "map " << a.file << " (" << s.tree_type << ", " << s.file_bytes / 1024.0 << " KiB)\n"
+            << "  resolution " << s.resolution_m << " m\n"
+            << "  bounds     x " << s.min_m[0] << " .. " << s.max_m[0] << ", y " << s.min_m[1]
+            << " .. " << s.max_m[1] << ", z " << s.min_m[2] << " .. " << s.max_m[2] << " m\n"
+            << "  voxels     occupied " << s.occupied_voxels << " (" << std::setprecision(1)
+            << pct(s.occupied_voxels) << "%), free " << s.free_voxels << " ("
+            << pct(s.free_voxels) << "%), unknown " << s.unknown_voxels << " ("
+            << pct(s.unknown_voxels) << "%) of the bounding box\n"
+            << "  tree       " << s.nodes << " nodes (" << s.occupied_leaves << " occupied, "
+            << s.free_leaves << " free leaves), " << std::setprecision(2)
+            << s.memory_bytes / (1024.0 * 1024.0) << " MiB in memory\n";
+  if (j.contains("provenance") && prov.contains("world"))
+    std::cout << "  made from  " << prov["world"].value("path", "?") << " by '"
+              << prov.value("command", nlohmann::json::array()).dump() << "' at "
+              << prov.value("created_utc", "?") << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Run addInfoCommand(CLI::App& app) {
+  auto a = std::make_shared<InfoArgs>();
+  CLI::App* c = app.add_subcommand(
+      "info", "Describe a world (.yaml/.world/.sdf: objects, classes, table tops, start poses) or "
+              "a map (.bt/.ot: resolution, bounds, occupied/free/unknown voxels, memory).");
+  c->add_option("file", a->file, "world or map file")->required();
+  c->add_option("--model-path", a->model_path, "folder holding Gazebo models (repeatable)");
+  c->add_flag("--json", a->json, "print JSON instead of text");
+  return [a]() {
+    std::string ext = fs::path(a->file).extension().string();
+    if (ext == ".bt" || ext == ".ot") return mapInfo(*a);
+    if (ext == ".yaml" || ext == ".yml" || ext == ".world" || ext == ".sdf") return worldInfo(*a);
+    std::error_code ec;
+    if (!fs::exists(a->file, ec)) throw Error(a->file + ": does not exist");
+    throw Error(a->file + ": unknown file type '" + ext +
+                "'; vantage info reads worlds (.yaml/.world/.sdf) and maps (.bt/.ot)");
+  };
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,202 @@
+// vantage map WORLD -o MAP.bt: a world (scene YAML or Gazebo SDF) to an OctoMap, plus
+// MAP.bt.json recording the options, input hashes and statistics that made it.
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "commands.h"
+#include "vantage/atomic_file.h"
+#include "vantage/error.h"
+#include "vantage/hash.h"
+#include "vantage/precompute/octomap_io.h"
+
+namespace vantage::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct MapArgs {
+  std::string world, output, config;
+  std::vector<std::string> model_path, seed_poses;
+  std::string geometry = "visual";
+  bool force = false, quiet = false;
+  MapOptions options;
+  // Command-line values override the config file only when given.
+  std::optional<double> resolution, stride, angular, range, radius;
+  std::optional<std::string> insertion;
+  std::vector<double> heights;
+};
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::ostringstream s;
+  s << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
+  return s.str();
+}
+
+Pose2 parsePose(const std::string& text) {
+  std::stringstream ss(text);
+  std::vector<double> v;
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      v.push_back(std::stod(item));
+    } catch (const std::exception&) {
+      throw Error("--seed-pose '" + text + "': expected X,Y or X,Y,YAW in metres/radians");
+    }
+  }
+  if (v.size() < 2 || v.size() > 3)
+    throw Error("--seed-pose '" + text + "': expected X,Y or X,Y,YAW in metres/radians");
+  return Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+}
+
+int runMap(MapArgs& a) {
+  MapOptions& o = a.options;
+  if (!a.config.empty()) applyMapConfig(a.config, &o);
+  if (a.resolution) o.resolution_m = *a.resolution;
+  if (a.stride) o.scan_stride_m = *a.stride;
+  if (a.angular) o.angular_step_deg = *a.angular;
+  if (a.range) o.max_range_m = *a.range;
+  if (a.radius) o.robot_radius_m = *a.radius;
+  if (a.insertion) o.insertion = *a.insertion;
+  if (!a.heights.empty()) o.sensor_heights_m = a.heights;
+  for (const auto& s : a.seed_poses) o.extra_seeds.push_back(parsePose(s));
+  std::string why;
+  if (!o.isValid(&why)) throw Error("invalid map option: " + why);
+  const fs::path out(a.output);
+  if (out.extension() != ".bt" && out.extension() != ".ot")
+    throw Error(a.output + ": the map output must end in .bt (binary OctoMap) or .ot");
+  const fs::path meta = fs::path(a.output + ".json");
+  std::error_code ec;
+  if (!a.force && (fs::exists(out, ec) || fs::exists(meta, ec)))
+    throw Error(a.output + ": already exists; pass --force to overwrite it");
+  const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::is_directory(folder, ec))
+    throw Error(a.output + ": output folder '" + folder.string() + "' does not exist");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  SdfOptions sdf;
+  sdf.geometry = a.geometry;
+  for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
+  const World world = loadWorld(a.world, sdf);
+  const double seconds_load =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!a.quiet) {
+    for (const auto& w : world.warnings) std::cerr << "[vantage] warning: " << w << "\n";
+    std::cerr << "[vantage] world '" << world.name << "': " << world.objects.size() << " objects, "
+              << world.mesh.triangles.size() << " triangles (" << std::fixed
+              << std::setprecision(2) << seconds_load << " s)\n";
+  }
+  MapResult r = buildMap(world, o, progressPrinter(a.quiet));
+  const MapStats ms = computeMapStats(*r.tree);
+
+  nlohmann::json inputs = nlohmann::json::array();
+  std::set<fs::path> seen;
+  std::string all_hashes;
+  for (const auto& f : world.input_files) {
+    const fs::path c = fs::weakly_canonical(f, ec);
+    if (!seen.insert(c).second) continue;
+    const std::string h = sha256File(f);
+    all_hashes += h;
+    inputs.push_back({{"path", f.string()}, {"sha256", h}});
+  }
+  const auto& s = r.stats;
+  nlohmann::json j = {
+      {"format", "vantage-map-provenance/1"},
+      {"vantage_version", VANTAGE_VERSION},
+      {"created_utc", utcNow()},
+      {"command", commandLine()},
+      {"world", {{"path", a.world}, {"name", world.name}, {"objects", world.objects.size()},
+                 {"triangles", world.mesh.triangles.size()}, {"geometry", a.geometry}}},
+      {"inputs_sha256", sha256Hex(all_hashes)},
+      {"inputs", inputs},
+      {"options", toJson(o)},
+      {"build",
+       {{"navigable_cells", s.navigable_cells}, {"scan_positions", s.scan_positions},
+        {"scans", s.scans}, {"rays", s.rays}, {"ray_hits", s.ray_hits},
+        {"surface_voxels", s.surface_voxels},
+        {"observed_surface_voxels", s.observed_surface_voxels},
+        {"grid_size", {s.grid.size[0], s.grid.size[1], s.grid.size[2]}},
+        {"seconds", {{"load", seconds_load}, {"voxelize", s.seconds_voxelize},
+                     {"navigable", s.seconds_navigable}, {"scan", s.seconds_scan},
+                     {"octree", s.seconds_octree}}}}},
+      {"map",
+       {{"resolution_m", ms.resolution_m}, {"min_m", {ms.min_m[0], ms.min_m[1], ms.min_m[2]}},
+        {"max_m", {ms.max_m[0], ms.max_m[1], ms.max_m[2]}}, {"nodes", ms.nodes},
+        {"occupied_voxels", ms.occupied_voxels}, {"free_voxels", ms.free_voxels},
+        {"unknown_voxels", ms.unknown_voxels}, {"memory_bytes", ms.memory_bytes}}}};
+
+  // The map and its record appear together: both written to temporaries first.
+  const fs::path tmp_meta = temporarySibling(meta);
+  {
+    std::ofstream m(tmp_meta);
+    m << j.dump(2) << "\n";
+    if (!m) {
+      fs::remove(tmp_meta, ec);
+      throw Error(meta.string() + ": could not be written");
+    }
+  }
+  try {
+    writeOctoMap(*r.tree, out, a.force);
+  } catch (...) {
+    fs::remove(tmp_meta, ec);
+    throw;
+  }
+  fs::rename(tmp_meta, meta, ec);
+  if (ec) throw Error(meta.string() + ": could not be written: " + ec.message());
+
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << std::fixed << std::setprecision(2) << "wrote " << out.string() << " ("
+            << fs::file_size(out) / 1024.0 << " KiB) and " << meta.string() << " in " << total
+            << " s: " << s.scans << " scans, " << s.rays / 1e6 << " M rays, "
+            << ms.occupied_voxels << " occupied / " << ms.free_voxels << " free voxels, "
+            << std::setprecision(1)
+            << (s.surface_voxels ? 100.0 * s.observed_surface_voxels / s.surface_voxels : 0.0)
+            << "% of surface voxels observed\n";
+  return 0;
+}
+
+}  // namespace
+
+Run addMapCommand(CLI::App& app) {
+  auto a = std::make_shared<MapArgs>();
+  CLI::App* c = app.add_subcommand(
+      "map",
+      "Turn a world (scene .yaml or Gazebo .world/.sdf) into an OctoMap the way a robot would map "
+      "it: simulated 3D scans from the navigable floor (Embree ray casting); seen surfaces "
+      "occupied, space the rays crossed free, the rest unknown. Writes MAP.bt and MAP.bt.json "
+      "(options, input hashes, statistics).");
+  c->add_option("world", a->world, "world file (.yaml scene, .world/.sdf Gazebo)")->required();
+  c->add_option("-o,--output", a->output, "output map (.bt or .ot)")->required();
+  c->add_option("--config", a->config, "YAML config; its 'map:' section sets options")
+      ->check(CLI::ExistingFile);
+  c->add_option("--resolution", a->resolution, "voxel size in m (default 0.05)");
+  c->add_option("--scan-stride", a->stride, "spacing of scan positions in m (default 1.0)");
+  c->add_option("--sensor-heights", a->heights, "sensor heights above the floor in m "
+                "(default 0.4 1.0 1.6)")->delimiter(',');
+  c->add_option("--angular-step", a->angular, "scan angular step in degrees (default 1.0)");
+  c->add_option("--max-range", a->range, "sensor max range in m (default 10)");
+  c->add_option("--robot-radius", a->radius, "mapping robot radius in m (default 0.20)");
+  c->add_option("--insertion", a->insertion, "dense (default) or octomap (insertPointCloud; "
+                "slow baseline)")->check(CLI::IsMember({"dense", "octomap"}));
+  c->add_option("--seed-pose", a->seed_poses, "X,Y[,YAW]: also map the floor region around "
+                "this pose (repeatable)");
+  c->add_option("--model-path", a->model_path, "folder holding Gazebo models for model:// "
+                "(repeatable; GAZEBO_MODEL_PATH and the world's ../models are searched too)");
+  c->add_option("--geometry", a->geometry, "Gazebo geometry to map: visual or collision")
+      ->check(CLI::IsMember({"visual", "collision"}));
+  c->add_flag("--force", a->force, "overwrite an existing output");
+  c->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  return [a]() { return runMap(*a); };
+}
+
+}  // namespace vantage::cli

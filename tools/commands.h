@@ -1,0 +1,30 @@
+#pragma once
+// The subcommands of the vantage command line. Each registers its options on the app and returns
+// the function that runs it; YAML and argument parsing stay in tools/.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "vantage/precompute/map_builder.h"
+
+namespace vantage::cli {
+
+using Run = std::function<int()>;
+
+Run addMapCommand(CLI::App& app);
+Run addInfoCommand(CLI::App& app);
+
+/// Reads the `map:` section of a config YAML into options (strict: unknown keys are errors).
+void applyMapConfig(const std::string& path, MapOptions* options);
+nlohmann::json toJson(const MapOptions& o);
+
+/// A progress printer for long commands (stderr; silent when quiet).
+ProgressFn progressPrinter(bool quiet);
+
+/// The command line as typed, for provenance records.
+const std::vector<std::string>& commandLine();
+void setCommandLine(int argc, char** argv);
+
+}  // namespace vantage::cli

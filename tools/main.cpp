@@ -1,0 +1,39 @@
+// vantage: one command line, a subcommand per stage. Errors become one line and exit code 1
+// (2 for a bad command line).
+#include <iostream>
+
+#include "commands.h"
+#include "vantage/error.h"
+
+int main(int argc, char** argv) {
+  vantage::cli::setCommandLine(argc, argv);
+  CLI::App app{"vantage: find objects fast with a depth camera on a mobile robot.\n"
+               "Stages: map (world -> OctoMap), info (describe a world or map)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(VANTAGE_VERSION));
+  const vantage::cli::Run run_map = vantage::cli::addMapCommand(app);
+  const vantage::cli::Run run_info = vantage::cli::addInfoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string sub;
+    for (const auto* s : app.get_subcommands()) sub = " " + s->get_name();
+    std::cerr << "vantage: error: " << e.what() << " (see 'vantage" << sub << " --help')\n";
+    return 2;
+  }
+  try {
+    if (app.got_subcommand("map")) return run_map();
+    if (app.got_subcommand("info")) return run_info();
+  } catch (const vantage::Error& e) {
+    std::cerr << "vantage: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "vantage: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
