@@ -19,8 +19,6 @@ namespace vantage {
 
 namespace {
 
-constexpr uint8_t kFree = 1;
-constexpr uint8_t kOccupied = 2;
 // Hits are pushed this far along the ray so the occupied voxel is the one behind the surface.
 constexpr double kHitEpsilon_m = 1e-4;
 
@@ -301,9 +299,22 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
   };
 
   auto tree = std::make_unique<octomap::OcTree>(res);
-  std::vector<uint8_t> state;
+  // Free and occupied flags, one bit per voxel: the grid stays cache-sized (1.8 MB for a
+  // 30 x 20 x 3 m hall at 5 cm). Bits are set with atomic ORs, read first to skip most of them.
+  std::vector<uint64_t> free_bits, occ_bits;
+  auto setBit = [](std::vector<uint64_t>& bits, int64_t index) {
+    uint64_t& word = bits[static_cast<size_t>(index >> 6)];
+    const uint64_t mask = uint64_t{1} << (index & 63);
+    std::atomic_ref<uint64_t> w(word);
+    if (!(w.load(std::memory_order_relaxed) & mask)) w.fetch_or(mask, std::memory_order_relaxed);
+  };
+  auto bit = [](const std::vector<uint64_t>& bits, int64_t index) {
+    return (bits[static_cast<size_t>(index >> 6)] >> (index & 63)) & 1;
+  };
   if (opt.insertion == "dense") {
-    state.assign(static_cast<size_t>(g.voxelCount()), 0);
+    const size_t words = static_cast<size_t>((g.voxelCount() + 63) / 64);
+    free_bits.assign(words, 0);
+    occ_bits.assign(words, 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, origins.size(), 1),
                       [&](const tbb::blocked_range<size_t>& range) {
       std::vector<float> dirs, orig, t_hit;
@@ -317,18 +328,14 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
           const bool in_range = t_hit[r] <= max_range;
           const double t = in_range ? t_hit[r] + kHitEpsilon_m : max_range;
           const double end[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-          kernels::walkSegment(g, o, end, !in_range, [&](int32_t i, int32_t j, int32_t k) {
-            uint8_t& v = state[static_cast<size_t>(g.index(i, j, k))];
-            std::atomic_ref<uint8_t> a(v);
-            if (!(a.load(std::memory_order_relaxed) & kFree)) a.fetch_or(kFree, std::memory_order_relaxed);
+          kernels::walkSegment(g, o, end, !in_range, [&](int32_t, int32_t, int32_t, int64_t idx) {
+            setBit(free_bits, idx);
             return true;
           });
           if (!in_range) continue;
           ++local_hits;
           const int32_t i = g.cellOf(0, end[0]), j = g.cellOf(1, end[1]), k = g.cellOf(2, end[2]);
-          if (g.contains(i, j, k))
-            std::atomic_ref<uint8_t>(state[static_cast<size_t>(g.index(i, j, k))])
-                .fetch_or(kOccupied, std::memory_order_relaxed);
+          if (g.contains(i, j, k)) setBit(occ_bits, g.index(i, j, k));
         }
         tick();
       }
@@ -344,12 +351,13 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
     for (int k = 0; k < nz; ++k) {
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
-          const uint8_t v = state[static_cast<size_t>(g.index(i, j, k))];
-          if (!v) continue;
+          const int64_t idx = g.index(i, j, k);
+          const bool is_occ = bit(occ_bits, idx);
+          if (!is_occ && !bit(free_bits, idx)) continue;
           const octomap::OcTreeKey key(static_cast<octomap::key_type>(k0[0] + i),
                                        static_cast<octomap::key_type>(k0[1] + j),
                                        static_cast<octomap::key_type>(k0[2] + k));
-          tree->setNodeValue(key, (v & kOccupied) ? occ : fre, true);
+          tree->setNodeValue(key, is_occ ? occ : fre, true);
         }
       report("octree", static_cast<double>(k + 1) / nz);
     }
@@ -387,8 +395,8 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
       for (int i = 0; i < nx; ++i) {
         const size_t idx = static_cast<size_t>(g.index(i, j, k));
         if (!surface[idx]) continue;
-        if (!state.empty()) {
-          observed += (state[idx] & kOccupied) ? 1 : 0;
+        if (!occ_bits.empty()) {
+          observed += bit(occ_bits, static_cast<int64_t>(idx)) ? 1 : 0;
         } else {
           const octomap::OcTreeNode* node =
               tree->search(g.centreOf(0, i), g.centreOf(1, j), g.centreOf(2, k));

@@ -27,7 +27,8 @@ GridGeometry testGrid() {
 
 std::vector<Cell> walk(const GridGeometry& g, const double a[3], const double b[3], bool end) {
   std::vector<Cell> cells;
-  walkSegment(g, a, b, end, [&](int32_t i, int32_t j, int32_t k) {
+  walkSegment(g, a, b, end, [&](int32_t i, int32_t j, int32_t k, int64_t index) {
+    EXPECT_EQ(index, g.index(i, j, k));
     cells.emplace_back(i, j, k);
     return true;
   });
@@ -75,7 +76,7 @@ TEST(Dda, StopsWhenTheVisitorSaysSoAndWhenLeavingTheGrid) {
   const GridGeometry g = testGrid();
   const double a[3] = {-0.95, -1.95, 0.05}, b[3] = {2.95, -1.95, 0.05};
   int visited = 0;
-  const WalkEnd e = walkSegment(g, a, b, true, [&](int32_t i, int32_t, int32_t) {
+  const WalkEnd e = walkSegment(g, a, b, true, [&](int32_t i, int32_t, int32_t, int64_t) {
     ++visited;
     return i < 5;
   });
@@ -83,10 +84,10 @@ TEST(Dda, StopsWhenTheVisitorSaysSoAndWhenLeavingTheGrid) {
   EXPECT_EQ(visited, 6);
   const double far[3] = {9.0, -1.95, 0.05};
   EXPECT_EQ(walk(g, a, far, true).size(), 40u);
-  EXPECT_EQ(walkSegment(g, a, far, true, [](int32_t, int32_t, int32_t) { return true; }),
+  EXPECT_EQ(walkSegment(g, a, far, true, [](int32_t, int32_t, int32_t, int64_t) { return true; }),
             WalkEnd::kLeftGrid);
   const double outside[3] = {-5, 0, 0};
-  EXPECT_EQ(walkSegment(g, outside, a, true, [](int32_t, int32_t, int32_t) { return true; }),
+  EXPECT_EQ(walkSegment(g, outside, a, true, [](int32_t, int32_t, int32_t, int64_t) { return true; }),
             WalkEnd::kLeftGrid);
 }
 
