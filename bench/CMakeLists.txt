@@ -1,1 +1,1 @@
-# bench
+# Benchmarks are scripts (bench_*.py) run against the built binaries; see README.

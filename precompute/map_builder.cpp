@@ -9,6 +9,8 @@
 #include <cmath>
 #include <mutex>
 #include <queue>
+#include <array>
+#include <functional>
 #include <sstream>
 
 #include "vantage/error.h"
@@ -53,6 +55,80 @@ void scanDirections(double step_rad, double phase_el, double phase_az, std::vect
       dirs->push_back(static_cast<float>(std::sin(el)));
     }
   }
+}
+
+/// Node classes of OctoMap's binary format (two bits per child).
+constexpr uint8_t kUnknownNode = 0, kOccupiedNode = 1, kFreeNode = 2, kMixedNode = 3;
+
+/// Writes the OcTree of a dense grid in OctoMap's binary node format (OccupancyOcTreeBase::
+/// writeBinaryNode: per node two bytes, two bits per child — 00 unknown, 01 occupied leaf, 10 free
+/// leaf, 11 inner — then the inner children, depth first). `key0` is the OcTree key of voxel
+/// (0, 0, 0); `state(index)` gives each voxel's class.
+template <typename State>
+void writeBinaryTree(const kernels::GridGeometry& g, const std::array<uint32_t, 3>& key0,
+                     State&& state, std::ostream& out) {
+  constexpr int kLevels = 16;  // OcTree depth: level 0 = voxels, level 16 = the root
+  struct Level {
+    uint32_t lo[3], n[3];
+    std::vector<uint8_t> cls;
+    uint8_t at(uint32_t x, uint32_t y, uint32_t z) const {
+      if (x < lo[0] || y < lo[1] || z < lo[2]) return kUnknownNode;
+      x -= lo[0], y -= lo[1], z -= lo[2];
+      if (x >= n[0] || y >= n[1] || z >= n[2]) return kUnknownNode;
+      return cls[(static_cast<size_t>(z) * n[1] + y) * n[0] + x];
+    }
+  };
+  std::vector<Level> levels(kLevels + 1);
+  for (int L = 0; L <= kLevels; ++L) {
+    Level& lv = levels[L];
+    for (int a = 0; a < 3; ++a) {
+      lv.lo[a] = key0[a] >> L;
+      lv.n[a] = ((key0[a] + static_cast<uint32_t>(g.size[a]) - 1) >> L) - lv.lo[a] + 1;
+    }
+    lv.cls.assign(static_cast<size_t>(lv.n[0]) * lv.n[1] * lv.n[2], kUnknownNode);
+    for (uint32_t z = 0; z < lv.n[2]; ++z)
+      for (uint32_t y = 0; y < lv.n[1]; ++y)
+        for (uint32_t x = 0; x < lv.n[0]; ++x) {
+          uint8_t c;
+          if (L == 0) {
+            c = state(g.index(static_cast<int32_t>(x), static_cast<int32_t>(y), static_cast<int32_t>(z)));
+          } else {
+            // Uniform leaf children merge into a leaf (OctoMap's pruning); else mixed or unknown.
+            const Level& below = levels[L - 1];
+            const uint32_t bx = 2 * (lv.lo[0] + x), by = 2 * (lv.lo[1] + y), bz = 2 * (lv.lo[2] + z);
+            const uint8_t first = below.at(bx, by, bz);
+            bool uniform = first != kMixedNode;
+            bool any = first != kUnknownNode;
+            for (uint32_t ch = 1; ch < 8; ++ch) {
+              const uint8_t cc = below.at(bx + (ch & 1), by + ((ch >> 1) & 1), bz + (ch >> 2));
+              uniform = uniform && cc == first;
+              any = any || cc != kUnknownNode;
+            }
+            c = !any ? kUnknownNode : (uniform ? first : kMixedNode);
+          }
+          lv.cls[(static_cast<size_t>(z) * lv.n[1] + y) * lv.n[0] + x] = c;
+        }
+  }
+  // Pre-order: a node's two bytes, then its inner children.
+  std::function<void(int, uint32_t, uint32_t, uint32_t)> node = [&](int L, uint32_t x, uint32_t y,
+                                                                   uint32_t z) {
+    const Level& below = levels[L - 1];
+    uint8_t child_cls[8];
+    unsigned char bytes[2] = {0, 0};
+    for (int ch = 0; ch < 8; ++ch) {
+      child_cls[ch] = below.at(2 * x + (ch & 1), 2 * y + ((ch >> 1) & 1), 2 * z + (ch >> 2));
+      // Bit 2i of the byte is set for free and inner children, bit 2i+1 for occupied and inner.
+      const uint8_t c = child_cls[ch];
+      const int i = ch & 3;
+      if (c == kFreeNode || c == kMixedNode) bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i));
+      if (c == kOccupiedNode || c == kMixedNode) bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i + 1));
+    }
+    out.write(reinterpret_cast<const char*>(bytes), 2);
+    for (int ch = 0; ch < 8; ++ch)
+      if (child_cls[ch] == kMixedNode)
+        node(L - 1, 2 * x + (ch & 1), 2 * y + ((ch >> 1) & 1), 2 * z + (ch >> 2));
+  };
+  if (levels[kLevels].cls[0] == kMixedNode) node(kLevels, 0, 0, 0);
 }
 
 struct Column {
@@ -343,24 +419,18 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
     });
     st.seconds_scan = secondsSince(t0);
 
-    // 4. The OcTree: clamped log-odds for every voxel a ray saw; pruning merges uniform blocks.
+    // 4. The OcTree, built directly in OctoMap's binary stream format: a node class pyramid over
+    //    the grid (unknown / occupied / free / mixed), written pre-order and read back with
+    //    readBinaryData. Uniform blocks come out pruned, and no voxel-level node is allocated.
     t0 = std::chrono::steady_clock::now();
     report("octree", 0);
     const octomap::OcTreeKey k0 = tree->coordToKey(g.centreOf(0, 0), g.centreOf(1, 0), g.centreOf(2, 0));
-    const float occ = tree->getClampingThresMaxLog(), fre = tree->getClampingThresMinLog();
-    for (int k = 0; k < nz; ++k) {
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          const int64_t idx = g.index(i, j, k);
-          const bool is_occ = bit(occ_bits, idx);
-          if (!is_occ && !bit(free_bits, idx)) continue;
-          const octomap::OcTreeKey key(static_cast<octomap::key_type>(k0[0] + i),
-                                       static_cast<octomap::key_type>(k0[1] + j),
-                                       static_cast<octomap::key_type>(k0[2] + k));
-          tree->setNodeValue(key, is_occ ? occ : fre, true);
-        }
-      report("octree", static_cast<double>(k + 1) / nz);
-    }
+    std::stringstream stream;
+    writeBinaryTree(g, {k0[0], k0[1], k0[2]}, [&](int64_t idx) -> uint8_t {
+      return bit(occ_bits, idx) ? kOccupiedNode : (bit(free_bits, idx) ? kFreeNode : kUnknownNode);
+    }, stream);
+    tree->readBinaryData(stream);
+    if (!stream) throw Error("internal error: the OcTree stream could not be read back");
   } else {
     // Baseline: what a ROS mapping node does with each scan.
     std::vector<float> dirs, orig, t_hit;
