@@ -15,6 +15,7 @@ add_library(vantage_precompute STATIC
   scene_yaml.cpp
   sdf_world.cpp
   voxelize.cpp
+  voxel_map.cpp
   world.cpp
 )
 add_library(vantage::precompute ALIAS vantage_precompute)

@@ -16,6 +16,7 @@
 #include "vantage/error.h"
 #include "vantage/kernels/dda.h"
 #include "vantage/precompute/ray_scene.h"
+#include "vantage/precompute/voxel_map.h"
 
 namespace vantage {
 
@@ -55,80 +56,6 @@ void scanDirections(double step_rad, double phase_el, double phase_az, std::vect
       dirs->push_back(static_cast<float>(std::sin(el)));
     }
   }
-}
-
-/// Node classes of OctoMap's binary format (two bits per child).
-constexpr uint8_t kUnknownNode = 0, kOccupiedNode = 1, kFreeNode = 2, kMixedNode = 3;
-
-/// Writes the OcTree of a dense grid in OctoMap's binary node format (OccupancyOcTreeBase::
-/// writeBinaryNode: per node two bytes, two bits per child — 00 unknown, 01 occupied leaf, 10 free
-/// leaf, 11 inner — then the inner children, depth first). `key0` is the OcTree key of voxel
-/// (0, 0, 0); `state(index)` gives each voxel's class.
-template <typename State>
-void writeBinaryTree(const kernels::GridGeometry& g, const std::array<uint32_t, 3>& key0,
-                     State&& state, std::ostream& out) {
-  constexpr int kLevels = 16;  // OcTree depth: level 0 = voxels, level 16 = the root
-  struct Level {
-    uint32_t lo[3], n[3];
-    std::vector<uint8_t> cls;
-    uint8_t at(uint32_t x, uint32_t y, uint32_t z) const {
-      if (x < lo[0] || y < lo[1] || z < lo[2]) return kUnknownNode;
-      x -= lo[0], y -= lo[1], z -= lo[2];
-      if (x >= n[0] || y >= n[1] || z >= n[2]) return kUnknownNode;
-      return cls[(static_cast<size_t>(z) * n[1] + y) * n[0] + x];
-    }
-  };
-  std::vector<Level> levels(kLevels + 1);
-  for (int L = 0; L <= kLevels; ++L) {
-    Level& lv = levels[L];
-    for (int a = 0; a < 3; ++a) {
-      lv.lo[a] = key0[a] >> L;
-      lv.n[a] = ((key0[a] + static_cast<uint32_t>(g.size[a]) - 1) >> L) - lv.lo[a] + 1;
-    }
-    lv.cls.assign(static_cast<size_t>(lv.n[0]) * lv.n[1] * lv.n[2], kUnknownNode);
-    for (uint32_t z = 0; z < lv.n[2]; ++z)
-      for (uint32_t y = 0; y < lv.n[1]; ++y)
-        for (uint32_t x = 0; x < lv.n[0]; ++x) {
-          uint8_t c;
-          if (L == 0) {
-            c = state(g.index(static_cast<int32_t>(x), static_cast<int32_t>(y), static_cast<int32_t>(z)));
-          } else {
-            // Uniform leaf children merge into a leaf (OctoMap's pruning); else mixed or unknown.
-            const Level& below = levels[L - 1];
-            const uint32_t bx = 2 * (lv.lo[0] + x), by = 2 * (lv.lo[1] + y), bz = 2 * (lv.lo[2] + z);
-            const uint8_t first = below.at(bx, by, bz);
-            bool uniform = first != kMixedNode;
-            bool any = first != kUnknownNode;
-            for (uint32_t ch = 1; ch < 8; ++ch) {
-              const uint8_t cc = below.at(bx + (ch & 1), by + ((ch >> 1) & 1), bz + (ch >> 2));
-              uniform = uniform && cc == first;
-              any = any || cc != kUnknownNode;
-            }
-            c = !any ? kUnknownNode : (uniform ? first : kMixedNode);
-          }
-          lv.cls[(static_cast<size_t>(z) * lv.n[1] + y) * lv.n[0] + x] = c;
-        }
-  }
-  // Pre-order: a node's two bytes, then its inner children.
-  std::function<void(int, uint32_t, uint32_t, uint32_t)> node = [&](int L, uint32_t x, uint32_t y,
-                                                                   uint32_t z) {
-    const Level& below = levels[L - 1];
-    uint8_t child_cls[8];
-    unsigned char bytes[2] = {0, 0};
-    for (int ch = 0; ch < 8; ++ch) {
-      child_cls[ch] = below.at(2 * x + (ch & 1), 2 * y + ((ch >> 1) & 1), 2 * z + (ch >> 2));
-      // Bit 2i of the byte is set for free and inner children, bit 2i+1 for occupied and inner.
-      const uint8_t c = child_cls[ch];
-      const int i = ch & 3;
-      if (c == kFreeNode || c == kMixedNode) bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i));
-      if (c == kOccupiedNode || c == kMixedNode) bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i + 1));
-    }
-    out.write(reinterpret_cast<const char*>(bytes), 2);
-    for (int ch = 0; ch < 8; ++ch)
-      if (child_cls[ch] == kMixedNode)
-        node(L - 1, 2 * x + (ch & 1), 2 * y + ((ch >> 1) & 1), 2 * z + (ch >> 2));
-  };
-  if (levels[kLevels].cls[0] == kMixedNode) node(kLevels, 0, 0, 0);
 }
 
 struct Column {
@@ -374,23 +301,10 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
     }
   };
 
-  auto tree = std::make_unique<octomap::OcTree>(res);
-  // Free and occupied flags, one bit per voxel: the grid stays cache-sized (1.8 MB for a
-  // 30 x 20 x 3 m hall at 5 cm). Bits are set with atomic ORs, read first to skip most of them.
-  std::vector<uint64_t> free_bits, occ_bits;
-  auto setBit = [](std::vector<uint64_t>& bits, int64_t index) {
-    uint64_t& word = bits[static_cast<size_t>(index >> 6)];
-    const uint64_t mask = uint64_t{1} << (index & 63);
-    std::atomic_ref<uint64_t> w(word);
-    if (!(w.load(std::memory_order_relaxed) & mask)) w.fetch_or(mask, std::memory_order_relaxed);
-  };
-  auto bit = [](const std::vector<uint64_t>& bits, int64_t index) {
-    return (bits[static_cast<size_t>(index >> 6)] >> (index & 63)) & 1;
-  };
+  std::unique_ptr<octomap::OcTree> tree;
+  VoxelMap voxels;
   if (opt.insertion == "dense") {
-    const size_t words = static_cast<size_t>((g.voxelCount() + 63) / 64);
-    free_bits.assign(words, 0);
-    occ_bits.assign(words, 0);
+    voxels = VoxelMap(g);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, origins.size(), 1),
                       [&](const tbb::blocked_range<size_t>& range) {
       std::vector<float> dirs, orig, t_hit;
@@ -405,34 +319,26 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
           const double t = in_range ? t_hit[r] + kHitEpsilon_m : max_range;
           const double end[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
           kernels::walkSegment(g, o, end, !in_range, [&](int32_t, int32_t, int32_t, int64_t idx) {
-            setBit(free_bits, idx);
+            voxels.setFree(idx);
             return true;
           });
           if (!in_range) continue;
           ++local_hits;
           const int32_t i = g.cellOf(0, end[0]), j = g.cellOf(1, end[1]), k = g.cellOf(2, end[2]);
-          if (g.contains(i, j, k)) setBit(occ_bits, g.index(i, j, k));
+          if (g.contains(i, j, k)) voxels.setOccupied(g.index(i, j, k));
         }
         tick();
       }
       hits += local_hits;
     });
     st.seconds_scan = secondsSince(t0);
-
-    // 4. The OcTree, built directly in OctoMap's binary stream format: a node class pyramid over
-    //    the grid (unknown / occupied / free / mixed), written pre-order and read back with
-    //    readBinaryData. Uniform blocks come out pruned, and no voxel-level node is allocated.
+    // 4. The OcTree, straight from the bits (see VoxelMap::toOcTree).
     t0 = std::chrono::steady_clock::now();
     report("octree", 0);
-    const octomap::OcTreeKey k0 = tree->coordToKey(g.centreOf(0, 0), g.centreOf(1, 0), g.centreOf(2, 0));
-    std::stringstream stream;
-    writeBinaryTree(g, {k0[0], k0[1], k0[2]}, [&](int64_t idx) -> uint8_t {
-      return bit(occ_bits, idx) ? kOccupiedNode : (bit(free_bits, idx) ? kFreeNode : kUnknownNode);
-    }, stream);
-    tree->readBinaryData(stream);
-    if (!stream) throw Error("internal error: the OcTree stream could not be read back");
+    tree = voxels.toOcTree();
   } else {
     // Baseline: what a ROS mapping node does with each scan.
+    tree = std::make_unique<octomap::OcTree>(res);
     std::vector<float> dirs, orig, t_hit;
     for (size_t s = 0; s < origins.size(); ++s) {
       const size_t n = scanRays(s, &dirs, &orig, &t_hit);
@@ -452,9 +358,9 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
     }
     st.seconds_scan = secondsSince(t0);
     t0 = std::chrono::steady_clock::now();
+    tree->updateInnerOccupancy();
+    tree->prune();
   }
-  tree->updateInnerOccupancy();
-  tree->prune();
   st.seconds_octree = secondsSince(t0);
   st.rays = rays;
   st.ray_hits = hits;
@@ -465,8 +371,8 @@ MapResult buildMap(const World& world, const MapOptions& opt, const ProgressFn& 
       for (int i = 0; i < nx; ++i) {
         const size_t idx = static_cast<size_t>(g.index(i, j, k));
         if (!surface[idx]) continue;
-        if (!occ_bits.empty()) {
-          observed += bit(occ_bits, static_cast<int64_t>(idx)) ? 1 : 0;
+        if (opt.insertion == "dense") {
+          observed += voxels.occupied(static_cast<int64_t>(idx)) ? 1 : 0;
         } else {
           const octomap::OcTreeNode* node =
               tree->search(g.centreOf(0, i), g.centreOf(1, j), g.centreOf(2, k));

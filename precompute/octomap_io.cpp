@@ -67,6 +67,15 @@ std::unique_ptr<octomap::OcTree> readBinaryStream(std::istream& in, const std::s
   return tree;
 }
 
+// OctoMap's writeBinaryConst, without its " done." on stderr (library code here never prints).
+template <typename Tree>
+bool writeBinaryStream(const Tree& tree, std::ostream& out) {
+  out << kBinaryHeader << "\n# written by vantage\nid " << tree.getTreeType() << "\nsize "
+      << tree.size() << "\nres " << tree.getResolution() << "\ndata\n";
+  tree.writeBinaryData(out);
+  return static_cast<bool>(out);
+}
+
 }  // namespace
 
 std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* tree_type) {
@@ -98,7 +107,10 @@ std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* 
     }
     // Other occupancy trees (ColorOcTree, ...) keep their structure through the binary format.
     std::stringstream bin;
-    occ->writeBinaryConst(bin);
+    if (auto* color = dynamic_cast<octomap::ColorOcTree*>(abstract.get()))
+      writeBinaryStream(*color, bin);
+    else
+      occ->writeBinaryConst(bin);
     std::string ignored;
     std::getline(bin, ignored);
     return readBinaryStream(bin, path.string(), nullptr);
@@ -152,7 +164,7 @@ void writeOctoMap(const octomap::OcTree& tree, const fs::path& path, bool overwr
       [&](const fs::path& tmp) {
         std::ofstream out(tmp, std::ios::binary);
         if (!out) throw Error(path.string() + ": cannot create " + tmp.string());
-        const bool ok = full ? tree.write(out) : tree.writeBinaryConst(out);
+        const bool ok = full ? tree.write(out) : writeBinaryStream(tree, out);
         out.close();
         if (!ok || !out) throw Error(path.string() + ": write failed (disk full?)");
       },

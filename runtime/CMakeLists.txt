@@ -8,6 +8,7 @@ add_library(vantage_runtime STATIC
   atomic_file.cpp
   geometry.cpp
   hash.cpp
+  npy.cpp
   occupancy_grid.cpp
 )
 add_library(vantage::runtime ALIAS vantage_runtime)

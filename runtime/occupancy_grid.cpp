@@ -101,4 +101,25 @@ OccupancyGrid2D readMapServerYaml(const fs::path& yaml_path) {
   return g;
 }
 
+void writeMapServerPair(const fs::path& yaml_path, const std::string& image_name, int width,
+                        int height, const std::vector<uint8_t>& pixels, double resolution_m,
+                        double origin_x_m, double origin_y_m) {
+  const fs::path pgm = yaml_path.parent_path() / image_name;
+  {
+    std::ofstream out(pgm, std::ios::binary);
+    if (!out) throw Error(pgm.string() + ": cannot be created");
+    out << "P5\n# vantage potential location map, " << resolution_m << " m/pixel\n"
+        << width << " " << height << "\n255\n";
+    for (int row = height - 1; row >= 0; --row)  // PGM rows run top to bottom
+      out.write(reinterpret_cast<const char*>(pixels.data()) + static_cast<size_t>(row) * width, width);
+    if (!out) throw Error(pgm.string() + ": write failed");
+  }
+  std::ofstream y(yaml_path);
+  y.precision(10);
+  y << "image: " << image_name << "\nresolution: " << resolution_m << "\norigin: [" << origin_x_m
+    << ", " << origin_y_m << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    << "mode: trinary\n";
+  if (!y) throw Error(yaml_path.string() + ": write failed");
+}
+
 }  // namespace vantage

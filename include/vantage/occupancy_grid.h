@@ -27,4 +27,12 @@ struct OccupancyGrid2D {
 /// @throws Error naming the file and the problem.
 OccupancyGrid2D readMapServerYaml(const std::filesystem::path& yaml_path);
 
+/// Writes a map_server pair: `yaml_path` and, beside it, the PGM `image_name` (P5). `pixels` are
+/// grey values, row 0 = the bottom row of the map (y = origin), as in OccupancyGrid2D; map_server
+/// reads 0 as occupied, 254 as free and 205 as unknown (negate 0, thresholds 0.65 / 0.196).
+/// @throws Error on I/O failure.
+void writeMapServerPair(const std::filesystem::path& yaml_path, const std::string& image_name,
+                        int width, int height, const std::vector<uint8_t>& pixels,
+                        double resolution_m, double origin_x_m, double origin_y_m);
+
 }  // namespace vantage

@@ -1,0 +1,38 @@
+#pragma once
+/// @file npy.h
+/// NumPy .npy files (format 1.0, little-endian, C order): what numpy.load reads as is.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace vantage {
+
+/// A loaded array: its dtype descriptor ("<f4", "<i4", "<i8", "|u1", ...), shape and raw bytes.
+struct NpyArray {
+  std::string dtype;
+  std::vector<int64_t> shape;
+  std::vector<char> data;
+  int64_t count() const;
+  template <typename T>
+  const T* as() const { return reinterpret_cast<const T*>(data.data()); }
+};
+
+/// The dtype descriptor of T (float, double, int32_t, int64_t, uint8_t, uint16_t).
+template <typename T> const char* npyDtype();
+
+/// Writes `data` (count = product of shape) as an .npy file. @throws Error on I/O failure.
+void writeNpy(const std::filesystem::path& path, const std::string& dtype,
+              const std::vector<int64_t>& shape, const void* data, size_t element_bytes);
+template <typename T>
+void writeNpy(const std::filesystem::path& path, const std::vector<int64_t>& shape,
+              const std::vector<T>& data) {
+  writeNpy(path, npyDtype<T>(), shape, data.data(), sizeof(T));
+}
+
+/// Reads an .npy file (format 1.x/2.x, C order, little-endian or byte-sized types).
+/// @throws Error naming the file when it is missing, not .npy, Fortran-ordered or truncated.
+NpyArray readNpy(const std::filesystem::path& path);
+
+}  // namespace vantage

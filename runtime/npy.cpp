@@ -1,0 +1,95 @@
+#include "vantage/npy.h"
+
+#include <fstream>
+#include <numeric>
+#include <regex>
+#include <sstream>
+
+#include "vantage/error.h"
+
+namespace vantage {
+
+template <> const char* npyDtype<float>() { return "<f4"; }
+template <> const char* npyDtype<double>() { return "<f8"; }
+template <> const char* npyDtype<int32_t>() { return "<i4"; }
+template <> const char* npyDtype<int64_t>() { return "<i8"; }
+template <> const char* npyDtype<uint8_t>() { return "|u1"; }
+template <> const char* npyDtype<uint16_t>() { return "<u2"; }
+
+int64_t NpyArray::count() const {
+  return std::accumulate(shape.begin(), shape.end(), int64_t{1}, std::multiplies<>());
+}
+
+namespace {
+size_t dtypeBytes(const std::string& dtype) {
+  if (dtype.size() < 3) return 0;
+  return static_cast<size_t>(std::stoi(dtype.substr(2)));
+}
+}  // namespace
+
+void writeNpy(const std::filesystem::path& path, const std::string& dtype,
+              const std::vector<int64_t>& shape, const void* data, size_t element_bytes) {
+  std::ostringstream dict;
+  dict << "{'descr': '" << dtype << "', 'fortran_order': False, 'shape': (";
+  for (size_t i = 0; i < shape.size(); ++i) dict << shape[i] << (shape.size() == 1 ? "," : (i + 1 < shape.size() ? ", " : ""));
+  dict << "), }";
+  std::string header = dict.str();
+  // Magic (6) + version (2) + length (2) + header + '\n', padded to a multiple of 64.
+  const size_t total = 10 + header.size() + 1;
+  header.append((64 - total % 64) % 64, ' ');
+  header += '\n';
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw Error(path.string() + ": cannot be created");
+  out.write("\x93NUMPY\x01\x00", 8);
+  const uint16_t len = static_cast<uint16_t>(header.size());
+  const char len_bytes[2] = {static_cast<char>(len & 0xff), static_cast<char>(len >> 8)};
+  out.write(len_bytes, 2);
+  out << header;
+  int64_t count = std::accumulate(shape.begin(), shape.end(), int64_t{1}, std::multiplies<>());
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(count * element_bytes));
+  if (!out) throw Error(path.string() + ": write failed (disk full?)");
+}
+
+NpyArray readNpy(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string() + ": cannot be read");
+  char magic[8];
+  in.read(magic, 8);
+  if (!in || std::string(magic, 6) != "\x93NUMPY")
+    throw Error(path.string() + ": not a NumPy .npy file");
+  uint32_t len = 0;
+  if (magic[6] == 1) {
+    unsigned char b[2];
+    in.read(reinterpret_cast<char*>(b), 2);
+    len = b[0] | (b[1] << 8);
+  } else {
+    unsigned char b[4];
+    in.read(reinterpret_cast<char*>(b), 4);
+    len = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<uint32_t>(b[3]) << 24);
+  }
+  std::string header(len, '\0');
+  in.read(header.data(), len);
+  if (!in) throw Error(path.string() + ": truncated .npy header");
+  std::smatch m;
+  NpyArray a;
+  if (!std::regex_search(header, m, std::regex("'descr':\\s*'([^']+)'")))
+    throw Error(path.string() + ": .npy header without descr");
+  a.dtype = m[1];
+  if (header.find("'fortran_order': True") != std::string::npos)
+    throw Error(path.string() + ": Fortran-ordered .npy arrays are not supported");
+  if (!std::regex_search(header, m, std::regex("'shape':\\s*\\(([^)]*)\\)")))
+    throw Error(path.string() + ": .npy header without shape");
+  std::string dims = m[1];
+  std::stringstream ss(dims);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (item.find_first_not_of(" ") != std::string::npos) a.shape.push_back(std::stoll(item));
+  const size_t bytes = static_cast<size_t>(a.count()) * dtypeBytes(a.dtype);
+  a.data.resize(bytes);
+  in.read(a.data.data(), static_cast<std::streamsize>(bytes));
+  if (static_cast<size_t>(in.gcount()) != bytes)
+    throw Error(path.string() + ": truncated .npy data (expected " + std::to_string(bytes) + " bytes)");
+  return a;
+}
+
+}  // namespace vantage
