@@ -6,8 +6,15 @@ find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
 find_package(tinyxml2 QUIET)
 find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_library(vantage_precompute STATIC
+  bundle.cpp
+  containers.cpp
+  image.cpp
+  potential_map.cpp
+  visibility.cpp
   map_builder.cpp
   mesh_loader.cpp
   octomap_io.cpp
@@ -27,5 +34,5 @@ else()
   set(VANTAGE_TINYXML2 tinyxml2)
 endif()
 target_link_libraries(vantage_precompute
-  PUBLIC vantage::runtime octomap octomath
-  PRIVATE embree TBB::tbb assimp::assimp ${VANTAGE_TINYXML2} yaml-cpp vantage_warnings)
+  PUBLIC vantage::runtime octomap octomath nlohmann_json::nlohmann_json
+  PRIVATE embree TBB::tbb PNG::PNG assimp::assimp ${VANTAGE_TINYXML2} yaml-cpp vantage_warnings)

@@ -22,6 +22,7 @@ struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::string error;
+  size_t primitives = 0;
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -31,33 +32,53 @@ struct RayScene::Impl {
   }
 };
 
-RayScene::RayScene(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
-  if (mesh.triangles.empty()) throw Error("cannot build a ray-casting scene without triangles");
-  impl_->device = rtcNewDevice(nullptr);
-  if (!impl_->device) throw Error("Embree device could not be created");
-  rtcSetDeviceErrorFunction(impl_->device, onEmbreeError, &impl_->error);
-  impl_->scene = rtcNewScene(impl_->device);
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+namespace {
+template <typename Index, size_t N>
+void buildScene(RayScene::Impl* impl, const std::vector<std::array<float, 3>>& vertices,
+                const std::vector<std::array<Index, N>>& prims, RTCGeometryType type) {
+  if (prims.empty()) throw Error("cannot build a ray-casting scene without geometry");
+  impl->device = rtcNewDevice(nullptr);
+  if (!impl->device) throw Error("Embree device could not be created");
+  rtcSetDeviceErrorFunction(impl->device, onEmbreeError, &impl->error);
+  impl->scene = rtcNewScene(impl->device);
+  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = rtcNewGeometry(impl->device, type);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
-  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                           RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                           mesh.triangles.size()));
-  impl_->check("Embree geometry buffers");
-  std::memcpy(v, mesh.vertices.data(), mesh.vertices.size() * 3 * sizeof(float));
-  std::memcpy(t, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(unsigned));
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices.size()));
+  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, N == 3 ? RTC_FORMAT_UINT3 : RTC_FORMAT_UINT4,
+      N * sizeof(unsigned), prims.size()));
+  impl->check("Embree geometry buffers");
+  std::memcpy(v, vertices.data(), vertices.size() * 3 * sizeof(float));
+  std::memcpy(t, prims.data(), prims.size() * N * sizeof(unsigned));
   rtcCommitGeometry(geom);
-  rtcAttachGeometry(impl_->scene, geom);
+  rtcAttachGeometry(impl->scene, geom);
   rtcReleaseGeometry(geom);
-  rtcCommitScene(impl_->scene);
-  impl_->check("Embree scene build");
+  rtcCommitScene(impl->scene);
+  impl->check("Embree scene build");
+  impl->primitives = prims.size();
 }
+}  // namespace
+
+RayScene::RayScene(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  buildScene(impl_.get(), mesh.vertices, mesh.triangles, RTC_GEOMETRY_TYPE_TRIANGLE);
+}
+
+RayScene::RayScene(const QuadMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  buildScene(impl_.get(), mesh.vertices, mesh.quads, RTC_GEOMETRY_TYPE_QUAD);
+}
+
+size_t RayScene::primitives() const { return impl_->primitives; }
 
 RayScene::~RayScene() = default;
 
 void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
                          float* t_hit) const {
+  intersect(origins, directions, n, t_max, t_hit, nullptr);
+}
+
+void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
+                         float* t_hit, float* normal_z) const {
   constexpr int kBatch = 256;
   RTCRayHit rays[kBatch];
   RTCIntersectContext ctx;
@@ -85,8 +106,43 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
       r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     }
     rtcIntersect1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRayHit));
-    for (int i = 0; i < m; ++i)
-      t_hit[start + i] = rays[i].hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : rays[i].ray.tfar;
+    for (int i = 0; i < m; ++i) {
+      const bool hit = rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      t_hit[start + i] = hit ? rays[i].ray.tfar : INFINITY;
+      if (normal_z) normal_z[start + i] = hit ? rays[i].hit.Ng_z : 0.0f;
+    }
+  }
+}
+
+void RayScene::occluded(const float* origins, const float* directions, const float* t_far, int n,
+                        uint8_t* blocked) const {
+  constexpr int kBatch = 256;
+  RTCRay rays[kBatch];
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (int start = 0; start < n; start += kBatch) {
+    const int m = std::min(kBatch, n - start);
+    for (int i = 0; i < m; ++i) {
+      const float* o = origins + 3 * (start + i);
+      const float* d = directions + 3 * (start + i);
+      RTCRay& r = rays[i];
+      r.org_x = o[0];
+      r.org_y = o[1];
+      r.org_z = o[2];
+      r.dir_x = d[0];
+      r.dir_y = d[1];
+      r.dir_z = d[2];
+      r.tnear = 0.0f;
+      r.tfar = t_far[start + i];
+      r.time = 0.0f;
+      r.mask = 0xFFFFFFFFu;
+      r.id = static_cast<unsigned>(i);
+      r.flags = 0;
+    }
+    rtcOccluded1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRay));
+    // Embree sets tfar to -inf for occluded rays.
+    for (int i = 0; i < m; ++i) blocked[start + i] = rays[i].tfar < 0.0f ? 1 : 0;
   }
 }
 

@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_executable(vantage
   main.cpp
+  cmd_bake.cpp
   cmd_info.cpp
   cmd_map.cpp
   config.cpp

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
 
 namespace vantage::cli {
@@ -15,10 +16,16 @@ using Run = std::function<int()>;
 
 Run addMapCommand(CLI::App& app);
 Run addInfoCommand(CLI::App& app);
+Run addBakeCommand(CLI::App& app);
 
 /// Reads the `map:` section of a config YAML into options (strict: unknown keys are errors).
 void applyMapConfig(const std::string& path, MapOptions* options);
 nlohmann::json toJson(const MapOptions& o);
+/// The `bake:` section of a config YAML.
+void applyBakeConfig(const std::string& path, BakeOptions* options);
+nlohmann::json toJson(const BakeOptions& o);
+/// Reads semantics.yaml (strict; validated). @throws Error naming file, line and key.
+Semantics readSemantics(const std::string& path);
 
 /// A progress printer for long commands (stderr; silent when quiet).
 ProgressFn progressPrinter(bool quiet);

@@ -1,6 +1,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <iostream>
+#include <functional>
+#include <map>
 #include <set>
 
 #include "commands.h"
@@ -15,43 +17,151 @@ std::vector<std::string> g_command_line;
 const std::vector<std::string>& commandLine() { return g_command_line; }
 void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
 
-void applyMapConfig(const std::string& path, MapOptions* o) {
-  YAML::Node root;
+namespace {
+
+YAML::Node loadYaml(const std::string& path, const char* what) {
   try {
-    root = YAML::LoadFile(path);
+    return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw Error(path + ": config file does not exist or cannot be read");
-  } catch (const YAML::Exception& e) {
+    throw Error(path + ": " + what + " does not exist or cannot be read");
+  } catch (const YAML::ParserException& e) {
     throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
-  if (!root.IsMap()) throw Error(path + ": a config must be a YAML mapping of sections (map: ...)");
-  const YAML::Node m = root["map"];
-  if (!m) return;
-  if (!m.IsMap()) throw Error(path + ": 'map' must be a mapping of options");
-  auto where = [&](const YAML::Node& n) { return path + ":" + std::to_string(n.Mark().line + 1); };
-  for (const auto& kv : m) {
+}
+
+std::string where(const std::string& path, const YAML::Node& n) {
+  return path + ":" + std::to_string(n.Mark().line + 1);
+}
+
+/// Strict section reader: every key must have a setter; a wrong type names file, line and key.
+using Setter = std::function<void(const YAML::Node&)>;
+void readSection(const std::string& path, const YAML::Node& section, const std::string& prefix,
+                 const std::map<std::string, Setter>& setters) {
+  if (!section.IsMap()) throw Error(where(path, section) + ": '" + prefix + "' must be a mapping");
+  for (const auto& kv : section) {
     const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
+    auto it = setters.find(key);
+    if (it == setters.end()) {
+      std::string list;
+      for (const auto& [k, _] : setters) list += (list.empty() ? "" : ", ") + k;
+      throw Error(where(path, kv.first) + ": unknown key '" + prefix + "." + key + "' (allowed: " + list + ")");
+    }
     try {
-      if (key == "resolution_m") o->resolution_m = v.as<double>();
-      else if (key == "scan_stride_m") o->scan_stride_m = v.as<double>();
-      else if (key == "sensor_heights_m") o->sensor_heights_m = v.as<std::vector<double>>();
-      else if (key == "angular_step_deg") o->angular_step_deg = v.as<double>();
-      else if (key == "max_range_m") o->max_range_m = v.as<double>();
-      else if (key == "robot_radius_m") o->robot_radius_m = v.as<double>();
-      else if (key == "floor_max_height_m") o->floor_max_height_m = v.as<double>();
-      else if (key == "body_min_height_m") o->body_min_height_m = v.as<double>();
-      else if (key == "margin_m") o->margin_m = v.as<double>();
-      else if (key == "insertion") o->insertion = v.as<std::string>();
-      else if (key == "seed") o->seed = v.as<uint64_t>();
-      else
-        throw Error(where(kv.first) + ": unknown key 'map." + key +
-                    "' (see 'vantage map --help' for the options)");
+      it->second(kv.second);
     } catch (const YAML::BadConversion&) {
-      throw Error(where(v) + ": 'map." + key + "' has the wrong type ('" +
-                  (v.IsScalar() ? v.Scalar() : std::string("a list or mapping")) + "')");
+      throw Error(where(path, kv.second) + ": '" + prefix + "." + key + "' has the wrong type ('" +
+                  (kv.second.IsScalar() ? kv.second.Scalar() : std::string("a list or mapping")) + "')");
     }
   }
+}
+
+template <typename T>
+Setter to(T* field) {
+  return [field](const YAML::Node& n) { *field = n.as<T>(); };
+}
+
+}  // namespace
+
+void applyMapConfig(const std::string& path, MapOptions* o) {
+  const YAML::Node root = loadYaml(path, "config file");
+  if (!root.IsMap()) throw Error(path + ": a config must be a YAML mapping of sections (map: ..., bake: ...)");
+  for (const auto& kv : root) {
+    const auto key = kv.first.as<std::string>();
+    if (key != "map" && key != "bake")
+      throw Error(where(path, kv.first) + ": unknown config section '" + key + "' (use map: and bake:)");
+  }
+  if (!root["map"]) return;
+  readSection(path, root["map"], "map",
+              {{"resolution_m", to(&o->resolution_m)}, {"scan_stride_m", to(&o->scan_stride_m)},
+               {"sensor_heights_m", to(&o->sensor_heights_m)}, {"angular_step_deg", to(&o->angular_step_deg)},
+               {"max_range_m", to(&o->max_range_m)}, {"robot_radius_m", to(&o->robot_radius_m)},
+               {"floor_max_height_m", to(&o->floor_max_height_m)},
+               {"body_min_height_m", to(&o->body_min_height_m)}, {"margin_m", to(&o->margin_m)},
+               {"insertion", to(&o->insertion)}, {"seed", to(&o->seed)}});
+}
+
+void applyBakeConfig(const std::string& path, BakeOptions* o) {
+  const YAML::Node root = loadYaml(path, "config file");
+  if (!root.IsMap()) throw Error(path + ": a config must be a YAML mapping of sections (map: ..., bake: ...)");
+  if (!root["bake"]) return;
+  auto& c = o->camera;
+  readSection(path, root["bake"], "bake",
+              {{"resolution_m", to(&o->expected_resolution_m)},
+               {"camera", [&](const YAML::Node& n) {
+                  readSection(path, n, "bake.camera",
+                              {{"width_px", to(&c.width_px)}, {"height_px", to(&c.height_px)},
+                               {"fx_px", to(&c.fx_px)}, {"fy_px", to(&c.fy_px)}, {"cx_px", to(&c.cx_px)},
+                               {"cy_px", to(&c.cy_px)}, {"min_range_m", to(&c.min_range_m)},
+                               {"max_range_m", to(&c.max_range_m)}});
+                }},
+               {"camera_height_m", to(&o->camera_height_m)},
+               {"camera_pitch_down_deg", to(&o->camera_pitch_down_deg)},
+               {"tilts_deg", to(&o->tilts_deg)}, {"yaws", to(&o->yaws)},
+               {"viewpoint_stride_m", to(&o->viewpoint_stride_m)}, {"robot_radius_m", to(&o->robot_radius_m)},
+               {"obstacle_min_height_m", to(&o->obstacle_min_height_m)},
+               {"obstacle_max_height_m", to(&o->obstacle_max_height_m)},
+               {"unknown_occludes", to(&o->unknown_occludes)}, {"backend", to(&o->backend)},
+               {"pixel_step", to(&o->pixel_step)}});
+}
+
+Semantics readSemantics(const std::string& path) {
+  const YAML::Node root = loadYaml(path, "semantics file");
+  if (!root.IsMap()) throw Error(path + ": semantics must be a YAML mapping (see maps/semantics.yaml)");
+  Semantics s;
+  int version = 0;
+  auto pair = [&](const YAML::Node& n, const std::string& what) {
+    const auto v = n.as<std::vector<double>>();
+    if (v.size() != 2) throw Error(where(path, n) + ": '" + what + "' must be [min, max]");
+    return v;
+  };
+  readSection(path, root, "semantics",
+              {{"vantage_semantics", to(&version)},
+               {"clearance_m", to(&s.clearance_m)},
+               {"max_object_height_m", to(&s.max_object_height_m)},
+               {"containers", [&](const YAML::Node& n) {
+                  if (!n.IsMap()) throw Error(where(path, n) + ": 'containers' must map class names to rules");
+                  for (const auto& kv : n) {
+                    ContainerClass c;
+                    c.name = kv.first.as<std::string>();
+                    readSection(path, kv.second, "containers." + c.name,
+                                {{"height_m", [&](const YAML::Node& v) {
+                                    const auto h = pair(v, "containers." + c.name + ".height_m");
+                                    c.min_height_m = h[0];
+                                    c.max_height_m = h[1];
+                                  }},
+                                 {"area_m2", [&](const YAML::Node& v) {
+                                    const auto a = pair(v, "containers." + c.name + ".area_m2");
+                                    c.min_area_m2 = a[0];
+                                    c.max_area_m2 = a[1];
+                                  }}});
+                    s.classes.push_back(c);
+                  }
+                }},
+               {"objects", [&](const YAML::Node& n) {
+                  if (!n.IsMap()) throw Error(where(path, n) + ": 'objects' must map object names to container classes");
+                  for (const auto& kv : n) s.objects[kv.first.as<std::string>()] = kv.second.as<std::vector<std::string>>();
+                }},
+               {"hand_containers", [&](const YAML::Node& n) {
+                  if (!n.IsSequence()) throw Error(where(path, n) + ": 'hand_containers' must be a list");
+                  for (const auto& e : n) {
+                    HandContainer h;
+                    readSection(path, e, "hand_containers[]",
+                                {{"name", to(&h.name)}, {"class", to(&h.cls)}, {"height_m", to(&h.height_m)},
+                                 {"polygon", [&](const YAML::Node& v) {
+                                    for (const auto& q : v) {
+                                      const auto xy = q.as<std::vector<double>>();
+                                      if (xy.size() != 2) throw Error(where(path, q) + ": polygon points are [x, y]");
+                                      h.polygon.push_back({xy[0], xy[1]});
+                                    }
+                                  }}});
+                    s.hand_containers.push_back(h);
+                  }
+                }}});
+  if (version != 1)
+    throw Error(path + ": needs 'vantage_semantics: 1' (this vantage reads version 1)");
+  std::string why;
+  if (!s.isValid(&why)) throw Error(path + ": " + why);
+  return s;
 }
 
 nlohmann::json toJson(const MapOptions& o) {
@@ -66,6 +176,25 @@ nlohmann::json toJson(const MapOptions& o) {
           {"margin_m", o.margin_m},
           {"insertion", o.insertion},
           {"seed", o.seed}};
+}
+
+nlohmann::json toJson(const BakeOptions& o) {
+  const auto& c = o.camera;
+  return {{"camera", {{"width_px", c.width_px}, {"height_px", c.height_px}, {"fx_px", c.fx_px},
+                      {"fy_px", c.fy_px}, {"cx_px", c.cx_px}, {"cy_px", c.cy_px},
+                      {"min_range_m", c.min_range_m}, {"max_range_m", c.max_range_m}}},
+          {"camera_height_m", o.camera_height_m},
+          {"camera_pitch_down_deg", o.camera_pitch_down_deg},
+          {"tilts_deg", o.tilts_deg},
+          {"yaws", o.yaws},
+          {"viewpoint_stride_m", o.viewpoint_stride_m},
+          {"robot_radius_m", o.robot_radius_m},
+          {"obstacle_min_height_m", o.obstacle_min_height_m},
+          {"obstacle_max_height_m", o.obstacle_max_height_m},
+          {"unknown_occludes", o.unknown_occludes},
+          {"backend", o.backend},
+          {"pixel_step", o.pixel_step},
+          {"object", o.object}};
 }
 
 ProgressFn progressPrinter(bool quiet) {

@@ -8,11 +8,12 @@
 int main(int argc, char** argv) {
   vantage::cli::setCommandLine(argc, argv);
   CLI::App app{"vantage: find objects fast with a depth camera on a mobile robot.\n"
-               "Stages: map (world -> OctoMap), info (describe a world or map)."};
+               "Stages: map (world -> OctoMap), bake (map -> bundle), info (describe a world, map or bundle)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(VANTAGE_VERSION));
   const vantage::cli::Run run_map = vantage::cli::addMapCommand(app);
   const vantage::cli::Run run_info = vantage::cli::addInfoCommand(app);
+  const vantage::cli::Run run_bake = vantage::cli::addBakeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("map")) return run_map();
     if (app.got_subcommand("info")) return run_info();
+    if (app.got_subcommand("bake")) return run_bake();
   } catch (const vantage::Error& e) {
     std::cerr << "vantage: error: " << e.what() << "\n";
     return 1;

@@ -6,15 +6,24 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "vantage/geometry.h"
 
 namespace vantage {
 
+/// Axis-aligned quads (voxel faces), 4 vertices each, counter-clockwise seen from outside.
+struct QuadMesh {
+  std::vector<std::array<float, 3>> vertices;
+  std::vector<std::array<uint32_t, 4>> quads;
+};
+
 class RayScene {
  public:
   /// Builds a BVH over the mesh's triangles. @throws Error when Embree fails.
   explicit RayScene(const TriangleMesh& mesh);
+  /// Builds a BVH over quads (an occupancy map's exposed voxel faces).
+  explicit RayScene(const QuadMesh& mesh);
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
@@ -24,9 +33,20 @@ class RayScene {
   /// Thread-safe: many threads may call it at once.
   void intersect(const float* origins, const float* directions, int n, float t_max,
                  float* t_hit) const;
+  /// As intersect(), also giving the z component of each hit's geometric normal (unnormalised
+  /// sign is enough: > 0 means an upward-facing face). normal_z may be null.
+  void intersect(const float* origins, const float* directions, int n, float t_max, float* t_hit,
+                 float* normal_z) const;
+  /// Whether each segment origin + t·direction, t ∈ [0, t_far[i]], is blocked (1) or clear (0).
+  /// Directions need not be unit length; t_far is in their units. Thread-safe.
+  void occluded(const float* origins, const float* directions, const float* t_far, int n,
+                uint8_t* blocked) const;
+  /// Primitives in the scene (triangles or quads).
+  size_t primitives() const;
+
+  struct Impl;  ///< opaque: the Embree device and scene
 
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,0 +1,23 @@
+#pragma once
+/// @file sparse.h
+/// Boolean sparse matrices in compressed-row form, with the algebra done by SuiteSparse (CHOLMOD):
+/// the visibility matrix V (viewpoints × container cells) and its transpose.
+
+#include <cstdint>
+#include <vector>
+
+namespace vantage {
+
+/// A pattern-only CSR matrix: row r holds columns indices[indptr[r] .. indptr[r+1]), sorted.
+struct CsrPattern {
+  int64_t rows = 0, cols = 0;
+  std::vector<int64_t> indptr;   ///< rows + 1
+  std::vector<int32_t> indices;  ///< nnz
+  int64_t nnz() const { return indptr.empty() ? 0 : indptr.back(); }
+};
+
+/// The transpose (CSR of Aᵀ = CSC of A), computed by cholmod_l_transpose; checked with
+/// cholmod_l_check_sparse. @throws Error when the input is not a valid sorted pattern.
+CsrPattern transposePattern(const CsrPattern& a);
+
+}  // namespace vantage

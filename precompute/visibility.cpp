@@ -1,0 +1,307 @@
+// Which container cells each viewpoint sees (paper §4.1), three ways behind one function:
+//   embree        target-centric: one occlusion ray per (position, cell) pair within range, shared
+//                 by every orientation, after the cheap frustum test per orientation;
+//   embree-pixel  pixel-centric: the frustum's pixel rays, marking the container cells they hit
+//                 on their top faces (what the sensor does);
+//   reference     target-centric with OctoMap's own castRay: plain and slow, for tests and as
+//                 the benchmark baseline.
+#include <octomap/OcTree.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "vantage/error.h"
+#include "vantage/precompute/bake.h"
+#include "vantage/precompute/ray_scene.h"
+
+namespace vantage {
+
+namespace {
+
+// Occlusion rays stop this far before the target's top face, so that face does not block them.
+constexpr double kTargetEpsilon_m = 1e-3;
+
+struct ContainerBox {
+  int64_t first, count;
+  double min_x, min_y, max_x, max_y;
+};
+
+std::vector<ContainerBox> containerBoxes(const Targets& t) {
+  std::vector<ContainerBox> boxes;
+  for (size_t n = 0; n < t.points.size(); ++n) {
+    if (boxes.empty() || t.container[n] != t.container[boxes.back().first]) {
+      boxes.push_back({static_cast<int64_t>(n), 0, 1e300, 1e300, -1e300, -1e300});
+    }
+    auto& b = boxes.back();
+    ++b.count;
+    b.min_x = std::min<double>(b.min_x, t.points[n][0]);
+    b.max_x = std::max<double>(b.max_x, t.points[n][0]);
+    b.min_y = std::min<double>(b.min_y, t.points[n][1]);
+    b.max_y = std::max<double>(b.max_y, t.points[n][1]);
+  }
+  return boxes;
+}
+
+}  // namespace
+
+QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes) {
+  const auto& g = map.grid();
+  const double r = g.resolution_m;
+  auto blocking = [&](int32_t i, int32_t j, int32_t k) {
+    if (!g.contains(i, j, k)) return unknown_occludes;  // outside the map is unknown
+    const int64_t idx = g.index(i, j, k);
+    return map.occupied(idx) || (unknown_occludes && !map.free(idx));
+  };
+  QuadMesh mesh;
+  std::vector<uint8_t> mask;
+  for (int a = 0; a < 3; ++a) {
+    const int u = (a + 1) % 3, w = (a + 2) % 3;
+    const int nu = g.size[u], nw = g.size[w];
+    mask.resize(static_cast<size_t>(nu) * nw);
+    for (int p = 0; p <= g.size[a]; ++p)
+      for (int side = 0; side < 2; ++side) {
+        // side 0: the +a face of voxel p-1; side 1: the -a face of voxel p.
+        for (int cw = 0; cw < nw; ++cw)
+          for (int cu = 0; cu < nu; ++cu) {
+            int32_t lo[3], hi[3];
+            lo[a] = p - 1;
+            hi[a] = p;
+            lo[u] = hi[u] = cu;
+            lo[w] = hi[w] = cw;
+            const bool bl = blocking(lo[0], lo[1], lo[2]), bh = blocking(hi[0], hi[1], hi[2]);
+            mask[static_cast<size_t>(cw) * nu + cu] = side == 0 ? (bl && !bh) : (bh && !bl);
+          }
+        // Greedy merge of coplanar faces into rectangles: fewer, larger quads for Embree.
+        const double plane = g.origin_m[a] + p * r;
+        for (int cw = 0; cw < nw; ++cw)
+          for (int cu = 0; cu < nu; ++cu) {
+            if (!mask[static_cast<size_t>(cw) * nu + cu]) continue;
+            int du = 1;
+            while (cu + du < nu && mask[static_cast<size_t>(cw) * nu + cu + du]) ++du;
+            int dw = 1;
+            for (bool full = true; cw + dw < nw && full; dw += full ? 1 : 0)
+              for (int x = 0; x < du; ++x)
+                if (!mask[static_cast<size_t>(cw + dw) * nu + cu + x]) {
+                  full = false;
+                  break;
+                }
+            for (int y = 0; y < dw; ++y)
+              for (int x = 0; x < du; ++x) mask[static_cast<size_t>(cw + y) * nu + cu + x] = 0;
+            const double u0 = g.origin_m[u] + cu * r, u1 = u0 + du * r;
+            const double w0 = g.origin_m[w] + cw * r, w1 = w0 + dw * r;
+            const auto base = static_cast<uint32_t>(mesh.vertices.size());
+            const double corners[4][2] = {{u0, w0}, {u1, w0}, {u1, w1}, {u0, w1}};
+            for (const auto& c : corners) {
+              std::array<float, 3> v{};
+              v[a] = static_cast<float>(plane);
+              v[u] = static_cast<float>(c[0]);
+              v[w] = static_cast<float>(c[1]);
+              mesh.vertices.push_back(v);
+            }
+            if (side == 0)
+              mesh.quads.push_back({base, base + 1, base + 2, base + 3});
+            else
+              mesh.quads.push_back({base, base + 3, base + 2, base + 1});
+          }
+      }
+  }
+  return mesh;
+}
+
+Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,
+                             const BakeOptions& opt, VisibilityStats* stats,
+                             const std::vector<int64_t>* only_positions, bool cast_rays,
+                             const ProgressFn& progress) {
+  std::string why;
+  if (!opt.isValid(&why)) throw Error("invalid bake options: " + why);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& g = map.grid();
+  const int O = vps.orientations();
+  const kernels::PinholeCamera& cam = opt.camera;
+  std::vector<kernels::CameraAxes> axes;
+  for (int o = 0; o < O; ++o)
+    axes.push_back(kernels::cameraAxes(vps.yaw_rad[o], opt.camera_pitch_down_deg * M_PI / 180.0 +
+                                                           vps.tilt_rad[o]));
+  const double reach = kernels::maxSeeingDistance(cam);
+  const std::vector<ContainerBox> boxes = containerBoxes(targets);
+
+  std::unique_ptr<RayScene> scene;
+  std::unique_ptr<octomap::OcTree> tree;
+  const bool pixel = opt.backend == "embree-pixel";
+  if (opt.backend == "reference") {
+    tree = map.toOcTree();
+  } else {
+    QuadMesh faces = exposedFaces(map, opt.unknown_occludes);
+    if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
+    scene = std::make_unique<RayScene>(faces);
+  }
+  // Pixel-centric lookups: target index by voxel index.
+  std::vector<std::pair<int64_t, int32_t>> by_voxel;
+  if (pixel) {
+    for (size_t t = 0; t < targets.voxel.size(); ++t)
+      by_voxel.emplace_back(targets.voxel[t], static_cast<int32_t>(t));
+    std::sort(by_voxel.begin(), by_voxel.end());
+  }
+
+  std::vector<int64_t> work;
+  if (only_positions) {
+    work = *only_positions;
+  } else {
+    work.resize(vps.positions.size());
+    for (size_t p = 0; p < work.size(); ++p) work[p] = static_cast<int64_t>(p);
+  }
+  // rows[p * O + o]: the sorted target indices seen from viewpoint (p, o).
+  std::vector<std::vector<int32_t>> rows(vps.positions.size() * static_cast<size_t>(O));
+  std::atomic<int64_t> rays{0}, pairs{0}, done{0};
+  std::mutex progress_mutex;
+  struct Scratch {
+    std::vector<float> org, dir, tfar, t_hit;
+    std::vector<uint8_t> blocked;
+    std::vector<int32_t> cand;
+    std::vector<uint64_t> masks;
+    std::vector<uint32_t> stamp;
+    uint32_t epoch = 0;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  const size_t M = targets.points.size();
+
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size(), 4), [&](const tbb::blocked_range<size_t>& range) {
+    Scratch& s = scratch.local();
+    for (size_t w = range.begin(); w != range.end(); ++w) {
+      const int64_t p = work[w];
+      const double c[3] = {vps.positions[p][0], vps.positions[p][1], opt.camera_height_m};
+      if (pixel) {
+        if (s.stamp.size() != M) s.stamp.assign(M, 0);
+        const int step = opt.pixel_step;
+        for (int o = 0; o < O; ++o) {
+          ++s.epoch;
+          s.org.clear();
+          s.dir.clear();
+          for (int v = step / 2; v < cam.height_px; v += step)
+            for (int u = step / 2; u < cam.width_px; u += step) {
+              double d[3];
+              kernels::pixelRay(cam, axes[o], u, v, d);
+              for (int a = 0; a < 3; ++a) {
+                s.org.push_back(static_cast<float>(c[a]));
+                s.dir.push_back(static_cast<float>(d[a]));
+              }
+            }
+          const int n = static_cast<int>(s.dir.size() / 3);
+          s.t_hit.resize(n);
+          // Rays are cast to the far corner distance; depth is checked per hit below.
+          scene->intersect(s.org.data(), s.dir.data(), n, static_cast<float>(reach), s.t_hit.data());
+          rays += n;
+          auto& row = rows[p * O + o];
+          for (int q = 0; q < n; ++q) {
+            const float t = s.t_hit[q];
+            if (!std::isfinite(t)) continue;
+            const double d[3] = {s.dir[3 * q], s.dir[3 * q + 1], s.dir[3 * q + 2]};
+            const double depth = t * (d[0] * axes[o].forward[0] + d[1] * axes[o].forward[1] +
+                                      d[2] * axes[o].forward[2]);
+            if (depth < cam.min_range_m || depth > cam.max_range_m || d[2] >= 0) continue;
+            const double hit[3] = {c[0] + t * d[0], c[1] + t * d[1], c[2] + t * d[2]};
+            const int32_t i = g.cellOf(0, hit[0] + 1e-4 * d[0]), j = g.cellOf(1, hit[1] + 1e-4 * d[1]),
+                          k = g.cellOf(2, hit[2] + 1e-4 * d[2]);
+            if (!g.contains(i, j, k)) continue;
+            const double top = g.origin_m[2] + (k + 1) * g.resolution_m;
+            if (std::abs(hit[2] - top) > 1e-3) continue;  // a side face, not the top
+            const int64_t idx = g.index(i, j, k);
+            auto it = std::lower_bound(by_voxel.begin(), by_voxel.end(), std::make_pair(idx, int32_t{-1}));
+            if (it == by_voxel.end() || it->first != idx) continue;
+            if (s.stamp[it->second] == s.epoch) continue;
+            s.stamp[it->second] = s.epoch;
+            row.push_back(it->second);
+          }
+          std::sort(row.begin(), row.end());
+        }
+      } else {
+        // Frustum tests first: the orientations that see each target in range.
+        s.cand.clear();
+        s.masks.clear();
+        for (const auto& b : boxes) {
+          const double dx = std::max({b.min_x - c[0], 0.0, c[0] - b.max_x});
+          const double dy = std::max({b.min_y - c[1], 0.0, c[1] - b.max_y});
+          if (dx * dx + dy * dy > reach * reach) continue;
+          for (int64_t t = b.first; t < b.first + b.count; ++t) {
+            const double v[3] = {targets.points[t][0] - c[0], targets.points[t][1] - c[1],
+                                 targets.points[t][2] - c[2]};
+            const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+            if (d2 > reach * reach || d2 < cam.min_range_m * cam.min_range_m) continue;
+            uint64_t mask = 0;
+            for (int o = 0; o < O; ++o)
+              if (kernels::inFrustum(cam, axes[o], v)) mask |= uint64_t{1} << o;
+            if (!mask) continue;
+            s.cand.push_back(static_cast<int32_t>(t));
+            s.masks.push_back(mask);
+          }
+        }
+        const int n = static_cast<int>(s.cand.size());
+        pairs += n;
+        s.blocked.assign(n, 0);
+        if (cast_rays && n > 0) {
+          if (scene) {
+            s.org.resize(3 * n);
+            s.dir.resize(3 * n);
+            s.tfar.resize(n);
+            for (int q = 0; q < n; ++q) {
+              const auto& tp = targets.points[s.cand[q]];
+              double v[3] = {tp[0] - c[0], tp[1] - c[1], tp[2] - c[2]};
+              const double d = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+              for (int a = 0; a < 3; ++a) {
+                s.org[3 * q + a] = static_cast<float>(c[a]);
+                s.dir[3 * q + a] = static_cast<float>(v[a] / d);
+              }
+              s.tfar[q] = static_cast<float>(d - kTargetEpsilon_m);
+            }
+            scene->occluded(s.org.data(), s.dir.data(), s.tfar.data(), n, s.blocked.data());
+          } else {
+            const octomap::point3d origin(static_cast<float>(c[0]), static_cast<float>(c[1]),
+                                          static_cast<float>(c[2]));
+            for (int q = 0; q < n; ++q) {
+              const auto& tp = targets.points[s.cand[q]];
+              const octomap::point3d v(tp[0] - origin.x(), tp[1] - origin.y(), tp[2] - origin.z());
+              const double range = v.norm() - kTargetEpsilon_m;
+              octomap::point3d end;
+              const bool hit = tree->castRay(origin, v, end, !opt.unknown_occludes, range);
+              // castRay's false means "max range reached" or "unknown reached": tell them apart.
+              s.blocked[q] = hit || (end - origin).norm() <= range;
+            }
+          }
+          rays += n;
+        }
+        for (int q = 0; q < n; ++q) {
+          if (s.blocked[q]) continue;
+          for (uint64_t mask = s.masks[q]; mask; mask &= mask - 1)
+            rows[p * O + __builtin_ctzll(mask)].push_back(s.cand[q]);
+        }
+        // Targets were visited in index order: every row is already sorted.
+      }
+      const int64_t d = ++done;
+      if (progress && (d % std::max<int64_t>(1, static_cast<int64_t>(work.size()) / 50) == 0)) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress("visibility", static_cast<double>(d) / work.size());
+      }
+    }
+  });
+  Visibility vis;
+  vis.indptr.assign(rows.size() + 1, 0);
+  for (size_t r = 0; r < rows.size(); ++r) vis.indptr[r + 1] = vis.indptr[r] + static_cast<int64_t>(rows[r].size());
+  vis.indices.reserve(static_cast<size_t>(vis.indptr.back()));
+  for (auto& row : rows) {
+    vis.indices.insert(vis.indices.end(), row.begin(), row.end());
+    std::vector<int32_t>().swap(row);
+  }
+  if (stats) {
+    stats->rays = rays;
+    stats->pairs_tested = pairs;
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return vis;
+}
+
+}  // namespace vantage

@@ -1,0 +1,133 @@
+// vantage bake MAP.bt --semantics S.yaml -o BUNDLE: the offline stage (paper §3-4).
+#include <octomap/OcTree.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <iomanip>
+#include <iostream>
+
+#include "commands.h"
+#include "vantage/error.h"
+#include "vantage/hash.h"
+#include "vantage/precompute/octomap_io.h"
+
+namespace vantage::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BakeArgs {
+  std::string map, semantics, config, output, object;
+  std::optional<std::string> backend;
+  std::optional<int> yaws, pixel_step;
+  std::optional<double> stride;
+  bool unknown_free = false, force = false, quiet = false;
+};
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::ostringstream s;
+  s << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
+  return s.str();
+}
+
+int runBake(const BakeArgs& a) {
+  BakeOptions o;
+  if (!a.config.empty()) applyBakeConfig(a.config, &o);
+  if (a.backend) o.backend = *a.backend;
+  if (a.yaws) o.yaws = *a.yaws;
+  if (a.pixel_step) o.pixel_step = *a.pixel_step;
+  if (a.stride) o.viewpoint_stride_m = *a.stride;
+  if (a.unknown_free) o.unknown_occludes = false;
+  o.object = a.object;
+  std::string why;
+  if (!o.isValid(&why)) throw Error("invalid bake option: " + why);
+  // Check the output before the long work.
+  const fs::path out(a.output);
+  std::error_code ec;
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (fs::exists(out, ec) && !a.force)
+    throw Error(a.output + ": already exists; pass --force to replace the bundle");
+  if (!fs::is_directory(parent, ec))
+    throw Error(a.output + ": output folder '" + parent.string() + "' does not exist");
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw Error(a.output + ": output folder '" + parent.string() + "' is not writable");
+  const Semantics sem = readSemantics(a.semantics);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string tree_type;
+  const auto tree = readOctoMap(a.map, &tree_type);
+  const VoxelMap map = VoxelMap::fromOcTree(*tree);
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& g = map.grid();
+  if (!a.quiet)
+    std::cerr << "[vantage] map " << a.map << ": " << g.size[0] << " x " << g.size[1] << " x "
+              << g.size[2] << " voxels at " << g.resolution_m << " m (" << std::fixed
+              << std::setprecision(2) << load_s << " s)\n";
+  BakeResult r = bake(map, sem, o, progressPrinter(a.quiet));
+  r.seconds["load_map"] = load_s;
+
+  nlohmann::json manifest = {
+      {"vantage_version", VANTAGE_VERSION},
+      {"created_utc", utcNow()},
+      {"command", commandLine()},
+      {"map", {{"path", a.map}, {"sha256", sha256File(a.map)}, {"tree_type", tree_type},
+               {"resolution_m", g.resolution_m},
+               {"grid", {{"origin_m", {g.origin_m[0], g.origin_m[1], g.origin_m[2]}},
+                         {"size", {g.size[0], g.size[1], g.size[2]}}}}}},
+      {"semantics", {{"path", a.semantics}, {"sha256", sha256File(a.semantics)}}},
+      {"options", toJson(o)},
+      {"units", {{"lengths", "m"}, {"angles", "rad in .npy files, deg in options named _deg"},
+                 {"strength", "fraction of the total container area"}}}};
+  writeBundle(out, r, o, manifest, a.force);
+
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << std::fixed << std::setprecision(2);
+  std::cout << "containers (" << r.containers.containers.size() << ", " << r.containers.total_area_m2
+            << " m² in all):\n";
+  for (const auto& c : r.containers.containers)
+    std::cout << "  " << std::setw(3) << c.id << " " << std::left << std::setw(14) << c.cls
+              << std::right << " " << std::setw(6) << c.area_m2 << " m² at " << c.height_m
+              << " m" << (c.hand_given ? " (hand-given)" : "") << "\n";
+  const auto& vs = r.visibility_stats;
+  std::cout << "viewpoints: " << r.viewpoints.positions.size() << " positions x "
+            << r.viewpoints.orientations() << " orientations; V: " << r.visibility.nnz()
+            << " (viewpoint, cell) pairs seen; " << vs.rays / 1e6 << " M rays (" << o.backend
+            << ", " << (vs.seconds > 0 ? vs.rays / vs.seconds / 1e6 : 0.0) << " M rays/s)\n";
+  std::cout << "wrote " << out.string() << " in " << total << " s; heatmaps: " << out.string()
+            << "/heatmap_fused.png and heatmap_o*.png\n";
+  return 0;
+}
+
+}  // namespace
+
+Run addBakeCommand(CLI::App& app) {
+  auto a = std::make_shared<BakeArgs>();
+  CLI::App* c = app.add_subcommand(
+      "bake",
+      "From a 3D map: container surfaces, the potential location map, viewpoints, which container "
+      "cells each viewpoint sees (V) and the viewpoint strengths, written as one bundle folder.");
+  c->add_option("map", a->map, "OctoMap (.bt/.ot)")->required();
+  c->add_option("--semantics", a->semantics, "semantics.yaml: container classes and objects")
+      ->required();
+  c->add_option("-o,--output", a->output, "bundle folder to write")->required();
+  c->add_option("--config", a->config, "YAML config; its 'bake:' section sets options")
+      ->check(CLI::ExistingFile);
+  c->add_option("--object", a->object, "only containers of this object's classes");
+  c->add_option("--backend", a->backend, "embree (target-centric, default), embree-pixel or "
+                "reference (OctoMap castRay; slow)")
+      ->check(CLI::IsMember({"embree", "embree-pixel", "reference"}));
+  c->add_option("--yaws", a->yaws, "orientations K (default 8)");
+  c->add_option("--viewpoint-stride", a->stride, "viewpoint grid spacing in m (default 0.10)");
+  c->add_option("--pixel-step", a->pixel_step, "embree-pixel: every n-th pixel (default 1)");
+  c->add_flag("--unknown-free", a->unknown_free, "unknown space does not occlude");
+  c->add_flag("--force", a->force, "replace an existing bundle");
+  c->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  return [a]() { return runBake(*a); };
+}
+
+}  // namespace vantage::cli
