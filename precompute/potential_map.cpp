@@ -35,6 +35,8 @@ bool BakeOptions::isValid(std::string* error) const {
     e << "obstacle_min_height_m must be below obstacle_max_height_m";
   else if (backend != "embree" && backend != "embree-pixel" && backend != "reference")
     e << "unknown backend '" << backend << "' (use embree, embree-pixel or reference)";
+  else if (!(min_incidence_deg >= 0 && min_incidence_deg < 90))
+    e << "min_incidence_deg must be in [0, 90)";
   else if (!(pixel_step >= 1))
     e << "pixel_step must be >= 1";
   if (error) *error = e.str();

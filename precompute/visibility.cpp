@@ -128,6 +128,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
     axes.push_back(kernels::cameraAxes(vps.yaw_rad[o], opt.camera_pitch_down_deg * M_PI / 180.0 +
                                                            vps.tilt_rad[o]));
   const double reach = kernels::maxSeeingDistance(cam);
+  const double sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
   const std::vector<ContainerBox> boxes = containerBoxes(targets);
 
   std::unique_ptr<RayScene> scene;
@@ -203,7 +204,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
             const double d[3] = {s.dir[3 * q], s.dir[3 * q + 1], s.dir[3 * q + 2]};
             const double depth = t * (d[0] * axes[o].forward[0] + d[1] * axes[o].forward[1] +
                                       d[2] * axes[o].forward[2]);
-            if (depth < cam.min_range_m || depth > cam.max_range_m || d[2] >= 0) continue;
+            if (depth < cam.min_range_m || depth > cam.max_range_m || -d[2] < sin_incidence) continue;
             const double hit[3] = {c[0] + t * d[0], c[1] + t * d[1], c[2] + t * d[2]};
             const int32_t i = g.cellOf(0, hit[0] + 1e-4 * d[0]), j = g.cellOf(1, hit[1] + 1e-4 * d[1]),
                           k = g.cellOf(2, hit[2] + 1e-4 * d[2]);
@@ -232,6 +233,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
                                  targets.points[t][2] - c[2]};
             const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
             if (d2 > reach * reach || d2 < cam.min_range_m * cam.min_range_m) continue;
+            if (-v[2] < sin_incidence * std::sqrt(d2)) continue;  // grazing, or from below
             uint64_t mask = 0;
             for (int o = 0; o < O; ++o)
               if (kernels::inFrustum(cam, axes[o], v)) mask |= uint64_t{1} << o;

@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
@@ -16,10 +17,10 @@ function(add_vantage_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-add_vantage_test(test_kernels SOURCES test_dda.cpp LIBS vantage::kernels)
+add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp LIBS vantage::kernels Eigen3::Eigen)
 add_vantage_test(test_runtime SOURCES test_geometry.cpp test_occupancy_grid.cpp LIBS vantage::runtime)
 add_vantage_test(test_precompute
-  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_octomap_io.cpp test_map_builder.cpp
+  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp
   LIBS vantage::precompute TBB::tbb)
 add_vantage_test(test_cli SOURCES test_cli.cpp LIBS vantage::precompute nlohmann_json::nlohmann_json)
 add_dependencies(test_cli vantage)

@@ -101,6 +101,7 @@ void applyBakeConfig(const std::string& path, BakeOptions* o) {
                {"obstacle_min_height_m", to(&o->obstacle_min_height_m)},
                {"obstacle_max_height_m", to(&o->obstacle_max_height_m)},
                {"unknown_occludes", to(&o->unknown_occludes)}, {"backend", to(&o->backend)},
+               {"min_incidence_deg", to(&o->min_incidence_deg)},
                {"pixel_step", to(&o->pixel_step)}});
 }
 
@@ -192,6 +193,7 @@ nlohmann::json toJson(const BakeOptions& o) {
           {"obstacle_min_height_m", o.obstacle_min_height_m},
           {"obstacle_max_height_m", o.obstacle_max_height_m},
           {"unknown_occludes", o.unknown_occludes},
+          {"min_incidence_deg", o.min_incidence_deg},
           {"backend", o.backend},
           {"pixel_step", o.pixel_step},
           {"object", o.object}};

@@ -42,7 +42,7 @@ struct Semantics {
   std::map<std::string, std::vector<std::string>> objects;  ///< object → container classes
   std::vector<HandContainer> hand_containers;
   double clearance_m = 0.30;          ///< free space needed above a surface cell
-  double max_object_height_m = 0.30;  ///< objects up to this tall standing on a surface do not
+  double max_object_height_m = 0.25;  ///< objects up to this tall standing on a surface do not
                                       ///< hide its cells
   /// @param[out] error what is wrong. @return whether the semantics are consistent.
   bool isValid(std::string* error) const;
@@ -59,6 +59,10 @@ struct BakeOptions {
   double obstacle_min_height_m = 0.10;    ///< the 2D map's obstacle band above z = 0
   double obstacle_max_height_m = 1.80;
   bool unknown_occludes = true;           ///< unknown space blocks the view (else counts as free)
+  /// A top face is seen only from at least this far above its plane (angle between the viewing
+  /// ray and the surface): depth cameras return nothing at grazing incidence, and a camera level
+  /// with a surface sees it edge-on.
+  double min_incidence_deg = 5.0;
   std::string backend = "embree";         ///< "embree" (target-centric), "embree-pixel", "reference"
   int pixel_step = 1;                     ///< pixel-centric: cast every n-th pixel in u and v
   std::string object;                     ///< when set, only its container classes count

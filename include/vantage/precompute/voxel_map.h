@@ -28,13 +28,13 @@ class VoxelMap {
   static VoxelMap fromOcTree(const octomap::OcTree& tree, int margin_voxels = 1);
 
   const kernels::GridGeometry& grid() const { return grid_; }
+  /// Occupied wins over free when both bits were set (a voxel hit by one ray, crossed by another).
   bool occupied(int64_t index) const { return get(occ_, index); }
-  bool free(int64_t index) const { return get(free_, index); }
+  bool free(int64_t index) const { return get(free_, index) && !get(occ_, index); }
   bool unknown(int64_t index) const { return !occupied(index) && !free(index); }
   /// Thread-safe setters (atomic OR; a read first skips most of them).
   void setOccupied(int64_t index) { set(occ_, index); }
   void setFree(int64_t index) { set(free_, index); }
-  /// Occupied wins over free when both were set.
   enum class State : uint8_t { kUnknown = 0, kOccupied = 1, kFree = 2 };
   State state(int64_t index) const {
     return occupied(index) ? State::kOccupied : (free(index) ? State::kFree : State::kUnknown);
