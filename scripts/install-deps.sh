@@ -7,6 +7,7 @@ pkgs=(
   libassimp-dev libtinyxml2-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   libpcl-dev
+  python3 python3-numpy python3-scipy time
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -117,5 +117,88 @@ TEST(Cli, BadInputIsOneLineNonZeroAndLeavesNothing) {
   EXPECT_EQ(filesIn(dir), before);  // nothing written, nothing half-written
 }
 
+const std::string kSemantics = (test::sourceDir() / "maps/semantics.yaml").string();
+
+TEST(Cli, BakesABundleThatChecksItself) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  const CliRun r = vantage("bake room.bt --semantics '" + kSemantics + "' -o bundle -q", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("table"), std::string::npos) << r.out;
+  for (const char* f : {"manifest.json", "potential.pgm", "potential.yaml", "labels.png",
+                        "containers.json", "viewpoints.npy", "targets.npy", "strength.npy",
+                        "visibility_indptr.npy", "visibility_indices.npy", "heatmap_fused.png",
+                        "heatmap_o00_yaw000.png", "heatmap_o07_yaw315.png"})
+    EXPECT_TRUE(fs::exists(dir / "bundle" / f)) << f;
+  std::ifstream mf(dir / "bundle/manifest.json");
+  const auto m = nlohmann::json::parse(mf);
+  EXPECT_EQ(m["map"]["sha256"], sha256File(dir / "room.bt"));
+  EXPECT_EQ(m["semantics"]["sha256"], sha256File(kSemantics));
+  EXPECT_EQ(m["options"]["yaws"], 8);
+  EXPECT_EQ(m["options"]["camera"]["fx_px"], 525.0);
+  EXPECT_EQ(vantage("info bundle", dir).code, 0);
+  // Refuses to overwrite; a damaged bundle is reported by info.
+  expectOneLineError(vantage("bake room.bt --semantics '" + kSemantics + "' -o bundle -q", dir), "--force");
+  { std::ofstream(dir / "bundle/targets.npy", std::ios::app) << "x"; }
+  expectOneLineError(vantage("info bundle", dir), "targets.npy was modified");
+}
+
+TEST(Cli, BundleArraysLoadWithNumpyAndScipy) {
+  if (std::system("/usr/bin/python3 -c 'import numpy, scipy.sparse' 2>/dev/null") != 0)
+    GTEST_SKIP() << "numpy/scipy not installed for /usr/bin/python3 (scripts/install-deps.sh installs them)";
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  test::writeText(dir / "check.py", R"(import json, numpy as np, scipy.sparse as sp
+m = json.load(open("b/manifest.json"))
+vp = np.load("b/viewpoints.npy"); tg = np.load("b/targets.npy"); st = np.load("b/strength.npy")
+V = sp.csr_matrix((np.ones(np.load("b/visibility_indices.npy").size, bool), np.load("b/visibility_indices.npy"),
+                   np.load("b/visibility_indptr.npy")), shape=(vp.shape[0], tg.shape[0]))
+Vt = sp.csr_matrix((np.ones(np.load("b/visibility_t_indices.npy").size, bool), np.load("b/visibility_t_indices.npy"),
+                    np.load("b/visibility_t_indptr.npy")), shape=(tg.shape[0], vp.shape[0]))
+assert vp.dtype == np.float32 and vp.shape[1] == 3 and tg.shape[1] == 4
+assert st.shape[0] == m["sizes"]["orientations"] and V.nnz == m["sizes"]["visibility_nnz"]
+assert (V.T != Vt).nnz == 0
+# strength = seen cells * r^2 / total area, at each viewpoint's grid cell
+r = m["map"]["resolution_m"]; g = m["sizes"]["viewpoint_grid"]
+seen = np.asarray(V.sum(axis=1)).ravel() * r * r / m["sizes"]["total_area_m2"]
+O = st.shape[0]
+for row in range(0, vp.shape[0], 97):
+    x, y = vp[row, 0], vp[row, 1]
+    u = int((x - g["origin_m"][0]) / g["stride_m"]); w = int((y - g["origin_m"][1]) / g["stride_m"])
+    assert abs(st[row % O, w, u] - seen[row]) < 1e-6, (row, st[row % O, w, u], seen[row])
+print("ok", V.shape, V.nnz)
+)");
+  const CliRun check{std::system(("cd '" + dir.string() + "' && /usr/bin/python3 check.py > out.txt 2>&1").c_str()), "", ""};
+  std::ifstream out(dir / "out.txt");
+  const std::string text((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(check.code, 0) << text;
+  EXPECT_EQ(text.rfind("ok", 0), 0u) << text;
+}
+
+TEST(Cli, BakeBadInputIsOneLineNonZeroAndLeavesNothing) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  test::writeText(dir / "bad_class.yaml", "vantage_semantics: 1\ncontainers:\n  table: {height_m: [0.6, 0.9], "
+                  "area_m2: [0.1, 5]}\nobjects:\n  mug: [tabel]\n");
+  test::writeText(dir / "zero_fov.yaml", "bake:\n  camera: {width_px: 0}\n");
+  test::writeText(dir / "ranges.yaml", "bake:\n  camera: {min_range_m: 4.0, max_range_m: 4.0}\n");
+  test::writeText(dir / "res.yaml", "bake:\n  resolution_m: 0.10\n");
+  test::writeText(dir / "bad.bt", "# Octomap OcTree binary file\nid OcTree\nsize 50\nres 0.05\ndata\n");
+  const std::string sem = " --semantics '" + kSemantics + "' -q";
+  const auto before = filesIn(dir);
+  expectOneLineError(vantage("bake room.bt --semantics bad_class.yaml -o b -q", dir), "unknown container class 'tabel'");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --config zero_fov.yaml", dir), "field of view");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --config ranges.yaml", dir), "min_range_m");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --yaws 0", dir), "yaws");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --config res.yaml", dir), "resolution");
+  expectOneLineError(vantage("bake missing.bt" + sem + " -o b", dir), "does not exist");
+  expectOneLineError(vantage("bake bad.bt" + sem + " -o b", dir), "truncated");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o no/such/b", dir), "does not exist");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o /proc/b", dir), "/proc");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --object teapot", dir), "unknown object 'teapot'");
+  EXPECT_EQ(filesIn(dir), before);
+}
+
 }  // namespace
 }  // namespace vantage

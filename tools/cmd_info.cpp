@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "vantage/error.h"
+#include "vantage/hash.h"
 #include "vantage/precompute/octomap_io.h"
 
 namespace vantage::cli {
@@ -131,21 +132,75 @@ int mapInfo(const InfoArgs& a) {
   return 0;
 }
 
+int bundleInfo(const InfoArgs& a) {
+  const fs::path dir(a.file);
+  const fs::path mpath = dir / "manifest.json";
+  std::error_code ec;
+  if (!fs::exists(mpath, ec))
+    throw Error(a.file + ": not a bake bundle (no manifest.json); make one with vantage bake");
+  std::ifstream in(mpath);
+  const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+  if (m.is_discarded() || m.value("format", "") != "vantage-bundle")
+    throw Error(mpath.string() + ": not a vantage bundle manifest");
+  if (m.value("format_version", 0) != 1)
+    throw Error(a.file + ": bundle format version " + std::to_string(m.value("format_version", 0)) +
+                " is not the one this vantage reads (1); re-run vantage bake");
+  // Check every file against the manifest's hashes.
+  std::vector<std::string> problems;
+  for (const auto& [name, hash] : m["files_sha256"].items()) {
+    const fs::path f = dir / name;
+    if (!fs::exists(f, ec))
+      problems.push_back(name + " is missing");
+    else if (sha256File(f) != hash.get<std::string>())
+      problems.push_back(name + " was modified");
+  }
+  if (!problems.empty()) {
+    std::string list;
+    for (const auto& p : problems) list += (list.empty() ? "" : ", ") + p;
+    throw Error(a.file + ": bundle is damaged (" + list + "); re-run vantage bake");
+  }
+  if (a.json) {
+    std::cout << m.dump(2) << "\n";
+    return 0;
+  }
+  const auto& sz = m["sizes"];
+  std::cout << std::fixed << std::setprecision(2);
+  std::cout << "bundle " << a.file << " (format 1, all " << m["files_sha256"].size()
+            << " files match their hashes)\n"
+            << "  map        " << m["map"].value("path", "?") << " (sha256 "
+            << m["map"].value("sha256", "").substr(0, 12) << "…, " << m["map"].value("resolution_m", 0.0)
+            << " m)\n"
+            << "  semantics  " << m["semantics"].value("path", "?") << (m["options"].value("object", "").empty() ? "" : ", object " + m["options"].value("object", "")) << "\n"
+            << "  containers " << sz.value("containers", 0) << ", " << sz.value("total_area_m2", 0.0)
+            << " m², " << sz.value("targets", 0) << " cells\n"
+            << "  viewpoints " << sz.value("positions", 0) << " positions x " << sz.value("orientations", 0)
+            << " orientations = " << sz.value("viewpoints", 0) << "\n"
+            << "  V          " << sz.value("visibility_nnz", 0) << " non-zeros (backend "
+            << m["options"].value("backend", "?") << ")\n"
+            << "  timings    ";
+  for (const auto& [phase, s] : m["timings_s"].items()) std::cout << phase << " " << s.get<double>() << " s  ";
+  std::cout << "\n  heatmaps   " << (dir / "heatmap_fused.png").string() << " (+" << m["heatmaps"].size() - 1
+            << " per orientation)\n";
+  return 0;
+}
+
 }  // namespace
 
 Run addInfoCommand(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   CLI::App* c = app.add_subcommand(
-      "info", "Describe a world (.yaml/.world/.sdf: objects, classes, table tops, start poses) or "
-              "a map (.bt/.ot: resolution, bounds, occupied/free/unknown voxels, memory).");
+      "info", "Describe a world (.yaml/.world/.sdf: objects, classes, table tops, start poses), "
+              "a map (.bt/.ot: resolution, bounds, occupied/free/unknown voxels, memory) or a "
+              "bake bundle (folder: sizes, timings; checks every file against its hash).");
   c->add_option("file", a->file, "world or map file")->required();
   c->add_option("--model-path", a->model_path, "folder holding Gazebo models (repeatable)");
   c->add_flag("--json", a->json, "print JSON instead of text");
   return [a]() {
+    std::error_code ec;
+    if (fs::is_directory(a->file, ec)) return bundleInfo(*a);
     std::string ext = fs::path(a->file).extension().string();
     if (ext == ".bt" || ext == ".ot") return mapInfo(*a);
     if (ext == ".yaml" || ext == ".yml" || ext == ".world" || ext == ".sdf") return worldInfo(*a);
-    std::error_code ec;
     if (!fs::exists(a->file, ec)) throw Error(a->file + ": does not exist");
     throw Error(a->file + ": unknown file type '" + ext +
                 "'; vantage info reads worlds (.yaml/.world/.sdf) and maps (.bt/.ot)");
