@@ -101,7 +101,7 @@ void writeHeatmap(const fs::path& path, const PotentialMap& p, const Viewpoints&
   const int cell_px = std::max(1, static_cast<int>(std::lround(vps.stride_m * px_per_m)));
   for (size_t q = 0; q < vps.positions.size(); ++q) {
     const float v = values[vps.cell[q]];
-    if (!std::isfinite(v) || v <= 0) continue;
+    if (!std::isfinite(v)) continue;  // no viewpoint here; 0 is drawn (navigable, sees nothing)
     const int x = static_cast<int>(std::lround((vps.positions[q][0] - p.origin_x_m - vps.stride_m / 2) * px_per_m));
     const int y = base.height() -
                   static_cast<int>(std::lround((vps.positions[q][1] - p.origin_y_m + vps.stride_m / 2) * px_per_m));

@@ -107,7 +107,8 @@ Viewpoints makeViewpoints(const PotentialMap& p, const BakeOptions& opt) {
   const double f = opt.viewpoint_stride_m / r;
   if (std::abs(f - std::round(f)) > 1e-6 || std::round(f) < 1)
     throw Error("viewpoint_stride_m (" + std::to_string(opt.viewpoint_stride_m) +
-                ") must be a whole multiple of the map resolution (" + std::to_string(r) + ")");
+                ") must be a whole multiple of the map resolution (" + std::to_string(r) +
+                "); pass e.g. --viewpoint-stride " + std::to_string(std::max(1.0, std::round(f)) * r));
   Viewpoints v;
   v.stride_m = opt.viewpoint_stride_m;
   v.origin_x_m = p.origin_x_m;

@@ -141,6 +141,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
     if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
     scene = std::make_unique<RayScene>(faces);
   }
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Pixel-centric lookups: target index by voxel index.
   std::vector<std::pair<int64_t, int32_t>> by_voxel;
   if (pixel) {
@@ -158,7 +159,12 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
   }
   // rows[p * O + o]: the sorted target indices seen from viewpoint (p, o).
   std::vector<std::vector<int32_t>> rows(vps.positions.size() * static_cast<size_t>(O));
-  std::atomic<int64_t> rays{0}, pairs{0}, done{0};
+  std::atomic<int64_t> rays{0}, pairs{0}, done{0}, ray_ns{0};
+  auto timed = [&](auto&& cast) {
+    const auto a = std::chrono::steady_clock::now();
+    cast();
+    ray_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - a).count();
+  };
   std::mutex progress_mutex;
   struct Scratch {
     std::vector<float> org, dir, tfar, t_hit;
@@ -195,7 +201,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
           const int n = static_cast<int>(s.dir.size() / 3);
           s.t_hit.resize(n);
           // Rays are cast to the far corner distance; depth is checked per hit below.
-          scene->intersect(s.org.data(), s.dir.data(), n, static_cast<float>(reach), s.t_hit.data());
+          timed([&] { scene->intersect(s.org.data(), s.dir.data(), n, static_cast<float>(reach), s.t_hit.data()); });
           rays += n;
           auto& row = rows[p * O + o];
           for (int q = 0; q < n; ++q) {
@@ -260,10 +266,11 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
               }
               s.tfar[q] = static_cast<float>(d - kTargetEpsilon_m);
             }
-            scene->occluded(s.org.data(), s.dir.data(), s.tfar.data(), n, s.blocked.data());
+            timed([&] { scene->occluded(s.org.data(), s.dir.data(), s.tfar.data(), n, s.blocked.data()); });
           } else {
             const octomap::point3d origin(static_cast<float>(c[0]), static_cast<float>(c[1]),
                                           static_cast<float>(c[2]));
+            timed([&] {
             for (int q = 0; q < n; ++q) {
               const auto& tp = targets.points[s.cand[q]];
               const octomap::point3d v(tp[0] - origin.x(), tp[1] - origin.y(), tp[2] - origin.z());
@@ -273,6 +280,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
               // castRay's false means "max range reached" or "unknown reached": tell them apart.
               s.blocked[q] = hit || (end - origin).norm() <= range;
             }
+            });
           }
           rays += n;
         }
@@ -302,6 +310,8 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
     stats->rays = rays;
     stats->pairs_tested = pairs;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats->seconds_setup = setup_s;
+    stats->ray_seconds = static_cast<double>(ray_ns) * 1e-9;
   }
   return vis;
 }

@@ -146,7 +146,9 @@ struct Visibility {
 struct VisibilityStats {
   int64_t rays = 0;            ///< occlusion or pixel rays cast
   int64_t pairs_tested = 0;    ///< (position, target) pairs within range
-  double seconds = 0;
+  double seconds = 0;          ///< the whole call, wall clock
+  double seconds_setup = 0;    ///< building the Embree scene or the OcTree, wall clock
+  double ray_seconds = 0;      ///< time inside ray casting calls, summed over threads
 };
 
 /// Computes V with the chosen backend. `only_positions` (optional) restricts the work to those

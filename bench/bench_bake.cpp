@@ -1,0 +1,199 @@
+// Benchmark of the bake: per-phase time and memory, rays/s of each visibility backend, and the
+// baselines measured in the same run on the same rays:
+//   - reference (OctoMap castRay, target-centric) on a subsample of positions;
+//   - the target-centric stage with ray casting switched off (the bookkeeping floor);
+//   - a per-pixel OctoMap castRay bake (640×480 rays per view), timed on a few views and
+//     extrapolated to all viewpoints.
+// Usage: bench_bake [--runs N] [--semantics maps/semantics.yaml] WORLD_OR_MAP...
+#include <octomap/OcTree.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include "vantage/error.h"
+#include "vantage/precompute/bake.h"
+#include "vantage/precompute/map_builder.h"
+#include "vantage/precompute/octomap_io.h"
+
+using namespace vantage;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double peakMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+double rssMiB() {
+  std::ifstream f("/proc/self/statm");
+  long pages = 0, resident = 0;
+  f >> pages >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+Semantics readSemanticsYaml(const std::string& path) {
+  // The benchmark reads the same file as vantage bake, with the minimal parsing it needs.
+  const YAML::Node y = YAML::LoadFile(path);
+  Semantics s;
+  if (y["clearance_m"]) s.clearance_m = y["clearance_m"].as<double>();
+  if (y["max_object_height_m"]) s.max_object_height_m = y["max_object_height_m"].as<double>();
+  for (const auto& kv : y["containers"]) {
+    ContainerClass c;
+    c.name = kv.first.as<std::string>();
+    const auto h = kv.second["height_m"].as<std::vector<double>>();
+    const auto a = kv.second["area_m2"].as<std::vector<double>>();
+    c.min_height_m = h[0];
+    c.max_height_m = h[1];
+    c.min_area_m2 = a[0];
+    c.max_area_m2 = a[1];
+    s.classes.push_back(c);
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 3;
+  std::string semantics_path = std::string(VANTAGE_SOURCE_DIR) + "/maps/semantics.yaml";
+  std::vector<std::string> inputs;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--semantics") && i + 1 < argc) semantics_path = argv[++i];
+    else inputs.push_back(argv[i]);
+  }
+  if (inputs.empty()) {
+    std::cerr << "usage: bench_bake [--runs N] [--semantics S.yaml] WORLD_OR_MAP...\n";
+    return 2;
+  }
+  try {
+    const Semantics sem = readSemanticsYaml(semantics_path);
+    std::ostringstream table, notes;
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    table << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | RSS after MiB | occlusion rays | embree M rays/s (1 core / " << cores
+          << " cores) | visibility s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | target-centric speed-up |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& in : inputs) {
+      std::cerr << "bench_bake: " << in << "\n";
+      std::unique_ptr<octomap::OcTree> tree;
+      const std::string ext = fs::path(in).extension().string();
+      if (ext == ".bt" || ext == ".ot") {
+        tree = readOctoMap(in);
+      } else {
+        tree = buildMap(loadWorld(in), MapOptions{}).tree;
+      }
+      // The whole bake, as vantage bake runs it (map already in memory as an OcTree), runs times.
+      std::vector<double> whole;
+      BakeResult r;
+      VoxelMap map;
+      BakeOptions opt;
+      const fs::path out = fs::temp_directory_path() / ("bench_bake_bundle_" + std::to_string(getpid()));
+      for (int k = 0; k < runs; ++k) {
+        const auto t0 = Clock::now();
+        map = VoxelMap::fromOcTree(*tree);
+        r = bake(map, sem, opt);
+        writeBundle(out, r, opt, nlohmann::json::object(), true);
+        whole.push_back(since(t0));
+      }
+      fs::remove_all(out);
+      const double rss = rssMiB();
+      const auto& vps = r.viewpoints;
+      const auto& targets = r.containers.targets;
+      // Visibility stage: with rays, and the same stage with ray casting off.
+      // Stage times without the scene build (which both variants share).
+      std::vector<double> with_rays, no_rays, ray_s;
+      VisibilityStats st;
+      for (int k = 0; k < runs; ++k) {
+        computeVisibility(map, targets, vps, opt, &st);
+        with_rays.push_back(st.seconds - st.seconds_setup);
+        ray_s.push_back(st.ray_seconds);
+        VisibilityStats s0;
+        computeVisibility(map, targets, vps, opt, &s0, nullptr, false);
+        no_rays.push_back(s0.seconds - s0.seconds_setup);
+      }
+      const double embree_rate = st.rays / median(ray_s);  // per core: ray time summed over threads
+      // Reference vs Embree on the same subsample of positions.
+      std::vector<int64_t> sample;
+      const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(vps.positions.size()) / 150);
+      for (int64_t p = 0; p < static_cast<int64_t>(vps.positions.size()); p += step) sample.push_back(p);
+      BakeOptions ref = opt;
+      ref.backend = "reference";
+      VisibilityStats sr, se;
+      computeVisibility(map, targets, vps, ref, &sr, &sample);
+      std::vector<double> emb_sample;
+      for (int k = 0; k < runs; ++k) {
+        computeVisibility(map, targets, vps, opt, &se, &sample);
+        emb_sample.push_back(se.ray_seconds);
+      }
+      if (se.rays != sr.rays) throw Error("internal: reference and embree cast different rays");
+      const double ref_rate = sr.rays / sr.ray_seconds, emb_rate_sample = se.rays / median(emb_sample);
+      // Pixel-centric at 80×60 on a few positions.
+      std::vector<int64_t> few(sample.begin(), sample.begin() + std::min<size_t>(sample.size(), 20));
+      BakeOptions px = opt;
+      px.backend = "embree-pixel";
+      px.pixel_step = 8;
+      VisibilityStats sp;
+      computeVisibility(map, targets, vps, px, &sp, &few);
+      // Per-pixel OctoMap castRay: full-resolution pixel rays of two views, extrapolated.
+      const kernels::PinholeCamera& cam = opt.camera;
+      const auto t_px = Clock::now();
+      int64_t castrays = 0;
+      for (int view = 0; view < 2; ++view) {
+        const auto& pos = vps.positions[few[view % few.size()]];
+        const kernels::CameraAxes ax = kernels::cameraAxes(vps.yaw_rad[view], opt.camera_pitch_down_deg * M_PI / 180);
+        const octomap::point3d o(pos[0], pos[1], static_cast<float>(opt.camera_height_m));
+        for (int v = 0; v < cam.height_px; v += 2)  // every other row: half the rays, scaled below
+          for (int u = 0; u < cam.width_px; ++u) {
+            double d[3];
+            kernels::pixelRay(cam, ax, u, v, d);
+            octomap::point3d end;
+            tree->castRay(o, octomap::point3d(d[0], d[1], d[2]), end, false, cam.max_range_m * 1.3);
+            ++castrays;
+          }
+      }
+      const double castray_rate = castrays / since(t_px);
+      const double pixel_bake_s = static_cast<double>(vps.count()) * cam.width_px * cam.height_px / castray_rate;
+      std::ostringstream phases;
+      phases << std::fixed << std::setprecision(3);
+      for (const auto& [name, s] : r.seconds) phases << name << " " << s << "; ";
+      table << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string() << " | "
+            << r.containers.containers.size() << " / " << targets.points.size() << " | " << vps.count()
+            << " | " << r.visibility.nnz() << " | " << phases.str() << " | " << median(whole) << " | "
+            << rss << " | " << st.rays << " | " << embree_rate / 1e6 << " / " << embree_rate * cores / 1e6
+            << " | " << median(with_rays) << " / " << median(no_rays) << " ("
+            << median(with_rays) / median(no_rays) << "x) | " << ref_rate / 1e6 << " | "
+            << emb_rate_sample / ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6 << " | "
+            << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
+            << castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
+            << pixel_bake_s / (median(with_rays) + st.seconds_setup) << "x |\n";
+      notes << "- " << in << ": reference timed on " << sample.size() << " of " << vps.positions.size()
+            << " positions (" << sr.rays << " rays, " << std::setprecision(2) << sr.seconds
+            << " s); per-pixel castRay timed on " << castrays << " rays of 2 views and extrapolated to "
+            << vps.count() << " views x " << cam.width_px * cam.height_px << " rays.\n";
+    }
+    std::cout << "# vantage bake benchmark (" << runs << " runs, medians; " << sysconf(_SC_NPROCESSORS_ONLN)
+              << " cores; peak RSS " << std::fixed << std::setprecision(0) << peakMiB() << " MiB)\n\n"
+              << table.str() << "\n" << notes.str();
+  } catch (const Error& e) {
+    std::cerr << "bench_bake: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
