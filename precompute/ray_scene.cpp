@@ -41,7 +41,7 @@ void buildScene(RayScene::Impl* impl, const std::vector<std::array<float, 3>>& v
   if (!impl->device) throw Error("Embree device could not be created");
   rtcSetDeviceErrorFunction(impl->device, onEmbreeError, &impl->error);
   impl->scene = rtcNewScene(impl->device);
-  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_MEDIUM);
   RTCGeometry geom = rtcNewGeometry(impl->device, type);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices.size()));
@@ -116,33 +116,33 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
 
 void RayScene::occluded(const float* origins, const float* directions, const float* t_far, int n,
                         uint8_t* blocked) const {
-  constexpr int kBatch = 256;
-  RTCRay rays[kBatch];
+  // 16-ray packets (SoA): rays of one camera position share their origin and are coherent.
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  for (int start = 0; start < n; start += kBatch) {
-    const int m = std::min(kBatch, n - start);
-    for (int i = 0; i < m; ++i) {
-      const float* o = origins + 3 * (start + i);
-      const float* d = directions + 3 * (start + i);
-      RTCRay& r = rays[i];
-      r.org_x = o[0];
-      r.org_y = o[1];
-      r.org_z = o[2];
-      r.dir_x = d[0];
-      r.dir_y = d[1];
-      r.dir_z = d[2];
-      r.tnear = 0.0f;
-      r.tfar = t_far[start + i];
-      r.time = 0.0f;
-      r.mask = 0xFFFFFFFFu;
-      r.id = static_cast<unsigned>(i);
-      r.flags = 0;
+  alignas(64) RTCRay16 packet;
+  alignas(64) int valid[16];
+  for (int start = 0; start < n; start += 16) {
+    const int m = std::min(16, n - start);
+    for (int i = 0; i < 16; ++i) {
+      const int q = start + std::min(i, m - 1);
+      valid[i] = i < m ? -1 : 0;
+      packet.org_x[i] = origins[3 * q];
+      packet.org_y[i] = origins[3 * q + 1];
+      packet.org_z[i] = origins[3 * q + 2];
+      packet.dir_x[i] = directions[3 * q];
+      packet.dir_y[i] = directions[3 * q + 1];
+      packet.dir_z[i] = directions[3 * q + 2];
+      packet.tnear[i] = 0.0f;
+      packet.tfar[i] = t_far[q];
+      packet.time[i] = 0.0f;
+      packet.mask[i] = 0xFFFFFFFFu;
+      packet.id[i] = static_cast<unsigned>(i);
+      packet.flags[i] = 0;
     }
-    rtcOccluded1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRay));
+    rtcOccluded16(valid, impl_->scene, &ctx, &packet);
     // Embree sets tfar to -inf for occluded rays.
-    for (int i = 0; i < m; ++i) blocked[start + i] = rays[i].tfar < 0.0f ? 1 : 0;
+    for (int i = 0; i < m; ++i) blocked[start + i] = packet.tfar[i] < 0.0f ? 1 : 0;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 #include <tbb/global_control.h>
 
+#include <fstream>
 #include <iostream>
 
 #include "map_checks.h"
@@ -143,6 +144,9 @@ TEST(MapBuilder, BuiltInWorlds) {
   int worlds = 0;
   for (const auto& entry : std::filesystem::directory_iterator(test::sourceDir() / "maps")) {
     if (entry.path().extension() != ".yaml") continue;
+    std::ifstream text(entry.path());
+    const std::string body((std::istreambuf_iterator<char>(text)), std::istreambuf_iterator<char>());
+    if (body.find("vantage_world:") == std::string::npos) continue;  // semantics.yaml
     ++worlds;
     const World w = loadWorld(entry.path());
     SCOPED_TRACE(w.name);
