@@ -26,14 +26,6 @@ struct BakeArgs {
   bool unknown_free = false, force = false, quiet = false;
 };
 
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  std::ostringstream s;
-  s << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
-  return s.str();
-}
 
 int runBake(const BakeArgs& a) {
   BakeOptions o;

@@ -34,14 +34,6 @@ struct MapArgs {
   std::vector<double> heights;
 };
 
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  std::ostringstream s;
-  s << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
-  return s.str();
-}
 
 Pose2 parsePose(const std::string& text) {
   std::stringstream ss(text);

@@ -30,6 +30,9 @@ Semantics readSemantics(const std::string& path);
 /// A progress printer for long commands (stderr; silent when quiet).
 ProgressFn progressPrinter(bool quiet);
 
+/// The current time, UTC, ISO 8601 (provenance records).
+std::string utcNow();
+
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();
 void setCommandLine(int argc, char** argv);

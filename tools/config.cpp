@@ -1,7 +1,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <iostream>
+#include <ctime>
 #include <functional>
+#include <iomanip>
+#include <sstream>
 #include <map>
 #include <set>
 
@@ -15,6 +18,15 @@ std::vector<std::string> g_command_line;
 }
 
 const std::vector<std::string>& commandLine() { return g_command_line; }
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::ostringstream s;
+  s << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
+  return s.str();
+}
 void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
 
 namespace {
