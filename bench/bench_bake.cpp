@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
         const auto t0 = Clock::now();
         map = VoxelMap::fromOcTree(*tree);
         r = bake(map, sem, opt);
+        opt.floor_height_m = r.floor_height_m;  // the stages below measure from the same floor
         writeBundle(out, r, opt, nlohmann::json::object(), true);
         whole.push_back(since(t0));
       }

@@ -19,8 +19,10 @@ namespace vantage {
 
 namespace fs = std::filesystem;
 
-BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& opt,
+BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& options,
                 const ProgressFn& progress) {
+  BakeOptions opt = options;
+  if (std::isnan(opt.floor_height_m)) opt.floor_height_m = detectFloorHeight(map);
   std::string why;
   if (!opt.isValid(&why)) throw Error("invalid bake options: " + why);
   if (opt.expected_resolution_m > 0 &&
@@ -32,6 +34,7 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
     if (progress) progress(phase, f);
   };
   BakeResult r;
+  r.floor_height_m = opt.floor_height_m;
   auto t0 = std::chrono::steady_clock::now();
   auto lap = [&](const char* phase) {
     const auto now = std::chrono::steady_clock::now();
@@ -236,6 +239,7 @@ void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& op
                   {"potential_map", {{"width", p.width}, {"height", p.height}, {"resolution_m", p.resolution_m},
                                      {"origin_m", {p.origin_x_m, p.origin_y_m}}}}};
     m["timings_s"] = r.seconds;
+    m["floor_height_m"] = r.floor_height_m;
     m["visibility_stats"] = {{"backend", opt.backend}, {"rays", r.visibility_stats.rays},
                              {"pairs_in_range", r.visibility_stats.pairs_tested},
                              {"seconds", r.visibility_stats.seconds},

@@ -115,7 +115,9 @@ ContainerResult extractContainers(const VoxelMap& map, const Semantics& sem,
   }
   const int clear = std::max(1, static_cast<int>(std::lround(sem.clearance_m / r)));
   const int obj_max = static_cast<int>(std::floor(sem.max_object_height_m / r + 1e-9));
-  auto top_of = [&](int32_t k) { return g.origin_m[2] + (k + 1) * r; };
+  // Heights are measured from the floor; points stay in the map frame.
+  const double floor_m = opt.floor();
+  auto top_of = [&](int32_t k) { return g.origin_m[2] + (k + 1) * r - floor_m; };
   auto idx = [&](int32_t i, int32_t j, int32_t k) { return g.index(i, j, k); };
   auto occupied = [&](int32_t i, int32_t j, int32_t k) {
     return k >= 0 && k < nz && map.occupied(idx(i, j, k));
@@ -258,7 +260,7 @@ ContainerResult extractContainers(const VoxelMap& map, const Semantics& sem,
     std::vector<std::array<double, 3>> pts;
     std::vector<int64_t> vox;
     for (const Cell& cell : kept) {
-      pts.push_back({g.centreOf(0, cell.i), g.centreOf(1, cell.j), top_of(cell.k)});
+      pts.push_back({g.centreOf(0, cell.i), g.centreOf(1, cell.j), top_of(cell.k) + floor_m});
       vox.push_back(idx(cell.i, cell.j, cell.k));
     }
     addContainer(std::move(c), pts, vox);
@@ -268,11 +270,11 @@ ContainerResult extractContainers(const VoxelMap& map, const Semantics& sem,
     if (!active.count(h.cls)) continue;
     std::vector<std::array<double, 3>> pts;
     std::vector<int64_t> vox;
-    const int32_t k = std::clamp(g.cellOf(2, h.height_m - r / 2), 0, nz - 1);
+    const int32_t k = std::clamp(g.cellOf(2, floor_m + h.height_m - r / 2), 0, nz - 1);
     for (int32_t j = 0; j < ny; ++j)
       for (int32_t i = 0; i < nx; ++i)
         if (insidePolygon(h.polygon, g.centreOf(0, i), g.centreOf(1, j))) {
-          pts.push_back({g.centreOf(0, i), g.centreOf(1, j), h.height_m});
+          pts.push_back({g.centreOf(0, i), g.centreOf(1, j), floor_m + h.height_m});
           vox.push_back(idx(i, j, k));
         }
     if (pts.empty()) throw Error("hand container '" + h.name + "' covers no map cell");
@@ -295,7 +297,7 @@ ContainerResult extractContainers(const VoxelMap& map, const Semantics& sem,
       m << " " << c.name << " " << fmt(c.min_height_m) << "-" << fmt(c.max_height_m) << " m "
         << fmt(c.min_area_m2) << "-" << fmt(c.max_area_m2) << " m²" << (active.count(c.name) ? "" : " (not searched)") << ";";
     m << ") horizontal surfaces in the bands:";
-    if (out.rejected.empty()) m << " none (does the map's z = 0 lie on the floor?)";
+    if (out.rejected.empty()) m << " none (floor taken at z = " << fmt(floor_m) << " m)";
     for (size_t n = 0; n < std::min<size_t>(8, out.rejected.size()); ++n)
       m << " " << fmt(out.rejected[n].height_m) << " m/" << fmt(out.rejected[n].area_m2, 3) << " m² ("
         << out.rejected[n].rejected_because << ")" << (n + 1 < std::min<size_t>(8, out.rejected.size()) ? "," : "");

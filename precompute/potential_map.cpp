@@ -43,6 +43,22 @@ bool BakeOptions::isValid(std::string* error) const {
   return e.str().empty();
 }
 
+double detectFloorHeight(const VoxelMap& map) {
+  const auto& g = map.grid();
+  std::vector<int64_t> count(static_cast<size_t>(g.size[2]), 0);
+  for (int32_t j = 0; j < g.size[1]; ++j)
+    for (int32_t i = 0; i < g.size[0]; ++i)
+      for (int32_t k = 0; k + 1 < g.size[2]; ++k)
+        if (map.occupied(g.index(i, j, k))) {
+          while (k + 1 < g.size[2] && map.occupied(g.index(i, j, k + 1))) ++k;  // top of the run
+          if (k + 1 < g.size[2] && map.free(g.index(i, j, k + 1))) ++count[k];
+          break;
+        }
+  const auto best = std::max_element(count.begin(), count.end()) - count.begin();
+  if (count[best] == 0) throw Error("the map has no horizontal surface to take as the floor");
+  return g.origin_m[2] + (best + 1) * g.resolution_m;
+}
+
 PotentialMap buildPotentialMap(const VoxelMap& map, const ContainerResult& containers,
                                const BakeOptions& opt) {
   const auto& g = map.grid();
@@ -56,8 +72,8 @@ PotentialMap buildPotentialMap(const VoxelMap& map, const ContainerResult& conta
   const size_t n = static_cast<size_t>(p.width) * p.height;
   p.cells.assign(n, PotentialMap::Cell::kUnknown);
   p.labels.assign(n, 0);
-  const int32_t k0 = std::max(0, g.cellOf(2, opt.obstacle_min_height_m));
-  const int32_t k1 = std::min(g.size[2] - 1, g.cellOf(2, opt.obstacle_max_height_m));
+  const int32_t k0 = std::max(0, g.cellOf(2, opt.floor() + opt.obstacle_min_height_m));
+  const int32_t k1 = std::min(g.size[2] - 1, g.cellOf(2, opt.floor() + opt.obstacle_max_height_m));
   for (int32_t j = 0; j < p.height; ++j)
     for (int32_t i = 0; i < p.width; ++i) {
       int occ = 0, fre = 0;

@@ -200,7 +200,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
     Scratch& s = scratch.local();
     for (size_t w = range.begin(); w != range.end(); ++w) {
       const int64_t p = work[w];
-      const double c[3] = {vps.positions[p][0], vps.positions[p][1], opt.camera_height_m};
+      const double c[3] = {vps.positions[p][0], vps.positions[p][1], opt.floor() + opt.camera_height_m};
       if (pixel) {
         if (s.stamp.size() != M) s.stamp.assign(M, 0);
         const int step = opt.pixel_step;

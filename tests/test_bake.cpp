@@ -165,6 +165,24 @@ TEST(Bake, SurfaceUnderAStandingObjectCountsAndThickTopsCountOnce) {
   EXPECT_THROW(extractContainers(h.map, tableSemantics(), mug), Error);
 }
 
+TEST(Bake, HeightsAreMeasuredFromTheDetectedFloor) {
+  HandMap h;
+  EXPECT_NEAR(detectFloorHeight(h.map), 0.0, 1e-9);
+  // A raised floor (the cafe's slab is 0.19 m high): its top at 0.20 m, a table 0.75 m above it.
+  h.box(0.0, 4.0, 0.0, 3.0, 0.0, 0.20);
+  h.box(2.0, 3.0, 1.0, 2.0, 0.90, 0.95);
+  EXPECT_NEAR(detectFloorHeight(h.map), 0.20, 1e-9);
+  Semantics s;
+  s.classes.push_back({"table", 0.70, 0.80, 0.1, 5.0});
+  BakeOptions opt;
+  EXPECT_THROW(extractContainers(h.map, s, opt), Error);  // 0.95 above z = 0 is no table
+  opt.floor_height_m = detectFloorHeight(h.map);
+  const ContainerResult c = extractContainers(h.map, s, opt);
+  ASSERT_EQ(c.containers.size(), 1u);
+  EXPECT_NEAR(c.containers[0].height_m, 0.75, 1e-9);
+  EXPECT_NEAR(c.targets.points[0][2], 0.95, 1e-6);  // targets stay in the map frame
+}
+
 TEST(Bake, HandGivenContainer) {
   HandMap h;
   Semantics s = tableSemantics();

@@ -79,8 +79,9 @@ int runBake(const BakeArgs& a) {
 
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2);
-  std::cout << "containers (" << r.containers.containers.size() << ", " << r.containers.total_area_m2
-            << " m² in all):\n";
+  std::cout << "floor at z = " << r.floor_height_m << " m; containers ("
+            << r.containers.containers.size() << ", " << r.containers.total_area_m2
+            << " m² in all, heights above the floor):\n";
   for (const auto& c : r.containers.containers)
     std::cout << "  " << std::setw(3) << c.id << " " << std::left << std::setw(14) << c.cls
               << std::right << " " << std::setw(6) << c.area_m2 << " m² at " << c.height_m

@@ -1,6 +1,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <iostream>
+#include <cmath>
 #include <ctime>
 #include <functional>
 #include <iomanip>
@@ -107,6 +108,7 @@ void applyBakeConfig(const std::string& path, BakeOptions* o) {
                                {"max_range_m", to(&c.max_range_m)}});
                 }},
                {"camera_height_m", to(&o->camera_height_m)},
+               {"floor_height_m", to(&o->floor_height_m)},
                {"camera_pitch_down_deg", to(&o->camera_pitch_down_deg)},
                {"tilts_deg", to(&o->tilts_deg)}, {"yaws", to(&o->yaws)},
                {"viewpoint_stride_m", to(&o->viewpoint_stride_m)}, {"robot_radius_m", to(&o->robot_radius_m)},
@@ -197,6 +199,7 @@ nlohmann::json toJson(const BakeOptions& o) {
                       {"fy_px", c.fy_px}, {"cx_px", c.cx_px}, {"cy_px", c.cy_px},
                       {"min_range_m", c.min_range_m}, {"max_range_m", c.max_range_m}}},
           {"camera_height_m", o.camera_height_m},
+          {"floor_height_m", std::isnan(o.floor_height_m) ? nlohmann::json("auto") : nlohmann::json(o.floor_height_m)},
           {"camera_pitch_down_deg", o.camera_pitch_down_deg},
           {"tilts_deg", o.tilts_deg},
           {"yaws", o.yaws},

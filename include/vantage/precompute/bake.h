@@ -4,7 +4,9 @@
 /// viewpoints, which container cells each viewpoint sees (the sparse matrix V), and the
 /// viewpoint-strength tensors. Every default lives in BakeOptions; units are in the names.
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <map>
 #include <string>
@@ -50,13 +52,17 @@ struct Semantics {
 
 struct BakeOptions {
   kernels::PinholeCamera camera;          ///< Kinect v1 defaults
-  double camera_height_m = 1.0;           ///< optical centre above z = 0
+  /// Height of the floor in the map frame; every other height (container bands, the obstacle
+  /// band, the camera) is measured from it. NaN: bake() detects it (detectFloorHeight); the
+  /// stages called on their own take NaN as 0.
+  double floor_height_m = std::numeric_limits<double>::quiet_NaN();
+  double camera_height_m = 1.0;           ///< optical centre above the floor
   double camera_pitch_down_deg = 20.0;
   std::vector<double> tilts_deg{0.0};     ///< extra tilt settings added to the pitch (pan/tilt unit)
   int yaws = 8;                           ///< K orientations, yaw_k = 2π k / K
   double viewpoint_stride_m = 0.10;       ///< viewpoint grid spacing, a multiple of the map's r
   double robot_radius_m = 0.20;
-  double obstacle_min_height_m = 0.10;    ///< the 2D map's obstacle band above z = 0
+  double obstacle_min_height_m = 0.10;    ///< the 2D map's obstacle band above the floor
   double obstacle_max_height_m = 1.80;
   bool unknown_occludes = true;           ///< unknown space blocks the view (else counts as free)
   /// A top face is seen only from at least this far above its plane (angle between the viewing
@@ -70,7 +76,12 @@ struct BakeOptions {
 
   bool isValid(std::string* error) const;
   int orientations() const { return yaws * static_cast<int>(tilts_deg.size()); }
+  double floor() const { return std::isnan(floor_height_m) ? 0.0 : floor_height_m; }
 };
+
+/// The floor: the height with the most columns whose lowest seen surface (the top of the lowest
+/// occupied run, with free space right above) is there. @return its top-face height (m, map frame).
+double detectFloorHeight(const VoxelMap& map);
 
 /// One container: a connected set of surface cells of one class.
 struct Container {
@@ -185,6 +196,7 @@ struct BakeResult {
   Strengths strengths;
   VisibilityStats visibility_stats;
   std::map<std::string, double> seconds;  ///< per phase
+  double floor_height_m = 0;              ///< the floor the heights were measured from
 };
 
 /// Runs the stages in order: containers → potential map → viewpoints → visibility → strengths.
