@@ -1,5 +1,10 @@
 #include "vantage/npy.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <numeric>
 #include <regex>
@@ -50,9 +55,10 @@ void writeNpy(const std::filesystem::path& path, const std::string& dtype,
   if (!out) throw Error(path.string() + ": write failed (disk full?)");
 }
 
-NpyArray readNpy(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot be read");
+namespace {
+/// Parses the header at the start of `in`; leaves the stream at the data.
+void readHeader(std::istream& in, const std::filesystem::path& path, std::string* dtype,
+                std::vector<int64_t>* shape) {
   char magic[8];
   in.read(magic, 8);
   if (!in || std::string(magic, 6) != "\x93NUMPY")
@@ -71,10 +77,9 @@ NpyArray readNpy(const std::filesystem::path& path) {
   in.read(header.data(), len);
   if (!in) throw Error(path.string() + ": truncated .npy header");
   std::smatch m;
-  NpyArray a;
   if (!std::regex_search(header, m, std::regex("'descr':\\s*'([^']+)'")))
     throw Error(path.string() + ": .npy header without descr");
-  a.dtype = m[1];
+  *dtype = m[1];
   if (header.find("'fortran_order': True") != std::string::npos)
     throw Error(path.string() + ": Fortran-ordered .npy arrays are not supported");
   if (!std::regex_search(header, m, std::regex("'shape':\\s*\\(([^)]*)\\)")))
@@ -83,13 +88,74 @@ NpyArray readNpy(const std::filesystem::path& path) {
   std::stringstream ss(dims);
   std::string item;
   while (std::getline(ss, item, ','))
-    if (item.find_first_not_of(" ") != std::string::npos) a.shape.push_back(std::stoll(item));
+    if (item.find_first_not_of(" ") != std::string::npos) shape->push_back(std::stoll(item));
+}
+}  // namespace
+
+NpyArray readNpy(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string() + ": cannot be read");
+  NpyArray a;
+  readHeader(in, path, &a.dtype, &a.shape);
   const size_t bytes = static_cast<size_t>(a.count()) * dtypeBytes(a.dtype);
   a.data.resize(bytes);
   in.read(a.data.data(), static_cast<std::streamsize>(bytes));
   if (static_cast<size_t>(in.gcount()) != bytes)
     throw Error(path.string() + ": truncated .npy data (expected " + std::to_string(bytes) + " bytes)");
   return a;
+}
+
+MappedNpy::MappedNpy(const std::filesystem::path& path, const std::string& expected_dtype) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string() + ": cannot be read");
+  readHeader(in, path, &dtype_, &shape_);
+  if (!expected_dtype.empty() && dtype_ != expected_dtype)
+    throw Error(path.string() + ": dtype " + dtype_ + ", expected " + expected_dtype);
+  const auto offset = static_cast<size_t>(in.tellg());
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  struct stat st {};
+  if (fd < 0 || ::fstat(fd, &st) != 0) {
+    if (fd >= 0) ::close(fd);
+    throw Error(path.string() + ": cannot be opened");
+  }
+  length_ = static_cast<size_t>(st.st_size);
+  const size_t bytes = static_cast<size_t>(count()) * dtypeBytes(dtype_);
+  if (offset + bytes > length_) {
+    ::close(fd);
+    throw Error(path.string() + ": truncated .npy data (expected " + std::to_string(bytes) + " bytes)");
+  }
+  base_ = ::mmap(nullptr, length_, PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (base_ == MAP_FAILED) {
+    base_ = nullptr;
+    throw Error(path.string() + ": cannot be mapped into memory");
+  }
+  data_ = static_cast<const char*>(base_) + offset;
+}
+
+MappedNpy::MappedNpy(MappedNpy&& o) noexcept { *this = std::move(o); }
+
+MappedNpy& MappedNpy::operator=(MappedNpy&& o) noexcept {
+  if (this != &o) {
+    if (base_) ::munmap(base_, length_);
+    base_ = o.base_;
+    length_ = o.length_;
+    data_ = o.data_;
+    dtype_ = std::move(o.dtype_);
+    shape_ = std::move(o.shape_);
+    o.base_ = nullptr;
+    o.data_ = nullptr;
+    o.length_ = 0;
+  }
+  return *this;
+}
+
+MappedNpy::~MappedNpy() {
+  if (base_) ::munmap(base_, length_);
+}
+
+int64_t MappedNpy::count() const {
+  return std::accumulate(shape_.begin(), shape_.end(), int64_t{1}, std::multiplies<>());
 }
 
 }  // namespace vantage

@@ -62,4 +62,36 @@ CsrPattern transposePattern(const CsrPattern& a) {
   return out;
 }
 
+std::vector<double> multiplyPattern(int64_t rows, int64_t cols, const int64_t* indptr,
+                                    const int32_t* indices, const std::vector<double>& x) {
+  if (static_cast<int64_t>(x.size()) != cols)
+    throw Error("sparse multiply: x has " + std::to_string(x.size()) + " entries, A has " +
+                std::to_string(cols) + " columns");
+  Cholmod cm;
+  const int64_t nnz = indptr[rows];
+  // CSR of A is CSC of Aᵀ (cols × rows): multiply with the transpose flag to get A·x.
+  cholmod_sparse* at = cholmod_l_allocate_sparse(static_cast<size_t>(cols), static_cast<size_t>(rows),
+                                                 static_cast<size_t>(nnz), 1, 1, 0, CHOLMOD_REAL, cm.get());
+  if (!at) throw Error("sparse multiply: CHOLMOD could not allocate " + std::to_string(nnz) + " entries");
+  auto* p = static_cast<SuiteSparse_long*>(at->p);
+  auto* i = static_cast<SuiteSparse_long*>(at->i);
+  auto* v = static_cast<double*>(at->x);
+  for (int64_t r = 0; r <= rows; ++r) p[r] = indptr[r];
+  for (int64_t n = 0; n < nnz; ++n) {
+    i[n] = indices[n];
+    v[n] = 1.0;
+  }
+  cholmod_dense* X = cholmod_l_allocate_dense(static_cast<size_t>(cols), 1, static_cast<size_t>(cols), CHOLMOD_REAL, cm.get());
+  cholmod_dense* Y = cholmod_l_zeros(static_cast<size_t>(rows), 1, CHOLMOD_REAL, cm.get());
+  std::copy(x.begin(), x.end(), static_cast<double*>(X->x));
+  double alpha[2] = {1, 0}, beta[2] = {0, 0};
+  const int ok = cholmod_l_sdmult(at, 1, alpha, beta, X, Y, cm.get());
+  std::vector<double> y(static_cast<double*>(Y->x), static_cast<double*>(Y->x) + rows);
+  cholmod_l_free_dense(&X, cm.get());
+  cholmod_l_free_dense(&Y, cm.get());
+  cholmod_l_free_sparse(&at, cm.get());
+  if (!ok) throw Error("sparse multiply: CHOLMOD sdmult failed");
+  return y;
+}
+
 }  // namespace vantage

@@ -7,9 +7,12 @@ add_executable(vantage
   cmd_bake.cpp
   cmd_info.cpp
   cmd_map.cpp
+  cmd_sim.cpp
+  sim.cpp
   config.cpp
 )
 target_link_libraries(vantage PRIVATE vantage::precompute CLI11::CLI11 nlohmann_json::nlohmann_json
                       yaml-cpp vantage_warnings)
 target_include_directories(vantage PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"
+                          VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

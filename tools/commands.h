@@ -17,6 +17,9 @@ using Run = std::function<int()>;
 Run addMapCommand(CLI::App& app);
 Run addInfoCommand(CLI::App& app);
 Run addBakeCommand(CLI::App& app);
+Run addPlanCommand(CLI::App& app);
+Run addSimCommand(CLI::App& app);
+Run addExperimentCommand(CLI::App& app);
 
 /// Reads the `map:` section of a config YAML into options (strict: unknown keys are errors).
 void applyMapConfig(const std::string& path, MapOptions* options);

@@ -8,12 +8,16 @@
 int main(int argc, char** argv) {
   vantage::cli::setCommandLine(argc, argv);
   CLI::App app{"vantage: find objects fast with a depth camera on a mobile robot.\n"
-               "Stages: map (world -> OctoMap), bake (map -> bundle), info (describe a world, map or bundle)."};
+               "Stages: map (world -> OctoMap), bake (map -> bundle), plan (next best view), sim (one search),\n"
+               "experiment (the paper's comparison), info (describe a world, map or bundle)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(VANTAGE_VERSION));
   const vantage::cli::Run run_map = vantage::cli::addMapCommand(app);
   const vantage::cli::Run run_info = vantage::cli::addInfoCommand(app);
   const vantage::cli::Run run_bake = vantage::cli::addBakeCommand(app);
+  const vantage::cli::Run run_plan = vantage::cli::addPlanCommand(app);
+  const vantage::cli::Run run_sim = vantage::cli::addSimCommand(app);
+  const vantage::cli::Run run_experiment = vantage::cli::addExperimentCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -30,6 +34,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("map")) return run_map();
     if (app.got_subcommand("info")) return run_info();
     if (app.got_subcommand("bake")) return run_bake();
+    if (app.got_subcommand("plan")) return run_plan();
+    if (app.got_subcommand("sim")) return run_sim();
+    if (app.got_subcommand("experiment")) return run_experiment();
   } catch (const vantage::Error& e) {
     std::cerr << "vantage: error: " << e.what() << "\n";
     return 1;

@@ -20,4 +20,8 @@ struct CsrPattern {
 /// cholmod_l_check_sparse. @throws Error when the input is not a valid sorted pattern.
 CsrPattern transposePattern(const CsrPattern& a);
 
+/// y = A · x for a boolean CSR matrix A (rows × cols, entries 1), computed with cholmod_l_sdmult.
+std::vector<double> multiplyPattern(int64_t rows, int64_t cols, const int64_t* indptr,
+                                    const int32_t* indices, const std::vector<double>& x);
+
 }  // namespace vantage

@@ -1,0 +1,260 @@
+#include "vantage/runtime/search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <sstream>
+
+#include "vantage/error.h"
+#include "vantage/sparse.h"
+
+namespace vantage {
+
+bool RobotOptions::isValid(std::string* error) const {
+  std::string e;
+  if (!(v_lin_mps > 0)) e = "v_lin_mps must be > 0";
+  else if (!(omega_radps > 0)) e = "omega_radps must be > 0";
+  else if (!(t_dwell_s > 0)) e = "t_dwell_s must be > 0 (it keeps 1/t finite at the robot's own cell)";
+  if (error) *error = e;
+  return e.empty();
+}
+
+std::vector<int32_t> TravelTimes::path(int32_t cell) const {
+  std::vector<int32_t> p;
+  if (cell < 0 || !std::isfinite(distance_m[cell])) return p;
+  for (int32_t c = cell; c >= 0; c = previous[c]) p.push_back(c);
+  std::reverse(p.begin(), p.end());
+  return p;
+}
+
+TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
+  TravelTimes t;
+  const int32_t start = b.cellAt(robot.x_m, robot.y_m);
+  std::ostringstream pose;
+  pose << "(" << robot.x_m << ", " << robot.y_m << ")";
+  if (start < 0)
+    throw Error("pose " + pose.str() + " is off the map (viewpoint grid x " + std::to_string(b.origin_x_m) +
+                " .. " + std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
+                std::to_string(b.origin_y_m) + " .. " + std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + ")");
+  if (b.position_of_cell[start] < 0) {
+    // Hint: the nearest navigable cell.
+    double best = 1e300;
+    std::array<float, 2> near{0, 0};
+    for (const auto& p : b.positions) {
+      const double d = std::hypot(p[0] - robot.x_m, p[1] - robot.y_m);
+      if (d < best) {
+        best = d;
+        near = p;
+      }
+    }
+    std::ostringstream m;
+    m << "pose " << pose.str() << " is not navigable (inside an obstacle, within the robot radius of one, "
+      << "or in unknown space); the nearest navigable viewpoint is at (" << near[0] << ", " << near[1] << ")";
+    throw Error(m.str());
+  }
+  const int W = b.grid_width, H = b.grid_height;
+  t.start_cell = start;
+  t.distance_m.assign(static_cast<size_t>(W) * H, std::numeric_limits<double>::infinity());
+  t.previous.assign(static_cast<size_t>(W) * H, -1);
+  using Item = std::pair<double, int32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  t.distance_m[start] = 0;
+  q.push({0, start});
+  const double diag = b.stride_m * std::sqrt(2.0);
+  auto free = [&](int u, int w) { return u >= 0 && w >= 0 && u < W && w < H && b.position_of_cell[w * W + u] >= 0; };
+  while (!q.empty()) {
+    const auto [d, c] = q.top();
+    q.pop();
+    if (d > t.distance_m[c]) continue;
+    const int u = c % W, w = c / W;
+    for (int dw = -1; dw <= 1; ++dw)
+      for (int du = -1; du <= 1; ++du) {
+        if (!du && !dw) continue;
+        if (!free(u + du, w + dw)) continue;
+        // No corner cutting: a diagonal step needs both side cells free.
+        if (du && dw && (!free(u + du, w) || !free(u, w + dw))) continue;
+        const int32_t n = (w + dw) * W + (u + du);
+        const double nd = d + (du && dw ? diag : b.stride_m);
+        if (nd < t.distance_m[n]) {
+          t.distance_m[n] = nd;
+          t.previous[n] = c;
+          q.push({nd, n});
+        }
+      }
+  }
+  return t;
+}
+
+double viewpointTime(const Bundle& b, const TravelTimes& tt, const Pose2& robot, int64_t vp,
+                     const RobotOptions& r) {
+  const int64_t p = vp / b.orientations;
+  const int o = static_cast<int>(vp % b.orientations);
+  const double d = tt.distance_m[b.cell_of_position[p]];
+  double turn = std::remainder(b.yaw_rad[o] - robot.yaw_rad, 2 * M_PI);
+  return d / r.v_lin_mps + std::abs(turn) / r.omega_radps + r.t_dwell_s;
+}
+
+SearchState::SearchState(const Bundle& b) : b_(&b) {
+  explored_.assign(static_cast<size_t>(b.cells()), 0);
+  new_area_.resize(static_cast<size_t>(b.viewpoints()));
+  const int64_t* ip = b.v_indptr.as<int64_t>();
+  for (int64_t v = 0; v < b.viewpoints(); ++v) new_area_[v] = static_cast<int32_t>(ip[v + 1] - ip[v]);
+}
+
+bool SearchState::explore(int64_t cell) {
+  if (explored_[cell]) return false;
+  explored_[cell] = 1;
+  ++explored_count_;
+  const int64_t* ip = b_->vt_indptr.as<int64_t>();
+  const int32_t* ix = b_->vt_indices.as<int32_t>();
+  for (int64_t n = ip[cell]; n < ip[cell + 1]; ++n) --new_area_[ix[n]];
+  return true;
+}
+
+int64_t SearchState::observe(int64_t viewpoint) {
+  const int64_t* ip = b_->v_indptr.as<int64_t>();
+  const int32_t* ix = b_->v_indices.as<int32_t>();
+  int64_t added = 0;
+  for (int64_t n = ip[viewpoint]; n < ip[viewpoint + 1]; ++n) added += explore(ix[n]);
+  return added;
+}
+
+std::vector<int32_t> SearchState::recomputeNewArea() const {
+  std::vector<double> unexplored(explored_.size());
+  for (size_t c = 0; c < explored_.size(); ++c) unexplored[c] = explored_[c] ? 0.0 : 1.0;
+  const std::vector<double> y = multiplyPattern(b_->viewpoints(), b_->cells(), b_->v_indptr.as<int64_t>(),
+                                                b_->v_indices.as<int32_t>(), unexplored);
+  std::vector<int32_t> out(y.size());
+  for (size_t v = 0; v < y.size(); ++v) out[v] = static_cast<int32_t>(std::lround(y[v]));
+  return out;
+}
+
+void SearchState::setExploredMask(const std::vector<uint8_t>& mask) {
+  if (mask.size() != explored_.size())
+    throw Error("explored mask has " + std::to_string(mask.size()) + " cells, the bundle has " +
+                std::to_string(explored_.size()) + "; was it written for another bundle?");
+  for (size_t c = 0; c < mask.size(); ++c)
+    if (mask[c]) explore(static_cast<int64_t>(c));
+}
+
+Policy parsePolicy(const std::string& name) {
+  if (name == "viewpoint_time") return Policy::kViewpointTime;
+  if (name == "viewpoint_only") return Policy::kViewpointOnly;
+  if (name == "frontier") return Policy::kFrontier;
+  throw Error("unknown policy '" + name + "' (use viewpoint_time, viewpoint_only or frontier)");
+}
+
+const char* policyName(Policy p) {
+  switch (p) {
+    case Policy::kViewpointTime: return "viewpoint_time";
+    case Policy::kViewpointOnly: return "viewpoint_only";
+    default: return "frontier";
+  }
+}
+
+namespace {
+bool insidePolygon(const std::vector<std::array<double, 2>>& poly, double x, double y) {
+  bool in = false;
+  for (size_t a = 0, b = poly.size() - 1; a < poly.size(); b = a++)
+    if ((poly[a][1] > y) != (poly[b][1] > y) &&
+        x < (poly[b][0] - poly[a][0]) * (y - poly[a][1]) / (poly[b][1] - poly[a][1]) + poly[a][0])
+      in = !in;
+  return in;
+}
+
+/// Unexplored cells on the border of their container's unexplored area (the adapted frontiers).
+std::vector<uint8_t> frontierCells(const Bundle& b, const SearchState& s) {
+  const int64_t M = b.cells();
+  const float* t = b.targets.as<float>();
+  const double r = b.resolution_m;
+  // Cells by their map-resolution grid key.
+  std::vector<std::pair<int64_t, int32_t>> keyed(static_cast<size_t>(M));
+  auto key = [&](double x, double y) {
+    return (static_cast<int64_t>(std::floor(y / r)) << 32) + static_cast<int64_t>(std::floor(x / r) + (1 << 30));
+  };
+  for (int64_t c = 0; c < M; ++c) keyed[c] = {key(t[4 * c], t[4 * c + 1]), static_cast<int32_t>(c)};
+  std::sort(keyed.begin(), keyed.end());
+  auto find = [&](int64_t k) -> int32_t {
+    auto it = std::lower_bound(keyed.begin(), keyed.end(), std::make_pair(k, int32_t{-1}));
+    return it != keyed.end() && it->first == k ? it->second : -1;
+  };
+  std::vector<uint8_t> f(static_cast<size_t>(M), 0);
+  for (int64_t c = 0; c < M; ++c) {
+    if (s.explored(c)) continue;
+    const double x = t[4 * c], y = t[4 * c + 1];
+    const int off[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (const auto& o : off) {
+      const int32_t n = find(key(x + o[0] * r, y + o[1] * r));
+      if (n < 0 || s.explored(n) || t[4 * n + 3] != t[4 * c + 3]) {
+        f[c] = 1;
+        break;
+      }
+    }
+  }
+  return f;
+}
+}  // namespace
+
+Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
+                Policy policy, const RobotOptions& r, const DecideOptions& d) {
+  Decision best;
+  const int64_t remaining = b.cells() - s.exploredCount();
+  if (remaining == 0) {
+    best.why_none = "all container area has been explored";
+    return best;
+  }
+  std::vector<uint8_t> banned(static_cast<size_t>(b.viewpoints()), 0);
+  for (int64_t v : d.blacklist)
+    if (v >= 0 && v < b.viewpoints()) banned[v] = 1;
+  std::vector<uint8_t> sees_frontier;
+  if (policy == Policy::kFrontier) {
+    const std::vector<uint8_t> f = frontierCells(b, s);
+    sees_frontier.assign(banned.size(), 0);
+    const int64_t* ip = b.vt_indptr.as<int64_t>();
+    const int32_t* ix = b.vt_indices.as<int32_t>();
+    for (int64_t c = 0; c < b.cells(); ++c)
+      if (f[c])
+        for (int64_t n = ip[c]; n < ip[c + 1]; ++n) sees_frontier[ix[n]] = 1;
+  }
+  bool any_reachable = false, any_new = false;
+  double best_score = -1, best_time = 1e300;
+  for (int64_t v = 0; v < b.viewpoints(); ++v) {
+    if (banned[v]) continue;
+    const int64_t p = v / b.orientations;
+    if (!std::isfinite(tt.distance_m[b.cell_of_position[p]])) continue;
+    if (d.region.size() >= 3 && !insidePolygon(d.region, b.positions[p][0], b.positions[p][1])) continue;
+    any_reachable = true;
+    const int32_t newa = s.newArea(v);
+    if (newa <= 0) continue;
+    any_new = true;
+    const double t = viewpointTime(b, tt, robot, v, r);
+    double score = 0;
+    switch (policy) {
+      case Policy::kViewpointTime: score = static_cast<double>(newa) / remaining / t; break;
+      case Policy::kViewpointOnly: score = newa; break;
+      case Policy::kFrontier:
+        if (!sees_frontier[v]) continue;
+        score = 1.0 / t;
+        break;
+    }
+    // Ties: the quicker view, then the one that adds more.
+    if (score > best_score || (score == best_score && t < best_time)) {
+      best_score = score;
+      best_time = t;
+      best.viewpoint = v;
+    }
+  }
+  if (best.viewpoint < 0) {
+    best.why_none = !any_reachable ? "no viewpoint is reachable from the robot (outside the region or blacklisted)"
+                    : !any_new     ? "no reachable viewpoint sees unexplored container area"
+                                   : "no reachable viewpoint sees a frontier of unexplored area";
+    return best;
+  }
+  best.score = best_score;
+  best.new_area_m2 = s.newArea(best.viewpoint) * b.cellArea();
+  best.time_s = best_time;
+  best.path_m = tt.distance_m[b.cell_of_position[best.viewpoint / b.orientations]];
+  return best;
+}
+
+}  // namespace vantage

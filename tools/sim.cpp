@@ -1,0 +1,169 @@
+#include "sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "vantage/error.h"
+#include "vantage/precompute/image.h"
+
+namespace vantage::sim {
+
+Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
+                   int max_steps) {
+  Episode e;
+  e.policy = policyName(policy);
+  e.start = start;
+  e.first_seen_s.assign(static_cast<size_t>(b.cells()), std::numeric_limits<double>::infinity());
+  SearchState s(b);
+  Pose2 pose = start;
+  const int64_t* ip = b.v_indptr.as<int64_t>();
+  const int32_t* ix = b.v_indices.as<int32_t>();
+  for (int step = 0; step < max_steps; ++step) {
+    const TravelTimes tt = travelTimes(b, pose);
+    const Decision d = decide(b, s, tt, pose, policy, r);
+    if (d.viewpoint < 0) {
+      e.end_reason = d.why_none;
+      break;
+    }
+    e.time_s += d.time_s;
+    e.path_m += d.path_m;
+    const int64_t p = d.viewpoint / b.orientations;
+    pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
+    for (int64_t n = ip[d.viewpoint]; n < ip[d.viewpoint + 1]; ++n)
+      if (s.explore(ix[n])) e.first_seen_s[ix[n]] = e.time_s;
+    e.steps.push_back({pose.x_m, pose.y_m, pose.yaw_rad, e.time_s,
+                       static_cast<double>(s.exploredCount()) / b.cells(), tt.path(b.cell_of_position[p])});
+  }
+  if (e.end_reason.empty()) e.end_reason = "stopped after " + std::to_string(max_steps) + " views";
+  e.coverage = static_cast<double>(s.exploredCount()) / b.cells();
+  return e;
+}
+
+std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b) {
+  auto pose_of = [&](int32_t cell) {
+    const int32_t p = b.position_of_cell[cell];
+    return Pose2{b.positions[p][0], b.positions[p][1], 0.0};
+  };
+  int32_t a = -1;
+  double best = 1e300;
+  for (size_t p = 0; p < b.positions.size(); ++p) {
+    const double d = (b.positions[p][0] - b.origin_x_m) + (b.positions[p][1] - b.origin_y_m);
+    if (d < best) {
+      best = d;
+      a = b.cell_of_position[p];
+    }
+  }
+  const TravelTimes ta = travelTimes(b, pose_of(a));
+  int32_t bb = a;
+  for (size_t c = 0; c < ta.distance_m.size(); ++c)
+    if (std::isfinite(ta.distance_m[c]) && ta.distance_m[c] > ta.distance_m[bb]) bb = static_cast<int32_t>(c);
+  const TravelTimes tb = travelTimes(b, pose_of(bb));
+  int32_t cc = a;
+  double far = -1;
+  for (size_t c = 0; c < ta.distance_m.size(); ++c) {
+    const double d = std::min(ta.distance_m[c], tb.distance_m[c]);
+    if (std::isfinite(d) && d > far) {
+      far = d;
+      cc = static_cast<int32_t>(c);
+    }
+  }
+  return {{"A", pose_of(a)}, {"B", pose_of(bb)}, {"C", pose_of(cc)}};
+}
+
+namespace {
+const Rgb kSeries[] = {{214, 39, 40}, {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {148, 103, 189}};
+}
+
+void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes, const std::string& title,
+               const std::string& png) {
+  const auto& g = b.potential;
+  const int scale = std::max(1, std::min(6, 900 / std::max(1, g.width)));
+  const int top = 40, legend = 24 * static_cast<int>(episodes.size()) + 10;
+  Image img(g.width * scale, g.height * scale + top + legend);
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      Rgb c{205, 205, 205};
+      if (g.at(i, j) == OccupancyGrid2D::Cell::kFree) c = {255, 255, 255};
+      if (g.at(i, j) == OccupancyGrid2D::Cell::kOccupied) c = {60, 60, 60};
+      img.fillRect(i * scale, top + (g.height - 1 - j) * scale, (i + 1) * scale, top + (g.height - j) * scale, c);
+    }
+  auto px = [&](double x) { return (x - g.origin_x_m) / g.resolution_m * scale; };
+  auto py = [&](double y) { return top + (g.height - (y - g.origin_y_m) / g.resolution_m) * scale; };
+  const float* t = b.targets.as<float>();
+  for (int64_t c = 0; c < b.cells(); ++c)  // container cells in green
+    img.fillRect(static_cast<int>(px(t[4 * c] - g.resolution_m / 2)), static_cast<int>(py(t[4 * c + 1] + g.resolution_m / 2)),
+                 static_cast<int>(px(t[4 * c] + g.resolution_m / 2)) + 1, static_cast<int>(py(t[4 * c + 1] - g.resolution_m / 2)) + 1,
+                 {60, 170, 70});
+  auto cellXY = [&](int32_t cell) {
+    return std::array<double, 2>{b.origin_x_m + (cell % b.grid_width + 0.5) * b.stride_m,
+                                 b.origin_y_m + (cell / b.grid_width + 0.5) * b.stride_m};
+  };
+  for (size_t e = 0; e < episodes.size(); ++e) {
+    const Rgb col = kSeries[e % 5];
+    for (const Step& s : episodes[e]->steps) {
+      for (size_t n = 1; n < s.path.size(); ++n) {
+        const auto a = cellXY(s.path[n - 1]), c = cellXY(s.path[n]);
+        img.line(px(a[0]), py(a[1]), px(c[0]), py(c[1]), col, 2);
+      }
+      // The view: a dot and a short heading tick.
+      img.fillRect(static_cast<int>(px(s.x_m)) - 3, static_cast<int>(py(s.y_m)) - 3, static_cast<int>(px(s.x_m)) + 4,
+                   static_cast<int>(py(s.y_m)) + 4, col);
+      img.line(px(s.x_m), py(s.y_m), px(s.x_m + 0.4 * std::cos(s.yaw_rad)), py(s.y_m + 0.4 * std::sin(s.yaw_rad)), col, 1);
+    }
+    const Pose2& st = episodes[e]->start;
+    img.fillRect(static_cast<int>(px(st.x_m)) - 5, static_cast<int>(py(st.y_m)) - 5, static_cast<int>(px(st.x_m)) + 6,
+                 static_cast<int>(py(st.y_m)) + 6, {0, 0, 0});
+    const int ly = g.height * scale + top + 8 + 24 * static_cast<int>(e);
+    img.fillRect(10, ly, 40, ly + 12, col);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s: %d views, %.0f s, %.1f m, %.0f%%", episodes[e]->policy.c_str(),
+                  static_cast<int>(episodes[e]->steps.size()), episodes[e]->time_s, episodes[e]->path_m,
+                  100 * episodes[e]->coverage);
+    img.text(50, ly, buf, {0, 0, 0}, 2);
+  }
+  img.text(8, 10, title, {0, 0, 0}, 2);
+  img.writePng(png);
+}
+
+void plotBars(const std::string& title, const std::vector<std::string>& groups,
+              const std::vector<std::string>& series, const std::vector<std::vector<double>>& values,
+              const std::string& unit, const std::string& png) {
+  const int W = 160 * static_cast<int>(groups.size()) + 140, H = 420, left = 70, bottom = 60, top = 50;
+  Image img(W, H);
+  double vmax = 0;
+  for (const auto& g : values)
+    for (double v : g)
+      if (std::isfinite(v)) vmax = std::max(vmax, v);
+  if (vmax <= 0) vmax = 1;
+  const double plot_h = H - bottom - top;
+  for (int t = 0; t <= 4; ++t) {
+    const int y = H - bottom - static_cast<int>(plot_h * t / 4);
+    img.fillRect(left, y, W - 20, y + 1, {220, 220, 220});
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f", vmax * t / 4);
+    img.text(left - 8 - Image::textWidth(buf, 1), y - 4, buf, {0, 0, 0}, 1);
+  }
+  const int group_w = (W - left - 40) / std::max<int>(1, static_cast<int>(groups.size()));
+  const int bar_w = std::max(4, (group_w - 30) / std::max<int>(1, static_cast<int>(series.size())));
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const int gx = left + 15 + static_cast<int>(gi) * group_w;
+    for (size_t si = 0; si < series.size(); ++si) {
+      const double v = values[gi][si];
+      if (!std::isfinite(v)) continue;
+      const int h = static_cast<int>(plot_h * v / vmax);
+      img.fillRect(gx + static_cast<int>(si) * bar_w, H - bottom - h, gx + static_cast<int>(si + 1) * bar_w - 3, H - bottom, kSeries[si % 5]);
+    }
+    img.text(gx + 10, H - bottom + 8, groups[gi], {0, 0, 0}, 2);
+  }
+  for (size_t si = 0; si < series.size(); ++si) {
+    const int lx = left + static_cast<int>(si) * 190;
+    img.fillRect(lx, H - 24, lx + 14, H - 12, kSeries[si % 5]);
+    img.text(lx + 20, H - 24, series[si], {0, 0, 0}, 1);
+  }
+  img.text(8, 10, title, {0, 0, 0}, 2);
+  img.text(8, 32, unit, {0, 0, 0}, 1);
+  img.writePng(png);
+}
+
+}  // namespace vantage::sim

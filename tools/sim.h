@@ -1,0 +1,42 @@
+#pragma once
+// The search simulator: whole episodes over a bundle with an ideal sensor, and their plots.
+#include <string>
+#include <vector>
+
+#include "vantage/runtime/search.h"
+
+namespace vantage::sim {
+
+struct Step {
+  double x_m, y_m, yaw_rad, t_s, coverage;  ///< pose reached, time, explored fraction after it
+  std::vector<int32_t> path;                ///< grid cells driven to reach it
+};
+
+struct Episode {
+  std::string policy;
+  Pose2 start;
+  std::vector<Step> steps;
+  double time_s = 0, path_m = 0, coverage = 0;
+  std::vector<double> first_seen_s;  ///< per container cell: when it was first seen (inf: never)
+  std::string end_reason;
+};
+
+/// Runs one search from `start` until nothing reachable adds area (or max_steps views).
+Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
+                   int max_steps = 5000);
+
+/// Three start poses far apart on the navigable grid (for worlds without named ones): A the
+/// navigable cell nearest the grid's lower-left corner, B the farthest from A by path, C the
+/// farthest from both.
+std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b);
+
+/// Paths of episodes over the potential location map (paper Fig. 10), one colour per episode.
+void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes, const std::string& title,
+               const std::string& png);
+
+/// Grouped bar chart (paper Fig. 9): groups × series values, with labels.
+void plotBars(const std::string& title, const std::vector<std::string>& groups,
+              const std::vector<std::string>& series, const std::vector<std::vector<double>>& values,
+              const std::string& unit, const std::string& png);
+
+}  // namespace vantage::sim
