@@ -18,7 +18,8 @@ function(add_vantage_test name)
 endfunction()
 
 add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp LIBS vantage::kernels Eigen3::Eigen)
-add_vantage_test(test_runtime SOURCES test_geometry.cpp test_occupancy_grid.cpp LIBS vantage::runtime)
+add_vantage_test(test_runtime SOURCES test_geometry.cpp test_occupancy_grid.cpp test_search.cpp
+  LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute
   SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp
   LIBS vantage::precompute TBB::tbb)

@@ -10,6 +10,7 @@
 
 #include "test_support.h"
 #include "vantage/hash.h"
+#include "vantage/npy.h"
 
 namespace vantage {
 namespace {
@@ -174,6 +175,35 @@ print("ok", V.shape, V.nnz)
   const std::string text((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
   EXPECT_EQ(check.code, 0) << text;
   EXPECT_EQ(text.rfind("ok", 0), 0u) << text;
+}
+
+TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  const CliRun p = vantage("plan b --pose 2.5,1.5,0 --write-explored seen.npy --map room.bt", dir);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto j = nlohmann::json::parse(p.out);
+  ASSERT_FALSE(j["viewpoint"].is_null()) << p.out;
+  EXPECT_GT(j["new_area_m2"].get<double>(), 0.0);
+  EXPECT_GT(j["time_s"].get<double>(), 0.0);
+  EXPECT_GE(j["path_m"].size(), 1u);
+  // With what that view saw marked explored, the next plan adds no more than what is left.
+  const CliRun q = vantage("plan b --pose 2.5,1.5,0 --explored seen.npy --policy viewpoint_only", dir);
+  ASSERT_EQ(q.code, 0) << q.err;
+  const auto k = nlohmann::json::parse(q.out);
+  EXPECT_GT(k["explored_m2"].get<double>(), 0.0);
+  const CliRun s = vantage("sim b --start 2.5,1.5,0 --policy frontier --plot path.png", dir);
+  EXPECT_EQ(s.code, 0) << s.err;
+  EXPECT_TRUE(fs::exists(dir / "path.png"));
+  expectOneLineError(vantage("plan b --pose 9,9,0", dir), "off the map");
+  expectOneLineError(vantage("plan b --pose 3.0,0.5,0", dir), "not navigable");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --policy greedy", dir), "unknown policy 'greedy'");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5", dir), "X,Y,YAW");
+  test::writeText(dir / "other.bt", "x");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --map other.bt", dir), "baked for another map");
+  writeNpy(dir / "short.npy", {5}, std::vector<uint8_t>(5, 0));
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --explored short.npy", dir), "explored mask");
 }
 
 TEST(Cli, BakeBadInputIsOneLineNonZeroAndLeavesNothing) {

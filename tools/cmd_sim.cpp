@@ -70,8 +70,11 @@ int runPlan(const PlanArgs& a) {
   nlohmann::json j = {{"policy", policyName(policy)},
                       {"explored_m2", s.prevAreaM2()},
                       {"total_m2", s.totalAreaM2()}};
+  if (dec.viewpoint < 0 && s.exploredCount() < b.cells() &&
+      dec.why_none.find("no viewpoint is reachable") != std::string::npos)
+    throw Error(a.bundle + ": " + dec.why_none + " at pose " + a.pose);
   if (dec.viewpoint < 0) {
-    j["viewpoint"] = nullptr;
+    j["viewpoint"] = nullptr;  // the search is over: nothing reachable adds area
     j["reason"] = dec.why_none;
   } else {
     const int64_t p = dec.viewpoint / b.orientations;
@@ -93,7 +96,7 @@ int runPlan(const PlanArgs& a) {
     }
   }
   std::cout << j.dump(2) << "\n";
-  return dec.viewpoint < 0 ? 4 : 0;
+  return 0;
 }
 
 struct ExperimentArgs {
