@@ -5,3 +5,7 @@ add_executable(bench_bake bench_bake.cpp)
 target_link_libraries(bench_bake PRIVATE vantage::precompute yaml-cpp vantage_warnings)
 target_include_directories(bench_bake PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(bench_bake PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The runtime benchmark links the runtime only, as a robot-side program would.
+add_executable(bench_runtime bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE vantage::runtime vantage_warnings)

@@ -1,0 +1,98 @@
+// Latency of the runtime on real bundles: one next-best-view decision (travel times + scoring)
+// and one observation update, p50/p99 over a simulated search, and the runtime's memory against
+// the bundle's size. Usage: bench_runtime BUNDLE... (bundles made by vantage bake).
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <random>
+
+#include "vantage/error.h"
+#include "vantage/runtime/search.h"
+
+using namespace vantage;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
+}
+double peakMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+uintmax_t folderBytes(const std::filesystem::path& d) {
+  uintmax_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(d))
+    if (e.path().extension() == ".npy" || e.path().filename() == "manifest.json") n += e.file_size();
+  return n;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: bench_runtime BUNDLE...\n";
+    return 2;
+  }
+  std::cout << "| bundle | grid cells | viewpoints | cells | V nnz | decision p50 / p99 ms | travel-time part p50 ms | "
+               "observation p50 / p99 ms | decisions | bundle .npy MiB | peak RSS MiB |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const Bundle b = Bundle::load(argv[i]);
+      SearchState s(b);
+      std::mt19937 rng(1);
+      const RobotOptions r;
+      std::vector<double> decide_ms, travel_ms, observe_ms;
+      // A viewpoint_time search from a random start; every decision and update is timed.
+      // Start in the largest free region (real maps have small disconnected free islands): of 20
+      // random positions, the one from which the most cells are reachable.
+      Pose2 pose;
+      size_t best_reach = 0;
+      for (int attempt = 0; attempt < 20; ++attempt) {
+        const auto& p0 = b.positions[std::uniform_int_distribution<size_t>(0, b.positions.size() - 1)(rng)];
+        const Pose2 cand{p0[0], p0[1], 0};
+        const TravelTimes tt = travelTimes(b, cand);
+        const size_t reach = static_cast<size_t>(std::count_if(tt.distance_m.begin(), tt.distance_m.end(),
+                                                               [](double d) { return std::isfinite(d); }));
+        if (reach > best_reach) {
+          best_reach = reach;
+          pose = cand;
+        }
+      }
+      for (int step = 0; step < 300; ++step) {
+        const auto t0 = Clock::now();
+        const TravelTimes tt = travelTimes(b, pose);
+        const auto t1 = Clock::now();
+        const Decision d = decide(b, s, tt, pose, Policy::kViewpointTime, r);
+        const auto t2 = Clock::now();
+        if (d.viewpoint < 0) break;
+        s.observe(d.viewpoint);
+        const auto t3 = Clock::now();
+        travel_ms.push_back(ms(t0, t1));
+        decide_ms.push_back(ms(t0, t2));
+        observe_ms.push_back(ms(t2, t3));
+        const int64_t p = d.viewpoint / b.orientations;
+        pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
+      }
+      std::cout << std::fixed << std::setprecision(2) << "| " << std::filesystem::path(argv[i]).filename().string()
+                << " | " << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells() << " | "
+                << b.v_indices.count() << " | " << pct(decide_ms, 0.5) << " / " << pct(decide_ms, 0.99) << " | "
+                << pct(travel_ms, 0.5) << " | " << std::setprecision(3) << pct(observe_ms, 0.5) << " / "
+                << pct(observe_ms, 0.99) << " | " << decide_ms.size() << " | " << std::setprecision(1)
+                << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB() << " |\n";
+    }
+  } catch (const Error& e) {
+    std::cerr << "bench_runtime: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
