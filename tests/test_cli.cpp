@@ -206,6 +206,23 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --explored short.npy", dir), "explored mask");
 }
 
+TEST(Cli, ExperimentWritesTablesAndPlots) {
+  const fs::path dir = test::scratchDir();
+  const CliRun r = vantage("experiment -o exp --worlds meeting_rooms --placements 50 -q", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream csv(dir / "exp/results.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("world,start,", 0), 0u);
+  int rows = 0;
+  while (std::getline(csv, line)) rows += !line.empty();
+  EXPECT_EQ(rows, 9);  // 3 starts × 3 policies
+  for (const char* f : {"exp/results.md", "exp/plots/meeting_rooms_explore.png", "exp/plots/meeting_rooms_find.png",
+                        "exp/plots/meeting_rooms_paths_A.png", "exp/bundles/meeting_rooms/manifest.json"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  expectOneLineError(vantage("plan exp/bundles/meeting_rooms --pose 1,1,0 --policy nope", dir), "unknown policy");
+}
+
 TEST(Cli, BakeBadInputIsOneLineNonZeroAndLeavesNothing) {
   const fs::path dir = test::scratchDir();
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
