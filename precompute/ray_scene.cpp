@@ -74,11 +74,6 @@ RayScene::~RayScene() = default;
 
 void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
                          float* t_hit) const {
-  intersect(origins, directions, n, t_max, t_hit, nullptr);
-}
-
-void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
-                         float* t_hit, float* normal_z) const {
   constexpr int kBatch = 256;
   RTCRayHit rays[kBatch];
   RTCIntersectContext ctx;
@@ -106,11 +101,8 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
       r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     }
     rtcIntersect1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRayHit));
-    for (int i = 0; i < m; ++i) {
-      const bool hit = rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
-      t_hit[start + i] = hit ? rays[i].ray.tfar : INFINITY;
-      if (normal_z) normal_z[start + i] = hit ? rays[i].hit.Ng_z : 0.0f;
-    }
+    for (int i = 0; i < m; ++i)
+      t_hit[start + i] = rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID ? rays[i].ray.tfar : INFINITY;
   }
 }
 

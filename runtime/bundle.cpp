@@ -26,6 +26,8 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   if (m.value("format_version", 0) != 1)
     throw Error(dir.string() + ": bundle format version " + std::to_string(m.value("format_version", 0)) +
                 ", this vantage reads version 1; re-run vantage bake with this version");
+  for (const char* key : {"sizes", "map", "files_sha256"})
+    if (!m.contains(key)) throw Error(dir.string() + ": manifest.json lacks '" + key + "'" + fix);
   if (opt.verify_hashes)
     for (const auto& [name, hash] : m["files_sha256"].items()) {
       if (!fs::exists(dir / name, ec)) throw Error(dir.string() + ": bundle file " + name + " is missing" + fix);

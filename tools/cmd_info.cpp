@@ -145,6 +145,8 @@ int bundleInfo(const InfoArgs& a) {
   if (m.value("format_version", 0) != 1)
     throw Error(a.file + ": bundle format version " + std::to_string(m.value("format_version", 0)) +
                 " is not the one this vantage reads (1); re-run vantage bake");
+  for (const char* key : {"sizes", "map", "semantics", "options", "timings_s", "heatmaps", "files_sha256"})
+    if (!m.contains(key)) throw Error(mpath.string() + ": manifest lacks '" + key + "'; re-run vantage bake");
   // Check every file against the manifest's hashes.
   std::vector<std::string> problems;
   for (const auto& [name, hash] : m["files_sha256"].items()) {

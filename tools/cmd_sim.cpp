@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "sim.h"
 #include "vantage/error.h"
+#include "vantage/hash.h"
 #include "vantage/npy.h"
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/runtime/search.h"
@@ -165,8 +166,13 @@ int runExperiment(const ExperimentArgs& a) {
     BakeOptions bo;
     const BakeResult br = bake(vm, sem, bo);
     const fs::path bdir = out / "bundles" / name;
-    writeBundle(bdir, br, bo, {{"map", {{"path", bt.string()}, {"sha256", ""}, {"resolution_m", vm.grid().resolution_m}}},
-                                {"note", "baked by vantage experiment"}}, true);
+    const std::string sem_path = (maps_dir / "semantics.yaml").string();
+    writeBundle(bdir, br, bo,
+                {{"vantage_version", VANTAGE_VERSION}, {"created_utc", utcNow()}, {"command", commandLine()},
+                 {"map", {{"path", bt.string()}, {"sha256", sha256File(bt)}, {"resolution_m", vm.grid().resolution_m}}},
+                 {"semantics", {{"path", sem_path}, {"sha256", sha256File(sem_path)}}},
+                 {"options", toJson(bo)}},
+                true);
     BundleLoadOptions lo;
     lo.verify_hashes = false;
     const Bundle b = Bundle::load(bdir, lo);

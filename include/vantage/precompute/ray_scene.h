@@ -33,10 +33,6 @@ class RayScene {
   /// Thread-safe: many threads may call it at once.
   void intersect(const float* origins, const float* directions, int n, float t_max,
                  float* t_hit) const;
-  /// As intersect(), also giving the z component of each hit's geometric normal (unnormalised
-  /// sign is enough: > 0 means an upward-facing face). normal_z may be null.
-  void intersect(const float* origins, const float* directions, int n, float t_max, float* t_hit,
-                 float* normal_z) const;
   /// Whether each segment origin + t·direction, t ∈ [0, t_far[i]], is blocked (1) or clear (0).
   /// Directions need not be unit length; t_far is in their units. Thread-safe.
   void occluded(const float* origins, const float* directions, const float* t_far, int n,
