@@ -88,8 +88,8 @@ int main(int argc, char** argv) {
     std::ostringstream table, notes;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     table << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | RSS after MiB | occlusion rays | embree M rays/s (1 core / " << cores
-          << " cores) | visibility s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | target-centric speed-up |\n"
-          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          << " cores) | cpu-dda M rays/s (1 core) | visibility s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | target-centric speed-up |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& in : inputs) {
       std::cerr << "bench_bake: " << in << "\n";
       std::unique_ptr<octomap::OcTree> tree;
@@ -145,6 +145,16 @@ int main(int argc, char** argv) {
       }
       if (se.rays != sr.rays) throw Error("internal: reference and embree cast different rays");
       const double ref_rate = sr.rays / sr.ray_seconds, emb_rate_sample = se.rays / median(emb_sample);
+      // The kernels' DDA (cpu-dda) on every pair, like Embree above.
+      BakeOptions dda = opt;
+      dda.backend = "cpu-dda";
+      std::vector<double> dda_s;
+      VisibilityStats sd;
+      for (int k = 0; k < runs; ++k) {
+        computeVisibility(map, targets, vps, dda, &sd);
+        dda_s.push_back(sd.ray_seconds);
+      }
+      const double dda_rate = sd.rays / median(dda_s);
       // Pixel-centric at 80×60 on a few positions.
       std::vector<int64_t> few(sample.begin(), sample.begin() + std::min<size_t>(sample.size(), 20));
       BakeOptions px = opt;
@@ -178,7 +188,7 @@ int main(int argc, char** argv) {
             << r.containers.containers.size() << " / " << targets.points.size() << " | " << vps.count()
             << " | " << r.visibility.nnz() << " | " << phases.str() << " | " << median(whole) << " | "
             << rss << " | " << st.rays << " | " << embree_rate / 1e6 << " / " << embree_rate * cores / 1e6
-            << " | " << median(with_rays) << " / " << median(no_rays) << " ("
+            << " | " << dda_rate / 1e6 << " | " << median(with_rays) << " / " << median(no_rays) << " ("
             << median(with_rays) / median(no_rays) << "x) | " << ref_rate / 1e6 << " | "
             << emb_rate_sample / ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6 << " | "
             << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)

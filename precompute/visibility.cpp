@@ -4,7 +4,9 @@
 //   embree-pixel  pixel-centric: the frustum's pixel rays, marking the container cells they hit
 //                 on their top faces (what the sensor does);
 //   reference     target-centric with OctoMap's own castRay: plain and slow, for tests and as
-//                 the benchmark baseline.
+//                 the benchmark baseline;
+//   cpu-dda       target-centric with the kernels' 3D DDA over a bit grid (kernels/visibility.h),
+//                 the code a GPU backend shares.
 #include <octomap/OcTree.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -17,6 +19,7 @@
 
 #include "vantage/error.h"
 #include "vantage/precompute/bake.h"
+#include "vantage/kernels/visibility.h"
 #include "vantage/precompute/ray_scene.h"
 
 namespace vantage {
@@ -152,9 +155,24 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
 
   std::unique_ptr<RayScene> scene;
   std::unique_ptr<octomap::OcTree> tree;
+  std::vector<uint64_t> blocking_bits;
+  kernels::BlockingGridView blocking;
   const bool pixel = opt.backend == "embree-pixel";
   if (opt.backend == "reference") {
     tree = map.toOcTree();
+  } else if (opt.backend == "cpu-dda") {
+    // The kernels' DDA over a bit grid of blocking voxels (the same code a GPU would run).
+    blocking_bits.assign(static_cast<size_t>((g.voxelCount() + 63) / 64), 0);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, static_cast<int64_t>(blocking_bits.size())),
+                      [&](const tbb::blocked_range<int64_t>& words) {
+      for (int64_t w = words.begin(); w != words.end(); ++w)
+        for (int64_t idx = w * 64; idx < std::min<int64_t>(g.voxelCount(), (w + 1) * 64); ++idx)
+          if (map.occupied(idx) || (opt.unknown_occludes && !map.free(idx)))
+            blocking_bits[static_cast<size_t>(w)] |= uint64_t{1} << (idx & 63);
+    });
+    blocking.grid = g;
+    blocking.bits = blocking_bits.data();
+    blocking.outside_blocks = opt.unknown_occludes;
   } else {
     QuadMesh faces = exposedFaces(map, opt.unknown_occludes);
     if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
@@ -258,10 +276,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
                                  targets.points[t][2] - c[2]};
             const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
             if (d2 > reach * reach || d2 < cam.min_range_m * cam.min_range_m) continue;
-            if (-v[2] < sin_incidence * std::sqrt(d2)) continue;  // grazing, or from below
-            uint64_t mask = 0;
-            for (int o = 0; o < O; ++o)
-              if (kernels::inFrustum(cam, axes[o], v)) mask |= uint64_t{1} << o;
+            const uint64_t mask = kernels::frustumMask(cam, axes.data(), O, v, sin_incidence);
             if (!mask) continue;
             s.cand.push_back(static_cast<int32_t>(t));
             s.masks.push_back(mask);
@@ -271,7 +286,18 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
         pairs += n;
         s.blocked.assign(n, 0);
         if (cast_rays && n > 0) {
-          if (scene) {
+          if (blocking.bits) {
+            timed([&] {
+              for (int q = 0; q < n; ++q) {
+                const auto& tp = targets.points[s.cand[q]];
+                const double v[3] = {tp[0] - c[0], tp[1] - c[1], tp[2] - c[2]};
+                const double d = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                const double f = (d - kTargetEpsilon_m) / d;
+                const double end[3] = {c[0] + f * v[0], c[1] + f * v[1], c[2] + f * v[2]};
+                s.blocked[q] = !kernels::segmentClear(blocking, c, end);
+              }
+            });
+          } else if (scene) {
             s.org.resize(3 * n);
             s.dir.resize(3 * n);
             s.tfar.resize(n);

@@ -101,7 +101,7 @@ TEST(Bake, HandBuiltTableHalfHiddenByAWall) {
   }
   ASSERT_EQ(expected.size(), 200u);
   const Viewpoints vp = oneViewpoint(0.5, 1.5, 0.0);
-  for (const char* backend : {"embree", "reference", "embree-pixel"}) {
+  for (const char* backend : {"embree", "reference", "embree-pixel", "cpu-dda"}) {
     opt.backend = backend;
     const Visibility v = computeVisibility(h.map, c.targets, vp, opt);
     EXPECT_EQ(row(v, 0), expected) << backend;
@@ -127,7 +127,7 @@ TEST(Bake, UnknownSpaceOccludesUnlessConfiguredFree) {
   BakeOptions opt;
   const ContainerResult c = extractContainers(m, tableSemantics(), opt);
   const Viewpoints vp = oneViewpoint(0.5, 1.5, 0.0);
-  for (const char* backend : {"embree", "reference"}) {
+  for (const char* backend : {"embree", "reference", "cpu-dda"}) {
     opt.backend = backend;
     opt.unknown_occludes = true;
     EXPECT_EQ(row(computeVisibility(m, c.targets, vp, opt), 0).size(), 200u) << backend;
@@ -288,6 +288,16 @@ TEST(Bake, BackendsAgreeOnBuiltInWorlds) {
     const Visibility ref = computeVisibility(map, c.targets, vps, opt, nullptr, &sample);
     int64_t only_tc = 0, only_ref = 0;
     const double j_ref = jaccard(tc, ref, &only_tc, &only_ref);
+    opt.backend = "cpu-dda";
+    const Visibility dda = computeVisibility(map, c.targets, vps, opt, nullptr, &sample);
+    int64_t only_dda = 0, only_ref2 = 0, only_tc3 = 0, only_dda2 = 0;
+    const double j_dda_ref = jaccard(dda, ref, &only_dda, &only_ref2);
+    const double j_dda_tc = jaccard(dda, tc, &only_dda2, &only_tc3);
+    std::cout << name << ": cpu-dda vs reference Jaccard " << j_dda_ref << " (only dda " << only_dda
+              << ", only reference " << only_ref2 << "), cpu-dda vs embree " << j_dda_tc << " (only dda "
+              << only_dda2 << ", only embree " << only_tc3 << ")\n";
+    EXPECT_GE(j_dda_ref, 0.995);
+    EXPECT_GE(j_dda_tc, 0.995);
     // Pixel-centric at full resolution, and subsampled 8× (an 80 × 60 grid).
     opt.backend = "embree";
     const Visibility tc_small = computeVisibility(map, c.targets, vps, opt, nullptr, &small);

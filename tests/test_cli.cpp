@@ -244,6 +244,8 @@ TEST(Cli, BakeBadInputIsOneLineNonZeroAndLeavesNothing) {
   expectOneLineError(vantage("bake room.bt" + sem + " -o no/such/b", dir), "does not exist");
   expectOneLineError(vantage("bake room.bt" + sem + " -o /proc/b", dir), "/proc");
   expectOneLineError(vantage("bake room.bt" + sem + " -o b --object teapot", dir), "unknown object 'teapot'");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "use --backend embree");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend optix", dir), "unknown backend 'optix'");
   EXPECT_EQ(filesIn(dir), before);
 }
 

@@ -111,9 +111,8 @@ Run addBakeCommand(CLI::App& app) {
   c->add_option("--config", a->config, "YAML config; its 'bake:' section sets options")
       ->check(CLI::ExistingFile);
   c->add_option("--object", a->object, "only containers of this object's classes");
-  c->add_option("--backend", a->backend, "embree (target-centric, default), embree-pixel or "
-                "reference (OctoMap castRay; slow)")
-      ->check(CLI::IsMember({"embree", "embree-pixel", "reference"}));
+  c->add_option("--backend", a->backend, "embree (target-centric, default), embree-pixel, cpu-dda "
+                "(the kernels' DDA) or reference (OctoMap castRay; slow)");
   c->add_option("--yaws", a->yaws, "orientations K (default 8)");
   c->add_option("--viewpoint-stride", a->stride, "viewpoint grid spacing in m (default 0.10)");
   c->add_option("--pixel-step", a->pixel_step, "embree-pixel: every n-th pixel (default 1)");

@@ -69,7 +69,7 @@ struct BakeOptions {
   /// ray and the surface): depth cameras return nothing at grazing incidence, and a camera level
   /// with a surface sees it edge-on.
   double min_incidence_deg = 5.0;
-  std::string backend = "embree";         ///< "embree" (target-centric), "embree-pixel", "reference"
+  std::string backend = "embree";         ///< "embree" (target-centric), "embree-pixel", "cpu-dda", "reference"
   int pixel_step = 1;                     ///< pixel-centric: cast every n-th pixel in u and v
   std::string object;                     ///< when set, only its container classes count
   double expected_resolution_m = 0.0;     ///< when > 0, the map must have this resolution
