@@ -196,6 +196,9 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   const CliRun s = vantage("sim b --start 2.5,1.5,0 --policy frontier --plot path.png", dir);
   EXPECT_EQ(s.code, 0) << s.err;
   EXPECT_TRUE(fs::exists(dir / "path.png"));
+  // Bounded to a region with no viewpoint in it: nothing reachable, a clear error.
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '20,20;21,20;21,21'", dir), "no viewpoint is reachable");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '1,1;2,2'", dir), "at least 3 corners");
   expectOneLineError(vantage("plan b --pose 9,9,0", dir), "off the map");
   expectOneLineError(vantage("plan b --pose 3.0,0.5,0", dir), "not navigable");
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --policy greedy", dir), "unknown policy 'greedy'");

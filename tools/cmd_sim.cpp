@@ -50,8 +50,25 @@ std::vector<uint8_t> readMask(const std::string& path, int64_t cells) {
   return std::vector<uint8_t>(a.data.begin(), a.data.end());
 }
 
+/// "x,y;x,y;x,y" → polygon.
+std::vector<std::array<double, 2>> parseRegion(const std::string& text) {
+  std::vector<std::array<double, 2>> poly;
+  std::stringstream ss(text);
+  std::string point;
+  while (std::getline(ss, point, ';')) {
+    double x = 0, y = 0;
+    char comma = 0;
+    std::stringstream ps(point);
+    if (!(ps >> x >> comma >> y) || comma != ',')
+      throw Error("--region '" + text + "': expected X,Y;X,Y;X,Y (at least 3 corners, metres)");
+    poly.push_back({x, y});
+  }
+  if (poly.size() < 3) throw Error("--region '" + text + "': a region needs at least 3 corners");
+  return poly;
+}
+
 struct PlanArgs {
-  std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map;
+  std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map, region;
   std::vector<int64_t> blacklist;
 };
 
@@ -67,6 +84,7 @@ int runPlan(const PlanArgs& a) {
   const TravelTimes tt = travelTimes(b, pose);
   DecideOptions d;
   d.blacklist = a.blacklist;
+  if (!a.region.empty()) d.region = parseRegion(a.region);
   const Decision dec = decide(b, s, tt, pose, policy, r, d);
   nlohmann::json j = {{"policy", policyName(policy)},
                       {"explored_m2", s.prevAreaM2()},
@@ -254,6 +272,7 @@ Run addPlanCommand(CLI::App& app) {
   c->add_option("--write-explored", a->write_explored, "write the mask after taking the chosen view");
   c->add_option("--map", a->map, "refuse the bundle unless it was baked from this map");
   c->add_option("--blacklist", a->blacklist, "viewpoint indices never to choose")->delimiter(',');
+  c->add_option("--region", a->region, "only viewpoints inside this polygon: X,Y;X,Y;X,Y");
   return [a]() { return runPlan(*a); };
 }
 
