@@ -35,22 +35,6 @@ struct MapArgs {
 };
 
 
-Pose2 parsePose(const std::string& text) {
-  std::stringstream ss(text);
-  std::vector<double> v;
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      v.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      throw Error("--seed-pose '" + text + "': expected X,Y or X,Y,YAW in metres/radians");
-    }
-  }
-  if (v.size() < 2 || v.size() > 3)
-    throw Error("--seed-pose '" + text + "': expected X,Y or X,Y,YAW in metres/radians");
-  return Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
-}
-
 int runMap(MapArgs& a) {
   MapOptions& o = a.options;
   if (!a.config.empty()) applyMapConfig(a.config, &o);
@@ -61,7 +45,7 @@ int runMap(MapArgs& a) {
   if (a.radius) o.robot_radius_m = *a.radius;
   if (a.insertion) o.insertion = *a.insertion;
   if (!a.heights.empty()) o.sensor_heights_m = a.heights;
-  for (const auto& s : a.seed_poses) o.extra_seeds.push_back(parsePose(s));
+  for (const auto& s : a.seed_poses) o.extra_seeds.push_back(parsePoseArg(s, "--seed-pose", true));
   std::string why;
   if (!o.isValid(&why)) throw Error("invalid map option: " + why);
   const fs::path out(a.output);

@@ -25,23 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Pose2 parsePose3(const std::string& text) {
-  std::stringstream ss(text);
-  std::vector<double> v;
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      v.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      v.clear();
-      break;
-    }
-  }
-  if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-    throw Error("--pose '" + text + "': expected X,Y,YAW (metres, metres, radians)");
-  return {v[0], v[1], v[2]};
-}
-
 std::vector<uint8_t> readMask(const std::string& path, int64_t cells) {
   const NpyArray a = readNpy(path);
   if (a.dtype != "|u1" || a.count() != cells)
@@ -74,7 +57,7 @@ struct PlanArgs {
 
 int runPlan(const PlanArgs& a) {
   const Policy policy = parsePolicy(a.policy);
-  const Pose2 pose = parsePose3(a.pose);
+  const Pose2 pose = parsePoseArg(a.pose, "--pose", false);
   BundleLoadOptions lo;
   lo.expected_map = a.map;
   const Bundle b = Bundle::load(a.bundle, lo);
@@ -247,7 +230,7 @@ struct SimArgs {
 
 int runSim(const SimArgs& a) {
   const Bundle b = Bundle::load(a.bundle);
-  const Pose2 start = parsePose3(a.start);
+  const Pose2 start = parsePoseArg(a.start, "--start", false);
   const sim::Episode e = sim::runEpisode(b, start, parsePolicy(a.policy), RobotOptions{});
   std::cout << std::fixed << std::setprecision(1) << e.policy << ": " << e.steps.size() << " views, "
             << e.time_s << " s, " << e.path_m << " m driven, " << 100 * e.coverage

@@ -33,6 +33,10 @@ Semantics readSemantics(const std::string& path);
 /// A progress printer for long commands (stderr; silent when quiet).
 ProgressFn progressPrinter(bool quiet);
 
+/// Parses "X,Y,YAW" (metres, metres, radians), or also "X,Y" when yaw_optional, for option `flag`.
+/// @throws Error naming the option and the expected form.
+Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional);
+
 /// The current time, UTC, ISO 8601 (provenance records).
 std::string utcNow();
 

@@ -20,6 +20,26 @@ std::vector<std::string> g_command_line;
 
 const std::vector<std::string>& commandLine() { return g_command_line; }
 
+Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional) {
+  std::stringstream ss(text);
+  std::vector<double> v;
+  std::string item;
+  bool ok = true;
+  while (ok && std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      ok = used == item.size() && std::isfinite(v.back());
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok || v.size() > 3 || v.size() < (yaw_optional ? 2u : 3u))
+    throw Error(flag + " '" + text + "': expected " + (yaw_optional ? "X,Y or " : "") +
+                "X,Y,YAW (metres, metres, radians)");
+  return Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+}
+
 std::string utcNow() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
