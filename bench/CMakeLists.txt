@@ -1,8 +1,7 @@
 # Benchmarks: bench_map.py drives the vantage binary; bench_bake is a binary so that every backend
 # and its baselines run in one process on the same rays.
-find_package(yaml-cpp REQUIRED)
 add_executable(bench_bake bench_bake.cpp)
-target_link_libraries(bench_bake PRIVATE vantage::precompute yaml-cpp vantage_warnings)
+target_link_libraries(bench_bake PRIVATE vantage_cli_config vantage::precompute vantage_warnings)
 target_include_directories(bench_bake PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(bench_bake PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

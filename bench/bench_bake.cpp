@@ -18,8 +18,8 @@
 #include <sstream>
 #include <thread>
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
+#include "commands.h"
 #include "vantage/error.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
@@ -48,26 +48,6 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-Semantics readSemanticsYaml(const std::string& path) {
-  // The benchmark reads the same file as vantage bake, with the minimal parsing it needs.
-  const YAML::Node y = YAML::LoadFile(path);
-  Semantics s;
-  if (y["clearance_m"]) s.clearance_m = y["clearance_m"].as<double>();
-  if (y["max_object_height_m"]) s.max_object_height_m = y["max_object_height_m"].as<double>();
-  for (const auto& kv : y["containers"]) {
-    ContainerClass c;
-    c.name = kv.first.as<std::string>();
-    const auto h = kv.second["height_m"].as<std::vector<double>>();
-    const auto a = kv.second["area_m2"].as<std::vector<double>>();
-    c.min_height_m = h[0];
-    c.max_height_m = h[1];
-    c.min_area_m2 = a[0];
-    c.max_area_m2 = a[1];
-    s.classes.push_back(c);
-  }
-  return s;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,7 +64,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const Semantics sem = readSemanticsYaml(semantics_path);
+    const Semantics sem = cli::readSemantics(semantics_path);  // exactly what vantage bake reads
     std::ostringstream table, notes;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     table << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | RSS after MiB | occlusion rays | embree M rays/s (1 core / " << cores

@@ -40,16 +40,6 @@ std::vector<std::array<double, 2>> convexHull(std::vector<std::array<double, 2>>
   return h;
 }
 
-bool insidePolygon(const std::vector<std::array<double, 2>>& poly, double x, double y) {
-  bool in = false;
-  for (size_t a = 0, b = poly.size() - 1; a < poly.size(); b = a++) {
-    if ((poly[a][1] > y) != (poly[b][1] > y) &&
-        x < (poly[b][0] - poly[a][0]) * (y - poly[a][1]) / (poly[b][1] - poly[a][1]) + poly[a][0])
-      in = !in;
-  }
-  return in;
-}
-
 std::string fmt(double v, int digits = 2) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << v;

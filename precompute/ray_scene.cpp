@@ -22,7 +22,6 @@ struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::string error;
-  size_t primitives = 0;
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -56,7 +55,6 @@ void buildScene(RayScene::Impl* impl, const std::vector<std::array<float, 3>>& v
   rtcReleaseGeometry(geom);
   rtcCommitScene(impl->scene);
   impl->check("Embree scene build");
-  impl->primitives = prims.size();
 }
 }  // namespace
 
@@ -67,8 +65,6 @@ RayScene::RayScene(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
 RayScene::RayScene(const QuadMesh& mesh) : impl_(std::make_unique<Impl>()) {
   buildScene(impl_.get(), mesh.vertices, mesh.quads, RTC_GEOMETRY_TYPE_QUAD);
 }
-
-size_t RayScene::primitives() const { return impl_->primitives; }
 
 RayScene::~RayScene() = default;
 

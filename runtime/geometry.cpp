@@ -45,6 +45,15 @@ Aabb TriangleMesh::triangleBounds(uint32_t first, uint32_t count) const {
   return box;
 }
 
+bool insidePolygon(const std::vector<std::array<double, 2>>& poly, double x, double y) {
+  bool in = false;
+  for (size_t a = 0, b = poly.size() - 1; a < poly.size(); b = a++)
+    if ((poly[a][1] > y) != (poly[b][1] > y) &&
+        x < (poly[b][0] - poly[a][0]) * (y - poly[a][1]) / (poly[b][1] - poly[a][1]) + poly[a][0])
+      in = !in;
+  return in;
+}
+
 TriangleMesh makeBox(const Eigen::Vector3d& size_m) {
   TriangleMesh m;
   const Eigen::Vector3d h = size_m / 2;

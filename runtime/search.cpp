@@ -153,15 +153,6 @@ const char* policyName(Policy p) {
 }
 
 namespace {
-bool insidePolygon(const std::vector<std::array<double, 2>>& poly, double x, double y) {
-  bool in = false;
-  for (size_t a = 0, b = poly.size() - 1; a < poly.size(); b = a++)
-    if ((poly[a][1] > y) != (poly[b][1] > y) &&
-        x < (poly[b][0] - poly[a][0]) * (y - poly[a][1]) / (poly[b][1] - poly[a][1]) + poly[a][0])
-      in = !in;
-  return in;
-}
-
 /// Unexplored cells on the border of their container's unexplored area (the adapted frontiers).
 std::vector<uint8_t> frontierCells(const Bundle& b, const SearchState& s) {
   const int64_t M = b.cells();

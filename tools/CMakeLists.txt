@@ -2,6 +2,12 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
+# Config and semantics parsing (YAML lives in tools/), shared by the CLI and the benchmarks.
+add_library(vantage_cli_config STATIC config.cpp)
+target_include_directories(vantage_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vantage_cli_config PUBLIC vantage::precompute CLI11::CLI11
+                      nlohmann_json::nlohmann_json PRIVATE yaml-cpp vantage_warnings)
+
 add_executable(vantage
   main.cpp
   cmd_bake.cpp
@@ -9,9 +15,8 @@ add_executable(vantage
   cmd_map.cpp
   cmd_sim.cpp
   sim.cpp
-  config.cpp
 )
-target_link_libraries(vantage PRIVATE vantage::precompute CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(vantage PRIVATE vantage_cli_config vantage::precompute CLI11::CLI11 nlohmann_json::nlohmann_json
                       yaml-cpp vantage_warnings)
 target_include_directories(vantage PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"

@@ -52,6 +52,9 @@ struct TriangleMesh {
   Aabb triangleBounds(uint32_t first = 0, uint32_t count = UINT32_MAX) const;
 };
 
+/// Whether (x, y) lies inside the polygon (even-odd rule; vertices in order, ≥ 3).
+bool insidePolygon(const std::vector<std::array<double, 2>>& polygon, double x, double y);
+
 /// Closed primitive surfaces, centred on the origin (cylinder along z).
 TriangleMesh makeBox(const Eigen::Vector3d& size_m);
 TriangleMesh makeCylinder(double radius_m, double length_m, int segments = 32);

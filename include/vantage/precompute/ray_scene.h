@@ -37,8 +37,6 @@ class RayScene {
   /// Directions need not be unit length; t_far is in their units. Thread-safe.
   void occluded(const float* origins, const float* directions, const float* t_far, int n,
                 uint8_t* blocked) const;
-  /// Primitives in the scene (triangles or quads).
-  size_t primitives() const;
 
   struct Impl;  ///< opaque: the Embree device and scene
 
