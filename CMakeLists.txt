@@ -10,14 +10,29 @@ endif()
 
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VANTAGE_BUILD_BENCH "Build the benchmarks under bench/" ON)
+option(VANTAGE_WITH_CUDA "Build the cuda bake backend (needs nvcc; runs where a GPU is)" OFF)
 set(VANTAGE_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Third-party data used by the larger tests and benchmarks (tests skip without it)")
 
 # One place for warnings, as a target rather than directory flags.
 add_library(vantage_warnings INTERFACE)
-target_compile_options(vantage_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+target_compile_options(vantage_warnings INTERFACE
+  "$<$<COMPILE_LANGUAGE:CXX>:-Wall;-Wextra;-Wpedantic;-Wno-unused-parameter>")
+
+if(VANTAGE_WITH_CUDA)
+  find_package(CUDAToolkit REQUIRED)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    # No GPU is needed to build: Ampere (sm_80 code + PTX, which also runs on Jetson Orin's sm_87)
+    # and Hopper (sm_90).
+    set(CMAKE_CUDA_ARCHITECTURES 80 90)
+  endif()
+  enable_language(CUDA)
+  set(CMAKE_CUDA_STANDARD 17)  # CMake 3.25 knows no CUDA 20 for nvcc; the .cu needs only 17
+  set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+endif()
 
 add_subdirectory(kernels)
+add_subdirectory(densebake)
 add_subdirectory(runtime)
 add_subdirectory(precompute)
 add_subdirectory(tools)

@@ -34,5 +34,5 @@ else()
   set(VANTAGE_TINYXML2 tinyxml2)
 endif()
 target_link_libraries(vantage_precompute
-  PUBLIC vantage::runtime octomap octomath nlohmann_json::nlohmann_json
+  PUBLIC vantage::runtime vantage::densebake octomap octomath nlohmann_json::nlohmann_json
   PRIVATE embree TBB::tbb PNG::PNG assimp::assimp ${VANTAGE_TINYXML2} yaml-cpp vantage_warnings)

@@ -240,7 +240,8 @@ void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& op
                                      {"origin_m", {p.origin_x_m, p.origin_y_m}}}}};
     m["timings_s"] = r.seconds;
     m["floor_height_m"] = r.floor_height_m;
-    m["visibility_stats"] = {{"backend", opt.backend}, {"rays", r.visibility_stats.rays},
+    m["visibility_stats"] = {{"backend", opt.backend}, {"device", r.visibility_stats.device},
+                             {"tiles", r.visibility_stats.tiles}, {"rays", r.visibility_stats.rays},
                              {"pairs_in_range", r.visibility_stats.pairs_tested},
                              {"seconds", r.visibility_stats.seconds},
                              {"rays_per_s", r.visibility_stats.seconds > 0 ? r.visibility_stats.rays / r.visibility_stats.seconds : 0.0}};

@@ -33,12 +33,11 @@ bool BakeOptions::isValid(std::string* error) const {
     e << "camera_pitch_down_deg must be in (-90, 90)";
   else if (!(obstacle_min_height_m < obstacle_max_height_m))
     e << "obstacle_min_height_m must be below obstacle_max_height_m";
-  else if (backend == "cuda")
-    e << "backend 'cuda' is not in this build (no CUDA backend yet); use --backend embree (the "
-         "fastest CPU backend) or cpu-dda";
   else if (backend != "embree" && backend != "embree-pixel" && backend != "reference" &&
-           backend != "cpu-dda")
-    e << "unknown backend '" << backend << "' (use embree, embree-pixel, cpu-dda or reference)";
+           backend != "cpu-dda" && backend != "cuda")
+    e << "unknown backend '" << backend << "' (use embree, embree-pixel, cpu-dda, cuda or reference)";
+  else if (!(device_memory_mb >= 0))
+    e << "device_memory_mb must be >= 0 (0: automatic)";
   else if (!(min_incidence_deg >= 0 && min_incidence_deg < 90))
     e << "min_incidence_deg must be in [0, 90)";
   else if (!(pixel_step >= 1))

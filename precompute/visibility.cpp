@@ -5,8 +5,9 @@
 //                 on their top faces (what the sensor does);
 //   reference     target-centric with OctoMap's own castRay: plain and slow, for tests and as
 //                 the benchmark baseline;
-//   cpu-dda       target-centric with the kernels' 3D DDA over a bit grid (kernels/visibility.h),
-//                 the code a GPU backend shares.
+//   cpu-dda       target-centric with the kernels' 3D DDA over a brick-packed bit grid, through
+//                 the dense pipeline (densebake/) on the CPU;
+//   cuda          the same pipeline and kernels on an NVIDIA GPU.
 #include <octomap/OcTree.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -16,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 
 #include "vantage/error.h"
 #include "vantage/precompute/bake.h"
@@ -135,6 +137,104 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes) {
   return mesh;
 }
 
+densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,
+                                const BakeOptions& opt, const std::vector<int64_t>& positions) {
+  const auto& g = map.grid();
+  densebake::Problem p;
+  p.grid = g;
+  for (int a = 0; a < 3; ++a)
+    p.grid.size[a] = (g.size[a] + kernels::kBrickVoxels - 1) / kernels::kBrickVoxels * kernels::kBrickVoxels;
+  const kernels::OccupancyGridView shape{p.grid, nullptr, nullptr, opt.unknown_occludes};
+  const kernels::GridGeometry bricks = shape.bricks();
+  p.occupied.assign(static_cast<size_t>(bricks.voxelCount()), 0);
+  p.unknown.assign(static_cast<size_t>(bricks.voxelCount()), 0);
+  // Brick words, a brick row at a time; voxels of the padding are unknown (like outside the map).
+  tbb::parallel_for(0, bricks.size[2] * bricks.size[1], [&](int row) {
+    const int bk = row / bricks.size[1], bj = row % bricks.size[1];
+    for (int bi = 0; bi < bricks.size[0]; ++bi) {
+      uint64_t occ = 0, unk = 0;
+      for (int lk = 0; lk < 4; ++lk)
+        for (int lj = 0; lj < 4; ++lj)
+          for (int li = 0; li < 4; ++li) {
+            const int i = bi * 4 + li, j = bj * 4 + lj, k = bk * 4 + lk;
+            const uint64_t bit = uint64_t{1} << kernels::OccupancyGridView::bitOf(i, j, k);
+            if (!g.contains(i, j, k)) {
+              unk |= bit;
+              continue;
+            }
+            const auto state = map.state(g.index(i, j, k));
+            if (state == VoxelMap::State::kOccupied) occ |= bit;
+            else if (state == VoxelMap::State::kUnknown) unk |= bit;
+          }
+      const int64_t b = bricks.index(bi, bj, bk);
+      p.occupied[static_cast<size_t>(b)] = occ;
+      p.unknown[static_cast<size_t>(b)] = unk;
+    }
+  });
+  p.unknown_occludes = opt.unknown_occludes;
+  p.camera = opt.camera;
+  for (int o = 0; o < vps.orientations(); ++o)
+    p.axes.push_back(kernels::cameraAxes(vps.yaw_rad[o], opt.camera_pitch_down_deg * M_PI / 180.0 + vps.tilt_rad[o]));
+  p.sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
+  p.target_epsilon_m = kTargetEpsilon_m;
+  const float z = static_cast<float>(opt.floor() + opt.camera_height_m);
+  if (positions.empty())
+    for (const auto& xy : vps.positions) p.cameras.push_back({xy[0], xy[1], z});
+  else
+    for (int64_t q : positions) p.cameras.push_back({vps.positions[q][0], vps.positions[q][1], z});
+  p.targets = targets.points;
+  for (const auto& b : containerBoxes(targets))
+    p.boxes.push_back({b.first, b.count, static_cast<float>(b.min_x), static_cast<float>(b.min_y),
+                       static_cast<float>(b.max_x), static_cast<float>(b.max_y)});
+  return p;
+}
+
+namespace {
+
+/// cpu-dda and cuda: the dense pipeline over the positions in `work` (rows of the others empty).
+Visibility denseVisibility(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,
+                           const BakeOptions& opt, const std::vector<int64_t>& work,
+                           VisibilityStats* stats, const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const densebake::Problem p = denseProblem(map, targets, vps, opt, work);
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  densebake::RunOptions run;
+  run.device = opt.backend == "cuda" ? densebake::Device::kCuda : densebake::Device::kCpu;
+  run.memory_budget_bytes = static_cast<size_t>(opt.device_memory_mb * 1024.0 * 1024.0);
+  if (progress) run.progress = [&](double f) { progress("visibility", f); };
+  densebake::RunStats st;
+  densebake::Csr csr = densebake::computeVisibility(p, run, &st);
+  const int O = vps.orientations();
+  Visibility vis;
+  if (work.size() == vps.positions.size() && std::is_sorted(work.begin(), work.end())) {
+    vis.indptr = std::move(csr.indptr);
+    vis.indices = std::move(csr.indices);
+  } else {  // a sample of positions: their rows in place, the others empty
+    vis.indptr.assign(vps.positions.size() * O + 1, 0);
+    for (size_t q = 0; q < work.size(); ++q)
+      for (int o = 0; o < O; ++o)
+        vis.indptr[work[q] * O + o + 1] = csr.indptr[q * O + o + 1] - csr.indptr[q * O + o];
+    std::partial_sum(vis.indptr.begin(), vis.indptr.end(), vis.indptr.begin());
+    vis.indices.resize(csr.indices.size());
+    for (size_t q = 0; q < work.size(); ++q)
+      for (int o = 0; o < O; ++o)
+        std::copy(csr.indices.begin() + csr.indptr[q * O + o], csr.indices.begin() + csr.indptr[q * O + o + 1],
+                  vis.indices.begin() + vis.indptr[work[q] * O + o]);
+  }
+  if (stats) {
+    stats->rays = st.rays;
+    stats->pairs_tested = st.pairs;
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats->seconds_setup = setup_s;
+    stats->ray_seconds = st.kernel_seconds;
+    stats->tiles = st.tiles;
+    stats->device = st.device_name;
+  }
+  return vis;
+}
+
+}  // namespace
+
 Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,
                              const BakeOptions& opt, VisibilityStats* stats,
                              const std::vector<int64_t>* only_positions, bool cast_rays,
@@ -153,26 +253,21 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
   const double sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
   const std::vector<ContainerBox> boxes = containerBoxes(targets);
 
+  if (opt.backend == "cpu-dda" || opt.backend == "cuda") {
+    std::vector<int64_t> work;
+    if (only_positions) {
+      work = *only_positions;
+    } else {
+      work.resize(vps.positions.size());
+      std::iota(work.begin(), work.end(), int64_t{0});
+    }
+    return denseVisibility(map, targets, vps, opt, work, stats, progress);
+  }
   std::unique_ptr<RayScene> scene;
   std::unique_ptr<octomap::OcTree> tree;
-  std::vector<uint64_t> blocking_bits;
-  kernels::BlockingGridView blocking;
   const bool pixel = opt.backend == "embree-pixel";
   if (opt.backend == "reference") {
     tree = map.toOcTree();
-  } else if (opt.backend == "cpu-dda") {
-    // The kernels' DDA over a bit grid of blocking voxels (the same code a GPU would run).
-    blocking_bits.assign(static_cast<size_t>((g.voxelCount() + 63) / 64), 0);
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, static_cast<int64_t>(blocking_bits.size())),
-                      [&](const tbb::blocked_range<int64_t>& words) {
-      for (int64_t w = words.begin(); w != words.end(); ++w)
-        for (int64_t idx = w * 64; idx < std::min<int64_t>(g.voxelCount(), (w + 1) * 64); ++idx)
-          if (map.occupied(idx) || (opt.unknown_occludes && !map.free(idx)))
-            blocking_bits[static_cast<size_t>(w)] |= uint64_t{1} << (idx & 63);
-    });
-    blocking.grid = g;
-    blocking.bits = blocking_bits.data();
-    blocking.outside_blocks = opt.unknown_occludes;
   } else {
     QuadMesh faces = exposedFaces(map, opt.unknown_occludes);
     if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
@@ -286,18 +381,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
         pairs += n;
         s.blocked.assign(n, 0);
         if (cast_rays && n > 0) {
-          if (blocking.bits) {
-            timed([&] {
-              for (int q = 0; q < n; ++q) {
-                const auto& tp = targets.points[s.cand[q]];
-                const double v[3] = {tp[0] - c[0], tp[1] - c[1], tp[2] - c[2]};
-                const double d = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-                const double f = (d - kTargetEpsilon_m) / d;
-                const double end[3] = {c[0] + f * v[0], c[1] + f * v[1], c[2] + f * v[2]};
-                s.blocked[q] = !kernels::segmentClear(blocking, c, end);
-              }
-            });
-          } else if (scene) {
+          if (scene) {
             s.org.resize(3 * n);
             s.dir.resize(3 * n);
             s.tfar.resize(n);
@@ -352,6 +436,7 @@ Visibility computeVisibility(const VoxelMap& map, const Targets& targets, const 
     std::vector<int32_t>().swap(row);
   }
   if (stats) {
+    stats->device = "cpu";
     stats->rays = rays;
     stats->pairs_tested = pairs;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

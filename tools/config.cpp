@@ -136,7 +136,7 @@ void applyBakeConfig(const std::string& path, BakeOptions* o) {
                {"obstacle_max_height_m", to(&o->obstacle_max_height_m)},
                {"unknown_occludes", to(&o->unknown_occludes)}, {"backend", to(&o->backend)},
                {"min_incidence_deg", to(&o->min_incidence_deg)},
-               {"pixel_step", to(&o->pixel_step)}});
+               {"pixel_step", to(&o->pixel_step)}, {"device_memory_mb", to(&o->device_memory_mb)}});
 }
 
 Semantics readSemantics(const std::string& path) {
@@ -231,6 +231,7 @@ nlohmann::json toJson(const BakeOptions& o) {
           {"min_incidence_deg", o.min_incidence_deg},
           {"backend", o.backend},
           {"pixel_step", o.pixel_step},
+          {"device_memory_mb", o.device_memory_mb},
           {"object", o.object}};
 }
 

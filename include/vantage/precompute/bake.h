@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "vantage/densebake/problem.h"
 #include "vantage/kernels/camera.h"
 #include "vantage/sparse.h"
 #include "vantage/kernels/grid_view.h"
@@ -69,7 +70,12 @@ struct BakeOptions {
   /// ray and the surface): depth cameras return nothing at grazing incidence, and a camera level
   /// with a surface sees it edge-on.
   double min_incidence_deg = 5.0;
-  std::string backend = "embree";         ///< "embree" (target-centric), "embree-pixel", "cpu-dda", "reference"
+  /// "embree" (target-centric), "embree-pixel", "cpu-dda" (the kernels' DDA on the CPU), "cuda"
+  /// (the same kernels on an NVIDIA GPU; needs a VANTAGE_WITH_CUDA build), "reference"
+  std::string backend = "embree";
+  /// cpu-dda and cuda: memory one tile may use, MiB (0: 1 GiB on the CPU, 80% of the free GPU
+  /// memory); larger maps are baked in tiles.
+  double device_memory_mb = 0;
   int pixel_step = 1;                     ///< pixel-centric: cast every n-th pixel in u and v
   std::string object;                     ///< when set, only its container classes count
   double expected_resolution_m = 0.0;     ///< when > 0, the map must have this resolution
@@ -160,7 +166,15 @@ struct VisibilityStats {
   double seconds = 0;          ///< the whole call, wall clock
   double seconds_setup = 0;    ///< building the Embree scene or the OcTree, wall clock
   double ray_seconds = 0;      ///< time inside ray casting calls, summed over threads
+                               ///< (cpu-dda, cuda: the count and fill passes, wall clock)
+  int tiles = 0;               ///< cpu-dda, cuda: tiles the map was split into
+  std::string device;          ///< where the rays ran
 };
+
+/// The cpu-dda / cuda bake input: the map as brick-packed occupied/unknown bits, the camera,
+/// the camera centres of `positions` (all when empty) and the container cells.
+densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,
+                                const BakeOptions& options, const std::vector<int64_t>& positions = {});
 
 /// Computes V with the chosen backend. `only_positions` (optional) restricts the work to those
 /// positions (their rows; other rows stay empty) — for sampled comparisons.

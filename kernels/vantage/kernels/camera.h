@@ -60,13 +60,16 @@ VANTAGE_HOST_DEVICE inline bool project(const PinholeCamera& cam, const CameraAx
 }
 
 /// Whether the point at offset v from the camera centre projects inside the image (pixel areas
-/// [-0.5, width - 0.5) × [-0.5, height - 0.5)) within the depth range.
+/// [-0.5, width - 0.5) × [-0.5, height - 0.5)) within the depth range. The image bounds are
+/// tested multiplied through by the depth (no division: this runs for every pair in range).
 VANTAGE_HOST_DEVICE inline bool inFrustum(const PinholeCamera& cam, const CameraAxes& ax,
                                           const double v[3]) {
-  double u, w, z;
-  if (!project(cam, ax, v, &u, &w, &z)) return false;
-  return z >= cam.min_range_m && z <= cam.max_range_m && u >= -0.5 && u < cam.width_px - 0.5 &&
-         w >= -0.5 && w < cam.height_px - 0.5;
+  const double z = v[0] * ax.forward[0] + v[1] * ax.forward[1] + v[2] * ax.forward[2];
+  if (!(z >= cam.min_range_m && z <= cam.max_range_m)) return false;
+  const double x = cam.fx_px * (v[0] * ax.right[0] + v[1] * ax.right[1] + v[2] * ax.right[2]);
+  const double y = cam.fy_px * (v[0] * ax.down[0] + v[1] * ax.down[1] + v[2] * ax.down[2]);
+  return x >= (-0.5 - cam.cx_px) * z && x < (cam.width_px - 0.5 - cam.cx_px) * z &&
+         y >= (-0.5 - cam.cy_px) * z && y < (cam.height_px - 0.5 - cam.cy_px) * z;
 }
 
 /// The unit world direction of the ray through pixel (u, v).

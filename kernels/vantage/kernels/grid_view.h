@@ -36,6 +36,24 @@ struct GridGeometry {
   VANTAGE_HOST_DEVICE double centreOf(int a, int32_t v) const {
     return origin_m[a] + (static_cast<double>(v) + 0.5) * resolution_m;
   }
+  /// OctoMap key (depth 16) of voxel index v along axis a; the origin lies on the key lattice.
+  VANTAGE_HOST_DEVICE uint16_t keyOf(int a, int32_t v) const {
+    return static_cast<uint16_t>(v + static_cast<int32_t>(floor(origin_m[a] / resolution_m + 0.5)) +
+                                 kOctomapKeyOffset);
+  }
+  /// Voxel index along axis a of an OctoMap key (may lie outside the grid).
+  VANTAGE_HOST_DEVICE int32_t cellOfKey(int a, uint16_t key) const {
+    return static_cast<int32_t>(key) - kOctomapKeyOffset -
+           static_cast<int32_t>(floor(origin_m[a] / resolution_m + 0.5));
+  }
+  /// OctoMap's key offset for a tree of depth 16 (tree_max_val): key = floor(c / r) + 32768.
+  static constexpr int32_t kOctomapKeyOffset = 32768;
 };
+
+/// The OctoMap key (depth 16) of coordinate c at resolution r, as OcTree::coordToKey computes it.
+VANTAGE_HOST_DEVICE inline uint16_t octomapKey(double c, double resolution_m) {
+  return static_cast<uint16_t>(static_cast<int32_t>(floor(c / resolution_m)) +
+                               GridGeometry::kOctomapKeyOffset);
+}
 
 }  // namespace vantage::kernels

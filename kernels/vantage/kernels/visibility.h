@@ -1,45 +1,100 @@
 #pragma once
 /// @file visibility.h
-/// The per-pair visibility test shared by the CPU DDA backend (and, later, the GPU): a dense
-/// bit grid of blocking voxels, and "is the segment from the camera to a target point clear?".
-/// Header-only, allocation-free.
+/// The visibility tests shared by the cpu-dda and cuda backends: walking a segment through the
+/// occupancy grid to its first blocking voxel, the per-orientation visibility of one (camera position, container cell) pair, and
+/// the pixel-ray variant (what one depth pixel sees). Header-only, allocation-free.
 
+#include <cmath>
 #include <cstdint>
 
 #include "vantage/kernels/camera.h"
 #include "vantage/kernels/dda.h"
 #include "vantage/kernels/grid_view.h"
 #include "vantage/kernels/host_device.h"
+#include "vantage/kernels/occupancy_view.h"
 
 namespace vantage::kernels {
 
-/// Blocking voxels (occupied, and unknown where unknown occludes), one bit each, x fastest,
-/// over `grid`. Outside the grid counts as blocking when `outside_blocks`.
-struct BlockingGridView {
-  GridGeometry grid;
-  const uint64_t* bits = nullptr;
-  bool outside_blocks = true;
-
-  VANTAGE_HOST_DEVICE bool blocked(int64_t index) const {
-    return (bits[index >> 6] >> (index & 63)) & 1u;
-  }
+/// How a segment walk through the occupancy grid ended.
+enum class SegmentEnd : uint8_t {
+  kClear,     ///< no blocking voxel up to the segment's end (its voxel included)
+  kBlocked,   ///< a blocking voxel was found (see `hit`)
+  kLeftGrid,  ///< the segment left the grid, or starts outside it, before anything blocked
 };
 
-/// Whether the segment from `a` to `b` (metres) crosses no blocking voxel, the voxel holding `b`
-/// included (callers end the segment just short of the target's surface, so that voxel is the
-/// one in front of the target, e.g. an object standing on it).
-VANTAGE_HOST_DEVICE inline bool segmentClear(const BlockingGridView& v, const double a[3],
-                                             const double b[3]) {
-  bool clear = true;
-  const WalkEnd end = walkSegment(v.grid, a, b, true, [&](int32_t, int32_t, int32_t, int64_t idx) {
-    if (v.blocked(idx)) {
-      clear = false;
-      return false;
+/// Walks the segment a → b (metres) in order and stops at its first blocking voxel, written to
+/// hit[3] (voxel indices): Amanatides–Woo over the voxels (ddaBegin), each tested against the
+/// blocking word of its brick, which is reloaded only when the walk crosses into another brick.
+/// The voxel holding `b` is tested too. The loop keeps its state in scalars, not the DdaWalk's
+/// arrays: indexing them by the stepped axis chains every step through memory (1.5x slower
+/// on the CPU). Skipping empty bricks was measured too, and did not pay: crossing a brick costs
+/// as much as crossing a voxel, and about a third of a ray's bricks are not empty.
+VANTAGE_HOST_DEVICE inline SegmentEnd firstBlockingVoxel(const OccupancyGridView& v,
+                                                         const double a[3], const double b[3],
+                                                         int32_t hit[3]) {
+  DdaWalk w;
+  if (!ddaBegin(v.grid, a, b, &w)) return SegmentEnd::kLeftGrid;
+  const int32_t bx = v.grid.size[0] / kBrickVoxels, by = v.grid.size[1] / kBrickVoxels;
+  const int64_t brick_x = w.step[0], brick_y = static_cast<int64_t>(w.step[1]) * bx,
+                brick_z = static_cast<int64_t>(w.step[2]) * bx * by;
+  const int32_t sx = w.step[0], sy = w.step[1], sz = w.step[2];
+  const int32_t ex = w.end[0], ey = w.end[1], ez = w.end[2];
+  const double dx = w.t_delta[0], dy = w.t_delta[1], dz = w.t_delta[2];
+  int32_t cx = w.cell[0], cy = w.cell[1], cz = w.cell[2];
+  int32_t lx = cx & 3, ly = cy & 3, lz = cz & 3;  // position inside the brick
+  double tx = w.t_max[0], ty = w.t_max[1], tz = w.t_max[2];
+  int64_t brick = v.brickOf(cx, cy, cz);
+  uint64_t word = v.blockingWord(brick);
+  for (int32_t remaining = w.remaining;; --remaining) {
+    if ((word >> ((lz << 4) | (ly << 2) | lx)) & 1u) {
+      hit[0] = cx;
+      hit[1] = cy;
+      hit[2] = cz;
+      return SegmentEnd::kBlocked;
     }
-    return true;
-  });
-  if (end == WalkEnd::kLeftGrid && v.outside_blocks) return false;
-  return clear;
+    if (remaining == 0) break;
+    // The axis whose next boundary comes first (the lowest on ties, as ddaStep); an axis at its
+    // end voxel has t = DBL_MAX.
+    if (tx <= ty && tx <= tz) {
+      cx += sx;
+      lx += sx;
+      tx = cx == ex ? DBL_MAX : tx + dx;
+      if (lx & ~3) {
+        lx &= 3;
+        brick += brick_x;
+        word = v.blockingWord(brick);
+      }
+    } else if (ty <= tz) {
+      cy += sy;
+      ly += sy;
+      ty = cy == ey ? DBL_MAX : ty + dy;
+      if (ly & ~3) {
+        ly &= 3;
+        brick += brick_y;
+        word = v.blockingWord(brick);
+      }
+    } else {
+      cz += sz;
+      lz += sz;
+      tz = cz == ez ? DBL_MAX : tz + dz;
+      if (lz & ~3) {
+        lz &= 3;
+        brick += brick_z;
+        word = v.blockingWord(brick);
+      }
+    }
+  }
+  return w.leaves ? SegmentEnd::kLeftGrid : SegmentEnd::kClear;
+}
+
+/// Whether the segment a → b crosses no blocking voxel, the voxel holding `b` included (callers
+/// end the segment just short of the target's surface, so that voxel is the one in front of the
+/// target, e.g. an object standing on it). Leaving the grid blocks when unknown occludes.
+VANTAGE_HOST_DEVICE inline bool segmentClear(const OccupancyGridView& v, const double a[3],
+                                             const double b[3]) {
+  int32_t hit[3];
+  const SegmentEnd e = firstBlockingVoxel(v, a, b, hit);
+  return e == SegmentEnd::kClear || (e == SegmentEnd::kLeftGrid && !v.unknown_occludes);
 }
 
 /// Bit o set when orientation o's frustum holds the target (offset v from the camera centre)
@@ -53,6 +108,68 @@ VANTAGE_HOST_DEVICE inline uint64_t frustumMask(const PinholeCamera& cam, const 
   for (int o = 0; o < orientations; ++o)
     if (inFrustum(cam, axes[o], v)) mask |= uint64_t{1} << o;
   return mask;
+}
+
+/// What decides whether a camera sees a container cell.
+struct PairTest {
+  PinholeCamera camera;
+  const CameraAxes* axes = nullptr;  ///< per orientation (at most 64)
+  int32_t orientations = 0;
+  double sin_incidence = 0.0;     ///< sine of the smallest angle above the cell's surface
+  double target_epsilon_m = 1e-3; ///< the occlusion segment stops this short of the cell
+  double reach_m = 0.0;           ///< maxSeeingDistance(camera): farther cells are never seen
+};
+
+/// Per-yaw visibility of one (camera position, container cell) pair: bit o set when orientation
+/// o sees the cell at `target` (its top-face centre) from the camera centre `c`, i.e. the cell is
+/// in o's frustum and depth range, above the incidence limit, and the segment to it is clear.
+/// One occlusion walk serves every orientation. `*cast` tells whether the walk was needed.
+VANTAGE_HOST_DEVICE inline uint64_t pairVisibility(const PairTest& t, const OccupancyGridView& grid,
+                                                   const double c[3], const double target[3],
+                                                   bool* cast) {
+  *cast = false;
+  const double v[3] = {target[0] - c[0], target[1] - c[1], target[2] - c[2]};
+  const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  if (d2 > t.reach_m * t.reach_m || d2 < t.camera.min_range_m * t.camera.min_range_m) return 0;
+  const uint64_t mask = frustumMask(t.camera, t.axes, t.orientations, v, t.sin_incidence);
+  if (!mask) return 0;
+  *cast = true;
+  const double d = sqrt(d2), f = (d - t.target_epsilon_m) / d;
+  const double end[3] = {c[0] + f * v[0], c[1] + f * v[1], c[2] + f * v[2]};
+  return segmentClear(grid, c, end) ? mask : 0;
+}
+
+/// What one pixel ray hits: the first blocking voxel, the ray parameter (metres) where it enters
+/// it, and the axis of the face it enters through (2 with a downward ray = a top face).
+struct PixelHit {
+  int32_t voxel[3] = {-1, -1, -1};
+  double t_m = 0.0;
+  int32_t face_axis = -1;
+};
+
+/// The pixel-ray variant: casts the ray from `origin` along unit `dir` up to `max_t_m`.
+/// @return kBlocked with `hit` filled, kClear (nothing within max_t_m) or kLeftGrid.
+VANTAGE_HOST_DEVICE inline SegmentEnd castPixelRay(const OccupancyGridView& v, const double origin[3],
+                                                   const double dir[3], double max_t_m,
+                                                   PixelHit* hit) {
+  const double b[3] = {origin[0] + max_t_m * dir[0], origin[1] + max_t_m * dir[1],
+                       origin[2] + max_t_m * dir[2]};
+  const SegmentEnd e = firstBlockingVoxel(v, origin, b, hit->voxel);
+  if (e != SegmentEnd::kBlocked) return e;
+  // Entry point: the largest near-slab parameter of the hit voxel's box.
+  hit->t_m = 0.0;
+  hit->face_axis = -1;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (dir[ax] == 0.0) continue;
+    const double lo = v.grid.origin_m[ax] + hit->voxel[ax] * v.grid.resolution_m;
+    const double near = dir[ax] > 0.0 ? lo : lo + v.grid.resolution_m;
+    const double t = (near - origin[ax]) / dir[ax];
+    if (t > hit->t_m) {
+      hit->t_m = t;
+      hit->face_axis = ax;
+    }
+  }
+  return e;
 }
 
 }  // namespace vantage::kernels

@@ -1,0 +1,19 @@
+# The dense visibility pipeline (tiles, count/scan/fill passes) over the kernels, run on the CPU
+# and, with VANTAGE_WITH_CUDA, on an NVIDIA GPU. Plain C++ and CUDA only: bench/gpu_check builds
+# these same files with nothing but CMake and nvcc.
+find_package(Threads REQUIRED)
+if(VANTAGE_WITH_CUDA)
+  set(VANTAGE_DENSEBAKE_CUDA cuda/executor.cu)
+else()
+  set(VANTAGE_DENSEBAKE_CUDA cuda_unavailable.cpp)
+endif()
+add_library(vantage_densebake STATIC problem.cpp ${VANTAGE_DENSEBAKE_CUDA})
+add_library(vantage::densebake ALIAS vantage_densebake)
+target_include_directories(vantage_densebake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(vantage_densebake PUBLIC vantage::kernels PRIVATE Threads::Threads vantage_warnings)
+set_target_properties(vantage_densebake PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(VANTAGE_WITH_CUDA)
+  target_link_libraries(vantage_densebake PRIVATE CUDA::cudart_static)
+  target_compile_definitions(vantage_densebake PUBLIC VANTAGE_HAVE_CUDA=1)
+  set_target_properties(vantage_densebake PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
+endif()

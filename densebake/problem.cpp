@@ -1,0 +1,385 @@
+// The dense visibility pipeline: tiles, crops, work lists, the CPU executor and the driver.
+#include "vantage/densebake/problem.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+#include "executor.h"
+#include "vantage/error.h"
+
+namespace vantage::densebake {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Squared xy distance from (x, y) to a box.
+double boxDistance2(const TargetBox& b, double x, double y) {
+  const double dx = std::max({double(b.min_x) - x, 0.0, x - double(b.max_x)});
+  const double dy = std::max({double(b.min_y) - y, 0.0, y - double(b.max_y)});
+  return dx * dx + dy * dy;
+}
+
+/// Runs body(begin, end) over [0, n) in chunks of `grain` on `threads` threads.
+template <typename Body>
+void parallelFor(int64_t n, int threads, int64_t grain, Body&& body) {
+  if (n <= 0) return;
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = static_cast<int>(std::min<int64_t>(threads, (n + grain - 1) / grain));
+  std::atomic<int64_t> next{0};
+  auto worker = [&] {
+    for (int64_t b; (b = next.fetch_add(grain)) < n;) body(b, std::min(n, b + grain));
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+/// Brick range [lo, hi) holding every point within `reach` (xy) of the positions' bounding box.
+void brickRange(const Problem& p, const std::vector<int32_t>& positions, int32_t lo[3], int32_t hi[3]) {
+  const kernels::GridGeometry bricks = p.view().bricks();
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  for (int32_t q : positions) {
+    min_x = std::min<double>(min_x, p.cameras[q][0]);
+    max_x = std::max<double>(max_x, p.cameras[q][0]);
+    min_y = std::min<double>(min_y, p.cameras[q][1]);
+    max_y = std::max<double>(max_y, p.cameras[q][1]);
+  }
+  const double r = p.reach();
+  // One brick of margin on each side: round-off at the crop's faces never matters.
+  const double box_lo[2] = {min_x - r, min_y - r}, box_hi[2] = {max_x + r, max_y + r};
+  for (int a = 0; a < 2; ++a) {
+    lo[a] = std::clamp(bricks.cellOf(a, box_lo[a]) - 1, 0, bricks.size[a]);
+    hi[a] = std::clamp(bricks.cellOf(a, box_hi[a]) + 2, 0, bricks.size[a]);
+  }
+  lo[2] = 0;
+  hi[2] = bricks.size[2];
+}
+
+int64_t brickCount(const Tile& t) {
+  return static_cast<int64_t>(t.brick_hi[0] - t.brick_lo[0]) * (t.brick_hi[1] - t.brick_lo[1]) *
+         (t.brick_hi[2] - t.brick_lo[2]);
+}
+
+}  // namespace
+
+kernels::OccupancyGridView Problem::view() const {
+  kernels::OccupancyGridView v;
+  v.grid = grid;
+  v.occupied = occupied.data();
+  v.unknown = unknown.data();
+  v.unknown_occludes = unknown_occludes;
+  return v;
+}
+
+std::string Problem::check() const {
+  std::ostringstream why;
+  for (int a = 0; a < 3; ++a)
+    if (grid.size[a] <= 0 || grid.size[a] % kernels::kBrickVoxels != 0)
+      why << "grid size " << grid.size[a] << " on axis " << a << " is not a positive multiple of "
+          << kernels::kBrickVoxels << "; ";
+  if (!(grid.resolution_m > 0)) why << "resolution must be > 0; ";
+  const int64_t bricks = why.str().empty() ? view().brickCount() : -1;
+  if (bricks >= 0 && (static_cast<int64_t>(occupied.size()) != bricks ||
+                      static_cast<int64_t>(unknown.size()) != bricks))
+    why << "expected " << bricks << " brick words, got " << occupied.size() << " occupied and "
+        << unknown.size() << " unknown; ";
+  if (axes.empty() || axes.size() > 64) why << "1 to 64 orientations are supported, got " << axes.size() << "; ";
+  if (targets.size() > static_cast<size_t>(INT32_MAX)) why << "too many targets; ";
+  int64_t next = 0;
+  for (const auto& b : boxes) {
+    if (b.first != next || b.count <= 0) {
+      why << "target boxes must cover the targets in order without gaps; ";
+      break;
+    }
+    next += b.count;
+  }
+  if (next != static_cast<int64_t>(targets.size())) why << "target boxes cover " << next << " of " << targets.size() << " targets; ";
+  return why.str();
+}
+
+namespace detail {
+size_t bytesFor(int64_t bricks, size_t positions, size_t targets, size_t boxes, int orientations,
+                int64_t items, int64_t threads) {
+  const int64_t rows = static_cast<int64_t>(positions) * orientations;
+  return static_cast<size_t>(bricks) * 16 + positions * 12 + targets * 12 + boxes * sizeof(TargetBox) +
+         orientations * sizeof(kernels::CameraAxes) + static_cast<size_t>(items) * 20 +
+         static_cast<size_t>(threads) * maskBytes(orientations) + static_cast<size_t>(rows) * 24 + 64;
+}
+}  // namespace detail
+
+size_t tileBytes(const Problem& p, const Tile& t, int64_t threads, int64_t items) {
+  return detail::bytesFor(brickCount(t), t.positions.size(), p.targets.size(), p.boxes.size(),
+                          p.orientations(), items, threads);
+}
+
+WorkList makeWorkList(const Problem& p) {
+  WorkList w;
+  w.offset.push_back(0);
+  const double r2 = p.reach() * p.reach();
+  for (size_t q = 0; q < p.cameras.size(); ++q)
+    for (const auto& b : p.boxes) {
+      if (boxDistance2(b, p.cameras[q][0], p.cameras[q][1]) > r2) continue;
+      w.position.push_back(static_cast<int32_t>(q));
+      w.first_target.push_back(b.first);
+      w.offset.push_back(w.offset.back() + b.count);
+    }
+  return w;
+}
+
+std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes) {
+  const int64_t P = static_cast<int64_t>(p.cameras.size());
+  std::vector<Tile> tiles;
+  if (P == 0) return tiles;
+  std::vector<int32_t> all(P);
+  std::iota(all.begin(), all.end(), 0);
+  // Per position: its work items and threads (cells of boxes within reach).
+  std::vector<int64_t> items(P, 0), threads(P, 0);
+  const double r2 = p.reach() * p.reach();
+  for (int64_t q = 0; q < P; ++q)
+    for (const auto& b : p.boxes)
+      if (boxDistance2(b, p.cameras[q][0], p.cameras[q][1]) <= r2) {
+        ++items[q];
+        threads[q] += b.count;
+      }
+  auto finish = [&](Tile& t) {
+    brickRange(p, t.positions, t.brick_lo, t.brick_hi);
+    int64_t th = 0, it = 0;
+    for (int32_t q : t.positions) {
+      th += threads[q];
+      it += items[q];
+    }
+    return tileBytes(p, t, th, it);
+  };
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  for (const auto& c : p.cameras) {
+    min_x = std::min<double>(min_x, c[0]);
+    max_x = std::max<double>(max_x, c[0]);
+    min_y = std::min<double>(min_y, c[1]);
+    max_y = std::max<double>(max_y, c[1]);
+  }
+  for (double side = std::max(max_x - min_x, max_y - min_y) + 1.0;; side /= 2) {
+    std::map<std::pair<int64_t, int64_t>, Tile> by_cell;
+    for (int32_t q : all) {
+      const auto key = std::make_pair(static_cast<int64_t>(std::floor((p.cameras[q][1] - min_y) / side)),
+                                      static_cast<int64_t>(std::floor((p.cameras[q][0] - min_x) / side)));
+      by_cell[key].positions.push_back(q);
+    }
+    tiles.clear();
+    size_t worst = 0;
+    for (auto& [key, t] : by_cell) {
+      worst = std::max(worst, finish(t));
+      tiles.push_back(std::move(t));
+    }
+    if (budget_bytes == 0 || worst <= budget_bytes) return tiles;
+    if (side < p.grid.resolution_m) {
+      std::ostringstream m;
+      m << "one viewpoint position needs " << (worst >> 20) << " MiB, more than the "
+        << (budget_bytes >> 20) << " MiB memory budget; raise --device-memory-mb";
+      throw Error(m.str());
+    }
+  }
+}
+
+Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids) {
+  Problem c;
+  c.unknown_occludes = p.unknown_occludes;
+  c.camera = p.camera;
+  c.axes = p.axes;
+  c.sin_incidence = p.sin_incidence;
+  c.target_epsilon_m = p.target_epsilon_m;
+  const kernels::GridGeometry bricks = p.view().bricks();
+  c.grid = p.grid;
+  for (int a = 0; a < 3; ++a) {
+    c.grid.origin_m[a] = p.grid.origin_m[a] + t.brick_lo[a] * bricks.resolution_m;
+    c.grid.size[a] = (t.brick_hi[a] - t.brick_lo[a]) * kernels::kBrickVoxels;
+  }
+  const int64_t bx = t.brick_hi[0] - t.brick_lo[0];
+  c.occupied.reserve(static_cast<size_t>(brickCount(t)));
+  c.unknown.reserve(static_cast<size_t>(brickCount(t)));
+  for (int32_t k = t.brick_lo[2]; k < t.brick_hi[2]; ++k)
+    for (int32_t j = t.brick_lo[1]; j < t.brick_hi[1]; ++j) {
+      const int64_t from = bricks.index(t.brick_lo[0], j, k);
+      c.occupied.insert(c.occupied.end(), p.occupied.begin() + from, p.occupied.begin() + from + bx);
+      c.unknown.insert(c.unknown.end(), p.unknown.begin() + from, p.unknown.begin() + from + bx);
+    }
+  for (int32_t q : t.positions) c.cameras.push_back(p.cameras[q]);
+  // Boxes within reach of any tile position (the xy box of the positions).
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  for (const auto& cam : c.cameras) {
+    min_x = std::min<double>(min_x, cam[0]);
+    max_x = std::max<double>(max_x, cam[0]);
+    min_y = std::min<double>(min_y, cam[1]);
+    max_y = std::max<double>(max_y, cam[1]);
+  }
+  const double r = p.reach();
+  target_ids->clear();
+  for (const auto& b : p.boxes) {
+    if (b.max_x < min_x - r || b.min_x > max_x + r || b.max_y < min_y - r || b.min_y > max_y + r) continue;
+    TargetBox nb = b;
+    nb.first = static_cast<int64_t>(c.targets.size());
+    c.boxes.push_back(nb);
+    for (int64_t n = b.first; n < b.first + b.count; ++n) {
+      c.targets.push_back(p.targets[n]);
+      target_ids->push_back(static_cast<int32_t>(n));
+    }
+  }
+  return c;
+}
+
+namespace detail {
+
+TileView hostView(const Problem& tile, const WorkList& work) {
+  TileView v;
+  v.grid = tile.view();
+  v.test.camera = tile.camera;
+  v.test.axes = tile.axes.data();
+  v.test.orientations = tile.orientations();
+  v.test.sin_incidence = tile.sin_incidence;
+  v.test.target_epsilon_m = tile.target_epsilon_m;
+  v.test.reach_m = tile.reach();
+  v.cameras = tile.cameras.empty() ? nullptr : tile.cameras[0].data();
+  v.targets = tile.targets.empty() ? nullptr : tile.targets[0].data();
+  v.item_position = work.position.data();
+  v.item_first_target = work.first_target.data();
+  v.item_offset = work.offset.data();
+  v.items = work.items();
+  v.threads = work.threads();
+  return v;
+}
+
+Csr runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget, RunStats* stats) {
+  const TileView v = hostView(tile, work);
+  const int O = tile.orientations();
+  const int64_t rows = static_cast<int64_t>(tile.cameras.size()) * O;
+  return detail::withMask(O, [&](auto zero) {
+    using Mask = decltype(zero);
+    const auto t0 = Clock::now();
+    std::vector<Mask> masks(static_cast<size_t>(v.threads));
+    std::vector<unsigned long long> counts(static_cast<size_t>(rows), 0);
+    std::atomic<int64_t> rays{0};
+    parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
+      int64_t cast = 0;
+      for (int64_t n = b; n < e; ++n) cast += countPair(v, n, masks.data(), counts.data());
+      rays += cast;
+    });
+    Csr out;
+    out.indptr.assign(static_cast<size_t>(rows) + 1, 0);
+    std::inclusive_scan(counts.begin(), counts.end(), out.indptr.begin() + 1, std::plus<>(), int64_t{0});
+    const size_t base = detail::bytesFor(static_cast<int64_t>(tile.occupied.size()), tile.cameras.size(),
+                                         tile.targets.size(), tile.boxes.size(), O, v.items, v.threads);
+    const size_t needed = base + static_cast<size_t>(out.nnz()) * 4;
+    if (budget && needed > budget) throw TileTooLarge{needed};
+    std::vector<unsigned long long> cursor(out.indptr.begin(), out.indptr.end() - 1);
+    out.indices.resize(static_cast<size_t>(out.nnz()));
+    parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
+      for (int64_t n = b; n < e; ++n) fillPair(v, n, masks.data(), cursor.data(), out.indices.data());
+    });
+    parallelFor(rows, threads, 256, [&](int64_t b, int64_t e) {
+      for (int64_t r = b; r < e; ++r)
+        std::sort(out.indices.begin() + out.indptr[r], out.indices.begin() + out.indptr[r + 1]);
+    });
+    if (stats) {
+      stats->rays += rays;
+      stats->pairs += v.threads;
+      stats->kernel_seconds += since(t0);
+      stats->peak_tile_bytes = std::max(stats->peak_tile_bytes, needed);
+    }
+    return out;
+  });
+}
+
+}  // namespace detail
+
+Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats) {
+  const auto t0 = Clock::now();
+  const std::string why = p.check();
+  if (!why.empty()) throw Error("dense bake problem is inconsistent: " + why);
+  RunStats st;
+  size_t budget = options.memory_budget_bytes;
+  if (options.device == Device::kCuda) {
+    std::string no;
+    if (!cudaAvailable(&no)) throw Error(no);
+    const size_t free = detail::cudaFreeBytes(&st.device_name);
+    if (budget == 0 || budget > free) budget = free / 10 * 8;
+  } else {
+    st.device_name = "cpu (" + std::to_string(options.threads > 0 ? options.threads
+                                               : static_cast<int>(std::thread::hardware_concurrency())) + " threads)";
+    if (budget == 0) budget = size_t{1} << 30;  // 1 GiB a tile keeps big maps in RAM on the CPU
+  }
+  const int O = p.orientations();
+  std::deque<Tile> queue;
+  for (auto& t : planTiles(p, budget)) queue.push_back(std::move(t));
+  struct Done {
+    std::vector<int32_t> positions;
+    Csr csr;
+  };
+  std::vector<Done> done;
+  size_t positions_done = 0;
+  while (!queue.empty()) {
+    Tile t = std::move(queue.front());
+    queue.pop_front();
+    std::vector<int32_t> ids;
+    const Problem crop = cropToTile(p, t, &ids);
+    const WorkList work = makeWorkList(crop);
+    Csr csr;
+    try {
+      csr = options.device == Device::kCuda ? detail::runTileCuda(crop, work, budget, &st)
+                                            : detail::runTileCpu(crop, work, options.threads, budget, &st);
+    } catch (const detail::TileTooLarge& big) {
+      if (t.positions.size() < 2) {
+        std::ostringstream m;
+        m << "one viewpoint position needs " << (big.needed_bytes >> 20) << " MiB, more than the "
+          << (budget >> 20) << " MiB memory budget; raise --device-memory-mb";
+        throw Error(m.str());
+      }
+      Tile a, b;
+      const size_t half = t.positions.size() / 2;
+      a.positions.assign(t.positions.begin(), t.positions.begin() + half);
+      b.positions.assign(t.positions.begin() + half, t.positions.end());
+      brickRange(p, a.positions, a.brick_lo, a.brick_hi);
+      brickRange(p, b.positions, b.brick_lo, b.brick_hi);
+      queue.push_front(std::move(b));
+      queue.push_front(std::move(a));
+      continue;
+    }
+    for (auto& col : csr.indices) col = ids[static_cast<size_t>(col)];  // ascending map: rows stay sorted
+    ++st.tiles;
+    positions_done += t.positions.size();
+    done.push_back({std::move(t.positions), std::move(csr)});
+    if (options.progress) options.progress(static_cast<double>(positions_done) / p.cameras.size());
+  }
+  // Assemble the global CSR: tile rows go to rows position · O + o.
+  const int64_t rows = static_cast<int64_t>(p.cameras.size()) * O;
+  Csr out;
+  out.indptr.assign(static_cast<size_t>(rows) + 1, 0);
+  for (const auto& d : done)
+    for (size_t q = 0; q < d.positions.size(); ++q)
+      for (int o = 0; o < O; ++o) {
+        const int64_t r = static_cast<int64_t>(q) * O + o;
+        out.indptr[static_cast<size_t>(d.positions[q]) * O + o + 1] = d.csr.indptr[r + 1] - d.csr.indptr[r];
+      }
+  std::partial_sum(out.indptr.begin(), out.indptr.end(), out.indptr.begin());
+  out.indices.resize(static_cast<size_t>(out.nnz()));
+  for (const auto& d : done)
+    for (size_t q = 0; q < d.positions.size(); ++q)
+      for (int o = 0; o < O; ++o) {
+        const int64_t r = static_cast<int64_t>(q) * O + o;
+        std::copy(d.csr.indices.begin() + d.csr.indptr[r], d.csr.indices.begin() + d.csr.indptr[r + 1],
+                  out.indices.begin() + out.indptr[static_cast<size_t>(d.positions[q]) * O + o]);
+      }
+  st.seconds = since(t0);
+  if (stats) *stats = st;
+  return out;
+}
+
+}  // namespace vantage::densebake

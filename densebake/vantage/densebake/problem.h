@@ -1,0 +1,124 @@
+#pragma once
+/// @file problem.h
+/// The dense visibility bake shared by the cpu-dda and cuda backends: a self-contained problem
+/// (a brick-packed occupancy grid, the camera, the viewpoint positions and the container cells)
+/// and the pipeline that turns it into V in CSR form, tile by tile, on the CPU or on a GPU.
+/// Plain C++ over the kernels/ headers; no other dependency, so that the standalone GPU check
+/// (bench/gpu_check) builds with CMake and nvcc alone.
+///
+/// Pipeline per tile (a rectangle of positions and the part of the grid within the camera's
+/// reach of it): work items (position, container box within reach) → one thread per
+/// (item, cell): count pass (per-orientation mask of each pair, row counts) → exclusive scan
+/// (row pointers) → fill pass (column indices) → sort each row. The CPU and the GPU run the same
+/// pass bodies (pair_passes.h).
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vantage/kernels/camera.h"
+#include "vantage/kernels/grid_view.h"
+#include "vantage/kernels/occupancy_view.h"
+
+namespace vantage::densebake {
+
+/// Container cells [first, first + count) and their xy bounding box (for the reach test).
+struct TargetBox {
+  int64_t first = 0, count = 0;
+  float min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+};
+
+struct Problem {
+  kernels::GridGeometry grid;        ///< size: whole bricks (kernels::kBrickVoxels)
+  std::vector<uint64_t> occupied;    ///< brick words (kernels/occupancy_view.h)
+  std::vector<uint64_t> unknown;     ///< brick words; padding voxels are unknown
+  bool unknown_occludes = true;
+  kernels::PinholeCamera camera;
+  std::vector<kernels::CameraAxes> axes;  ///< per orientation, 1 to 64
+  double sin_incidence = 0.0;
+  double target_epsilon_m = 1e-3;
+  std::vector<std::array<float, 3>> cameras;  ///< camera centre per position (rows p·O + o)
+  std::vector<std::array<float, 3>> targets;  ///< top-face centre per container cell (columns)
+  std::vector<TargetBox> boxes;               ///< the targets, box by box, in order
+
+  int orientations() const { return static_cast<int>(axes.size()); }
+  double reach() const { return kernels::maxSeeingDistance(camera); }
+  kernels::OccupancyGridView view() const;
+  /// @return an empty string when consistent, else what is wrong.
+  std::string check() const;
+};
+
+/// V (rows = positions × orientations, position-major), sorted column indices per row.
+struct Csr {
+  std::vector<int64_t> indptr;
+  std::vector<int32_t> indices;
+  int64_t rows() const { return static_cast<int64_t>(indptr.size()) - 1; }
+  int64_t nnz() const { return indptr.empty() ? 0 : indptr.back(); }
+  bool operator==(const Csr& o) const { return indptr == o.indptr && indices == o.indices; }
+};
+
+/// A block of positions and the brick range [lo, hi) of the grid their cameras can see.
+struct Tile {
+  std::vector<int32_t> positions;  ///< indices into Problem::cameras, ascending
+  int32_t brick_lo[3] = {0, 0, 0}, brick_hi[3] = {0, 0, 0};
+};
+
+/// Work items of one tile: (position, box) pairs within reach, and the thread numbering over
+/// their cells (item n owns threads [offset[n], offset[n+1])).
+struct WorkList {
+  std::vector<int32_t> position;     ///< tile-local position index
+  std::vector<int64_t> first_target; ///< the box's first cell (tile-local target index)
+  std::vector<int64_t> offset;       ///< items + 1, exclusive prefix sum of box sizes
+  int64_t threads() const { return offset.empty() ? 0 : offset.back(); }
+  int64_t items() const { return static_cast<int64_t>(position.size()); }
+};
+
+enum class Device { kCpu, kCuda };
+
+struct RunOptions {
+  Device device = Device::kCpu;
+  /// Memory one tile may use (bytes); 0: no limit on the CPU, 80% of the free device memory on a
+  /// GPU. Maps that do not fit are split into tiles.
+  size_t memory_budget_bytes = 0;
+  int threads = 0;  ///< CPU threads; 0: all cores
+  /// Called after each tile with the fraction done.
+  std::function<void(double)> progress;
+};
+
+struct RunStats {
+  int64_t pairs = 0;       ///< (position, cell) pairs tested (cells of boxes within reach)
+  int64_t rays = 0;        ///< occlusion walks (pairs inside some frustum)
+  int tiles = 0;           ///< tiles run (after any split)
+  double seconds = 0;      ///< the whole call
+  double kernel_seconds = 0;  ///< count + fill passes (device time on a GPU)
+  size_t peak_tile_bytes = 0;  ///< the largest tile's buffers
+  std::string device_name;
+};
+
+/// Bytes a tile needs for its inputs and passes (without the column indices, known after the
+/// count pass).
+size_t tileBytes(const Problem& p, const Tile& t, int64_t threads, int64_t items);
+
+/// Splits the positions into square xy tiles, halving the side until every tile's
+/// tileBytes() fits `budget_bytes` (0: one tile). Every position is in exactly one tile.
+std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes);
+
+/// The tile's own problem: its positions' cameras, the bricks [lo, hi) of the grid (origin
+/// moved), and the boxes within reach of the tile (their targets renumbered; `target_ids` maps
+/// tile-local target indices back to p's).
+Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids);
+
+/// The (position, box) pairs within reach, in position order.
+WorkList makeWorkList(const Problem& p);
+
+/// Runs the pipeline on the whole problem. @throws vantage::Error on inconsistent input, an
+/// unavailable device, or a tile that cannot fit the memory budget.
+Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats = nullptr);
+
+/// Whether the CUDA backend can run here. @param[out] why when not: what to do instead.
+bool cudaAvailable(std::string* why);
+
+}  // namespace vantage::densebake
