@@ -15,5 +15,7 @@ set_target_properties(vantage_densebake PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(VANTAGE_WITH_CUDA)
   target_link_libraries(vantage_densebake PRIVATE CUDA::cudart_static)
   target_compile_definitions(vantage_densebake PUBLIC VANTAGE_HAVE_CUDA=1)
-  set_target_properties(vantage_densebake PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
+  # No fused multiply-add contraction: the GPU then rounds exactly as the CPU (x86-64 without
+  # -march has no FMA), so cuda and cpu-dda give the same V bit for bit.
+  target_compile_options(vantage_densebake PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
 endif()

@@ -78,6 +78,10 @@ kernels::OccupancyGridView Problem::view() const {
   v.occupied = occupied.data();
   v.unknown = unknown.data();
   v.unknown_occludes = unknown_occludes;
+  for (int a = 0; a < 3; ++a) {
+    v.block_lo[a] = block_lo[a];
+    v.block_size[a] = block_size[a];
+  }
   return v;
 }
 
@@ -88,6 +92,9 @@ std::string Problem::check() const {
       why << "grid size " << grid.size[a] << " on axis " << a << " is not a positive multiple of "
           << kernels::kBrickVoxels << "; ";
   if (!(grid.resolution_m > 0)) why << "resolution must be > 0; ";
+  for (int a = 0; a < 3 && why.str().empty(); ++a)
+    if (block_lo[a] < 0 || block_size[a] < 0 || block_lo[a] + view().blockSize(a) > grid.size[a] / kernels::kBrickVoxels)
+      why << "the brick block on axis " << a << " lies outside the grid; ";
   const int64_t bricks = why.str().empty() ? view().brickCount() : -1;
   if (bricks >= 0 && (static_cast<int64_t>(occupied.size()) != bricks ||
                       static_cast<int64_t>(unknown.size()) != bricks))
@@ -197,11 +204,13 @@ Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target
   c.axes = p.axes;
   c.sin_incidence = p.sin_incidence;
   c.target_epsilon_m = p.target_epsilon_m;
+  if (p.block_size[0] || p.block_size[1] || p.block_size[2])
+    throw Error("internal: a tile of a tile cannot be cropped");
   const kernels::GridGeometry bricks = p.view().bricks();
   c.grid = p.grid;
   for (int a = 0; a < 3; ++a) {
-    c.grid.origin_m[a] = p.grid.origin_m[a] + t.brick_lo[a] * bricks.resolution_m;
-    c.grid.size[a] = (t.brick_hi[a] - t.brick_lo[a]) * kernels::kBrickVoxels;
+    c.block_lo[a] = t.brick_lo[a];
+    c.block_size[a] = t.brick_hi[a] - t.brick_lo[a];
   }
   const int64_t bx = t.brick_hi[0] - t.brick_lo[0];
   c.occupied.reserve(static_cast<size_t>(brickCount(t)));

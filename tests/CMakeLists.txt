@@ -17,11 +17,11 @@ function(add_vantage_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp LIBS vantage::kernels Eigen3::Eigen)
+add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp test_visibility_kernels.cpp LIBS vantage::kernels Eigen3::Eigen)
 add_vantage_test(test_runtime SOURCES test_geometry.cpp test_occupancy_grid.cpp test_search.cpp
   LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute
-  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp
+  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_backends.cpp
   LIBS vantage::precompute TBB::tbb)
 add_vantage_test(test_cli SOURCES test_cli.cpp LIBS vantage::precompute nlohmann_json::nlohmann_json)
 add_dependencies(test_cli vantage)

@@ -7,6 +7,7 @@
 #include "test_support.h"
 #include "vantage/error.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/precompute/voxel_map.h"
 
 namespace vantage {
 namespace {
@@ -94,6 +95,37 @@ TEST(OctoMapIo, RejectsMissingForeignAndTruncatedFiles) {
   EXPECT_NE(e.find("truncated"), std::string::npos) << e;
   EXPECT_NE(e.find("cut.bt"), std::string::npos) << e;
   EXPECT_EQ(errorOf(dir / "full.bt"), "");
+}
+
+}  // namespace
+}  // namespace vantage
+
+namespace vantage {
+namespace {
+
+TEST(OctoMapIo, GridKeysAreOctomapKeys) {
+  octomap::OcTree tree(0.05);
+  for (const auto& p : {octomap::point3d(-2.31f, 0.42f, 0.77f), octomap::point3d(1.07f, -3.5f, 0.02f),
+                        octomap::point3d(0.0f, 0.0f, 1.9f)})
+    tree.updateNode(p, true);
+  const VoxelMap map = VoxelMap::fromOcTree(tree);
+  const auto& g = map.grid();
+  int occupied = 0;
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i) {
+        const octomap::OcTreeKey key =
+            tree.coordToKey(octomap::point3d(g.centreOf(0, i), g.centreOf(1, j), g.centreOf(2, k)));
+        ASSERT_EQ(g.keyOf(0, i), key[0]);
+        ASSERT_EQ(g.keyOf(1, j), key[1]);
+        ASSERT_EQ(g.keyOf(2, k), key[2]);
+        if (map.occupied(g.index(i, j, k))) {
+          ++occupied;
+          const octomap::OcTreeNode* n = tree.search(key);
+          ASSERT_TRUE(n && tree.isNodeOccupied(n));
+        }
+      }
+  EXPECT_EQ(occupied, 3);
 }
 
 }  // namespace

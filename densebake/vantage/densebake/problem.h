@@ -35,6 +35,9 @@ struct Problem {
   kernels::GridGeometry grid;        ///< size: whole bricks (kernels::kBrickVoxels)
   std::vector<uint64_t> occupied;    ///< brick words (kernels/occupancy_view.h)
   std::vector<uint64_t> unknown;     ///< brick words; padding voxels are unknown
+  /// The block of bricks the words hold: all of them, or a tile's crop (the geometry stays the
+  /// whole grid's, so that every ray is computed exactly as without tiles).
+  int32_t block_lo[3] = {0, 0, 0}, block_size[3] = {0, 0, 0};
   bool unknown_occludes = true;
   kernels::PinholeCamera camera;
   std::vector<kernels::CameraAxes> axes;  ///< per orientation, 1 to 64
@@ -106,8 +109,7 @@ size_t tileBytes(const Problem& p, const Tile& t, int64_t threads, int64_t items
 /// tileBytes() fits `budget_bytes` (0: one tile). Every position is in exactly one tile.
 std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes);
 
-/// The tile's own problem: its positions' cameras, the bricks [lo, hi) of the grid (origin
-/// moved), and the boxes within reach of the tile (their targets renumbered; `target_ids` maps
+/// The tile's own problem: its positions' cameras, the bricks [lo, hi) of the grid, and the boxes within reach of the tile (their targets renumbered; `target_ids` maps
 /// tile-local target indices back to p's).
 Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids);
 

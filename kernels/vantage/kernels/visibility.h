@@ -34,7 +34,7 @@ VANTAGE_HOST_DEVICE inline SegmentEnd firstBlockingVoxel(const OccupancyGridView
                                                          int32_t hit[3]) {
   DdaWalk w;
   if (!ddaBegin(v.grid, a, b, &w)) return SegmentEnd::kLeftGrid;
-  const int32_t bx = v.grid.size[0] / kBrickVoxels, by = v.grid.size[1] / kBrickVoxels;
+  const int32_t bx = v.blockSize(0), by = v.blockSize(1);
   const int64_t brick_x = w.step[0], brick_y = static_cast<int64_t>(w.step[1]) * bx,
                 brick_z = static_cast<int64_t>(w.step[2]) * bx * by;
   const int32_t sx = w.step[0], sy = w.step[1], sz = w.step[2];

@@ -1,0 +1,166 @@
+// One suite over every visibility backend present (Open3D's PermuteDevices): hand-built scenes
+// whose answer is plain geometry, agreement with the reference (OctoMap castRay) on the built-in
+// worlds, and, for the dense backends, tiled bakes equal to untiled ones. The cuda cases run where
+// a GPU is and are skipped, visibly, everywhere else.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <Eigen/Geometry>
+#include <iostream>
+
+#include "bake_fixtures.h"
+#include "vantage/densebake/problem.h"
+#include "vantage/error.h"
+
+namespace vantage {
+namespace {
+
+class Backend : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    std::string why;
+    if (GetParam() == "cuda" && !densebake::cudaAvailable(&why))
+      GTEST_SKIP() << "cuda backend not run here: " << why;
+  }
+  BakeOptions options() const {
+    BakeOptions o;
+    o.backend = GetParam();
+    return o;
+  }
+};
+
+std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (c == '-') c = '_';
+  return n;
+}
+
+TEST_P(Backend, HandBuiltTableHalfHiddenByAWall) {
+  HandMap h;
+  h.box(2.0, 3.0, 1.0, 2.0, 0.70, 0.75);  // table top, top face at 0.75 m
+  h.box(1.5, 1.55, 1.5, 2.5, 0.0, 2.0);   // wall hiding the table's y > 1.5 half
+  BakeOptions opt = options();
+  const ContainerResult c = extractContainers(h.map, tableSemantics(), opt);
+  ASSERT_EQ(c.containers.size(), 1u);
+  EXPECT_EQ(c.targets.points.size(), 400u);  // 20 × 20 cells
+  EXPECT_NEAR(c.total_area_m2, 1.0, 1e-9);
+  EXPECT_NEAR(c.containers[0].height_m, 0.75, 1e-9);
+
+  // Expected by hand: from (0.5, 1.5, 1.0 m) looking along +x, pitched 20° down, every table
+  // cell is inside the frustum (bearing ≤ 18.5° < 31.4°, depression 5.7–9.5° within 20 ± 24.6°,
+  // depth 1.5–2.5 m); the wall blocks exactly the cells with y > 1.5. Frustum rechecked here
+  // with Eigen rotations, independent of the kernel.
+  const Eigen::Vector3d cam(0.5, 1.5, 1.0);
+  const Eigen::Matrix3d R_W_C =
+      (Eigen::AngleAxisd(0.0, Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix() *
+      (Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();  // optical → body axes
+  std::set<int32_t> expected;
+  for (size_t t = 0; t < c.targets.points.size(); ++t) {
+    const auto& p = c.targets.points[t];
+    const Eigen::Vector3d pc = R_W_C.transpose() * (Eigen::Vector3d(p[0], p[1], p[2]) - cam);
+    const double u = 525 * pc.x() / pc.z() + 319.5, v = 525 * pc.y() / pc.z() + 239.5;
+    ASSERT_TRUE(pc.z() > 0.5 && pc.z() < 4 && u >= -0.5 && u < 639.5 && v >= -0.5 && v < 479.5);
+    if (p[1] < 1.5) expected.insert(static_cast<int32_t>(t));
+  }
+  ASSERT_EQ(expected.size(), 200u);
+  const Viewpoints vp = oneViewpoint(0.5, 1.5, 0.0);
+  EXPECT_EQ(row(computeVisibility(h.map, c.targets, vp, opt), 0), expected);
+  opt.unknown_occludes = false;  // the room has no unknown space: the same answer
+  EXPECT_EQ(row(computeVisibility(h.map, c.targets, vp, opt), 0), expected);
+}
+
+TEST_P(Backend, UnknownSpaceOccludesUnlessConfiguredFree) {
+  if (GetParam() == "embree-pixel") GTEST_SKIP() << "embree-pixel: unknown space is tested with the others";
+  HandMap h;
+  h.box(2.0, 3.0, 1.0, 2.0, 0.70, 0.75);
+  // Rebuild with an unknown slab (neither free nor occupied) at x ∈ [1.5, 1.55) over the half y > 1.5.
+  VoxelMap m(h.g);
+  const auto& g = h.g;
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i) {
+        const int64_t idx = g.index(i, j, k);
+        if (h.map.occupied(idx)) m.setOccupied(idx);
+        else if (!(i == 30 && g.centreOf(1, j) > 1.5)) m.setFree(idx);
+      }
+  BakeOptions opt = options();
+  const ContainerResult c = extractContainers(m, tableSemantics(), opt);
+  const Viewpoints vp = oneViewpoint(0.5, 1.5, 0.0);
+  opt.unknown_occludes = true;
+  EXPECT_EQ(row(computeVisibility(m, c.targets, vp, opt), 0).size(), 200u);
+  opt.unknown_occludes = false;
+  EXPECT_EQ(row(computeVisibility(m, c.targets, vp, opt), 0).size(), 400u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Backend,
+                         ::testing::Values("embree", "reference", "embree-pixel", "cpu-dda", "cuda"),
+                         paramName);
+
+// The occlusion backends against the reference on a sample of positions of every built-in world.
+// Classes of disagreement (see the README): rays grazing a voxel edge or corner, where Embree's
+// single-precision faces, OctoMap's key walk and the DDA's double-precision boundaries can pick
+// either side, a few hundred of 10⁵–10⁶ pairs.
+class VersusReference : public Backend {};
+
+TEST_P(VersusReference, AgreesOnBuiltInWorlds) {
+  for (const char* name : kBuiltInWorlds) {
+    SCOPED_TRACE(name);
+    const WorldCase& w = worldCase(name);
+    BakeOptions ref = options();
+    ref.backend = "reference";
+    const Visibility expected = computeVisibility(w.map, w.c.targets, w.vps, ref, nullptr, &w.sample);
+    VisibilityStats st;
+    const Visibility got = computeVisibility(w.map, w.c.targets, w.vps, options(), &st, &w.sample);
+    int64_t only_got = 0, only_ref = 0;
+    const double j = jaccard(got, expected, &only_got, &only_ref);
+    std::cout << name << ": " << GetParam() << " vs reference Jaccard " << j << " on " << w.sample.size()
+              << " positions (" << got.nnz() << " vs " << expected.nnz() << " pairs; only " << GetParam()
+              << " " << only_got << ", only reference " << only_ref << "; " << st.rays << " rays on "
+              << st.device << ")\n";
+    EXPECT_GE(j, 0.995);
+    if (GetParam() == "cuda") {  // the same kernels, compiled twice: the same V
+      BakeOptions cpu = options();
+      cpu.backend = "cpu-dda";
+      const Visibility on_cpu = computeVisibility(w.map, w.c.targets, w.vps, cpu, nullptr, &w.sample);
+      EXPECT_EQ(got.indptr, on_cpu.indptr);
+      EXPECT_EQ(got.indices, on_cpu.indices);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, VersusReference, ::testing::Values("embree", "cpu-dda", "cuda"), paramName);
+
+// The dense backends bake a map in tiles when it does not fit the memory budget: the same V.
+class Tiled : public Backend {};
+
+TEST_P(Tiled, TilesGiveTheSameV) {
+  const WorldCase& w = worldCase("library");  // the largest built-in world (30 × 20 m)
+  BakeOptions opt = options();
+  std::vector<int64_t> every5th;
+  for (int64_t p = 0; p < static_cast<int64_t>(w.vps.positions.size()); p += 5) every5th.push_back(p);
+  VisibilityStats one, many;
+  const Visibility whole = computeVisibility(w.map, w.c.targets, w.vps, opt, &one, &every5th);
+  opt.device_memory_mb = 2;
+  const Visibility tiled = computeVisibility(w.map, w.c.targets, w.vps, opt, &many, &every5th);
+  std::cout << GetParam() << ": " << one.tiles << " tile(s) unlimited, " << many.tiles << " tiles in 2 MiB\n";
+  EXPECT_EQ(one.tiles, 1);
+  EXPECT_GT(many.tiles, 4);
+  EXPECT_EQ(tiled.indptr, whole.indptr);
+  EXPECT_EQ(tiled.indices, whole.indices);
+  EXPECT_EQ(many.rays, one.rays);
+  opt.device_memory_mb = 0.01;  // less than one position needs
+  try {
+    computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, &every5th);
+    ADD_FAILURE() << "a budget below one position's needs must be refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("raise --device-memory-mb"), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Tiled, ::testing::Values("cpu-dda", "cuda"), paramName);
+
+}  // namespace
+}  // namespace vantage

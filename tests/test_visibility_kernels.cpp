@@ -1,0 +1,168 @@
+// The occupancy-grid kernels against plain references: the brick-packed walk against
+// walkSegment (itself checked against dense sampling in test_dda.cpp) with a per-voxel bit test,
+// the pixel-ray hit against hand geometry, and OctoMap keys against the formula OctoMap uses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "vantage/kernels/visibility.h"
+
+namespace vantage::kernels {
+namespace {
+
+/// A random brick-packed grid: occupied with probability p_occ, unknown with p_unk.
+struct RandomGrid {
+  GridGeometry g;
+  std::vector<uint64_t> occ, unk;
+  OccupancyGridView view;
+  RandomGrid(double p_occ, double p_unk, unsigned seed) {
+    g.origin_m[0] = -1.2;
+    g.origin_m[1] = 0.4;
+    g.origin_m[2] = -0.1;
+    g.resolution_m = 0.05;
+    g.size[0] = 48;
+    g.size[1] = 40;
+    g.size[2] = 24;
+    view.grid = g;
+    occ.assign(static_cast<size_t>(view.brickCount()), 0);
+    unk.assign(occ.size(), 0);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int k = 0; k < g.size[2]; ++k)
+      for (int j = 0; j < g.size[1]; ++j)
+        for (int i = 0; i < g.size[0]; ++i) {
+          const double x = u(rng);
+          const uint64_t bit = uint64_t{1} << OccupancyGridView::bitOf(i, j, k);
+          if (x < p_occ) occ[view.brickOf(i, j, k)] |= bit;
+          else if (x < p_occ + p_unk) unk[view.brickOf(i, j, k)] |= bit;
+        }
+    view.occupied = occ.data();
+    view.unknown = unk.data();
+  }
+};
+
+TEST(OccupancyView, BitsAddressOneVoxelEach) {
+  RandomGrid r(0, 0, 1);
+  const auto& g = r.g;
+  std::vector<uint64_t> seen(r.occ.size(), 0);
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i) {
+        const uint64_t bit = uint64_t{1} << OccupancyGridView::bitOf(i, j, k);
+        ASSERT_FALSE(seen[r.view.brickOf(i, j, k)] & bit);
+        seen[r.view.brickOf(i, j, k)] |= bit;
+      }
+  for (uint64_t w : seen) EXPECT_EQ(w, ~uint64_t{0});  // every bit of every brick used once
+  EXPECT_EQ(r.view.bricks().size[0], 12);
+  EXPECT_DOUBLE_EQ(r.view.bricks().resolution_m, 0.2);
+}
+
+TEST(OccupancyView, FirstBlockingVoxelMatchesAVoxelByVoxelWalk) {
+  for (const bool unknown_occludes : {true, false}) {
+    RandomGrid r(0.01, 0.01, unknown_occludes ? 3 : 4);
+    r.view.unknown_occludes = unknown_occludes;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ux(-1.3, 1.3), uy(0.3, 2.5), uz(-0.2, 1.2);
+    int blocked = 0, left = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      const double a[3] = {ux(rng) * 0.9, 0.45 + (uy(rng) - 0.3) * 0.9, uz(rng) * 0.9 + 0.01};
+      const double b[3] = {ux(rng), uy(rng), uz(rng)};
+      int32_t want[3] = {-1, -1, -1};
+      bool found = false;
+      const WalkEnd we = walkSegment(r.g, a, b, true, [&](int32_t i, int32_t j, int32_t k, int64_t) {
+        if (!r.view.blocked(i, j, k)) return true;
+        want[0] = i, want[1] = j, want[2] = k;
+        found = true;
+        return false;
+      });
+      int32_t hit[3] = {-1, -1, -1};
+      const SegmentEnd e = firstBlockingVoxel(r.view, a, b, hit);
+      if (found) {
+        ++blocked;
+        ASSERT_EQ(e, SegmentEnd::kBlocked) << "trial " << trial;
+        EXPECT_EQ(hit[0], want[0]);
+        EXPECT_EQ(hit[1], want[1]);
+        EXPECT_EQ(hit[2], want[2]);
+      } else {
+        ASSERT_EQ(e, we == WalkEnd::kLeftGrid ? SegmentEnd::kLeftGrid : SegmentEnd::kClear) << "trial " << trial;
+        left += e == SegmentEnd::kLeftGrid;
+      }
+      EXPECT_EQ(segmentClear(r.view, a, b), !found && (we != WalkEnd::kLeftGrid || !unknown_occludes));
+    }
+    EXPECT_GT(blocked, 300);  // both outcomes are exercised
+    EXPECT_GT(3000 - blocked, 300);
+    EXPECT_GT(left, 10);
+  }
+}
+
+TEST(OccupancyView, PixelRayHitsTheTopFaceOfASlab) {
+  RandomGrid r(0, 0, 5);
+  // A table top: voxels k = 15 (z in [0.65, 0.70)) over i in [20, 40), j in [10, 30).
+  for (int j = 10; j < 30; ++j)
+    for (int i = 20; i < 40; ++i) r.occ[r.view.brickOf(i, j, 15)] |= uint64_t{1} << OccupancyGridView::bitOf(i, j, 15);
+  const double o[3] = {-0.5, 1.4, 1.05};
+  // Aim at the top-face point (0.6, 1.4, 0.70): hand-computed direction and distance.
+  const double to[3] = {0.6 - o[0], 1.4 - o[1], 0.70 - o[2]};
+  const double len = std::sqrt(to[0] * to[0] + to[1] * to[1] + to[2] * to[2]);
+  const double dir[3] = {to[0] / len, to[1] / len, to[2] / len};
+  PixelHit hit;
+  ASSERT_EQ(castPixelRay(r.view, o, dir, 4.0, &hit), SegmentEnd::kBlocked);
+  EXPECT_EQ(hit.voxel[0], r.g.cellOf(0, 0.6));
+  EXPECT_EQ(hit.voxel[1], r.g.cellOf(1, 1.4));
+  EXPECT_EQ(hit.voxel[2], 15);
+  EXPECT_EQ(hit.face_axis, 2);
+  EXPECT_NEAR(hit.t_m, len, 1e-9);
+  // Too short to reach it: nothing; pointing up: nothing before leaving the grid.
+  EXPECT_EQ(castPixelRay(r.view, o, dir, len - 0.01, &hit), SegmentEnd::kClear);
+  const double up[3] = {0, 0, 1};
+  EXPECT_EQ(castPixelRay(r.view, o, up, 4.0, &hit), SegmentEnd::kLeftGrid);
+}
+
+TEST(OccupancyView, PairVisibilityCombinesFrustumRangeIncidenceAndOcclusion) {
+  RandomGrid r(0, 0, 6);
+  const PinholeCamera cam;
+  CameraAxes axes[2] = {cameraAxes(0.0, 20 * M_PI / 180), cameraAxes(M_PI, 20 * M_PI / 180)};
+  PairTest t;
+  t.camera = cam;
+  t.axes = axes;
+  t.orientations = 2;
+  t.sin_incidence = std::sin(5 * M_PI / 180);
+  t.reach_m = maxSeeingDistance(cam);
+  const double c[3] = {-0.8, 1.4, 1.0};
+  const double ahead[3] = {0.6, 1.4, 0.5};  // 1.4 m ahead, 0.5 m down: orientation 0 only
+  bool cast = false;
+  EXPECT_EQ(pairVisibility(t, r.view, c, ahead, &cast), 1u);
+  EXPECT_TRUE(cast);
+  const double level[3] = {0.6, 1.4, 1.0};  // level with the camera: below the incidence limit
+  EXPECT_EQ(pairVisibility(t, r.view, c, level, &cast), 0u);
+  EXPECT_FALSE(cast);
+  const double near[3] = {-0.6, 1.4, 0.9};  // 0.22 m away: inside the minimum range
+  EXPECT_EQ(pairVisibility(t, r.view, c, near, &cast), 0u);
+  // A voxel on the segment hides it.
+  const int32_t i = r.g.cellOf(0, -0.1), j = r.g.cellOf(1, 1.4), k = r.g.cellOf(2, 0.75);
+  r.occ[r.view.brickOf(i, j, k)] |= uint64_t{1} << OccupancyGridView::bitOf(i, j, k);
+  EXPECT_EQ(pairVisibility(t, r.view, c, ahead, &cast), 0u);
+  EXPECT_TRUE(cast);
+}
+
+TEST(GridGeometry, OctomapKeysFollowOctomapsFormula) {
+  GridGeometry g;
+  g.resolution_m = 0.05;
+  g.origin_m[0] = -3.0;
+  g.origin_m[1] = 1.25;
+  g.origin_m[2] = -0.1;
+  g.size[0] = g.size[1] = g.size[2] = 100;
+  for (int a = 0; a < 3; ++a)
+    for (int v : {0, 1, 37, 99}) {
+      // OcTreeKey: floor(c / r) + 32768 for depth 16, at the voxel's centre.
+      const int expected = static_cast<int>(std::floor(g.centreOf(a, v) / 0.05)) + 32768;
+      EXPECT_EQ(g.keyOf(a, v), expected);
+      EXPECT_EQ(octomapKey(g.centreOf(a, v), 0.05), expected);
+      EXPECT_EQ(g.cellOfKey(a, g.keyOf(a, v)), v);
+    }
+}
+
+}  // namespace
+}  // namespace vantage::kernels
