@@ -8,3 +8,15 @@ target_compile_definitions(bench_bake PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOUR
 # The runtime benchmark links the runtime only, as a robot-side program would.
 add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE vantage::runtime vantage_warnings)
+
+# The standalone GPU check (bench/gpu_check builds it alone with CMake and nvcc); here it is built
+# with the project so that CI compiles and links it.
+if(VANTAGE_WITH_CUDA)
+  add_executable(gpu_check gpu_check/gpu_check.cpp)
+  target_link_libraries(gpu_check PRIVATE vantage_densebake_io vantage_warnings)
+endif()
+if(VANTAGE_WITH_CUDA AND VANTAGE_BUILD_TESTS)
+  # Where no GPU is, the check still runs its CPU path on a fresh export (the GPU path needs one).
+  add_test(NAME gpu_check_cpu_path
+    COMMAND sh -c "set -e; d=$(mktemp -d); \"$<TARGET_FILE:vantage>\" map \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" -o $d/room.bt -q; \"$<TARGET_FILE:vantage>\" bake $d/room.bt --semantics \"${PROJECT_SOURCE_DIR}/maps/semantics.yaml\" -o $d/b -q --export-grid $d/g > /dev/null; \"$<TARGET_FILE:gpu_check>\" $d/g --cpu-only --runs 1; rm -rf $d")
+endif()

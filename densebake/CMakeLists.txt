@@ -19,3 +19,8 @@ if(VANTAGE_WITH_CUDA)
   # -march has no FMA), so cuda and cpu-dda give the same V bit for bit.
   target_compile_options(vantage_densebake PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
 endif()
+
+# Reading and writing a problem folder (vantage bake --export-grid): .npy through the runtime's
+# reader and writer.
+add_library(vantage_densebake_io STATIC problem_io.cpp)
+target_link_libraries(vantage_densebake_io PUBLIC vantage::densebake PRIVATE vantage::runtime vantage_warnings)

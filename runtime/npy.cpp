@@ -20,6 +20,7 @@ template <> const char* npyDtype<int32_t>() { return "<i4"; }
 template <> const char* npyDtype<int64_t>() { return "<i8"; }
 template <> const char* npyDtype<uint8_t>() { return "|u1"; }
 template <> const char* npyDtype<uint16_t>() { return "<u2"; }
+template <> const char* npyDtype<uint64_t>() { return "<u8"; }
 
 int64_t NpyArray::count() const {
   return std::accumulate(shape.begin(), shape.end(), int64_t{1}, std::multiplies<>());

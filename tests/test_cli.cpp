@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
+#include "vantage/densebake/problem_io.h"
+#include "vantage/error.h"
 #include "vantage/hash.h"
 #include "vantage/npy.h"
 
@@ -144,6 +146,30 @@ TEST(Cli, BakesABundleThatChecksItself) {
   expectOneLineError(vantage("info bundle", dir), "targets.npy was modified");
 }
 
+// --export-grid: the dense problem and the CPU's V, read back as bench/gpu_check reads them.
+TEST(Cli, ExportsTheDenseProblemForTheGpuCheck) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  const CliRun r = vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q --export-grid g", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  densebake::Csr expected;
+  const densebake::Problem p = densebake::readProblem(dir / "g", &expected);
+  // The shipped V is what the CPU computes from the exported problem, and the bundle's V up to
+  // the backends' disagreement (the bundle was baked with embree).
+  EXPECT_TRUE(densebake::computeVisibility(p, densebake::RunOptions{}) == expected);
+  const NpyArray indptr = readNpy(dir / "b/visibility_indptr.npy");
+  EXPECT_EQ(expected.rows() + 1, indptr.count());
+  EXPECT_NEAR(static_cast<double>(expected.nnz()), static_cast<double>(indptr.as<int64_t>()[indptr.count() - 1]),
+              0.01 * expected.nnz());
+  std::ifstream txt(dir / "g/problem.txt");
+  const std::string text((std::istreambuf_iterator<char>(txt)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(sha256File(dir / "room.bt")), std::string::npos);
+  // Not replaced without --force; a damaged export is named.
+  expectOneLineError(vantage("bake room.bt --semantics '" + kSemantics + "' -o b2 -q --export-grid g", dir), "--force");
+  fs::remove(dir / "g/targets.npy");
+  EXPECT_THROW(densebake::readProblem(dir / "g", &expected), Error);
+}
+
 TEST(Cli, BundleArraysLoadWithNumpyAndScipy) {
   if (std::system("/usr/bin/python3 -c 'import numpy, scipy.sparse' 2>/dev/null") != 0)
     GTEST_SKIP() << "numpy/scipy not installed for /usr/bin/python3 (scripts/install-deps.sh installs them)";
@@ -247,7 +273,17 @@ TEST(Cli, BakeBadInputIsOneLineNonZeroAndLeavesNothing) {
   expectOneLineError(vantage("bake room.bt" + sem + " -o no/such/b", dir), "does not exist");
   expectOneLineError(vantage("bake room.bt" + sem + " -o /proc/b", dir), "/proc");
   expectOneLineError(vantage("bake room.bt" + sem + " -o b --object teapot", dir), "unknown object 'teapot'");
-  expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "use --backend embree");
+  std::string no_cuda;
+  if (!densebake::cudaAvailable(&no_cuda)) {
+#ifdef VANTAGE_HAVE_CUDA
+    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "no CUDA device here");
+#else
+    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "-DVANTAGE_WITH_CUDA=ON");
+#endif
+    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "use --backend embree");
+  }
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cpu-dda --device-memory-mb 0.001", dir),
+                     "raise --device-memory-mb");
   expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend optix", dir), "unknown backend 'optix'");
   EXPECT_EQ(filesIn(dir), before);
 }

@@ -6,8 +6,10 @@
 #include <ctime>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "commands.h"
+#include "vantage/densebake/problem_io.h"
 #include "vantage/error.h"
 #include "vantage/hash.h"
 #include "vantage/precompute/octomap_io.h"
@@ -19,10 +21,10 @@ namespace fs = std::filesystem;
 namespace {
 
 struct BakeArgs {
-  std::string map, semantics, config, output, object;
+  std::string map, semantics, config, output, object, export_grid;
   std::optional<std::string> backend;
   std::optional<int> yaws, pixel_step;
-  std::optional<double> stride;
+  std::optional<double> stride, device_memory_mb;
   bool unknown_free = false, force = false, quiet = false;
 };
 
@@ -34,6 +36,7 @@ int runBake(const BakeArgs& a) {
   if (a.yaws) o.yaws = *a.yaws;
   if (a.pixel_step) o.pixel_step = *a.pixel_step;
   if (a.stride) o.viewpoint_stride_m = *a.stride;
+  if (a.device_memory_mb) o.device_memory_mb = *a.device_memory_mb;
   if (a.unknown_free) o.unknown_occludes = false;
   o.object = a.object;
   std::string why;
@@ -48,6 +51,12 @@ int runBake(const BakeArgs& a) {
     throw Error(a.output + ": output folder '" + parent.string() + "' does not exist");
   if (::access(parent.c_str(), W_OK) != 0)
     throw Error(a.output + ": output folder '" + parent.string() + "' is not writable");
+  if (!a.export_grid.empty() && fs::exists(a.export_grid, ec) && !a.force)
+    throw Error(a.export_grid + ": already exists; pass --force to replace the export");
+  if (o.backend == "cuda") {
+    std::string no_cuda;
+    if (!densebake::cudaAvailable(&no_cuda)) throw Error("--backend cuda: " + no_cuda);
+  }
   const Semantics sem = readSemantics(a.semantics);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -76,6 +85,28 @@ int runBake(const BakeArgs& a) {
       {"units", {{"lengths", "m"}, {"angles", "rad in .npy files, deg in options named _deg"},
                  {"strength", "fraction of the total container area"}}}};
   writeBundle(out, r, o, manifest, a.force);
+  if (!a.export_grid.empty()) {
+    // The dense problem as the cpu-dda and cuda backends see it, with V from the CPU.
+    BakeOptions used = o;
+    used.floor_height_m = r.floor_height_m;
+    const densebake::Problem p = denseProblem(map, r.containers.targets, r.viewpoints, used);
+    densebake::Csr expected;
+    densebake::RunStats st;
+    if (o.backend == "cpu-dda") {
+      expected.indptr = r.visibility.indptr;
+      expected.indices = r.visibility.indices;
+    } else {
+      expected = densebake::computeVisibility(p, densebake::RunOptions{}, &st);
+    }
+    std::ostringstream prov;
+    prov << "command " << nlohmann::json(commandLine()).dump() << "\nvantage_version " << VANTAGE_VERSION << "\nmap " << a.map
+         << " sha256 " << sha256File(a.map) << "\nsemantics " << a.semantics << " sha256 "
+         << sha256File(a.semantics) << "\nexpected V from cpu-dda on " << (st.device_name.empty() ? "cpu" : st.device_name)
+         << "\noptions " << toJson(used).dump();
+    densebake::writeProblem(a.export_grid, p, expected, prov.str(), a.force);
+    std::cout << "exported the dense problem to " << a.export_grid << " (" << p.occupied.size() * 16 / 1048576.0
+              << " MiB of brick words; V " << expected.nnz() << " pairs); check a GPU with bench/gpu_check\n";
+  }
 
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2);
@@ -112,9 +143,13 @@ Run addBakeCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--object", a->object, "only containers of this object's classes");
   c->add_option("--backend", a->backend, "embree (target-centric, default), embree-pixel, cpu-dda "
-                "(the kernels' DDA) or reference (OctoMap castRay; slow)");
+                "(the kernels' DDA), cuda (the same kernels on an NVIDIA GPU) or reference (OctoMap castRay; slow)");
   c->add_option("--yaws", a->yaws, "orientations K (default 8)");
   c->add_option("--viewpoint-stride", a->stride, "viewpoint grid spacing in m (default 0.10)");
+  c->add_option("--device-memory-mb", a->device_memory_mb,
+                "cpu-dda, cuda: memory one tile may use (default: 1 GiB on the CPU, 80% of the free GPU memory)");
+  c->add_option("--export-grid", a->export_grid,
+                "also write the dense problem (grid, cameras, cells, CPU result) to this folder for bench/gpu_check");
   c->add_option("--pixel-step", a->pixel_step, "embree-pixel: every n-th pixel (default 1)");
   c->add_flag("--unknown-free", a->unknown_free, "unknown space does not occlude");
   c->add_flag("--force", a->force, "replace an existing bundle");

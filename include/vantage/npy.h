@@ -19,7 +19,7 @@ struct NpyArray {
   const T* as() const { return reinterpret_cast<const T*>(data.data()); }
 };
 
-/// The dtype descriptor of T (float, double, int32_t, int64_t, uint8_t, uint16_t).
+/// The dtype descriptor of T (float, double, int32_t, int64_t, uint8_t, uint16_t, uint64_t).
 template <typename T> const char* npyDtype();
 
 /// Writes `data` (count = product of shape) as an .npy file. @throws Error on I/O failure.
