@@ -20,3 +20,7 @@ if(VANTAGE_WITH_CUDA AND VANTAGE_BUILD_TESTS)
   add_test(NAME gpu_check_cpu_path
     COMMAND sh -c "set -e; d=$(mktemp -d); \"$<TARGET_FILE:vantage>\" map \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" -o $d/room.bt -q; \"$<TARGET_FILE:vantage>\" bake $d/room.bt --semantics \"${PROJECT_SOURCE_DIR}/maps/semantics.yaml\" -o $d/b -q --export-grid $d/g > /dev/null; \"$<TARGET_FILE:gpu_check>\" $d/g --cpu-only --runs 1; rm -rf $d")
 endif()
+
+# The scaling study's plot (bench_scaling.py drives vantage and calls it).
+add_executable(plot_scaling plot_scaling.cpp)
+target_link_libraries(plot_scaling PRIVATE vantage::precompute vantage_warnings)
