@@ -24,12 +24,15 @@
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/kernels/visibility.h"
 
 using namespace vantage;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+double cam_min2(const densebake::Problem& p) { return p.camera.min_range_m * p.camera.min_range_m; }
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 double peakMiB() {
@@ -68,7 +71,7 @@ int main(int argc, char** argv) {
     std::ostringstream table, notes;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     table << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | RSS after MiB | occlusion rays | embree M rays/s (1 core / " << cores
-          << " cores) | cpu-dda M rays/s (1 core) | visibility s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | target-centric speed-up |\n"
+          << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | target-centric speed-up |\n"
           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& in : inputs) {
       std::cerr << "bench_bake: " << in << "\n";
@@ -134,7 +137,36 @@ int main(int argc, char** argv) {
         computeVisibility(map, targets, vps, dda, &sd);
         dda_s.push_back(sd.ray_seconds);
       }
-      const double dda_rate = sd.rays / median(dda_s);
+      // Per core: the passes ran on every core (wall time), frustum tests included.
+      const double dda_rate = sd.rays / (median(dda_s) * cores);
+      // The occlusion walk alone, one thread, on the segments of every 7th work item.
+      const densebake::Problem dp = denseProblem(map, targets, vps, dda);
+      const densebake::WorkList wl = densebake::makeWorkList(dp);
+      const kernels::OccupancyGridView view = dp.view();
+      std::vector<std::array<double, 6>> segs;
+      for (int64_t it = 0; it < wl.items(); it += 7) {
+        const auto& c = dp.cameras[wl.position[it]];
+        for (int64_t t = wl.first_target[it]; t < wl.first_target[it] + (wl.offset[it + 1] - wl.offset[it]); ++t) {
+          const double v[3] = {dp.targets[t][0] - c[0], dp.targets[t][1] - c[1], dp.targets[t][2] - c[2]};
+          const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+          if (d2 > dp.reach() * dp.reach() || d2 < cam_min2(dp) ||
+              !kernels::frustumMask(dp.camera, dp.axes.data(), dp.orientations(), v, dp.sin_incidence))
+            continue;
+          const double f = (std::sqrt(d2) - dp.target_epsilon_m) / std::sqrt(d2);
+          segs.push_back({c[0], c[1], c[2], c[0] + f * v[0], c[1] + f * v[1], c[2] + f * v[2]});
+        }
+      }
+      std::vector<double> walk_s;
+      int64_t blocked = 0;
+      for (int k = 0; k < runs; ++k) {
+        const auto tw = Clock::now();
+        for (const auto& sg : segs) {
+          const double a[3] = {sg[0], sg[1], sg[2]}, b[3] = {sg[3], sg[4], sg[5]};
+          blocked += !kernels::segmentClear(view, a, b);
+        }
+        walk_s.push_back(since(tw));
+      }
+      const double walk_rate = segs.size() / median(walk_s);
       // Pixel-centric at 80×60 on a few positions.
       std::vector<int64_t> few(sample.begin(), sample.begin() + std::min<size_t>(sample.size(), 20));
       BakeOptions px = opt;
@@ -168,13 +200,14 @@ int main(int argc, char** argv) {
             << r.containers.containers.size() << " / " << targets.points.size() << " | " << vps.count()
             << " | " << r.visibility.nnz() << " | " << phases.str() << " | " << median(whole) << " | "
             << rss << " | " << st.rays << " | " << embree_rate / 1e6 << " / " << embree_rate * cores / 1e6
-            << " | " << dda_rate / 1e6 << " | " << median(with_rays) << " / " << median(no_rays) << " ("
+            << " | " << dda_rate / 1e6 << " / " << walk_rate / 1e6 << " | " << median(with_rays) << " / " << median(no_rays) << " ("
             << median(with_rays) / median(no_rays) << "x) | " << ref_rate / 1e6 << " | "
             << emb_rate_sample / ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6 << " | "
             << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
             << castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
             << pixel_bake_s / (median(with_rays) + st.seconds_setup) << "x |\n";
-      notes << "- " << in << ": reference timed on " << sample.size() << " of " << vps.positions.size()
+      notes << "- " << in << ": DDA walk alone timed on " << segs.size() << " segments ("
+            << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs) << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
             << " positions (" << sr.rays << " rays, " << std::setprecision(2) << sr.seconds
             << " s); per-pixel castRay timed on " << castrays << " rays of 2 views and extrapolated to "
             << vps.count() << " views x " << cam.width_px * cam.height_px << " rays.\n";

@@ -11,6 +11,12 @@
 #include <sstream>
 #include <thread>
 
+#ifdef VANTAGE_DENSEBAKE_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
 #include "executor.h"
 #include "vantage/error.h"
 
@@ -28,10 +34,19 @@ double boxDistance2(const TargetBox& b, double x, double y) {
   return dx * dx + dy * dy;
 }
 
-/// Runs body(begin, end) over [0, n) in chunks of `grain` on `threads` threads.
+/// Runs body(begin, end) over [0, n) in chunks of about `grain`, on `threads` threads (0: all):
+/// TBB in the project's build, a plain thread pool in the standalone GPU check (no TBB there).
 template <typename Body>
 void parallelFor(int64_t n, int threads, int64_t grain, Body&& body) {
   if (n <= 0) return;
+#ifdef VANTAGE_DENSEBAKE_TBB
+  auto run = [&] {
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, grain),
+                      [&](const tbb::blocked_range<int64_t>& r) { body(r.begin(), r.end()); });
+  };
+  if (threads > 0) tbb::task_arena(threads).execute(run);
+  else run();
+#else
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(std::min<int64_t>(threads, (n + grain - 1) / grain));
   std::atomic<int64_t> next{0};
@@ -42,6 +57,7 @@ void parallelFor(int64_t n, int threads, int64_t grain, Body&& body) {
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+#endif
 }
 
 /// Brick range [lo, hi) holding every point within `reach` (xy) of the positions' bounding box.
@@ -276,9 +292,13 @@ Csr runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t bu
     std::vector<Mask> masks(static_cast<size_t>(v.threads));
     std::vector<unsigned long long> counts(static_cast<size_t>(rows), 0);
     std::atomic<int64_t> rays{0};
+    // A chunk of consecutive threads: one binary search for its first item, then step along.
     parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
       int64_t cast = 0;
-      for (int64_t n = b; n < e; ++n) cast += countPair(v, n, masks.data(), counts.data());
+      for (int64_t n = b, item = itemOf(v, b); n < e; ++n) {
+        while (v.item_offset[item + 1] <= n) ++item;
+        cast += countPair(v, n, item, masks.data(), counts.data());
+      }
       rays += cast;
     });
     Csr out;
@@ -286,12 +306,17 @@ Csr runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t bu
     std::inclusive_scan(counts.begin(), counts.end(), out.indptr.begin() + 1, std::plus<>(), int64_t{0});
     const size_t base = detail::bytesFor(static_cast<int64_t>(tile.occupied.size()), tile.cameras.size(),
                                          tile.targets.size(), tile.boxes.size(), O, v.items, v.threads);
+    // On the CPU the budget bounds the passes' buffers only: V itself has to fit in host memory
+    // whatever the tiling, and re-running a count pass to split the tile would only lose time.
     const size_t needed = base + static_cast<size_t>(out.nnz()) * 4;
-    if (budget && needed > budget) throw TileTooLarge{needed};
+    (void)budget;
     std::vector<unsigned long long> cursor(out.indptr.begin(), out.indptr.end() - 1);
     out.indices.resize(static_cast<size_t>(out.nnz()));
     parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
-      for (int64_t n = b; n < e; ++n) fillPair(v, n, masks.data(), cursor.data(), out.indices.data());
+      for (int64_t n = b, item = itemOf(v, b); n < e; ++n) {
+        while (v.item_offset[item + 1] <= n) ++item;
+        fillPair(v, n, item, masks.data(), cursor.data(), out.indices.data());
+      }
     });
     parallelFor(rows, threads, 256, [&](int64_t b, int64_t e) {
       for (int64_t r = b; r < e; ++r)

@@ -58,7 +58,7 @@ __global__ void countKernel(TileView v, Mask* masks, unsigned long long* counts,
   unsigned long long mine = 0;
   for (int64_t n = blockIdx.x * static_cast<int64_t>(blockDim.x) + threadIdx.x; n < v.threads;
        n += static_cast<int64_t>(blockDim.x) * gridDim.x)
-    mine += countPair(v, n, masks, counts) ? 1 : 0;
+    mine += countPair(v, n, itemOf(v, n), masks, counts) ? 1 : 0;
   atomicAdd(&block_rays, mine);
   __syncthreads();
   if (threadIdx.x == 0) atomicAdd(rays, block_rays);
@@ -68,7 +68,7 @@ template <typename Mask>
 __global__ void fillKernel(TileView v, const Mask* masks, unsigned long long* cursor, int32_t* indices) {
   for (int64_t n = blockIdx.x * static_cast<int64_t>(blockDim.x) + threadIdx.x; n < v.threads;
        n += static_cast<int64_t>(blockDim.x) * gridDim.x)
-    fillPair(v, n, masks, cursor, indices);
+    fillPair(v, n, itemOf(v, n), masks, cursor, indices);
 }
 
 }  // namespace

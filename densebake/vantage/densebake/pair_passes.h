@@ -32,7 +32,8 @@ VANTAGE_HOST_DEVICE inline unsigned long long atomicAddU64(unsigned long long* p
 #endif
 }
 
-/// The work item owning thread n: the last item with offset[item] <= n.
+/// The work item owning thread n: the last item with offset[item] <= n (a binary search; a CPU
+/// thread walking consecutive n advances its item instead).
 VANTAGE_HOST_DEVICE inline int64_t itemOf(const TileView& v, int64_t n) {
   int64_t lo = 0, hi = v.items;  // offset[lo] <= n < offset[hi]
   while (hi - lo > 1) {
@@ -43,9 +44,9 @@ VANTAGE_HOST_DEVICE inline int64_t itemOf(const TileView& v, int64_t n) {
   return lo;
 }
 
-/// The pair of thread n: its tile position and target.
-VANTAGE_HOST_DEVICE inline void pairOf(const TileView& v, int64_t n, int32_t* position, int32_t* target) {
-  const int64_t item = itemOf(v, n);
+/// The pair of thread n of work item `item` (itemOf(v, n)): its tile position and target.
+VANTAGE_HOST_DEVICE inline void pairOf(const TileView& v, int64_t n, int64_t item, int32_t* position,
+                                       int32_t* target) {
   *position = v.item_position[item];
   *target = static_cast<int32_t>(v.item_first_target[item] + (n - v.item_offset[item]));
 }
@@ -53,10 +54,10 @@ VANTAGE_HOST_DEVICE inline void pairOf(const TileView& v, int64_t n, int32_t* po
 /// Count pass: masks[n] = which orientations see thread n's pair; one count per set bit in the
 /// row counts (row = position · O + o). @return whether an occlusion walk was cast.
 template <typename Mask>
-VANTAGE_HOST_DEVICE inline bool countPair(const TileView& v, int64_t n, Mask* masks,
+VANTAGE_HOST_DEVICE inline bool countPair(const TileView& v, int64_t n, int64_t item, Mask* masks,
                                           unsigned long long* row_counts) {
   int32_t p, t;
-  pairOf(v, n, &p, &t);
+  pairOf(v, n, item, &p, &t);
   const double c[3] = {v.cameras[3 * p], v.cameras[3 * p + 1], v.cameras[3 * p + 2]};
   const double x[3] = {v.targets[3 * t], v.targets[3 * t + 1], v.targets[3 * t + 2]};
   bool cast = false;
@@ -73,12 +74,12 @@ VANTAGE_HOST_DEVICE inline bool countPair(const TileView& v, int64_t n, Mask* ma
 /// Fill pass: thread n's target into each row its mask names, at the row's cursor (cursor
 /// starts as the row pointers). Rows come out unsorted; a sort pass follows.
 template <typename Mask>
-VANTAGE_HOST_DEVICE inline void fillPair(const TileView& v, int64_t n, const Mask* masks,
+VANTAGE_HOST_DEVICE inline void fillPair(const TileView& v, int64_t n, int64_t item, const Mask* masks,
                                          unsigned long long* cursor, int32_t* indices) {
   const uint64_t mask = masks[n];
   if (!mask) return;
   int32_t p, t;
-  pairOf(v, n, &p, &t);
+  pairOf(v, n, item, &p, &t);
   for (uint64_t m = mask; m; m &= m - 1) {
     int o = 0;
     while (!((m >> o) & 1u)) ++o;
