@@ -60,6 +60,9 @@ def main():
     ap.add_argument("--shared-data", default=os.path.join(ROOT, "..", "shared", "data"))
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "scaling"))
     ap.add_argument("--quick", action="store_true", help="office and fr_079 only, K = 8 only")
+    ap.add_argument("--backends", help="comma-separated subset to run (default: every one available)")
+    ap.add_argument("--keep-from", help="scaling.json of an earlier run: its rows of the other backends are kept")
+    ap.add_argument("--reuse-maps", action="store_true", help="do not rebuild maps already in --out")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     sem = os.path.join(ROOT, "maps", "semantics.yaml")
@@ -70,6 +73,9 @@ def main():
         backends.append("cuda")  # the map error came first: cuda is usable here
     else:
         print(f"bench_scaling: cuda not run: {probe.stderr.strip()}", file=sys.stderr)
+    only = set(a.backends.split(",")) if a.backends else None
+    if only:
+        backends = [b for b in backends if b in only]
     worlds = [("office", os.path.join(ROOT, "maps", "office.yaml"))]
     house = os.path.join(a.shared_data, "env_small_house/worlds/small_house.world")
     fr079 = os.path.join(a.shared_data, "octomap/fr_079.bt")
@@ -85,6 +91,8 @@ def main():
     resolutions = [0.05, 0.10]
     yaws = [8] if a.quick else [8, 16]
     rows = []
+    if a.keep_from:
+        rows = [x for x in json.load(open(a.keep_from)) if only is None or x["backend"] not in only]
     for name, src in worlds:
         for r in resolutions:
             if src.endswith(".bt"):
@@ -93,12 +101,15 @@ def main():
                 bt, map_s = src, None
             else:
                 bt = os.path.join(a.out, f"{name}_{int(r * 100):02d}.bt")
-                t0 = time.perf_counter()
-                print(f"bench_scaling: mapping {name} at r = {r}", file=sys.stderr)
-                sh([a.vantage, "map", src, "-o", bt, "--resolution", str(r), "--force", "-q"])
-                map_s = time.perf_counter() - t0
+                map_s = None
+                if not (a.reuse_maps and os.path.exists(bt)):
+                    t0 = time.perf_counter()
+                    print(f"bench_scaling: mapping {name} at r = {r}", file=sys.stderr)
+                    sh([a.vantage, "map", src, "-o", bt, "--resolution", str(r), "--force", "-q"])
+                    map_s = time.perf_counter() - t0
             for K in yaws:
-                for b in backends + (["reference"] if name == "office" and K == 8 else []):
+                ref = ["reference"] if name == "office" and K == 8 and (only is None or "reference" in only) else []
+                for b in backends + ref:
                     bundle = os.path.join(a.out, "bundle")
                     print(f"bench_scaling: {name} r={r} K={K} {b}", file=sys.stderr)
                     t0 = time.perf_counter()
@@ -118,6 +129,9 @@ def main():
                                  "tiles": vs.get("tiles", 0)})
                     shutil.rmtree(bundle)
                     json.dump(rows, open(os.path.join(a.out, "scaling.json"), "w"), indent=1)
+    order = {n: i for i, (n, _) in enumerate(worlds)}
+    rank = {"embree": 0, "cpu-dda": 1, "cuda": 2, "reference": 3}
+    rows.sort(key=lambda x: (order.get(x["world"], 99), x["r"], x["K"], rank.get(x["backend"], 9)))
     with open(os.path.join(a.out, "scaling.csv"), "w") as f:
         f.write("backend,label,pairs,seconds\n")
         for x in rows:
