@@ -2,6 +2,7 @@
 #include "vantage/densebake/problem.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -60,16 +61,24 @@ void parallelFor(int64_t n, int threads, int64_t grain, Body&& body) {
 #endif
 }
 
+/// The xy bounding box of the cameras of `positions` (all when null): min_x, min_y, max_x, max_y.
+std::array<double, 4> cameraBounds(const Problem& p, const std::vector<int32_t>* positions) {
+  std::array<double, 4> b{1e300, 1e300, -1e300, -1e300};
+  const size_t n = positions ? positions->size() : p.cameras.size();
+  for (size_t i = 0; i < n; ++i) {
+    const auto& c = p.cameras[positions ? static_cast<size_t>((*positions)[i]) : i];
+    b[0] = std::min<double>(b[0], c[0]);
+    b[1] = std::min<double>(b[1], c[1]);
+    b[2] = std::max<double>(b[2], c[0]);
+    b[3] = std::max<double>(b[3], c[1]);
+  }
+  return b;
+}
+
 /// Brick range [lo, hi) holding every point within `reach` (xy) of the positions' bounding box.
 void brickRange(const Problem& p, const std::vector<int32_t>& positions, int32_t lo[3], int32_t hi[3]) {
   const kernels::GridGeometry bricks = p.view().bricks();
-  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
-  for (int32_t q : positions) {
-    min_x = std::min<double>(min_x, p.cameras[q][0]);
-    max_x = std::max<double>(max_x, p.cameras[q][0]);
-    min_y = std::min<double>(min_y, p.cameras[q][1]);
-    max_y = std::max<double>(max_y, p.cameras[q][1]);
-  }
+  const auto [min_x, min_y, max_x, max_y] = cameraBounds(p, &positions);
   const double r = p.reach();
   // One brick of margin on each side: round-off at the crop's faces never matters.
   const double box_lo[2] = {min_x - r, min_y - r}, box_hi[2] = {max_x + r, max_y + r};
@@ -183,13 +192,7 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes) {
     }
     return tileBytes(p, t, th, it);
   };
-  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
-  for (const auto& c : p.cameras) {
-    min_x = std::min<double>(min_x, c[0]);
-    max_x = std::max<double>(max_x, c[0]);
-    min_y = std::min<double>(min_y, c[1]);
-    max_y = std::max<double>(max_y, c[1]);
-  }
+  const auto [min_x, min_y, max_x, max_y] = cameraBounds(p, nullptr);
   for (double side = std::max(max_x - min_x, max_y - min_y) + 1.0;; side /= 2) {
     std::map<std::pair<int64_t, int64_t>, Tile> by_cell;
     for (int32_t q : all) {
@@ -239,13 +242,7 @@ Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target
     }
   for (int32_t q : t.positions) c.cameras.push_back(p.cameras[q]);
   // Boxes within reach of any tile position (the xy box of the positions).
-  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
-  for (const auto& cam : c.cameras) {
-    min_x = std::min<double>(min_x, cam[0]);
-    max_x = std::max<double>(max_x, cam[0]);
-    min_y = std::min<double>(min_y, cam[1]);
-    max_y = std::max<double>(max_y, cam[1]);
-  }
+  const auto [min_x, min_y, max_x, max_y] = cameraBounds(p, &t.positions);
   const double r = p.reach();
   target_ids->clear();
   for (const auto& b : p.boxes) {

@@ -49,6 +49,22 @@ void report(const char* what, const densebake::RunStats& s, const std::vector<do
             << " M rays/s (wall)\n";
 }
 
+/// Runs the problem `runs` times on `options`' device and reports; returns the last V.
+densebake::Csr timed(const char* what, const densebake::Problem& p, const densebake::RunOptions& options,
+                     int runs, std::vector<double>* wall_out = nullptr) {
+  densebake::Csr v;
+  densebake::RunStats s;
+  std::vector<double> wall, kernel;
+  for (int k = 0; k < runs; ++k) {
+    v = densebake::computeVisibility(p, options, &s);
+    wall.push_back(s.seconds);
+    kernel.push_back(s.kernel_seconds);
+  }
+  report(what, s, wall, kernel);
+  if (wall_out) *wall_out = wall;
+  return v;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,15 +94,7 @@ int main(int argc, char** argv) {
               << p.orientations() << " orientations, " << p.targets.size() << " cells; expected V "
               << expected.nnz() << " pairs\n";
     if (cpu_only) {
-      densebake::RunStats c;
-      std::vector<double> cw, ck;
-      densebake::Csr on_cpu;
-      for (int k = 0; k < runs; ++k) {
-        on_cpu = densebake::computeVisibility(p, densebake::RunOptions{}, &c);
-        cw.push_back(c.seconds);
-        ck.push_back(c.kernel_seconds);
-      }
-      report("cpu", c, cw, ck);
+      const densebake::Csr on_cpu = timed("cpu", p, densebake::RunOptions{}, runs);
       const bool same = on_cpu == expected;
       std::cout << (same ? "MATCH" : "MISMATCH") << ": the CPU's V has " << on_cpu.nnz() << " pairs, the shipped "
                 << expected.nnz() << "; " << mismatches(on_cpu, expected) << " pairs in only one of them\n";
@@ -100,25 +108,10 @@ int main(int argc, char** argv) {
     densebake::RunOptions gpu;
     gpu.device = densebake::Device::kCuda;
     gpu.memory_budget_bytes = static_cast<size_t>(memory_mb * 1048576.0);
-    densebake::Csr got;
-    densebake::RunStats s;
-    std::vector<double> wall, kernel;
-    for (int k = 0; k < runs; ++k) {
-      got = densebake::computeVisibility(p, gpu, &s);
-      wall.push_back(s.seconds);
-      kernel.push_back(s.kernel_seconds);
-    }
-    report("cuda", s, wall, kernel);
+    std::vector<double> wall, cw;
+    const densebake::Csr got = timed("cuda", p, gpu, runs, &wall);
     if (cpu) {
-      densebake::RunStats c;
-      std::vector<double> cw, ck;
-      densebake::Csr on_cpu;
-      for (int k = 0; k < runs; ++k) {
-        on_cpu = densebake::computeVisibility(p, densebake::RunOptions{}, &c);
-        cw.push_back(c.seconds);
-        ck.push_back(c.kernel_seconds);
-      }
-      report("cpu ", c, cw, ck);
+      const densebake::Csr on_cpu = timed("cpu ", p, densebake::RunOptions{}, runs, &cw);
       std::cout << "cuda / cpu speed-up (wall): " << std::setprecision(1) << median(cw) / median(wall) << "x\n";
       if (!(on_cpu == expected)) std::cout << "note: this machine's CPU result differs from the shipped one in "
                                           << mismatches(on_cpu, expected) << " pairs\n";
