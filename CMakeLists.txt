@@ -14,7 +14,10 @@ option(VANTAGE_WITH_CUDA "Build the cuda bake backend (needs nvcc; runs where a 
 set(VANTAGE_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Third-party data used by the larger tests and benchmarks (tests skip without it)")
 
-# One place for warnings, as a target rather than directory flags.
+include(GNUInstallDirs)
+include(cmake/VantageLayers.cmake)
+
+# One place for warnings, as a target rather than directory flags (build-only: not exported).
 add_library(vantage_warnings INTERFACE)
 target_compile_options(vantage_warnings INTERFACE
   "$<$<COMPILE_LANGUAGE:CXX>:-Wall;-Wextra;-Wpedantic;-Wno-unused-parameter>")
@@ -31,11 +34,32 @@ if(VANTAGE_WITH_CUDA)
   set(CMAKE_CUDA_STANDARD_REQUIRED ON)
 endif()
 
+# The layers, bottom up (README "Layout"): each may use only those listed before it.
 add_subdirectory(kernels)
+add_subdirectory(core)
 add_subdirectory(densebake)
 add_subdirectory(runtime)
 add_subdirectory(precompute)
 add_subdirectory(tools)
+vantage_check_layers()
+
+# The installed package: find_package(vantage) gives vantage::core, vantage::runtime,
+# vantage::precompute (and vantage::kernels, vantage::densebake beneath them).
+include(CMakePackageConfigHelpers)
+install(TARGETS vantage_kernels vantage_core vantage_densebake vantage_runtime vantage_precompute
+        EXPORT vantageTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS vantage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT vantageTargets NAMESPACE vantage:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+configure_package_config_file(cmake/vantageConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/vantageConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vantageConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
 
 if(VANTAGE_BUILD_TESTS)
   enable_testing()

@@ -13,7 +13,7 @@ target_link_libraries(bench_runtime PRIVATE vantage::runtime vantage_warnings)
 # with the project so that CI compiles and links it.
 if(VANTAGE_WITH_CUDA)
   add_executable(gpu_check gpu_check/gpu_check.cpp)
-  target_link_libraries(gpu_check PRIVATE vantage_densebake_io vantage_warnings)
+  target_link_libraries(gpu_check PRIVATE vantage::densebake vantage_warnings)
 endif()
 if(VANTAGE_WITH_CUDA AND VANTAGE_BUILD_TESTS)
   # Where no GPU is, the check still runs its CPU path on a fresh export (the GPU path needs one).

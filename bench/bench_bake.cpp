@@ -4,7 +4,8 @@
 //   - the target-centric stage with ray casting switched off (the bookkeeping floor);
 //   - a per-pixel OctoMap castRay bake (640×480 rays per view), timed on a few views and
 //     extrapolated to all viewpoints.
-// Usage: bench_bake [--runs N] [--semantics maps/semantics.yaml] WORLD_OR_MAP...
+// Usage: bench_bake [--runs N] [--semantics maps/semantics.yaml] [--keep DIR] WORLD_OR_MAP...
+// --keep DIR leaves each input's map (DIR/NAME.bt) and bundle (DIR/NAME_bundle) behind.
 #include <octomap/OcTree.h>
 #include <sys/resource.h>
 
@@ -20,8 +21,9 @@
 #include <unistd.h>
 
 #include "commands.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 #include "vantage/precompute/bake.h"
+#include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/kernels/visibility.h"
@@ -56,14 +58,16 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   int runs = 3;
   std::string semantics_path = std::string(VANTAGE_SOURCE_DIR) + "/maps/semantics.yaml";
+  fs::path keep;  // --keep DIR: leave each input's map and bundle there (a bundle vantage reads)
   std::vector<std::string> inputs;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--semantics") && i + 1 < argc) semantics_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--keep") && i + 1 < argc) keep = argv[++i];
     else inputs.push_back(argv[i]);
   }
   if (inputs.empty()) {
-    std::cerr << "usage: bench_bake [--runs N] [--semantics S.yaml] WORLD_OR_MAP...\n";
+    std::cerr << "usage: bench_bake [--runs N] [--semantics S.yaml] [--keep DIR] WORLD_OR_MAP...\n";
     return 2;
   }
   try {
@@ -77,30 +81,43 @@ int main(int argc, char** argv) {
       std::cerr << "bench_bake: " << in << "\n";
       std::unique_ptr<octomap::OcTree> tree;
       const std::string ext = fs::path(in).extension().string();
+      fs::path map_file = in;
       if (ext == ".bt" || ext == ".ot") {
         tree = readOctoMap(in);
       } else {
         tree = buildMap(loadWorld(in), MapOptions{}).tree;
+        map_file = keep.empty() ? fs::temp_directory_path() /
+                                      ("bench_bake_map_" + std::to_string(getpid()) + ".bt")
+                                : keep / (fs::path(in).stem().string() + ".bt");
+        writeOctoMap(*tree, map_file, true);
       }
+      // A bundle that vantage info and vantage plan accept: its provenance names the map baked.
+      const bundle::Provenance provenance = bundle::provenanceFor(
+          map_file, semantics_path, std::vector<std::string>(argv, argv + argc), "bench_bake");
       // The whole bake, as vantage bake runs it (map already in memory as an OcTree), runs times.
       std::vector<double> whole;
       BakeResult r;
       VoxelMap map;
       BakeOptions opt;
-      const fs::path out = fs::temp_directory_path() / ("bench_bake_bundle_" + std::to_string(getpid()));
+      const fs::path out = keep.empty() ? fs::temp_directory_path() /
+                                              ("bench_bake_bundle_" + std::to_string(getpid()))
+                                        : keep / (fs::path(in).stem().string() + "_bundle");
       for (int k = 0; k < runs; ++k) {
         const auto t0 = Clock::now();
         map = VoxelMap::fromOcTree(*tree);
         r = bake(map, sem, opt);
         opt.floor_height_m = r.floor_height_m;  // the stages below measure from the same floor
-        writeBundle(out, r, opt, nlohmann::json::object(), true);
+        writeBundle(out, r, opt, provenance, true);
         whole.push_back(since(t0));
       }
-      fs::remove_all(out);
+      if (keep.empty()) {
+        fs::remove_all(out);
+        if (map_file != in) fs::remove(map_file);
+      }
       const double rss = rssMiB();
       const auto& vps = r.viewpoints;
       const auto& targets = r.containers.targets;
-      // Visibility stage: with rays, and the same stage with ray casting off.
+      // CsrPattern stage: with rays, and the same stage with ray casting off.
       // Stage times without the scene build (which both variants share).
       std::vector<double> with_rays, no_rays, ray_s;
       VisibilityStats st;
@@ -109,7 +126,7 @@ int main(int argc, char** argv) {
         with_rays.push_back(st.seconds - st.seconds_setup);
         ray_s.push_back(st.ray_seconds);
         VisibilityStats s0;
-        computeVisibility(map, targets, vps, opt, &s0, nullptr, false);
+        computeVisibility(map, targets, vps, opt, &s0, {nullptr, false});
         no_rays.push_back(s0.seconds - s0.seconds_setup);
       }
       const double embree_rate = st.rays / median(ray_s);  // per core: ray time summed over threads
@@ -118,19 +135,19 @@ int main(int argc, char** argv) {
       const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(vps.positions.size()) / 150);
       for (int64_t p = 0; p < static_cast<int64_t>(vps.positions.size()); p += step) sample.push_back(p);
       BakeOptions ref = opt;
-      ref.backend = "reference";
+      ref.backend = Backend::kReference;
       VisibilityStats sr, se;
-      computeVisibility(map, targets, vps, ref, &sr, &sample);
+      computeVisibility(map, targets, vps, ref, &sr, {&sample});
       std::vector<double> emb_sample;
       for (int k = 0; k < runs; ++k) {
-        computeVisibility(map, targets, vps, opt, &se, &sample);
+        computeVisibility(map, targets, vps, opt, &se, {&sample});
         emb_sample.push_back(se.ray_seconds);
       }
       if (se.rays != sr.rays) throw Error("internal: reference and embree cast different rays");
       const double ref_rate = sr.rays / sr.ray_seconds, emb_rate_sample = se.rays / median(emb_sample);
       // The kernels' DDA (cpu-dda) on every pair, like Embree above.
       BakeOptions dda = opt;
-      dda.backend = "cpu-dda";
+      dda.backend = Backend::kCpuDda;
       std::vector<double> dda_s;
       VisibilityStats sd;
       for (int k = 0; k < runs; ++k) {
@@ -170,10 +187,10 @@ int main(int argc, char** argv) {
       // Pixel-centric at 80×60 on a few positions.
       std::vector<int64_t> few(sample.begin(), sample.begin() + std::min<size_t>(sample.size(), 20));
       BakeOptions px = opt;
-      px.backend = "embree-pixel";
+      px.backend = Backend::kEmbreePixel;
       px.pixel_step = 8;
       VisibilityStats sp;
-      computeVisibility(map, targets, vps, px, &sp, &few);
+      computeVisibility(map, targets, vps, px, &sp, {&few});
       // Per-pixel OctoMap castRay: full-resolution pixel rays of two views, extrapolated.
       const kernels::PinholeCamera& cam = opt.camera;
       const auto t_px = Clock::now();

@@ -11,7 +11,7 @@
 #include <iostream>
 #include <random>
 
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 #include "vantage/runtime/search.h"
 
 using namespace vantage;

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <vector>
 
-#include "vantage/error.h"
-#include "vantage/precompute/image.h"
+#include "vantage/core/error.h"
+#include "vantage/core/image.h"
 
 using namespace vantage;
 

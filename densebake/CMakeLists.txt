@@ -1,20 +1,22 @@
-# The dense visibility pipeline (tiles, count/scan/fill passes) over the kernels, run on the CPU
-# and, with VANTAGE_WITH_CUDA, on an NVIDIA GPU. Plain C++ and CUDA only: bench/gpu_check builds
-# these same files with nothing but CMake and nvcc.
+# vantage::densebake — the dense visibility pipeline (tiles, count/scan/fill passes) over the
+# kernels, run on the CPU and, with VANTAGE_WITH_CUDA, on an NVIDIA GPU: the engine of the bake's
+# cpu-dda and cuda backends. Plain C++ and CUDA over kernels/ and core's headers only:
+# bench/gpu_check builds these same files with nothing but CMake and nvcc.
 find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
 if(VANTAGE_WITH_CUDA)
   set(VANTAGE_DENSEBAKE_CUDA cuda/executor.cu)
 else()
   set(VANTAGE_DENSEBAKE_CUDA cuda_unavailable.cpp)
 endif()
-add_library(vantage_densebake STATIC problem.cpp ${VANTAGE_DENSEBAKE_CUDA})
+add_library(vantage_densebake STATIC problem.cpp problem_io.cpp ${VANTAGE_DENSEBAKE_CUDA})
 add_library(vantage::densebake ALIAS vantage_densebake)
-target_include_directories(vantage_densebake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(vantage_densebake PUBLIC vantage::kernels PRIVATE Threads::Threads vantage_warnings)
-set_target_properties(vantage_densebake PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(vantage_densebake PROPERTIES EXPORT_NAME densebake POSITION_INDEPENDENT_CODE ON)
+target_include_directories(vantage_densebake PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vantage_densebake PUBLIC vantage::kernels vantage::core
+                      PRIVATE Threads::Threads TBB::tbb $<BUILD_INTERFACE:vantage_warnings>)
 # The CPU executor runs on TBB here (the standalone GPU check uses a plain thread pool instead).
-find_package(TBB REQUIRED)
-target_link_libraries(vantage_densebake PRIVATE TBB::tbb)
 target_compile_definitions(vantage_densebake PRIVATE VANTAGE_DENSEBAKE_TBB=1)
 if(VANTAGE_WITH_CUDA)
   target_link_libraries(vantage_densebake PRIVATE CUDA::cudart_static)
@@ -23,8 +25,4 @@ if(VANTAGE_WITH_CUDA)
   # -march has no FMA), so cuda and cpu-dda give the same V bit for bit.
   target_compile_options(vantage_densebake PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
 endif()
-
-# Reading and writing a problem folder (vantage bake --export-grid): .npy through the runtime's
-# reader and writer.
-add_library(vantage_densebake_io STATIC problem_io.cpp)
-target_link_libraries(vantage_densebake_io PUBLIC vantage::densebake PRIVATE vantage::runtime vantage_warnings)
+vantage_install_headers(vantage)

@@ -19,7 +19,7 @@
 #endif
 
 #include "executor.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::densebake {
 
@@ -28,12 +28,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// Squared xy distance from (x, y) to a box.
-double boxDistance2(const TargetBox& b, double x, double y) {
-  const double dx = std::max({double(b.min_x) - x, 0.0, x - double(b.max_x)});
-  const double dy = std::max({double(b.min_y) - y, 0.0, y - double(b.max_y)});
-  return dx * dx + dy * dy;
-}
+using kernels::boxDistance2;
 
 /// Runs body(begin, end) over [0, n) in chunks of about `grain`, on `threads` threads (0: all):
 /// TBB in the project's build, a plain thread pool in the standalone GPU check (no TBB there).
@@ -210,8 +205,8 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes) {
     if (side < p.grid.resolution_m) {
       std::ostringstream m;
       m << "one viewpoint position needs " << (worst >> 20) << " MiB, more than the "
-        << (budget_bytes >> 20) << " MiB memory budget; raise --device-memory-mb";
-      throw Error(m.str());
+        << (budget_bytes >> 20) << " MiB memory budget; raise device_memory_mb";
+      throw Error(m.str(), {"device_memory_mb"});
     }
   }
 }
@@ -279,7 +274,7 @@ TileView hostView(const Problem& tile, const WorkList& work) {
   return v;
 }
 
-Csr runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget, RunStats* stats) {
+CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget, RunStats* stats) {
   const TileView v = hostView(tile, work);
   const int O = tile.orientations();
   const int64_t rows = static_cast<int64_t>(tile.cameras.size()) * O;
@@ -298,7 +293,9 @@ Csr runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t bu
       }
       rays += cast;
     });
-    Csr out;
+    CsrPattern out;
+    out.rows = rows;
+    out.cols = static_cast<int64_t>(tile.targets.size());
     out.indptr.assign(static_cast<size_t>(rows) + 1, 0);
     std::inclusive_scan(counts.begin(), counts.end(), out.indptr.begin() + 1, std::plus<>(), int64_t{0});
     const size_t base = detail::bytesFor(static_cast<int64_t>(tile.occupied.size()), tile.cameras.size(),
@@ -331,7 +328,7 @@ Csr runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t bu
 
 }  // namespace detail
 
-Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats) {
+CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats) {
   const auto t0 = Clock::now();
   const std::string why = p.check();
   if (!why.empty()) throw Error("dense bake problem is inconsistent: " + why);
@@ -339,7 +336,7 @@ Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* sta
   size_t budget = options.memory_budget_bytes;
   if (options.device == Device::kCuda) {
     std::string no;
-    if (!cudaAvailable(&no)) throw Error(no);
+    if (!cudaAvailable(&no)) throw Error(no, {"backend"});
     const size_t free = detail::cudaFreeBytes(&st.device_name);
     if (budget == 0 || budget > free) budget = free / 10 * 8;
   } else {
@@ -352,7 +349,7 @@ Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* sta
   for (auto& t : planTiles(p, budget)) queue.push_back(std::move(t));
   struct Done {
     std::vector<int32_t> positions;
-    Csr csr;
+    CsrPattern csr;
   };
   std::vector<Done> done;
   size_t positions_done = 0;
@@ -362,7 +359,7 @@ Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* sta
     std::vector<int32_t> ids;
     const Problem crop = cropToTile(p, t, &ids);
     const WorkList work = makeWorkList(crop);
-    Csr csr;
+    CsrPattern csr;
     try {
       csr = options.device == Device::kCuda ? detail::runTileCuda(crop, work, budget, &st)
                                             : detail::runTileCpu(crop, work, options.threads, budget, &st);
@@ -370,8 +367,8 @@ Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* sta
       if (t.positions.size() < 2) {
         std::ostringstream m;
         m << "one viewpoint position needs " << (big.needed_bytes >> 20) << " MiB, more than the "
-          << (budget >> 20) << " MiB memory budget; raise --device-memory-mb";
-        throw Error(m.str());
+          << (budget >> 20) << " MiB memory budget; raise device_memory_mb";
+        throw Error(m.str(), {"device_memory_mb"});
       }
       Tile a, b;
       const size_t half = t.positions.size() / 2;
@@ -391,7 +388,9 @@ Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* sta
   }
   // Assemble the global CSR: tile rows go to rows position · O + o.
   const int64_t rows = static_cast<int64_t>(p.cameras.size()) * O;
-  Csr out;
+  CsrPattern out;
+  out.rows = rows;
+  out.cols = static_cast<int64_t>(p.targets.size());
   out.indptr.assign(static_cast<size_t>(rows) + 1, 0);
   for (const auto& d : done)
     for (size_t q = 0; q < d.positions.size(); ++q)

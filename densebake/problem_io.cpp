@@ -1,29 +1,28 @@
 #include "vantage/densebake/problem_io.h"
 
-#include <unistd.h>
-
 #include <fstream>
 #include <iomanip>
 #include <map>
 #include <sstream>
 
-#include "vantage/error.h"
-#include "vantage/npy.h"
+#include "vantage/core/atomic_write.h"
+#include "vantage/core/error.h"
+#include "vantage/core/npy.h"
 
 namespace vantage::densebake {
 
 namespace fs = std::filesystem;
 
-void writeProblem(const fs::path& dir, const Problem& p, const Csr& expected,
-                  const std::string& provenance, bool overwrite) {
-  const std::string why = p.check();
-  if (!why.empty()) throw Error("export: inconsistent problem: " + why);
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !overwrite)
-    throw Error(dir.string() + ": already exists; pass --force to replace it");
-  const fs::path tmp = dir.string() + ".tmp-" + std::to_string(::getpid());
-  fs::remove_all(tmp, ec);
-  if (!fs::create_directories(tmp, ec)) throw Error(tmp.string() + ": cannot create folder: " + ec.message());
+bool isProblemFolder(const fs::path& dir) {
+  std::ifstream f(dir / "problem.txt");
+  std::string format, name;
+  return f >> format >> name && format == "format" && name == "vantage-dense-problem";
+}
+
+namespace {
+
+void writeProblemFiles(const fs::path& tmp, const Problem& p, const CsrPattern& expected,
+                       const std::string& provenance) {
   {
     std::ofstream f(tmp / "problem.txt");
     f << std::setprecision(17);
@@ -60,10 +59,20 @@ void writeProblem(const fs::path& dir, const Problem& p, const Csr& expected,
   writeNpy(tmp / "boxes_xy.npy", {n(p.boxes.size()), 4}, boxes_xy);
   writeNpy(tmp / "expected_indptr.npy", {n(expected.indptr.size())}, expected.indptr);
   writeNpy(tmp / "expected_indices.npy", {n(expected.indices.size())}, expected.indices);
-  fs::remove_all(dir, ec);
-  fs::rename(tmp, dir, ec);
-  if (ec) throw Error(dir.string() + ": cannot move the export into place: " + ec.message());
 }
+
+}  // namespace
+
+void writeProblem(const fs::path& dir, const Problem& p, const CsrPattern& expected,
+                  const std::string& provenance, bool overwrite) {
+  const std::string why = p.check();
+  if (!why.empty()) throw Error("export: inconsistent problem: " + why);
+  AtomicOutputs out(overwrite);
+  out.folder(dir, [&](const fs::path& tmp) { writeProblemFiles(tmp, p, expected, provenance); },
+             [](const fs::path& existing) { return isProblemFolder(existing); });
+  out.commit();
+}
+
 
 namespace {
 
@@ -82,9 +91,9 @@ std::vector<T> load(const fs::path& path, const char* dtype, int64_t columns, in
 
 }  // namespace
 
-Problem readProblem(const fs::path& dir, Csr* expected) {
+Problem readProblem(const fs::path& dir, CsrPattern* expected) {
   std::ifstream f(dir / "problem.txt");
-  if (!f) throw Error((dir / "problem.txt").string() + ": missing; export one with vantage bake --export-grid DIR");
+  if (!f) throw Error((dir / "problem.txt").string() + ": missing; this is not a dense problem export");
   std::map<std::string, std::vector<double>> kv;
   for (std::string line; std::getline(f, line);) {
     if (line.empty() || line[0] == '#') continue;
@@ -153,7 +162,9 @@ Problem readProblem(const fs::path& dir, Csr* expected) {
   if (expected) {
     expected->indptr = load<int64_t>(dir / "expected_indptr.npy", "<i8", 0, nullptr);
     expected->indices = load<int32_t>(dir / "expected_indices.npy", "<i4", 0, nullptr);
-    if (expected->rows() != static_cast<int64_t>(p.cameras.size()) * p.orientations())
+    expected->rows = static_cast<int64_t>(expected->indptr.size()) - 1;
+    expected->cols = static_cast<int64_t>(p.targets.size());
+    if (expected->rows != static_cast<int64_t>(p.cameras.size()) * p.orientations())
       throw Error((dir / "expected_indptr.npy").string() + ": row count does not match cameras × orientations");
   }
   return p;

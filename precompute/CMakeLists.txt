@@ -1,38 +1,53 @@
-# Offline stages: world and map loading, ray casting, map building (later: the bake).
-# The only place that links OctoMap, Embree and assimp.
+# vantage::precompute — the offline stages, one folder each: world import (world/), map building
+# (map/), ray casting with Embree (raycast/), containers and the potential location map
+# (surfaces/), viewpoints (viewpoints/), visibility with one file per backend (visibility/), the
+# bake driver and strengths (bake/), and the bundle writer (bundle/). The only library that links
+# OctoMap, Embree and assimp; it never includes runtime headers.
 find_package(embree 3 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
 find_package(tinyxml2 QUIET)
 find_package(yaml-cpp REQUIRED)
-find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(vantage_precompute STATIC
-  bundle.cpp
-  containers.cpp
-  image.cpp
-  potential_map.cpp
-  visibility.cpp
-  map_builder.cpp
-  mesh_loader.cpp
-  octomap_io.cpp
-  ray_scene.cpp
-  scene_yaml.cpp
-  sdf_world.cpp
-  voxelize.cpp
-  voxel_map.cpp
-  world.cpp
+  world/mesh.cpp
+  world/mesh_loader.cpp
+  world/scene_yaml.cpp
+  world/sdf_world.cpp
+  world/world.cpp
+  map/map_builder.cpp
+  map/octomap_io.cpp
+  map/voxel_map.cpp
+  map/voxelize.cpp
+  raycast/ray_scene.cpp
+  surfaces/containers.cpp
+  surfaces/potential_map.cpp
+  viewpoints/viewpoints.cpp
+  visibility/visibility.cpp
+  visibility/dense.cpp
+  visibility/embree.cpp
+  visibility/embree_pixel.cpp
+  visibility/exposed_faces.cpp
+  visibility/reference.cpp
+  bake/bake.cpp
+  bake/bake_options.cpp
+  bundle/bundle_writer.cpp
+  bundle/heatmaps.cpp
 )
 add_library(vantage::precompute ALIAS vantage_precompute)
-target_include_directories(vantage_precompute PUBLIC ${PROJECT_SOURCE_DIR}/include
-                           PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+set_target_properties(vantage_precompute PROPERTIES EXPORT_NAME precompute)
+target_include_directories(vantage_precompute
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+         $<BUILD_INTERFACE:${OCTOMAP_INCLUDE_DIRS}>)
 if(TARGET tinyxml2::tinyxml2)
   set(VANTAGE_TINYXML2 tinyxml2::tinyxml2)
 else()
   set(VANTAGE_TINYXML2 tinyxml2)
 endif()
 target_link_libraries(vantage_precompute
-  PUBLIC vantage::runtime vantage::densebake octomap octomath nlohmann_json::nlohmann_json
-  PRIVATE embree TBB::tbb PNG::PNG assimp::assimp ${VANTAGE_TINYXML2} yaml-cpp vantage_warnings)
+  PUBLIC vantage::core vantage::kernels vantage::densebake octomap octomath
+  PRIVATE embree TBB::tbb assimp::assimp ${VANTAGE_TINYXML2} yaml-cpp nlohmann_json::nlohmann_json
+          $<BUILD_INTERFACE:vantage_warnings>)
+vantage_install_headers(vantage)

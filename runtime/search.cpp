@@ -5,8 +5,8 @@
 #include <queue>
 #include <sstream>
 
-#include "vantage/error.h"
-#include "vantage/sparse.h"
+#include "vantage/core/error.h"
+#include "vantage/core/sparse.h"
 
 namespace vantage {
 

@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages vantage needs (run as root; idempotent: skips what is present).
 set -euo pipefail
 pkgs=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git clang-format
   libeigen3-dev libembree-dev libtbb-dev liboctomap-dev libsuitesparse-dev
   libassimp-dev libtinyxml2-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev

@@ -18,10 +18,21 @@ function(add_vantage_test name)
 endfunction()
 
 add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp test_visibility_kernels.cpp LIBS vantage::kernels Eigen3::Eigen)
-add_vantage_test(test_runtime SOURCES test_geometry.cpp test_occupancy_grid.cpp test_search.cpp
-  LIBS vantage::runtime nlohmann_json::nlohmann_json)
+add_vantage_test(test_core SOURCES test_geometry.cpp test_occupancy_grid.cpp test_bundle_format.cpp
+  LIBS vantage::core nlohmann_json::nlohmann_json)
+add_vantage_test(test_runtime SOURCES test_search.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute
   SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_backends.cpp
   LIBS vantage::precompute TBB::tbb)
-add_vantage_test(test_cli SOURCES test_cli.cpp LIBS vantage::precompute vantage_densebake_io nlohmann_json::nlohmann_json)
+add_vantage_test(test_cli SOURCES test_cli.cpp LIBS vantage::precompute nlohmann_json::nlohmann_json)
 add_dependencies(test_cli vantage)
+
+# The layers' includes point down only (cmake/check_includes.cmake names the rules).
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
+
+# The installed package works for a consumer: install into a temporary prefix, then configure,
+# build and run tests/consumer (find_package(vantage), one program per library).
+add_test(NAME install_consumer
+  COMMAND sh -c "set -e; d=$(mktemp -d); \"${CMAKE_COMMAND}\" --install \"${PROJECT_BINARY_DIR}\" --prefix $d/prefix > $d/install.log; \"${CMAKE_COMMAND}\" -S \"${CMAKE_CURRENT_SOURCE_DIR}/consumer\" -B $d/build -DCMAKE_PREFIX_PATH=$d/prefix -DCMAKE_BUILD_TYPE=Release > $d/configure.log || { cat $d/configure.log; exit 1; }; \"${CMAKE_COMMAND}\" --build $d/build -j2 > $d/build.log || { tail -40 $d/build.log; exit 1; }; $d/build/consumer \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\"; rm -rf $d")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)

@@ -61,14 +61,14 @@ inline Viewpoints oneViewpoint(double x, double y, double yaw) {
   return v;
 }
 
-inline std::set<int32_t> row(const Visibility& v, int64_t r) {
+inline std::set<int32_t> row(const CsrPattern& v, int64_t r) {
   return std::set<int32_t>(v.indices.begin() + v.indptr[r], v.indices.begin() + v.indptr[r + 1]);
 }
 
 /// |a ∩ b| / |a ∪ b| over all (row, column) pairs; only_a / only_b count the pairs in one only.
-inline double jaccard(const Visibility& a, const Visibility& b, int64_t* only_a, int64_t* only_b) {
+inline double jaccard(const CsrPattern& a, const CsrPattern& b, int64_t* only_a, int64_t* only_b) {
   int64_t both = 0, ea = 0, eb = 0;
-  for (int64_t r = 0; r < a.rows(); ++r) {
+  for (int64_t r = 0; r < a.rows; ++r) {
     auto x = a.indices.begin() + a.indptr[r], xe = a.indices.begin() + a.indptr[r + 1];
     auto y = b.indices.begin() + b.indptr[r], ye = b.indices.begin() + b.indptr[r + 1];
     while (x != xe || y != ye) {

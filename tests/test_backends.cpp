@@ -10,12 +10,12 @@
 
 #include "bake_fixtures.h"
 #include "vantage/densebake/problem.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage {
 namespace {
 
-class Backend : public ::testing::TestWithParam<std::string> {
+class OnBackend : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     std::string why;
@@ -24,7 +24,7 @@ class Backend : public ::testing::TestWithParam<std::string> {
   }
   BakeOptions options() const {
     BakeOptions o;
-    o.backend = GetParam();
+    o.backend = parseBackend(GetParam());
     return o;
   }
 };
@@ -36,7 +36,7 @@ std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
   return n;
 }
 
-TEST_P(Backend, HandBuiltTableHalfHiddenByAWall) {
+TEST_P(OnBackend, HandBuiltTableHalfHiddenByAWall) {
   HandMap h;
   h.box(2.0, 3.0, 1.0, 2.0, 0.70, 0.75);  // table top, top face at 0.75 m
   h.box(1.5, 1.55, 1.5, 2.5, 0.0, 2.0);   // wall hiding the table's y > 1.5 half
@@ -72,7 +72,7 @@ TEST_P(Backend, HandBuiltTableHalfHiddenByAWall) {
   EXPECT_EQ(row(computeVisibility(h.map, c.targets, vp, opt), 0), expected);
 }
 
-TEST_P(Backend, UnknownSpaceOccludesUnlessConfiguredFree) {
+TEST_P(OnBackend, UnknownSpaceOccludesUnlessConfiguredFree) {
   if (GetParam() == "embree-pixel") GTEST_SKIP() << "embree-pixel: unknown space is tested with the others";
   HandMap h;
   h.box(2.0, 3.0, 1.0, 2.0, 0.70, 0.75);
@@ -95,7 +95,7 @@ TEST_P(Backend, UnknownSpaceOccludesUnlessConfiguredFree) {
   EXPECT_EQ(row(computeVisibility(m, c.targets, vp, opt), 0).size(), 400u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Backend,
+INSTANTIATE_TEST_SUITE_P(Backends, OnBackend,
                          ::testing::Values("embree", "reference", "embree-pixel", "cpu-dda", "cuda"),
                          paramName);
 
@@ -103,17 +103,17 @@ INSTANTIATE_TEST_SUITE_P(Backends, Backend,
 // Classes of disagreement (see the README): rays grazing a voxel edge or corner, where Embree's
 // single-precision faces, OctoMap's key walk and the DDA's double-precision boundaries can pick
 // either side, a few hundred of 10⁵–10⁶ pairs.
-class VersusReference : public Backend {};
+class VersusReference : public OnBackend {};
 
 TEST_P(VersusReference, AgreesOnBuiltInWorlds) {
   for (const char* name : kBuiltInWorlds) {
     SCOPED_TRACE(name);
     const WorldCase& w = worldCase(name);
     BakeOptions ref = options();
-    ref.backend = "reference";
-    const Visibility expected = computeVisibility(w.map, w.c.targets, w.vps, ref, nullptr, &w.sample);
+    ref.backend = Backend::kReference;
+    const CsrPattern expected = computeVisibility(w.map, w.c.targets, w.vps, ref, nullptr, {&w.sample});
     VisibilityStats st;
-    const Visibility got = computeVisibility(w.map, w.c.targets, w.vps, options(), &st, &w.sample);
+    const CsrPattern got = computeVisibility(w.map, w.c.targets, w.vps, options(), &st, {&w.sample});
     int64_t only_got = 0, only_ref = 0;
     const double j = jaccard(got, expected, &only_got, &only_ref);
     std::cout << name << ": " << GetParam() << " vs reference Jaccard " << j << " on " << w.sample.size()
@@ -123,8 +123,8 @@ TEST_P(VersusReference, AgreesOnBuiltInWorlds) {
     EXPECT_GE(j, 0.995);
     if (GetParam() == "cuda") {  // the same kernels, compiled twice: the same V
       BakeOptions cpu = options();
-      cpu.backend = "cpu-dda";
-      const Visibility on_cpu = computeVisibility(w.map, w.c.targets, w.vps, cpu, nullptr, &w.sample);
+      cpu.backend = Backend::kCpuDda;
+      const CsrPattern on_cpu = computeVisibility(w.map, w.c.targets, w.vps, cpu, nullptr, {&w.sample});
       EXPECT_EQ(got.indptr, on_cpu.indptr);
       EXPECT_EQ(got.indices, on_cpu.indices);
     }
@@ -134,7 +134,7 @@ TEST_P(VersusReference, AgreesOnBuiltInWorlds) {
 INSTANTIATE_TEST_SUITE_P(Backends, VersusReference, ::testing::Values("embree", "cpu-dda", "cuda"), paramName);
 
 // The dense backends bake a map in tiles when it does not fit the memory budget: the same V.
-class Tiled : public Backend {};
+class Tiled : public OnBackend {};
 
 TEST_P(Tiled, TilesGiveTheSameV) {
   const WorldCase& w = worldCase("library");  // the largest built-in world (30 × 20 m)
@@ -142,9 +142,9 @@ TEST_P(Tiled, TilesGiveTheSameV) {
   std::vector<int64_t> every5th;
   for (int64_t p = 0; p < static_cast<int64_t>(w.vps.positions.size()); p += 5) every5th.push_back(p);
   VisibilityStats one, many;
-  const Visibility whole = computeVisibility(w.map, w.c.targets, w.vps, opt, &one, &every5th);
+  const CsrPattern whole = computeVisibility(w.map, w.c.targets, w.vps, opt, &one, {&every5th});
   opt.device_memory_mb = 2;
-  const Visibility tiled = computeVisibility(w.map, w.c.targets, w.vps, opt, &many, &every5th);
+  const CsrPattern tiled = computeVisibility(w.map, w.c.targets, w.vps, opt, &many, {&every5th});
   std::cout << GetParam() << ": " << one.tiles << " tile(s) unlimited, " << many.tiles << " tiles in 2 MiB\n";
   EXPECT_EQ(one.tiles, 1);
   EXPECT_GT(many.tiles, 4);
@@ -153,10 +153,12 @@ TEST_P(Tiled, TilesGiveTheSameV) {
   EXPECT_EQ(many.rays, one.rays);
   opt.device_memory_mb = 0.01;  // less than one position needs
   try {
-    computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, &every5th);
+    computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, {&every5th});
     ADD_FAILURE() << "a budget below one position's needs must be refused";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("raise --device-memory-mb"), std::string::npos) << e.what();
+    // The library names the option field; the command line says --device-memory-mb (test_cli).
+    EXPECT_NE(std::string(e.what()).find("raise device_memory_mb"), std::string::npos) << e.what();
+    EXPECT_EQ(e.options(), std::vector<std::string>{"device_memory_mb"});
   }
 }
 

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "test_support.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
 #include "bake_fixtures.h"
@@ -97,12 +97,12 @@ TEST(Bake, OptionsAreValidated) {
 
 /// Where the pixel-centric and target-centric answers differ, by the state of the cell's centre.
 std::string classifyDifferences(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,
-                                const BakeOptions& opt, const Visibility& tc, const Visibility& px) {
+                                const BakeOptions& opt, const CsrPattern& tc, const CsrPattern& px) {
   int64_t frustum = 0, range = 0, grazing = 0, occluded = 0, unseen = 0;
   const int O = vps.orientations();
   BakeOptions ref = opt;
-  ref.backend = "embree";
-  for (int64_t r = 0; r < tc.rows(); ++r) {
+  ref.backend = Backend::kEmbree;
+  for (int64_t r = 0; r < tc.rows; ++r) {
     const std::set<int32_t> a = row(tc, r), b = row(px, r);
     const int64_t p = r / O;
     const int o = static_cast<int>(r % O);
@@ -140,11 +140,11 @@ TEST(Bake, PixelCentricAgreesWithTargetCentricOnBuiltInWorlds) {
     std::vector<int64_t> small;
     // Full-resolution pixel rays are 307,200 per view: about a dozen positions per world.
     for (size_t n = 0; n < w.sample.size(); n += std::max<size_t>(1, w.sample.size() / 12)) small.push_back(w.sample[n]);
-    const Visibility tc_small = computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, &small);
-    opt.backend = "embree-pixel";
-    const Visibility px = computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, &small);
+    const CsrPattern tc_small = computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, {&small});
+    opt.backend = Backend::kEmbreePixel;
+    const CsrPattern px = computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, {&small});
     opt.pixel_step = 8;
-    const Visibility px8 = computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, &small);
+    const CsrPattern px8 = computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, {&small});
     int64_t only_tc2 = 0, only_px = 0;
     const double j_px = jaccard(tc_small, px, &only_tc2, &only_px);
     std::cout << name << ": " << w.c.containers.size() << " containers, " << w.c.targets.points.size()

@@ -10,9 +10,9 @@
 
 #include "test_support.h"
 #include "vantage/densebake/problem_io.h"
-#include "vantage/error.h"
-#include "vantage/hash.h"
-#include "vantage/npy.h"
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/npy.h"
 
 namespace vantage {
 namespace {
@@ -152,13 +152,13 @@ TEST(Cli, ExportsTheDenseProblemForTheGpuCheck) {
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
   const CliRun r = vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q --export-grid g", dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  densebake::Csr expected;
+  CsrPattern expected;
   const densebake::Problem p = densebake::readProblem(dir / "g", &expected);
   // The shipped V is what the CPU computes from the exported problem, and the bundle's V up to
   // the backends' disagreement (the bundle was baked with embree).
   EXPECT_TRUE(densebake::computeVisibility(p, densebake::RunOptions{}) == expected);
   const NpyArray indptr = readNpy(dir / "b/visibility_indptr.npy");
-  EXPECT_EQ(expected.rows() + 1, indptr.count());
+  EXPECT_EQ(expected.rows + 1, indptr.count());
   EXPECT_NEAR(static_cast<double>(expected.nnz()), static_cast<double>(indptr.as<int64_t>()[indptr.count() - 1]),
               0.01 * expected.nnz());
   std::ifstream txt(dir / "g/problem.txt");

@@ -1,9 +1,7 @@
-// Poses and primitives against hand-computed geometry.
+// Poses against hand-computed geometry.
 #include <gtest/gtest.h>
 
-#include <map>
-
-#include "vantage/geometry.h"
+#include "vantage/core/geometry.h"
 
 namespace vantage {
 namespace {
@@ -38,39 +36,6 @@ TEST(Pose, ParentThenChildComposition) {
   EXPECT_NEAR(p.x(), 5, 1e-12);
   EXPECT_NEAR(p.y(), 1, 1e-12);
   EXPECT_NEAR(p.z(), 0.5, 1e-12);
-}
-
-TEST(Primitives, BoundsAndClosedSurfaces) {
-  const TriangleMesh box = makeBox({2, 1, 0.5});
-  EXPECT_EQ(box.triangles.size(), 12u);
-  const Aabb b = box.triangleBounds();
-  EXPECT_TRUE(b.min.isApprox(Eigen::Vector3d(-1, -0.5, -0.25)));
-  EXPECT_TRUE(b.max.isApprox(Eigen::Vector3d(1, 0.5, 0.25)));
-  const Aabb c = makeCylinder(0.3, 1.0).triangleBounds();
-  EXPECT_NEAR(c.max.x(), 0.3, 1e-6);
-  EXPECT_NEAR(c.max.z(), 0.5, 1e-6);
-  const Aabb s = makeSphere(0.31).triangleBounds();
-  EXPECT_NEAR(s.max.z(), 0.31, 1e-6);
-  EXPECT_NEAR(s.min.z(), -0.31, 1e-6);
-  // Every edge of a closed surface is shared by exactly two triangles.
-  for (const TriangleMesh& m : {box, makeCylinder(0.3, 1.0), makeSphere(0.5)}) {
-    std::map<std::pair<uint32_t, uint32_t>, int> edges;
-    for (const auto& t : m.triangles)
-      for (int e = 0; e < 3; ++e) ++edges[std::minmax(t[e], t[(e + 1) % 3])];
-    for (const auto& [edge, n] : edges) EXPECT_EQ(n, 2);
-  }
-}
-
-TEST(Mesh, AppendAppliesScaleThenPoseAndIgnoresStrayVertices) {
-  TriangleMesh unit = makeBox({1, 1, 1});
-  unit.vertices.push_back({100, 100, 100});  // unreferenced: must not enter the bounds
-  TriangleMesh world;
-  const Eigen::Affine3d T =
-      Eigen::Affine3d(poseToTransform({10, 0, 1, 0, 0, 0})) * Eigen::Scaling(Eigen::Vector3d(2, 4, 1));
-  world.append(unit, T);
-  const Aabb b = world.triangleBounds();
-  EXPECT_TRUE(b.min.isApprox(Eigen::Vector3d(9, -2, 0.5)));
-  EXPECT_TRUE(b.max.isApprox(Eigen::Vector3d(11, 2, 1.5)));
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 
 #include "map_checks.h"
 #include "test_support.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
 

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
-#include "vantage/error.h"
-#include "vantage/occupancy_grid.h"
+#include "vantage/core/error.h"
+#include "vantage/core/map_server.h"
 
 namespace vantage {
 namespace {

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "test_support.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/voxel_map.h"
 

@@ -9,10 +9,10 @@
 
 #include "map_checks.h"
 #include "test_support.h"
-#include "vantage/error.h"
-#include "vantage/occupancy_grid.h"
+#include "vantage/core/error.h"
+#include "vantage/core/map_server.h"
 #include "vantage/precompute/map_builder.h"
-#include "vantage/world.h"
+#include "vantage/precompute/world.h"
 
 namespace vantage {
 namespace {
@@ -81,7 +81,10 @@ TEST_F(SharedWorlds, UnresolvableModelUriIsAClearError) {
     const std::string m = e.what();
     EXPECT_NE(m.find("w.world:3"), std::string::npos) << m;
     EXPECT_NE(m.find("cannot resolve 'model://no_such_model'"), std::string::npos) << m;
-    EXPECT_NE(m.find("--model-path"), std::string::npos) << m;
+    // The library names the option field (front ends spell it their way; the CLI: --model-path).
+    EXPECT_NE(m.find("model_path"), std::string::npos) << m;
+    EXPECT_EQ(m.find("--"), std::string::npos) << m;
+    EXPECT_EQ(e.options(), std::vector<std::string>{"model_path"});
   }
   test::writeText(dir / "bad.world", "<sdf><world><model name='x'>");
   EXPECT_THROW(loadWorld(dir / "bad.world"), Error);

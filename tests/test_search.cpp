@@ -9,11 +9,12 @@
 #include <random>
 
 #include "test_support.h"
-#include "vantage/error.h"
-#include "vantage/npy.h"
-#include "vantage/occupancy_grid.h"
+#include "vantage/core/bundle_format.h"
+#include "vantage/core/error.h"
+#include "vantage/core/npy.h"
+#include "vantage/core/map_server.h"
 #include "vantage/runtime/search.h"
-#include "vantage/sparse.h"
+#include "vantage/core/sparse.h"
 
 namespace vantage {
 namespace {
@@ -60,12 +61,19 @@ struct HandBundle {
     writeNpy(dir / "visibility_t_indptr.npy", {cells + 1}, Vt.indptr);
     writeNpy(dir / "visibility_t_indices.npy", {static_cast<int64_t>(Vt.indices.size())}, Vt.indices);
     writeMapServerPair(dir / "potential.yaml", "potential.pgm", W, H, std::vector<uint8_t>(W * H, 254), 1.0, 0, 0);
-    nlohmann::json m = {{"format", "vantage-bundle"}, {"format_version", 1},
-                        {"map", {{"resolution_m", 0.05}, {"sha256", "x"}, {"path", "hand"}}},
-                        {"sizes", {{"orientations", O}, {"total_area_m2", cells * 0.0025},
-                                   {"viewpoint_grid", {{"width", W}, {"height", H}, {"stride_m", 1.0}, {"origin_m", {0.0, 0.0}}}}}},
-                        {"files_sha256", nlohmann::json::object()}};
-    std::ofstream(dir / "manifest.json") << m.dump();
+    // The manifest through the format module, as the bake writes it.
+    bundle::Manifest m;
+    m.provenance.map = {"hand", "x"};
+    m.map_resolution_m = 0.05;
+    m.sizes.positions = n / O;
+    m.sizes.orientations = O;
+    m.sizes.viewpoints = n;
+    m.sizes.targets = cells;
+    m.sizes.visibility_nnz = V.nnz();
+    m.sizes.total_area_m2 = cells * 0.0025;
+    m.sizes.viewpoint_grid = {W, H, 1.0, 0.0, 0.0};
+    m.sizes.potential_map = {W, H, 1.0, 0.0, 0.0};
+    std::ofstream(dir / bundle::files::kManifest) << bundle::toJson(m);
     return dir;
   }
 };

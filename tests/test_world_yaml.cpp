@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
-#include "vantage/error.h"
-#include "vantage/world.h"
+#include "vantage/core/error.h"
+#include "vantage/precompute/world.h"
 
 namespace vantage {
 namespace {

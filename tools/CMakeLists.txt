@@ -16,7 +16,7 @@ add_executable(vantage
   cmd_sim.cpp
   sim.cpp
 )
-target_link_libraries(vantage PRIVATE vantage_cli_config vantage_densebake_io vantage::precompute CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(vantage PRIVATE vantage_cli_config vantage::precompute vantage::runtime CLI11::CLI11 nlohmann_json::nlohmann_json
                       yaml-cpp vantage_warnings)
 target_include_directories(vantage PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"

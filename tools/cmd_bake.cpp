@@ -10,8 +10,10 @@
 
 #include "commands.h"
 #include "vantage/densebake/problem_io.h"
-#include "vantage/error.h"
-#include "vantage/hash.h"
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/atomic_write.h"
+#include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/octomap_io.h"
 
 namespace vantage::cli {
@@ -32,7 +34,7 @@ struct BakeArgs {
 int runBake(const BakeArgs& a) {
   BakeOptions o;
   if (!a.config.empty()) applyBakeConfig(a.config, &o);
-  if (a.backend) o.backend = *a.backend;
+  if (a.backend) o.backend = parseBackend(*a.backend);
   if (a.yaws) o.yaws = *a.yaws;
   if (a.pixel_step) o.pixel_step = *a.pixel_step;
   if (a.stride) o.viewpoint_stride_m = *a.stride;
@@ -41,21 +43,14 @@ int runBake(const BakeArgs& a) {
   o.object = a.object;
   std::string why;
   if (!o.isValid(&why)) throw Error("invalid bake option: " + why);
-  // Check the output before the long work.
+  // Check the outputs and the backend before the long work.
   const fs::path out(a.output);
-  std::error_code ec;
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (fs::exists(out, ec) && !a.force)
-    throw Error(a.output + ": already exists; pass --force to replace the bundle");
-  if (!fs::is_directory(parent, ec))
-    throw Error(a.output + ": output folder '" + parent.string() + "' does not exist");
-  if (::access(parent.c_str(), W_OK) != 0)
-    throw Error(a.output + ": output folder '" + parent.string() + "' is not writable");
-  if (!a.export_grid.empty() && fs::exists(a.export_grid, ec) && !a.force)
-    throw Error(a.export_grid + ": already exists; pass --force to replace the export");
-  if (o.backend == "cuda") {
+  checkOutput(out, a.force, [](const fs::path& p) { return bundle::isBundle(p); });
+  if (!a.export_grid.empty())
+    checkOutput(a.export_grid, a.force, [](const fs::path& p) { return densebake::isProblemFolder(p); });
+  if (o.backend == Backend::kCuda) {
     std::string no_cuda;
-    if (!densebake::cudaAvailable(&no_cuda)) throw Error("--backend cuda: " + no_cuda);
+    if (!densebake::cudaAvailable(&no_cuda)) throw Error("backend cuda: " + no_cuda, {"backend"});
   }
   const Semantics sem = readSemantics(a.semantics);
 
@@ -72,29 +67,19 @@ int runBake(const BakeArgs& a) {
   BakeResult r = bake(map, sem, o, progressPrinter(a.quiet));
   r.seconds["load_map"] = load_s;
 
-  nlohmann::json manifest = {
-      {"vantage_version", VANTAGE_VERSION},
-      {"created_utc", utcNow()},
-      {"command", commandLine()},
-      {"map", {{"path", a.map}, {"sha256", sha256File(a.map)}, {"tree_type", tree_type},
-               {"resolution_m", g.resolution_m},
-               {"grid", {{"origin_m", {g.origin_m[0], g.origin_m[1], g.origin_m[2]}},
-                         {"size", {g.size[0], g.size[1], g.size[2]}}}}}},
-      {"semantics", {{"path", a.semantics}, {"sha256", sha256File(a.semantics)}}},
-      {"options", toJson(o)},
-      {"units", {{"lengths", "m"}, {"angles", "rad in .npy files, deg in options named _deg"},
-                 {"strength", "fraction of the total container area"}}}};
-  writeBundle(out, r, o, manifest, a.force);
+  bundle::Provenance provenance =
+      bundle::provenanceFor(a.map, a.semantics, commandLine(), VANTAGE_VERSION);
+  provenance.map_tree_type = tree_type;
+  writeBundle(out, r, o, provenance, a.force);
   if (!a.export_grid.empty()) {
     // The dense problem as the cpu-dda and cuda backends see it, with V from the CPU.
     BakeOptions used = o;
     used.floor_height_m = r.floor_height_m;
     const densebake::Problem p = denseProblem(map, r.containers.targets, r.viewpoints, used);
-    densebake::Csr expected;
+    CsrPattern expected;
     densebake::RunStats st;
-    if (o.backend == "cpu-dda") {
-      expected.indptr = r.visibility.indptr;
-      expected.indices = r.visibility.indices;
+    if (o.backend == Backend::kCpuDda) {
+      expected = r.visibility;
     } else {
       expected = densebake::computeVisibility(p, densebake::RunOptions{}, &st);
     }
@@ -102,7 +87,7 @@ int runBake(const BakeArgs& a) {
     prov << "command " << nlohmann::json(commandLine()).dump() << "\nvantage_version " << VANTAGE_VERSION << "\nmap " << a.map
          << " sha256 " << sha256File(a.map) << "\nsemantics " << a.semantics << " sha256 "
          << sha256File(a.semantics) << "\nexpected V from cpu-dda on " << (st.device_name.empty() ? "cpu" : st.device_name)
-         << "\noptions " << toJson(used).dump();
+         << "\noptions " << optionsRecord(used);
     densebake::writeProblem(a.export_grid, p, expected, prov.str(), a.force);
     std::cout << "exported the dense problem to " << a.export_grid << " (" << p.occupied.size() * 16 / 1048576.0
               << " MiB of brick words; V " << expected.nnz() << " pairs); check a GPU with bench/gpu_check\n";
@@ -120,7 +105,7 @@ int runBake(const BakeArgs& a) {
   const auto& vs = r.visibility_stats;
   std::cout << "viewpoints: " << r.viewpoints.positions.size() << " positions x "
             << r.viewpoints.orientations() << " orientations; V: " << r.visibility.nnz()
-            << " (viewpoint, cell) pairs seen; " << vs.rays / 1e6 << " M rays (" << o.backend
+            << " (viewpoint, cell) pairs seen; " << vs.rays / 1e6 << " M rays (" << backendName(o.backend)
             << ", " << (vs.seconds > 0 ? vs.rays / vs.seconds / 1e6 : 0.0) << " M rays/s)\n";
   std::cout << "wrote " << out.string() << " in " << total << " s; heatmaps: " << out.string()
             << "/heatmap_fused.png and heatmap_o*.png\n";

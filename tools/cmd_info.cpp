@@ -7,8 +7,9 @@
 #include <map>
 
 #include "commands.h"
-#include "vantage/error.h"
-#include "vantage/hash.h"
+#include "vantage/core/error.h"
+#include "vantage/core/bundle_format.h"
+#include "vantage/core/hash.h"
 #include "vantage/precompute/octomap_io.h"
 
 namespace vantage::cli {
@@ -134,55 +135,37 @@ int mapInfo(const InfoArgs& a) {
 
 int bundleInfo(const InfoArgs& a) {
   const fs::path dir(a.file);
-  const fs::path mpath = dir / "manifest.json";
-  std::error_code ec;
-  if (!fs::exists(mpath, ec))
-    throw Error(a.file + ": not a bake bundle (no manifest.json); make one with vantage bake");
-  std::ifstream in(mpath);
-  const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
-  if (m.is_discarded() || m.value("format", "") != "vantage-bundle")
-    throw Error(mpath.string() + ": not a vantage bundle manifest");
-  if (m.value("format_version", 0) != 1)
-    throw Error(a.file + ": bundle format version " + std::to_string(m.value("format_version", 0)) +
-                " is not the one this vantage reads (1); re-run vantage bake");
-  for (const char* key : {"sizes", "map", "semantics", "options", "timings_s", "heatmaps", "files_sha256"})
-    if (!m.contains(key)) throw Error(mpath.string() + ": manifest lacks '" + key + "'; re-run vantage bake");
-  // Check every file against the manifest's hashes.
-  std::vector<std::string> problems;
-  for (const auto& [name, hash] : m["files_sha256"].items()) {
-    const fs::path f = dir / name;
-    if (!fs::exists(f, ec))
-      problems.push_back(name + " is missing");
-    else if (sha256File(f) != hash.get<std::string>())
-      problems.push_back(name + " was modified");
-  }
-  if (!problems.empty()) {
+  const bundle::Manifest m = bundle::readManifest(dir);
+  const std::vector<std::string> damaged = bundle::damagedFiles(dir, m);
+  if (!damaged.empty()) {
     std::string list;
-    for (const auto& p : problems) list += (list.empty() ? "" : ", ") + p;
+    for (const auto& p : damaged) list += (list.empty() ? "" : ", ") + p;
     throw Error(a.file + ": bundle is damaged (" + list + "); re-run vantage bake");
   }
   if (a.json) {
-    std::cout << m.dump(2) << "\n";
+    std::ifstream in(dir / bundle::files::kManifest);
+    std::cout << in.rdbuf();
     return 0;
   }
-  const auto& sz = m["sizes"];
+  const auto& sz = m.sizes;
+  const auto& map = m.provenance.map;
   std::cout << std::fixed << std::setprecision(2);
-  std::cout << "bundle " << a.file << " (format 1, all " << m["files_sha256"].size()
-            << " files match their hashes)\n"
-            << "  map        " << m["map"].value("path", "?") << " (sha256 "
-            << m["map"].value("sha256", "").substr(0, 12) << "…, " << m["map"].value("resolution_m", 0.0)
-            << " m)\n"
-            << "  semantics  " << m["semantics"].value("path", "?") << (m["options"].value("object", "").empty() ? "" : ", object " + m["options"].value("object", "")) << "\n"
-            << "  containers " << sz.value("containers", 0) << ", " << sz.value("total_area_m2", 0.0)
-            << " m², " << sz.value("targets", 0) << " cells\n"
-            << "  viewpoints " << sz.value("positions", 0) << " positions x " << sz.value("orientations", 0)
-            << " orientations = " << sz.value("viewpoints", 0) << "\n"
-            << "  V          " << sz.value("visibility_nnz", 0) << " non-zeros (backend "
-            << m["options"].value("backend", "?") << ")\n"
+  std::cout << "bundle " << a.file << " (format " << bundle::kFormatVersion << ", all "
+            << m.files_sha256.size() << " files match their hashes)\n"
+            << "  map        " << map.path << " (sha256 " << map.sha256.substr(0, 12) << "…, "
+            << m.map_resolution_m << " m)\n"
+            << "  semantics  " << m.provenance.semantics.path
+            << (m.object.empty() ? "" : ", object " + m.object) << "\n"
+            << "  containers " << sz.containers << ", " << sz.total_area_m2 << " m², " << sz.targets
+            << " cells\n"
+            << "  viewpoints " << sz.positions << " positions x " << sz.orientations
+            << " orientations = " << sz.viewpoints << "\n"
+            << "  V          " << sz.visibility_nnz << " non-zeros (backend " << m.visibility.backend
+            << ")\n"
             << "  timings    ";
-  for (const auto& [phase, s] : m["timings_s"].items()) std::cout << phase << " " << s.get<double>() << " s  ";
-  std::cout << "\n  heatmaps   " << (dir / "heatmap_fused.png").string() << " (+" << m["heatmaps"].size() - 1
-            << " per orientation)\n";
+  for (const auto& [phase, s] : m.timings_s) std::cout << phase << " " << s << " s  ";
+  std::cout << "\n  heatmaps   " << (dir / bundle::files::kHeatmapFused).string() << " (+"
+            << (m.heatmaps.empty() ? 0 : m.heatmaps.size() - 1) << " per orientation)\n";
   return 0;
 }
 

@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "commands.h"
-#include "vantage/atomic_file.h"
-#include "vantage/error.h"
-#include "vantage/hash.h"
+#include "vantage/core/atomic_write.h"
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
 #include "vantage/precompute/octomap_io.h"
 
 namespace vantage::cli {
@@ -52,12 +52,9 @@ int runMap(MapArgs& a) {
   if (out.extension() != ".bt" && out.extension() != ".ot")
     throw Error(a.output + ": the map output must end in .bt (binary OctoMap) or .ot");
   const fs::path meta = fs::path(a.output + ".json");
+  checkOutput(out, a.force);
+  checkOutput(meta, a.force);
   std::error_code ec;
-  if (!a.force && (fs::exists(out, ec) || fs::exists(meta, ec)))
-    throw Error(a.output + ": already exists; pass --force to overwrite it");
-  const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (!fs::is_directory(folder, ec))
-    throw Error(a.output + ": output folder '" + folder.string() + "' does not exist");
 
   const auto t0 = std::chrono::steady_clock::now();
   SdfOptions sdf;
@@ -112,23 +109,14 @@ int runMap(MapArgs& a) {
         {"unknown_voxels", ms.unknown_voxels}, {"memory_bytes", ms.memory_bytes}}}};
 
   // The map and its record appear together: both written to temporaries first.
-  const fs::path tmp_meta = temporarySibling(meta);
-  {
-    std::ofstream m(tmp_meta);
+  AtomicOutputs outputs(a.force);
+  outputs.file(out, [&](const fs::path& tmp) { writeOctoMapFile(*r.tree, tmp, out); });
+  outputs.file(meta, [&](const fs::path& tmp) {
+    std::ofstream m(tmp);
     m << j.dump(2) << "\n";
-    if (!m) {
-      fs::remove(tmp_meta, ec);
-      throw Error(meta.string() + ": could not be written");
-    }
-  }
-  try {
-    writeOctoMap(*r.tree, out, a.force);
-  } catch (...) {
-    fs::remove(tmp_meta, ec);
-    throw;
-  }
-  fs::rename(tmp_meta, meta, ec);
-  if (ec) throw Error(meta.string() + ": could not be written: " + ec.message());
+    if (!m) throw Error(meta.string() + ": could not be written (disk full?)");
+  });
+  outputs.commit();
 
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2) << "wrote " << out.string() << " ("

@@ -13,10 +13,11 @@
 
 #include "commands.h"
 #include "sim.h"
-#include "vantage/error.h"
-#include "vantage/hash.h"
-#include "vantage/npy.h"
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/npy.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/precompute/bundle_writer.h"
 #include "vantage/runtime/search.h"
 
 namespace vantage::cli {
@@ -168,11 +169,7 @@ int runExperiment(const ExperimentArgs& a) {
     const BakeResult br = bake(vm, sem, bo);
     const fs::path bdir = out / "bundles" / name;
     const std::string sem_path = (maps_dir / "semantics.yaml").string();
-    writeBundle(bdir, br, bo,
-                {{"vantage_version", VANTAGE_VERSION}, {"created_utc", utcNow()}, {"command", commandLine()},
-                 {"map", {{"path", bt.string()}, {"sha256", sha256File(bt)}, {"resolution_m", vm.grid().resolution_m}}},
-                 {"semantics", {{"path", sem_path}, {"sha256", sha256File(sem_path)}}},
-                 {"options", toJson(bo)}},
+    writeBundle(bdir, br, bo, bundle::provenanceFor(bt, sem_path, commandLine(), VANTAGE_VERSION),
                 true);
     BundleLoadOptions lo;
     lo.verify_hashes = false;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/error.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
 
@@ -26,9 +27,12 @@ void applyMapConfig(const std::string& path, MapOptions* options);
 nlohmann::json toJson(const MapOptions& o);
 /// The `bake:` section of a config YAML.
 void applyBakeConfig(const std::string& path, BakeOptions* options);
-nlohmann::json toJson(const BakeOptions& o);
 /// Reads semantics.yaml (strict; validated). @throws Error naming file, line and key.
 Semantics readSemantics(const std::string& path);
+
+/// A library error as the command line says it: the option fields it names (Error::options())
+/// become this command line's flags ("raise device_memory_mb" → "raise --device-memory-mb").
+std::string forCommandLine(const Error& e);
 
 /// A progress printer for long commands (stderr; silent when quiet).
 ProgressFn progressPrinter(bool quiet);
@@ -36,9 +40,6 @@ ProgressFn progressPrinter(bool quiet);
 /// Parses "X,Y,YAW" (metres, metres, radians), or also "X,Y" when yaw_optional, for option `flag`.
 /// @throws Error naming the option and the expected form.
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional);
-
-/// The current time, UTC, ISO 8601 (provenance records).
-std::string utcNow();
 
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();

@@ -1,5 +1,6 @@
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <iostream>
 #include <cmath>
 #include <ctime>
@@ -10,7 +11,7 @@
 #include <set>
 
 #include "commands.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::cli {
 
@@ -40,14 +41,6 @@ Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_op
   return Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
 }
 
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  std::ostringstream s;
-  s << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
-  return s.str();
-}
 void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
 
 namespace {
@@ -134,7 +127,8 @@ void applyBakeConfig(const std::string& path, BakeOptions* o) {
                {"viewpoint_stride_m", to(&o->viewpoint_stride_m)}, {"robot_radius_m", to(&o->robot_radius_m)},
                {"obstacle_min_height_m", to(&o->obstacle_min_height_m)},
                {"obstacle_max_height_m", to(&o->obstacle_max_height_m)},
-               {"unknown_occludes", to(&o->unknown_occludes)}, {"backend", to(&o->backend)},
+               {"unknown_occludes", to(&o->unknown_occludes)},
+               {"backend", [&](const YAML::Node& n) { o->backend = parseBackend(n.as<std::string>()); }},
                {"min_incidence_deg", to(&o->min_incidence_deg)},
                {"pixel_step", to(&o->pixel_step)}, {"device_memory_mb", to(&o->device_memory_mb)}});
 }
@@ -213,28 +207,6 @@ nlohmann::json toJson(const MapOptions& o) {
           {"seed", o.seed}};
 }
 
-nlohmann::json toJson(const BakeOptions& o) {
-  const auto& c = o.camera;
-  return {{"camera", {{"width_px", c.width_px}, {"height_px", c.height_px}, {"fx_px", c.fx_px},
-                      {"fy_px", c.fy_px}, {"cx_px", c.cx_px}, {"cy_px", c.cy_px},
-                      {"min_range_m", c.min_range_m}, {"max_range_m", c.max_range_m}}},
-          {"camera_height_m", o.camera_height_m},
-          {"floor_height_m", std::isnan(o.floor_height_m) ? nlohmann::json("auto") : nlohmann::json(o.floor_height_m)},
-          {"camera_pitch_down_deg", o.camera_pitch_down_deg},
-          {"tilts_deg", o.tilts_deg},
-          {"yaws", o.yaws},
-          {"viewpoint_stride_m", o.viewpoint_stride_m},
-          {"robot_radius_m", o.robot_radius_m},
-          {"obstacle_min_height_m", o.obstacle_min_height_m},
-          {"obstacle_max_height_m", o.obstacle_max_height_m},
-          {"unknown_occludes", o.unknown_occludes},
-          {"min_incidence_deg", o.min_incidence_deg},
-          {"backend", o.backend},
-          {"pixel_step", o.pixel_step},
-          {"device_memory_mb", o.device_memory_mb},
-          {"object", o.object}};
-}
-
 ProgressFn progressPrinter(bool quiet) {
   if (quiet) return {};
   return [last_phase = std::string(), last_decile = -1](std::string_view phase,
@@ -247,6 +219,55 @@ ProgressFn progressPrinter(bool quiet) {
     last_phase = std::string(phase);
     last_decile = decile;
   };
+}
+
+namespace {
+
+/// The flag of each option field the library's messages may name (vantage/core/error.h).
+struct FlagOf {
+  const char* field;
+  const char* flag;
+  bool boolean;  ///< a switch ("set overwrite" → "pass --force")
+};
+constexpr FlagOf kFlags[] = {
+    {"overwrite", "--force", true},
+    {"device_memory_mb", "--device-memory-mb", false},
+    {"viewpoint_stride_m", "--viewpoint-stride", false},
+    {"backend", "--backend", false},
+    {"model_path", "--model-path", false},
+    {"expected_resolution_m", "bake.resolution_m (in --config)", false},
+};
+
+/// Replaces `from` where it stands as a whole word.
+void replaceAll(std::string* s, const std::string& from, const std::string& to) {
+  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  for (size_t at = s->find(from); at != std::string::npos;) {
+    const size_t end = at + from.size();
+    if ((at > 0 && word((*s)[at - 1])) ||
+        (end < s->size() && word(from.back()) && word((*s)[end]))) {
+      at = s->find(from, end);
+      continue;
+    }
+    s->replace(at, from.size(), to);
+    at = s->find(from, at + to.size());
+  }
+}
+
+}  // namespace
+
+std::string forCommandLine(const Error& e) {
+  std::string m = e.what();
+  for (const std::string& field : e.options())
+    for (const auto& f : kFlags) {
+      if (field != f.field) continue;
+      if (f.boolean) {
+        replaceAll(&m, "set " + field, std::string("pass ") + f.flag);
+      } else {
+        replaceAll(&m, "set " + field + " to ", std::string("use ") + f.flag + " ");
+      }
+      replaceAll(&m, field, f.flag);
+    }
+  return m;
 }
 
 }  // namespace vantage::cli

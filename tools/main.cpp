@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 
 int main(int argc, char** argv) {
   vantage::cli::setCommandLine(argc, argv);
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sim")) return run_sim();
     if (app.got_subcommand("experiment")) return run_experiment();
   } catch (const vantage::Error& e) {
-    std::cerr << "vantage: error: " << e.what() << "\n";
+    std::cerr << "vantage: error: " << vantage::cli::forCommandLine(e) << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "vantage: internal error: " << e.what() << "\n";

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "vantage/error.h"
-#include "vantage/precompute/image.h"
+#include "vantage/core/error.h"
+#include "vantage/core/image.h"
 
 namespace vantage::sim {
 

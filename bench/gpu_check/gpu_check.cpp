@@ -14,7 +14,7 @@
 
 #include "vantage/densebake/problem.h"
 #include "vantage/densebake/problem_io.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 
 using namespace vantage;
 
@@ -26,9 +26,9 @@ double median(std::vector<double> v) {
 }
 
 /// Pairs in exactly one of a and b.
-int64_t mismatches(const densebake::Csr& a, const densebake::Csr& b) {
+int64_t mismatches(const CsrPattern& a, const CsrPattern& b) {
   int64_t diff = 0;
-  for (int64_t r = 0; r < std::min(a.rows(), b.rows()); ++r) {
+  for (int64_t r = 0; r < std::min(a.rows, b.rows); ++r) {
     auto x = a.indices.begin() + a.indptr[r], xe = a.indices.begin() + a.indptr[r + 1];
     auto y = b.indices.begin() + b.indptr[r], ye = b.indices.begin() + b.indptr[r + 1];
     while (x != xe || y != ye) {
@@ -50,9 +50,9 @@ void report(const char* what, const densebake::RunStats& s, const std::vector<do
 }
 
 /// Runs the problem `runs` times on `options`' device and reports; returns the last V.
-densebake::Csr timed(const char* what, const densebake::Problem& p, const densebake::RunOptions& options,
+CsrPattern timed(const char* what, const densebake::Problem& p, const densebake::RunOptions& options,
                      int runs, std::vector<double>* wall_out = nullptr) {
-  densebake::Csr v;
+  CsrPattern v;
   densebake::RunStats s;
   std::vector<double> wall, kernel;
   for (int k = 0; k < runs; ++k) {
@@ -87,14 +87,14 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    densebake::Csr expected;
+    CsrPattern expected;
     const densebake::Problem p = densebake::readProblem(argv[1], &expected);
     std::cout << "problem " << argv[1] << ": grid " << p.grid.size[0] << " x " << p.grid.size[1] << " x "
               << p.grid.size[2] << " at " << p.grid.resolution_m << " m, " << p.cameras.size() << " positions x "
               << p.orientations() << " orientations, " << p.targets.size() << " cells; expected V "
               << expected.nnz() << " pairs\n";
     if (cpu_only) {
-      const densebake::Csr on_cpu = timed("cpu", p, densebake::RunOptions{}, runs);
+      const CsrPattern on_cpu = timed("cpu", p, densebake::RunOptions{}, runs);
       const bool same = on_cpu == expected;
       std::cout << (same ? "MATCH" : "MISMATCH") << ": the CPU's V has " << on_cpu.nnz() << " pairs, the shipped "
                 << expected.nnz() << "; " << mismatches(on_cpu, expected) << " pairs in only one of them\n";
@@ -109,9 +109,9 @@ int main(int argc, char** argv) {
     gpu.device = densebake::Device::kCuda;
     gpu.memory_budget_bytes = static_cast<size_t>(memory_mb * 1048576.0);
     std::vector<double> wall, cw;
-    const densebake::Csr got = timed("cuda", p, gpu, runs, &wall);
+    const CsrPattern got = timed("cuda", p, gpu, runs, &wall);
     if (cpu) {
-      const densebake::Csr on_cpu = timed("cpu ", p, densebake::RunOptions{}, runs, &cw);
+      const CsrPattern on_cpu = timed("cpu ", p, densebake::RunOptions{}, runs, &cw);
       std::cout << "cuda / cpu speed-up (wall): " << std::setprecision(1) << median(cw) / median(wall) << "x\n";
       if (!(on_cpu == expected)) std::cout << "note: this machine's CPU result differs from the shipped one in "
                                           << mismatches(on_cpu, expected) << " pairs\n";

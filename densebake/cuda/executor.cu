@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "../executor.h"
-#include "vantage/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::densebake {
 
@@ -41,6 +41,50 @@ class DeviceBuffer {
  private:
   T* ptr_ = nullptr;
   size_t count_ = 0;
+};
+
+/// A CUDA event, destroyed on every exit path.
+class Event {
+ public:
+  Event() { check(cudaEventCreate(&e_), "cudaEventCreate"); }
+  Event(const Event&) = delete;
+  Event& operator=(const Event&) = delete;
+  ~Event() { cudaEventDestroy(e_); }
+  void record() { check(cudaEventRecord(e_), "cudaEventRecord"); }
+  /// Milliseconds from `start` to this event, after waiting for it (`what` names the wait).
+  float since(const Event& start, const char* what) {
+    check(cudaEventSynchronize(e_), what);
+    float ms = 0;
+    check(cudaEventElapsedTime(&ms, start.e_, e_), "cudaEventElapsedTime");
+    return ms;
+  }
+
+ private:
+  cudaEvent_t e_{};
+};
+
+/// A tile's inputs in device memory and the passes' view over them.
+struct DeviceTile {
+  DeviceBuffer<uint64_t> occupied, unknown;
+  DeviceBuffer<kernels::CameraAxes> axes;
+  DeviceBuffer<std::array<float, 3>> cameras, targets;
+  DeviceBuffer<int32_t> item_position;
+  DeviceBuffer<int64_t> item_first, item_offset;
+  TileView view;
+
+  DeviceTile(const Problem& tile, const WorkList& work)
+      : occupied(tile.occupied), unknown(tile.unknown), axes(tile.axes), cameras(tile.cameras),
+        targets(tile.targets), item_position(work.position), item_first(work.first_target),
+        item_offset(work.offset), view(detail::hostView(tile, work)) {
+    view.grid.occupied = occupied.get();
+    view.grid.unknown = unknown.get();
+    view.test.axes = axes.get();
+    view.cameras = reinterpret_cast<const float*>(cameras.get());
+    view.targets = reinterpret_cast<const float*>(targets.get());
+    view.item_position = item_position.get();
+    view.item_first_target = item_first.get();
+    view.item_offset = item_offset.get();
+  }
 };
 
 constexpr int kBlock = 256;
@@ -80,7 +124,7 @@ bool cudaAvailable(std::string* why) {
   if (why)
     *why = std::string("no CUDA device here (cudaGetDeviceCount: ") +
            (e == cudaSuccess ? "0 devices" : cudaGetErrorString(e)) +
-           "); use --backend embree (fastest on the CPU) or cpu-dda (the same kernels on the CPU)";
+           "); set backend to embree (fastest on the CPU) or cpu-dda (the same kernels on the CPU)";
   return false;
 }
 
@@ -88,7 +132,7 @@ namespace detail {
 
 size_t cudaFreeBytes(std::string* device_name) {
   std::string why;
-  if (!cudaAvailable(&why)) throw Error(why);
+  if (!cudaAvailable(&why)) throw Error(why, {"backend"});
   int device = 0;
   check(cudaGetDevice(&device), "cudaGetDevice");
   cudaDeviceProp prop{};
@@ -99,56 +143,39 @@ size_t cudaFreeBytes(std::string* device_name) {
   return free;
 }
 
-Csr runTileCuda(const Problem& tile, const WorkList& work, size_t budget, RunStats* stats) {
+CsrPattern runTileCuda(const Problem& tile, const WorkList& work, size_t budget, RunStats* stats) {
   const int O = tile.orientations();
   const int64_t rows = static_cast<int64_t>(tile.cameras.size()) * O;
   return withMask(O, [&](auto zero) {
     using Mask = decltype(zero);
-    // Inputs: the same vectors as on the CPU, then the view over their device copies.
-    DeviceBuffer<uint64_t> occupied(tile.occupied), unknown(tile.unknown);
-    DeviceBuffer<kernels::CameraAxes> axes(tile.axes);
-    DeviceBuffer<std::array<float, 3>> cameras(tile.cameras), targets(tile.targets);
-    DeviceBuffer<int32_t> item_position(work.position);
-    DeviceBuffer<int64_t> item_first(work.first_target), item_offset(work.offset);
-    TileView v = hostView(tile, work);
-    v.grid.occupied = occupied.get();
-    v.grid.unknown = unknown.get();
-    v.test.axes = axes.get();
-    v.cameras = reinterpret_cast<const float*>(cameras.get());
-    v.targets = reinterpret_cast<const float*>(targets.get());
-    v.item_position = item_position.get();
-    v.item_first_target = item_first.get();
-    v.item_offset = item_offset.get();
-
+    const DeviceTile dev(tile, work);  // the same vectors as on the CPU, in device memory
+    const TileView& v = dev.view;
     DeviceBuffer<Mask> masks(static_cast<size_t>(v.threads));
-    DeviceBuffer<unsigned long long> counts(static_cast<size_t>(rows)), indptr(static_cast<size_t>(rows) + 1),
-        cursor(static_cast<size_t>(rows)), rays(1);
+    DeviceBuffer<unsigned long long> counts(static_cast<size_t>(rows)),
+        indptr(static_cast<size_t>(rows) + 1), cursor(static_cast<size_t>(rows)), rays(1);
     check(cudaMemset(counts.get(), 0, rows * sizeof(unsigned long long)), "cudaMemset");
     check(cudaMemset(indptr.get(), 0, sizeof(unsigned long long)), "cudaMemset");
     check(cudaMemset(rays.get(), 0, sizeof(unsigned long long)), "cudaMemset");
 
-    cudaEvent_t start, stop;
-    check(cudaEventCreate(&start), "cudaEventCreate");
-    check(cudaEventCreate(&stop), "cudaEventCreate");
-    check(cudaEventRecord(start), "cudaEventRecord");
-    float count_ms = 0, fill_ms = 0;
+    // Count pass, then indptr[1..rows] = inclusive scan of the counts.
+    Event start, stop;
+    start.record();
     if (v.threads > 0) {
       countKernel<Mask><<<blocksFor(v.threads), kBlock>>>(v, masks.get(), counts.get(), rays.get());
       check(cudaGetLastError(), "count pass launch");
     }
-    // indptr[1..rows] = inclusive scan of the counts; the cursor starts at indptr[0..rows).
     size_t scan_bytes = 0;
     check(cub::DeviceScan::InclusiveSum(nullptr, scan_bytes, counts.get(), indptr.get() + 1, rows), "scan size");
     {
       DeviceBuffer<unsigned char> scan_tmp(scan_bytes);
       check(cub::DeviceScan::InclusiveSum(scan_tmp.get(), scan_bytes, counts.get(), indptr.get() + 1, rows), "scan");
     }
-    check(cudaEventRecord(stop), "cudaEventRecord");
-    check(cudaEventSynchronize(stop), "count pass");
-    check(cudaEventElapsedTime(&count_ms, start, stop), "cudaEventElapsedTime");
+    stop.record();
+    const float count_ms = stop.since(start, "count pass");
     unsigned long long nnz = 0, cast = 0;
     check(cudaMemcpy(&nnz, indptr.get() + rows, sizeof nnz, cudaMemcpyDeviceToHost), "download nnz");
     check(cudaMemcpy(&cast, rays.get(), sizeof cast, cudaMemcpyDeviceToHost), "download rays");
+
     // Column indices (two buffers for the sort) and the sort's scratch must fit the budget.
     size_t sort_bytes = 0;
     cub::DoubleBuffer<int32_t> probe(nullptr, nullptr);
@@ -158,33 +185,32 @@ Csr runTileCuda(const Problem& tile, const WorkList& work, size_t budget, RunSta
     const size_t needed = bytesFor(static_cast<int64_t>(tile.occupied.size()), tile.cameras.size(),
                                    tile.targets.size(), tile.boxes.size(), O, v.items, v.threads) +
                           static_cast<size_t>(nnz) * 8 + sort_bytes + scan_bytes;
-    if (nnz > static_cast<unsigned long long>(INT_MAX) || rows > INT_MAX || (budget && needed > budget)) {
-      cudaEventDestroy(start);
-      cudaEventDestroy(stop);
+    if (nnz > static_cast<unsigned long long>(INT_MAX) || rows > INT_MAX || (budget && needed > budget))
       throw TileTooLarge{needed};
-    }
+
+    // Fill pass at the rows' cursors, then sort each row.
     DeviceBuffer<int32_t> keys_a(static_cast<size_t>(nnz)), keys_b(static_cast<size_t>(nnz));
     check(cudaMemcpy(cursor.get(), indptr.get(), rows * sizeof(unsigned long long), cudaMemcpyDeviceToDevice),
           "cursor copy");
-    check(cudaEventRecord(start), "cudaEventRecord");
+    start.record();
     if (v.threads > 0) {
       fillKernel<Mask><<<blocksFor(v.threads), kBlock>>>(v, masks.get(), cursor.get(), keys_a.get());
       check(cudaGetLastError(), "fill pass launch");
     }
     cub::DoubleBuffer<int32_t> keys(keys_a.get(), keys_b.get());
+    float fill_ms = 0;
     {
       DeviceBuffer<unsigned char> sort_tmp(sort_bytes);
       check(cub::DeviceSegmentedSort::SortKeys(sort_tmp.get(), sort_bytes, keys, static_cast<int>(nnz),
                                                static_cast<int>(rows), indptr.get(), indptr.get() + 1),
             "segmented sort");
-      check(cudaEventRecord(stop), "cudaEventRecord");
-      check(cudaEventSynchronize(stop), "fill pass and sort");
+      stop.record();
+      fill_ms = stop.since(start, "fill pass and sort");
     }
-    check(cudaEventElapsedTime(&fill_ms, start, stop), "cudaEventElapsedTime");
-    cudaEventDestroy(start);
-    cudaEventDestroy(stop);
 
-    Csr out;
+    CsrPattern out;
+    out.rows = rows;
+    out.cols = static_cast<int64_t>(tile.targets.size());
     out.indptr.resize(static_cast<size_t>(rows) + 1);
     static_assert(sizeof(int64_t) == sizeof(unsigned long long));
     check(cudaMemcpy(out.indptr.data(), indptr.get(), (rows + 1) * sizeof(int64_t), cudaMemcpyDeviceToHost),

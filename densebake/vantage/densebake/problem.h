@@ -3,8 +3,8 @@
 /// The dense visibility bake shared by the cpu-dda and cuda backends: a self-contained problem
 /// (a brick-packed occupancy grid, the camera, the viewpoint positions and the container cells)
 /// and the pipeline that turns it into V in CSR form, tile by tile, on the CPU or on a GPU.
-/// Plain C++ over the kernels/ headers; no other dependency, so that the standalone GPU check
-/// (bench/gpu_check) builds with CMake and nvcc alone.
+/// Plain C++ over the kernels/ headers and core's error and CSR types; nothing else, so that the
+/// standalone GPU check (bench/gpu_check) builds with CMake and nvcc alone.
 ///
 /// Pipeline per tile (a rectangle of positions and the part of the grid within the camera's
 /// reach of it): work items (position, container box within reach) → one thread per
@@ -21,15 +21,13 @@
 
 #include "vantage/kernels/camera.h"
 #include "vantage/kernels/grid_view.h"
+#include "vantage/core/sparse.h"
 #include "vantage/kernels/occupancy_view.h"
+#include "vantage/kernels/visibility.h"
 
 namespace vantage::densebake {
 
-/// Container cells [first, first + count) and their xy bounding box (for the reach test).
-struct TargetBox {
-  int64_t first = 0, count = 0;
-  float min_x = 0, min_y = 0, max_x = 0, max_y = 0;
-};
+using kernels::TargetBox;
 
 struct Problem {
   kernels::GridGeometry grid;        ///< size: whole bricks (kernels::kBrickVoxels)
@@ -54,14 +52,6 @@ struct Problem {
   std::string check() const;
 };
 
-/// V (rows = positions × orientations, position-major), sorted column indices per row.
-struct Csr {
-  std::vector<int64_t> indptr;
-  std::vector<int32_t> indices;
-  int64_t rows() const { return static_cast<int64_t>(indptr.size()) - 1; }
-  int64_t nnz() const { return indptr.empty() ? 0 : indptr.back(); }
-  bool operator==(const Csr& o) const { return indptr == o.indptr && indices == o.indices; }
-};
 
 /// A block of positions and the brick range [lo, hi) of the grid their cameras can see.
 struct Tile {
@@ -118,7 +108,8 @@ WorkList makeWorkList(const Problem& p);
 
 /// Runs the pipeline on the whole problem. @throws vantage::Error on inconsistent input, an
 /// unavailable device, or a tile that cannot fit the memory budget.
-Csr computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats = nullptr);
+/// @return V (rows = positions × orientations, position-major; cols = targets), rows sorted.
+CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats = nullptr);
 
 /// Whether the CUDA backend can run here. @param[out] why when not: what to do instead.
 bool cudaAvailable(std::string* why);

@@ -18,10 +18,13 @@ namespace vantage::densebake {
 
 /// Writes the folder atomically (a temporary folder, then a rename); replaces an existing one
 /// only when `overwrite`. `provenance` lines (command, input hashes) go into problem.txt.
-void writeProblem(const std::filesystem::path& dir, const Problem& p, const Csr& expected,
+void writeProblem(const std::filesystem::path& dir, const Problem& p, const CsrPattern& expected,
                   const std::string& provenance, bool overwrite);
 
+/// Whether `dir` holds an export written by writeProblem (so it may be replaced).
+bool isProblemFolder(const std::filesystem::path& dir);
+
 /// @throws vantage::Error naming the file when something is missing or inconsistent.
-Problem readProblem(const std::filesystem::path& dir, Csr* expected);
+Problem readProblem(const std::filesystem::path& dir, CsrPattern* expected);
 
 }  // namespace vantage::densebake

@@ -2,7 +2,7 @@
 /// @file camera.h
 /// The depth camera: a pinhole model (Kinect v1 defaults) mounted on the robot at a height and a
 /// downward pitch, and the test "does this camera, at this pose, see this point". Plain numbers,
-/// no allocation: the same code runs in the CPU backends and (later) on the GPU.
+/// no allocation: the same code runs in the CPU backends and on the GPU.
 ///
 /// Frames: the world W is Z up. The camera C is the optical frame: x right, y down, z forward.
 /// A viewpoint (x, y, yaw) puts the camera centre at (x, y, mount_height); its forward axis has

@@ -120,23 +120,54 @@ struct PairTest {
   double reach_m = 0.0;           ///< maxSeeingDistance(camera): farther cells are never seen
 };
 
-/// Per-yaw visibility of one (camera position, container cell) pair: bit o set when orientation
-/// o sees the cell at `target` (its top-face centre) from the camera centre `c`, i.e. the cell is
-/// in o's frustum and depth range, above the incidence limit, and the segment to it is clear.
-/// One occlusion walk serves every orientation. `*cast` tells whether the walk was needed.
-VANTAGE_HOST_DEVICE inline uint64_t pairVisibility(const PairTest& t, const OccupancyGridView& grid,
-                                                   const double c[3], const double target[3],
-                                                   bool* cast) {
-  *cast = false;
+/// The frustum half of the pair test: bit o set when orientation o's frustum holds the target at
+/// `target` (its top-face centre) seen from the camera centre `c`, within the depth range and
+/// above the incidence limit. `ray` receives the offset from `c` to the target and its length;
+/// the occlusion segment runs from `c` towards the target and stops target_epsilon_m short of
+/// it. Every backend runs this test; they differ only in how they test that segment.
+struct PairRay {
+  double v[3];        ///< target − camera centre (m)
+  double distance_m;  ///< |v|
+};
+VANTAGE_HOST_DEVICE inline uint64_t pairFrustum(const PairTest& t, const double c[3],
+                                                const double target[3], PairRay* ray) {
   const double v[3] = {target[0] - c[0], target[1] - c[1], target[2] - c[2]};
   const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
   if (d2 > t.reach_m * t.reach_m || d2 < t.camera.min_range_m * t.camera.min_range_m) return 0;
   const uint64_t mask = frustumMask(t.camera, t.axes, t.orientations, v, t.sin_incidence);
   if (!mask) return 0;
-  *cast = true;
-  const double d = sqrt(d2), f = (d - t.target_epsilon_m) / d;
-  const double end[3] = {c[0] + f * v[0], c[1] + f * v[1], c[2] + f * v[2]};
+  for (int a = 0; a < 3; ++a) ray->v[a] = v[a];
+  ray->distance_m = sqrt(d2);
+  return mask;
+}
+
+/// Per-yaw visibility of one (camera position, container cell) pair: pairFrustum, then the
+/// segment to the cell walked through the bit grid. One occlusion walk serves every
+/// orientation. `*cast` tells whether the walk was needed.
+VANTAGE_HOST_DEVICE inline uint64_t pairVisibility(const PairTest& t, const OccupancyGridView& grid,
+                                                   const double c[3], const double target[3],
+                                                   bool* cast) {
+  PairRay ray;
+  const uint64_t mask = pairFrustum(t, c, target, &ray);
+  *cast = mask != 0;
+  if (!mask) return 0;
+  const double d = ray.distance_m, f = (d - t.target_epsilon_m) / d;
+  const double end[3] = {c[0] + f * ray.v[0], c[1] + f * ray.v[1], c[2] + f * ray.v[2]};
   return segmentClear(grid, c, end) ? mask : 0;
+}
+
+/// Container cells [first, first + count) and their xy bounding box (for the reach test).
+struct TargetBox {
+  int64_t first = 0, count = 0;
+  float min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+};
+
+/// Squared xy distance from (x, y) to the box (0 inside): a box farther than PairTest::reach_m
+/// holds no cell the camera can see.
+VANTAGE_HOST_DEVICE inline double boxDistance2(const TargetBox& b, double x, double y) {
+  const double dx = fmax(fmax(double(b.min_x) - x, 0.0), x - double(b.max_x));
+  const double dy = fmax(fmax(double(b.min_y) - y, 0.0), y - double(b.max_y));
+  return dx * dx + dy * dy;
 }
 
 /// What one pixel ray hits: the first blocking voxel, the ray parameter (metres) where it enters

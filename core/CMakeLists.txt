@@ -1,0 +1,34 @@
+# vantage::core — what every stage shares: errors, .npy and map_server PGM/YAML I/O, PNG images,
+# hashes, atomic writes, the one sparse CSR type (SuiteSparse), 2D grids, poses and boxes, and the
+# bake bundle's format. No Embree, OctoMap, PCL or CUDA; nothing of the project below it.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+# SuiteSparse 5 (Debian 12) ships no CMake config: find CHOLMOD directly.
+find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+
+add_library(vantage_core STATIC
+  atomic_write.cpp
+  bundle_format.cpp
+  geometry.cpp
+  grid2d.cpp
+  hash.cpp
+  image.cpp
+  map_server.cpp
+  npy.cpp
+  sparse.cpp
+)
+add_library(vantage::core ALIAS vantage_core)
+set_target_properties(vantage_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+target_include_directories(vantage_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(vantage_core PUBLIC cxx_std_20)
+target_link_libraries(vantage_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ${CHOLMOD_LIBRARY}
+          ${SUITESPARSE_CONFIG_LIBRARY} $<BUILD_INTERFACE:vantage_warnings>)
+vantage_install_headers(vantage)

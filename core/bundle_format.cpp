@@ -1,0 +1,255 @@
+#include "vantage/core/bundle_format.h"
+
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+
+namespace vantage::bundle {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace files {
+std::string heatmap(int orientation, int yaw_deg, bool tilted, int tilt_deg) {
+  std::ostringstream name;
+  name << "heatmap_o" << std::setw(2) << std::setfill('0') << orientation << "_yaw" << std::setw(3)
+       << yaw_deg;
+  if (tilted) name << "_tilt" << tilt_deg;
+  name << ".png";
+  return name.str();
+}
+}  // namespace files
+
+namespace {
+
+constexpr const char* kFix = "; re-run vantage bake to make it";
+
+json gridJson(const GridRecord& g, const char* cell_key) {
+  return {{"width", g.width},
+          {"height", g.height},
+          {cell_key, g.cell_m},
+          {"origin_m", {g.origin_x_m, g.origin_y_m}}};
+}
+
+/// Typed, validated access to the manifest's fields: a missing field or a wrong type names the
+/// field's path and the folder, never nlohmann's own text.
+class Reader {
+ public:
+  Reader(const json& root, const fs::path& dir) : root_(root), dir_(dir) {}
+
+  const json& at(const std::string& path, json::value_t type) const {
+    const json* node = &root_;
+    std::string::size_type begin = 0;
+    while (begin <= path.size()) {
+      const auto end = std::min(path.find('.', begin), path.size());
+      const std::string key = path.substr(begin, end - begin);
+      if (!node->is_object() || !node->contains(key)) fail(path, "is missing");
+      node = &(*node)[key];
+      begin = end + 1;
+    }
+    const bool number = type == json::value_t::number_float;
+    if (number ? !node->is_number() : node->type() != type) fail(path, "has the wrong type");
+    return *node;
+  }
+  double number(const std::string& path) const {
+    return at(path, json::value_t::number_float).get<double>();
+  }
+  int64_t integer(const std::string& path) const {
+    const json& n = at(path, json::value_t::number_float);
+    if (!n.is_number_integer()) fail(path, "is not a whole number");
+    return n.get<int64_t>();
+  }
+  std::string text(const std::string& path) const {
+    return at(path, json::value_t::string).get<std::string>();
+  }
+  template <size_t N>
+  std::array<double, N> numbers(const std::string& path) const {
+    const json& a = at(path, json::value_t::array);
+    if (a.size() != N) fail(path, "must hold " + std::to_string(N) + " numbers");
+    std::array<double, N> out{};
+    for (size_t i = 0; i < N; ++i) {
+      if (!a[i].is_number()) fail(path, "must hold numbers");
+      out[i] = a[i].get<double>();
+    }
+    return out;
+  }
+  GridRecord grid(const std::string& path, const char* cell_key) const {
+    GridRecord g;
+    g.width = static_cast<int32_t>(integer(path + ".width"));
+    g.height = static_cast<int32_t>(integer(path + ".height"));
+    g.cell_m = number(path + "." + cell_key);
+    const auto o = numbers<2>(path + ".origin_m");
+    g.origin_x_m = o[0];
+    g.origin_y_m = o[1];
+    if (g.width < 0 || g.height < 0 || !(g.cell_m > 0)) fail(path, "is not a valid grid");
+    return g;
+  }
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw Error(dir_.string() + ": manifest.json: '" + path + "' " + what + kFix);
+  }
+
+ private:
+  const json& root_;
+  const fs::path& dir_;
+};
+
+}  // namespace
+
+Provenance provenanceFor(const fs::path& map, const fs::path& semantics,
+                         std::vector<std::string> command, std::string tool_version) {
+  Provenance p;
+  p.tool_version = std::move(tool_version);
+  p.command = std::move(command);
+  p.created_utc = utcNow();
+  p.map = {map.string(), sha256File(map)};
+  p.semantics = {semantics.string(), sha256File(semantics)};
+  return p;
+}
+
+std::string toJson(const Manifest& m) {
+  const auto& p = m.provenance;
+  const auto& s = m.sizes;
+  const auto& v = m.visibility;
+  json options = json::parse(m.options_json, nullptr, false);
+  if (!options.is_object()) throw Error("bundle manifest: the options record is not a JSON object");
+  const json j = {
+      {"format", kFormatName},
+      {"format_version", kFormatVersion},
+      {"vantage_version", p.tool_version},
+      {"created_utc", p.created_utc},
+      {"command", p.command},
+      {"map",
+       {{"path", p.map.path},
+        {"sha256", p.map.sha256},
+        {"tree_type", p.map_tree_type},
+        {"resolution_m", m.map_resolution_m},
+        {"grid", {{"origin_m", m.map_grid_origin_m}, {"size", m.map_grid_size}}}}},
+      {"semantics", {{"path", p.semantics.path}, {"sha256", p.semantics.sha256}}},
+      {"options", options},
+      {"units",
+       {{"lengths", "m"},
+        {"angles", "rad in .npy files, deg in options named _deg"},
+        {"strength", "fraction of the total container area"}}},
+      {"sizes",
+       {{"positions", s.positions},
+        {"orientations", s.orientations},
+        {"viewpoints", s.viewpoints},
+        {"targets", s.targets},
+        {"containers", s.containers},
+        {"visibility_nnz", s.visibility_nnz},
+        {"total_area_m2", s.total_area_m2},
+        {"viewpoint_grid", gridJson(s.viewpoint_grid, "stride_m")},
+        {"potential_map", gridJson(s.potential_map, "resolution_m")}}},
+      {"timings_s", m.timings_s},
+      {"floor_height_m", m.floor_height_m},
+      {"visibility_stats",
+       {{"backend", v.backend},
+        {"device", v.device},
+        {"tiles", v.tiles},
+        {"rays", v.rays},
+        {"pairs_in_range", v.pairs_in_range},
+        {"seconds", v.seconds},
+        {"rays_per_s", v.seconds > 0 ? static_cast<double>(v.rays) / v.seconds : 0.0}}},
+      {"heatmaps", m.heatmaps},
+      {"files_sha256", m.files_sha256}};
+  return j.dump(2) + "\n";
+}
+
+Manifest readManifest(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error(dir.string() + ": bundle folder does not exist" + kFix);
+  std::ifstream in(dir / files::kManifest);
+  if (!in) throw Error(dir.string() + ": not a bake bundle (no manifest.json)" + kFix);
+  std::stringstream text;
+  text << in.rdbuf();
+  const json root = json::parse(text.str(), nullptr, false);
+  if (root.is_discarded() || !root.is_object() || !root.contains("format") ||
+      root["format"] != kFormatName)
+    throw Error(dir.string() + ": manifest.json is not a vantage bundle manifest" + kFix);
+  const Reader r(root, dir);
+  const int64_t version = r.integer("format_version");
+  if (version != kFormatVersion)
+    throw Error(dir.string() + ": bundle format version " + std::to_string(version) +
+                ", this vantage reads version " + std::to_string(kFormatVersion) +
+                "; re-run vantage bake with this version");
+  Manifest m;
+  auto& p = m.provenance;
+  p.tool_version = r.text("vantage_version");
+  p.created_utc = r.text("created_utc");
+  for (const auto& c : r.at("command", json::value_t::array))
+    p.command.push_back(c.is_string() ? c.get<std::string>() : c.dump());
+  p.map = {r.text("map.path"), r.text("map.sha256")};
+  p.map_tree_type = r.text("map.tree_type");
+  p.semantics = {r.text("semantics.path"), r.text("semantics.sha256")};
+  m.map_resolution_m = r.number("map.resolution_m");
+  m.map_grid_origin_m = r.numbers<3>("map.grid.origin_m");
+  const auto size = r.numbers<3>("map.grid.size");
+  for (int a = 0; a < 3; ++a) m.map_grid_size[a] = static_cast<int32_t>(size[a]);
+  if (!(m.map_resolution_m > 0)) r.fail("map.resolution_m", "must be > 0");
+  const json& options = r.at("options", json::value_t::object);
+  m.options_json = options.dump();
+  m.object = options.contains("object") && options["object"].is_string()
+                 ? options["object"].get<std::string>()
+                 : "";
+  auto& s = m.sizes;
+  s.positions = r.integer("sizes.positions");
+  s.orientations = r.integer("sizes.orientations");
+  s.viewpoints = r.integer("sizes.viewpoints");
+  s.targets = r.integer("sizes.targets");
+  s.containers = r.integer("sizes.containers");
+  s.visibility_nnz = r.integer("sizes.visibility_nnz");
+  s.total_area_m2 = r.number("sizes.total_area_m2");
+  s.viewpoint_grid = r.grid("sizes.viewpoint_grid", "stride_m");
+  s.potential_map = r.grid("sizes.potential_map", "resolution_m");
+  if (s.orientations < 1 || s.orientations > 64) r.fail("sizes.orientations", "must be 1 to 64");
+  if (s.positions < 0 || s.viewpoints != s.positions * s.orientations)
+    r.fail("sizes.viewpoints", "is not positions × orientations");
+  for (const auto& [phase, t] : r.at("timings_s", json::value_t::object).items())
+    m.timings_s[phase] = t.is_number() ? t.get<double>() : 0.0;
+  m.floor_height_m = r.number("floor_height_m");
+  auto& v = m.visibility;
+  v.backend = r.text("visibility_stats.backend");
+  v.device = r.text("visibility_stats.device");
+  v.tiles = static_cast<int32_t>(r.integer("visibility_stats.tiles"));
+  v.rays = r.integer("visibility_stats.rays");
+  v.pairs_in_range = r.integer("visibility_stats.pairs_in_range");
+  v.seconds = r.number("visibility_stats.seconds");
+  for (const auto& h : r.at("heatmaps", json::value_t::array)) {
+    if (!h.is_string()) r.fail("heatmaps", "must list file names");
+    m.heatmaps.push_back(h.get<std::string>());
+  }
+  for (const auto& [name, hash] : r.at("files_sha256", json::value_t::object).items()) {
+    if (!hash.is_string()) r.fail("files_sha256." + name, "is not a hash");
+    // A listed name must be a plain file name inside the folder.
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+      r.fail("files_sha256", "names a file outside the bundle ('" + name + "')");
+    m.files_sha256[name] = hash.get<std::string>();
+  }
+  return m;
+}
+
+std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
+  std::vector<std::string> problems;
+  std::error_code ec;
+  for (const auto& [name, hash] : m.files_sha256) {
+    if (!fs::is_regular_file(dir / name, ec))
+      problems.push_back(name + " is missing");
+    else if (sha256File(dir / name) != hash)
+      problems.push_back(name + " was modified");
+  }
+  return problems;
+}
+
+bool isBundle(const fs::path& dir) {
+  std::ifstream in(dir / files::kManifest);
+  if (!in) return false;
+  const json root = json::parse(in, nullptr, false);
+  return !root.is_discarded() && root.is_object() && root.contains("format") &&
+         root["format"] == kFormatName;
+}
+
+}  // namespace vantage::bundle

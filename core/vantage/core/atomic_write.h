@@ -1,0 +1,62 @@
+#pragma once
+/// @file atomic_write.h
+/// Outputs appear whole or not at all, and nothing of the user's is lost: every output is written
+/// to a temporary path beside its target (same folder, so rename() stays atomic), then renamed
+/// into place. A failed write leaves nothing behind; an existing target is replaced only when
+/// `overwrite` is set, and an existing folder only when it is recognisably ours.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace vantage {
+
+/// Writes into a temporary path: a file for file outputs, an existing empty folder for folders.
+using WriteFn = std::function<void(const std::filesystem::path& tmp)>;
+/// Whether an existing folder is one of ours (e.g. a bake bundle) and so may be replaced.
+using IsOursFn = std::function<bool(const std::filesystem::path& existing)>;
+
+/// Checks, before any long work, that `target` could be written: its folder exists and is
+/// writable, and it does not exist unless `overwrite`. With `is_ours` (a folder output), an
+/// existing target must also be a folder that is_ours accepts.
+/// @throws Error naming the target and the fix; a fix that needs `overwrite` lists it in options().
+void checkOutput(const std::filesystem::path& target, bool overwrite, const IsOursFn& is_ours = {});
+
+/// A set of outputs that appear together (a map and its provenance record; a bundle folder).
+/// Each is staged to a temporary beside its target; commit() renames them all into place.
+/// Destroyed without commit(), it removes what it staged.
+class AtomicOutputs {
+ public:
+  explicit AtomicOutputs(bool overwrite) : overwrite_(overwrite) {}
+  AtomicOutputs(const AtomicOutputs&) = delete;
+  AtomicOutputs& operator=(const AtomicOutputs&) = delete;
+  ~AtomicOutputs();
+
+  /// Stages a file output: write(tmp) creates the file tmp.
+  /// @throws Error when checkOutput fails, or whatever write throws (the temporary is removed).
+  void file(const std::filesystem::path& target, const WriteFn& write);
+  /// Stages a folder output: write(tmp) fills the new, empty folder tmp. An existing `target`
+  /// is replaced only when overwrite is set and is_ours(target) says it is ours.
+  void folder(const std::filesystem::path& target, const WriteFn& write, const IsOursFn& is_ours);
+  /// Renames every staged output into place (a replaced folder is moved aside first and removed
+  /// after). @throws Error when a rename fails.
+  void commit();
+
+ private:
+  struct Staged {
+    std::filesystem::path target, tmp;
+    bool folder;
+  };
+  void stage(const std::filesystem::path& target, bool folder, const WriteFn& write);
+  bool overwrite_;
+  std::vector<Staged> staged_;
+};
+
+/// One file output: AtomicOutputs with a single file.
+void writeAtomically(const std::filesystem::path& target, const WriteFn& write, bool overwrite);
+
+/// A temporary path beside `target` (same folder), unique within this process.
+std::filesystem::path temporarySibling(const std::filesystem::path& target);
+
+}  // namespace vantage

@@ -1,0 +1,81 @@
+// The bake driver: the stages in order, timed; and the strength tensors (paper Fig. 4).
+#include "vantage/precompute/bake.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& options,
+                const ProgressFn& progress) {
+  BakeOptions opt = options;
+  if (std::isnan(opt.floor_height_m)) opt.floor_height_m = detectFloorHeight(map);
+  std::string why;
+  if (!opt.isValid(&why)) throw Error("invalid bake options: " + why);
+  if (opt.expected_resolution_m > 0 &&
+      std::abs(opt.expected_resolution_m - map.grid().resolution_m) > 1e-9)
+    throw Error("the map's resolution is " + std::to_string(map.grid().resolution_m) +
+                " m but the config expects " + std::to_string(opt.expected_resolution_m) +
+                " m; re-map at that resolution or change expected_resolution_m",
+                {"expected_resolution_m"});
+  auto report = [&](std::string_view phase, double f) {
+    if (progress) progress(phase, f);
+  };
+  BakeResult r;
+  r.map_grid = map.grid();
+  r.floor_height_m = opt.floor_height_m;
+  auto t0 = std::chrono::steady_clock::now();
+  auto lap = [&](const char* phase) {
+    const auto now = std::chrono::steady_clock::now();
+    r.seconds[phase] = std::chrono::duration<double>(now - t0).count();
+    t0 = now;
+  };
+  report("containers", 0);
+  r.containers = extractContainers(map, sem, opt);
+  lap("containers");
+  report("potential map", 0);
+  r.potential = buildPotentialMap(map, r.containers, opt);
+  lap("potential_map");
+  r.viewpoints = makeViewpoints(r.potential, opt);
+  lap("viewpoints");
+  VisibilityRequest request;
+  request.progress = progress;
+  r.visibility =
+      computeVisibility(map, r.containers.targets, r.viewpoints, opt, &r.visibility_stats, request);
+  lap("visibility");
+  r.visibility_t = transposePattern(r.visibility);
+  lap("transpose");
+  const double cell = map.grid().resolution_m * map.grid().resolution_m;
+  r.strengths = computeStrengths(r.visibility, r.viewpoints, cell, r.containers.total_area_m2);
+  lap("strengths");
+  return r;
+}
+
+Strengths computeStrengths(const CsrPattern& vis, const Viewpoints& vps, double cell_area_m2,
+                           double total_area_m2) {
+  Strengths s;
+  s.orientations = vps.orientations();
+  s.width = vps.grid_width;
+  s.height = vps.grid_height;
+  const size_t plane = static_cast<size_t>(s.width) * s.height;
+  s.s.assign(plane * s.orientations, std::numeric_limits<float>::quiet_NaN());
+  s.fused.assign(plane, std::numeric_limits<float>::quiet_NaN());
+  for (size_t p = 0; p < vps.positions.size(); ++p) {
+    const size_t cell = static_cast<size_t>(vps.cell[p]);
+    float best = 0;
+    for (int o = 0; o < s.orientations; ++o) {
+      const int64_t row = static_cast<int64_t>(p) * s.orientations + o;
+      const double seen = static_cast<double>(vis.indptr[row + 1] - vis.indptr[row]);
+      const float value = static_cast<float>(seen * cell_area_m2 / total_area_m2);
+      s.s[o * plane + cell] = value;
+      best = std::max(best, value);
+    }
+    s.fused[cell] = best;
+  }
+  return s;
+}
+
+}  // namespace vantage

@@ -1,0 +1,98 @@
+// The bake's options: validation, the backends' names, and the record a bundle keeps.
+#include "vantage/precompute/bake_options.h"
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+namespace {
+constexpr std::pair<Backend, const char*> kBackends[] = {{Backend::kEmbree, "embree"},
+                                                         {Backend::kEmbreePixel, "embree-pixel"},
+                                                         {Backend::kCpuDda, "cpu-dda"},
+                                                         {Backend::kCuda, "cuda"},
+                                                         {Backend::kReference, "reference"}};
+}  // namespace
+
+Backend parseBackend(const std::string& name) {
+  for (const auto& [b, n] : kBackends)
+    if (name == n) return b;
+  throw Error("unknown backend '" + name +
+              "' (use embree, embree-pixel, cpu-dda, cuda or reference)");
+}
+
+const char* backendName(Backend b) {
+  for (const auto& [k, n] : kBackends)
+    if (k == b) return n;
+  return "?";
+}
+
+bool BakeOptions::isValid(std::string* error) const {
+  std::ostringstream e;
+  const auto& c = camera;
+  if (!(c.width_px > 0 && c.height_px > 0))
+    e << "camera width_px and height_px must be > 0 (a zero field of view sees nothing)";
+  else if (!(c.fx_px > 0 && c.fy_px > 0 && std::isfinite(c.fx_px) && std::isfinite(c.fy_px)))
+    e << "camera fx_px and fy_px must be finite and > 0";
+  else if (!(c.min_range_m >= 0 && c.min_range_m < c.max_range_m))
+    e << "camera min_range_m (" << c.min_range_m << ") must be >= 0 and below max_range_m ("
+      << c.max_range_m << ")";
+  else if (!(yaws >= 1 && orientations() <= 64))
+    e << "yaws must be >= 1 (and yaws × tilts <= 64), got " << yaws;
+  else if (tilts_deg.empty())
+    e << "tilts_deg needs at least one value (0 for none)";
+  else if (!(viewpoint_stride_m > 0))
+    e << "viewpoint_stride_m must be > 0";
+  else if (!(robot_radius_m >= 0 && robot_radius_m < 2))
+    e << "robot_radius_m must be in [0, 2) m";
+  else if (!(camera_height_m > 0 && camera_height_m < 3))
+    e << "camera_height_m must be in (0, 3) m";
+  else if (!(std::abs(camera_pitch_down_deg) < 90))
+    e << "camera_pitch_down_deg must be in (-90, 90)";
+  else if (!(obstacle_min_height_m < obstacle_max_height_m))
+    e << "obstacle_min_height_m must be below obstacle_max_height_m";
+  else if (!(device_memory_mb >= 0))
+    e << "device_memory_mb must be >= 0 (0: automatic)";
+  else if (!(min_incidence_deg >= 0 && min_incidence_deg < 90))
+    e << "min_incidence_deg must be in [0, 90)";
+  else if (!(pixel_step >= 1))
+    e << "pixel_step must be >= 1";
+  if (error) *error = e.str();
+  return e.str().empty();
+}
+
+std::string optionsRecord(const BakeOptions& o) {
+  const auto& c = o.camera;
+  const nlohmann::json j = {
+      {"camera",
+       {{"width_px", c.width_px},
+        {"height_px", c.height_px},
+        {"fx_px", c.fx_px},
+        {"fy_px", c.fy_px},
+        {"cx_px", c.cx_px},
+        {"cy_px", c.cy_px},
+        {"min_range_m", c.min_range_m},
+        {"max_range_m", c.max_range_m}}},
+      {"camera_height_m", o.camera_height_m},
+      {"floor_height_m",
+       std::isnan(o.floor_height_m) ? nlohmann::json("auto") : nlohmann::json(o.floor_height_m)},
+      {"camera_pitch_down_deg", o.camera_pitch_down_deg},
+      {"tilts_deg", o.tilts_deg},
+      {"yaws", o.yaws},
+      {"viewpoint_stride_m", o.viewpoint_stride_m},
+      {"robot_radius_m", o.robot_radius_m},
+      {"obstacle_min_height_m", o.obstacle_min_height_m},
+      {"obstacle_max_height_m", o.obstacle_max_height_m},
+      {"unknown_occludes", o.unknown_occludes},
+      {"min_incidence_deg", o.min_incidence_deg},
+      {"backend", backendName(o.backend)},
+      {"pixel_step", o.pixel_step},
+      {"device_memory_mb", o.device_memory_mb},
+      {"object", o.object},
+      {"expected_resolution_m", o.expected_resolution_m}};
+  return j.dump();
+}
+
+}  // namespace vantage

@@ -1,0 +1,150 @@
+// The bundle writer: a bake's result as one folder, in the format vantage/core/bundle_format.h
+// owns, written atomically.
+#include "vantage/precompute/bundle_writer.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "heatmaps.h"
+#include "vantage/core/atomic_write.h"
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/image.h"
+#include "vantage/core/map_server.h"
+#include "vantage/core/npy.h"
+
+namespace vantage {
+
+namespace fs = std::filesystem;
+namespace files = bundle::files;
+
+namespace {
+
+/// The potential location map as a map_server pair (free 254, occupied 0, unknown 205,
+/// container 50: map_server reads containers as occupied, the robot cannot drive through a
+/// table) and the container labels as a 16-bit PNG (rows top down, like the PGM).
+void writePotentialMap(const fs::path& dir, const PotentialMap& p) {
+  std::vector<uint8_t> px(p.cells.size());
+  for (size_t c = 0; c < px.size(); ++c) {
+    static const uint8_t value[4] = {205, 254, 0, 50};
+    px[c] = value[static_cast<int>(p.cells[c])];
+  }
+  writeMapServerPair(dir / files::kPotentialYaml, files::kPotentialPgm, p.width, p.height, px,
+                     p.resolution_m, p.origin_x_m, p.origin_y_m);
+  std::vector<uint16_t> labels(p.labels.size());
+  for (int j = 0; j < p.height; ++j)
+    for (int i = 0; i < p.width; ++i)
+      labels[static_cast<size_t>(p.height - 1 - j) * p.width + i] =
+          static_cast<uint16_t>(p.labels[p.at(i, j)]);
+  writeGrayPng(dir / files::kLabels, p.width, p.height, labels, true);
+}
+
+void writeContainers(const fs::path& dir, const ContainerResult& r) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& c : r.containers)
+    list.push_back({{"id", c.id},
+                    {"name", c.name},
+                    {"class", c.cls},
+                    {"hand_given", c.hand_given},
+                    {"area_m2", c.area_m2},
+                    {"height_m", c.height_m},
+                    {"cells", c.target_count},
+                    {"first_target", c.first_target},
+                    {"outline_m", c.outline}});
+  std::ofstream f(dir / files::kContainers);
+  f << nlohmann::json{{"total_area_m2", r.total_area_m2}, {"containers", list}}.dump(2) << "\n";
+  if (!f) throw Error((dir / files::kContainers).string() + ": write failed (disk full?)");
+}
+
+/// Viewpoints (x, y, yaw, + tilt when tilts are used; position-major, orientation-minor), targets
+/// (x, y, z, container id), strengths, V and Vᵀ.
+void writeArrays(const fs::path& dir, const BakeResult& r, bool tilted) {
+  const auto& vps = r.viewpoints;
+  const int cols = tilted ? 4 : 3;
+  std::vector<float> vp;
+  vp.reserve(static_cast<size_t>(vps.count()) * cols);
+  for (const auto& pos : vps.positions)
+    for (int o = 0; o < vps.orientations(); ++o) {
+      vp.insert(vp.end(), {pos[0], pos[1], static_cast<float>(vps.yaw_rad[o])});
+      if (tilted) vp.push_back(static_cast<float>(vps.tilt_rad[o]));
+    }
+  writeNpy(dir / files::kViewpoints, {vps.count(), cols}, vp);
+  const auto& t = r.containers.targets;
+  std::vector<float> tg;
+  tg.reserve(t.points.size() * 4);
+  for (size_t n = 0; n < t.points.size(); ++n) {
+    tg.insert(tg.end(), t.points[n].begin(), t.points[n].end());
+    tg.push_back(static_cast<float>(t.container[n]));
+  }
+  writeNpy(dir / files::kTargets, {static_cast<int64_t>(t.points.size()), 4}, tg);
+  const auto& s = r.strengths;
+  writeNpy(dir / files::kStrength, {s.orientations, s.height, s.width}, s.s);
+  writeNpy(dir / files::kStrengthFused, {s.height, s.width}, s.fused);
+  const auto size = [](const auto& v) { return std::vector<int64_t>{static_cast<int64_t>(v.size())}; };
+  writeNpy(dir / files::kVIndptr, size(r.visibility.indptr), r.visibility.indptr);
+  writeNpy(dir / files::kVIndices, size(r.visibility.indices), r.visibility.indices);
+  writeNpy(dir / files::kVtIndptr, size(r.visibility_t.indptr), r.visibility_t.indptr);
+  writeNpy(dir / files::kVtIndices, size(r.visibility_t.indices), r.visibility_t.indices);
+}
+
+bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,
+                            const bundle::Provenance& provenance) {
+  bundle::Manifest m;
+  m.provenance = provenance;
+  const auto& g = r.map_grid;
+  m.map_resolution_m = g.resolution_m;
+  for (int a = 0; a < 3; ++a) {
+    m.map_grid_origin_m[a] = g.origin_m[a];
+    m.map_grid_size[a] = g.size[a];
+  }
+  m.options_json = optionsRecord(opt);
+  m.object = opt.object;
+  const auto& vps = r.viewpoints;
+  const auto& p = r.potential;
+  auto& s = m.sizes;
+  s.positions = static_cast<int64_t>(vps.positions.size());
+  s.orientations = vps.orientations();
+  s.viewpoints = vps.count();
+  s.targets = static_cast<int64_t>(r.containers.targets.points.size());
+  s.containers = static_cast<int64_t>(r.containers.containers.size());
+  s.visibility_nnz = r.visibility.nnz();
+  s.total_area_m2 = r.containers.total_area_m2;
+  s.viewpoint_grid = {vps.grid_width, vps.grid_height, vps.stride_m, vps.origin_x_m, vps.origin_y_m};
+  s.potential_map = {p.width, p.height, p.resolution_m, p.origin_x_m, p.origin_y_m};
+  m.timings_s = r.seconds;
+  m.floor_height_m = r.floor_height_m;
+  const auto& vs = r.visibility_stats;
+  m.visibility = {backendName(opt.backend), vs.device, vs.tiles, vs.rays, vs.pairs_tested,
+                  vs.seconds};
+  return m;
+}
+
+}  // namespace
+
+void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& opt,
+                 const bundle::Provenance& provenance, bool overwrite) {
+  if (provenance.map.sha256.empty())
+    throw Error(dir.string() +
+                ": the bundle's provenance must name the baked map and its SHA-256 (a bundle "
+                "without them is refused by its readers); fill it with bundle::provenanceFor");
+  bundle::Manifest m = manifestOf(r, opt, provenance);
+  AtomicOutputs out(overwrite);
+  out.folder(
+      dir,
+      [&](const fs::path& tmp) {
+        const bool tilted = opt.tilts_deg.size() > 1 || opt.tilts_deg[0] != 0.0;
+        writePotentialMap(tmp, r.potential);
+        writeContainers(tmp, r.containers);
+        writeArrays(tmp, r, tilted);
+        m.heatmaps = writeHeatmaps(tmp, r.potential, r.viewpoints, r.strengths, tilted);
+        for (const auto& e : fs::directory_iterator(tmp))
+          m.files_sha256[e.path().filename().string()] = sha256File(e.path());
+        std::ofstream f(tmp / files::kManifest);
+        f << bundle::toJson(m);
+        if (!f) throw Error(dir.string() + ": manifest could not be written (disk full?)");
+      },
+      [](const fs::path& existing) { return bundle::isBundle(existing); });
+  out.commit();
+}
+
+}  // namespace vantage

@@ -1,0 +1,175 @@
+#include "vantage/precompute/octomap_io.h"
+
+#include <octomap/AbstractOccupancyOcTree.h>
+#include <octomap/ColorOcTree.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "vantage/core/atomic_write.h"
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBinaryHeader = "# Octomap OcTree binary file";
+const std::string kFullHeader = "# Octomap OcTree file";
+
+struct Header {
+  std::string id;
+  size_t size = 0;
+  double res = 0;
+};
+
+// Reads the "id / size / res / data" header lines that both formats share.
+Header readHeader(std::istream& in, const std::string& where) {
+  Header h;
+  bool has_size = false, has_res = false;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string token;
+    ls >> token;
+    if (token == "id") {
+      ls >> h.id;
+    } else if (token == "size") {
+      has_size = static_cast<bool>(ls >> h.size);
+    } else if (token == "res") {
+      has_res = static_cast<bool>(ls >> h.res);
+    } else if (token == "data") {
+      if (h.id.empty() || !has_size || !has_res || !(h.res > 0))
+        throw Error(where + ": OctoMap header is incomplete (needs id, size, res > 0 before data)");
+      return h;
+    } else {
+      throw Error(where + ": unexpected line in the OctoMap header: '" + line.substr(0, 60) + "'");
+    }
+  }
+  throw Error(where + ": OctoMap header ends before 'data' (truncated or not an OctoMap file)");
+}
+
+std::unique_ptr<octomap::OcTree> readBinaryStream(std::istream& in, const std::string& where,
+                                                  std::string* tree_type) {
+  const Header h = readHeader(in, where);
+  if (tree_type) *tree_type = h.id;
+  auto tree = std::make_unique<octomap::OcTree>(h.res);
+  if (h.size > 0) tree->readBinaryData(in);
+  if (in.fail() || tree->size() != h.size)
+    throw Error(where + ": truncated or corrupt OctoMap data (header says " +
+                std::to_string(h.size) + " nodes, read " + std::to_string(tree->size()) +
+                "); re-export the map");
+  return tree;
+}
+
+// OctoMap's writeBinaryConst, without its " done." on stderr (library code here never prints).
+template <typename Tree>
+bool writeBinaryStream(const Tree& tree, std::ostream& out) {
+  out << kBinaryHeader << "\n# written by vantage\nid " << tree.getTreeType() << "\nsize "
+      << tree.size() << "\nres " << tree.getResolution() << "\ndata\n";
+  tree.writeBinaryData(out);
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* tree_type) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path.string() + ": map file does not exist");
+  if (!fs::is_regular_file(path, ec)) throw Error(path.string() + ": is not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string() + ": cannot be read");
+  std::string first;
+  std::getline(in, first);
+  if (!first.empty() && first.back() == '\r') first.pop_back();
+  if (first.rfind(kBinaryHeader, 0) == 0) return readBinaryStream(in, path.string(), tree_type);
+  if (first.rfind(kFullHeader, 0) == 0) {
+    const Header h = readHeader(in, path.string());
+    if (tree_type) *tree_type = h.id;
+    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::createTree(h.id, h.res));
+    auto* occ = dynamic_cast<octomap::AbstractOccupancyOcTree*>(abstract.get());
+    if (!occ)
+      throw Error(path.string() + ": OctoMap tree type '" + h.id +
+                  "' is not an occupancy tree this build knows (OcTree, ColorOcTree, ...)");
+    if (h.size > 0) abstract->readData(in);
+    if (in.fail() || abstract->size() != h.size)
+      throw Error(path.string() + ": truncated or corrupt OctoMap data (header says " +
+                  std::to_string(h.size) + " nodes, read " + std::to_string(abstract->size()) +
+                  "); re-export the map");
+    if (auto* plain = dynamic_cast<octomap::OcTree*>(abstract.get())) {
+      abstract.release();
+      return std::unique_ptr<octomap::OcTree>(plain);
+    }
+    // Other occupancy trees (ColorOcTree, ...) keep their structure through the binary format.
+    std::stringstream bin;
+    if (auto* color = dynamic_cast<octomap::ColorOcTree*>(abstract.get()))
+      writeBinaryStream(*color, bin);
+    else
+      occ->writeBinaryConst(bin);
+    std::string ignored;
+    std::getline(bin, ignored);
+    return readBinaryStream(bin, path.string(), nullptr);
+  }
+  throw Error(path.string() + ": not an OctoMap file (first line '" + first.substr(0, 40) +
+              "'; expected '" + kBinaryHeader + "' or '" + kFullHeader + "')");
+}
+
+MapStats computeMapStats(const octomap::OcTree& tree) {
+  MapStats s;
+  s.tree_type = tree.getTreeType();
+  s.resolution_m = tree.getResolution();
+  s.nodes = static_cast<int64_t>(tree.size());
+  s.memory_bytes = tree.memoryUsage();
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  const unsigned max_depth = tree.getTreeDepth();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const int64_t voxels = int64_t{1} << (3 * (max_depth - it.getDepth()));
+    if (tree.isNodeOccupied(*it)) {
+      ++s.occupied_leaves;
+      s.occupied_voxels += voxels;
+    } else {
+      ++s.free_leaves;
+      s.free_voxels += voxels;
+    }
+    const octomap::point3d c = it.getCoordinate();
+    const double half = it.getSize() / 2;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], static_cast<double>(c(a)) - half);
+      hi[a] = std::max(hi[a], static_cast<double>(c(a)) + half);
+    }
+  }
+  if (s.occupied_leaves + s.free_leaves > 0) {
+    double box_voxels = 1;
+    for (int a = 0; a < 3; ++a) {
+      s.min_m[a] = lo[a];
+      s.max_m[a] = hi[a];
+      box_voxels *= std::round((hi[a] - lo[a]) / s.resolution_m);
+    }
+    s.unknown_voxels = static_cast<int64_t>(box_voxels) - s.occupied_voxels - s.free_voxels;
+  }
+  return s;
+}
+
+void writeOctoMapFile(const octomap::OcTree& tree, const fs::path& path,
+                      const fs::path& format_path) {
+  const bool full = format_path.extension() == ".ot";
+  if (!full && format_path.extension() != ".bt")
+    throw Error(format_path.string() + ": map output must end in .bt (binary) or .ot (full)");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw Error(format_path.string() + ": cannot create " + path.string());
+  const bool ok = full ? tree.write(out) : writeBinaryStream(tree, out);
+  out.close();
+  if (!ok || !out) throw Error(format_path.string() + ": write failed (disk full?)");
+}
+
+void writeOctoMap(const octomap::OcTree& tree, const fs::path& path, bool overwrite) {
+  writeAtomically(
+      path, [&](const fs::path& tmp) { writeOctoMapFile(tree, tmp, path); }, overwrite);
+}
+
+}  // namespace vantage

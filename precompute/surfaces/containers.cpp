@@ -1,0 +1,318 @@
+// Container surfaces from a 3D map (paper §3): horizontal top faces in a class's height band with
+// free space above, grown under small standing objects, grouped, and filtered by area.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <queue>
+#include <set>
+#include <sstream>
+
+#include "vantage/core/error.h"
+#include "vantage/core/geometry.h"
+#include "vantage/precompute/containers.h"
+
+namespace vantage {
+
+namespace {
+
+struct Cell {
+  int32_t i, j, k;
+};
+
+/// Convex hull (Andrew's monotone chain) of points, counter-clockwise.
+std::vector<std::array<double, 2>> convexHull(std::vector<std::array<double, 2>> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const auto& o, const auto& a, const auto& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<std::array<double, 2>> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+std::string fmt(double v, int digits = 2) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool Semantics::isValid(std::string* error) const {
+  std::ostringstream e;
+  std::set<std::string> names;
+  for (const auto& c : classes) {
+    if (!names.insert(c.name).second) e << "container class '" << c.name << "' is defined twice; ";
+    if (!(c.min_height_m < c.max_height_m))
+      e << "class '" << c.name << "': height range must have min < max; ";
+    if (!(c.min_area_m2 >= 0 && c.min_area_m2 < c.max_area_m2))
+      e << "class '" << c.name << "': area range must have 0 <= min < max; ";
+  }
+  for (const auto& [object, list] : objects) {
+    if (list.empty()) e << "object '" << object << "' has no container classes; ";
+    for (const auto& c : list)
+      if (!names.count(c))
+        e << "object '" << object << "' names unknown container class '" << c << "'; ";
+  }
+  for (const auto& h : hand_containers) {
+    if (!names.count(h.cls)) e << "hand container '" << h.name << "' has unknown class '" << h.cls << "'; ";
+    if (h.polygon.size() < 3) e << "hand container '" << h.name << "' needs >= 3 polygon points; ";
+  }
+  if (classes.empty()) e << "no container classes defined; ";
+  if (!(clearance_m > 0)) e << "clearance_m must be > 0; ";
+  if (!(max_object_height_m >= 0 && max_object_height_m < clearance_m))
+    e << "max_object_height_m must be in [0, clearance_m); ";
+  std::string s = e.str();
+  if (s.size() >= 2) s.resize(s.size() - 2);
+  if (error) *error = s;
+  return s.empty();
+}
+
+ContainerResult extractContainers(const VoxelMap& map, const Semantics& sem,
+                                  const BakeOptions& opt) {
+  std::string why;
+  if (!sem.isValid(&why)) throw Error("invalid semantics: " + why);
+  const auto& g = map.grid();
+  const double r = g.resolution_m;
+  const int nx = g.size[0], ny = g.size[1], nz = g.size[2];
+  // Which classes count: those of the searched object, or all.
+  std::set<std::string> active;
+  if (!opt.object.empty()) {
+    auto it = sem.objects.find(opt.object);
+    if (it == sem.objects.end()) {
+      std::string list;
+      for (const auto& [o, _] : sem.objects) list += (list.empty() ? "" : ", ") + o;
+      throw Error("unknown object '" + opt.object + "' (semantics lists: " + list + ")");
+    }
+    active.insert(it->second.begin(), it->second.end());
+  } else {
+    for (const auto& c : sem.classes) active.insert(c.name);
+  }
+  double band_lo = 1e9, band_hi = -1e9;
+  for (const auto& c : sem.classes) {
+    band_lo = std::min(band_lo, c.min_height_m);
+    band_hi = std::max(band_hi, c.max_height_m);
+  }
+  const int clear = std::max(1, static_cast<int>(std::lround(sem.clearance_m / r)));
+  const int obj_max = static_cast<int>(std::floor(sem.max_object_height_m / r + 1e-9));
+  // Heights are measured from the floor; points stay in the map frame.
+  const double floor_m = opt.floor();
+  auto top_of = [&](int32_t k) { return g.origin_m[2] + (k + 1) * r - floor_m; };
+  auto idx = [&](int32_t i, int32_t j, int32_t k) { return g.index(i, j, k); };
+  auto occupied = [&](int32_t i, int32_t j, int32_t k) {
+    return k >= 0 && k < nz && map.occupied(idx(i, j, k));
+  };
+  auto isFree = [&](int32_t i, int32_t j, int32_t k) {
+    return k >= nz || (k >= 0 && map.free(idx(i, j, k)));
+  };
+  // A bare surface: free right above, nothing occupied within the clearance.
+  auto bare = [&](int32_t i, int32_t j, int32_t k) {
+    if (!occupied(i, j, k) || !isFree(i, j, k + 1)) return false;
+    for (int d = 2; d <= clear; ++d)
+      if (occupied(i, j, k + d)) return false;
+    return true;
+  };
+  // A surface under a small object: an occupied run of at most obj_max voxels, then free.
+  auto underObject = [&](int32_t i, int32_t j, int32_t k) {
+    if (!occupied(i, j, k) || !occupied(i, j, k + 1)) return false;
+    int d = 1;
+    while (d <= obj_max && occupied(i, j, k + d)) ++d;
+    if (d > obj_max || !isFree(i, j, k + d)) return false;
+    return true;
+  };
+
+  // 1. Bare top faces in any class band.
+  std::vector<int32_t> comp(static_cast<size_t>(g.voxelCount()), -1);
+  std::vector<Cell> candidates;
+  for (int32_t k = 0; k < nz; ++k) {
+    const double top = top_of(k);
+    if (top < band_lo - 1e-6 || top > band_hi + 1e-6) continue;
+    for (int32_t j = 0; j < ny; ++j)
+      for (int32_t i = 0; i < nx; ++i)
+        if (bare(i, j, k)) candidates.push_back({i, j, k});
+  }
+  // 2. Components: 8-connected in xy, tops within one voxel; grown under standing objects.
+  std::vector<std::vector<Cell>> groups;
+  for (const Cell& c0 : candidates) {
+    if (comp[idx(c0.i, c0.j, c0.k)] >= 0) continue;
+    const auto id = static_cast<int32_t>(groups.size());
+    groups.emplace_back();
+    std::queue<Cell> q;
+    q.push(c0);
+    comp[idx(c0.i, c0.j, c0.k)] = id;
+    while (!q.empty()) {
+      const Cell c = q.front();
+      q.pop();
+      groups[id].push_back(c);
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di)
+          for (int dk = -1; dk <= 1; ++dk) {
+            if (!di && !dj) continue;
+            const int32_t a = c.i + di, b = c.j + dj, z = c.k + dk;
+            if (a < 0 || b < 0 || a >= nx || b >= ny || z < 0 || z >= nz) continue;
+            if (comp[idx(a, b, z)] >= 0) continue;
+            // Growing under objects keeps the level of the surface it starts from.
+            if (bare(a, b, z) || (dk == 0 && underObject(a, b, z))) {
+              comp[idx(a, b, z)] = id;
+              q.push({a, b, z});
+            }
+          }
+    }
+  }
+  // Columns already claimed by a hand-given container.
+  auto inHand = [&](double x, double y) {
+    for (const auto& h : sem.hand_containers)
+      if (insidePolygon(h.polygon, x, y)) return true;
+    return false;
+  };
+
+  ContainerResult out;
+  auto addContainer = [&](Container c, const std::vector<std::array<double, 3>>& pts,
+                          const std::vector<int64_t>& voxels) {
+    c.id = static_cast<int>(out.containers.size()) + 1;
+    if (c.name.empty()) c.name = c.cls + "_" + std::to_string(c.id);
+    c.first_target = static_cast<int64_t>(out.targets.points.size());
+    c.target_count = static_cast<int64_t>(pts.size());
+    std::vector<std::array<double, 2>> corners;
+    for (size_t n = 0; n < pts.size(); ++n) {
+      out.targets.points.push_back({static_cast<float>(pts[n][0]), static_cast<float>(pts[n][1]),
+                                    static_cast<float>(pts[n][2])});
+      out.targets.container.push_back(c.id);
+      out.targets.voxel.push_back(voxels[n]);
+      for (int cx = -1; cx <= 1; cx += 2)
+        for (int cy = -1; cy <= 1; cy += 2)
+          corners.push_back({pts[n][0] + cx * r / 2, pts[n][1] + cy * r / 2});
+    }
+    if (c.outline.empty()) c.outline = convexHull(corners);
+    c.area_m2 = static_cast<double>(pts.size()) * r * r;
+    out.total_area_m2 += c.area_m2;
+    out.containers.push_back(std::move(c));
+  };
+
+  // 3. Classify each group: the first class whose height band and area range fit.
+  for (auto& cells : groups) {
+    // One cell per column: the highest. A surface two voxels thick, or a one-voxel object on it,
+    // also matches the under-object rule one level down; the top face is what a camera sees.
+    std::sort(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) {
+      return std::tie(a.j, a.i, b.k) < std::tie(b.j, b.i, a.k);
+    });
+    std::vector<Cell> kept;
+    for (const Cell& c : cells) {
+      if (!kept.empty() && kept.back().i == c.i && kept.back().j == c.j) continue;
+      if (!inHand(g.centreOf(0, c.i), g.centreOf(1, c.j))) kept.push_back(c);
+    }
+    if (kept.empty()) continue;
+    std::vector<double> tops;
+    for (const Cell& c : kept) tops.push_back(top_of(c.k));
+    std::nth_element(tops.begin(), tops.begin() + tops.size() / 2, tops.end());
+    const double height = tops[tops.size() / 2];
+    const double area = static_cast<double>(kept.size()) * r * r;
+    const ContainerClass* match = nullptr;
+    std::string reason;
+    for (const auto& cls : sem.classes) {
+      if (height < cls.min_height_m - 1e-6 || height > cls.max_height_m + 1e-6) continue;
+      if (area < cls.min_area_m2) {
+        reason = "area below " + cls.name + " minimum " + fmt(cls.min_area_m2) + " m²";
+        continue;
+      }
+      if (area > cls.max_area_m2) {
+        reason = "area above " + cls.name + " maximum " + fmt(cls.max_area_m2) + " m²";
+        continue;
+      }
+      if (!active.count(cls.name)) {
+        reason = "class " + cls.name + " is not searched for object '" + opt.object + "'";
+        continue;
+      }
+      match = &cls;
+      break;
+    }
+    if (!match) {
+      if (reason.empty()) reason = "height outside every class band";
+      out.rejected.push_back({height, area, reason});
+      continue;
+    }
+    Container c;
+    c.cls = match->name;
+    c.height_m = height;
+    std::sort(kept.begin(), kept.end(), [](const Cell& a, const Cell& b) {
+      return std::tie(a.j, a.i) < std::tie(b.j, b.i);
+    });
+    std::vector<std::array<double, 3>> pts;
+    std::vector<int64_t> vox;
+    for (const Cell& cell : kept) {
+      pts.push_back({g.centreOf(0, cell.i), g.centreOf(1, cell.j), top_of(cell.k) + floor_m});
+      vox.push_back(idx(cell.i, cell.j, cell.k));
+    }
+    addContainer(std::move(c), pts, vox);
+  }
+  // 4. Hand-given containers: every column centre inside the polygon, at the given height.
+  for (const auto& h : sem.hand_containers) {
+    if (!active.count(h.cls)) continue;
+    std::vector<std::array<double, 3>> pts;
+    std::vector<int64_t> vox;
+    const int32_t k = std::clamp(g.cellOf(2, floor_m + h.height_m - r / 2), 0, nz - 1);
+    for (int32_t j = 0; j < ny; ++j)
+      for (int32_t i = 0; i < nx; ++i)
+        if (insidePolygon(h.polygon, g.centreOf(0, i), g.centreOf(1, j))) {
+          pts.push_back({g.centreOf(0, i), g.centreOf(1, j), floor_m + h.height_m});
+          vox.push_back(idx(i, j, k));
+        }
+    if (pts.empty()) throw Error("hand container '" + h.name + "' covers no map cell");
+    Container c;
+    c.cls = h.cls;
+    c.name = h.name;
+    c.hand_given = true;
+    c.height_m = h.height_m;
+    c.outline = h.polygon;
+    addContainer(std::move(c), pts, vox);
+  }
+  if (out.containers.empty()) {
+    std::sort(out.rejected.begin(), out.rejected.end(),
+              [](const auto& a, const auto& b) { return a.area_m2 > b.area_m2; });
+    std::ostringstream m;
+    m << "no container found";
+    if (!opt.object.empty()) m << " for object '" << opt.object << "'";
+    m << " (classes:";
+    for (const auto& c : sem.classes)
+      m << " " << c.name << " " << fmt(c.min_height_m) << "-" << fmt(c.max_height_m) << " m "
+        << fmt(c.min_area_m2) << "-" << fmt(c.max_area_m2) << " m²" << (active.count(c.name) ? "" : " (not searched)") << ";";
+    m << ") horizontal surfaces in the bands:";
+    if (out.rejected.empty()) m << " none (floor taken at z = " << fmt(floor_m) << " m)";
+    for (size_t n = 0; n < std::min<size_t>(8, out.rejected.size()); ++n)
+      m << " " << fmt(out.rejected[n].height_m) << " m/" << fmt(out.rejected[n].area_m2, 3) << " m² ("
+        << out.rejected[n].rejected_because << ")" << (n + 1 < std::min<size_t>(8, out.rejected.size()) ? "," : "");
+    m << "; adjust the classes in semantics.yaml or give containers by hand";
+    throw Error(m.str());
+  }
+  return out;
+}
+
+std::vector<kernels::TargetBox> targetBoxes(const Targets& t) {
+  std::vector<kernels::TargetBox> boxes;
+  for (size_t n = 0; n < t.points.size(); ++n) {
+    const auto& p = t.points[n];
+    if (boxes.empty() || t.container[n] != t.container[boxes.back().first]) {
+      boxes.push_back({static_cast<int64_t>(n), 0, p[0], p[1], p[0], p[1]});
+    }
+    auto& b = boxes.back();
+    ++b.count;
+    b.min_x = std::min(b.min_x, p[0]);
+    b.max_x = std::max(b.max_x, p[0]);
+    b.min_y = std::min(b.min_y, p[1]);
+    b.max_y = std::max(b.max_y, p[1]);
+  }
+  return boxes;
+}
+
+}  // namespace vantage

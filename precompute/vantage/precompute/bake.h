@@ -1,0 +1,43 @@
+#pragma once
+/// @file bake.h
+/// The offline bake (paper §3–4), stage by stage: containers (containers.h) → potential location
+/// map (potential_map.h) → viewpoints (viewpoints.h) → visibility V (visibility.h) and Vᵀ →
+/// strengths (strengths.h). The bundle writer is bundle_writer.h.
+
+#include <map>
+#include <string>
+
+#include "vantage/core/progress.h"
+#include "vantage/core/sparse.h"
+#include "vantage/kernels/grid_view.h"
+#include "vantage/precompute/bake_options.h"
+#include "vantage/precompute/containers.h"
+#include "vantage/precompute/potential_map.h"
+#include "vantage/precompute/semantics.h"
+#include "vantage/precompute/strengths.h"
+#include "vantage/precompute/viewpoints.h"
+#include "vantage/precompute/visibility.h"
+#include "vantage/precompute/voxel_map.h"
+
+namespace vantage {
+
+/// Every stage's output, and what each took.
+struct BakeResult {
+  kernels::GridGeometry map_grid;  ///< the dense grid of the baked map
+  ContainerResult containers;
+  PotentialMap potential;
+  Viewpoints viewpoints;
+  CsrPattern visibility;    ///< V: viewpoints × container cells
+  CsrPattern visibility_t;  ///< Vᵀ: per container cell, the viewpoints that see it (CHOLMOD)
+  Strengths strengths;
+  VisibilityStats visibility_stats;
+  std::map<std::string, double> seconds;  ///< per phase
+  double floor_height_m = 0;              ///< the floor the heights were measured from
+};
+
+/// Runs the stages in order. The floor is detected when options.floor_height_m is NaN.
+/// @throws Error from any stage (no container, no navigable viewpoint, bad options, ...).
+BakeResult bake(const VoxelMap& map, const Semantics& semantics, const BakeOptions& options,
+                const ProgressFn& progress = {});
+
+}  // namespace vantage

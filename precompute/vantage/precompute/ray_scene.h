@@ -1,0 +1,47 @@
+#pragma once
+/// @file ray_scene.h
+/// The one wrapper around Embree: a static triangle scene and batched closest-hit queries.
+/// No Embree type appears here (pimpl).
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "vantage/precompute/mesh.h"
+
+namespace vantage {
+
+/// Axis-aligned quads (voxel faces), 4 vertices each, counter-clockwise seen from outside.
+struct QuadMesh {
+  std::vector<std::array<float, 3>> vertices;
+  std::vector<std::array<uint32_t, 4>> quads;
+};
+
+class RayScene {
+ public:
+  /// Builds a BVH over the mesh's triangles. @throws Error when Embree fails.
+  explicit RayScene(const TriangleMesh& mesh);
+  /// Builds a BVH over quads (an occupancy map's exposed voxel faces).
+  explicit RayScene(const QuadMesh& mesh);
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  /// Closest hit of n rays. origins and directions are n×3 floats (directions unit length);
+  /// t_hit[i] receives the hit distance (metres) or +inf when ray i hits nothing within t_max.
+  /// Thread-safe: many threads may call it at once.
+  void intersect(const float* origins, const float* directions, int n, float t_max,
+                 float* t_hit) const;
+  /// Whether each segment origin + t·direction, t ∈ [0, t_far[i]], is blocked (1) or clear (0).
+  /// Directions need not be unit length; t_far is in their units. Thread-safe.
+  void occluded(const float* origins, const float* directions, const float* t_far, int n,
+                uint8_t* blocked) const;
+
+  struct Impl;  ///< opaque: the Embree device and scene
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vantage

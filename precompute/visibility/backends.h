@@ -1,0 +1,147 @@
+#pragma once
+// The visibility backends behind computeVisibility (visibility.cpp), one file each, and what
+// they share: the job, the parallel loop over positions, the frustum stage of the target-centric
+// backends and the assembly of V. Private to precompute.
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <vector>
+
+#include "vantage/kernels/camera.h"
+#include "vantage/kernels/visibility.h"
+#include "vantage/precompute/visibility.h"
+
+namespace vantage::visibility {
+
+/// What every backend is given.
+struct Job {
+  const VoxelMap& map;
+  const Targets& targets;
+  const Viewpoints& vps;
+  const BakeOptions& options;
+  std::vector<int64_t> work;              ///< positions to compute (the other rows stay empty)
+  std::vector<kernels::CameraAxes> axes;  ///< per orientation
+  kernels::PairTest test;                 ///< test.axes points into axes
+  std::vector<kernels::TargetBox> boxes;  ///< the targets container by container
+  bool cast_rays = true;
+  ProgressFn progress;
+
+  int orientations() const { return vps.orientations(); }
+  /// The camera centre of position p.
+  void camera(int64_t p, double c[3]) const {
+    c[0] = vps.positions[p][0];
+    c[1] = vps.positions[p][1];
+    c[2] = options.floor() + options.camera_height_m;
+  }
+};
+
+/// Occlusion segments stop this far before the target's top face, so that face does not block
+/// them.
+constexpr double kTargetEpsilon_m = 1e-3;
+
+/// Counts shared by the threads of one backend run.
+struct Counters {
+  std::atomic<int64_t> rays{0}, pairs{0}, ray_ns{0};
+  /// Runs cast() and adds its duration to ray_ns.
+  template <typename F>
+  void timed(F&& cast) {
+    const auto a = std::chrono::steady_clock::now();
+    cast();
+    ray_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(
+                  std::chrono::steady_clock::now() - a)
+                  .count();
+  }
+  void fill(VisibilityStats* stats, double setup_s) const {
+    if (!stats) return;
+    stats->device = "cpu";
+    stats->rays = rays;
+    stats->pairs_tested = pairs;
+    stats->seconds_setup = setup_s;
+    stats->ray_seconds = static_cast<double>(ray_ns) * 1e-9;
+  }
+};
+
+/// V's rows, one per viewpoint, filled in parallel (each row by one thread).
+using Rows = std::vector<std::vector<int32_t>>;
+/// V from sorted rows; frees the rows as it goes.
+CsrPattern assemble(Rows& rows, int64_t cols);
+
+/// Runs body(p, scratch) for every position p of job.work on TBB, with one Scratch per thread,
+/// and reports progress about fifty times.
+template <typename Scratch, typename Body>
+void forEachPosition(const Job& job, Body&& body) {
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  std::atomic<int64_t> done{0};
+  std::mutex progress_mutex;
+  const auto n = static_cast<int64_t>(job.work.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, job.work.size(), 4),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      Scratch& s = scratch.local();
+                      for (size_t w = range.begin(); w != range.end(); ++w) {
+                        body(job.work[w], s);
+                        const int64_t d = ++done;
+                        if (job.progress && d % std::max<int64_t>(1, n / 50) == 0) {
+                          std::lock_guard<std::mutex> lock(progress_mutex);
+                          job.progress("visibility", static_cast<double>(d) / n);
+                        }
+                      }
+                    });
+}
+
+/// The target-centric backends' frustum stage at one camera centre: the cells of the boxes
+/// within reach that some orientation sees (kernels::pairFrustum), in index order.
+struct Candidates {
+  std::vector<int32_t> cell;
+  std::vector<uint64_t> mask;
+  std::vector<kernels::PairRay> ray;
+  void clear() {
+    cell.clear();
+    mask.clear();
+    ray.clear();
+  }
+};
+void frustumCandidates(const Job& job, const double c[3], Candidates* out);
+
+/// Target-centric: frustumCandidates, then occlude(c, candidates, blocked) marks the blocked
+/// ones (when job.cast_rays); the rest enter every row their mask names.
+template <typename Occlude>
+Rows targetCentric(const Job& job, Counters* counters, Occlude&& occlude) {
+  const int O = job.orientations();
+  Rows rows(job.vps.positions.size() * static_cast<size_t>(O));
+  struct Scratch {
+    Candidates cand;
+    std::vector<uint8_t> blocked;
+  };
+  forEachPosition<Scratch>(job, [&](int64_t p, Scratch& s) {
+    double c[3];
+    job.camera(p, c);
+    frustumCandidates(job, c, &s.cand);
+    const auto n = static_cast<int>(s.cand.cell.size());
+    counters->pairs += n;
+    s.blocked.assign(n, 0);
+    if (job.cast_rays && n > 0) {
+      counters->timed([&] { occlude(c, s.cand, s.blocked.data()); });
+      counters->rays += n;
+    }
+    // Targets were visited in index order: every row comes out sorted.
+    for (int q = 0; q < n; ++q) {
+      if (s.blocked[q]) continue;
+      for (uint64_t mask = s.cand.mask[q]; mask; mask &= mask - 1)
+        rows[p * O + __builtin_ctzll(mask)].push_back(s.cand.cell[q]);
+    }
+  });
+  return rows;
+}
+
+CsrPattern embreeTargetCentric(const Job& job, VisibilityStats* stats);
+CsrPattern embreePixel(const Job& job, VisibilityStats* stats);
+CsrPattern referenceCastRay(const Job& job, VisibilityStats* stats);
+/// cpu-dda and cuda: the dense pipeline (densebake/).
+CsrPattern densePipeline(const Job& job, VisibilityStats* stats);
+
+}  // namespace vantage::visibility

@@ -1,0 +1,55 @@
+#pragma once
+/// @file bundle.h
+/// The bake bundle as the robot reads it: validated (format version, file hashes, optionally the
+/// map it was baked for), with the big arrays memory-mapped rather than copied.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vantage/core/bundle_format.h"
+#include "vantage/core/npy.h"
+#include "vantage/core/map_server.h"
+
+namespace vantage {
+
+struct BundleLoadOptions {
+  bool verify_hashes = true;             ///< check every file against manifest.json
+  std::filesystem::path expected_map;    ///< when set, the bundle must have been baked from it
+};
+
+class Bundle {
+ public:
+  /// @throws Error with the fix ("re-run vantage bake ...") when the folder is not a bundle, its
+  ///         version is not bundle::kFormatVersion, a file is missing or modified, or it was baked for another map.
+  static Bundle load(const std::filesystem::path& dir, const BundleLoadOptions& options = {});
+
+  // Viewpoint grid (the travel-time grid): cell (u, v) centre = origin + (u + 0.5, v + 0.5)·stride.
+  int grid_width = 0, grid_height = 0;
+  double stride_m = 0.1, origin_x_m = 0, origin_y_m = 0;
+  double resolution_m = 0.05;  ///< of the map (area of a container cell = resolution²)
+  double total_area_m2 = 0;
+  int orientations = 0;
+  std::vector<double> yaw_rad;                  ///< per orientation
+  std::vector<std::array<float, 2>> positions;  ///< per position (row p·orientations + o of V)
+  std::vector<int32_t> position_of_cell;        ///< grid cell → position index, or -1
+  std::vector<int32_t> cell_of_position;
+  MappedNpy targets;                            ///< M×4 float32: x, y, z, container id
+  MappedNpy v_indptr, v_indices;                ///< V: viewpoints × cells (CSR)
+  MappedNpy vt_indptr, vt_indices;              ///< Vᵀ: cells × viewpoints (CSR)
+  OccupancyGrid2D potential;                    ///< for plots
+  bundle::Manifest manifest;                    ///< manifest.json, validated
+  std::filesystem::path dir;
+
+  int64_t viewpoints() const { return static_cast<int64_t>(positions.size()) * orientations; }
+  int64_t cells() const { return targets.shape().empty() ? 0 : targets.shape()[0]; }
+  double cellArea() const { return resolution_m * resolution_m; }
+  /// The grid cell holding (x, y), or -1 outside the grid.
+  int32_t cellAt(double x, double y) const;
+  /// Bytes of the mapped arrays (what memory the bundle takes when touched).
+  size_t mappedBytes() const;
+};
+
+}  // namespace vantage

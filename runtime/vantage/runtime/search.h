@@ -1,0 +1,92 @@
+#pragma once
+/// @file search.h
+/// Next best view (paper §4.2): the search state over container cells, travel times from the
+/// robot, and the three policies. Depends on the bundle only (no Embree, OctoMap or CUDA).
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/core/geometry.h"
+#include "vantage/runtime/bundle.h"
+
+namespace vantage {
+
+struct RobotOptions {
+  double v_lin_mps = 0.3;      ///< forward speed
+  double omega_radps = 0.6;    ///< turning speed
+  double t_dwell_s = 1.0;      ///< time to take one view (keeps 1/t finite at the robot's cell)
+  bool isValid(std::string* error) const;
+};
+
+/// Shortest paths over the viewpoint grid (8-neighbour Dijkstra with exact diagonal costs) from
+/// the robot's cell; unreachable cells have distance +inf.
+struct TravelTimes {
+  int32_t start_cell = -1;
+  std::vector<double> distance_m;  ///< per grid cell
+  std::vector<int32_t> previous;   ///< per grid cell, -1 at the start or unreachable
+  /// Cells from the start to `cell` (empty when unreachable).
+  std::vector<int32_t> path(int32_t cell) const;
+};
+/// @throws Error when the pose is off the grid or not on a navigable cell (one line, with the
+///         nearest navigable cell as a hint).
+TravelTimes travelTimes(const Bundle& b, const Pose2& robot);
+
+/// Time to reach viewpoint (position p, orientation o) and take the view:
+/// path / v_lin + |yaw change| / ω + t_dwell.
+double viewpointTime(const Bundle& b, const TravelTimes& tt, const Pose2& robot, int64_t viewpoint,
+                     const RobotOptions& r);
+
+/// What has been seen: an explored flag per container cell; NewA (cells) per viewpoint, kept up to
+/// date incrementally through Vᵀ.
+class SearchState {
+ public:
+  explicit SearchState(const Bundle& b);
+  /// Marks a cell explored: decrements NewA of exactly the viewpoints in its row of Vᵀ.
+  /// @return whether it was new.
+  bool explore(int64_t cell);
+  /// Explores every cell viewpoint v sees (the ideal sensor); returns how many were new.
+  int64_t observe(int64_t viewpoint);
+  /// NewA recomputed from scratch as V · unexplored with CHOLMOD (for tests and checks).
+  std::vector<int32_t> recomputeNewArea() const;
+  int32_t newArea(int64_t viewpoint) const { return new_area_[static_cast<size_t>(viewpoint)]; }
+  bool explored(int64_t cell) const { return explored_[static_cast<size_t>(cell)] != 0; }
+  int64_t exploredCount() const { return explored_count_; }
+  double prevAreaM2() const { return explored_count_ * b_->cellArea(); }
+  double totalAreaM2() const { return b_->cells() * b_->cellArea(); }
+  const std::vector<uint8_t>& exploredMask() const { return explored_; }
+  /// @throws Error when the mask's size is not the bundle's cell count.
+  void setExploredMask(const std::vector<uint8_t>& mask);
+
+ private:
+  const Bundle* b_;
+  std::vector<uint8_t> explored_;
+  std::vector<int32_t> new_area_;
+  int64_t explored_count_ = 0;
+};
+
+enum class Policy { kViewpointTime, kViewpointOnly, kFrontier };
+/// "viewpoint_time", "viewpoint_only", "frontier". @throws Error for anything else.
+Policy parsePolicy(const std::string& name);
+const char* policyName(Policy p);
+
+struct Decision {
+  int64_t viewpoint = -1;   ///< -1: nothing reachable adds area
+  double score = 0;         ///< the policy's score (viewpoint_time: NewA/(TotalA−PrevA)/t)
+  double new_area_m2 = 0, time_s = 0, path_m = 0;
+  std::string why_none;     ///< when viewpoint == -1
+};
+
+struct DecideOptions {
+  std::vector<int64_t> blacklist;                ///< viewpoints never to choose (failed goals)
+  std::vector<std::array<double, 2>> region;     ///< when ≥ 3 points: only viewpoints inside
+};
+
+/// The next viewpoint under a policy. Unreachable and blacklisted viewpoints are never returned.
+Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
+                Policy policy, const RobotOptions& r, const DecideOptions& d = {});
+
+}  // namespace vantage

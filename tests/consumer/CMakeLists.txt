@@ -1,0 +1,7 @@
+# A program built against the installed vantage package, as a user's project would build it:
+# find_package(vantage), then the three libraries by their exported names.
+cmake_minimum_required(VERSION 3.22)
+project(vantage_consumer LANGUAGES C CXX)
+find_package(vantage 0.1 REQUIRED)
+add_executable(consumer consumer.cpp)
+target_link_libraries(consumer PRIVATE vantage::core vantage::runtime vantage::precompute)
