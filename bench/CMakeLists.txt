@@ -24,3 +24,10 @@ endif()
 # The scaling study's plot (bench_scaling.py drives vantage and calls it).
 add_executable(plot_scaling plot_scaling.cpp)
 target_link_libraries(plot_scaling PRIVATE vantage::precompute vantage_warnings)
+
+if(VANTAGE_BUILD_TESTS)
+  # bench_bake's bundles are real bundles: vantage info checks them and vantage plan runs on one
+  # (with --map, the bundle must name the map bench_bake baked).
+  add_test(NAME bench_bake_bundle_is_readable
+    COMMAND sh -c "set -e; d=$(mktemp -d); \"$<TARGET_FILE:bench_bake>\" --runs 1 --keep $d \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" > $d/bench.md 2> $d/bench.log || { cat $d/bench.log; exit 1; }; \"$<TARGET_FILE:vantage>\" info $d/room_bundle; \"$<TARGET_FILE:vantage>\" plan $d/room_bundle --pose 2.5,1.5,0 --map $d/room.bt; rm -rf $d")
+endif()

@@ -8,6 +8,7 @@
 // --keep DIR leaves each input's map (DIR/NAME.bt) and bundle (DIR/NAME_bundle) behind.
 #include <octomap/OcTree.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,15 +19,14 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #include "commands.h"
 #include "vantage/core/error.h"
+#include "vantage/kernels/visibility.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
-#include "vantage/kernels/visibility.h"
 
 using namespace vantage;
 namespace fs = std::filesystem;
@@ -34,9 +34,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double cam_min2(const densebake::Problem& p) { return p.camera.min_range_m * p.camera.min_range_m; }
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 double peakMiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -53,6 +53,120 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+/// The occlusion segments of every 7th work item of the dense problem: the pairs the pair test
+/// (kernels::pairFrustum, as every backend runs it) sends to the walk, ending as pairVisibility's.
+std::vector<std::array<double, 6>> walkSegments(const densebake::Problem& dp) {
+  const densebake::WorkList wl = densebake::makeWorkList(dp);
+  kernels::PairTest test;
+  test.camera = dp.camera;
+  test.axes = dp.axes.data();
+  test.orientations = dp.orientations();
+  test.sin_incidence = dp.sin_incidence;
+  test.target_epsilon_m = dp.target_epsilon_m;
+  test.reach_m = dp.reach();
+  std::vector<std::array<double, 6>> segs;
+  for (int64_t it = 0; it < wl.items(); it += 7) {
+    const auto& cf = dp.cameras[wl.position[it]];
+    const double c[3] = {cf[0], cf[1], cf[2]};
+    const int64_t count = wl.offset[it + 1] - wl.offset[it];
+    for (int64_t t = wl.first_target[it]; t < wl.first_target[it] + count; ++t) {
+      const double x[3] = {dp.targets[t][0], dp.targets[t][1], dp.targets[t][2]};
+      kernels::PairRay ray;
+      if (!kernels::pairFrustum(test, c, x, &ray)) continue;
+      const double f = (ray.distance_m - test.target_epsilon_m) / ray.distance_m;
+      segs.push_back(
+          {c[0], c[1], c[2], c[0] + f * ray.v[0], c[1] + f * ray.v[1], c[2] + f * ray.v[2]});
+    }
+  }
+  return segs;
+}
+
+/// OctoMap castRay on the full-resolution pixel rays of two views (every other row): the
+/// per-pixel baseline's rays/s, on one core. @param[out] rays how many were cast.
+double perPixelCastRayRate(const octomap::OcTree& tree, const Viewpoints& vps,
+                           const std::vector<int64_t>& few, const BakeOptions& opt, int64_t* rays) {
+  const kernels::PinholeCamera& cam = opt.camera;
+  const auto t_px = Clock::now();
+  int64_t castrays = 0;
+  for (int view = 0; view < 2; ++view) {
+    const auto& pos = vps.positions[few[view % few.size()]];
+    const kernels::CameraAxes ax =
+        kernels::cameraAxes(vps.yaw_rad[view], opt.camera_pitch_down_deg * M_PI / 180);
+    const octomap::point3d o(pos[0], pos[1], static_cast<float>(opt.camera_height_m));
+    for (int v = 0; v < cam.height_px; v += 2)  // every other row: half the rays, scaled below
+      for (int u = 0; u < cam.width_px; ++u) {
+        double d[3];
+        kernels::pixelRay(cam, ax, u, v, d);
+        octomap::point3d end;
+        tree.castRay(o, octomap::point3d(d[0], d[1], d[2]), end, false, cam.max_range_m * 1.3);
+        ++castrays;
+      }
+  }
+  *rays = castrays;
+  return castrays / since(t_px);
+}
+
+/// The occlusion walk alone (kernels::segmentClear), one thread, `runs` times over `segs`.
+/// @return the median rays/s; @param[out] blocked segments found blocked, summed over runs.
+double walkRate(const densebake::Problem& dp, const std::vector<std::array<double, 6>>& segs,
+                int runs, int64_t* blocked) {
+  const kernels::OccupancyGridView view = dp.view();
+  std::vector<double> walk_s;
+  for (int k = 0; k < runs; ++k) {
+    const auto tw = Clock::now();
+    for (const auto& sg : segs) {
+      const double a[3] = {sg[0], sg[1], sg[2]}, b[3] = {sg[3], sg[4], sg[5]};
+      *blocked += !kernels::segmentClear(view, a, b);
+    }
+    walk_s.push_back(since(tw));
+  }
+  return segs.size() / median(walk_s);
+}
+
+/// A benchmark input: the map (read, or built from a world and written where --keep says).
+struct Input {
+  std::unique_ptr<octomap::OcTree> tree;
+  fs::path map_file;
+};
+Input loadInput(const std::string& in, const fs::path& keep) {
+  Input input;
+  input.map_file = in;
+  const std::string ext = fs::path(in).extension().string();
+  if (ext == ".bt" || ext == ".ot") {
+    input.tree = readOctoMap(in);
+    return input;
+  }
+  input.tree = buildMap(loadWorld(in), MapOptions{}).tree;
+  input.map_file = keep.empty() ? fs::temp_directory_path() /
+                                      ("bench_bake_map_" + std::to_string(getpid()) + ".bt")
+                                : keep / (fs::path(in).stem().string() + ".bt");
+  writeOctoMap(*input.tree, input.map_file, true);
+  return input;
+}
+
+/// The whole bake as vantage bake runs it (map already in memory as an OcTree), `runs` times,
+/// bundle written; @return the wall times. The last run's map, result and options (with the
+/// detected floor, so later stages measure from it) are left in *map, *r, *opt.
+std::vector<double> wholeBakes(const octomap::OcTree& tree, const Semantics& sem,
+                               const bundle::Provenance& provenance, const std::string& in,
+                               const fs::path& keep, int runs, VoxelMap* map, BakeResult* r,
+                               BakeOptions* opt) {
+  const fs::path out =
+      keep.empty() ? fs::temp_directory_path() / ("bench_bake_bundle_" + std::to_string(getpid()))
+                   : keep / (fs::path(in).stem().string() + "_bundle");
+  std::vector<double> whole;
+  for (int k = 0; k < runs; ++k) {
+    const auto t0 = Clock::now();
+    *map = VoxelMap::fromOcTree(tree);
+    *r = bake(*map, sem, *opt);
+    opt->floor_height_m = r->floor_height_m;
+    writeBundle(out, *r, *opt, provenance, true);
+    whole.push_back(since(t0));
+  }
+  if (keep.empty()) fs::remove_all(out);
+  return whole;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -61,10 +175,14 @@ int main(int argc, char** argv) {
   fs::path keep;  // --keep DIR: leave each input's map and bundle there (a bundle vantage reads)
   std::vector<std::string> inputs;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--semantics") && i + 1 < argc) semantics_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--keep") && i + 1 < argc) keep = argv[++i];
-    else inputs.push_back(argv[i]);
+    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
+      runs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--semantics") && i + 1 < argc)
+      semantics_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--keep") && i + 1 < argc)
+      keep = argv[++i];
+    else
+      inputs.push_back(argv[i]);
   }
   if (inputs.empty()) {
     std::cerr << "usage: bench_bake [--runs N] [--semantics S.yaml] [--keep DIR] WORLD_OR_MAP...\n";
@@ -74,46 +192,28 @@ int main(int argc, char** argv) {
     const Semantics sem = cli::readSemantics(semantics_path);  // exactly what vantage bake reads
     std::ostringstream table, notes;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    table << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | RSS after MiB | occlusion rays | embree M rays/s (1 core / " << cores
-          << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | target-centric speed-up |\n"
+    table << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | "
+             "RSS after MiB | occlusion rays | embree M rays/s (1 core / "
+          << cores
+          << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility "
+             "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
+             "pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | "
+             "target-centric speed-up |\n"
           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& in : inputs) {
       std::cerr << "bench_bake: " << in << "\n";
-      std::unique_ptr<octomap::OcTree> tree;
-      const std::string ext = fs::path(in).extension().string();
-      fs::path map_file = in;
-      if (ext == ".bt" || ext == ".ot") {
-        tree = readOctoMap(in);
-      } else {
-        tree = buildMap(loadWorld(in), MapOptions{}).tree;
-        map_file = keep.empty() ? fs::temp_directory_path() /
-                                      ("bench_bake_map_" + std::to_string(getpid()) + ".bt")
-                                : keep / (fs::path(in).stem().string() + ".bt");
-        writeOctoMap(*tree, map_file, true);
-      }
+      const Input input = loadInput(in, keep);
+      const octomap::OcTree* tree = input.tree.get();
       // A bundle that vantage info and vantage plan accept: its provenance names the map baked.
-      const bundle::Provenance provenance = bundle::provenanceFor(
-          map_file, semantics_path, std::vector<std::string>(argv, argv + argc), "bench_bake");
-      // The whole bake, as vantage bake runs it (map already in memory as an OcTree), runs times.
-      std::vector<double> whole;
+      const bundle::Provenance provenance =
+          bundle::provenanceFor(input.map_file, semantics_path,
+                                std::vector<std::string>(argv, argv + argc), "bench_bake");
       BakeResult r;
       VoxelMap map;
       BakeOptions opt;
-      const fs::path out = keep.empty() ? fs::temp_directory_path() /
-                                              ("bench_bake_bundle_" + std::to_string(getpid()))
-                                        : keep / (fs::path(in).stem().string() + "_bundle");
-      for (int k = 0; k < runs; ++k) {
-        const auto t0 = Clock::now();
-        map = VoxelMap::fromOcTree(*tree);
-        r = bake(map, sem, opt);
-        opt.floor_height_m = r.floor_height_m;  // the stages below measure from the same floor
-        writeBundle(out, r, opt, provenance, true);
-        whole.push_back(since(t0));
-      }
-      if (keep.empty()) {
-        fs::remove_all(out);
-        if (map_file != in) fs::remove(map_file);
-      }
+      const std::vector<double> whole =
+          wholeBakes(*tree, sem, provenance, in, keep, runs, &map, &r, &opt);
+      if (keep.empty() && input.map_file != in) fs::remove(input.map_file);
       const double rss = rssMiB();
       const auto& vps = r.viewpoints;
       const auto& targets = r.containers.targets;
@@ -126,14 +226,17 @@ int main(int argc, char** argv) {
         with_rays.push_back(st.seconds - st.seconds_setup);
         ray_s.push_back(st.ray_seconds);
         VisibilityStats s0;
-        computeVisibility(map, targets, vps, opt, &s0, {nullptr, false});
+        VisibilityRequest frustum_only;
+        frustum_only.cast_rays = false;
+        computeVisibility(map, targets, vps, opt, &s0, frustum_only);
         no_rays.push_back(s0.seconds - s0.seconds_setup);
       }
       const double embree_rate = st.rays / median(ray_s);  // per core: ray time summed over threads
       // Reference vs Embree on the same subsample of positions.
       std::vector<int64_t> sample;
       const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(vps.positions.size()) / 150);
-      for (int64_t p = 0; p < static_cast<int64_t>(vps.positions.size()); p += step) sample.push_back(p);
+      for (int64_t p = 0; p < static_cast<int64_t>(vps.positions.size()); p += step)
+        sample.push_back(p);
       BakeOptions ref = opt;
       ref.backend = Backend::kReference;
       VisibilityStats sr, se;
@@ -144,7 +247,8 @@ int main(int argc, char** argv) {
         emb_sample.push_back(se.ray_seconds);
       }
       if (se.rays != sr.rays) throw Error("internal: reference and embree cast different rays");
-      const double ref_rate = sr.rays / sr.ray_seconds, emb_rate_sample = se.rays / median(emb_sample);
+      const double ref_rate = sr.rays / sr.ray_seconds,
+                   emb_rate_sample = se.rays / median(emb_sample);
       // The kernels' DDA (cpu-dda) on every pair, like Embree above.
       BakeOptions dda = opt;
       dda.backend = Backend::kCpuDda;
@@ -158,34 +262,12 @@ int main(int argc, char** argv) {
       const double dda_rate = sd.rays / (median(dda_s) * cores);
       // The occlusion walk alone, one thread, on the segments of every 7th work item.
       const densebake::Problem dp = denseProblem(map, targets, vps, dda);
-      const densebake::WorkList wl = densebake::makeWorkList(dp);
-      const kernels::OccupancyGridView view = dp.view();
-      std::vector<std::array<double, 6>> segs;
-      for (int64_t it = 0; it < wl.items(); it += 7) {
-        const auto& c = dp.cameras[wl.position[it]];
-        for (int64_t t = wl.first_target[it]; t < wl.first_target[it] + (wl.offset[it + 1] - wl.offset[it]); ++t) {
-          const double v[3] = {dp.targets[t][0] - c[0], dp.targets[t][1] - c[1], dp.targets[t][2] - c[2]};
-          const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-          if (d2 > dp.reach() * dp.reach() || d2 < cam_min2(dp) ||
-              !kernels::frustumMask(dp.camera, dp.axes.data(), dp.orientations(), v, dp.sin_incidence))
-            continue;
-          const double f = (std::sqrt(d2) - dp.target_epsilon_m) / std::sqrt(d2);
-          segs.push_back({c[0], c[1], c[2], c[0] + f * v[0], c[1] + f * v[1], c[2] + f * v[2]});
-        }
-      }
-      std::vector<double> walk_s;
+      const std::vector<std::array<double, 6>> segs = walkSegments(dp);
       int64_t blocked = 0;
-      for (int k = 0; k < runs; ++k) {
-        const auto tw = Clock::now();
-        for (const auto& sg : segs) {
-          const double a[3] = {sg[0], sg[1], sg[2]}, b[3] = {sg[3], sg[4], sg[5]};
-          blocked += !kernels::segmentClear(view, a, b);
-        }
-        walk_s.push_back(since(tw));
-      }
-      const double walk_rate = segs.size() / median(walk_s);
+      const double walk_rate = walkRate(dp, segs, runs, &blocked);
       // Pixel-centric at 80×60 on a few positions.
-      std::vector<int64_t> few(sample.begin(), sample.begin() + std::min<size_t>(sample.size(), 20));
+      std::vector<int64_t> few(sample.begin(),
+                               sample.begin() + std::min<size_t>(sample.size(), 20));
       BakeOptions px = opt;
       px.backend = Backend::kEmbreePixel;
       px.pixel_step = 8;
@@ -193,45 +275,37 @@ int main(int argc, char** argv) {
       computeVisibility(map, targets, vps, px, &sp, {&few});
       // Per-pixel OctoMap castRay: full-resolution pixel rays of two views, extrapolated.
       const kernels::PinholeCamera& cam = opt.camera;
-      const auto t_px = Clock::now();
       int64_t castrays = 0;
-      for (int view = 0; view < 2; ++view) {
-        const auto& pos = vps.positions[few[view % few.size()]];
-        const kernels::CameraAxes ax = kernels::cameraAxes(vps.yaw_rad[view], opt.camera_pitch_down_deg * M_PI / 180);
-        const octomap::point3d o(pos[0], pos[1], static_cast<float>(opt.camera_height_m));
-        for (int v = 0; v < cam.height_px; v += 2)  // every other row: half the rays, scaled below
-          for (int u = 0; u < cam.width_px; ++u) {
-            double d[3];
-            kernels::pixelRay(cam, ax, u, v, d);
-            octomap::point3d end;
-            tree->castRay(o, octomap::point3d(d[0], d[1], d[2]), end, false, cam.max_range_m * 1.3);
-            ++castrays;
-          }
-      }
-      const double castray_rate = castrays / since(t_px);
-      const double pixel_bake_s = static_cast<double>(vps.count()) * cam.width_px * cam.height_px / castray_rate;
+      const double castray_rate = perPixelCastRayRate(*tree, vps, few, opt, &castrays);
+      const double pixel_bake_s =
+          static_cast<double>(vps.count()) * cam.width_px * cam.height_px / castray_rate;
       std::ostringstream phases;
       phases << std::fixed << std::setprecision(3);
       for (const auto& [name, s] : r.seconds) phases << name << " " << s << "; ";
-      table << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string() << " | "
-            << r.containers.containers.size() << " / " << targets.points.size() << " | " << vps.count()
-            << " | " << r.visibility.nnz() << " | " << phases.str() << " | " << median(whole) << " | "
-            << rss << " | " << st.rays << " | " << embree_rate / 1e6 << " / " << embree_rate * cores / 1e6
-            << " | " << dda_rate / 1e6 << " / " << walk_rate / 1e6 << " | " << median(with_rays) << " / " << median(no_rays) << " ("
+      table << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string()
+            << " | " << r.containers.containers.size() << " / " << targets.points.size() << " | "
+            << vps.count() << " | " << r.visibility.nnz() << " | " << phases.str() << " | "
+            << median(whole) << " | " << rss << " | " << st.rays << " | " << embree_rate / 1e6
+            << " / " << embree_rate * cores / 1e6 << " | " << dda_rate / 1e6 << " / "
+            << walk_rate / 1e6 << " | " << median(with_rays) << " / " << median(no_rays) << " ("
             << median(with_rays) / median(no_rays) << "x) | " << ref_rate / 1e6 << " | "
             << emb_rate_sample / ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6 << " | "
             << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
             << castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
             << pixel_bake_s / (median(with_rays) + st.seconds_setup) << "x |\n";
       notes << "- " << in << ": DDA walk alone timed on " << segs.size() << " segments ("
-            << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs) << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
+            << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs)
+            << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
             << " positions (" << sr.rays << " rays, " << std::setprecision(2) << sr.seconds
-            << " s); per-pixel castRay timed on " << castrays << " rays of 2 views and extrapolated to "
-            << vps.count() << " views x " << cam.width_px * cam.height_px << " rays.\n";
+            << " s); per-pixel castRay timed on " << castrays
+            << " rays of 2 views and extrapolated to " << vps.count() << " views x "
+            << cam.width_px * cam.height_px << " rays.\n";
     }
-    std::cout << "# vantage bake benchmark (" << runs << " runs, medians; " << sysconf(_SC_NPROCESSORS_ONLN)
-              << " cores; peak RSS " << std::fixed << std::setprecision(0) << peakMiB() << " MiB)\n\n"
-              << table.str() << "\n" << notes.str();
+    std::cout << "# vantage bake benchmark (" << runs << " runs, medians; "
+              << sysconf(_SC_NPROCESSORS_ONLN) << " cores; peak RSS " << std::fixed
+              << std::setprecision(0) << peakMiB() << " MiB)\n\n"
+              << table.str() << "\n"
+              << notes.str();
   } catch (const Error& e) {
     std::cerr << "bench_bake: " << e.what() << "\n";
     return 1;

@@ -4,8 +4,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -18,7 +18,9 @@ using namespace vantage;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 double pct(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -32,7 +34,8 @@ double peakMiB() {
 uintmax_t folderBytes(const std::filesystem::path& d) {
   uintmax_t n = 0;
   for (const auto& e : std::filesystem::directory_iterator(d))
-    if (e.path().extension() == ".npy" || e.path().filename() == "manifest.json") n += e.file_size();
+    if (e.path().extension() == ".npy" || e.path().filename() == "manifest.json")
+      n += e.file_size();
   return n;
 }
 }  // namespace
@@ -42,7 +45,8 @@ int main(int argc, char** argv) {
     std::cerr << "usage: bench_runtime BUNDLE...\n";
     return 2;
   }
-  std::cout << "| bundle | grid cells | viewpoints | cells | V nnz | decision p50 / p99 ms | travel-time part p50 ms | "
+  std::cout << "| bundle | grid cells | viewpoints | cells | V nnz | decision p50 / p99 ms | "
+               "travel-time part p50 ms | "
                "observation p50 / p99 ms | decisions | bundle .npy MiB | peak RSS MiB |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|\n";
   try {
@@ -58,11 +62,12 @@ int main(int argc, char** argv) {
       Pose2 pose;
       size_t best_reach = 0;
       for (int attempt = 0; attempt < 20; ++attempt) {
-        const auto& p0 = b.positions[std::uniform_int_distribution<size_t>(0, b.positions.size() - 1)(rng)];
+        const auto& p0 =
+            b.positions[std::uniform_int_distribution<size_t>(0, b.positions.size() - 1)(rng)];
         const Pose2 cand{p0[0], p0[1], 0};
         const TravelTimes tt = travelTimes(b, cand);
-        const size_t reach = static_cast<size_t>(std::count_if(tt.distance_m.begin(), tt.distance_m.end(),
-                                                               [](double d) { return std::isfinite(d); }));
+        const size_t reach = static_cast<size_t>(std::count_if(
+            tt.distance_m.begin(), tt.distance_m.end(), [](double d) { return std::isfinite(d); }));
         if (reach > best_reach) {
           best_reach = reach;
           pose = cand;
@@ -83,11 +88,13 @@ int main(int argc, char** argv) {
         const int64_t p = d.viewpoint / b.orientations;
         pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
       }
-      std::cout << std::fixed << std::setprecision(2) << "| " << std::filesystem::path(argv[i]).filename().string()
-                << " | " << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells() << " | "
-                << b.v_indices.count() << " | " << pct(decide_ms, 0.5) << " / " << pct(decide_ms, 0.99) << " | "
-                << pct(travel_ms, 0.5) << " | " << std::setprecision(3) << pct(observe_ms, 0.5) << " / "
-                << pct(observe_ms, 0.99) << " | " << decide_ms.size() << " | " << std::setprecision(1)
+      std::cout << std::fixed << std::setprecision(2) << "| "
+                << std::filesystem::path(argv[i]).filename().string() << " | "
+                << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells()
+                << " | " << b.v_indices.count() << " | " << pct(decide_ms, 0.5) << " / "
+                << pct(decide_ms, 0.99) << " | " << pct(travel_ms, 0.5) << " | "
+                << std::setprecision(3) << pct(observe_ms, 0.5) << " / " << pct(observe_ms, 0.99)
+                << " | " << decide_ms.size() << " | " << std::setprecision(1)
                 << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB() << " |\n";
     }
   } catch (const Error& e) {

@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
   while (std::getline(in, line)) {
     std::istringstream s(line);
     std::string backend, label, pairs, seconds;
-    if (!std::getline(s, backend, ',') || !std::getline(s, label, ',') || !std::getline(s, pairs, ',') ||
-        !std::getline(s, seconds, ','))
+    if (!std::getline(s, backend, ',') || !std::getline(s, label, ',') ||
+        !std::getline(s, pairs, ',') || !std::getline(s, seconds, ','))
       continue;
     const double x = std::stod(pairs), y = std::stod(seconds);
     if (x > 0 && y > 0) series[backend].push_back({x, y});
@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
     std::snprintf(buf, sizeof buf, "%g s", std::pow(10.0, d));
     img.text(left - 8 - Image::textWidth(buf, 2), static_cast<int>(py(d)) - 7, buf, {0, 0, 0}, 2);
   }
-  const Rgb colours[] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}, {255, 127, 14}};
+  const Rgb colours[] = {
+      {31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}, {255, 127, 14}};
   int si = 0;
   for (const auto& [backend, pts] : series) {
     const Rgb c = colours[si % 5];
@@ -76,24 +77,28 @@ int main(int argc, char** argv) {
       const double u = std::log10(x), v = std::log10(y);
       n += 1, sx += u, sy += v, sxx += u * u, sxy += u * v;
     }
-    const double alpha = n > 1 && n * sxx - sx * sx > 0 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : 1.0;
+    const double alpha =
+        n > 1 && n * sxx - sx * sx > 0 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : 1.0;
     const double a = (sy - alpha * sx) / n;
     for (const auto& [x, y] : pts) {
       const double X = px(std::log10(x)), Y = py(std::log10(y));
-      img.fillRect(static_cast<int>(X) - 4, static_cast<int>(Y) - 4, static_cast<int>(X) + 5, static_cast<int>(Y) + 5, c);
+      img.fillRect(static_cast<int>(X) - 4, static_cast<int>(Y) - 4, static_cast<int>(X) + 5,
+                   static_cast<int>(Y) + 5, c);
     }
     double xa = 1e300, xb = -1e300;
-    for (const auto& [x, y] : pts) xa = std::min(xa, std::log10(x)), xb = std::max(xb, std::log10(x));
+    for (const auto& [x, y] : pts)
+      xa = std::min(xa, std::log10(x)), xb = std::max(xb, std::log10(x));
     img.line(px(xa), py(a + alpha * xa), px(xb), py(a + alpha * xb), c, 2);
     char buf[96];
-    std::snprintf(buf, sizeof buf, "%s: slope (alpha) %.2f, t = %.2g s at 1e8 pairs", backend.c_str(), alpha,
-                  std::pow(10.0, a + alpha * 8.0));
+    std::snprintf(buf, sizeof buf, "%s: slope (alpha) %.2f, t = %.2g s at 1e8 pairs",
+                  backend.c_str(), alpha, std::pow(10.0, a + alpha * 8.0));
     img.fillRect(left + 10, top + 10 + 22 * si, left + 24, top + 24 + 22 * si, c);
     img.text(left + 32, top + 10 + 22 * si, buf, {0, 0, 0}, 2);
     std::cout << backend << " " << alpha << " " << std::pow(10.0, a) << " " << pts.size() << "\n";
     ++si;
   }
-  img.text(10, 12, "vantage bake: visibility stage time vs viewpoint x target pairs (log-log)", {0, 0, 0}, 2);
+  img.text(10, 12, "vantage bake: visibility stage time vs viewpoint x target pairs (log-log)",
+           {0, 0, 0}, 2);
   img.text(left, H - 40, "viewpoints (positions x K) x container cells", {0, 0, 0}, 2);
   try {
     img.writePng(argv[2]);

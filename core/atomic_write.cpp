@@ -71,7 +71,8 @@ void AtomicOutputs::file(const fs::path& target, const WriteFn& write) {
 
 void AtomicOutputs::folder(const fs::path& target, const WriteFn& write, const IsOursFn& is_ours) {
   // Without a way to recognise ours, no existing folder is replaced.
-  checkOutput(target, overwrite_, is_ours ? is_ours : [](const fs::path&) { return false; });
+  checkOutput(
+      target, overwrite_, is_ours ? is_ours : [](const fs::path&) { return false; });
   stage(target, true, write);
 }
 

@@ -116,52 +116,52 @@ std::string toJson(const Manifest& m) {
   const auto& v = m.visibility;
   json options = json::parse(m.options_json, nullptr, false);
   if (!options.is_object()) throw Error("bundle manifest: the options record is not a JSON object");
-  const json j = {
-      {"format", kFormatName},
-      {"format_version", kFormatVersion},
-      {"vantage_version", p.tool_version},
-      {"created_utc", p.created_utc},
-      {"command", p.command},
-      {"map",
-       {{"path", p.map.path},
-        {"sha256", p.map.sha256},
-        {"tree_type", p.map_tree_type},
-        {"resolution_m", m.map_resolution_m},
-        {"grid", {{"origin_m", m.map_grid_origin_m}, {"size", m.map_grid_size}}}}},
-      {"semantics", {{"path", p.semantics.path}, {"sha256", p.semantics.sha256}}},
-      {"options", options},
-      {"units",
-       {{"lengths", "m"},
-        {"angles", "rad in .npy files, deg in options named _deg"},
-        {"strength", "fraction of the total container area"}}},
-      {"sizes",
-       {{"positions", s.positions},
-        {"orientations", s.orientations},
-        {"viewpoints", s.viewpoints},
-        {"targets", s.targets},
-        {"containers", s.containers},
-        {"visibility_nnz", s.visibility_nnz},
-        {"total_area_m2", s.total_area_m2},
-        {"viewpoint_grid", gridJson(s.viewpoint_grid, "stride_m")},
-        {"potential_map", gridJson(s.potential_map, "resolution_m")}}},
-      {"timings_s", m.timings_s},
-      {"floor_height_m", m.floor_height_m},
-      {"visibility_stats",
-       {{"backend", v.backend},
-        {"device", v.device},
-        {"tiles", v.tiles},
-        {"rays", v.rays},
-        {"pairs_in_range", v.pairs_in_range},
-        {"seconds", v.seconds},
-        {"rays_per_s", v.seconds > 0 ? static_cast<double>(v.rays) / v.seconds : 0.0}}},
-      {"heatmaps", m.heatmaps},
-      {"files_sha256", m.files_sha256}};
+  const json j = {{"format", kFormatName},
+                  {"format_version", kFormatVersion},
+                  {"vantage_version", p.tool_version},
+                  {"created_utc", p.created_utc},
+                  {"command", p.command},
+                  {"map",
+                   {{"path", p.map.path},
+                    {"sha256", p.map.sha256},
+                    {"tree_type", p.map_tree_type},
+                    {"resolution_m", m.map_resolution_m},
+                    {"grid", {{"origin_m", m.map_grid_origin_m}, {"size", m.map_grid_size}}}}},
+                  {"semantics", {{"path", p.semantics.path}, {"sha256", p.semantics.sha256}}},
+                  {"options", options},
+                  {"units",
+                   {{"lengths", "m"},
+                    {"angles", "rad in .npy files, deg in options named _deg"},
+                    {"strength", "fraction of the total container area"}}},
+                  {"sizes",
+                   {{"positions", s.positions},
+                    {"orientations", s.orientations},
+                    {"viewpoints", s.viewpoints},
+                    {"targets", s.targets},
+                    {"containers", s.containers},
+                    {"visibility_nnz", s.visibility_nnz},
+                    {"total_area_m2", s.total_area_m2},
+                    {"viewpoint_grid", gridJson(s.viewpoint_grid, "stride_m")},
+                    {"potential_map", gridJson(s.potential_map, "resolution_m")}}},
+                  {"timings_s", m.timings_s},
+                  {"floor_height_m", m.floor_height_m},
+                  {"visibility_stats",
+                   {{"backend", v.backend},
+                    {"device", v.device},
+                    {"tiles", v.tiles},
+                    {"rays", v.rays},
+                    {"pairs_in_range", v.pairs_in_range},
+                    {"seconds", v.seconds},
+                    {"rays_per_s", v.seconds > 0 ? static_cast<double>(v.rays) / v.seconds : 0.0}}},
+                  {"heatmaps", m.heatmaps},
+                  {"files_sha256", m.files_sha256}};
   return j.dump(2) + "\n";
 }
 
 Manifest readManifest(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error(dir.string() + ": bundle folder does not exist" + kFix);
+  if (!fs::is_directory(dir, ec))
+    throw Error(dir.string() + ": bundle folder does not exist" + kFix);
   std::ifstream in(dir / files::kManifest);
   if (!in) throw Error(dir.string() + ": not a bake bundle (no manifest.json)" + kFix);
   std::stringstream text;

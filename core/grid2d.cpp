@@ -18,7 +18,8 @@ std::vector<uint8_t> erodeByDisk(const std::vector<uint8_t>& free, int32_t width
       if (free[static_cast<size_t>(j) * width + i]) continue;
       for (auto [di, dj] : disk) {
         const int a = i + di, b = j + dj;
-        if (a >= 0 && b >= 0 && a < width && b < height) out[static_cast<size_t>(b) * width + a] = 0;
+        if (a >= 0 && b >= 0 && a < width && b < height)
+          out[static_cast<size_t>(b) * width + a] = 0;
       }
     }
   return out;

@@ -4,10 +4,10 @@
 
 #include <array>
 #include <ctime>
-#include <iomanip>
-#include <sstream>
 #include <fstream>
+#include <iomanip>
 #include <memory>
+#include <sstream>
 
 #include "vantage/core/error.h"
 

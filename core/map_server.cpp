@@ -81,8 +81,8 @@ OccupancyGrid2D readMapServerYaml(const fs::path& yaml_path) {
     if (y["occupied_thresh"]) occ_th = y["occupied_thresh"].as<double>();
     if (y["free_thresh"]) free_th = y["free_thresh"].as<double>();
   } catch (const YAML::Exception& e) {
-    throw Error(yaml_path.string() + ": not a map_server YAML (needs image, resolution, origin): " +
-                e.what());
+    throw Error(yaml_path.string() +
+                ": not a map_server YAML (needs image, resolution, origin): " + e.what());
   }
   if (image.is_relative()) image = yaml_path.parent_path() / image;
   std::vector<uint8_t> px = readPgm(image, &g.width, &g.height);
@@ -111,7 +111,8 @@ void writeMapServerPair(const fs::path& yaml_path, const std::string& image_name
     out << "P5\n# vantage potential location map, " << resolution_m << " m/pixel\n"
         << width << " " << height << "\n255\n";
     for (int row = height - 1; row >= 0; --row)  // PGM rows run top to bottom
-      out.write(reinterpret_cast<const char*>(pixels.data()) + static_cast<size_t>(row) * width, width);
+      out.write(reinterpret_cast<const char*>(pixels.data()) + static_cast<size_t>(row) * width,
+                width);
     if (!out) throw Error(pgm.string() + ": write failed");
   }
   std::ofstream y(yaml_path);

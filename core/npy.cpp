@@ -14,13 +14,34 @@
 
 namespace vantage {
 
-template <> const char* npyDtype<float>() { return "<f4"; }
-template <> const char* npyDtype<double>() { return "<f8"; }
-template <> const char* npyDtype<int32_t>() { return "<i4"; }
-template <> const char* npyDtype<int64_t>() { return "<i8"; }
-template <> const char* npyDtype<uint8_t>() { return "|u1"; }
-template <> const char* npyDtype<uint16_t>() { return "<u2"; }
-template <> const char* npyDtype<uint64_t>() { return "<u8"; }
+template <>
+const char* npyDtype<float>() {
+  return "<f4";
+}
+template <>
+const char* npyDtype<double>() {
+  return "<f8";
+}
+template <>
+const char* npyDtype<int32_t>() {
+  return "<i4";
+}
+template <>
+const char* npyDtype<int64_t>() {
+  return "<i8";
+}
+template <>
+const char* npyDtype<uint8_t>() {
+  return "|u1";
+}
+template <>
+const char* npyDtype<uint16_t>() {
+  return "<u2";
+}
+template <>
+const char* npyDtype<uint64_t>() {
+  return "<u8";
+}
 
 int64_t NpyArray::count() const {
   return std::accumulate(shape.begin(), shape.end(), int64_t{1}, std::multiplies<>());
@@ -37,7 +58,8 @@ void writeNpy(const std::filesystem::path& path, const std::string& dtype,
               const std::vector<int64_t>& shape, const void* data, size_t element_bytes) {
   std::ostringstream dict;
   dict << "{'descr': '" << dtype << "', 'fortran_order': False, 'shape': (";
-  for (size_t i = 0; i < shape.size(); ++i) dict << shape[i] << (shape.size() == 1 ? "," : (i + 1 < shape.size() ? ", " : ""));
+  for (size_t i = 0; i < shape.size(); ++i)
+    dict << shape[i] << (shape.size() == 1 ? "," : (i + 1 < shape.size() ? ", " : ""));
   dict << "), }";
   std::string header = dict.str();
   // Magic (6) + version (2) + length (2) + header + '\n', padded to a multiple of 64.
@@ -102,7 +124,8 @@ NpyArray readNpy(const std::filesystem::path& path) {
   a.data.resize(bytes);
   in.read(a.data.data(), static_cast<std::streamsize>(bytes));
   if (static_cast<size_t>(in.gcount()) != bytes)
-    throw Error(path.string() + ": truncated .npy data (expected " + std::to_string(bytes) + " bytes)");
+    throw Error(path.string() + ": truncated .npy data (expected " + std::to_string(bytes) +
+                " bytes)");
   return a;
 }
 
@@ -123,7 +146,8 @@ MappedNpy::MappedNpy(const std::filesystem::path& path, const std::string& expec
   const size_t bytes = static_cast<size_t>(count()) * dtypeBytes(dtype_);
   if (offset + bytes > length_) {
     ::close(fd);
-    throw Error(path.string() + ": truncated .npy data (expected " + std::to_string(bytes) + " bytes)");
+    throw Error(path.string() + ": truncated .npy data (expected " + std::to_string(bytes) +
+                " bytes)");
   }
   base_ = ::mmap(nullptr, length_, PROT_READ, MAP_PRIVATE, fd, 0);
   ::close(fd);

@@ -34,10 +34,12 @@ CsrPattern transposePattern(const CsrPattern& a) {
                 std::to_string(a.rows) + " rows");
   Cholmod cm;
   // A CSR matrix seen as CSC is its transpose: columns = our rows. Wrap it without values.
-  cholmod_sparse* at = cholmod_l_allocate_sparse(static_cast<size_t>(a.cols), static_cast<size_t>(a.rows),
-                                                 static_cast<size_t>(a.nnz()), 1, 1, 0, CHOLMOD_PATTERN,
-                                                 cm.get());
-  if (!at) throw Error("sparse matrix: CHOLMOD could not allocate " + std::to_string(a.nnz()) + " entries");
+  cholmod_sparse* at =
+      cholmod_l_allocate_sparse(static_cast<size_t>(a.cols), static_cast<size_t>(a.rows),
+                                static_cast<size_t>(a.nnz()), 1, 1, 0, CHOLMOD_PATTERN, cm.get());
+  if (!at)
+    throw Error("sparse matrix: CHOLMOD could not allocate " + std::to_string(a.nnz()) +
+                " entries");
   auto* p = static_cast<SuiteSparse_long*>(at->p);
   auto* i = static_cast<SuiteSparse_long*>(at->i);
   for (int64_t r = 0; r <= a.rows; ++r) p[r] = a.indptr[r];
@@ -70,9 +72,11 @@ std::vector<double> multiplyPattern(int64_t rows, int64_t cols, const int64_t* i
   Cholmod cm;
   const int64_t nnz = indptr[rows];
   // CSR of A is CSC of Aᵀ (cols × rows): multiply with the transpose flag to get A·x.
-  cholmod_sparse* at = cholmod_l_allocate_sparse(static_cast<size_t>(cols), static_cast<size_t>(rows),
-                                                 static_cast<size_t>(nnz), 1, 1, 0, CHOLMOD_REAL, cm.get());
-  if (!at) throw Error("sparse multiply: CHOLMOD could not allocate " + std::to_string(nnz) + " entries");
+  cholmod_sparse* at =
+      cholmod_l_allocate_sparse(static_cast<size_t>(cols), static_cast<size_t>(rows),
+                                static_cast<size_t>(nnz), 1, 1, 0, CHOLMOD_REAL, cm.get());
+  if (!at)
+    throw Error("sparse multiply: CHOLMOD could not allocate " + std::to_string(nnz) + " entries");
   auto* p = static_cast<SuiteSparse_long*>(at->p);
   auto* i = static_cast<SuiteSparse_long*>(at->i);
   auto* v = static_cast<double*>(at->x);
@@ -81,7 +85,8 @@ std::vector<double> multiplyPattern(int64_t rows, int64_t cols, const int64_t* i
     i[n] = indices[n];
     v[n] = 1.0;
   }
-  cholmod_dense* X = cholmod_l_allocate_dense(static_cast<size_t>(cols), 1, static_cast<size_t>(cols), CHOLMOD_REAL, cm.get());
+  cholmod_dense* X = cholmod_l_allocate_dense(static_cast<size_t>(cols), 1,
+                                              static_cast<size_t>(cols), CHOLMOD_REAL, cm.get());
   cholmod_dense* Y = cholmod_l_zeros(static_cast<size_t>(rows), 1, CHOLMOD_REAL, cm.get());
   std::copy(x.begin(), x.end(), static_cast<double*>(X->x));
   double alpha[2] = {1, 0}, beta[2] = {0, 0};

@@ -17,7 +17,9 @@ bool cudaAvailable(std::string* why) {
 }
 
 namespace detail {
-CsrPattern runTileCuda(const Problem&, const WorkList&, size_t, RunStats*) { throw Error(kHowTo, {"backend"}); }
+CsrPattern runTileCuda(const Problem&, const WorkList&, size_t, RunStats*) {
+  throw Error(kHowTo, {"backend"});
+}
 size_t cudaFreeBytes(std::string*) { throw Error(kHowTo, {"backend"}); }
 }  // namespace detail
 

@@ -26,7 +26,9 @@ namespace vantage::densebake {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 using kernels::boxDistance2;
 
@@ -40,8 +42,10 @@ void parallelFor(int64_t n, int threads, int64_t grain, Body&& body) {
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, grain),
                       [&](const tbb::blocked_range<int64_t>& r) { body(r.begin(), r.end()); });
   };
-  if (threads > 0) tbb::task_arena(threads).execute(run);
-  else run();
+  if (threads > 0)
+    tbb::task_arena(threads).execute(run);
+  else
+    run();
 #else
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(std::min<int64_t>(threads, (n + grain - 1) / grain));
@@ -71,7 +75,8 @@ std::array<double, 4> cameraBounds(const Problem& p, const std::vector<int32_t>*
 }
 
 /// Brick range [lo, hi) holding every point within `reach` (xy) of the positions' bounding box.
-void brickRange(const Problem& p, const std::vector<int32_t>& positions, int32_t lo[3], int32_t hi[3]) {
+void brickRange(const Problem& p, const std::vector<int32_t>& positions, int32_t lo[3],
+                int32_t hi[3]) {
   const kernels::GridGeometry bricks = p.view().bricks();
   const auto [min_x, min_y, max_x, max_y] = cameraBounds(p, &positions);
   const double r = p.reach();
@@ -113,14 +118,16 @@ std::string Problem::check() const {
           << kernels::kBrickVoxels << "; ";
   if (!(grid.resolution_m > 0)) why << "resolution must be > 0; ";
   for (int a = 0; a < 3 && why.str().empty(); ++a)
-    if (block_lo[a] < 0 || block_size[a] < 0 || block_lo[a] + view().blockSize(a) > grid.size[a] / kernels::kBrickVoxels)
+    if (block_lo[a] < 0 || block_size[a] < 0 ||
+        block_lo[a] + view().blockSize(a) > grid.size[a] / kernels::kBrickVoxels)
       why << "the brick block on axis " << a << " lies outside the grid; ";
   const int64_t bricks = why.str().empty() ? view().brickCount() : -1;
   if (bricks >= 0 && (static_cast<int64_t>(occupied.size()) != bricks ||
                       static_cast<int64_t>(unknown.size()) != bricks))
     why << "expected " << bricks << " brick words, got " << occupied.size() << " occupied and "
         << unknown.size() << " unknown; ";
-  if (axes.empty() || axes.size() > 64) why << "1 to 64 orientations are supported, got " << axes.size() << "; ";
+  if (axes.empty() || axes.size() > 64)
+    why << "1 to 64 orientations are supported, got " << axes.size() << "; ";
   if (targets.size() > static_cast<size_t>(INT32_MAX)) why << "too many targets; ";
   int64_t next = 0;
   for (const auto& b : boxes) {
@@ -130,7 +137,8 @@ std::string Problem::check() const {
     }
     next += b.count;
   }
-  if (next != static_cast<int64_t>(targets.size())) why << "target boxes cover " << next << " of " << targets.size() << " targets; ";
+  if (next != static_cast<int64_t>(targets.size()))
+    why << "target boxes cover " << next << " of " << targets.size() << " targets; ";
   return why.str();
 }
 
@@ -138,9 +146,10 @@ namespace detail {
 size_t bytesFor(int64_t bricks, size_t positions, size_t targets, size_t boxes, int orientations,
                 int64_t items, int64_t threads) {
   const int64_t rows = static_cast<int64_t>(positions) * orientations;
-  return static_cast<size_t>(bricks) * 16 + positions * 12 + targets * 12 + boxes * sizeof(TargetBox) +
-         orientations * sizeof(kernels::CameraAxes) + static_cast<size_t>(items) * 20 +
-         static_cast<size_t>(threads) * maskBytes(orientations) + static_cast<size_t>(rows) * 24 + 64;
+  return static_cast<size_t>(bricks) * 16 + positions * 12 + targets * 12 +
+         boxes * sizeof(TargetBox) + orientations * sizeof(kernels::CameraAxes) +
+         static_cast<size_t>(items) * 20 + static_cast<size_t>(threads) * maskBytes(orientations) +
+         static_cast<size_t>(rows) * 24 + 64;
 }
 }  // namespace detail
 
@@ -191,8 +200,9 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes) {
   for (double side = std::max(max_x - min_x, max_y - min_y) + 1.0;; side /= 2) {
     std::map<std::pair<int64_t, int64_t>, Tile> by_cell;
     for (int32_t q : all) {
-      const auto key = std::make_pair(static_cast<int64_t>(std::floor((p.cameras[q][1] - min_y) / side)),
-                                      static_cast<int64_t>(std::floor((p.cameras[q][0] - min_x) / side)));
+      const auto key =
+          std::make_pair(static_cast<int64_t>(std::floor((p.cameras[q][1] - min_y) / side)),
+                         static_cast<int64_t>(std::floor((p.cameras[q][0] - min_x) / side)));
       by_cell[key].positions.push_back(q);
     }
     tiles.clear();
@@ -232,7 +242,8 @@ Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target
   for (int32_t k = t.brick_lo[2]; k < t.brick_hi[2]; ++k)
     for (int32_t j = t.brick_lo[1]; j < t.brick_hi[1]; ++j) {
       const int64_t from = bricks.index(t.brick_lo[0], j, k);
-      c.occupied.insert(c.occupied.end(), p.occupied.begin() + from, p.occupied.begin() + from + bx);
+      c.occupied.insert(c.occupied.end(), p.occupied.begin() + from,
+                        p.occupied.begin() + from + bx);
       c.unknown.insert(c.unknown.end(), p.unknown.begin() + from, p.unknown.begin() + from + bx);
     }
   for (int32_t q : t.positions) c.cameras.push_back(p.cameras[q]);
@@ -241,7 +252,8 @@ Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target
   const double r = p.reach();
   target_ids->clear();
   for (const auto& b : p.boxes) {
-    if (b.max_x < min_x - r || b.min_x > max_x + r || b.max_y < min_y - r || b.min_y > max_y + r) continue;
+    if (b.max_x < min_x - r || b.min_x > max_x + r || b.max_y < min_y - r || b.min_y > max_y + r)
+      continue;
     TargetBox nb = b;
     nb.first = static_cast<int64_t>(c.targets.size());
     c.boxes.push_back(nb);
@@ -274,7 +286,8 @@ TileView hostView(const Problem& tile, const WorkList& work) {
   return v;
 }
 
-CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget, RunStats* stats) {
+CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget,
+                      RunStats* stats) {
   const TileView v = hostView(tile, work);
   const int O = tile.orientations();
   const int64_t rows = static_cast<int64_t>(tile.cameras.size()) * O;
@@ -297,9 +310,11 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
     out.rows = rows;
     out.cols = static_cast<int64_t>(tile.targets.size());
     out.indptr.assign(static_cast<size_t>(rows) + 1, 0);
-    std::inclusive_scan(counts.begin(), counts.end(), out.indptr.begin() + 1, std::plus<>(), int64_t{0});
-    const size_t base = detail::bytesFor(static_cast<int64_t>(tile.occupied.size()), tile.cameras.size(),
-                                         tile.targets.size(), tile.boxes.size(), O, v.items, v.threads);
+    std::inclusive_scan(counts.begin(), counts.end(), out.indptr.begin() + 1, std::plus<>(),
+                        int64_t{0});
+    const size_t base =
+        detail::bytesFor(static_cast<int64_t>(tile.occupied.size()), tile.cameras.size(),
+                         tile.targets.size(), tile.boxes.size(), O, v.items, v.threads);
     // On the CPU the budget bounds the passes' buffers only: V itself has to fit in host memory
     // whatever the tiling, and re-running a count pass to split the tile would only lose time.
     const size_t needed = base + static_cast<size_t>(out.nnz()) * 4;
@@ -340,8 +355,11 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
     const size_t free = detail::cudaFreeBytes(&st.device_name);
     if (budget == 0 || budget > free) budget = free / 10 * 8;
   } else {
-    st.device_name = "cpu (" + std::to_string(options.threads > 0 ? options.threads
-                                               : static_cast<int>(std::thread::hardware_concurrency())) + " threads)";
+    st.device_name = "cpu (" +
+                     std::to_string(options.threads > 0
+                                        ? options.threads
+                                        : static_cast<int>(std::thread::hardware_concurrency())) +
+                     " threads)";
     if (budget == 0) budget = size_t{1} << 30;  // 1 GiB a tile keeps big maps in RAM on the CPU
   }
   const int O = p.orientations();
@@ -361,8 +379,9 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
     const WorkList work = makeWorkList(crop);
     CsrPattern csr;
     try {
-      csr = options.device == Device::kCuda ? detail::runTileCuda(crop, work, budget, &st)
-                                            : detail::runTileCpu(crop, work, options.threads, budget, &st);
+      csr = options.device == Device::kCuda
+                ? detail::runTileCuda(crop, work, budget, &st)
+                : detail::runTileCpu(crop, work, options.threads, budget, &st);
     } catch (const detail::TileTooLarge& big) {
       if (t.positions.size() < 2) {
         std::ostringstream m;
@@ -380,7 +399,8 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
       queue.push_front(std::move(a));
       continue;
     }
-    for (auto& col : csr.indices) col = ids[static_cast<size_t>(col)];  // ascending map: rows stay sorted
+    for (auto& col : csr.indices)
+      col = ids[static_cast<size_t>(col)];  // ascending map: rows stay sorted
     ++st.tiles;
     positions_done += t.positions.size();
     done.push_back({std::move(t.positions), std::move(csr)});
@@ -396,7 +416,8 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
     for (size_t q = 0; q < d.positions.size(); ++q)
       for (int o = 0; o < O; ++o) {
         const int64_t r = static_cast<int64_t>(q) * O + o;
-        out.indptr[static_cast<size_t>(d.positions[q]) * O + o + 1] = d.csr.indptr[r + 1] - d.csr.indptr[r];
+        out.indptr[static_cast<size_t>(d.positions[q]) * O + o + 1] =
+            d.csr.indptr[r + 1] - d.csr.indptr[r];
       }
   std::partial_sum(out.indptr.begin(), out.indptr.end(), out.indptr.begin());
   out.indices.resize(static_cast<size_t>(out.nnz()));
@@ -404,7 +425,8 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
     for (size_t q = 0; q < d.positions.size(); ++q)
       for (int o = 0; o < O; ++o) {
         const int64_t r = static_cast<int64_t>(q) * O + o;
-        std::copy(d.csr.indices.begin() + d.csr.indptr[r], d.csr.indices.begin() + d.csr.indptr[r + 1],
+        std::copy(d.csr.indices.begin() + d.csr.indptr[r],
+                  d.csr.indices.begin() + d.csr.indptr[r + 1],
                   out.indices.begin() + out.indptr[static_cast<size_t>(d.positions[q]) * O + o]);
       }
   st.seconds = since(t0);

@@ -27,13 +27,14 @@ void writeProblemFiles(const fs::path& tmp, const Problem& p, const CsrPattern& 
     std::ofstream f(tmp / "problem.txt");
     f << std::setprecision(17);
     f << "format vantage-dense-problem 1\n";
-    f << "grid_origin_m " << p.grid.origin_m[0] << " " << p.grid.origin_m[1] << " " << p.grid.origin_m[2] << "\n";
+    f << "grid_origin_m " << p.grid.origin_m[0] << " " << p.grid.origin_m[1] << " "
+      << p.grid.origin_m[2] << "\n";
     f << "grid_resolution_m " << p.grid.resolution_m << "\n";
     f << "grid_size " << p.grid.size[0] << " " << p.grid.size[1] << " " << p.grid.size[2] << "\n";
     f << "unknown_occludes " << (p.unknown_occludes ? 1 : 0) << "\n";
     const auto& c = p.camera;
-    f << "camera " << c.width_px << " " << c.height_px << " " << c.fx_px << " " << c.fy_px << " " << c.cx_px
-      << " " << c.cy_px << " " << c.min_range_m << " " << c.max_range_m << "\n";
+    f << "camera " << c.width_px << " " << c.height_px << " " << c.fx_px << " " << c.fy_px << " "
+      << c.cx_px << " " << c.cy_px << " " << c.min_range_m << " " << c.max_range_m << "\n";
     f << "sin_incidence " << p.sin_incidence << "\n";
     f << "target_epsilon_m " << p.target_epsilon_m << "\n";
     std::istringstream lines(provenance);
@@ -68,11 +69,11 @@ void writeProblem(const fs::path& dir, const Problem& p, const CsrPattern& expec
   const std::string why = p.check();
   if (!why.empty()) throw Error("export: inconsistent problem: " + why);
   AtomicOutputs out(overwrite);
-  out.folder(dir, [&](const fs::path& tmp) { writeProblemFiles(tmp, p, expected, provenance); },
-             [](const fs::path& existing) { return isProblemFolder(existing); });
+  out.folder(
+      dir, [&](const fs::path& tmp) { writeProblemFiles(tmp, p, expected, provenance); },
+      [](const fs::path& existing) { return isProblemFolder(existing); });
   out.commit();
 }
-
 
 namespace {
 
@@ -81,8 +82,9 @@ std::vector<T> load(const fs::path& path, const char* dtype, int64_t columns, in
   const NpyArray a = readNpy(path);
   if (a.dtype != dtype || (columns > 0 && (a.shape.size() != 2 || a.shape[1] != columns)) ||
       (columns == 0 && a.shape.size() != 1))
-    throw Error(path.string() + ": expected " + dtype + (columns ? " [N, " + std::to_string(columns) + "]" : " [N]") +
-                ", got " + a.dtype + " with " + std::to_string(a.shape.size()) + " dimensions");
+    throw Error(path.string() + ": expected " + dtype +
+                (columns ? " [N, " + std::to_string(columns) + "]" : " [N]") + ", got " + a.dtype +
+                " with " + std::to_string(a.shape.size()) + " dimensions");
   if (rows) *rows = a.shape[0];
   std::vector<T> v(static_cast<size_t>(a.count()));
   std::copy(a.as<T>(), a.as<T>() + v.size(), v.begin());
@@ -93,7 +95,8 @@ std::vector<T> load(const fs::path& path, const char* dtype, int64_t columns, in
 
 Problem readProblem(const fs::path& dir, CsrPattern* expected) {
   std::ifstream f(dir / "problem.txt");
-  if (!f) throw Error((dir / "problem.txt").string() + ": missing; this is not a dense problem export");
+  if (!f)
+    throw Error((dir / "problem.txt").string() + ": missing; this is not a dense problem export");
   std::map<std::string, std::vector<double>> kv;
   for (std::string line; std::getline(f, line);) {
     if (line.empty() || line[0] == '#') continue;
@@ -113,7 +116,8 @@ Problem readProblem(const fs::path& dir, CsrPattern* expected) {
   auto get = [&](const std::string& key, size_t count) {
     auto it = kv.find(key);
     if (it == kv.end() || it->second.size() != count)
-      throw Error((dir / "problem.txt").string() + ": '" + key + "' needs " + std::to_string(count) + " values");
+      throw Error((dir / "problem.txt").string() + ": '" + key + "' needs " +
+                  std::to_string(count) + " values");
     return it->second;
   };
   Problem p;
@@ -148,7 +152,8 @@ Problem readProblem(const fs::path& dir, CsrPattern* expected) {
     p.axes.push_back(a);
   }
   const auto cams = load<float>(dir / "cameras.npy", "<f4", 3, &rows);
-  for (int64_t r = 0; r < rows; ++r) p.cameras.push_back({cams[r * 3], cams[r * 3 + 1], cams[r * 3 + 2]});
+  for (int64_t r = 0; r < rows; ++r)
+    p.cameras.push_back({cams[r * 3], cams[r * 3 + 1], cams[r * 3 + 2]});
   const auto tg = load<float>(dir / "targets.npy", "<f4", 3, &rows);
   for (int64_t r = 0; r < rows; ++r) p.targets.push_back({tg[r * 3], tg[r * 3 + 1], tg[r * 3 + 2]});
   const auto boxes = load<int64_t>(dir / "boxes.npy", "<i8", 2, &rows);
@@ -156,7 +161,8 @@ Problem readProblem(const fs::path& dir, CsrPattern* expected) {
   const auto xy = load<float>(dir / "boxes_xy.npy", "<f4", 4, &xy_rows);
   if (xy_rows != rows) throw Error((dir / "boxes_xy.npy").string() + ": one row per box expected");
   for (int64_t r = 0; r < rows; ++r)
-    p.boxes.push_back({boxes[r * 2], boxes[r * 2 + 1], xy[r * 4], xy[r * 4 + 1], xy[r * 4 + 2], xy[r * 4 + 3]});
+    p.boxes.push_back(
+        {boxes[r * 2], boxes[r * 2 + 1], xy[r * 4], xy[r * 4 + 1], xy[r * 4 + 2], xy[r * 4 + 3]});
   const std::string why = p.check();
   if (!why.empty()) throw Error(dir.string() + ": inconsistent problem: " + why);
   if (expected) {
@@ -165,7 +171,8 @@ Problem readProblem(const fs::path& dir, CsrPattern* expected) {
     expected->rows = static_cast<int64_t>(expected->indptr.size()) - 1;
     expected->cols = static_cast<int64_t>(p.targets.size());
     if (expected->rows != static_cast<int64_t>(p.cameras.size()) * p.orientations())
-      throw Error((dir / "expected_indptr.npy").string() + ": row count does not match cameras × orientations");
+      throw Error((dir / "expected_indptr.npy").string() +
+                  ": row count does not match cameras × orientations");
   }
   return p;
 }

@@ -56,9 +56,8 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   b.v_indices = MappedNpy(dir / f::kVIndices, "<i4");
   b.vt_indptr = MappedNpy(dir / f::kVtIndptr, "<i8");
   b.vt_indices = MappedNpy(dir / f::kVtIndices, "<i4");
-  if (b.targets.shape().size() != 2 || b.targets.shape()[1] != 4 ||
-      b.cells() != m.sizes.targets || b.v_indptr.count() != b.viewpoints() + 1 ||
-      b.vt_indptr.count() != b.cells() + 1 ||
+  if (b.targets.shape().size() != 2 || b.targets.shape()[1] != 4 || b.cells() != m.sizes.targets ||
+      b.v_indptr.count() != b.viewpoints() + 1 || b.vt_indptr.count() != b.cells() + 1 ||
       b.v_indptr.as<int64_t>()[b.viewpoints()] != b.v_indices.count() ||
       b.vt_indices.count() != b.v_indices.count())
     throw Error(dir.string() + ": visibility arrays do not match the viewpoints and cells" + fix);

@@ -12,9 +12,12 @@ namespace vantage {
 
 bool RobotOptions::isValid(std::string* error) const {
   std::string e;
-  if (!(v_lin_mps > 0)) e = "v_lin_mps must be > 0";
-  else if (!(omega_radps > 0)) e = "omega_radps must be > 0";
-  else if (!(t_dwell_s > 0)) e = "t_dwell_s must be > 0 (it keeps 1/t finite at the robot's own cell)";
+  if (!(v_lin_mps > 0))
+    e = "v_lin_mps must be > 0";
+  else if (!(omega_radps > 0))
+    e = "omega_radps must be > 0";
+  else if (!(t_dwell_s > 0))
+    e = "t_dwell_s must be > 0 (it keeps 1/t finite at the robot's own cell)";
   if (error) *error = e;
   return e.empty();
 }
@@ -33,9 +36,11 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
   std::ostringstream pose;
   pose << "(" << robot.x_m << ", " << robot.y_m << ")";
   if (start < 0)
-    throw Error("pose " + pose.str() + " is off the map (viewpoint grid x " + std::to_string(b.origin_x_m) +
-                " .. " + std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
-                std::to_string(b.origin_y_m) + " .. " + std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + ")");
+    throw Error("pose " + pose.str() + " is off the map (viewpoint grid x " +
+                std::to_string(b.origin_x_m) + " .. " +
+                std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
+                std::to_string(b.origin_y_m) + " .. " +
+                std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + ")");
   if (b.position_of_cell[start] < 0) {
     // Hint: the nearest navigable cell.
     double best = 1e300;
@@ -48,8 +53,10 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
       }
     }
     std::ostringstream m;
-    m << "pose " << pose.str() << " is not navigable (inside an obstacle, within the robot radius of one, "
-      << "or in unknown space); the nearest navigable viewpoint is at (" << near[0] << ", " << near[1] << ")";
+    m << "pose " << pose.str()
+      << " is not navigable (inside an obstacle, within the robot radius of one, "
+      << "or in unknown space); the nearest navigable viewpoint is at (" << near[0] << ", "
+      << near[1] << ")";
     throw Error(m.str());
   }
   const int W = b.grid_width, H = b.grid_height;
@@ -61,7 +68,9 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
   t.distance_m[start] = 0;
   q.push({0, start});
   const double diag = b.stride_m * std::sqrt(2.0);
-  auto free = [&](int u, int w) { return u >= 0 && w >= 0 && u < W && w < H && b.position_of_cell[w * W + u] >= 0; };
+  auto free = [&](int u, int w) {
+    return u >= 0 && w >= 0 && u < W && w < H && b.position_of_cell[w * W + u] >= 0;
+  };
   while (!q.empty()) {
     const auto [d, c] = q.top();
     q.pop();
@@ -98,7 +107,8 @@ SearchState::SearchState(const Bundle& b) : b_(&b) {
   explored_.assign(static_cast<size_t>(b.cells()), 0);
   new_area_.resize(static_cast<size_t>(b.viewpoints()));
   const int64_t* ip = b.v_indptr.as<int64_t>();
-  for (int64_t v = 0; v < b.viewpoints(); ++v) new_area_[v] = static_cast<int32_t>(ip[v + 1] - ip[v]);
+  for (int64_t v = 0; v < b.viewpoints(); ++v)
+    new_area_[v] = static_cast<int32_t>(ip[v + 1] - ip[v]);
 }
 
 bool SearchState::explore(int64_t cell) {
@@ -122,8 +132,9 @@ int64_t SearchState::observe(int64_t viewpoint) {
 std::vector<int32_t> SearchState::recomputeNewArea() const {
   std::vector<double> unexplored(explored_.size());
   for (size_t c = 0; c < explored_.size(); ++c) unexplored[c] = explored_[c] ? 0.0 : 1.0;
-  const std::vector<double> y = multiplyPattern(b_->viewpoints(), b_->cells(), b_->v_indptr.as<int64_t>(),
-                                                b_->v_indices.as<int32_t>(), unexplored);
+  const std::vector<double> y =
+      multiplyPattern(b_->viewpoints(), b_->cells(), b_->v_indptr.as<int64_t>(),
+                      b_->v_indices.as<int32_t>(), unexplored);
   std::vector<int32_t> out(y.size());
   for (size_t v = 0; v < y.size(); ++v) out[v] = static_cast<int32_t>(std::lround(y[v]));
   return out;
@@ -146,9 +157,12 @@ Policy parsePolicy(const std::string& name) {
 
 const char* policyName(Policy p) {
   switch (p) {
-    case Policy::kViewpointTime: return "viewpoint_time";
-    case Policy::kViewpointOnly: return "viewpoint_only";
-    default: return "frontier";
+    case Policy::kViewpointTime:
+      return "viewpoint_time";
+    case Policy::kViewpointOnly:
+      return "viewpoint_only";
+    default:
+      return "frontier";
   }
 }
 
@@ -161,7 +175,8 @@ std::vector<uint8_t> frontierCells(const Bundle& b, const SearchState& s) {
   // Cells by their map-resolution grid key.
   std::vector<std::pair<int64_t, int32_t>> keyed(static_cast<size_t>(M));
   auto key = [&](double x, double y) {
-    return (static_cast<int64_t>(std::floor(y / r)) << 32) + static_cast<int64_t>(std::floor(x / r) + (1 << 30));
+    return (static_cast<int64_t>(std::floor(y / r)) << 32) +
+           static_cast<int64_t>(std::floor(x / r) + (1 << 30));
   };
   for (int64_t c = 0; c < M; ++c) keyed[c] = {key(t[4 * c], t[4 * c + 1]), static_cast<int32_t>(c)};
   std::sort(keyed.begin(), keyed.end());
@@ -213,7 +228,8 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
     if (banned[v]) continue;
     const int64_t p = v / b.orientations;
     if (!std::isfinite(tt.distance_m[b.cell_of_position[p]])) continue;
-    if (d.region.size() >= 3 && !insidePolygon(d.region, b.positions[p][0], b.positions[p][1])) continue;
+    if (d.region.size() >= 3 && !insidePolygon(d.region, b.positions[p][0], b.positions[p][1]))
+      continue;
     any_reachable = true;
     const int32_t newa = s.newArea(v);
     if (newa <= 0) continue;
@@ -221,8 +237,12 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
     const double t = viewpointTime(b, tt, robot, v, r);
     double score = 0;
     switch (policy) {
-      case Policy::kViewpointTime: score = static_cast<double>(newa) / remaining / t; break;
-      case Policy::kViewpointOnly: score = newa; break;
+      case Policy::kViewpointTime:
+        score = static_cast<double>(newa) / remaining / t;
+        break;
+      case Policy::kViewpointOnly:
+        score = newa;
+        break;
       case Policy::kFrontier:
         if (!sees_frontier[v]) continue;
         score = 1.0 / t;
@@ -236,9 +256,11 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
     }
   }
   if (best.viewpoint < 0) {
-    best.why_none = !any_reachable ? "no viewpoint is reachable from the robot (outside the region or blacklisted)"
-                    : !any_new     ? "no reachable viewpoint sees unexplored container area"
-                                   : "no reachable viewpoint sees a frontier of unexplored area";
+    best.why_none =
+        !any_reachable
+            ? "no viewpoint is reachable from the robot (outside the region or blacklisted)"
+        : !any_new ? "no reachable viewpoint sees unexplored container area"
+                   : "no reachable viewpoint sees a frontier of unexplored area";
     return best;
   }
   best.score = best_score;

@@ -37,8 +37,10 @@ struct HandMap {
     for (int k = 0; k < g.size[2]; ++k)
       for (int j = 0; j < g.size[1]; ++j)
         for (int i = 0; i < g.size[0]; ++i) {
-          if (k == 0) map.setOccupied(g.index(i, j, k));
-          else map.setFree(g.index(i, j, k));
+          if (k == 0)
+            map.setOccupied(g.index(i, j, k));
+          else
+            map.setFree(g.index(i, j, k));
         }
   }
   /// Marks [x0, x1) × [y0, y1) × [z0, z1) occupied (metres, on voxel boundaries). Occupied wins.
@@ -72,9 +74,17 @@ inline double jaccard(const CsrPattern& a, const CsrPattern& b, int64_t* only_a,
     auto x = a.indices.begin() + a.indptr[r], xe = a.indices.begin() + a.indptr[r + 1];
     auto y = b.indices.begin() + b.indptr[r], ye = b.indices.begin() + b.indptr[r + 1];
     while (x != xe || y != ye) {
-      if (y == ye || (x != xe && *x < *y)) { ++ea; ++x; }
-      else if (x == xe || *y < *x) { ++eb; ++y; }
-      else { ++both; ++x; ++y; }
+      if (y == ye || (x != xe && *x < *y)) {
+        ++ea;
+        ++x;
+      } else if (x == xe || *y < *x) {
+        ++eb;
+        ++y;
+      } else {
+        ++both;
+        ++x;
+        ++y;
+      }
     }
   }
   if (only_a) *only_a = ea;
@@ -82,7 +92,8 @@ inline double jaccard(const CsrPattern& a, const CsrPattern& b, int64_t* only_a,
   return both + ea + eb == 0 ? 1.0 : static_cast<double>(both) / (both + ea + eb);
 }
 
-constexpr const char* kBuiltInWorlds[] = {"office", "meeting_rooms", "apartment", "lab", "library", "cafeteria"};
+constexpr const char* kBuiltInWorlds[] = {"office", "meeting_rooms", "apartment",
+                                          "lab",    "library",       "cafeteria"};
 
 /// One built-in world, mapped and prepared for the visibility stage (built once per process).
 struct WorldCase {
@@ -94,8 +105,10 @@ struct WorldCase {
 
 inline Semantics builtInSemantics() {
   Semantics sem;
-  sem.classes = {{"coffee_table", 0.30, 0.55, 0.35, 4.0}, {"table", 0.60, 0.85, 0.2, 12.0},
-                 {"counter", 0.85, 1.00, 0.3, 15.0}, {"high_table", 1.00, 1.15, 0.15, 4.0}};
+  sem.classes = {{"coffee_table", 0.30, 0.55, 0.35, 4.0},
+                 {"table", 0.60, 0.85, 0.2, 12.0},
+                 {"counter", 0.85, 1.00, 0.3, 15.0},
+                 {"high_table", 1.00, 1.15, 0.15, 4.0}};
   return sem;
 }
 
@@ -109,7 +122,8 @@ inline const WorldCase& worldCase(const std::string& name) {
     const BakeOptions opt;
     slot->c = extractContainers(slot->map, builtInSemantics(), opt);
     slot->vps = makeViewpoints(buildPotentialMap(slot->map, slot->c, opt), opt);
-    for (int64_t p = 0; p < static_cast<int64_t>(slot->vps.positions.size()); p += 23) slot->sample.push_back(p);
+    for (int64_t p = 0; p < static_cast<int64_t>(slot->vps.positions.size()); p += 23)
+      slot->sample.push_back(p);
   }
   return *slot;
 }

@@ -9,8 +9,8 @@
 #include <iostream>
 
 #include "bake_fixtures.h"
-#include "vantage/densebake/problem.h"
 #include "vantage/core/error.h"
+#include "vantage/densebake/problem.h"
 
 namespace vantage {
 namespace {
@@ -73,18 +73,22 @@ TEST_P(OnBackend, HandBuiltTableHalfHiddenByAWall) {
 }
 
 TEST_P(OnBackend, UnknownSpaceOccludesUnlessConfiguredFree) {
-  if (GetParam() == "embree-pixel") GTEST_SKIP() << "embree-pixel: unknown space is tested with the others";
+  if (GetParam() == "embree-pixel")
+    GTEST_SKIP() << "embree-pixel: unknown space is tested with the others";
   HandMap h;
   h.box(2.0, 3.0, 1.0, 2.0, 0.70, 0.75);
-  // Rebuild with an unknown slab (neither free nor occupied) at x ∈ [1.5, 1.55) over the half y > 1.5.
+  // Rebuild with an unknown slab (neither free nor occupied) at x ∈ [1.5, 1.55) over the half y
+  // > 1.5.
   VoxelMap m(h.g);
   const auto& g = h.g;
   for (int k = 0; k < g.size[2]; ++k)
     for (int j = 0; j < g.size[1]; ++j)
       for (int i = 0; i < g.size[0]; ++i) {
         const int64_t idx = g.index(i, j, k);
-        if (h.map.occupied(idx)) m.setOccupied(idx);
-        else if (!(i == 30 && g.centreOf(1, j) > 1.5)) m.setFree(idx);
+        if (h.map.occupied(idx))
+          m.setOccupied(idx);
+        else if (!(i == 30 && g.centreOf(1, j) > 1.5))
+          m.setFree(idx);
       }
   BakeOptions opt = options();
   const ContainerResult c = extractContainers(m, tableSemantics(), opt);
@@ -96,7 +100,8 @@ TEST_P(OnBackend, UnknownSpaceOccludesUnlessConfiguredFree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, OnBackend,
-                         ::testing::Values("embree", "reference", "embree-pixel", "cpu-dda", "cuda"),
+                         ::testing::Values("embree", "reference", "embree-pixel", "cpu-dda",
+                                           "cuda"),
                          paramName);
 
 // The occlusion backends against the reference on a sample of positions of every built-in world.
@@ -111,27 +116,31 @@ TEST_P(VersusReference, AgreesOnBuiltInWorlds) {
     const WorldCase& w = worldCase(name);
     BakeOptions ref = options();
     ref.backend = Backend::kReference;
-    const CsrPattern expected = computeVisibility(w.map, w.c.targets, w.vps, ref, nullptr, {&w.sample});
+    const CsrPattern expected =
+        computeVisibility(w.map, w.c.targets, w.vps, ref, nullptr, {&w.sample});
     VisibilityStats st;
-    const CsrPattern got = computeVisibility(w.map, w.c.targets, w.vps, options(), &st, {&w.sample});
+    const CsrPattern got =
+        computeVisibility(w.map, w.c.targets, w.vps, options(), &st, {&w.sample});
     int64_t only_got = 0, only_ref = 0;
     const double j = jaccard(got, expected, &only_got, &only_ref);
-    std::cout << name << ": " << GetParam() << " vs reference Jaccard " << j << " on " << w.sample.size()
-              << " positions (" << got.nnz() << " vs " << expected.nnz() << " pairs; only " << GetParam()
-              << " " << only_got << ", only reference " << only_ref << "; " << st.rays << " rays on "
-              << st.device << ")\n";
+    std::cout << name << ": " << GetParam() << " vs reference Jaccard " << j << " on "
+              << w.sample.size() << " positions (" << got.nnz() << " vs " << expected.nnz()
+              << " pairs; only " << GetParam() << " " << only_got << ", only reference " << only_ref
+              << "; " << st.rays << " rays on " << st.device << ")\n";
     EXPECT_GE(j, 0.995);
     if (GetParam() == "cuda") {  // the same kernels, compiled twice: the same V
       BakeOptions cpu = options();
       cpu.backend = Backend::kCpuDda;
-      const CsrPattern on_cpu = computeVisibility(w.map, w.c.targets, w.vps, cpu, nullptr, {&w.sample});
+      const CsrPattern on_cpu =
+          computeVisibility(w.map, w.c.targets, w.vps, cpu, nullptr, {&w.sample});
       EXPECT_EQ(got.indptr, on_cpu.indptr);
       EXPECT_EQ(got.indices, on_cpu.indices);
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, VersusReference, ::testing::Values("embree", "cpu-dda", "cuda"), paramName);
+INSTANTIATE_TEST_SUITE_P(Backends, VersusReference, ::testing::Values("embree", "cpu-dda", "cuda"),
+                         paramName);
 
 // The dense backends bake a map in tiles when it does not fit the memory budget: the same V.
 class Tiled : public OnBackend {};
@@ -140,12 +149,14 @@ TEST_P(Tiled, TilesGiveTheSameV) {
   const WorldCase& w = worldCase("library");  // the largest built-in world (30 × 20 m)
   BakeOptions opt = options();
   std::vector<int64_t> every5th;
-  for (int64_t p = 0; p < static_cast<int64_t>(w.vps.positions.size()); p += 5) every5th.push_back(p);
+  for (int64_t p = 0; p < static_cast<int64_t>(w.vps.positions.size()); p += 5)
+    every5th.push_back(p);
   VisibilityStats one, many;
   const CsrPattern whole = computeVisibility(w.map, w.c.targets, w.vps, opt, &one, {&every5th});
   opt.device_memory_mb = 2;
   const CsrPattern tiled = computeVisibility(w.map, w.c.targets, w.vps, opt, &many, {&every5th});
-  std::cout << GetParam() << ": " << one.tiles << " tile(s) unlimited, " << many.tiles << " tiles in 2 MiB\n";
+  std::cout << GetParam() << ": " << one.tiles << " tile(s) unlimited, " << many.tiles
+            << " tiles in 2 MiB\n";
   EXPECT_EQ(one.tiles, 1);
   EXPECT_GT(many.tiles, 4);
   EXPECT_EQ(tiled.indptr, whole.indptr);

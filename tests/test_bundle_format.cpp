@@ -19,13 +19,18 @@ namespace fs = std::filesystem;
 
 bundle::Manifest sampleManifest() {
   bundle::Manifest m;
-  m.provenance = {"0.1.0", {"vantage", "bake", "m.bt"}, "2026-12-15T10:00:00Z",
-                  {"m.bt", std::string(64, 'a')}, "OcTree", {"s.yaml", std::string(64, 'b')}};
+  m.provenance = {"0.1.0",
+                  {"vantage", "bake", "m.bt"},
+                  "2026-12-15T10:00:00Z",
+                  {"m.bt", std::string(64, 'a')},
+                  "OcTree",
+                  {"s.yaml", std::string(64, 'b')}};
   m.map_resolution_m = 0.05;
   m.map_grid_origin_m = {-1.0, -2.0, -0.05};
   m.map_grid_size = {200, 100, 60};
   m.options_json = R"({"backend":"embree","object":"coffee_mug","yaws":8})";
-  m.sizes = {10, 8, 80, 500, 3, 1234, 1.25, {20, 10, 0.1, -1.0, -2.0}, {200, 100, 0.05, -1.0, -2.0}};
+  m.sizes = {
+      10, 8, 80, 500, 3, 1234, 1.25, {20, 10, 0.1, -1.0, -2.0}, {200, 100, 0.05, -1.0, -2.0}};
   m.timings_s = {{"containers", 0.5}, {"visibility", 1.5}};
   m.floor_height_m = 0.2;
   m.visibility = {"embree", "cpu", 0, 4000, 4200, 1.5};
@@ -131,10 +136,13 @@ TEST(AtomicWrite, FailedWriteLeavesNothingAndKeepsTheOld) {
   const fs::path dir = test::scratchDir();
   const fs::path target = dir / "out.txt";
   test::writeText(target, "old");
-  EXPECT_THROW(writeAtomically(target, [](const fs::path& tmp) {
-                 test::writeText(tmp, "half");
-                 throw Error("disk full");
-               }, true),
+  EXPECT_THROW(writeAtomically(
+                   target,
+                   [](const fs::path& tmp) {
+                     test::writeText(tmp, "half");
+                     throw Error("disk full");
+                   },
+                   true),
                Error);
   std::ifstream in(target);
   std::string text;
@@ -143,7 +151,8 @@ TEST(AtomicWrite, FailedWriteLeavesNothingAndKeepsTheOld) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
   // Without overwrite an existing output is refused, naming the option that would allow it.
   try {
-    writeAtomically(target, [](const fs::path& tmp) { test::writeText(tmp, "new"); }, false);
+    writeAtomically(
+        target, [](const fs::path& tmp) { test::writeText(tmp, "new"); }, false);
     FAIL() << "an existing output was replaced without overwrite";
   } catch (const Error& e) {
     EXPECT_EQ(e.options(), std::vector<std::string>{"overwrite"});
@@ -168,8 +177,10 @@ TEST(AtomicWrite, FoldersAreReplacedOnlyWhenOurs) {
   EXPECT_TRUE(fs::exists(target / "manifest.json"));
   EXPECT_FALSE(fs::exists(target / "thesis.tex"));
   // Staged but not committed: nothing appears, no temporary stays behind.
-  { AtomicOutputs abandoned(false); abandoned.file(dir / "never.txt", [](const fs::path& tmp) {
-      test::writeText(tmp, "x"); }); }
+  {
+    AtomicOutputs abandoned(false);
+    abandoned.file(dir / "never.txt", [](const fs::path& tmp) { test::writeText(tmp, "x"); });
+  }
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
 

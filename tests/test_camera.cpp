@@ -79,7 +79,8 @@ TEST(Camera, PixelRaysProjectBackToTheirPixel) {
     }
   // The far corner of the frustum is the farthest visible point.
   const double corner = maxSeeingDistance(cam);
-  EXPECT_NEAR(corner, 4.0 * std::sqrt(1 + std::pow(320 / 525.0, 2) + std::pow(240 / 525.0, 2)), 1e-9);
+  EXPECT_NEAR(corner, 4.0 * std::sqrt(1 + std::pow(320 / 525.0, 2) + std::pow(240 / 525.0, 2)),
+              1e-9);
 }
 
 }  // namespace

@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
-#include "vantage/densebake/problem_io.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
+#include "vantage/densebake/problem_io.h"
 
 namespace vantage {
 namespace {
@@ -90,13 +90,15 @@ TEST(Cli, BadInputIsOneLineNonZeroAndLeavesNothing) {
   test::writeText(dir / "wrong_type.yaml",
                   "vantage_world: 1\nname: t\nobjects:\n  - {class: table, box: {size: big}}\n");
   fs::copy_file(test::sourceDir() / "tests/data/broken.obj", dir / "broken.obj");
-  test::writeText(dir / "bad_mesh.yaml",
-                  "vantage_world: 1\nname: t\nobjects:\n  - {class: table, mesh: {path: broken.obj}}\n");
+  test::writeText(
+      dir / "bad_mesh.yaml",
+      "vantage_world: 1\nname: t\nobjects:\n  - {class: table, mesh: {path: broken.obj}}\n");
   test::writeText(dir / "unresolved.world",
                   "<sdf version='1.6'><world name='w'><include><uri>model://nowhere</uri>"
                   "</include></world></sdf>\n");
   test::writeText(dir / "not_a_map.bt", "just text\n");
-  test::writeText(dir / "truncated.bt", "# Octomap OcTree binary file\nid OcTree\nsize 99\nres 0.05\ndata\n\x01");
+  test::writeText(dir / "truncated.bt",
+                  "# Octomap OcTree binary file\nid OcTree\nsize 99\nres 0.05\ndata\n\x01");
   test::writeText(dir / "bad_config.yaml", "map:\n  resolutoin_m: 0.1\n");
   const auto before = filesIn(dir);
 
@@ -141,7 +143,8 @@ TEST(Cli, BakesABundleThatChecksItself) {
   EXPECT_EQ(m["options"]["camera"]["fx_px"], 525.0);
   EXPECT_EQ(vantage("info bundle", dir).code, 0);
   // Refuses to overwrite; a damaged bundle is reported by info.
-  expectOneLineError(vantage("bake room.bt --semantics '" + kSemantics + "' -o bundle -q", dir), "--force");
+  expectOneLineError(vantage("bake room.bt --semantics '" + kSemantics + "' -o bundle -q", dir),
+                     "--force");
   { std::ofstream(dir / "bundle/targets.npy", std::ios::app) << "x"; }
   expectOneLineError(vantage("info bundle", dir), "targets.npy was modified");
 }
@@ -150,7 +153,8 @@ TEST(Cli, BakesABundleThatChecksItself) {
 TEST(Cli, ExportsTheDenseProblemForTheGpuCheck) {
   const fs::path dir = test::scratchDir();
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  const CliRun r = vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q --export-grid g", dir);
+  const CliRun r =
+      vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q --export-grid g", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   CsrPattern expected;
   const densebake::Problem p = densebake::readProblem(dir / "g", &expected);
@@ -159,20 +163,23 @@ TEST(Cli, ExportsTheDenseProblemForTheGpuCheck) {
   EXPECT_TRUE(densebake::computeVisibility(p, densebake::RunOptions{}) == expected);
   const NpyArray indptr = readNpy(dir / "b/visibility_indptr.npy");
   EXPECT_EQ(expected.rows + 1, indptr.count());
-  EXPECT_NEAR(static_cast<double>(expected.nnz()), static_cast<double>(indptr.as<int64_t>()[indptr.count() - 1]),
-              0.01 * expected.nnz());
+  EXPECT_NEAR(static_cast<double>(expected.nnz()),
+              static_cast<double>(indptr.as<int64_t>()[indptr.count() - 1]), 0.01 * expected.nnz());
   std::ifstream txt(dir / "g/problem.txt");
   const std::string text((std::istreambuf_iterator<char>(txt)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(sha256File(dir / "room.bt")), std::string::npos);
   // Not replaced without --force; a damaged export is named.
-  expectOneLineError(vantage("bake room.bt --semantics '" + kSemantics + "' -o b2 -q --export-grid g", dir), "--force");
+  expectOneLineError(
+      vantage("bake room.bt --semantics '" + kSemantics + "' -o b2 -q --export-grid g", dir),
+      "--force");
   fs::remove(dir / "g/targets.npy");
   EXPECT_THROW(densebake::readProblem(dir / "g", &expected), Error);
 }
 
 TEST(Cli, BundleArraysLoadWithNumpyAndScipy) {
   if (std::system("/usr/bin/python3 -c 'import numpy, scipy.sparse' 2>/dev/null") != 0)
-    GTEST_SKIP() << "numpy/scipy not installed for /usr/bin/python3 (scripts/install-deps.sh installs them)";
+    GTEST_SKIP()
+        << "numpy/scipy not installed for /usr/bin/python3 (scripts/install-deps.sh installs them)";
   const fs::path dir = test::scratchDir();
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
   ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
@@ -196,7 +203,10 @@ for row in range(0, vp.shape[0], 97):
     assert abs(st[row % O, w, u] - seen[row]) < 1e-6, (row, st[row % O, w, u], seen[row])
 print("ok", V.shape, V.nnz)
 )");
-  const CliRun check{std::system(("cd '" + dir.string() + "' && /usr/bin/python3 check.py > out.txt 2>&1").c_str()), "", ""};
+  const CliRun check{
+      std::system(
+          ("cd '" + dir.string() + "' && /usr/bin/python3 check.py > out.txt 2>&1").c_str()),
+      "", ""};
   std::ifstream out(dir / "out.txt");
   const std::string text((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
   EXPECT_EQ(check.code, 0) << text;
@@ -215,7 +225,8 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   EXPECT_GT(j["time_s"].get<double>(), 0.0);
   EXPECT_GE(j["path_m"].size(), 1u);
   // With what that view saw marked explored, the next plan adds no more than what is left.
-  const CliRun q = vantage("plan b --pose 2.5,1.5,0 --explored seen.npy --policy viewpoint_only", dir);
+  const CliRun q =
+      vantage("plan b --pose 2.5,1.5,0 --explored seen.npy --policy viewpoint_only", dir);
   ASSERT_EQ(q.code, 0) << q.err;
   const auto k = nlohmann::json::parse(q.out);
   EXPECT_GT(k["explored_m2"].get<double>(), 0.0);
@@ -223,14 +234,18 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   EXPECT_EQ(s.code, 0) << s.err;
   EXPECT_TRUE(fs::exists(dir / "path.png"));
   // Bounded to a region with no viewpoint in it: nothing reachable, a clear error.
-  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '20,20;21,20;21,21'", dir), "no viewpoint is reachable");
-  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '1,1;2,2'", dir), "at least 3 corners");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '20,20;21,20;21,21'", dir),
+                     "no viewpoint is reachable");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '1,1;2,2'", dir),
+                     "at least 3 corners");
   expectOneLineError(vantage("plan b --pose 9,9,0", dir), "off the map");
   expectOneLineError(vantage("plan b --pose 3.0,0.5,0", dir), "not navigable");
-  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --policy greedy", dir), "unknown policy 'greedy'");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --policy greedy", dir),
+                     "unknown policy 'greedy'");
   expectOneLineError(vantage("plan b --pose 2.5,1.5", dir), "X,Y,YAW");
   test::writeText(dir / "other.bt", "x");
-  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --map other.bt", dir), "baked for another map");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --map other.bt", dir),
+                     "baked for another map");
   writeNpy(dir / "short.npy", {5}, std::vector<uint8_t>(5, 0));
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --explored short.npy", dir), "explored mask");
 }
@@ -246,45 +261,58 @@ TEST(Cli, ExperimentWritesTablesAndPlots) {
   int rows = 0;
   while (std::getline(csv, line)) rows += !line.empty();
   EXPECT_EQ(rows, 9);  // 3 starts × 3 policies
-  for (const char* f : {"exp/results.md", "exp/plots/meeting_rooms_explore.png", "exp/plots/meeting_rooms_find.png",
-                        "exp/plots/meeting_rooms_paths_A.png", "exp/bundles/meeting_rooms/manifest.json"})
+  for (const char* f :
+       {"exp/results.md", "exp/plots/meeting_rooms_explore.png", "exp/plots/meeting_rooms_find.png",
+        "exp/plots/meeting_rooms_paths_A.png", "exp/bundles/meeting_rooms/manifest.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
-  expectOneLineError(vantage("plan exp/bundles/meeting_rooms --pose 1,1,0 --policy nope", dir), "unknown policy");
+  expectOneLineError(vantage("plan exp/bundles/meeting_rooms --pose 1,1,0 --policy nope", dir),
+                     "unknown policy");
 }
 
 TEST(Cli, BakeBadInputIsOneLineNonZeroAndLeavesNothing) {
   const fs::path dir = test::scratchDir();
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  test::writeText(dir / "bad_class.yaml", "vantage_semantics: 1\ncontainers:\n  table: {height_m: [0.6, 0.9], "
+  test::writeText(dir / "bad_class.yaml",
+                  "vantage_semantics: 1\ncontainers:\n  table: {height_m: [0.6, 0.9], "
                   "area_m2: [0.1, 5]}\nobjects:\n  mug: [tabel]\n");
   test::writeText(dir / "zero_fov.yaml", "bake:\n  camera: {width_px: 0}\n");
   test::writeText(dir / "ranges.yaml", "bake:\n  camera: {min_range_m: 4.0, max_range_m: 4.0}\n");
   test::writeText(dir / "res.yaml", "bake:\n  resolution_m: 0.10\n");
-  test::writeText(dir / "bad.bt", "# Octomap OcTree binary file\nid OcTree\nsize 50\nres 0.05\ndata\n");
+  test::writeText(dir / "bad.bt",
+                  "# Octomap OcTree binary file\nid OcTree\nsize 50\nres 0.05\ndata\n");
   const std::string sem = " --semantics '" + kSemantics + "' -q";
   const auto before = filesIn(dir);
-  expectOneLineError(vantage("bake room.bt --semantics bad_class.yaml -o b -q", dir), "unknown container class 'tabel'");
-  expectOneLineError(vantage("bake room.bt" + sem + " -o b --config zero_fov.yaml", dir), "field of view");
-  expectOneLineError(vantage("bake room.bt" + sem + " -o b --config ranges.yaml", dir), "min_range_m");
+  expectOneLineError(vantage("bake room.bt --semantics bad_class.yaml -o b -q", dir),
+                     "unknown container class 'tabel'");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --config zero_fov.yaml", dir),
+                     "field of view");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --config ranges.yaml", dir),
+                     "min_range_m");
   expectOneLineError(vantage("bake room.bt" + sem + " -o b --yaws 0", dir), "yaws");
   expectOneLineError(vantage("bake room.bt" + sem + " -o b --config res.yaml", dir), "resolution");
   expectOneLineError(vantage("bake missing.bt" + sem + " -o b", dir), "does not exist");
   expectOneLineError(vantage("bake bad.bt" + sem + " -o b", dir), "truncated");
   expectOneLineError(vantage("bake room.bt" + sem + " -o no/such/b", dir), "does not exist");
   expectOneLineError(vantage("bake room.bt" + sem + " -o /proc/b", dir), "/proc");
-  expectOneLineError(vantage("bake room.bt" + sem + " -o b --object teapot", dir), "unknown object 'teapot'");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --object teapot", dir),
+                     "unknown object 'teapot'");
   std::string no_cuda;
   if (!densebake::cudaAvailable(&no_cuda)) {
 #ifdef VANTAGE_HAVE_CUDA
-    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "no CUDA device here");
+    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir),
+                       "no CUDA device here");
 #else
-    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "-DVANTAGE_WITH_CUDA=ON");
+    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir),
+                       "-DVANTAGE_WITH_CUDA=ON");
 #endif
-    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir), "use --backend embree");
+    expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cuda", dir),
+                       "use --backend embree");
   }
-  expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend cpu-dda --device-memory-mb 0.001", dir),
-                     "raise --device-memory-mb");
-  expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend optix", dir), "unknown backend 'optix'");
+  expectOneLineError(
+      vantage("bake room.bt" + sem + " -o b --backend cpu-dda --device-memory-mb 0.001", dir),
+      "raise --device-memory-mb");
+  expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend optix", dir),
+                     "unknown backend 'optix'");
   EXPECT_EQ(filesIn(dir), before);
 }
 

@@ -87,8 +87,9 @@ TEST(Dda, StopsWhenTheVisitorSaysSoAndWhenLeavingTheGrid) {
   EXPECT_EQ(walkSegment(g, a, far, true, [](int32_t, int32_t, int32_t, int64_t) { return true; }),
             WalkEnd::kLeftGrid);
   const double outside[3] = {-5, 0, 0};
-  EXPECT_EQ(walkSegment(g, outside, a, true, [](int32_t, int32_t, int32_t, int64_t) { return true; }),
-            WalkEnd::kLeftGrid);
+  EXPECT_EQ(
+      walkSegment(g, outside, a, true, [](int32_t, int32_t, int32_t, int64_t) { return true; }),
+      WalkEnd::kLeftGrid);
 }
 
 }  // namespace

@@ -145,7 +145,8 @@ TEST(MapBuilder, BuiltInWorlds) {
   for (const auto& entry : std::filesystem::directory_iterator(test::sourceDir() / "maps")) {
     if (entry.path().extension() != ".yaml") continue;
     std::ifstream text(entry.path());
-    const std::string body((std::istreambuf_iterator<char>(text)), std::istreambuf_iterator<char>());
+    const std::string body((std::istreambuf_iterator<char>(text)),
+                           std::istreambuf_iterator<char>());
     if (body.find("vantage_world:") == std::string::npos) continue;  // semantics.yaml
     ++worlds;
     const World w = loadWorld(entry.path());
@@ -162,17 +163,17 @@ TEST(MapBuilder, BuiltInWorlds) {
       ++surfaces;
       const double cx = (o.bounds.min.x() + o.bounds.max.x()) / 2;
       const double cy = (o.bounds.min.y() + o.bounds.max.y()) / 2;
-      EXPECT_NEAR(test::surfaceTopNear(t, cx - 0.05, cy - 0.05, cx + 0.05, cy + 0.05,
-                                       o.bounds.max.z()),
-                  o.bounds.max.z(), 0.05 + 1e-6)
+      EXPECT_NEAR(
+          test::surfaceTopNear(t, cx - 0.05, cy - 0.05, cx + 0.05, cy + 0.05, o.bounds.max.z()),
+          o.bounds.max.z(), 0.05 + 1e-6)
           << o.name;
     }
     EXPECT_GE(surfaces, 2);
     EXPECT_GT(s.free_voxels, 10 * s.occupied_voxels);
     EXPECT_GT(s.unknown_voxels, 0);
     const Aabb b = w.bounds();
-    std::cout << w.name << ": " << b.max.x() - b.min.x() << " x " << b.max.y() - b.min.y()
-              << " m, " << surfaces << " support surfaces, " << r.stats.scans << " scans, "
+    std::cout << w.name << ": " << b.max.x() - b.min.x() << " x " << b.max.y() - b.min.y() << " m, "
+              << surfaces << " support surfaces, " << r.stats.scans << " scans, "
               << s.occupied_voxels << " occupied / " << s.free_voxels << " free / "
               << s.unknown_voxels << " unknown voxels, "
               << 100.0 * r.stats.observed_surface_voxels / r.stats.surface_voxels

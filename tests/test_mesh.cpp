@@ -36,8 +36,8 @@ TEST(Mesh, AppendAppliesScaleThenPoseAndIgnoresStrayVertices) {
   TriangleMesh unit = makeBox({1, 1, 1});
   unit.vertices.push_back({100, 100, 100});  // unreferenced: must not enter the bounds
   TriangleMesh world;
-  const Eigen::Affine3d T =
-      Eigen::Affine3d(poseToTransform({10, 0, 1, 0, 0, 0})) * Eigen::Scaling(Eigen::Vector3d(2, 4, 1));
+  const Eigen::Affine3d T = Eigen::Affine3d(poseToTransform({10, 0, 1, 0, 0, 0})) *
+                            Eigen::Scaling(Eigen::Vector3d(2, 4, 1));
   world.append(unit, T);
   const Aabb b = world.triangleBounds();
   EXPECT_TRUE(b.min.isApprox(Eigen::Vector3d(9, -2, 0.5)));
@@ -60,8 +60,9 @@ TEST(Mesh, BrokenAndMissingFilesThrow) {
 TEST(Mesh, ColladaInchUnitsAndInstanceNodes) {
   VANTAGE_REQUIRE_SHARED_DATA();
   // cafe_table.dae: inch units and <instance_node>; 0.913 m square top at 0.775 m.
-  const Aabb t = loadMeshFile(test::sharedData() / "env_cafe/models/cafe_table/meshes/cafe_table.dae")
-                     .triangleBounds();
+  const Aabb t =
+      loadMeshFile(test::sharedData() / "env_cafe/models/cafe_table/meshes/cafe_table.dae")
+          .triangleBounds();
   EXPECT_NEAR(t.max.z(), 0.775, 0.005);
   EXPECT_NEAR(t.max.x() - t.min.x(), 0.913, 0.01);
   EXPECT_NEAR(t.max.y() - t.min.y(), 0.913, 0.01);
@@ -71,7 +72,8 @@ TEST(Mesh, ColladaInchUnitsAndInstanceNodes) {
 TEST(Mesh, StrayVerticesDoNotEnterBounds) {
   VANTAGE_REQUIRE_SHARED_DATA();
   // cafe.dae holds two unreferenced vertices at (26.99, 13.28, 11.75) m.
-  const Aabb b = loadMeshFile(test::sharedData() / "env_cafe/models/cafe/meshes/cafe.dae").triangleBounds();
+  const Aabb b =
+      loadMeshFile(test::sharedData() / "env_cafe/models/cafe/meshes/cafe.dae").triangleBounds();
   EXPECT_NEAR(b.max.x(), 5.09, 0.02);
   EXPECT_NEAR(b.min.y(), -12.20, 0.02);
   EXPECT_NEAR(b.max.z(), 2.87, 0.02);

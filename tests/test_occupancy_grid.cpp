@@ -15,8 +15,9 @@ TEST(MapServer, ReadsHandMadeMapBottomRowFirst) {
   pgm += std::string{'\0', '\0', '\0'};
   pgm += std::string{'\xfe', '\xfe', '\xcd'};
   test::writeText(dir / "m.pgm", pgm);
-  test::writeText(dir / "m.yaml", "image: m.pgm\nresolution: 0.1\norigin: [-1.0, 2.0, 0.0]\n"
-                                   "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  test::writeText(dir / "m.yaml",
+                  "image: m.pgm\nresolution: 0.1\norigin: [-1.0, 2.0, 0.0]\n"
+                  "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const OccupancyGrid2D g = readMapServerYaml(dir / "m.yaml");
   ASSERT_EQ(g.width, 3);
   ASSERT_EQ(g.height, 2);

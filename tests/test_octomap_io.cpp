@@ -30,10 +30,10 @@ struct RealMap {
 
 TEST(OctoMapIo, ReadsTheRealFreiburgAndTumMaps) {
   VANTAGE_REQUIRE_SHARED_DATA();
-  for (const RealMap& m : {RealMap{"geb079.bt", 0.08, {-8, -7.5, -0.3}, {31, 7.4, 2.8}, "OcTree"},
-                           RealMap{"fr_079.bt", 0.05, {-9.8, -10, -0.4}, {34, 8.2, 2.9}, "OcTree"},
-                           RealMap{"freiburg1_360.bt", 0.02, {-3.8, -4.7, -0.2}, {3.5, 3.2, 4.3},
-                                   "ColorOcTree"}}) {
+  for (const RealMap& m :
+       {RealMap{"geb079.bt", 0.08, {-8, -7.5, -0.3}, {31, 7.4, 2.8}, "OcTree"},
+        RealMap{"fr_079.bt", 0.05, {-9.8, -10, -0.4}, {34, 8.2, 2.9}, "OcTree"},
+        RealMap{"freiburg1_360.bt", 0.02, {-3.8, -4.7, -0.2}, {3.5, 3.2, 4.3}, "ColorOcTree"}}) {
     std::string type;
     const auto tree = readOctoMap(test::sharedData() / "octomap" / m.file, &type);
     const MapStats s = computeMapStats(*tree);
@@ -86,7 +86,8 @@ TEST(OctoMapIo, RejectsMissingForeignAndTruncatedFiles) {
   EXPECT_NE(errorOf(dir / "header.bt").find("header"), std::string::npos);
 
   octomap::OcTree tree(0.1);
-  for (int i = 0; i < 500; ++i) tree.updateNode(octomap::point3d(0.1f * i, 0.1f * (i % 7), 0), true);
+  for (int i = 0; i < 500; ++i)
+    tree.updateNode(octomap::point3d(0.1f * i, 0.1f * (i % 7), 0), true);
   tree.writeBinary((dir / "full.bt").string());
   std::ifstream in(dir / "full.bt", std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -105,8 +106,8 @@ namespace {
 
 TEST(OctoMapIo, GridKeysAreOctomapKeys) {
   octomap::OcTree tree(0.05);
-  for (const auto& p : {octomap::point3d(-2.31f, 0.42f, 0.77f), octomap::point3d(1.07f, -3.5f, 0.02f),
-                        octomap::point3d(0.0f, 0.0f, 1.9f)})
+  for (const auto& p : {octomap::point3d(-2.31f, 0.42f, 0.77f),
+                        octomap::point3d(1.07f, -3.5f, 0.02f), octomap::point3d(0.0f, 0.0f, 1.9f)})
     tree.updateNode(p, true);
   const VoxelMap map = VoxelMap::fromOcTree(tree);
   const auto& g = map.grid();

@@ -30,8 +30,12 @@ class SharedWorlds : public ::testing::Test {
 
 TEST_F(SharedWorlds, SmallHouseSupportSurfaceHeights) {
   const World w = loadWorld(test::sharedData() / "env_small_house/worlds/small_house.world");
-  EXPECT_EQ(w.objects.size(), 87u);  // every model instance has geometry (the ceiling is commented out)
-  struct Expect { const char* name; double top_m; };
+  EXPECT_EQ(w.objects.size(),
+            87u);  // every model instance has geometry (the ceiling is commented out)
+  struct Expect {
+    const char* name;
+    double top_m;
+  };
   for (const Expect& e : {Expect{"KitchenTable_01_001", 0.80}, Expect{"ReadingDesk_01_001", 0.74},
                           Expect{"NightStand_01_001", 0.69}, Expect{"NightStand_01_002", 0.69},
                           Expect{"CoffeeTable_01_001", 0.36}, Expect{"BalconyTable_01_001", 0.40},
@@ -119,18 +123,22 @@ TEST_F(SharedWorlds, SmallHouseMapMatchesItsOwn2DMapAndTableHeights) {
   const double res = opt.resolution_m;
 
   // Table tops: a surface seen from above within one voxel of SOURCES.md's height.
-  struct Top { const char* name; double top_m; };
+  struct Top {
+    const char* name;
+    double top_m;
+  };
   for (const Top& t : {Top{"KitchenTable_01_001", 0.80}, Top{"ReadingDesk_01_001", 0.74},
                        Top{"CoffeeTable_01_001", 0.36}}) {
     const Aabb& b = find(w, t.name)->bounds;
     const double cx = (b.min.x() + b.max.x()) / 2, cy = (b.min.y() + b.max.y()) / 2;
-    EXPECT_NEAR(test::surfaceTopNear(tree, cx - 0.1, cy - 0.1, cx + 0.1, cy + 0.1, t.top_m), t.top_m,
-                res + 1e-6)
+    EXPECT_NEAR(test::surfaceTopNear(tree, cx - 0.1, cy - 0.1, cx + 0.1, cy + 0.1, t.top_m),
+                t.top_m, res + 1e-6)
         << t.name;
   }
 
   // Occupied columns between 0.05 and 2.0 m (what a 2D laser map can see) in a 2D mask.
-  const OccupancyGrid2D pgm = readMapServerYaml(test::sharedData() / "env_small_house/maps/map.yaml");
+  const OccupancyGrid2D pgm =
+      readMapServerYaml(test::sharedData() / "env_small_house/maps/map.yaml");
   std::set<std::pair<int, int>> columns;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
@@ -138,7 +146,8 @@ TEST_F(SharedWorlds, SmallHouseMapMatchesItsOwn2DMapAndTableHeights) {
     if (it.getZ() + half < 0.05 || it.getZ() - half > 2.0) continue;
     for (double x = it.getX() - half + res / 2; x < it.getX() + half; x += res)
       for (double y = it.getY() - half + res / 2; y < it.getY() + half; y += res)
-        columns.emplace(static_cast<int>(std::floor(x / res)), static_cast<int>(std::floor(y / res)));
+        columns.emplace(static_cast<int>(std::floor(x / res)),
+                        static_cast<int>(std::floor(y / res)));
   }
   int64_t occupied = 0, matched = 0;
   const int reach = static_cast<int>(std::ceil(0.1 / res));

@@ -11,10 +11,10 @@
 #include "test_support.h"
 #include "vantage/core/bundle_format.h"
 #include "vantage/core/error.h"
-#include "vantage/core/npy.h"
 #include "vantage/core/map_server.h"
-#include "vantage/runtime/search.h"
+#include "vantage/core/npy.h"
 #include "vantage/core/sparse.h"
+#include "vantage/runtime/search.h"
 
 namespace vantage {
 namespace {
@@ -50,7 +50,8 @@ struct HandBundle {
     V.cols = cells;
     V.indptr.push_back(0);
     for (int64_t r = 0; r < n; ++r) {
-      if (r < static_cast<int64_t>(v.size())) V.indices.insert(V.indices.end(), v[r].begin(), v[r].end());
+      if (r < static_cast<int64_t>(v.size()))
+        V.indices.insert(V.indices.end(), v[r].begin(), v[r].end());
       V.indptr.push_back(static_cast<int64_t>(V.indices.size()));
     }
     const CsrPattern Vt = transposePattern(V);
@@ -59,8 +60,10 @@ struct HandBundle {
     writeNpy(dir / "visibility_indptr.npy", {n + 1}, V.indptr);
     writeNpy(dir / "visibility_indices.npy", {static_cast<int64_t>(V.indices.size())}, V.indices);
     writeNpy(dir / "visibility_t_indptr.npy", {cells + 1}, Vt.indptr);
-    writeNpy(dir / "visibility_t_indices.npy", {static_cast<int64_t>(Vt.indices.size())}, Vt.indices);
-    writeMapServerPair(dir / "potential.yaml", "potential.pgm", W, H, std::vector<uint8_t>(W * H, 254), 1.0, 0, 0);
+    writeNpy(dir / "visibility_t_indices.npy", {static_cast<int64_t>(Vt.indices.size())},
+             Vt.indices);
+    writeMapServerPair(dir / "potential.yaml", "potential.pgm", W, H,
+                       std::vector<uint8_t>(W * H, 254), 1.0, 0, 0);
     // The manifest through the format module, as the bake writes it.
     bundle::Manifest m;
     m.provenance.map = {"hand", "x"};
@@ -79,16 +82,12 @@ struct HandBundle {
 };
 
 TEST(Travel, StraightDiagonalAndAroundAWall) {
-  HandBundle h{7, 5, 1, {".......",
-                         "...#...",
-                         "...#...",
-                         "...#...",
-                         "......."}};
+  HandBundle h{7, 5, 1, {".......", "...#...", "...#...", "...#...", "......."}};
   const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
   const TravelTimes t = travelTimes(b, Pose2{0.5, 2.5, 0});
   auto dist = [&](int x, int y) { return t.distance_m[y * 7 + x]; };
   EXPECT_DOUBLE_EQ(dist(0, 2), 0.0);
-  EXPECT_DOUBLE_EQ(dist(2, 2), 2.0);                  // straight
+  EXPECT_DOUBLE_EQ(dist(2, 2), 2.0);                   // straight
   EXPECT_NEAR(dist(2, 4), 2 * std::sqrt(2.0), 1e-12);  // diagonal
   // Around the wall at x = 3 (rows 1-3), over its end at (3, 4); no corner cutting, so the step
   // (3,4)→(4,3) is not allowed (it would graze the wall's corner (3,3)):
@@ -109,9 +108,7 @@ TEST(Travel, StraightDiagonalAndAroundAWall) {
 }
 
 TEST(Travel, NoCornerCuttingAndUnreachableRegions) {
-  HandBundle h{3, 3, 1, {".#.",
-                         "#..",
-                         "..#"}};
+  HandBundle h{3, 3, 1, {".#.", "#..", "..#"}};
   const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
   const TravelTimes t = travelTimes(b, Pose2{0.5, 0.5, 0});
   EXPECT_FALSE(std::isfinite(t.distance_m[2 * 3 + 0]));  // top-left: only a diagonal between walls
@@ -197,7 +194,8 @@ TEST(SearchState, IncrementalNewAreaEqualsFullRecomputeOverARandomEpisode) {
   for (int step = 0; step < 120; ++step) {
     s.observe(pick(rng));
     const std::vector<int32_t> full = s.recomputeNewArea();
-    for (int64_t v = 0; v < b.viewpoints(); ++v) ASSERT_EQ(s.newArea(v), full[v]) << "step " << step;
+    for (int64_t v = 0; v < b.viewpoints(); ++v)
+      ASSERT_EQ(s.newArea(v), full[v]) << "step " << step;
   }
   EXPECT_GT(s.exploredCount(), 200);
   EXPECT_THROW(s.setExploredMask(std::vector<uint8_t>(7, 0)), Error);

@@ -14,11 +14,11 @@ inline std::filesystem::path sourceDir() { return VANTAGE_SOURCE_DIR; }
 inline std::filesystem::path sharedData() { return VANTAGE_SHARED_DATA; }
 inline bool haveSharedData() { return std::filesystem::exists(sharedData() / "SOURCES.md"); }
 
-#define VANTAGE_REQUIRE_SHARED_DATA()                                                    \
-  do {                                                                                   \
-    if (!::vantage::test::haveSharedData())                                              \
-      GTEST_SKIP() << "shared data not found at " << ::vantage::test::sharedData()       \
-                   << " (set -DVANTAGE_SHARED_DATA=...); skipping this real-data test";  \
+#define VANTAGE_REQUIRE_SHARED_DATA()                                                   \
+  do {                                                                                  \
+    if (!::vantage::test::haveSharedData())                                             \
+      GTEST_SKIP() << "shared data not found at " << ::vantage::test::sharedData()      \
+                   << " (set -DVANTAGE_SHARED_DATA=...); skipping this real-data test"; \
   } while (0)
 
 /// A fresh, empty folder for one test.

@@ -35,8 +35,10 @@ struct RandomGrid {
         for (int i = 0; i < g.size[0]; ++i) {
           const double x = u(rng);
           const uint64_t bit = uint64_t{1} << OccupancyGridView::bitOf(i, j, k);
-          if (x < p_occ) occ[view.brickOf(i, j, k)] |= bit;
-          else if (x < p_occ + p_unk) unk[view.brickOf(i, j, k)] |= bit;
+          if (x < p_occ)
+            occ[view.brickOf(i, j, k)] |= bit;
+          else if (x < p_occ + p_unk)
+            unk[view.brickOf(i, j, k)] |= bit;
         }
     view.occupied = occ.data();
     view.unknown = unk.data();
@@ -71,12 +73,13 @@ TEST(OccupancyView, FirstBlockingVoxelMatchesAVoxelByVoxelWalk) {
       const double b[3] = {ux(rng), uy(rng), uz(rng)};
       int32_t want[3] = {-1, -1, -1};
       bool found = false;
-      const WalkEnd we = walkSegment(r.g, a, b, true, [&](int32_t i, int32_t j, int32_t k, int64_t) {
-        if (!r.view.blocked(i, j, k)) return true;
-        want[0] = i, want[1] = j, want[2] = k;
-        found = true;
-        return false;
-      });
+      const WalkEnd we =
+          walkSegment(r.g, a, b, true, [&](int32_t i, int32_t j, int32_t k, int64_t) {
+            if (!r.view.blocked(i, j, k)) return true;
+            want[0] = i, want[1] = j, want[2] = k;
+            found = true;
+            return false;
+          });
       int32_t hit[3] = {-1, -1, -1};
       const SegmentEnd e = firstBlockingVoxel(r.view, a, b, hit);
       if (found) {
@@ -86,10 +89,12 @@ TEST(OccupancyView, FirstBlockingVoxelMatchesAVoxelByVoxelWalk) {
         EXPECT_EQ(hit[1], want[1]);
         EXPECT_EQ(hit[2], want[2]);
       } else {
-        ASSERT_EQ(e, we == WalkEnd::kLeftGrid ? SegmentEnd::kLeftGrid : SegmentEnd::kClear) << "trial " << trial;
+        ASSERT_EQ(e, we == WalkEnd::kLeftGrid ? SegmentEnd::kLeftGrid : SegmentEnd::kClear)
+            << "trial " << trial;
         left += e == SegmentEnd::kLeftGrid;
       }
-      EXPECT_EQ(segmentClear(r.view, a, b), !found && (we != WalkEnd::kLeftGrid || !unknown_occludes));
+      EXPECT_EQ(segmentClear(r.view, a, b),
+                !found && (we != WalkEnd::kLeftGrid || !unknown_occludes));
     }
     EXPECT_GT(blocked, 300);  // both outcomes are exercised
     EXPECT_GT(3000 - blocked, 300);
@@ -101,7 +106,8 @@ TEST(OccupancyView, PixelRayHitsTheTopFaceOfASlab) {
   RandomGrid r(0, 0, 5);
   // A table top: voxels k = 15 (z in [0.65, 0.70)) over i in [20, 40), j in [10, 30).
   for (int j = 10; j < 30; ++j)
-    for (int i = 20; i < 40; ++i) r.occ[r.view.brickOf(i, j, 15)] |= uint64_t{1} << OccupancyGridView::bitOf(i, j, 15);
+    for (int i = 20; i < 40; ++i)
+      r.occ[r.view.brickOf(i, j, 15)] |= uint64_t{1} << OccupancyGridView::bitOf(i, j, 15);
   const double o[3] = {-0.5, 1.4, 1.05};
   // Aim at the top-face point (0.6, 1.4, 0.70): hand-computed direction and distance.
   const double to[3] = {0.6 - o[0], 1.4 - o[1], 0.70 - o[2]};

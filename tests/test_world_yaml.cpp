@@ -62,7 +62,8 @@ start_poses:
 TEST(SceneYaml, WallsStandOnTheFloorAndCloseCorners) {
   const auto dir = test::scratchDir();
   test::writeText(dir / "w.yaml", std::string(kHeader) +
-                  "  - {name: w, class: wall, wall: {from: [0, 0], to: [0, 4], thickness: 0.2, height: 2.5}}\n");
+                                      "  - {name: w, class: wall, wall: {from: [0, 0], to: [0, 4], "
+                                      "thickness: 0.2, height: 2.5}}\n");
   const Aabb& b = byName(loadWorld(dir / "w.yaml"), "w").bounds;
   EXPECT_NEAR(b.min.z(), 0.0, 1e-6);
   EXPECT_NEAR(b.max.z(), 2.5, 1e-6);
@@ -76,15 +77,17 @@ TEST(SceneYaml, MeshElementsLoadRelativeToTheWorldFile) {
   EXPECT_EQ(w.name, "test_room");
   const auto dir = test::scratchDir();
   std::filesystem::copy_file(test::sourceDir() / "tests/data/cube.obj", dir / "cube.obj");
-  test::writeText(dir / "w.yaml", std::string(kHeader) +
-                  "  - {name: c, class: 'object:cube', mesh: {path: cube.obj}, scale: 0.1}\n");
+  test::writeText(dir / "w.yaml",
+                  std::string(kHeader) +
+                      "  - {name: c, class: 'object:cube', mesh: {path: cube.obj}, scale: 0.1}\n");
   const Aabb& b = byName(loadWorld(dir / "w.yaml"), "c").bounds;
   EXPECT_NEAR(b.max.z(), 0.1, 1e-6);
   EXPECT_NEAR(b.max.x() - b.min.x(), 0.1, 1e-6);
 }
 
 TEST(SceneYaml, ErrorsNameFileLineAndKey) {
-  std::string e = errorOf(std::string(kHeader) + "  - {class: table, box: {size: [1, 1, 1]}, colour: red}\n");
+  std::string e =
+      errorOf(std::string(kHeader) + "  - {class: table, box: {size: [1, 1, 1]}, colour: red}\n");
   EXPECT_NE(e.find("w.yaml:4:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'colour'"), std::string::npos) << e;
 
@@ -94,10 +97,12 @@ TEST(SceneYaml, ErrorsNameFileLineAndKey) {
   e = errorOf(std::string(kHeader) + "  - {class: tabel, box: {size: [1, 1, 1]}}\n");
   EXPECT_NE(e.find("unknown class 'tabel'"), std::string::npos) << e;
 
-  e = errorOf(std::string(kHeader) + "  - {class: table, box: {size: [1, 1, 1]}, sphere: {radius: 1}}\n");
+  e = errorOf(std::string(kHeader) +
+              "  - {class: table, box: {size: [1, 1, 1]}, sphere: {radius: 1}}\n");
   EXPECT_NE(e.find("exactly one of"), std::string::npos) << e;
 
-  e = errorOf(std::string(kHeader) + "  - {class: table, box: {size: [1, 1, 1]}, pose: [1, 2, 3]}\n");
+  e = errorOf(std::string(kHeader) +
+              "  - {class: table, box: {size: [1, 1, 1]}, pose: [1, 2, 3]}\n");
   EXPECT_NE(e.find("pose must be a list of 6 numbers"), std::string::npos) << e;
 
   e = errorOf("vantage_world: 2\nname: t\nobjects: []\n");
@@ -109,7 +114,8 @@ TEST(SceneYaml, ErrorsNameFileLineAndKey) {
   e = errorOf(std::string(kHeader) + "  - {class: table, template: nothing}\n");
   EXPECT_NE(e.find("unknown template 'nothing'"), std::string::npos) << e;
 
-  e = errorOf(std::string(kHeader) + "  - {name: a, class: table, box: {size: [1, 1, 1]}}\n"
+  e = errorOf(std::string(kHeader) +
+              "  - {name: a, class: table, box: {size: [1, 1, 1]}}\n"
               "  - {name: a, class: table, box: {size: [1, 1, 1]}}\n");
   EXPECT_NE(e.find("duplicate element name 'a'"), std::string::npos) << e;
 
@@ -127,7 +133,7 @@ TEST(SceneYaml, MissingFileAndBrokenMesh) {
   const auto dir = test::scratchDir();
   std::filesystem::copy_file(test::sourceDir() / "tests/data/broken.obj", dir / "broken.obj");
   test::writeText(dir / "w.yaml", std::string(kHeader) +
-                  "  - {name: m, class: clutter, mesh: {path: broken.obj}}\n");
+                                      "  - {name: m, class: clutter, mesh: {path: broken.obj}}\n");
   try {
     loadWorld(dir / "w.yaml");
     FAIL() << "a broken mesh must not load";

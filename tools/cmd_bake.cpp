@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "commands.h"
-#include "vantage/densebake/problem_io.h"
+#include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
-#include "vantage/core/atomic_write.h"
+#include "vantage/densebake/problem_io.h"
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/octomap_io.h"
 
@@ -30,7 +30,6 @@ struct BakeArgs {
   bool unknown_free = false, force = false, quiet = false;
 };
 
-
 int runBake(const BakeArgs& a) {
   BakeOptions o;
   if (!a.config.empty()) applyBakeConfig(a.config, &o);
@@ -47,7 +46,8 @@ int runBake(const BakeArgs& a) {
   const fs::path out(a.output);
   checkOutput(out, a.force, [](const fs::path& p) { return bundle::isBundle(p); });
   if (!a.export_grid.empty())
-    checkOutput(a.export_grid, a.force, [](const fs::path& p) { return densebake::isProblemFolder(p); });
+    checkOutput(a.export_grid, a.force,
+                [](const fs::path& p) { return densebake::isProblemFolder(p); });
   if (o.backend == Backend::kCuda) {
     std::string no_cuda;
     if (!densebake::cudaAvailable(&no_cuda)) throw Error("backend cuda: " + no_cuda, {"backend"});
@@ -58,7 +58,8 @@ int runBake(const BakeArgs& a) {
   std::string tree_type;
   const auto tree = readOctoMap(a.map, &tree_type);
   const VoxelMap map = VoxelMap::fromOcTree(*tree);
-  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& g = map.grid();
   if (!a.quiet)
     std::cerr << "[vantage] map " << a.map << ": " << g.size[0] << " x " << g.size[1] << " x "
@@ -84,13 +85,15 @@ int runBake(const BakeArgs& a) {
       expected = densebake::computeVisibility(p, densebake::RunOptions{}, &st);
     }
     std::ostringstream prov;
-    prov << "command " << nlohmann::json(commandLine()).dump() << "\nvantage_version " << VANTAGE_VERSION << "\nmap " << a.map
-         << " sha256 " << sha256File(a.map) << "\nsemantics " << a.semantics << " sha256 "
-         << sha256File(a.semantics) << "\nexpected V from cpu-dda on " << (st.device_name.empty() ? "cpu" : st.device_name)
+    prov << "command " << nlohmann::json(commandLine()).dump() << "\nvantage_version "
+         << VANTAGE_VERSION << "\nmap " << a.map << " sha256 " << sha256File(a.map)
+         << "\nsemantics " << a.semantics << " sha256 " << sha256File(a.semantics)
+         << "\nexpected V from cpu-dda on " << (st.device_name.empty() ? "cpu" : st.device_name)
          << "\noptions " << optionsRecord(used);
     densebake::writeProblem(a.export_grid, p, expected, prov.str(), a.force);
-    std::cout << "exported the dense problem to " << a.export_grid << " (" << p.occupied.size() * 16 / 1048576.0
-              << " MiB of brick words; V " << expected.nnz() << " pairs); check a GPU with bench/gpu_check\n";
+    std::cout << "exported the dense problem to " << a.export_grid << " ("
+              << p.occupied.size() * 16 / 1048576.0 << " MiB of brick words; V " << expected.nnz()
+              << " pairs); check a GPU with bench/gpu_check\n";
   }
 
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -100,13 +103,14 @@ int runBake(const BakeArgs& a) {
             << " m² in all, heights above the floor):\n";
   for (const auto& c : r.containers.containers)
     std::cout << "  " << std::setw(3) << c.id << " " << std::left << std::setw(14) << c.cls
-              << std::right << " " << std::setw(6) << c.area_m2 << " m² at " << c.height_m
-              << " m" << (c.hand_given ? " (hand-given)" : "") << "\n";
+              << std::right << " " << std::setw(6) << c.area_m2 << " m² at " << c.height_m << " m"
+              << (c.hand_given ? " (hand-given)" : "") << "\n";
   const auto& vs = r.visibility_stats;
   std::cout << "viewpoints: " << r.viewpoints.positions.size() << " positions x "
             << r.viewpoints.orientations() << " orientations; V: " << r.visibility.nnz()
-            << " (viewpoint, cell) pairs seen; " << vs.rays / 1e6 << " M rays (" << backendName(o.backend)
-            << ", " << (vs.seconds > 0 ? vs.rays / vs.seconds / 1e6 : 0.0) << " M rays/s)\n";
+            << " (viewpoint, cell) pairs seen; " << vs.rays / 1e6 << " M rays ("
+            << backendName(o.backend) << ", " << (vs.seconds > 0 ? vs.rays / vs.seconds / 1e6 : 0.0)
+            << " M rays/s)\n";
   std::cout << "wrote " << out.string() << " in " << total << " s; heatmaps: " << out.string()
             << "/heatmap_fused.png and heatmap_o*.png\n";
   return 0;
@@ -127,14 +131,18 @@ Run addBakeCommand(CLI::App& app) {
   c->add_option("--config", a->config, "YAML config; its 'bake:' section sets options")
       ->check(CLI::ExistingFile);
   c->add_option("--object", a->object, "only containers of this object's classes");
-  c->add_option("--backend", a->backend, "embree (target-centric, default), embree-pixel, cpu-dda "
-                "(the kernels' DDA), cuda (the same kernels on an NVIDIA GPU) or reference (OctoMap castRay; slow)");
+  c->add_option("--backend", a->backend,
+                "embree (target-centric, default), embree-pixel, cpu-dda "
+                "(the kernels' DDA), cuda (the same kernels on an NVIDIA GPU) or reference "
+                "(OctoMap castRay; slow)");
   c->add_option("--yaws", a->yaws, "orientations K (default 8)");
   c->add_option("--viewpoint-stride", a->stride, "viewpoint grid spacing in m (default 0.10)");
   c->add_option("--device-memory-mb", a->device_memory_mb,
-                "cpu-dda, cuda: memory one tile may use (default: 1 GiB on the CPU, 80% of the free GPU memory)");
+                "cpu-dda, cuda: memory one tile may use (default: 1 GiB on the CPU, 80% of the "
+                "free GPU memory)");
   c->add_option("--export-grid", a->export_grid,
-                "also write the dense problem (grid, cameras, cells, CPU result) to this folder for bench/gpu_check");
+                "also write the dense problem (grid, cameras, cells, CPU result) to this folder "
+                "for bench/gpu_check");
   c->add_option("--pixel-step", a->pixel_step, "embree-pixel: every n-th pixel (default 1)");
   c->add_flag("--unknown-free", a->unknown_free, "unknown space does not occlude");
   c->add_flag("--force", a->force, "replace an existing bundle");

@@ -7,8 +7,8 @@
 #include <map>
 
 #include "commands.h"
-#include "vantage/core/error.h"
 #include "vantage/core/bundle_format.h"
+#include "vantage/core/error.h"
 #include "vantage/core/hash.h"
 #include "vantage/precompute/octomap_io.h"
 
@@ -25,7 +25,8 @@ struct InfoArgs {
 };
 
 nlohmann::json aabbJson(const Aabb& b) {
-  return {{"min_m", {b.min.x(), b.min.y(), b.min.z()}}, {"max_m", {b.max.x(), b.max.y(), b.max.z()}}};
+  return {{"min_m", {b.min.x(), b.min.y(), b.min.z()}},
+          {"max_m", {b.max.x(), b.max.y(), b.max.z()}}};
 }
 
 bool isSupportClass(const std::string& c) {
@@ -39,17 +40,22 @@ int worldInfo(const InfoArgs& a) {
   std::map<std::string, int> per_class;
   for (const auto& o : w.objects) per_class[o.cls]++;
   const Aabb b = w.bounds();
-  nlohmann::json j = {{"kind", "world"},          {"file", a.file},
-                      {"name", w.name},           {"objects", w.objects.size()},
-                      {"triangles", w.mesh.triangles.size()}, {"bounds", aabbJson(b)},
-                      {"classes", per_class},     {"warnings", w.warnings}};
-  for (const auto& [name, p] : w.start_poses)
-    j["start_poses"][name] = {p.x_m, p.y_m, p.yaw_rad};
+  nlohmann::json j = {{"kind", "world"},
+                      {"file", a.file},
+                      {"name", w.name},
+                      {"objects", w.objects.size()},
+                      {"triangles", w.mesh.triangles.size()},
+                      {"bounds", aabbJson(b)},
+                      {"classes", per_class},
+                      {"warnings", w.warnings}};
+  for (const auto& [name, p] : w.start_poses) j["start_poses"][name] = {p.x_m, p.y_m, p.yaw_rad};
   for (const auto& pl : w.planes) j["planes"].push_back({{"name", pl.name}, {"z_m", pl.z_m}});
   for (const auto& o : w.objects)
     if (isSupportClass(o.cls))
-      j["support_surfaces"].push_back({{"name", o.name}, {"class", o.cls},
-                                       {"top_m", o.bounds.max.z()}, {"bounds", aabbJson(o.bounds)}});
+      j["support_surfaces"].push_back({{"name", o.name},
+                                       {"class", o.cls},
+                                       {"top_m", o.bounds.max.z()},
+                                       {"bounds", aabbJson(o.bounds)}});
   if (a.json) {
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -64,13 +70,15 @@ int worldInfo(const InfoArgs& a) {
             << "  classes   ";
   for (const auto& [c, n] : per_class) std::cout << " " << c << ":" << n;
   std::cout << "\n";
-  for (const auto& pl : w.planes) std::cout << "  plane      " << pl.name << " z = " << pl.z_m << " m\n";
+  for (const auto& pl : w.planes)
+    std::cout << "  plane      " << pl.name << " z = " << pl.z_m << " m\n";
   for (const auto& o : w.objects)
     if (isSupportClass(o.cls))
       std::cout << "  " << std::left << std::setw(10) << o.cls << " " << std::setw(28) << o.name
                 << std::right << " top " << o.bounds.max.z() << " m, "
-                << o.bounds.max.x() - o.bounds.min.x() << " x " << o.bounds.max.y() - o.bounds.min.y()
-                << " m at (" << (o.bounds.min.x() + o.bounds.max.x()) / 2 << ", "
+                << o.bounds.max.x() - o.bounds.min.x() << " x "
+                << o.bounds.max.y() - o.bounds.min.y() << " m at ("
+                << (o.bounds.min.x() + o.bounds.max.x()) / 2 << ", "
                 << (o.bounds.min.y() + o.bounds.max.y()) / 2 << ")\n";
   for (const auto& [name, p] : w.start_poses)
     std::cout << "  start " << name << "    (" << p.x_m << ", " << p.y_m << "), yaw " << p.yaw_rad
@@ -120,9 +128,9 @@ int mapInfo(const InfoArgs& a) {
             << "  bounds     x " << s.min_m[0] << " .. " << s.max_m[0] << ", y " << s.min_m[1]
             << " .. " << s.max_m[1] << ", z " << s.min_m[2] << " .. " << s.max_m[2] << " m\n"
             << "  voxels     occupied " << s.occupied_voxels << " (" << std::setprecision(1)
-            << pct(s.occupied_voxels) << "%), free " << s.free_voxels << " ("
-            << pct(s.free_voxels) << "%), unknown " << s.unknown_voxels << " ("
-            << pct(s.unknown_voxels) << "%) of the bounding box\n"
+            << pct(s.occupied_voxels) << "%), free " << s.free_voxels << " (" << pct(s.free_voxels)
+            << "%), unknown " << s.unknown_voxels << " (" << pct(s.unknown_voxels)
+            << "%) of the bounding box\n"
             << "  tree       " << s.nodes << " nodes (" << s.occupied_leaves << " occupied, "
             << s.free_leaves << " free leaves), " << std::setprecision(2)
             << s.memory_bytes / (1024.0 * 1024.0) << " MiB in memory\n";
@@ -160,8 +168,8 @@ int bundleInfo(const InfoArgs& a) {
             << " cells\n"
             << "  viewpoints " << sz.positions << " positions x " << sz.orientations
             << " orientations = " << sz.viewpoints << "\n"
-            << "  V          " << sz.visibility_nnz << " non-zeros (backend " << m.visibility.backend
-            << ")\n"
+            << "  V          " << sz.visibility_nnz << " non-zeros (backend "
+            << m.visibility.backend << ")\n"
             << "  timings    ";
   for (const auto& [phase, s] : m.timings_s) std::cout << phase << " " << s << " s  ";
   std::cout << "\n  heatmaps   " << (dir / bundle::files::kHeatmapFused).string() << " (+"
@@ -174,9 +182,10 @@ int bundleInfo(const InfoArgs& a) {
 Run addInfoCommand(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   CLI::App* c = app.add_subcommand(
-      "info", "Describe a world (.yaml/.world/.sdf: objects, classes, table tops, start poses), "
-              "a map (.bt/.ot: resolution, bounds, occupied/free/unknown voxels, memory) or a "
-              "bake bundle (folder: sizes, timings; checks every file against its hash).");
+      "info",
+      "Describe a world (.yaml/.world/.sdf: objects, classes, table tops, start poses), "
+      "a map (.bt/.ot: resolution, bounds, occupied/free/unknown voxels, memory) or a "
+      "bake bundle (folder: sizes, timings; checks every file against its hash).");
   c->add_option("file", a->file, "world or map file")->required();
   c->add_option("--model-path", a->model_path, "folder holding Gazebo models (repeatable)");
   c->add_flag("--json", a->json, "print JSON instead of text");

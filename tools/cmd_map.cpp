@@ -34,6 +34,58 @@ struct MapArgs {
   std::vector<double> heights;
 };
 
+/// MAP.bt.json: the command, the options, every input file's hash, what the build did.
+nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapBuildStats& s,
+                                const MapStats& ms, double seconds_load) {
+  std::error_code ec;
+  nlohmann::json inputs = nlohmann::json::array();
+  std::set<fs::path> seen;
+  std::string all_hashes;
+  for (const auto& f : world.input_files) {
+    const fs::path c = fs::weakly_canonical(f, ec);
+    if (!seen.insert(c).second) continue;
+    const std::string h = sha256File(f);
+    all_hashes += h;
+    inputs.push_back({{"path", f.string()}, {"sha256", h}});
+  }
+  return nlohmann::json{{"format", "vantage-map-provenance/1"},
+                        {"vantage_version", VANTAGE_VERSION},
+                        {"created_utc", utcNow()},
+                        {"command", commandLine()},
+                        {"world",
+                         {{"path", a.world},
+                          {"name", world.name},
+                          {"objects", world.objects.size()},
+                          {"triangles", world.mesh.triangles.size()},
+                          {"geometry", a.geometry}}},
+                        {"inputs_sha256", sha256Hex(all_hashes)},
+                        {"inputs", inputs},
+                        {"options", toJson(a.options)},
+                        {"build",
+                         {{"navigable_cells", s.navigable_cells},
+                          {"scan_positions", s.scan_positions},
+                          {"scans", s.scans},
+                          {"rays", s.rays},
+                          {"ray_hits", s.ray_hits},
+                          {"surface_voxels", s.surface_voxels},
+                          {"observed_surface_voxels", s.observed_surface_voxels},
+                          {"grid_size", {s.grid.size[0], s.grid.size[1], s.grid.size[2]}},
+                          {"seconds",
+                           {{"load", seconds_load},
+                            {"voxelize", s.seconds_voxelize},
+                            {"navigable", s.seconds_navigable},
+                            {"scan", s.seconds_scan},
+                            {"octree", s.seconds_octree}}}}},
+                        {"map",
+                         {{"resolution_m", ms.resolution_m},
+                          {"min_m", {ms.min_m[0], ms.min_m[1], ms.min_m[2]}},
+                          {"max_m", {ms.max_m[0], ms.max_m[1], ms.max_m[2]}},
+                          {"nodes", ms.nodes},
+                          {"occupied_voxels", ms.occupied_voxels},
+                          {"free_voxels", ms.free_voxels},
+                          {"unknown_voxels", ms.unknown_voxels},
+                          {"memory_bytes", ms.memory_bytes}}}};
+}
 
 int runMap(MapArgs& a) {
   MapOptions& o = a.options;
@@ -66,47 +118,14 @@ int runMap(MapArgs& a) {
   if (!a.quiet) {
     for (const auto& w : world.warnings) std::cerr << "[vantage] warning: " << w << "\n";
     std::cerr << "[vantage] world '" << world.name << "': " << world.objects.size() << " objects, "
-              << world.mesh.triangles.size() << " triangles (" << std::fixed
-              << std::setprecision(2) << seconds_load << " s)\n";
+              << world.mesh.triangles.size() << " triangles (" << std::fixed << std::setprecision(2)
+              << seconds_load << " s)\n";
   }
   MapResult r = buildMap(world, o, progressPrinter(a.quiet));
   const MapStats ms = computeMapStats(*r.tree);
 
-  nlohmann::json inputs = nlohmann::json::array();
-  std::set<fs::path> seen;
-  std::string all_hashes;
-  for (const auto& f : world.input_files) {
-    const fs::path c = fs::weakly_canonical(f, ec);
-    if (!seen.insert(c).second) continue;
-    const std::string h = sha256File(f);
-    all_hashes += h;
-    inputs.push_back({{"path", f.string()}, {"sha256", h}});
-  }
-  const auto& s = r.stats;
-  nlohmann::json j = {
-      {"format", "vantage-map-provenance/1"},
-      {"vantage_version", VANTAGE_VERSION},
-      {"created_utc", utcNow()},
-      {"command", commandLine()},
-      {"world", {{"path", a.world}, {"name", world.name}, {"objects", world.objects.size()},
-                 {"triangles", world.mesh.triangles.size()}, {"geometry", a.geometry}}},
-      {"inputs_sha256", sha256Hex(all_hashes)},
-      {"inputs", inputs},
-      {"options", toJson(o)},
-      {"build",
-       {{"navigable_cells", s.navigable_cells}, {"scan_positions", s.scan_positions},
-        {"scans", s.scans}, {"rays", s.rays}, {"ray_hits", s.ray_hits},
-        {"surface_voxels", s.surface_voxels},
-        {"observed_surface_voxels", s.observed_surface_voxels},
-        {"grid_size", {s.grid.size[0], s.grid.size[1], s.grid.size[2]}},
-        {"seconds", {{"load", seconds_load}, {"voxelize", s.seconds_voxelize},
-                     {"navigable", s.seconds_navigable}, {"scan", s.seconds_scan},
-                     {"octree", s.seconds_octree}}}}},
-      {"map",
-       {{"resolution_m", ms.resolution_m}, {"min_m", {ms.min_m[0], ms.min_m[1], ms.min_m[2]}},
-        {"max_m", {ms.max_m[0], ms.max_m[1], ms.max_m[2]}}, {"nodes", ms.nodes},
-        {"occupied_voxels", ms.occupied_voxels}, {"free_voxels", ms.free_voxels},
-        {"unknown_voxels", ms.unknown_voxels}, {"memory_bytes", ms.memory_bytes}}}};
+  const MapBuildStats& s = r.stats;
+  const nlohmann::json j = provenanceRecord(a, world, s, ms, seconds_load);
 
   // The map and its record appear together: both written to temporaries first.
   AtomicOutputs outputs(a.force);
@@ -121,9 +140,8 @@ int runMap(MapArgs& a) {
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2) << "wrote " << out.string() << " ("
             << fs::file_size(out) / 1024.0 << " KiB) and " << meta.string() << " in " << total
-            << " s: " << s.scans << " scans, " << s.rays / 1e6 << " M rays, "
-            << ms.occupied_voxels << " occupied / " << ms.free_voxels << " free voxels, "
-            << std::setprecision(1)
+            << " s: " << s.scans << " scans, " << s.rays / 1e6 << " M rays, " << ms.occupied_voxels
+            << " occupied / " << ms.free_voxels << " free voxels, " << std::setprecision(1)
             << (s.surface_voxels ? 100.0 * s.observed_surface_voxels / s.surface_voxels : 0.0)
             << "% of surface voxels observed\n";
   return 0;
@@ -145,16 +163,22 @@ Run addMapCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--resolution", a->resolution, "voxel size in m (default 0.05)");
   c->add_option("--scan-stride", a->stride, "spacing of scan positions in m (default 1.0)");
-  c->add_option("--sensor-heights", a->heights, "sensor heights above the floor in m "
-                "(default 0.4 1.0 1.6)")->delimiter(',');
+  c->add_option("--sensor-heights", a->heights,
+                "sensor heights above the floor in m "
+                "(default 0.4 1.0 1.6)")
+      ->delimiter(',');
   c->add_option("--angular-step", a->angular, "scan angular step in degrees (default 1.0)");
   c->add_option("--max-range", a->range, "sensor max range in m (default 10)");
   c->add_option("--robot-radius", a->radius, "mapping robot radius in m (default 0.20)");
-  c->add_option("--insertion", a->insertion, "dense (default) or octomap (insertPointCloud; "
-                "slow baseline)")->check(CLI::IsMember({"dense", "octomap"}));
-  c->add_option("--seed-pose", a->seed_poses, "X,Y[,YAW]: also map the floor region around "
+  c->add_option("--insertion", a->insertion,
+                "dense (default) or octomap (insertPointCloud; "
+                "slow baseline)")
+      ->check(CLI::IsMember({"dense", "octomap"}));
+  c->add_option("--seed-pose", a->seed_poses,
+                "X,Y[,YAW]: also map the floor region around "
                 "this pose (repeatable)");
-  c->add_option("--model-path", a->model_path, "folder holding Gazebo models for model:// "
+  c->add_option("--model-path", a->model_path,
+                "folder holding Gazebo models for model:// "
                 "(repeatable; GAZEBO_MODEL_PATH and the world's ../models are searched too)");
   c->add_option("--geometry", a->geometry, "Gazebo geometry to map: visual or collision")
       ->check(CLI::IsMember({"visual", "collision"}));

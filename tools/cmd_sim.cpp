@@ -16,8 +16,8 @@
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
-#include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/bundle_writer.h"
+#include "vantage/precompute/octomap_io.h"
 #include "vantage/runtime/search.h"
 
 namespace vantage::cli {
@@ -81,7 +81,9 @@ int runPlan(const PlanArgs& a) {
     j["reason"] = dec.why_none;
   } else {
     const int64_t p = dec.viewpoint / b.orientations;
-    j["viewpoint"] = {{"index", dec.viewpoint}, {"x_m", b.positions[p][0]}, {"y_m", b.positions[p][1]},
+    j["viewpoint"] = {{"index", dec.viewpoint},
+                      {"x_m", b.positions[p][0]},
+                      {"y_m", b.positions[p][1]},
                       {"yaw_rad", b.yaw_rad[dec.viewpoint % b.orientations]}};
     j["score"] = dec.score;
     j["new_area_m2"] = dec.new_area_m2;
@@ -136,11 +138,14 @@ int runExperiment(const ExperimentArgs& a) {
   const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
   for (const char* n : {"office", "lab", "meeting_rooms", "apartment", "library", "cafeteria"})
     worlds.emplace_back(n, (maps_dir / (std::string(n) + ".yaml")).string());
-  for (const auto& [n, rel] : {std::pair<const char*, const char*>{"small_house", "env_small_house/worlds/small_house.world"},
+  for (const auto& [n, rel] : {std::pair<const char*, const char*>{
+                                   "small_house", "env_small_house/worlds/small_house.world"},
                                {"cafe", "env_cafe/worlds/cafe.world"}}) {
     const fs::path p = fs::path(a.shared) / rel;
-    if (fs::exists(p)) worlds.emplace_back(n, p.string());
-    else std::cerr << "[vantage] " << p.string() << " not found: world " << n << " skipped\n";
+    if (fs::exists(p))
+      worlds.emplace_back(n, p.string());
+    else
+      std::cerr << "[vantage] " << p.string() << " not found: world " << n << " skipped\n";
   }
   if (!a.worlds.empty()) {
     std::vector<std::pair<std::string, std::string>> keep;
@@ -154,8 +159,10 @@ int runExperiment(const ExperimentArgs& a) {
   csv << "world,start,start_x_m,start_y_m,policy,views,explore_time_s,path_m,coverage,"
          "mean_find_s,median_find_s,found_fraction,end_reason\n";
   std::ostringstream md;
-  md << "| world | start | viewpoint_time explore s | viewpoint_only explore s | frontier explore s | "
-        "viewpoint_time find s | viewpoint_only find s | frontier find s |\n|---|---|---|---|---|---|---|---|\n";
+  md << "| world | start | viewpoint_time explore s | viewpoint_only explore s | frontier explore "
+        "s | "
+        "viewpoint_time find s | viewpoint_only find s | frontier find s "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   const Policy policies[3] = {Policy::kViewpointTime, Policy::kViewpointOnly, Policy::kFrontier};
   for (const auto& [name, path] : worlds) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -188,13 +195,15 @@ int runExperiment(const ExperimentArgs& a) {
       for (Policy p : policies) eps.push_back(sim::runEpisode(b, sp, p, robot));
       std::vector<double> ex, fi;
       md << "| " << name << " | " << sn << " |";
-      for (const auto& e : eps) md << " " << std::fixed << std::setprecision(0) << e.time_s << " (" << std::setprecision(0) << 100 * e.coverage << "%) |";
+      for (const auto& e : eps)
+        md << " " << std::fixed << std::setprecision(0) << e.time_s << " (" << std::setprecision(0)
+           << 100 * e.coverage << "%) |";
       for (const auto& e : eps) {
         const auto f = findTimes(e, placements);
         md << " " << std::setprecision(0) << f[0] << " |";
-        csv << name << "," << sn << "," << sp.x_m << "," << sp.y_m << "," << e.policy << "," << e.steps.size() << ","
-            << e.time_s << "," << e.path_m << "," << e.coverage << "," << f[0] << "," << f[1] << "," << f[2] << ",\""
-            << e.end_reason << "\"\n";
+        csv << name << "," << sn << "," << sp.x_m << "," << sp.y_m << "," << e.policy << ","
+            << e.steps.size() << "," << e.time_s << "," << e.path_m << "," << e.coverage << ","
+            << f[0] << "," << f[1] << "," << f[2] << ",\"" << e.end_reason << "\"\n";
         ex.push_back(e.time_s);
         fi.push_back(f[0]);
       }
@@ -206,18 +215,23 @@ int runExperiment(const ExperimentArgs& a) {
                      (out / "plots" / (name + "_paths_" + sn + ".png")).string());
     }
     const std::vector<std::string> series = {"viewpoint_time", "viewpoint_only", "frontier"};
-    sim::plotBars(name + ": time to explore all container area", start_names, series, explore_bars, "seconds",
-                  (out / "plots" / (name + "_explore.png")).string());
+    sim::plotBars(name + ": time to explore all container area", start_names, series, explore_bars,
+                  "seconds", (out / "plots" / (name + "_explore.png")).string());
     sim::plotBars(name + ": mean time to find an object", start_names, series, find_bars, "seconds",
                   (out / "plots" / (name + "_find.png")).string());
     if (!a.quiet)
-      std::cerr << "[vantage] experiment: " << name << " done in " << std::fixed << std::setprecision(1)
-                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+      std::cerr << "[vantage] experiment: " << name << " done in " << std::fixed
+                << std::setprecision(1)
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                << " s\n";
   }
-  std::ofstream(out / "results.md") << "Explore: time until nothing reachable adds area (final coverage); "
-                                       "find: mean over " << a.placements << " random object cells (seed "
-                                    << a.seed << ").\n\n" << md.str();
-  std::cout << md.str() << "wrote " << (out / "results.csv").string() << ", results.md and plots/\n";
+  std::ofstream(out / "results.md")
+      << "Explore: time until nothing reachable adds area (final coverage); "
+         "find: mean over "
+      << a.placements << " random object cells (seed " << a.seed << ").\n\n"
+      << md.str();
+  std::cout << md.str() << "wrote " << (out / "results.csv").string()
+            << ", results.md and plots/\n";
   return 0;
 }
 
@@ -229,8 +243,8 @@ int runSim(const SimArgs& a) {
   const Bundle b = Bundle::load(a.bundle);
   const Pose2 start = parsePoseArg(a.start, "--start", false);
   const sim::Episode e = sim::runEpisode(b, start, parsePolicy(a.policy), RobotOptions{});
-  std::cout << std::fixed << std::setprecision(1) << e.policy << ": " << e.steps.size() << " views, "
-            << e.time_s << " s, " << e.path_m << " m driven, " << 100 * e.coverage
+  std::cout << std::fixed << std::setprecision(1) << e.policy << ": " << e.steps.size()
+            << " views, " << e.time_s << " s, " << e.path_m << " m driven, " << 100 * e.coverage
             << "% of container area seen; ended: " << e.end_reason << "\n";
   if (!a.plot.empty()) {
     sim::plotPaths(b, {&e}, e.policy, a.plot);
@@ -243,13 +257,15 @@ int runSim(const SimArgs& a) {
 
 Run addPlanCommand(CLI::App& app) {
   auto a = std::make_shared<PlanArgs>();
-  CLI::App* c = app.add_subcommand("plan", "The next best viewpoint from a pose, as JSON (pose, score, "
-                                           "NewA m², time s, path).");
+  CLI::App* c = app.add_subcommand("plan",
+                                   "The next best viewpoint from a pose, as JSON (pose, score, "
+                                   "NewA m², time s, path).");
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
   c->add_option("--pose", a->pose, "robot pose X,Y,YAW (m, m, rad)")->required();
   c->add_option("--policy", a->policy, "viewpoint_time (default), viewpoint_only or frontier");
   c->add_option("--explored", a->explored, "explored mask (.npy uint8, one per container cell)");
-  c->add_option("--write-explored", a->write_explored, "write the mask after taking the chosen view");
+  c->add_option("--write-explored", a->write_explored,
+                "write the mask after taking the chosen view");
   c->add_option("--map", a->map, "refuse the bundle unless it was baked from this map");
   c->add_option("--blacklist", a->blacklist, "viewpoint indices never to choose")->delimiter(',');
   c->add_option("--region", a->region, "only viewpoints inside this polygon: X,Y;X,Y;X,Y");
@@ -258,7 +274,8 @@ Run addPlanCommand(CLI::App& app) {
 
 Run addSimCommand(CLI::App& app) {
   auto a = std::make_shared<SimArgs>();
-  CLI::App* c = app.add_subcommand("sim", "Simulate one search with an ideal sensor and plot its path.");
+  CLI::App* c =
+      app.add_subcommand("sim", "Simulate one search with an ideal sensor and plot its path.");
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
   c->add_option("--start", a->start, "start pose X,Y,YAW")->required();
   c->add_option("--policy", a->policy, "viewpoint_time (default), viewpoint_only or frontier");
@@ -268,12 +285,15 @@ Run addSimCommand(CLI::App& app) {
 
 Run addExperimentCommand(CLI::App& app) {
   auto a = std::make_shared<ExperimentArgs>();
-  CLI::App* c = app.add_subcommand("experiment", "The paper's experiment: every built-in world and the "
-                                   "shared small house and cafe, starts A/B/C, three policies: time to "
-                                   "explore, time to find random objects; CSV, Markdown, bar charts, paths.");
+  CLI::App* c =
+      app.add_subcommand("experiment",
+                         "The paper's experiment: every built-in world and the "
+                         "shared small house and cafe, starts A/B/C, three policies: time to "
+                         "explore, time to find random objects; CSV, Markdown, bar charts, paths.");
   c->add_option("-o,--output", a->out, "output folder (default out/experiment)");
   c->add_option("--shared-data", a->shared, "folder of the shared data (default ../shared/data)");
-  c->add_option("--worlds", a->worlds, "only these worlds (office, lab, ..., small_house, cafe)")->delimiter(',');
+  c->add_option("--worlds", a->worlds, "only these worlds (office, lab, ..., small_house, cafe)")
+      ->delimiter(',');
   c->add_option("--placements", a->placements, "random object placements per world (default 500)");
   c->add_option("--seed", a->seed, "random seed (default 1)");
   c->add_flag("-q,--quiet", a->quiet, "no progress");

@@ -1,14 +1,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
-#include <iostream>
 #include <cmath>
 #include <ctime>
 #include <functional>
 #include <iomanip>
-#include <sstream>
+#include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "commands.h"
 #include "vantage/core/error.h"
@@ -70,13 +70,15 @@ void readSection(const std::string& path, const YAML::Node& section, const std::
     if (it == setters.end()) {
       std::string list;
       for (const auto& [k, _] : setters) list += (list.empty() ? "" : ", ") + k;
-      throw Error(where(path, kv.first) + ": unknown key '" + prefix + "." + key + "' (allowed: " + list + ")");
+      throw Error(where(path, kv.first) + ": unknown key '" + prefix + "." + key +
+                  "' (allowed: " + list + ")");
     }
     try {
       it->second(kv.second);
     } catch (const YAML::BadConversion&) {
       throw Error(where(path, kv.second) + ": '" + prefix + "." + key + "' has the wrong type ('" +
-                  (kv.second.IsScalar() ? kv.second.Scalar() : std::string("a list or mapping")) + "')");
+                  (kv.second.IsScalar() ? kv.second.Scalar() : std::string("a list or mapping")) +
+                  "')");
     }
   }
 }
@@ -90,52 +92,70 @@ Setter to(T* field) {
 
 void applyMapConfig(const std::string& path, MapOptions* o) {
   const YAML::Node root = loadYaml(path, "config file");
-  if (!root.IsMap()) throw Error(path + ": a config must be a YAML mapping of sections (map: ..., bake: ...)");
+  if (!root.IsMap())
+    throw Error(path + ": a config must be a YAML mapping of sections (map: ..., bake: ...)");
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
     if (key != "map" && key != "bake")
-      throw Error(where(path, kv.first) + ": unknown config section '" + key + "' (use map: and bake:)");
+      throw Error(where(path, kv.first) + ": unknown config section '" + key +
+                  "' (use map: and bake:)");
   }
   if (!root["map"]) return;
   readSection(path, root["map"], "map",
-              {{"resolution_m", to(&o->resolution_m)}, {"scan_stride_m", to(&o->scan_stride_m)},
-               {"sensor_heights_m", to(&o->sensor_heights_m)}, {"angular_step_deg", to(&o->angular_step_deg)},
-               {"max_range_m", to(&o->max_range_m)}, {"robot_radius_m", to(&o->robot_radius_m)},
+              {{"resolution_m", to(&o->resolution_m)},
+               {"scan_stride_m", to(&o->scan_stride_m)},
+               {"sensor_heights_m", to(&o->sensor_heights_m)},
+               {"angular_step_deg", to(&o->angular_step_deg)},
+               {"max_range_m", to(&o->max_range_m)},
+               {"robot_radius_m", to(&o->robot_radius_m)},
                {"floor_max_height_m", to(&o->floor_max_height_m)},
-               {"body_min_height_m", to(&o->body_min_height_m)}, {"margin_m", to(&o->margin_m)},
-               {"insertion", to(&o->insertion)}, {"seed", to(&o->seed)}});
+               {"body_min_height_m", to(&o->body_min_height_m)},
+               {"margin_m", to(&o->margin_m)},
+               {"insertion", to(&o->insertion)},
+               {"seed", to(&o->seed)}});
 }
 
 void applyBakeConfig(const std::string& path, BakeOptions* o) {
   const YAML::Node root = loadYaml(path, "config file");
-  if (!root.IsMap()) throw Error(path + ": a config must be a YAML mapping of sections (map: ..., bake: ...)");
+  if (!root.IsMap())
+    throw Error(path + ": a config must be a YAML mapping of sections (map: ..., bake: ...)");
   if (!root["bake"]) return;
   auto& c = o->camera;
-  readSection(path, root["bake"], "bake",
-              {{"resolution_m", to(&o->expected_resolution_m)},
-               {"camera", [&](const YAML::Node& n) {
-                  readSection(path, n, "bake.camera",
-                              {{"width_px", to(&c.width_px)}, {"height_px", to(&c.height_px)},
-                               {"fx_px", to(&c.fx_px)}, {"fy_px", to(&c.fy_px)}, {"cx_px", to(&c.cx_px)},
-                               {"cy_px", to(&c.cy_px)}, {"min_range_m", to(&c.min_range_m)},
-                               {"max_range_m", to(&c.max_range_m)}});
-                }},
-               {"camera_height_m", to(&o->camera_height_m)},
-               {"floor_height_m", to(&o->floor_height_m)},
-               {"camera_pitch_down_deg", to(&o->camera_pitch_down_deg)},
-               {"tilts_deg", to(&o->tilts_deg)}, {"yaws", to(&o->yaws)},
-               {"viewpoint_stride_m", to(&o->viewpoint_stride_m)}, {"robot_radius_m", to(&o->robot_radius_m)},
-               {"obstacle_min_height_m", to(&o->obstacle_min_height_m)},
-               {"obstacle_max_height_m", to(&o->obstacle_max_height_m)},
-               {"unknown_occludes", to(&o->unknown_occludes)},
-               {"backend", [&](const YAML::Node& n) { o->backend = parseBackend(n.as<std::string>()); }},
-               {"min_incidence_deg", to(&o->min_incidence_deg)},
-               {"pixel_step", to(&o->pixel_step)}, {"device_memory_mb", to(&o->device_memory_mb)}});
+  readSection(
+      path, root["bake"], "bake",
+      {{"resolution_m", to(&o->expected_resolution_m)},
+       {"camera",
+        [&](const YAML::Node& n) {
+          readSection(path, n, "bake.camera",
+                      {{"width_px", to(&c.width_px)},
+                       {"height_px", to(&c.height_px)},
+                       {"fx_px", to(&c.fx_px)},
+                       {"fy_px", to(&c.fy_px)},
+                       {"cx_px", to(&c.cx_px)},
+                       {"cy_px", to(&c.cy_px)},
+                       {"min_range_m", to(&c.min_range_m)},
+                       {"max_range_m", to(&c.max_range_m)}});
+        }},
+       {"camera_height_m", to(&o->camera_height_m)},
+       {"floor_height_m", to(&o->floor_height_m)},
+       {"camera_pitch_down_deg", to(&o->camera_pitch_down_deg)},
+       {"tilts_deg", to(&o->tilts_deg)},
+       {"yaws", to(&o->yaws)},
+       {"viewpoint_stride_m", to(&o->viewpoint_stride_m)},
+       {"robot_radius_m", to(&o->robot_radius_m)},
+       {"obstacle_min_height_m", to(&o->obstacle_min_height_m)},
+       {"obstacle_max_height_m", to(&o->obstacle_max_height_m)},
+       {"unknown_occludes", to(&o->unknown_occludes)},
+       {"backend", [&](const YAML::Node& n) { o->backend = parseBackend(n.as<std::string>()); }},
+       {"min_incidence_deg", to(&o->min_incidence_deg)},
+       {"pixel_step", to(&o->pixel_step)},
+       {"device_memory_mb", to(&o->device_memory_mb)}});
 }
 
 Semantics readSemantics(const std::string& path) {
   const YAML::Node root = loadYaml(path, "semantics file");
-  if (!root.IsMap()) throw Error(path + ": semantics must be a YAML mapping (see maps/semantics.yaml)");
+  if (!root.IsMap())
+    throw Error(path + ": semantics must be a YAML mapping (see maps/semantics.yaml)");
   Semantics s;
   int version = 0;
   auto pair = [&](const YAML::Node& n, const std::string& what) {
@@ -143,49 +163,59 @@ Semantics readSemantics(const std::string& path) {
     if (v.size() != 2) throw Error(where(path, n) + ": '" + what + "' must be [min, max]");
     return v;
   };
-  readSection(path, root, "semantics",
-              {{"vantage_semantics", to(&version)},
-               {"clearance_m", to(&s.clearance_m)},
-               {"max_object_height_m", to(&s.max_object_height_m)},
-               {"containers", [&](const YAML::Node& n) {
-                  if (!n.IsMap()) throw Error(where(path, n) + ": 'containers' must map class names to rules");
-                  for (const auto& kv : n) {
-                    ContainerClass c;
-                    c.name = kv.first.as<std::string>();
-                    readSection(path, kv.second, "containers." + c.name,
-                                {{"height_m", [&](const YAML::Node& v) {
-                                    const auto h = pair(v, "containers." + c.name + ".height_m");
-                                    c.min_height_m = h[0];
-                                    c.max_height_m = h[1];
-                                  }},
-                                 {"area_m2", [&](const YAML::Node& v) {
-                                    const auto a = pair(v, "containers." + c.name + ".area_m2");
-                                    c.min_area_m2 = a[0];
-                                    c.max_area_m2 = a[1];
-                                  }}});
-                    s.classes.push_back(c);
-                  }
-                }},
-               {"objects", [&](const YAML::Node& n) {
-                  if (!n.IsMap()) throw Error(where(path, n) + ": 'objects' must map object names to container classes");
-                  for (const auto& kv : n) s.objects[kv.first.as<std::string>()] = kv.second.as<std::vector<std::string>>();
-                }},
-               {"hand_containers", [&](const YAML::Node& n) {
-                  if (!n.IsSequence()) throw Error(where(path, n) + ": 'hand_containers' must be a list");
-                  for (const auto& e : n) {
-                    HandContainer h;
-                    readSection(path, e, "hand_containers[]",
-                                {{"name", to(&h.name)}, {"class", to(&h.cls)}, {"height_m", to(&h.height_m)},
-                                 {"polygon", [&](const YAML::Node& v) {
-                                    for (const auto& q : v) {
-                                      const auto xy = q.as<std::vector<double>>();
-                                      if (xy.size() != 2) throw Error(where(path, q) + ": polygon points are [x, y]");
-                                      h.polygon.push_back({xy[0], xy[1]});
-                                    }
-                                  }}});
-                    s.hand_containers.push_back(h);
-                  }
-                }}});
+  readSection(
+      path, root, "semantics",
+      {{"vantage_semantics", to(&version)},
+       {"clearance_m", to(&s.clearance_m)},
+       {"max_object_height_m", to(&s.max_object_height_m)},
+       {"containers",
+        [&](const YAML::Node& n) {
+          if (!n.IsMap())
+            throw Error(where(path, n) + ": 'containers' must map class names to rules");
+          for (const auto& kv : n) {
+            ContainerClass c;
+            c.name = kv.first.as<std::string>();
+            readSection(path, kv.second, "containers." + c.name,
+                        {{"height_m",
+                          [&](const YAML::Node& v) {
+                            const auto h = pair(v, "containers." + c.name + ".height_m");
+                            c.min_height_m = h[0];
+                            c.max_height_m = h[1];
+                          }},
+                         {"area_m2", [&](const YAML::Node& v) {
+                            const auto a = pair(v, "containers." + c.name + ".area_m2");
+                            c.min_area_m2 = a[0];
+                            c.max_area_m2 = a[1];
+                          }}});
+            s.classes.push_back(c);
+          }
+        }},
+       {"objects",
+        [&](const YAML::Node& n) {
+          if (!n.IsMap())
+            throw Error(where(path, n) + ": 'objects' must map object names to container classes");
+          for (const auto& kv : n)
+            s.objects[kv.first.as<std::string>()] = kv.second.as<std::vector<std::string>>();
+        }},
+       {"hand_containers", [&](const YAML::Node& n) {
+          if (!n.IsSequence()) throw Error(where(path, n) + ": 'hand_containers' must be a list");
+          for (const auto& e : n) {
+            HandContainer h;
+            readSection(path, e, "hand_containers[]",
+                        {{"name", to(&h.name)},
+                         {"class", to(&h.cls)},
+                         {"height_m", to(&h.height_m)},
+                         {"polygon", [&](const YAML::Node& v) {
+                            for (const auto& q : v) {
+                              const auto xy = q.as<std::vector<double>>();
+                              if (xy.size() != 2)
+                                throw Error(where(path, q) + ": polygon points are [x, y]");
+                              h.polygon.push_back({xy[0], xy[1]});
+                            }
+                          }}});
+            s.hand_containers.push_back(h);
+          }
+        }}});
   if (version != 1)
     throw Error(path + ": needs 'vantage_semantics: 1' (this vantage reads version 1)");
   std::string why;
@@ -209,8 +239,7 @@ nlohmann::json toJson(const MapOptions& o) {
 
 ProgressFn progressPrinter(bool quiet) {
   if (quiet) return {};
-  return [last_phase = std::string(), last_decile = -1](std::string_view phase,
-                                                        double f) mutable {
+  return [last_phase = std::string(), last_decile = -1](std::string_view phase, double f) mutable {
     const int decile = static_cast<int>(f * 10);
     if (phase == last_phase && decile == last_decile) return;
     if (phase != last_phase || decile != last_decile) {
@@ -240,7 +269,9 @@ constexpr FlagOf kFlags[] = {
 
 /// Replaces `from` where it stands as a whole word.
 void replaceAll(std::string* s, const std::string& from, const std::string& to) {
-  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  auto word = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
   for (size_t at = s->find(from); at != std::string::npos;) {
     const size_t end = at + from.size();
     if ((at > 0 && word((*s)[at - 1])) ||

@@ -7,9 +7,11 @@
 
 int main(int argc, char** argv) {
   vantage::cli::setCommandLine(argc, argv);
-  CLI::App app{"vantage: find objects fast with a depth camera on a mobile robot.\n"
-               "Stages: map (world -> OctoMap), bake (map -> bundle), plan (next best view), sim (one search),\n"
-               "experiment (the paper's comparison), info (describe a world, map or bundle)."};
+  CLI::App app{
+      "vantage: find objects fast with a depth camera on a mobile robot.\n"
+      "Stages: map (world -> OctoMap), bake (map -> bundle), plan (next best view), sim (one "
+      "search),\n"
+      "experiment (the paper's comparison), info (describe a world, map or bundle)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(VANTAGE_VERSION));
   const vantage::cli::Run run_map = vantage::cli::addMapCommand(app);

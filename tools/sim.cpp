@@ -33,7 +33,8 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
     for (int64_t n = ip[d.viewpoint]; n < ip[d.viewpoint + 1]; ++n)
       if (s.explore(ix[n])) e.first_seen_s[ix[n]] = e.time_s;
     e.steps.push_back({pose.x_m, pose.y_m, pose.yaw_rad, e.time_s,
-                       static_cast<double>(s.exploredCount()) / b.cells(), tt.path(b.cell_of_position[p])});
+                       static_cast<double>(s.exploredCount()) / b.cells(),
+                       tt.path(b.cell_of_position[p])});
   }
   if (e.end_reason.empty()) e.end_reason = "stopped after " + std::to_string(max_steps) + " views";
   e.coverage = static_cast<double>(s.exploredCount()) / b.cells();
@@ -57,7 +58,8 @@ std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b) {
   const TravelTimes ta = travelTimes(b, pose_of(a));
   int32_t bb = a;
   for (size_t c = 0; c < ta.distance_m.size(); ++c)
-    if (std::isfinite(ta.distance_m[c]) && ta.distance_m[c] > ta.distance_m[bb]) bb = static_cast<int32_t>(c);
+    if (std::isfinite(ta.distance_m[c]) && ta.distance_m[c] > ta.distance_m[bb])
+      bb = static_cast<int32_t>(c);
   const TravelTimes tb = travelTimes(b, pose_of(bb));
   int32_t cc = a;
   double far = -1;
@@ -72,11 +74,12 @@ std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b) {
 }
 
 namespace {
-const Rgb kSeries[] = {{214, 39, 40}, {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {148, 103, 189}};
+const Rgb kSeries[] = {
+    {214, 39, 40}, {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {148, 103, 189}};
 }
 
-void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes, const std::string& title,
-               const std::string& png) {
+void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes,
+               const std::string& title, const std::string& png) {
   const auto& g = b.potential;
   const int scale = std::max(1, std::min(6, 900 / std::max(1, g.width)));
   const int top = 40, legend = 24 * static_cast<int>(episodes.size()) + 10;
@@ -86,15 +89,19 @@ void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes, con
       Rgb c{205, 205, 205};
       if (g.at(i, j) == OccupancyGrid2D::Cell::kFree) c = {255, 255, 255};
       if (g.at(i, j) == OccupancyGrid2D::Cell::kOccupied) c = {60, 60, 60};
-      img.fillRect(i * scale, top + (g.height - 1 - j) * scale, (i + 1) * scale, top + (g.height - j) * scale, c);
+      img.fillRect(i * scale, top + (g.height - 1 - j) * scale, (i + 1) * scale,
+                   top + (g.height - j) * scale, c);
     }
   auto px = [&](double x) { return (x - g.origin_x_m) / g.resolution_m * scale; };
-  auto py = [&](double y) { return top + (g.height - (y - g.origin_y_m) / g.resolution_m) * scale; };
+  auto py = [&](double y) {
+    return top + (g.height - (y - g.origin_y_m) / g.resolution_m) * scale;
+  };
   const float* t = b.targets.as<float>();
   for (int64_t c = 0; c < b.cells(); ++c)  // container cells in green
-    img.fillRect(static_cast<int>(px(t[4 * c] - g.resolution_m / 2)), static_cast<int>(py(t[4 * c + 1] + g.resolution_m / 2)),
-                 static_cast<int>(px(t[4 * c] + g.resolution_m / 2)) + 1, static_cast<int>(py(t[4 * c + 1] - g.resolution_m / 2)) + 1,
-                 {60, 170, 70});
+    img.fillRect(static_cast<int>(px(t[4 * c] - g.resolution_m / 2)),
+                 static_cast<int>(py(t[4 * c + 1] + g.resolution_m / 2)),
+                 static_cast<int>(px(t[4 * c] + g.resolution_m / 2)) + 1,
+                 static_cast<int>(py(t[4 * c + 1] - g.resolution_m / 2)) + 1, {60, 170, 70});
   auto cellXY = [&](int32_t cell) {
     return std::array<double, 2>{b.origin_x_m + (cell % b.grid_width + 0.5) * b.stride_m,
                                  b.origin_y_m + (cell / b.grid_width + 0.5) * b.stride_m};
@@ -107,19 +114,20 @@ void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes, con
         img.line(px(a[0]), py(a[1]), px(c[0]), py(c[1]), col, 2);
       }
       // The view: a dot and a short heading tick.
-      img.fillRect(static_cast<int>(px(s.x_m)) - 3, static_cast<int>(py(s.y_m)) - 3, static_cast<int>(px(s.x_m)) + 4,
-                   static_cast<int>(py(s.y_m)) + 4, col);
-      img.line(px(s.x_m), py(s.y_m), px(s.x_m + 0.4 * std::cos(s.yaw_rad)), py(s.y_m + 0.4 * std::sin(s.yaw_rad)), col, 1);
+      img.fillRect(static_cast<int>(px(s.x_m)) - 3, static_cast<int>(py(s.y_m)) - 3,
+                   static_cast<int>(px(s.x_m)) + 4, static_cast<int>(py(s.y_m)) + 4, col);
+      img.line(px(s.x_m), py(s.y_m), px(s.x_m + 0.4 * std::cos(s.yaw_rad)),
+               py(s.y_m + 0.4 * std::sin(s.yaw_rad)), col, 1);
     }
     const Pose2& st = episodes[e]->start;
-    img.fillRect(static_cast<int>(px(st.x_m)) - 5, static_cast<int>(py(st.y_m)) - 5, static_cast<int>(px(st.x_m)) + 6,
-                 static_cast<int>(py(st.y_m)) + 6, {0, 0, 0});
+    img.fillRect(static_cast<int>(px(st.x_m)) - 5, static_cast<int>(py(st.y_m)) - 5,
+                 static_cast<int>(px(st.x_m)) + 6, static_cast<int>(py(st.y_m)) + 6, {0, 0, 0});
     const int ly = g.height * scale + top + 8 + 24 * static_cast<int>(e);
     img.fillRect(10, ly, 40, ly + 12, col);
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s: %d views, %.0f s, %.1f m, %.0f%%", episodes[e]->policy.c_str(),
-                  static_cast<int>(episodes[e]->steps.size()), episodes[e]->time_s, episodes[e]->path_m,
-                  100 * episodes[e]->coverage);
+    std::snprintf(buf, sizeof buf, "%s: %d views, %.0f s, %.1f m, %.0f%%",
+                  episodes[e]->policy.c_str(), static_cast<int>(episodes[e]->steps.size()),
+                  episodes[e]->time_s, episodes[e]->path_m, 100 * episodes[e]->coverage);
     img.text(50, ly, buf, {0, 0, 0}, 2);
   }
   img.text(8, 10, title, {0, 0, 0}, 2);
@@ -127,9 +135,11 @@ void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes, con
 }
 
 void plotBars(const std::string& title, const std::vector<std::string>& groups,
-              const std::vector<std::string>& series, const std::vector<std::vector<double>>& values,
-              const std::string& unit, const std::string& png) {
-  const int W = 160 * static_cast<int>(groups.size()) + 140, H = 420, left = 70, bottom = 60, top = 50;
+              const std::vector<std::string>& series,
+              const std::vector<std::vector<double>>& values, const std::string& unit,
+              const std::string& png) {
+  const int W = 160 * static_cast<int>(groups.size()) + 140, H = 420, left = 70, bottom = 60,
+            top = 50;
   Image img(W, H);
   double vmax = 0;
   for (const auto& g : values)
@@ -152,7 +162,8 @@ void plotBars(const std::string& title, const std::vector<std::string>& groups,
       const double v = values[gi][si];
       if (!std::isfinite(v)) continue;
       const int h = static_cast<int>(plot_h * v / vmax);
-      img.fillRect(gx + static_cast<int>(si) * bar_w, H - bottom - h, gx + static_cast<int>(si + 1) * bar_w - 3, H - bottom, kSeries[si % 5]);
+      img.fillRect(gx + static_cast<int>(si) * bar_w, H - bottom - h,
+                   gx + static_cast<int>(si + 1) * bar_w - 3, H - bottom, kSeries[si % 5]);
     }
     img.text(gx + 10, H - bottom + 8, groups[gi], {0, 0, 0}, 2);
   }

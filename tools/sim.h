@@ -31,12 +31,13 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
 std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b);
 
 /// Paths of episodes over the potential location map (paper Fig. 10), one colour per episode.
-void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes, const std::string& title,
-               const std::string& png);
+void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes,
+               const std::string& title, const std::string& png);
 
 /// Grouped bar chart (paper Fig. 9): groups × series values, with labels.
 void plotBars(const std::string& title, const std::vector<std::string>& groups,
-              const std::vector<std::string>& series, const std::vector<std::vector<double>>& values,
-              const std::string& unit, const std::string& png);
+              const std::vector<std::string>& series,
+              const std::vector<std::vector<double>>& values, const std::string& unit,
+              const std::string& png);
 
 }  // namespace vantage::sim

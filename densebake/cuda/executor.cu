@@ -3,10 +3,9 @@
 // back to the host. The pass bodies are the CPU's (pair_passes.h).
 #include <cuda_runtime.h>
 
+#include <climits>
 #include <cub/device/device_scan.cuh>
 #include <cub/device/device_segmented_sort.cuh>
-
-#include <climits>
 #include <string>
 #include <vector>
 
@@ -18,7 +17,8 @@ namespace vantage::densebake {
 namespace {
 
 void check(cudaError_t e, const char* what) {
-  if (e != cudaSuccess) throw Error(std::string("CUDA ") + what + " failed: " + cudaGetErrorString(e));
+  if (e != cudaSuccess)
+    throw Error(std::string("CUDA ") + what + " failed: " + cudaGetErrorString(e));
 }
 
 /// Device memory owned for one tile; freed on every exit path.
@@ -26,10 +26,12 @@ template <typename T>
 class DeviceBuffer {
  public:
   explicit DeviceBuffer(size_t count) : count_(count) {
-    if (count_) check(cudaMalloc(reinterpret_cast<void**>(&ptr_), count_ * sizeof(T)), "cudaMalloc");
+    if (count_)
+      check(cudaMalloc(reinterpret_cast<void**>(&ptr_), count_ * sizeof(T)), "cudaMalloc");
   }
   explicit DeviceBuffer(const std::vector<T>& host) : DeviceBuffer(host.size()) {
-    if (count_) check(cudaMemcpy(ptr_, host.data(), count_ * sizeof(T), cudaMemcpyHostToDevice), "upload");
+    if (count_)
+      check(cudaMemcpy(ptr_, host.data(), count_ * sizeof(T), cudaMemcpyHostToDevice), "upload");
   }
   DeviceBuffer(const DeviceBuffer&) = delete;
   DeviceBuffer& operator=(const DeviceBuffer&) = delete;
@@ -73,9 +75,15 @@ struct DeviceTile {
   TileView view;
 
   DeviceTile(const Problem& tile, const WorkList& work)
-      : occupied(tile.occupied), unknown(tile.unknown), axes(tile.axes), cameras(tile.cameras),
-        targets(tile.targets), item_position(work.position), item_first(work.first_target),
-        item_offset(work.offset), view(detail::hostView(tile, work)) {
+      : occupied(tile.occupied),
+        unknown(tile.unknown),
+        axes(tile.axes),
+        cameras(tile.cameras),
+        targets(tile.targets),
+        item_position(work.position),
+        item_first(work.first_target),
+        item_offset(work.offset),
+        view(detail::hostView(tile, work)) {
     view.grid.occupied = occupied.get();
     view.grid.unknown = unknown.get();
     view.test.axes = axes.get();
@@ -95,7 +103,8 @@ int blocksFor(int64_t threads) {
 }
 
 template <typename Mask>
-__global__ void countKernel(TileView v, Mask* masks, unsigned long long* counts, unsigned long long* rays) {
+__global__ void countKernel(TileView v, Mask* masks, unsigned long long* counts,
+                            unsigned long long* rays) {
   __shared__ unsigned long long block_rays;
   if (threadIdx.x == 0) block_rays = 0;
   __syncthreads();
@@ -109,7 +118,8 @@ __global__ void countKernel(TileView v, Mask* masks, unsigned long long* counts,
 }
 
 template <typename Mask>
-__global__ void fillKernel(TileView v, const Mask* masks, unsigned long long* cursor, int32_t* indices) {
+__global__ void fillKernel(TileView v, const Mask* masks, unsigned long long* cursor,
+                           int32_t* indices) {
   for (int64_t n = blockIdx.x * static_cast<int64_t>(blockDim.x) + threadIdx.x; n < v.threads;
        n += static_cast<int64_t>(blockDim.x) * gridDim.x)
     fillPair(v, n, itemOf(v, n), masks, cursor, indices);
@@ -165,44 +175,53 @@ CsrPattern runTileCuda(const Problem& tile, const WorkList& work, size_t budget,
       check(cudaGetLastError(), "count pass launch");
     }
     size_t scan_bytes = 0;
-    check(cub::DeviceScan::InclusiveSum(nullptr, scan_bytes, counts.get(), indptr.get() + 1, rows), "scan size");
+    check(cub::DeviceScan::InclusiveSum(nullptr, scan_bytes, counts.get(), indptr.get() + 1, rows),
+          "scan size");
     {
       DeviceBuffer<unsigned char> scan_tmp(scan_bytes);
-      check(cub::DeviceScan::InclusiveSum(scan_tmp.get(), scan_bytes, counts.get(), indptr.get() + 1, rows), "scan");
+      check(cub::DeviceScan::InclusiveSum(scan_tmp.get(), scan_bytes, counts.get(),
+                                          indptr.get() + 1, rows),
+            "scan");
     }
     stop.record();
     const float count_ms = stop.since(start, "count pass");
     unsigned long long nnz = 0, cast = 0;
-    check(cudaMemcpy(&nnz, indptr.get() + rows, sizeof nnz, cudaMemcpyDeviceToHost), "download nnz");
+    check(cudaMemcpy(&nnz, indptr.get() + rows, sizeof nnz, cudaMemcpyDeviceToHost),
+          "download nnz");
     check(cudaMemcpy(&cast, rays.get(), sizeof cast, cudaMemcpyDeviceToHost), "download rays");
 
     // Column indices (two buffers for the sort) and the sort's scratch must fit the budget.
     size_t sort_bytes = 0;
     cub::DoubleBuffer<int32_t> probe(nullptr, nullptr);
-    check(cub::DeviceSegmentedSort::SortKeys(nullptr, sort_bytes, probe, static_cast<int>(nnz),
-                                             static_cast<int>(rows), indptr.get(), indptr.get() + 1),
-          "sort size");
+    check(
+        cub::DeviceSegmentedSort::SortKeys(nullptr, sort_bytes, probe, static_cast<int>(nnz),
+                                           static_cast<int>(rows), indptr.get(), indptr.get() + 1),
+        "sort size");
     const size_t needed = bytesFor(static_cast<int64_t>(tile.occupied.size()), tile.cameras.size(),
                                    tile.targets.size(), tile.boxes.size(), O, v.items, v.threads) +
                           static_cast<size_t>(nnz) * 8 + sort_bytes + scan_bytes;
-    if (nnz > static_cast<unsigned long long>(INT_MAX) || rows > INT_MAX || (budget && needed > budget))
+    if (nnz > static_cast<unsigned long long>(INT_MAX) || rows > INT_MAX ||
+        (budget && needed > budget))
       throw TileTooLarge{needed};
 
     // Fill pass at the rows' cursors, then sort each row.
     DeviceBuffer<int32_t> keys_a(static_cast<size_t>(nnz)), keys_b(static_cast<size_t>(nnz));
-    check(cudaMemcpy(cursor.get(), indptr.get(), rows * sizeof(unsigned long long), cudaMemcpyDeviceToDevice),
+    check(cudaMemcpy(cursor.get(), indptr.get(), rows * sizeof(unsigned long long),
+                     cudaMemcpyDeviceToDevice),
           "cursor copy");
     start.record();
     if (v.threads > 0) {
-      fillKernel<Mask><<<blocksFor(v.threads), kBlock>>>(v, masks.get(), cursor.get(), keys_a.get());
+      fillKernel<Mask>
+          <<<blocksFor(v.threads), kBlock>>>(v, masks.get(), cursor.get(), keys_a.get());
       check(cudaGetLastError(), "fill pass launch");
     }
     cub::DoubleBuffer<int32_t> keys(keys_a.get(), keys_b.get());
     float fill_ms = 0;
     {
       DeviceBuffer<unsigned char> sort_tmp(sort_bytes);
-      check(cub::DeviceSegmentedSort::SortKeys(sort_tmp.get(), sort_bytes, keys, static_cast<int>(nnz),
-                                               static_cast<int>(rows), indptr.get(), indptr.get() + 1),
+      check(cub::DeviceSegmentedSort::SortKeys(sort_tmp.get(), sort_bytes, keys,
+                                               static_cast<int>(nnz), static_cast<int>(rows),
+                                               indptr.get(), indptr.get() + 1),
             "segmented sort");
       stop.record();
       fill_ms = stop.since(start, "fill pass and sort");
@@ -213,11 +232,13 @@ CsrPattern runTileCuda(const Problem& tile, const WorkList& work, size_t budget,
     out.cols = static_cast<int64_t>(tile.targets.size());
     out.indptr.resize(static_cast<size_t>(rows) + 1);
     static_assert(sizeof(int64_t) == sizeof(unsigned long long));
-    check(cudaMemcpy(out.indptr.data(), indptr.get(), (rows + 1) * sizeof(int64_t), cudaMemcpyDeviceToHost),
+    check(cudaMemcpy(out.indptr.data(), indptr.get(), (rows + 1) * sizeof(int64_t),
+                     cudaMemcpyDeviceToHost),
           "download indptr");
     out.indices.resize(static_cast<size_t>(nnz));
     if (nnz)
-      check(cudaMemcpy(out.indices.data(), keys.Current(), nnz * sizeof(int32_t), cudaMemcpyDeviceToHost),
+      check(cudaMemcpy(out.indices.data(), keys.Current(), nnz * sizeof(int32_t),
+                       cudaMemcpyDeviceToHost),
             "download indices");
     if (stats) {
       stats->rays += static_cast<int64_t>(cast);

@@ -18,8 +18,8 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
   if (opt.expected_resolution_m > 0 &&
       std::abs(opt.expected_resolution_m - map.grid().resolution_m) > 1e-9)
     throw Error("the map's resolution is " + std::to_string(map.grid().resolution_m) +
-                " m but the config expects " + std::to_string(opt.expected_resolution_m) +
-                " m; re-map at that resolution or change expected_resolution_m",
+                    " m but the config expects " + std::to_string(opt.expected_resolution_m) +
+                    " m; re-map at that resolution or change expected_resolution_m",
                 {"expected_resolution_m"});
   auto report = [&](std::string_view phase, double f) {
     if (progress) progress(phase, f);

@@ -80,7 +80,9 @@ void writeArrays(const fs::path& dir, const BakeResult& r, bool tilted) {
   const auto& s = r.strengths;
   writeNpy(dir / files::kStrength, {s.orientations, s.height, s.width}, s.s);
   writeNpy(dir / files::kStrengthFused, {s.height, s.width}, s.fused);
-  const auto size = [](const auto& v) { return std::vector<int64_t>{static_cast<int64_t>(v.size())}; };
+  const auto size = [](const auto& v) {
+    return std::vector<int64_t>{static_cast<int64_t>(v.size())};
+  };
   writeNpy(dir / files::kVIndptr, size(r.visibility.indptr), r.visibility.indptr);
   writeNpy(dir / files::kVIndices, size(r.visibility.indices), r.visibility.indices);
   writeNpy(dir / files::kVtIndptr, size(r.visibility_t.indptr), r.visibility_t.indptr);
@@ -109,13 +111,14 @@ bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,
   s.containers = static_cast<int64_t>(r.containers.containers.size());
   s.visibility_nnz = r.visibility.nnz();
   s.total_area_m2 = r.containers.total_area_m2;
-  s.viewpoint_grid = {vps.grid_width, vps.grid_height, vps.stride_m, vps.origin_x_m, vps.origin_y_m};
+  s.viewpoint_grid = {vps.grid_width, vps.grid_height, vps.stride_m, vps.origin_x_m,
+                      vps.origin_y_m};
   s.potential_map = {p.width, p.height, p.resolution_m, p.origin_x_m, p.origin_y_m};
   m.timings_s = r.seconds;
   m.floor_height_m = r.floor_height_m;
   const auto& vs = r.visibility_stats;
-  m.visibility = {backendName(opt.backend), vs.device, vs.tiles, vs.rays, vs.pairs_tested,
-                  vs.seconds};
+  m.visibility = {backendName(opt.backend), vs.device, vs.tiles, vs.rays,
+                  vs.pairs_tested,          vs.seconds};
   return m;
 }
 

@@ -22,10 +22,17 @@ Image potentialImage(const PotentialMap& p, int scale) {
     for (int i = 0; i < p.width; ++i) {
       Rgb c{205, 205, 205};
       switch (p.cells[p.at(i, j)]) {
-        case PotentialMap::Cell::kFree: c = {255, 255, 255}; break;
-        case PotentialMap::Cell::kOccupied: c = {40, 40, 40}; break;
-        case PotentialMap::Cell::kContainer: c = {40, 170, 60}; break;
-        default: break;
+        case PotentialMap::Cell::kFree:
+          c = {255, 255, 255};
+          break;
+        case PotentialMap::Cell::kOccupied:
+          c = {40, 40, 40};
+          break;
+        case PotentialMap::Cell::kContainer:
+          c = {40, 170, 60};
+          break;
+        default:
+          break;
       }
       const int y = (p.height - 1 - j) * scale;
       img.fillRect(i * scale, y, (i + 1) * scale, y + scale, c);
@@ -55,9 +62,11 @@ void writeHeatmap(const fs::path& path, const PotentialMap& p, const Viewpoints&
   for (size_t q = 0; q < vps.positions.size(); ++q) {
     const float v = values[vps.cell[q]];
     if (!std::isfinite(v)) continue;  // no viewpoint here; 0 is drawn (navigable, sees nothing)
-    const int x = static_cast<int>(std::lround((vps.positions[q][0] - p.origin_x_m - vps.stride_m / 2) * px_per_m));
-    const int y = base.height() -
-                  static_cast<int>(std::lround((vps.positions[q][1] - p.origin_y_m + vps.stride_m / 2) * px_per_m));
+    const int x = static_cast<int>(
+        std::lround((vps.positions[q][0] - p.origin_x_m - vps.stride_m / 2) * px_per_m));
+    const int y =
+        base.height() - static_cast<int>(std::lround(
+                            (vps.positions[q][1] - p.origin_y_m + vps.stride_m / 2) * px_per_m));
     img.fillRect(x, y + top, x + cell_px, y + top + cell_px, colormap(vmax > 0 ? v / vmax : 0));
   }
   img.text(8, 10, title, {0, 0, 0}, 2);
@@ -73,7 +82,6 @@ void writeHeatmap(const fs::path& path, const PotentialMap& p, const Viewpoints&
   img.text(bx - 4, by0 - 14, "S", {0, 0, 0}, 1);
   img.writePng(path);
 }
-
 
 std::vector<std::string> writeHeatmaps(const fs::path& dir, const PotentialMap& p,
                                        const Viewpoints& vps, const Strengths& s, bool tilted) {

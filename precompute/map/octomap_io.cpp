@@ -91,7 +91,8 @@ std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* 
   if (first.rfind(kFullHeader, 0) == 0) {
     const Header h = readHeader(in, path.string());
     if (tree_type) *tree_type = h.id;
-    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::createTree(h.id, h.res));
+    std::unique_ptr<octomap::AbstractOcTree> abstract(
+        octomap::AbstractOcTree::createTree(h.id, h.res));
     auto* occ = dynamic_cast<octomap::AbstractOccupancyOcTree*>(abstract.get());
     if (!occ)
       throw Error(path.string() + ": OctoMap tree type '" + h.id +

@@ -46,11 +46,13 @@ void writeBinaryTree(const kernels::GridGeometry& g, const std::array<uint32_t, 
         for (uint32_t x = 0; x < lv.n[0]; ++x) {
           uint8_t c;
           if (L == 0) {
-            c = state(g.index(static_cast<int32_t>(x), static_cast<int32_t>(y), static_cast<int32_t>(z)));
+            c = state(
+                g.index(static_cast<int32_t>(x), static_cast<int32_t>(y), static_cast<int32_t>(z)));
           } else {
             // Uniform leaf children merge into a leaf (OctoMap's pruning); else mixed or unknown.
             const Level& below = levels[L - 1];
-            const uint32_t bx = 2 * (lv.lo[0] + x), by = 2 * (lv.lo[1] + y), bz = 2 * (lv.lo[2] + z);
+            const uint32_t bx = 2 * (lv.lo[0] + x), by = 2 * (lv.lo[1] + y),
+                           bz = 2 * (lv.lo[2] + z);
             const uint8_t first = below.at(bx, by, bz);
             bool uniform = first != kMixedNode;
             bool any = first != kUnknownNode;
@@ -66,7 +68,7 @@ void writeBinaryTree(const kernels::GridGeometry& g, const std::array<uint32_t, 
   }
   // Pre-order: a node's two bytes, then its inner children.
   std::function<void(int, uint32_t, uint32_t, uint32_t)> node = [&](int L, uint32_t x, uint32_t y,
-                                                                   uint32_t z) {
+                                                                    uint32_t z) {
     const Level& below = levels[L - 1];
     uint8_t child_cls[8];
     unsigned char bytes[2] = {0, 0};
@@ -75,8 +77,10 @@ void writeBinaryTree(const kernels::GridGeometry& g, const std::array<uint32_t, 
       // Bit 2i of the byte is set for free and inner children, bit 2i+1 for occupied and inner.
       const uint8_t c = child_cls[ch];
       const int i = ch & 3;
-      if (c == kFreeNode || c == kMixedNode) bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i));
-      if (c == kOccupiedNode || c == kMixedNode) bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i + 1));
+      if (c == kFreeNode || c == kMixedNode)
+        bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i));
+      if (c == kOccupiedNode || c == kMixedNode)
+        bytes[ch >> 2] |= static_cast<unsigned char>(1u << (2 * i + 1));
     }
     out.write(reinterpret_cast<const char*>(bytes), 2);
     for (int ch = 0; ch < 8; ++ch)
@@ -125,7 +129,8 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
     const octomap::OcTreeKey k = it.getIndexKey();
     const bool occ = tree.isNodeOccupied(*it);
     auto& bits = occ ? m.occ_ : m.free_;
-    const int32_t i0 = static_cast<int32_t>(k[0] - base[0]), j0 = static_cast<int32_t>(k[1] - base[1]),
+    const int32_t i0 = static_cast<int32_t>(k[0] - base[0]),
+                  j0 = static_cast<int32_t>(k[1] - base[1]),
                   z0 = static_cast<int32_t>(k[2] - base[2]);
     for (uint32_t dz = 0; dz < span; ++dz)
       for (uint32_t dy = 0; dy < span; ++dy)
@@ -149,9 +154,12 @@ std::unique_ptr<octomap::OcTree> VoxelMap::toOcTree() const {
   const octomap::OcTreeKey k0 =
       tree->coordToKey(grid_.centreOf(0, 0), grid_.centreOf(1, 0), grid_.centreOf(2, 0));
   std::stringstream stream;
-  writeBinaryTree(grid_, {k0[0], k0[1], k0[2]}, [&](int64_t idx) -> uint8_t {
-    return occupied(idx) ? kOccupiedNode : (free(idx) ? kFreeNode : kUnknownNode);
-  }, stream);
+  writeBinaryTree(
+      grid_, {k0[0], k0[1], k0[2]},
+      [&](int64_t idx) -> uint8_t {
+        return occupied(idx) ? kOccupiedNode : (free(idx) ? kFreeNode : kUnknownNode);
+      },
+      stream);
   tree->readBinaryData(stream);
   if (!stream) throw Error("internal error: the OcTree stream could not be read back");
   return tree;

@@ -16,7 +16,8 @@ using V3 = Eigen::Vector3d;
 
 bool axisSeparates(const V3& axis, const V3& v0, const V3& v1, const V3& v2, const V3& h) {
   const double p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
-  const double r = h.x() * std::abs(axis.x()) + h.y() * std::abs(axis.y()) + h.z() * std::abs(axis.z());
+  const double r =
+      h.x() * std::abs(axis.x()) + h.y() * std::abs(axis.y()) + h.z() * std::abs(axis.z());
   return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
 }
 
@@ -45,7 +46,8 @@ bool triangleOverlapsBox(const V3& a, const V3& b, const V3& c, const V3& h) {
 kernels::GridGeometry gridForWorld(const World& world, double resolution_m, double margin_m) {
   Aabb b = world.bounds();
   for (const auto& p : world.planes) {
-    Eigen::Vector3d q = b.empty() ? Eigen::Vector3d(0, 0, p.z_m) : Eigen::Vector3d(b.min.x(), b.min.y(), p.z_m);
+    Eigen::Vector3d q =
+        b.empty() ? Eigen::Vector3d(0, 0, p.z_m) : Eigen::Vector3d(b.min.x(), b.min.y(), p.z_m);
     b.extend(q);
   }
   kernels::GridGeometry g;
@@ -74,34 +76,34 @@ std::vector<uint8_t> voxelizeSurfaces(const World& world, const kernels::GridGeo
   const auto& M = world.mesh;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, M.triangles.size(), 1024),
                     [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t t = range.begin(); t != range.end(); ++t) {
-      V3 p[3];
-      for (int k = 0; k < 3; ++k) {
-        const auto& v = M.vertices[M.triangles[t][k]];
-        p[k] = V3(v[0], v[1], v[2]);
-      }
-      const V3 n = (p[1] - p[0]).cross(p[2] - p[0]);
-      if (n.squaredNorm() > 0) {
-        const V3 nudge = n.normalized() * (2 * shrink);
-        for (auto& q : p) q -= nudge;
-      }
-      int32_t lo[3], hi[3];
-      for (int a = 0; a < 3; ++a) {
-        const double mn = std::min({p[0][a], p[1][a], p[2][a]});
-        const double mx = std::max({p[0][a], p[1][a], p[2][a]});
-        lo[a] = std::max(0, g.cellOf(a, mn + shrink));
-        hi[a] = std::min(g.size[a] - 1, g.cellOf(a, mx - shrink));
-      }
-      for (int32_t k = lo[2]; k <= hi[2]; ++k)
-        for (int32_t j = lo[1]; j <= hi[1]; ++j)
-          for (int32_t i = lo[0]; i <= hi[0]; ++i) {
-            const V3 c(g.centreOf(0, i), g.centreOf(1, j), g.centreOf(2, k));
-            if (!triangleOverlapsBox(p[0] - c, p[1] - c, p[2] - c, h)) continue;
-            std::atomic_ref<uint8_t>(grid[static_cast<size_t>(g.index(i, j, k))])
-                .store(1, std::memory_order_relaxed);
-          }
-    }
-  });
+                      for (size_t t = range.begin(); t != range.end(); ++t) {
+                        V3 p[3];
+                        for (int k = 0; k < 3; ++k) {
+                          const auto& v = M.vertices[M.triangles[t][k]];
+                          p[k] = V3(v[0], v[1], v[2]);
+                        }
+                        const V3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+                        if (n.squaredNorm() > 0) {
+                          const V3 nudge = n.normalized() * (2 * shrink);
+                          for (auto& q : p) q -= nudge;
+                        }
+                        int32_t lo[3], hi[3];
+                        for (int a = 0; a < 3; ++a) {
+                          const double mn = std::min({p[0][a], p[1][a], p[2][a]});
+                          const double mx = std::max({p[0][a], p[1][a], p[2][a]});
+                          lo[a] = std::max(0, g.cellOf(a, mn + shrink));
+                          hi[a] = std::min(g.size[a] - 1, g.cellOf(a, mx - shrink));
+                        }
+                        for (int32_t k = lo[2]; k <= hi[2]; ++k)
+                          for (int32_t j = lo[1]; j <= hi[1]; ++j)
+                            for (int32_t i = lo[0]; i <= hi[0]; ++i) {
+                              const V3 c(g.centreOf(0, i), g.centreOf(1, j), g.centreOf(2, k));
+                              if (!triangleOverlapsBox(p[0] - c, p[1] - c, p[2] - c, h)) continue;
+                              std::atomic_ref<uint8_t>(grid[static_cast<size_t>(g.index(i, j, k))])
+                                  .store(1, std::memory_order_relaxed);
+                            }
+                      }
+                    });
   for (const auto& plane : world.planes) {
     const int32_t k = g.cellOf(2, plane.z_m - shrink);
     if (k < 0 || k >= g.size[2]) continue;

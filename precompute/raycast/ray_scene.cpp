@@ -14,7 +14,8 @@ namespace {
 void onEmbreeError(void* user, RTCError code, const char* message) {
   // Embree calls this synchronously; remember the first message for the throw below.
   auto* last = static_cast<std::string*>(user);
-  if (last->empty()) *last = "Embree error " + std::to_string(code) + ": " + (message ? message : "");
+  if (last->empty())
+    *last = "Embree error " + std::to_string(code) + ": " + (message ? message : "");
 }
 }  // namespace
 
@@ -98,7 +99,8 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
     }
     rtcIntersect1M(impl_->scene, &ctx, rays, static_cast<unsigned>(m), sizeof(RTCRayHit));
     for (int i = 0; i < m; ++i)
-      t_hit[start + i] = rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID ? rays[i].ray.tfar : INFINITY;
+      t_hit[start + i] =
+          rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID ? rays[i].ray.tfar : INFINITY;
   }
 }
 

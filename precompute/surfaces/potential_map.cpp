@@ -1,4 +1,6 @@
 // The potential location map (paper Fig. 3) and the floor its heights are measured from.
+#include "vantage/precompute/potential_map.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,7 +9,6 @@
 #include "vantage/core/error.h"
 #include "vantage/core/grid2d.h"
 #include "vantage/precompute/containers.h"
-#include "vantage/precompute/potential_map.h"
 
 namespace vantage {
 

@@ -14,8 +14,8 @@ Viewpoints makeViewpoints(const PotentialMap& p, const BakeOptions& opt) {
   const double f = opt.viewpoint_stride_m / r;
   if (std::abs(f - std::round(f)) > 1e-6 || std::round(f) < 1)
     throw Error("viewpoint_stride_m (" + std::to_string(opt.viewpoint_stride_m) +
-                ") must be a whole multiple of the map resolution (" + std::to_string(r) +
-                "); set viewpoint_stride_m to e.g. " +
+                    ") must be a whole multiple of the map resolution (" + std::to_string(r) +
+                    "); set viewpoint_stride_m to e.g. " +
                     std::to_string(std::max(1.0, std::round(f)) * r),
                 {"viewpoint_stride_m"});
   Viewpoints v;

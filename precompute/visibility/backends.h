@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -52,9 +53,9 @@ struct Counters {
   void timed(F&& cast) {
     const auto a = std::chrono::steady_clock::now();
     cast();
-    ray_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(
-                  std::chrono::steady_clock::now() - a)
-                  .count();
+    ray_ns +=
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - a)
+            .count();
   }
   void fill(VisibilityStats* stats, double setup_s) const {
     if (!stats) return;
@@ -92,6 +93,10 @@ void forEachPosition(const Job& job, Body&& body) {
                       }
                     });
 }
+
+/// The embree backends' scene: the map's exposed voxel faces in Embree. @param[out] setup_s
+/// the seconds it took. @throws Error when the map has no surface.
+std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s);
 
 /// The target-centric backends' frustum stage at one camera centre: the cells of the boxes
 /// within reach that some orientation sees (kernels::pairFrustum), in index order.

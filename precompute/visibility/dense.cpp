@@ -18,7 +18,8 @@ densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, con
   densebake::Problem p;
   p.grid = g;
   for (int a = 0; a < 3; ++a)
-    p.grid.size[a] = (g.size[a] + kernels::kBrickVoxels - 1) / kernels::kBrickVoxels * kernels::kBrickVoxels;
+    p.grid.size[a] =
+        (g.size[a] + kernels::kBrickVoxels - 1) / kernels::kBrickVoxels * kernels::kBrickVoxels;
   const kernels::OccupancyGridView shape{p.grid, nullptr, nullptr, opt.unknown_occludes};
   const kernels::GridGeometry bricks = shape.bricks();
   p.occupied.assign(static_cast<size_t>(bricks.voxelCount()), 0);
@@ -38,8 +39,10 @@ densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, con
               continue;
             }
             const auto state = map.state(g.index(i, j, k));
-            if (state == VoxelMap::State::kOccupied) occ |= bit;
-            else if (state == VoxelMap::State::kUnknown) unk |= bit;
+            if (state == VoxelMap::State::kOccupied)
+              occ |= bit;
+            else if (state == VoxelMap::State::kUnknown)
+              unk |= bit;
           }
       const int64_t b = bricks.index(bi, bj, bk);
       p.occupied[static_cast<size_t>(b)] = occ;
@@ -49,7 +52,8 @@ densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, con
   p.unknown_occludes = opt.unknown_occludes;
   p.camera = opt.camera;
   for (int o = 0; o < vps.orientations(); ++o)
-    p.axes.push_back(kernels::cameraAxes(vps.yaw_rad[o], opt.camera_pitch_down_deg * M_PI / 180.0 + vps.tilt_rad[o]));
+    p.axes.push_back(kernels::cameraAxes(
+        vps.yaw_rad[o], opt.camera_pitch_down_deg * M_PI / 180.0 + vps.tilt_rad[o]));
   p.sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
   p.target_epsilon_m = visibility::kTargetEpsilon_m;
   const float z = static_cast<float>(opt.floor() + opt.camera_height_m);

@@ -10,12 +10,9 @@
 namespace vantage::visibility {
 
 CsrPattern embreeTargetCentric(const Job& job, VisibilityStats* stats) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const QuadMesh faces = exposedFaces(job.map, job.options.unknown_occludes);
-  if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
-  const RayScene scene(faces);
-  const double setup_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double setup_s = 0;
+  const std::unique_ptr<RayScene> faces = faceScene(job, &setup_s);
+  const RayScene& scene = *faces;
   Counters counters;
   // Per thread: the packets' inputs (thread_local: the occluder runs inside targetCentric's
   // per-thread loop).
@@ -23,23 +20,23 @@ CsrPattern embreeTargetCentric(const Job& job, VisibilityStats* stats) {
     std::vector<float> org, dir, tfar;
   };
   tbb::enumerable_thread_specific<Packet> packets;
-  Rows rows = targetCentric(job, &counters, [&](const double c[3], const Candidates& cand,
-                                                uint8_t* blocked) {
-    Packet& pk = packets.local();
-    const auto n = static_cast<int>(cand.cell.size());
-    pk.org.resize(3 * n);
-    pk.dir.resize(3 * n);
-    pk.tfar.resize(n);
-    for (int q = 0; q < n; ++q) {
-      const auto& r = cand.ray[q];
-      for (int a = 0; a < 3; ++a) {
-        pk.org[3 * q + a] = static_cast<float>(c[a]);
-        pk.dir[3 * q + a] = static_cast<float>(r.v[a] / r.distance_m);
-      }
-      pk.tfar[q] = static_cast<float>(r.distance_m - job.test.target_epsilon_m);
-    }
-    scene.occluded(pk.org.data(), pk.dir.data(), pk.tfar.data(), n, blocked);
-  });
+  Rows rows = targetCentric(
+      job, &counters, [&](const double c[3], const Candidates& cand, uint8_t* blocked) {
+        Packet& pk = packets.local();
+        const auto n = static_cast<int>(cand.cell.size());
+        pk.org.resize(3 * n);
+        pk.dir.resize(3 * n);
+        pk.tfar.resize(n);
+        for (int q = 0; q < n; ++q) {
+          const auto& r = cand.ray[q];
+          for (int a = 0; a < 3; ++a) {
+            pk.org[3 * q + a] = static_cast<float>(c[a]);
+            pk.dir[3 * q + a] = static_cast<float>(r.v[a] / r.distance_m);
+          }
+          pk.tfar[q] = static_cast<float>(r.distance_m - job.test.target_epsilon_m);
+        }
+        scene.occluded(pk.org.data(), pk.dir.data(), pk.tfar.data(), n, blocked);
+      });
   counters.fill(stats, setup_s);
   return assemble(rows, static_cast<int64_t>(job.targets.points.size()));
 }

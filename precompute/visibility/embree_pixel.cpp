@@ -37,12 +37,9 @@ int32_t targetHit(const Job& job, const std::vector<std::pair<int64_t, int32_t>>
 }  // namespace
 
 CsrPattern embreePixel(const Job& job, VisibilityStats* stats) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const QuadMesh faces = exposedFaces(job.map, job.options.unknown_occludes);
-  if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
-  const RayScene scene(faces);
-  const double setup_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double setup_s = 0;
+  const std::unique_ptr<RayScene> faces = faceScene(job, &setup_s);
+  const RayScene& scene = *faces;
   // Target index by voxel index.
   std::vector<std::pair<int64_t, int32_t>> by_voxel;
   for (size_t t = 0; t < job.targets.voxel.size(); ++t)

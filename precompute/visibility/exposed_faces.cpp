@@ -14,7 +14,9 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes) {
   // One byte per voxel, padded by a layer of "outside" (unknown) on every side.
   const int px = g.size[0] + 2, py = g.size[1] + 2, pz = g.size[2] + 2;
   std::vector<uint8_t> block(static_cast<size_t>(px) * py * pz, unknown_occludes ? 1 : 0);
-  auto at = [&](int i, int j, int k) -> size_t { return (static_cast<size_t>(k) * py + j) * px + i; };
+  auto at = [&](int i, int j, int k) -> size_t {
+    return (static_cast<size_t>(k) * py + j) * px + i;
+  };
   tbb::parallel_for(0, g.size[2], [&](int k) {
     for (int j = 0; j < g.size[1]; ++j)
       for (int i = 0; i < g.size[0]; ++i) {
@@ -86,7 +88,8 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes) {
   for (const auto& part : parts) {
     const auto base = static_cast<uint32_t>(mesh.vertices.size());
     mesh.vertices.insert(mesh.vertices.end(), part.vertices.begin(), part.vertices.end());
-    for (const auto& q : part.quads) mesh.quads.push_back({base + q[0], base + q[1], base + q[2], base + q[3]});
+    for (const auto& q : part.quads)
+      mesh.quads.push_back({base + q[0], base + q[1], base + q[2], base + q[3]});
   }
   return mesh;
 }

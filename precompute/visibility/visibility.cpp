@@ -28,6 +28,15 @@ CsrPattern assemble(Rows& rows, int64_t cols) {
   return v;
 }
 
+std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const QuadMesh faces = exposedFaces(job.map, job.options.unknown_occludes);
+  if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
+  auto scene = std::make_unique<RayScene>(faces);
+  *setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return scene;
+}
+
 void frustumCandidates(const Job& job, const double c[3], Candidates* out) {
   out->clear();
   const double reach2 = job.test.reach_m * job.test.reach_m;
@@ -54,7 +63,15 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
   std::string why;
   if (!opt.isValid(&why)) throw Error("invalid bake options: " + why);
   const auto t0 = std::chrono::steady_clock::now();
-  visibility::Job job{map, targets, vps, opt, {}, {}, {}, targetBoxes(targets), request.cast_rays,
+  visibility::Job job{map,
+                      targets,
+                      vps,
+                      opt,
+                      {},
+                      {},
+                      {},
+                      targetBoxes(targets),
+                      request.cast_rays,
                       request.progress};
   if (request.only_positions) {
     job.work = *request.only_positions;
@@ -74,11 +91,19 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
 
   CsrPattern v;
   switch (opt.backend) {
-    case Backend::kEmbree: v = visibility::embreeTargetCentric(job, stats); break;
-    case Backend::kEmbreePixel: v = visibility::embreePixel(job, stats); break;
-    case Backend::kReference: v = visibility::referenceCastRay(job, stats); break;
+    case Backend::kEmbree:
+      v = visibility::embreeTargetCentric(job, stats);
+      break;
+    case Backend::kEmbreePixel:
+      v = visibility::embreePixel(job, stats);
+      break;
+    case Backend::kReference:
+      v = visibility::referenceCastRay(job, stats);
+      break;
     case Backend::kCpuDda:
-    case Backend::kCuda: v = visibility::densePipeline(job, stats); break;
+    case Backend::kCuda:
+      v = visibility::densePipeline(job, stats);
+      break;
   }
   if (stats)
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -9,8 +9,8 @@ void TriangleMesh::append(const TriangleMesh& other, const Eigen::Affine3d& T) {
   vertices.reserve(vertices.size() + other.vertices.size());
   for (const auto& v : other.vertices) {
     const Eigen::Vector3d w = T * Eigen::Vector3d(v[0], v[1], v[2]);
-    vertices.push_back({static_cast<float>(w.x()), static_cast<float>(w.y()),
-                        static_cast<float>(w.z())});
+    vertices.push_back(
+        {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())});
   }
   // A mirroring transform (negative scale) flips winding; keep outward normals outward.
   const bool flip = T.linear().determinant() < 0;
@@ -25,8 +25,9 @@ void TriangleMesh::append(const TriangleMesh& other, const Eigen::Affine3d& T) {
 
 Aabb TriangleMesh::triangleBounds(uint32_t first, uint32_t count) const {
   Aabb box;
-  const size_t end = count == UINT32_MAX ? triangles.size()
-                                         : std::min<size_t>(triangles.size(), size_t{first} + count);
+  const size_t end = count == UINT32_MAX
+                         ? triangles.size()
+                         : std::min<size_t>(triangles.size(), size_t{first} + count);
   for (size_t i = first; i < end; ++i)
     for (uint32_t vi : triangles[i]) {
       const auto& v = vertices[vi];
@@ -91,7 +92,9 @@ TriangleMesh makeSphere(double radius_m, int rings, int segments) {
   }
   const auto south = static_cast<uint32_t>(m.vertices.size());
   m.vertices.push_back({0, 0, static_cast<float>(-radius_m)});
-  auto ring = [&](int r, int s) { return 1 + static_cast<uint32_t>((r - 1) * segments + s % segments); };
+  auto ring = [&](int r, int s) {
+    return 1 + static_cast<uint32_t>((r - 1) * segments + s % segments);
+  };
   for (int s = 0; s < segments; ++s) {
     m.triangles.push_back({0, ring(1, s), ring(1, s + 1)});
     m.triangles.push_back({south, ring(rings - 1, s + 1), ring(rings - 1, s)});

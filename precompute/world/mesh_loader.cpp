@@ -1,10 +1,10 @@
 // Mesh files through assimp, with Gazebo's conventions (shared/data/SOURCES.md): COLLADA's
 // <unit meter> and node matrices applied, <up_axis> ignored; every primitive triangulated.
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/Importer.hpp>
 #include <map>
 #include <mutex>
 
@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, TriangleMesh* out) {
+void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+             TriangleMesh* out) {
   const aiMatrix4x4 T = parent * node->mTransformation;
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];

@@ -24,16 +24,16 @@ class SceneReader {
     try {
       root = YAML::LoadFile(file_.string());
     } catch (const YAML::ParserException& e) {
-      throw Error(file_.string() + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " +
-                  e.msg);
+      throw Error(file_.string() + ":" + std::to_string(e.mark.line + 1) +
+                  ": invalid YAML: " + e.msg);
     } catch (const YAML::Exception& e) {
       throw Error(file_.string() + ": cannot be read: " + e.what());
     }
     if (!root.IsMap()) fail(root, "a world file must be a YAML mapping (see maps/FORMAT.md)");
     checkKeys(root, {"vantage_world", "name", "description", "templates", "objects", "start_poses"},
               "the world");
-    const int version = static_cast<int>(number(require(root, "vantage_world", "the world"),
-                                                "vantage_world"));
+    const int version =
+        static_cast<int>(number(require(root, "vantage_world", "the world"), "vantage_world"));
     if (version != 1)
       fail(root["vantage_world"], "unsupported vantage_world version " + std::to_string(version) +
                                       " (this vantage reads version 1)");
@@ -141,11 +141,13 @@ class SceneReader {
   void element(const YAML::Node& e, const Eigen::Affine3d& T_parent, const std::string& parent_cls,
                int depth) {
     if (!e.IsMap()) fail(e, "an element must be a mapping (see maps/FORMAT.md)");
-    if (depth > 16) fail(e, "templates or groups nest more than 16 deep (a template using itself?)");
+    if (depth > 16)
+      fail(e, "templates or groups nest more than 16 deep (a template using itself?)");
     const std::string what =
         e["name"] ? "element '" + text(e["name"], "name") + "'" : std::string("an element");
-    checkKeys(e, {"name", "class", "pose", "scale", "box", "cylinder", "sphere", "mesh", "wall",
-                  "template", "group"},
+    checkKeys(e,
+              {"name", "class", "pose", "scale", "box", "cylinder", "sphere", "mesh", "wall",
+               "template", "group"},
               what);
     int kinds = 0;
     for (const char* k : {"box", "cylinder", "sphere", "mesh", "wall", "template", "group"})
@@ -194,8 +196,10 @@ class SceneReader {
       group(g, T, cls, depth, name);
       return;
     }
-    if (cls.empty()) fail(e, what + " has no class (give 'class', or use it inside a template "
-                                    "with one)");
+    if (cls.empty())
+      fail(e, what +
+                  " has no class (give 'class', or use it inside a template "
+                  "with one)");
     TriangleMesh mesh;
     Eigen::Affine3d T_geom = T;
     if (const YAML::Node b = e["box"]) {
@@ -219,7 +223,8 @@ class SceneReader {
       const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
       if (len <= 0) fail(w, "wall from and to are the same point");
       mesh = makeBox(Eigen::Vector3d(len + t, t, h));
-      Pose6 p{(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, h / 2, 0, 0, std::atan2(b[1] - a[1], b[0] - a[0])};
+      Pose6 p{
+          (a[0] + b[0]) / 2, (a[1] + b[1]) / 2, h / 2, 0, 0, std::atan2(b[1] - a[1], b[0] - a[0])};
       T_geom = T * poseToTransform(p);
     } else if (const YAML::Node m = e["mesh"]) {
       checkKeys(m, {"path"}, "mesh");

@@ -85,7 +85,8 @@ class SdfReader {
     for (const XMLElement* e = w->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
       if (tag == "model") {
-        model(e, Eigen::Affine3d::Identity(), fs::absolute(file_).parent_path(), file_, "", nullptr);
+        model(e, Eigen::Affine3d::Identity(), fs::absolute(file_).parent_path(), file_, "",
+              nullptr);
       } else if (tag == "include") {
         include(e, Eigen::Affine3d::Identity(), file_, "");
       } else if (tag == "actor") {
@@ -180,7 +181,7 @@ class SdfReader {
       const fs::path dir = findModel(name);
       if (dir.empty())
         throw Error(where(f, e) + ": cannot resolve '" + uri + "': no folder '" + name +
-                    "' in the model path (" + searchList() +
+                        "' in the model path (" + searchList() +
                         "); add its parent folder to model_path or GAZEBO_MODEL_PATH",
                     {"model_path"});
       return slash == std::string::npos ? dir : dir / rest.substr(slash + 1);
@@ -203,8 +204,8 @@ class SdfReader {
     if (uri == "model://ground_plane" && findModel("ground_plane").empty()) {
       // Gazebo ships this model; it is the plane z = 0 of its frame.
       const Eigen::Affine3d T = T_parent * pose(f, inc);
-      world_.planes.push_back({instance.empty() ? "ground_plane" : instance, "floor",
-                               T.translation().z()});
+      world_.planes.push_back(
+          {instance.empty() ? "ground_plane" : instance, "floor", T.translation().z()});
       world_.warnings.push_back(where(f, inc) +
                                 ": model://ground_plane not in the model path; using Gazebo's "
                                 "built-in ground plane (z = " +
@@ -220,7 +221,8 @@ class SdfReader {
       // Several <sdf version=...> entries may be listed: take the newest one that exists.
       double best = -1;
       if (const XMLElement* m = cfg.FirstChildElement("model"))
-        for (const XMLElement* s = m->FirstChildElement("sdf"); s; s = s->NextSiblingElement("sdf")) {
+        for (const XMLElement* s = m->FirstChildElement("sdf"); s;
+             s = s->NextSiblingElement("sdf")) {
           if (!s->GetText() || !fs::exists(dir / trim(s->GetText()), ec)) continue;
           const double version = s->DoubleAttribute("version", 0.0);
           if (version > best) {
@@ -240,8 +242,7 @@ class SdfReader {
     const bool has_pose = inc->FirstChildElement("pose") != nullptr;
     const Eigen::Affine3d T = has_pose ? Eigen::Affine3d(T_parent * pose(f, inc)) : T_parent;
     const std::string name = !instance.empty() ? instance : attr(m, "name");
-    model(m, T, dir, sdf_file, scope.empty() ? name : scope + "::" + name,
-          has_pose ? &T : nullptr);
+    model(m, T, dir, sdf_file, scope.empty() ? name : scope + "::" + name, has_pose ? &T : nullptr);
     docs_.push_back(std::move(doc));
   }
 
@@ -265,8 +266,8 @@ class SdfReader {
           if (!object_names_.insert(object_name).second) {
             object_name = scope + "::" + attr(e, "name") + "::" + attr(g, "name");
             for (int i = 2; !object_names_.insert(object_name).second; ++i)
-              object_name = scope + "::" + attr(e, "name") + "::" + attr(g, "name") + "#" +
-                            std::to_string(i);
+              object_name =
+                  scope + "::" + attr(e, "name") + "::" + attr(g, "name") + "#" + std::to_string(i);
           }
           geometry(geom, T_link * pose(f, g), dir, f, object_name, cls);
         }

@@ -25,8 +25,8 @@ size_t World::addObject(std::string name, std::string cls, const TriangleMesh& p
 
 const std::vector<std::string>& knownClasses() {
   static const std::vector<std::string> classes = {
-      "wall",  "floor",  "ceiling", "door", "window", "table",     "desk",   "counter",
-      "chair", "shelf",  "cabinet", "sofa", "bed",    "furniture", "clutter", "building"};
+      "wall",  "floor", "ceiling", "door", "window", "table",     "desk",    "counter",
+      "chair", "shelf", "cabinet", "sofa", "bed",    "furniture", "clutter", "building"};
   return classes;
 }
 

@@ -1,6 +1,7 @@
 // Uses each installed library once, end to end: precompute maps and bakes a small world into a
 // bundle, runtime loads it and picks the next view, core checks the bundle's files.
 // Usage: consumer ROOM_WORLD.yaml  (prints one line; exit 0 on success)
+#include <octomap/OcTree.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -13,8 +14,6 @@
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/runtime/search.h"
 
-#include <octomap/OcTree.h>
-
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   using namespace vantage;
@@ -23,7 +22,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const fs::path dir = fs::temp_directory_path() / ("vantage_consumer_" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("vantage_consumer_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const MapResult m = buildMap(loadWorld(argv[1]), MapOptions{});
     writeOctoMap(*m.tree, dir / "room.bt", true);
@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
     const Bundle b = Bundle::load(dir / "bundle");
     const SearchState state(b);
     const Pose2 start{b.positions[0][0], b.positions[0][1], 0.0};
-    const Decision d = decide(b, state, travelTimes(b, start), start, Policy::kViewpointTime,
-                              RobotOptions{});
+    const Decision d =
+        decide(b, state, travelTimes(b, start), start, Policy::kViewpointTime, RobotOptions{});
     const bool intact = bundle::damagedFiles(dir / "bundle", b.manifest).empty();
     fs::remove_all(dir);
     std::cout << "consumer: " << b.cells() << " container cells, " << b.viewpoints()

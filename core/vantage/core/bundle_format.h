@@ -28,13 +28,14 @@ inline constexpr const char* kPotentialYaml = "potential.yaml";
 inline constexpr const char* kPotentialPgm = "potential.pgm";
 inline constexpr const char* kLabels = "labels.png";
 inline constexpr const char* kContainers = "containers.json";
-inline constexpr const char* kViewpoints = "viewpoints.npy";  ///< float32 [V, 3 or 4]: x, y, yaw[, tilt]
+inline constexpr const char* kViewpoints =
+    "viewpoints.npy";                                   ///< float32 [V, 3 or 4]: x, y, yaw[, tilt]
 inline constexpr const char* kTargets = "targets.npy";  ///< float32 [M, 4]: x, y, z, container id
-inline constexpr const char* kStrength = "strength.npy";             ///< float32 [O, H, W]
-inline constexpr const char* kStrengthFused = "strength_fused.npy";  ///< float32 [H, W]
-inline constexpr const char* kVIndptr = "visibility_indptr.npy";     ///< int64 [V + 1]
-inline constexpr const char* kVIndices = "visibility_indices.npy";   ///< int32 [nnz]
-inline constexpr const char* kVtIndptr = "visibility_t_indptr.npy";  ///< int64 [M + 1]
+inline constexpr const char* kStrength = "strength.npy";               ///< float32 [O, H, W]
+inline constexpr const char* kStrengthFused = "strength_fused.npy";    ///< float32 [H, W]
+inline constexpr const char* kVIndptr = "visibility_indptr.npy";       ///< int64 [V + 1]
+inline constexpr const char* kVIndices = "visibility_indices.npy";     ///< int32 [nnz]
+inline constexpr const char* kVtIndptr = "visibility_t_indptr.npy";    ///< int64 [M + 1]
 inline constexpr const char* kVtIndices = "visibility_t_indices.npy";  ///< int32 [nnz]
 inline constexpr const char* kHeatmapFused = "heatmap_fused.png";
 /// The heatmap of orientation o: heatmap_oNN_yawDDD[_tiltT].png.

@@ -27,7 +27,9 @@ class Image {
   void line(double x0, double y0, double x1, double y1, Rgb c, int thickness = 1);
   /// Draws text with a 5×7 font (digits, letters, . - : / % ( ) space), scale s per dot.
   void text(int x, int y, const std::string& s, Rgb c, int scale = 2);
-  static int textWidth(const std::string& s, int scale = 2) { return static_cast<int>(s.size()) * 6 * scale; }
+  static int textWidth(const std::string& s, int scale = 2) {
+    return static_cast<int>(s.size()) * 6 * scale;
+  }
   /// @throws Error when the file cannot be written.
   void writePng(const std::filesystem::path& path) const;
 

@@ -16,11 +16,14 @@ struct NpyArray {
   std::vector<char> data;
   int64_t count() const;
   template <typename T>
-  const T* as() const { return reinterpret_cast<const T*>(data.data()); }
+  const T* as() const {
+    return reinterpret_cast<const T*>(data.data());
+  }
 };
 
 /// The dtype descriptor of T (float, double, int32_t, int64_t, uint8_t, uint16_t, uint64_t).
-template <typename T> const char* npyDtype();
+template <typename T>
+const char* npyDtype();
 
 /// Writes `data` (count = product of shape) as an .npy file. @throws Error on I/O failure.
 void writeNpy(const std::filesystem::path& path, const std::string& dtype,
@@ -48,7 +51,9 @@ class MappedNpy {
   const std::vector<int64_t>& shape() const { return shape_; }
   int64_t count() const;
   template <typename T>
-  const T* as() const { return reinterpret_cast<const T*>(data_); }
+  const T* as() const {
+    return reinterpret_cast<const T*>(data_);
+  }
 
  private:
   void* base_ = nullptr;

@@ -15,7 +15,7 @@ namespace vantage::densebake {
 /// One tile's inputs as the passes see them.
 struct TileView {
   kernels::OccupancyGridView grid;
-  kernels::PairTest test;        ///< test.axes points to `orientations` CameraAxes
+  kernels::PairTest test;          ///< test.axes points to `orientations` CameraAxes
   const float* cameras = nullptr;  ///< 3 per tile position
   const float* targets = nullptr;  ///< 3 per tile target
   const int32_t* item_position = nullptr;
@@ -24,7 +24,8 @@ struct TileView {
   int64_t items = 0, threads = 0;
 };
 
-VANTAGE_HOST_DEVICE inline unsigned long long atomicAddU64(unsigned long long* p, unsigned long long v) {
+VANTAGE_HOST_DEVICE inline unsigned long long atomicAddU64(unsigned long long* p,
+                                                           unsigned long long v) {
 #if defined(__CUDA_ARCH__)
   return atomicAdd(p, v);
 #else
@@ -38,15 +39,17 @@ VANTAGE_HOST_DEVICE inline int64_t itemOf(const TileView& v, int64_t n) {
   int64_t lo = 0, hi = v.items;  // offset[lo] <= n < offset[hi]
   while (hi - lo > 1) {
     const int64_t mid = lo + (hi - lo) / 2;
-    if (v.item_offset[mid] <= n) lo = mid;
-    else hi = mid;
+    if (v.item_offset[mid] <= n)
+      lo = mid;
+    else
+      hi = mid;
   }
   return lo;
 }
 
 /// The pair of thread n of work item `item` (itemOf(v, n)): its tile position and target.
-VANTAGE_HOST_DEVICE inline void pairOf(const TileView& v, int64_t n, int64_t item, int32_t* position,
-                                       int32_t* target) {
+VANTAGE_HOST_DEVICE inline void pairOf(const TileView& v, int64_t n, int64_t item,
+                                       int32_t* position, int32_t* target) {
   *position = v.item_position[item];
   *target = static_cast<int32_t>(v.item_first_target[item] + (n - v.item_offset[item]));
 }
@@ -74,8 +77,9 @@ VANTAGE_HOST_DEVICE inline bool countPair(const TileView& v, int64_t n, int64_t 
 /// Fill pass: thread n's target into each row its mask names, at the row's cursor (cursor
 /// starts as the row pointers). Rows come out unsorted; a sort pass follows.
 template <typename Mask>
-VANTAGE_HOST_DEVICE inline void fillPair(const TileView& v, int64_t n, int64_t item, const Mask* masks,
-                                         unsigned long long* cursor, int32_t* indices) {
+VANTAGE_HOST_DEVICE inline void fillPair(const TileView& v, int64_t n, int64_t item,
+                                         const Mask* masks, unsigned long long* cursor,
+                                         int32_t* indices) {
   const uint64_t mask = masks[n];
   if (!mask) return;
   int32_t p, t;

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/sparse.h"
 #include "vantage/kernels/camera.h"
 #include "vantage/kernels/grid_view.h"
-#include "vantage/core/sparse.h"
 #include "vantage/kernels/occupancy_view.h"
 #include "vantage/kernels/visibility.h"
 
@@ -30,9 +30,9 @@ namespace vantage::densebake {
 using kernels::TargetBox;
 
 struct Problem {
-  kernels::GridGeometry grid;        ///< size: whole bricks (kernels::kBrickVoxels)
-  std::vector<uint64_t> occupied;    ///< brick words (kernels/occupancy_view.h)
-  std::vector<uint64_t> unknown;     ///< brick words; padding voxels are unknown
+  kernels::GridGeometry grid;      ///< size: whole bricks (kernels::kBrickVoxels)
+  std::vector<uint64_t> occupied;  ///< brick words (kernels/occupancy_view.h)
+  std::vector<uint64_t> unknown;   ///< brick words; padding voxels are unknown
   /// The block of bricks the words hold: all of them, or a tile's crop (the geometry stays the
   /// whole grid's, so that every ray is computed exactly as without tiles).
   int32_t block_lo[3] = {0, 0, 0}, block_size[3] = {0, 0, 0};
@@ -52,7 +52,6 @@ struct Problem {
   std::string check() const;
 };
 
-
 /// A block of positions and the brick range [lo, hi) of the grid their cameras can see.
 struct Tile {
   std::vector<int32_t> positions;  ///< indices into Problem::cameras, ascending
@@ -62,9 +61,9 @@ struct Tile {
 /// Work items of one tile: (position, box) pairs within reach, and the thread numbering over
 /// their cells (item n owns threads [offset[n], offset[n+1])).
 struct WorkList {
-  std::vector<int32_t> position;     ///< tile-local position index
-  std::vector<int64_t> first_target; ///< the box's first cell (tile-local target index)
-  std::vector<int64_t> offset;       ///< items + 1, exclusive prefix sum of box sizes
+  std::vector<int32_t> position;      ///< tile-local position index
+  std::vector<int64_t> first_target;  ///< the box's first cell (tile-local target index)
+  std::vector<int64_t> offset;        ///< items + 1, exclusive prefix sum of box sizes
   int64_t threads() const { return offset.empty() ? 0 : offset.back(); }
   int64_t items() const { return static_cast<int64_t>(position.size()); }
 };
@@ -82,11 +81,11 @@ struct RunOptions {
 };
 
 struct RunStats {
-  int64_t pairs = 0;       ///< (position, cell) pairs tested (cells of boxes within reach)
-  int64_t rays = 0;        ///< occlusion walks (pairs inside some frustum)
-  int tiles = 0;           ///< tiles run (after any split)
-  double seconds = 0;      ///< the whole call
-  double kernel_seconds = 0;  ///< count + fill passes (device time on a GPU)
+  int64_t pairs = 0;           ///< (position, cell) pairs tested (cells of boxes within reach)
+  int64_t rays = 0;            ///< occlusion walks (pairs inside some frustum)
+  int tiles = 0;               ///< tiles run (after any split)
+  double seconds = 0;          ///< the whole call
+  double kernel_seconds = 0;   ///< count + fill passes (device time on a GPU)
   size_t peak_tile_bytes = 0;  ///< the largest tile's buffers
   std::string device_name;
 };
@@ -99,8 +98,9 @@ size_t tileBytes(const Problem& p, const Tile& t, int64_t threads, int64_t items
 /// tileBytes() fits `budget_bytes` (0: one tile). Every position is in exactly one tile.
 std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes);
 
-/// The tile's own problem: its positions' cameras, the bricks [lo, hi) of the grid, and the boxes within reach of the tile (their targets renumbered; `target_ids` maps
-/// tile-local target indices back to p's).
+/// The tile's own problem: its positions' cameras, the bricks [lo, hi) of the grid, and the boxes
+/// within reach of the tile (their targets renumbered; `target_ids` maps tile-local target indices
+/// back to p's).
 Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids);
 
 /// The (position, box) pairs within reach, in position order.
@@ -109,7 +109,8 @@ WorkList makeWorkList(const Problem& p);
 /// Runs the pipeline on the whole problem. @throws vantage::Error on inconsistent input, an
 /// unavailable device, or a tile that cannot fit the memory budget.
 /// @return V (rows = positions × orientations, position-major; cols = targets), rows sorted.
-CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats = nullptr);
+CsrPattern computeVisibility(const Problem& p, const RunOptions& options,
+                             RunStats* stats = nullptr);
 
 /// Whether the CUDA backend can run here. @param[out] why when not: what to do instead.
 bool cudaAvailable(std::string* why);

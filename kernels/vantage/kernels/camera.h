@@ -30,7 +30,8 @@ struct CameraAxes {
 /// horizon. right = (sin yaw, -cos yaw, 0); down = forward × right.
 VANTAGE_HOST_DEVICE inline CameraAxes cameraAxes(double yaw_rad, double pitch_down_rad) {
   CameraAxes a;
-  const double cy = cos(yaw_rad), sy = sin(yaw_rad), cp = cos(pitch_down_rad), sp = sin(pitch_down_rad);
+  const double cy = cos(yaw_rad), sy = sin(yaw_rad), cp = cos(pitch_down_rad),
+               sp = sin(pitch_down_rad);
   a.forward[0] = cy * cp;
   a.forward[1] = sy * cp;
   a.forward[2] = -sp;
@@ -73,8 +74,8 @@ VANTAGE_HOST_DEVICE inline bool inFrustum(const PinholeCamera& cam, const Camera
 }
 
 /// The unit world direction of the ray through pixel (u, v).
-VANTAGE_HOST_DEVICE inline void pixelRay(const PinholeCamera& cam, const CameraAxes& ax, double u_px,
-                                         double v_px, double dir[3]) {
+VANTAGE_HOST_DEVICE inline void pixelRay(const PinholeCamera& cam, const CameraAxes& ax,
+                                         double u_px, double v_px, double dir[3]) {
   const double x = (u_px - cam.cx_px) / cam.fx_px, y = (v_px - cam.cy_px) / cam.fy_px;
   double n = 0.0;
   for (int i = 0; i < 3; ++i) {

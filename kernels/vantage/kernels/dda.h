@@ -29,16 +29,16 @@ enum class WalkEnd : uint8_t {
 struct DdaWalk {
   int32_t cell[3], end[3], step[3];
   double t_max[3], t_delta[3];
-  int64_t index;       ///< g.index(cell)
-  int64_t stride[3];   ///< index change of one step along each axis
-  int32_t remaining;   ///< steps left to the end voxel
-  bool leaves;         ///< the segment leaves the grid (end = the last voxel inside)
+  int64_t index;      ///< g.index(cell)
+  int64_t stride[3];  ///< index change of one step along each axis
+  int32_t remaining;  ///< steps left to the end voxel
+  bool leaves;        ///< the segment leaves the grid (end = the last voxel inside)
 };
 
 /// Starts the walk of segment a → b (metres, grid frame) at the voxel holding `a`.
 /// @return false when `a` lies outside the grid.
-VANTAGE_HOST_DEVICE inline bool ddaBegin(const GridGeometry& g, const double a[3], const double b[3],
-                                         DdaWalk* w) {
+VANTAGE_HOST_DEVICE inline bool ddaBegin(const GridGeometry& g, const double a[3],
+                                         const double b[3], DdaWalk* w) {
   double d[3];
   double t_exit = 1.0;  // segment parameter where it leaves the grid box
   for (int ax = 0; ax < 3; ++ax) {
@@ -69,7 +69,8 @@ VANTAGE_HOST_DEVICE inline bool ddaBegin(const GridGeometry& g, const double a[3
       w->t_delta[ax] = DBL_MAX;
     }
     // Round-off must not carry an axis past its end voxel.
-    if ((w->end[ax] - w->cell[ax]) * w->step[ax] < 0 || (w->step[ax] == 0 && w->end[ax] != w->cell[ax]))
+    if ((w->end[ax] - w->cell[ax]) * w->step[ax] < 0 ||
+        (w->step[ax] == 0 && w->end[ax] != w->cell[ax]))
       w->end[ax] = w->cell[ax];
     if (w->end[ax] == w->cell[ax]) w->t_max[ax] = DBL_MAX;
   }
@@ -102,8 +103,8 @@ VANTAGE_HOST_DEVICE inline int ddaStep(DdaWalk* w) {
 ///                        index = g.index(i, j, k); return false to stop.
 /// @return how the walk ended.
 template <typename Visitor>
-VANTAGE_HOST_DEVICE WalkEnd walkSegment(const GridGeometry& g, const double a[3],
-                                        const double b[3], bool include_end, Visitor&& visit) {
+VANTAGE_HOST_DEVICE WalkEnd walkSegment(const GridGeometry& g, const double a[3], const double b[3],
+                                        bool include_end, Visitor&& visit) {
   DdaWalk w;
   if (!ddaBegin(g, a, b, &w)) return WalkEnd::kLeftGrid;
   for (; w.remaining > 0; ddaStep(&w))

@@ -18,7 +18,7 @@ namespace vantage::kernels {
 constexpr int32_t kBrickVoxels = 4;  ///< brick edge in voxels (4³ = 64 bits)
 
 struct OccupancyGridView {
-  GridGeometry grid;                 ///< size: multiples of kBrickVoxels
+  GridGeometry grid;                   ///< size: multiples of kBrickVoxels
   const uint64_t* occupied = nullptr;  ///< one word per brick
   const uint64_t* unknown = nullptr;   ///< one word per brick
   bool unknown_occludes = true;        ///< unknown voxels (and leaving the grid) block the view
@@ -43,7 +43,9 @@ struct OccupancyGridView {
   /// The word of voxel (i, j, k), which must lie in the held block.
   VANTAGE_HOST_DEVICE int64_t brickOf(int32_t i, int32_t j, int32_t k) const {
     return (static_cast<int64_t>(k / kBrickVoxels - block_lo[2]) * blockSize(1) +
-            (j / kBrickVoxels - block_lo[1])) * blockSize(0) + (i / kBrickVoxels - block_lo[0]);
+            (j / kBrickVoxels - block_lo[1])) *
+               blockSize(0) +
+           (i / kBrickVoxels - block_lo[0]);
   }
   VANTAGE_HOST_DEVICE static uint32_t bitOf(int32_t i, int32_t j, int32_t k) {
     return static_cast<uint32_t>(((k & 3) << 4) | ((j & 3) << 2) | (i & 3));

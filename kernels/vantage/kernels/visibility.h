@@ -1,8 +1,9 @@
 #pragma once
 /// @file visibility.h
 /// The visibility tests shared by the cpu-dda and cuda backends: walking a segment through the
-/// occupancy grid to its first blocking voxel, the per-orientation visibility of one (camera position, container cell) pair, and
-/// the pixel-ray variant (what one depth pixel sees). Header-only, allocation-free.
+/// occupancy grid to its first blocking voxel, the per-orientation visibility of one (camera
+/// position, container cell) pair, and the pixel-ray variant (what one depth pixel sees).
+/// Header-only, allocation-free.
 
 #include <cmath>
 #include <cstdint>
@@ -115,9 +116,9 @@ struct PairTest {
   PinholeCamera camera;
   const CameraAxes* axes = nullptr;  ///< per orientation (at most 64)
   int32_t orientations = 0;
-  double sin_incidence = 0.0;     ///< sine of the smallest angle above the cell's surface
-  double target_epsilon_m = 1e-3; ///< the occlusion segment stops this short of the cell
-  double reach_m = 0.0;           ///< maxSeeingDistance(camera): farther cells are never seen
+  double sin_incidence = 0.0;      ///< sine of the smallest angle above the cell's surface
+  double target_epsilon_m = 1e-3;  ///< the occlusion segment stops this short of the cell
+  double reach_m = 0.0;            ///< maxSeeingDistance(camera): farther cells are never seen
 };
 
 /// The frustum half of the pair test: bit o set when orientation o's frustum holds the target at
@@ -180,9 +181,9 @@ struct PixelHit {
 
 /// The pixel-ray variant: casts the ray from `origin` along unit `dir` up to `max_t_m`.
 /// @return kBlocked with `hit` filled, kClear (nothing within max_t_m) or kLeftGrid.
-VANTAGE_HOST_DEVICE inline SegmentEnd castPixelRay(const OccupancyGridView& v, const double origin[3],
-                                                   const double dir[3], double max_t_m,
-                                                   PixelHit* hit) {
+VANTAGE_HOST_DEVICE inline SegmentEnd castPixelRay(const OccupancyGridView& v,
+                                                   const double origin[3], const double dir[3],
+                                                   double max_t_m, PixelHit* hit) {
   const double b[3] = {origin[0] + max_t_m * dir[0], origin[1] + max_t_m * dir[1],
                        origin[2] + max_t_m * dir[2]};
   const SegmentEnd e = firstBlockingVoxel(v, origin, b, hit->voxel);

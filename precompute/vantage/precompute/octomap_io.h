@@ -16,13 +16,13 @@ namespace vantage {
 /// What a map holds. Voxel counts are at the finest resolution (a pruned leaf at depth d stands
 /// for 8^(16-d) voxels); unknown = voxels of the known bounding box that are neither.
 struct MapStats {
-  std::string tree_type;          ///< id in the file header (OcTree, ColorOcTree, ...)
+  std::string tree_type;  ///< id in the file header (OcTree, ColorOcTree, ...)
   double resolution_m = 0;
   double min_m[3] = {0, 0, 0}, max_m[3] = {0, 0, 0};  ///< bounds of the known voxels
-  int64_t nodes = 0;              ///< inner + leaf nodes
+  int64_t nodes = 0;                                  ///< inner + leaf nodes
   int64_t occupied_leaves = 0, free_leaves = 0;
   int64_t occupied_voxels = 0, free_voxels = 0, unknown_voxels = 0;
-  uint64_t memory_bytes = 0;      ///< OcTree::memoryUsage()
+  uint64_t memory_bytes = 0;  ///< OcTree::memoryUsage()
   uint64_t file_bytes = 0;
 };
 

@@ -39,6 +39,10 @@ struct VisibilityRequest {
   /// target-centric stage's cost without rays, for the benchmark (embree and reference).
   bool cast_rays = true;
   ProgressFn progress;
+
+  VisibilityRequest() = default;
+  /// Only the rows of `positions` (e.g. computeVisibility(..., &stats, {&sample})).
+  VisibilityRequest(const std::vector<int64_t>* positions) : only_positions(positions) {}  // NOLINT
 };
 
 /// Computes V with options.backend. Columns of each row are sorted; cols = target count.

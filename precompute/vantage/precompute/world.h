@@ -16,11 +16,11 @@ namespace vantage {
 
 /// One named, classified piece of the world; its triangles are a contiguous range of World::mesh.
 struct WorldObject {
-  std::string name;        ///< unique within the world (generated when the source has none)
-  std::string cls;         ///< semantic class: wall, floor, table, desk, ..., object:<name>
+  std::string name;  ///< unique within the world (generated when the source has none)
+  std::string cls;   ///< semantic class: wall, floor, table, desk, ..., object:<name>
   uint32_t first_triangle = 0;
   uint32_t triangle_count = 0;
-  Aabb bounds;             ///< of its triangles, world frame
+  Aabb bounds;  ///< of its triangles, world frame
 };
 
 /// A horizontal infinite plane (Gazebo <plane>), clipped to the world's bounds when mapped.
@@ -33,13 +33,13 @@ struct HorizontalPlane {
 struct World {
   std::string name;
   std::string description;
-  std::filesystem::path source;                ///< the file it was read from
-  TriangleMesh mesh;                           ///< every object's triangles, world frame
+  std::filesystem::path source;  ///< the file it was read from
+  TriangleMesh mesh;             ///< every object's triangles, world frame
   std::vector<WorldObject> objects;
   std::vector<HorizontalPlane> planes;
-  std::map<std::string, Pose2> start_poses;    ///< e.g. "A", "B", "C"
+  std::map<std::string, Pose2> start_poses;        ///< e.g. "A", "B", "C"
   std::vector<std::filesystem::path> input_files;  ///< everything read, for provenance hashes
-  std::vector<std::string> warnings;           ///< non-fatal notes for the user (ignored parts)
+  std::vector<std::string> warnings;               ///< non-fatal notes for the user (ignored parts)
 
   /// Bounds of all triangles (planes excluded: they are infinite).
   Aabb bounds() const;

@@ -10,20 +10,21 @@
 #include <vector>
 
 #include "vantage/core/bundle_format.h"
-#include "vantage/core/npy.h"
 #include "vantage/core/map_server.h"
+#include "vantage/core/npy.h"
 
 namespace vantage {
 
 struct BundleLoadOptions {
-  bool verify_hashes = true;             ///< check every file against manifest.json
-  std::filesystem::path expected_map;    ///< when set, the bundle must have been baked from it
+  bool verify_hashes = true;           ///< check every file against manifest.json
+  std::filesystem::path expected_map;  ///< when set, the bundle must have been baked from it
 };
 
 class Bundle {
  public:
   /// @throws Error with the fix ("re-run vantage bake ...") when the folder is not a bundle, its
-  ///         version is not bundle::kFormatVersion, a file is missing or modified, or it was baked for another map.
+  ///         version is not bundle::kFormatVersion, a file is missing or modified, or it was baked
+  ///         for another map.
   static Bundle load(const std::filesystem::path& dir, const BundleLoadOptions& options = {});
 
   // Viewpoint grid (the travel-time grid): cell (u, v) centre = origin + (u + 0.5, v + 0.5)·stride.
@@ -36,11 +37,11 @@ class Bundle {
   std::vector<std::array<float, 2>> positions;  ///< per position (row p·orientations + o of V)
   std::vector<int32_t> position_of_cell;        ///< grid cell → position index, or -1
   std::vector<int32_t> cell_of_position;
-  MappedNpy targets;                            ///< M×4 float32: x, y, z, container id
-  MappedNpy v_indptr, v_indices;                ///< V: viewpoints × cells (CSR)
-  MappedNpy vt_indptr, vt_indices;              ///< Vᵀ: cells × viewpoints (CSR)
-  OccupancyGrid2D potential;                    ///< for plots
-  bundle::Manifest manifest;                    ///< manifest.json, validated
+  MappedNpy targets;                ///< M×4 float32: x, y, z, container id
+  MappedNpy v_indptr, v_indices;    ///< V: viewpoints × cells (CSR)
+  MappedNpy vt_indptr, vt_indices;  ///< Vᵀ: cells × viewpoints (CSR)
+  OccupancyGrid2D potential;        ///< for plots
+  bundle::Manifest manifest;        ///< manifest.json, validated
   std::filesystem::path dir;
 
   int64_t viewpoints() const { return static_cast<int64_t>(positions.size()) * orientations; }

@@ -16,9 +16,9 @@
 namespace vantage {
 
 struct RobotOptions {
-  double v_lin_mps = 0.3;      ///< forward speed
-  double omega_radps = 0.6;    ///< turning speed
-  double t_dwell_s = 1.0;      ///< time to take one view (keeps 1/t finite at the robot's cell)
+  double v_lin_mps = 0.3;    ///< forward speed
+  double omega_radps = 0.6;  ///< turning speed
+  double t_dwell_s = 1.0;    ///< time to take one view (keeps 1/t finite at the robot's cell)
   bool isValid(std::string* error) const;
 };
 
@@ -74,15 +74,15 @@ Policy parsePolicy(const std::string& name);
 const char* policyName(Policy p);
 
 struct Decision {
-  int64_t viewpoint = -1;   ///< -1: nothing reachable adds area
-  double score = 0;         ///< the policy's score (viewpoint_time: NewA/(TotalA−PrevA)/t)
+  int64_t viewpoint = -1;  ///< -1: nothing reachable adds area
+  double score = 0;        ///< the policy's score (viewpoint_time: NewA/(TotalA−PrevA)/t)
   double new_area_m2 = 0, time_s = 0, path_m = 0;
-  std::string why_none;     ///< when viewpoint == -1
+  std::string why_none;  ///< when viewpoint == -1
 };
 
 struct DecideOptions {
-  std::vector<int64_t> blacklist;                ///< viewpoints never to choose (failed goals)
-  std::vector<std::array<double, 2>> region;     ///< when ≥ 3 points: only viewpoints inside
+  std::vector<int64_t> blacklist;             ///< viewpoints never to choose (failed goals)
+  std::vector<std::array<double, 2>> region;  ///< when ≥ 3 points: only viewpoints inside
 };
 
 /// The next viewpoint under a policy. Unreachable and blacklisted viewpoints are never returned.
