@@ -167,6 +167,82 @@ std::vector<double> wholeBakes(const octomap::OcTree& tree, const Semantics& sem
   return whole;
 }
 
+/// The visibility stage's rates on one map: embree with rays and with ray casting off, the
+/// reference against embree on the same sample of positions, cpu-dda per core.
+struct StageRates {
+  VisibilityStats embree, reference;
+  std::vector<int64_t> sample;            ///< the positions the reference was timed on
+  double with_rays_s = 0, no_rays_s = 0;  ///< medians, without the scene build
+  double embree_rate = 0, ref_rate = 0, emb_rate_sample = 0, dda_rate = 0;  ///< rays/s
+};
+StageRates stageRates(const VoxelMap& map, const BakeResult& r, const BakeOptions& opt, int runs,
+                      unsigned cores) {
+  StageRates out;
+  const auto& vps = r.viewpoints;
+  const auto& targets = r.containers.targets;
+  // Visibility stage: with rays, and the same stage with ray casting off.
+  // Stage times without the scene build (which both variants share).
+  std::vector<double> with_rays, no_rays, ray_s;
+  VisibilityStats& st = out.embree;
+  for (int k = 0; k < runs; ++k) {
+    computeVisibility(map, targets, vps, opt, &st);
+    with_rays.push_back(st.seconds - st.seconds_setup);
+    ray_s.push_back(st.ray_seconds);
+    VisibilityStats s0;
+    VisibilityRequest frustum_only;
+    frustum_only.cast_rays = false;
+    computeVisibility(map, targets, vps, opt, &s0, frustum_only);
+    no_rays.push_back(s0.seconds - s0.seconds_setup);
+  }
+  out.with_rays_s = median(with_rays);
+  out.no_rays_s = median(no_rays);
+  out.embree_rate = st.rays / median(ray_s);  // per core: ray time summed over threads
+  // Reference vs Embree on the same subsample of positions.
+  std::vector<int64_t>& sample = out.sample;
+  const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(vps.positions.size()) / 150);
+  for (int64_t p = 0; p < static_cast<int64_t>(vps.positions.size()); p += step)
+    sample.push_back(p);
+  BakeOptions ref = opt;
+  ref.backend = Backend::kReference;
+  VisibilityStats& sr = out.reference;
+  VisibilityStats se;
+  computeVisibility(map, targets, vps, ref, &sr, {&sample});
+  std::vector<double> emb_sample;
+  for (int k = 0; k < runs; ++k) {
+    computeVisibility(map, targets, vps, opt, &se, {&sample});
+    emb_sample.push_back(se.ray_seconds);
+  }
+  if (se.rays != sr.rays) throw Error("internal: reference and embree cast different rays");
+  out.ref_rate = sr.rays / sr.ray_seconds;
+  out.emb_rate_sample = se.rays / median(emb_sample);
+  // The kernels' DDA (cpu-dda) on every pair, like Embree above.
+  BakeOptions dda = opt;
+  dda.backend = Backend::kCpuDda;
+  std::vector<double> dda_s;
+  VisibilityStats sd;
+  for (int k = 0; k < runs; ++k) {
+    computeVisibility(map, targets, vps, dda, &sd);
+    dda_s.push_back(sd.ray_seconds);
+  }
+  // Per core: the passes ran on every core (wall time), frustum tests included.
+  out.dda_rate = sd.rays / (median(dda_s) * cores);
+  return out;
+}
+
+/// The results table's header row.
+std::string tableHeader(unsigned cores) {
+  std::ostringstream t;
+  t << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | "
+       "RSS after MiB | occlusion rays | embree M rays/s (1 core / "
+    << cores
+    << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility "
+       "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
+       "pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | "
+       "target-centric speed-up |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  return t.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,14 +268,7 @@ int main(int argc, char** argv) {
     const Semantics sem = cli::readSemantics(semantics_path);  // exactly what vantage bake reads
     std::ostringstream table, notes;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    table << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | "
-             "RSS after MiB | occlusion rays | embree M rays/s (1 core / "
-          << cores
-          << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility "
-             "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
-             "pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | "
-             "target-centric speed-up |\n"
-          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    table << tableHeader(cores);
     for (const std::string& in : inputs) {
       std::cerr << "bench_bake: " << in << "\n";
       const Input input = loadInput(in, keep);
@@ -217,49 +286,12 @@ int main(int argc, char** argv) {
       const double rss = rssMiB();
       const auto& vps = r.viewpoints;
       const auto& targets = r.containers.targets;
-      // CsrPattern stage: with rays, and the same stage with ray casting off.
-      // Stage times without the scene build (which both variants share).
-      std::vector<double> with_rays, no_rays, ray_s;
-      VisibilityStats st;
-      for (int k = 0; k < runs; ++k) {
-        computeVisibility(map, targets, vps, opt, &st);
-        with_rays.push_back(st.seconds - st.seconds_setup);
-        ray_s.push_back(st.ray_seconds);
-        VisibilityStats s0;
-        VisibilityRequest frustum_only;
-        frustum_only.cast_rays = false;
-        computeVisibility(map, targets, vps, opt, &s0, frustum_only);
-        no_rays.push_back(s0.seconds - s0.seconds_setup);
-      }
-      const double embree_rate = st.rays / median(ray_s);  // per core: ray time summed over threads
-      // Reference vs Embree on the same subsample of positions.
-      std::vector<int64_t> sample;
-      const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(vps.positions.size()) / 150);
-      for (int64_t p = 0; p < static_cast<int64_t>(vps.positions.size()); p += step)
-        sample.push_back(p);
-      BakeOptions ref = opt;
-      ref.backend = Backend::kReference;
-      VisibilityStats sr, se;
-      computeVisibility(map, targets, vps, ref, &sr, {&sample});
-      std::vector<double> emb_sample;
-      for (int k = 0; k < runs; ++k) {
-        computeVisibility(map, targets, vps, opt, &se, {&sample});
-        emb_sample.push_back(se.ray_seconds);
-      }
-      if (se.rays != sr.rays) throw Error("internal: reference and embree cast different rays");
-      const double ref_rate = sr.rays / sr.ray_seconds,
-                   emb_rate_sample = se.rays / median(emb_sample);
-      // The kernels' DDA (cpu-dda) on every pair, like Embree above.
+      const StageRates rates = stageRates(map, r, opt, runs, cores);
+      const auto& sample = rates.sample;
+      const VisibilityStats& st = rates.embree;
+      const VisibilityStats& sr = rates.reference;
       BakeOptions dda = opt;
       dda.backend = Backend::kCpuDda;
-      std::vector<double> dda_s;
-      VisibilityStats sd;
-      for (int k = 0; k < runs; ++k) {
-        computeVisibility(map, targets, vps, dda, &sd);
-        dda_s.push_back(sd.ray_seconds);
-      }
-      // Per core: the passes ran on every core (wall time), frustum tests included.
-      const double dda_rate = sd.rays / (median(dda_s) * cores);
       // The occlusion walk alone, one thread, on the segments of every 7th work item.
       const densebake::Problem dp = denseProblem(map, targets, vps, dda);
       const std::vector<std::array<double, 6>> segs = walkSegments(dp);
@@ -285,14 +317,14 @@ int main(int argc, char** argv) {
       table << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string()
             << " | " << r.containers.containers.size() << " / " << targets.points.size() << " | "
             << vps.count() << " | " << r.visibility.nnz() << " | " << phases.str() << " | "
-            << median(whole) << " | " << rss << " | " << st.rays << " | " << embree_rate / 1e6
-            << " / " << embree_rate * cores / 1e6 << " | " << dda_rate / 1e6 << " / "
-            << walk_rate / 1e6 << " | " << median(with_rays) << " / " << median(no_rays) << " ("
-            << median(with_rays) / median(no_rays) << "x) | " << ref_rate / 1e6 << " | "
-            << emb_rate_sample / ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6 << " | "
-            << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
+            << median(whole) << " | " << rss << " | " << st.rays << " | " << rates.embree_rate / 1e6
+            << " / " << rates.embree_rate * cores / 1e6 << " | " << rates.dda_rate / 1e6 << " / "
+            << walk_rate / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s << " ("
+            << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6 << " | "
+            << rates.emb_rate_sample / rates.ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6
+            << " | " << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
             << castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
-            << pixel_bake_s / (median(with_rays) + st.seconds_setup) << "x |\n";
+            << pixel_bake_s / (rates.with_rays_s + st.seconds_setup) << "x |\n";
       notes << "- " << in << ": DDA walk alone timed on " << segs.size() << " segments ("
             << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs)
             << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()

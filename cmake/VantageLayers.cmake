@@ -6,9 +6,23 @@
 #   precompute  core, kernels, densebake, OctoMap, Embree, TBB, assimp
 # Includes are checked by the `layering` test (cmake/check_includes.cmake).
 
-# Installs the public headers of the current folder's library (its vantage/ tree).
-function(vantage_install_headers dir)
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+# vantage_library(NAME [INTERFACE] SOURCES...): the library vantage_NAME, exported as
+# vantage::NAME, whose public headers are the current folder's vantage/ tree (installed too).
+function(vantage_library name)
+  if(ARGV1 STREQUAL "INTERFACE")
+    add_library(vantage_${name} INTERFACE)
+    set(scope INTERFACE)
+  else()
+    add_library(vantage_${name} STATIC ${ARGN})
+    set_target_properties(vantage_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    set(scope PUBLIC)
+  endif()
+  add_library(vantage::${name} ALIAS vantage_${name})
+  set_target_properties(vantage_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(vantage_${name} ${scope}
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(vantage_${name} ${scope} cxx_std_20)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/vantage DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
           FILES_MATCHING PATTERN "*.h")
 endfunction()
 

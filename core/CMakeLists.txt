@@ -11,7 +11,7 @@ find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
 
-add_library(vantage_core STATIC
+vantage_library(core
   atomic_write.cpp
   bundle_format.cpp
   geometry.cpp
@@ -22,13 +22,7 @@ add_library(vantage_core STATIC
   npy.cpp
   sparse.cpp
 )
-add_library(vantage::core ALIAS vantage_core)
-set_target_properties(vantage_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
-target_include_directories(vantage_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(vantage_core PUBLIC cxx_std_20)
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ${CHOLMOD_LIBRARY}
           ${SUITESPARSE_CONFIG_LIBRARY} $<BUILD_INTERFACE:vantage_warnings>)
-vantage_install_headers(vantage)

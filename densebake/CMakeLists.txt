@@ -9,11 +9,7 @@ if(VANTAGE_WITH_CUDA)
 else()
   set(VANTAGE_DENSEBAKE_CUDA cuda_unavailable.cpp)
 endif()
-add_library(vantage_densebake STATIC problem.cpp problem_io.cpp ${VANTAGE_DENSEBAKE_CUDA})
-add_library(vantage::densebake ALIAS vantage_densebake)
-set_target_properties(vantage_densebake PROPERTIES EXPORT_NAME densebake POSITION_INDEPENDENT_CODE ON)
-target_include_directories(vantage_densebake PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+vantage_library(densebake problem.cpp problem_io.cpp ${VANTAGE_DENSEBAKE_CUDA})
 target_link_libraries(vantage_densebake PUBLIC vantage::kernels vantage::core
                       PRIVATE Threads::Threads TBB::tbb $<BUILD_INTERFACE:vantage_warnings>)
 # The CPU executor runs on TBB here (the standalone GPU check uses a plain thread pool instead).
@@ -25,4 +21,3 @@ if(VANTAGE_WITH_CUDA)
   # -march has no FMA), so cuda and cpu-dda give the same V bit for bit.
   target_compile_options(vantage_densebake PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
 endif()
-vantage_install_headers(vantage)

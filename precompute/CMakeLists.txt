@@ -11,7 +11,7 @@ find_package(tinyxml2 QUIET)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_library(vantage_precompute STATIC
+vantage_library(precompute
   world/mesh.cpp
   world/mesh_loader.cpp
   world/scene_yaml.cpp
@@ -24,6 +24,7 @@ add_library(vantage_precompute STATIC
   raycast/ray_scene.cpp
   surfaces/containers.cpp
   surfaces/potential_map.cpp
+  surfaces/semantics.cpp
   viewpoints/viewpoints.cpp
   visibility/visibility.cpp
   visibility/dense.cpp
@@ -36,11 +37,7 @@ add_library(vantage_precompute STATIC
   bundle/bundle_writer.cpp
   bundle/heatmaps.cpp
 )
-add_library(vantage::precompute ALIAS vantage_precompute)
-set_target_properties(vantage_precompute PROPERTIES EXPORT_NAME precompute)
-target_include_directories(vantage_precompute
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-         $<BUILD_INTERFACE:${OCTOMAP_INCLUDE_DIRS}>)
+target_include_directories(vantage_precompute PUBLIC $<BUILD_INTERFACE:${OCTOMAP_INCLUDE_DIRS}>)
 if(TARGET tinyxml2::tinyxml2)
   set(VANTAGE_TINYXML2 tinyxml2::tinyxml2)
 else()
@@ -50,4 +47,3 @@ target_link_libraries(vantage_precompute
   PUBLIC vantage::core vantage::kernels vantage::densebake octomap octomath
   PRIVATE embree TBB::tbb assimp::assimp ${VANTAGE_TINYXML2} yaml-cpp nlohmann_json::nlohmann_json
           $<BUILD_INTERFACE:vantage_warnings>)
-vantage_install_headers(vantage)

@@ -16,7 +16,8 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   if (opt.verify_hashes) {
     const auto damaged = bundle::damagedFiles(dir, m);
     if (!damaged.empty())
-      throw Error(dir.string() + ": bundle file " + damaged.front() + " since the bake" + fix);
+      throw Error(dir.string() + ": bundle is damaged (" + damaged.front() + " since the bake)" +
+                  fix);
   }
   if (!opt.expected_map.empty() && sha256File(opt.expected_map) != m.provenance.map.sha256)
     throw Error(dir.string() + ": bundle was baked for another map (" + m.provenance.map.path +

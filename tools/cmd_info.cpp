@@ -102,20 +102,11 @@ int mapInfo(const InfoArgs& a) {
   }
   const int64_t known = s.occupied_voxels + s.free_voxels;
   const int64_t total = known + s.unknown_voxels;
-  nlohmann::json j = {{"kind", "map"},
-                      {"file", a.file},
-                      {"tree_type", s.tree_type},
-                      {"resolution_m", s.resolution_m},
-                      {"min_m", {s.min_m[0], s.min_m[1], s.min_m[2]}},
-                      {"max_m", {s.max_m[0], s.max_m[1], s.max_m[2]}},
-                      {"nodes", s.nodes},
-                      {"occupied_leaves", s.occupied_leaves},
-                      {"free_leaves", s.free_leaves},
-                      {"occupied_voxels", s.occupied_voxels},
-                      {"free_voxels", s.free_voxels},
-                      {"unknown_voxels", s.unknown_voxels},
-                      {"memory_bytes", s.memory_bytes},
-                      {"file_bytes", s.file_bytes}};
+  nlohmann::json j = toJson(s);
+  j["kind"] = "map";
+  j["file"] = a.file;
+  j["tree_type"] = s.tree_type;
+  j["file_bytes"] = s.file_bytes;
   if (!prov.is_discarded() && !prov.is_null()) j["provenance"] = prov;
   if (a.json) {
     std::cout << j.dump(2) << "\n";

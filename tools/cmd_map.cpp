@@ -76,15 +76,7 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
                             {"navigable", s.seconds_navigable},
                             {"scan", s.seconds_scan},
                             {"octree", s.seconds_octree}}}}},
-                        {"map",
-                         {{"resolution_m", ms.resolution_m},
-                          {"min_m", {ms.min_m[0], ms.min_m[1], ms.min_m[2]}},
-                          {"max_m", {ms.max_m[0], ms.max_m[1], ms.max_m[2]}},
-                          {"nodes", ms.nodes},
-                          {"occupied_voxels", ms.occupied_voxels},
-                          {"free_voxels", ms.free_voxels},
-                          {"unknown_voxels", ms.unknown_voxels},
-                          {"memory_bytes", ms.memory_bytes}}}};
+                        {"map", toJson(ms)}};
 }
 
 int runMap(MapArgs& a) {

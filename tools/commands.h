@@ -10,6 +10,7 @@
 #include "vantage/core/error.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
+#include "vantage/precompute/octomap_io.h"
 
 namespace vantage::cli {
 
@@ -25,6 +26,8 @@ Run addExperimentCommand(CLI::App& app);
 /// Reads the `map:` section of a config YAML into options (strict: unknown keys are errors).
 void applyMapConfig(const std::string& path, MapOptions* options);
 nlohmann::json toJson(const MapOptions& o);
+/// A map's voxel statistics (MAP.bt.json's `map` section, vantage info --json).
+nlohmann::json toJson(const MapStats& s);
 /// The `bake:` section of a config YAML.
 void applyBakeConfig(const std::string& path, BakeOptions* options);
 /// Reads semantics.yaml (strict; validated). @throws Error naming file, line and key.

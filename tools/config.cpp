@@ -223,6 +223,19 @@ Semantics readSemantics(const std::string& path) {
   return s;
 }
 
+nlohmann::json toJson(const MapStats& s) {
+  return {{"resolution_m", s.resolution_m},
+          {"min_m", {s.min_m[0], s.min_m[1], s.min_m[2]}},
+          {"max_m", {s.max_m[0], s.max_m[1], s.max_m[2]}},
+          {"nodes", s.nodes},
+          {"occupied_leaves", s.occupied_leaves},
+          {"free_leaves", s.free_leaves},
+          {"occupied_voxels", s.occupied_voxels},
+          {"free_voxels", s.free_voxels},
+          {"unknown_voxels", s.unknown_voxels},
+          {"memory_bytes", s.memory_bytes}};
+}
+
 nlohmann::json toJson(const MapOptions& o) {
   return {{"resolution_m", o.resolution_m},
           {"scan_stride_m", o.scan_stride_m},

@@ -100,7 +100,6 @@ bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,
     m.map_grid_size[a] = g.size[a];
   }
   m.options_json = optionsRecord(opt);
-  m.object = opt.object;
   const auto& vps = r.viewpoints;
   const auto& p = r.potential;
   auto& s = m.sizes;

@@ -340,37 +340,6 @@ void addHandContainers(const SurfaceMap& s, const Semantics& sem,
 
 }  // namespace
 
-bool Semantics::isValid(std::string* error) const {
-  std::ostringstream e;
-  std::set<std::string> names;
-  for (const auto& c : classes) {
-    if (!names.insert(c.name).second) e << "container class '" << c.name << "' is defined twice; ";
-    if (!(c.min_height_m < c.max_height_m))
-      e << "class '" << c.name << "': height range must have min < max; ";
-    if (!(c.min_area_m2 >= 0 && c.min_area_m2 < c.max_area_m2))
-      e << "class '" << c.name << "': area range must have 0 <= min < max; ";
-  }
-  for (const auto& [object, list] : objects) {
-    if (list.empty()) e << "object '" << object << "' has no container classes; ";
-    for (const auto& c : list)
-      if (!names.count(c))
-        e << "object '" << object << "' names unknown container class '" << c << "'; ";
-  }
-  for (const auto& h : hand_containers) {
-    if (!names.count(h.cls))
-      e << "hand container '" << h.name << "' has unknown class '" << h.cls << "'; ";
-    if (h.polygon.size() < 3) e << "hand container '" << h.name << "' needs >= 3 polygon points; ";
-  }
-  if (classes.empty()) e << "no container classes defined; ";
-  if (!(clearance_m > 0)) e << "clearance_m must be > 0; ";
-  if (!(max_object_height_m >= 0 && max_object_height_m < clearance_m))
-    e << "max_object_height_m must be in [0, clearance_m); ";
-  std::string s = e.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  if (error) *error = s;
-  return s.empty();
-}
-
 ContainerResult extractContainers(const VoxelMap& map, const Semantics& sem,
                                   const BakeOptions& opt) {
   std::string why;

@@ -91,8 +91,8 @@ struct Manifest {
   std::array<int32_t, 3> map_grid_size{};
   /// The bake options as a JSON object (precompute writes them; the format does not fix them).
   std::string options_json = "{}";
-  std::string object;   ///< the object the containers were chosen for ("" = all)
-  std::string backend;  ///< the visibility backend (also in visibility.backend)
+  /// Read from options.object: the object the containers were chosen for ("" = all).
+  std::string object;
   Sizes sizes;
   std::map<std::string, double> timings_s;  ///< per bake phase
   double floor_height_m = 0;
