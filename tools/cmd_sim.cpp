@@ -129,13 +129,11 @@ std::array<double, 3> findTimes(const sim::Episode& e, const std::vector<int64_t
           static_cast<double>(found) / placements.size()};
 }
 
-int runExperiment(const ExperimentArgs& a) {
-  const fs::path out(a.out);
-  fs::create_directories(out / "maps");
-  fs::create_directories(out / "bundles");
-  fs::create_directories(out / "plots");
+/// The experiment's worlds (name, file): the built-in ones, the shared Gazebo worlds that are
+/// present, restricted to --worlds when given.
+std::vector<std::pair<std::string, std::string>> experimentWorlds(const ExperimentArgs& a,
+                                                                  const fs::path& maps_dir) {
   std::vector<std::pair<std::string, std::string>> worlds;
-  const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
   for (const char* n : {"office", "lab", "meeting_rooms", "apartment", "library", "cafeteria"})
     worlds.emplace_back(n, (maps_dir / (std::string(n) + ".yaml")).string());
   for (const auto& [n, rel] : {std::pair<const char*, const char*>{
@@ -153,6 +151,16 @@ int runExperiment(const ExperimentArgs& a) {
       if (std::find(a.worlds.begin(), a.worlds.end(), w.first) != a.worlds.end()) keep.push_back(w);
     worlds = keep;
   }
+  return worlds;
+}
+
+int runExperiment(const ExperimentArgs& a) {
+  const fs::path out(a.out);
+  fs::create_directories(out / "maps");
+  fs::create_directories(out / "bundles");
+  fs::create_directories(out / "plots");
+  const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
+  const auto worlds = experimentWorlds(a, maps_dir);
   const Semantics sem = readSemantics((maps_dir / "semantics.yaml").string());
   const RobotOptions robot;
   std::ofstream csv(out / "results.csv");
