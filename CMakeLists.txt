@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
-project(vantage VERSION 0.1.0 LANGUAGES CXX)
+# C as well: PCL 1.13's config pulls VTK, whose VTK::mpi target needs MPI::MPI_C
+# (PLATFORM-NOTES.md).
+project(vantage VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,8 +1,9 @@
 # The layering of vantage's libraries, checked at configure time (DESIGN.md "Folders").
 #   kernels     nothing
-#   core        nothing of the project (Eigen, SuiteSparse, OpenSSL, PNG, yaml-cpp)
+#   core        kernels (Eigen, SuiteSparse, OpenSSL, PNG, yaml-cpp)
 #   densebake   kernels, core
 #   runtime     core (+ kernels); never Embree, OctoMap, CUDA or precompute
+#   perception  runtime, core (+ kernels), PCL; never Embree, OctoMap, CUDA or precompute
 #   precompute  core, kernels, densebake, OctoMap, Embree, TBB, assimp
 # Includes are checked by the `layering` test (cmake/check_includes.cmake).
 
@@ -80,5 +81,7 @@ function(vantage_check_layers)
   _vantage_forbid(vantage_core ${heavy} "^vantage_(densebake|runtime|precompute)$" "^TBB")
   _vantage_forbid(vantage_runtime ${heavy} "^vantage_(densebake|precompute)$" "^TBB")
   _vantage_forbid(vantage_densebake "^embree" "^octo" "^assimp" "^vantage_(runtime|precompute)$")
-  _vantage_forbid(vantage_precompute "^vantage_runtime$")
+  _vantage_forbid(vantage_perception "^embree" "^octo" "^CUDA::" "cudart" "^assimp"
+                  "^vantage_(densebake|precompute)$")
+  _vantage_forbid(vantage_precompute "^vantage_(runtime|perception)$")
 endfunction()

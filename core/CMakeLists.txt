@@ -1,6 +1,7 @@
 # vantage::core — what every stage shares: errors, .npy and map_server PGM/YAML I/O, PNG images,
 # hashes, atomic writes, the one sparse CSR type (SuiteSparse), 2D grids, poses and boxes, and the
-# bake bundle's format. No Embree, OctoMap, PCL or CUDA; nothing of the project below it.
+# bake bundle's format, the camera mount and point clouds. No Embree, OctoMap, PCL or CUDA; of the
+# project only the header-only kernels (the camera model) below it.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenSSL REQUIRED)
@@ -20,9 +21,11 @@ vantage_library(core
   image.cpp
   map_server.cpp
   npy.cpp
+  point_cloud.cpp
+  sensor_mount.cpp
   sparse.cpp
 )
 target_link_libraries(vantage_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen vantage::kernels
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ${CHOLMOD_LIBRARY}
           ${SUITESPARSE_CONFIG_LIBRARY} $<BUILD_INTERFACE:vantage_warnings>)

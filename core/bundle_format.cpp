@@ -195,6 +195,26 @@ Manifest readManifest(const fs::path& dir) {
   m.object = options.contains("object") && options["object"].is_string()
                  ? options["object"].get<std::string>()
                  : "";
+  auto& c = m.camera;
+  c.camera.width_px = static_cast<int32_t>(r.integer("options.camera.width_px"));
+  c.camera.height_px = static_cast<int32_t>(r.integer("options.camera.height_px"));
+  c.camera.fx_px = r.number("options.camera.fx_px");
+  c.camera.fy_px = r.number("options.camera.fy_px");
+  c.camera.cx_px = r.number("options.camera.cx_px");
+  c.camera.cy_px = r.number("options.camera.cy_px");
+  c.camera.min_range_m = r.number("options.camera.min_range_m");
+  c.camera.max_range_m = r.number("options.camera.max_range_m");
+  if (c.camera.width_px < 1 || c.camera.height_px < 1 || c.camera.width_px > 100000 ||
+      c.camera.height_px > 100000 || !(c.camera.fx_px > 0) || !(c.camera.fy_px > 0) ||
+      !(c.camera.max_range_m > c.camera.min_range_m))
+    r.fail("options.camera", "is not a valid pinhole camera");
+  c.height_m = r.number("options.camera_height_m");
+  c.pitch_down_deg = r.number("options.camera_pitch_down_deg");
+  c.tilts_deg.clear();
+  for (const auto& t : r.at("options.tilts_deg", json::value_t::array)) {
+    if (!t.is_number()) r.fail("options.tilts_deg", "must hold numbers");
+    c.tilts_deg.push_back(t.get<double>());
+  }
   auto& s = m.sizes;
   s.positions = r.integer("sizes.positions");
   s.orientations = r.integer("sizes.orientations");
@@ -211,6 +231,9 @@ Manifest readManifest(const fs::path& dir) {
   for (const auto& [phase, t] : r.at("timings_s", json::value_t::object).items())
     m.timings_s[phase] = t.is_number() ? t.get<double>() : 0.0;
   m.floor_height_m = r.number("floor_height_m");
+  c.floor_height_m = m.floor_height_m;
+  if (c.tilts_deg.empty() || static_cast<int64_t>(c.tilts_deg.size()) > s.orientations)
+    r.fail("options.tilts_deg", "must list 1 to orientations tilts");
   auto& v = m.visibility;
   v.backend = r.text("visibility_stats.backend");
   v.device = r.text("visibility_stats.device");

@@ -1,7 +1,8 @@
 # vantage::precompute — the offline stages, one folder each: world import (world/), map building
 # (map/), ray casting with Embree (raycast/), containers and the potential location map
 # (surfaces/), viewpoints (viewpoints/), visibility with one file per backend (visibility/), the
-# bake driver and strengths (bake/), and the bundle writer (bundle/). The only library that links
+# bake driver and strengths (bake/), the bundle writer (bundle/) and the depth camera
+# simulation with tabletop objects (sensor/). The only library that links
 # OctoMap, Embree and assimp; it never includes runtime headers.
 find_package(embree 3 REQUIRED)
 find_package(octomap REQUIRED)
@@ -22,6 +23,9 @@ vantage_library(precompute
   map/voxel_map.cpp
   map/voxelize.cpp
   raycast/ray_scene.cpp
+  sensor/depth_render.cpp
+  sensor/noise.cpp
+  sensor/scene_objects.cpp
   surfaces/containers.cpp
   surfaces/potential_map.cpp
   surfaces/semantics.cpp

@@ -1,8 +1,9 @@
 # vantage::runtime — what runs on the robot: the bundle reader, the search state, travel times
-# and the policies (perception will be its own part here). Core only: never Embree, OctoMap or
+# and the policies (perception is its own part: perception/, target vantage::perception). Core only: never Embree, OctoMap or
 # CUDA, so a robot-side build stays small.
 vantage_library(runtime
   bundle.cpp
   search.cpp
 )
 target_link_libraries(vantage_runtime PUBLIC vantage::core PRIVATE $<BUILD_INTERFACE:vantage_warnings>)
+add_subdirectory(perception)

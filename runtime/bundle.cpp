@@ -42,7 +42,10 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
                 std::to_string(m.sizes.viewpoints) + " viewpoints" + fix);
   const float* v = vp.as<float>();
   const int64_t cols = vp.shape[1];
-  for (int o = 0; o < b.orientations; ++o) b.yaw_rad.push_back(v[o * cols + 2]);
+  for (int o = 0; o < b.orientations; ++o) {
+    b.yaw_rad.push_back(v[o * cols + 2]);
+    b.tilt_rad.push_back(cols >= 4 ? v[o * cols + 3] : 0.0);
+  }
   b.position_of_cell.assign(static_cast<size_t>(b.grid_width) * b.grid_height, -1);
   for (int64_t row = 0; row < vp.shape[0]; row += b.orientations) {
     const std::array<float, 2> p{v[row * cols], v[row * cols + 1]};
@@ -77,6 +80,13 @@ size_t Bundle::mappedBytes() const {
   return static_cast<size_t>(targets.count()) * 4 + static_cast<size_t>(v_indptr.count()) * 8 +
          static_cast<size_t>(v_indices.count()) * 4 + static_cast<size_t>(vt_indptr.count()) * 8 +
          static_cast<size_t>(vt_indices.count()) * 4;
+}
+
+Eigen::Isometry3d Bundle::cameraPose(int64_t viewpoint) const {
+  const int64_t p = viewpoint / orientations;
+  const int o = static_cast<int>(viewpoint % orientations);
+  return manifest.camera.cameraInMap(Pose2{positions[p][0], positions[p][1], yaw_rad[o]},
+                                     tilt_rad[o] * 180.0 / M_PI);
 }
 
 }  // namespace vantage

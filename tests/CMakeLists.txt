@@ -24,6 +24,8 @@ add_vantage_test(test_runtime SOURCES test_search.cpp LIBS vantage::runtime nloh
 add_vantage_test(test_precompute
   SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_backends.cpp
   LIBS vantage::precompute TBB::tbb)
+add_vantage_test(test_perception SOURCES test_perception.cpp
+  LIBS vantage::perception vantage::precompute TBB::tbb)
 add_vantage_test(test_cli SOURCES test_cli.cpp LIBS vantage::precompute nlohmann_json::nlohmann_json)
 add_dependencies(test_cli vantage)
 

@@ -28,7 +28,10 @@ bundle::Manifest sampleManifest() {
   m.map_resolution_m = 0.05;
   m.map_grid_origin_m = {-1.0, -2.0, -0.05};
   m.map_grid_size = {200, 100, 60};
-  m.options_json = R"({"backend":"embree","object":"coffee_mug","yaws":8})";
+  m.options_json = R"({"backend":"embree","object":"coffee_mug","yaws":8,
+      "camera":{"width_px":640,"height_px":480,"fx_px":525.0,"fy_px":525.0,"cx_px":319.5,
+                "cy_px":239.5,"min_range_m":0.5,"max_range_m":4.0},
+      "camera_height_m":1.1,"camera_pitch_down_deg":25.0,"tilts_deg":[0.0,-10.0]})";
   m.sizes = {
       10, 8, 80, 500, 3, 1234, 1.25, {20, 10, 0.1, -1.0, -2.0}, {200, 100, 0.05, -1.0, -2.0}};
   m.timings_s = {{"containers", 0.5}, {"visibility", 1.5}};
@@ -65,6 +68,13 @@ TEST(BundleFormat, ManifestRoundTripsEveryField) {
   EXPECT_DOUBLE_EQ(r.floor_height_m, 0.2);
   EXPECT_EQ(r.visibility.rays, 4000);
   EXPECT_EQ(r.heatmaps, m.heatmaps);
+  // The camera the bake assumed, for the runtime's observation.
+  EXPECT_EQ(r.camera.camera.width_px, 640);
+  EXPECT_DOUBLE_EQ(r.camera.camera.max_range_m, 4.0);
+  EXPECT_DOUBLE_EQ(r.camera.height_m, 1.1);
+  EXPECT_DOUBLE_EQ(r.camera.pitch_down_deg, 25.0);
+  EXPECT_EQ(r.camera.tilts_deg, (std::vector<double>{0.0, -10.0}));
+  EXPECT_DOUBLE_EQ(r.camera.floor_height_m, 0.2);
   EXPECT_TRUE(bundle::isBundle(dir));
   // The options record keeps what the writer put in it.
   EXPECT_EQ(nlohmann::json::parse(r.options_json)["yaws"], 8);

@@ -68,6 +68,9 @@ struct HandBundle {
     bundle::Manifest m;
     m.provenance.map = {"hand", "x"};
     m.map_resolution_m = 0.05;
+    m.options_json = R"({"camera":{"width_px":640,"height_px":480,"fx_px":525.0,"fy_px":525.0,
+        "cx_px":319.5,"cy_px":239.5,"min_range_m":0.5,"max_range_m":4.0},
+        "camera_height_m":1.0,"camera_pitch_down_deg":20.0,"tilts_deg":[0.0]})";
     m.sizes.positions = n / O;
     m.sizes.orientations = O;
     m.sizes.viewpoints = n;

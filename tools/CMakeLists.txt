@@ -13,10 +13,12 @@ add_executable(vantage
   cmd_bake.cpp
   cmd_info.cpp
   cmd_map.cpp
+  cmd_perception.cpp
   cmd_sim.cpp
+  rendered_sensor.cpp
   sim.cpp
 )
-target_link_libraries(vantage PRIVATE vantage_cli_config vantage::precompute vantage::runtime CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(vantage PRIVATE vantage_cli_config vantage::precompute vantage::runtime vantage::perception CLI11::CLI11 nlohmann_json::nlohmann_json
                       yaml-cpp vantage_warnings)
 target_include_directories(vantage PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"

@@ -7,11 +7,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 
 #include "commands.h"
+#include "rendered_sensor.h"
 #include "sim.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -110,6 +113,7 @@ struct ExperimentArgs {
   int placements = 500;
   uint64_t seed = 1;
   bool quiet = false;
+  std::string sensor = "ideal", noise = "none";
 };
 
 /// Mean and median of first-seen times over random object placements (uniform over cells).
@@ -154,7 +158,19 @@ std::vector<std::pair<std::string, std::string>> experimentWorlds(const Experime
   return worlds;
 }
 
+/// The render options of a --sensor rendered run.
+RenderOptions renderedSensorOptions(const std::string& noise, uint64_t seed) {
+  RenderOptions ro;
+  ro.noise.model = parseNoiseModel(noise);
+  ro.noise.quantization.enabled = ro.noise.model != NoiseModel::kNone;
+  ro.noise.seed = seed;
+  return ro;
+}
+
 int runExperiment(const ExperimentArgs& a) {
+  if (a.sensor != "ideal" && a.sensor != "rendered")
+    throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
+  const RenderOptions ro = renderedSensorOptions(a.noise, a.seed);
   const fs::path out(a.out);
   fs::create_directories(out / "maps");
   fs::create_directories(out / "bundles");
@@ -198,9 +214,13 @@ int runExperiment(const ExperimentArgs& a) {
     for (auto& c : placements) c = cell(rng);
     std::vector<std::vector<double>> explore_bars, find_bars;
     std::vector<std::string> start_names;
+    std::unique_ptr<sim::RenderedSensor> rendered;
+    if (a.sensor == "rendered") rendered = std::make_unique<sim::RenderedSensor>(b, w, ro);
     for (const auto& [sn, sp] : starts) {
       std::vector<sim::Episode> eps;
-      for (Policy p : policies) eps.push_back(sim::runEpisode(b, sp, p, robot));
+      for (Policy p : policies)
+        eps.push_back(
+            sim::runEpisode(b, sp, p, robot, 5000, rendered ? rendered->sensor() : sim::Sensor{}));
       std::vector<double> ex, fi;
       md << "| " << name << " | " << sn << " |";
       for (const auto& e : eps)
@@ -234,7 +254,10 @@ int runExperiment(const ExperimentArgs& a) {
                 << " s\n";
   }
   std::ofstream(out / "results.md")
-      << "Explore: time until nothing reachable adds area (final coverage); "
+      << "Sensor: " << a.sensor
+      << (a.sensor == "rendered" ? std::string(" (noise ") + noiseModelName(ro.noise.model) + ")"
+                                 : std::string(" (each view explores its row of V)"))
+      << ". Explore: time until nothing reachable adds area (final coverage); "
          "find: mean over "
       << a.placements << " random object cells (seed " << a.seed << ").\n\n"
       << md.str();
@@ -244,16 +267,44 @@ int runExperiment(const ExperimentArgs& a) {
 }
 
 struct SimArgs {
-  std::string bundle, start, policy = "viewpoint_time", plot;
+  std::string bundle, start, policy = "viewpoint_time", plot, sensor = "ideal", world,
+                             noise = "none";
+  std::vector<std::string> model_path;
+  uint64_t seed = 1;
 };
 
 int runSim(const SimArgs& a) {
-  const Bundle b = Bundle::load(a.bundle);
+  if (a.sensor != "ideal" && a.sensor != "rendered")
+    throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
+  if (a.sensor == "rendered" && a.world.empty())
+    throw Error("--sensor rendered needs --world WORLD (the world the bundle's map was made of)");
+  const RenderOptions ro = renderedSensorOptions(a.noise, a.seed);
+  const Policy policy = parsePolicy(a.policy);
   const Pose2 start = parsePoseArg(a.start, "--start", false);
-  const sim::Episode e = sim::runEpisode(b, start, parsePolicy(a.policy), RobotOptions{});
-  std::cout << std::fixed << std::setprecision(1) << e.policy << ": " << e.steps.size()
-            << " views, " << e.time_s << " s, " << e.path_m << " m driven, " << 100 * e.coverage
+  const Bundle b = Bundle::load(a.bundle);
+  std::optional<World> world;
+  std::unique_ptr<sim::RenderedSensor> rendered;
+  if (a.sensor == "rendered") {
+    SdfOptions sdf;
+    for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
+    world.emplace(loadWorld(a.world, sdf));
+    rendered = std::make_unique<sim::RenderedSensor>(b, *world, ro);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::Episode e = sim::runEpisode(b, start, policy, RobotOptions{}, 5000,
+                                         rendered ? rendered->sensor() : sim::Sensor{});
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << std::fixed << std::setprecision(1) << e.policy << " (" << a.sensor << " sensor"
+            << (rendered ? std::string(", noise ") + noiseModelName(ro.noise.model) : "")
+            << "): " << e.steps.size() << " views, " << e.time_s << " s, " << e.path_m
+            << " m driven, " << 100 * e.coverage
             << "% of container area seen; ended: " << e.end_reason << "\n";
+  if (rendered)
+    std::cout << std::setprecision(1) << "rendered " << rendered->frames() << " frames: "
+              << 1000 * rendered->renderSeconds() / std::max<int64_t>(1, rendered->frames())
+              << " ms render + "
+              << 1000 * rendered->observeSeconds() / std::max<int64_t>(1, rendered->frames())
+              << " ms observe per frame; " << wall << " s in all\n";
   if (!a.plot.empty()) {
     sim::plotPaths(b, {&e}, e.policy, a.plot);
     std::cout << "wrote " << a.plot << "\n";
@@ -282,12 +333,20 @@ Run addPlanCommand(CLI::App& app) {
 
 Run addSimCommand(CLI::App& app) {
   auto a = std::make_shared<SimArgs>();
-  CLI::App* c =
-      app.add_subcommand("sim", "Simulate one search with an ideal sensor and plot its path.");
+  CLI::App* c = app.add_subcommand(
+      "sim", "Simulate one search (ideal or rendered sensor) and plot its path.");
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
   c->add_option("--start", a->start, "start pose X,Y,YAW")->required();
   c->add_option("--policy", a->policy, "viewpoint_time (default), viewpoint_only or frontier");
   c->add_option("--plot", a->plot, "write the path over the potential location map (PNG)");
+  c->add_option("--sensor", a->sensor,
+                "ideal (each view explores its row of V; default) or rendered (each view renders "
+                "a depth frame of --world and explores what observe finds in it)");
+  c->add_option("--world", a->world, "the world, for --sensor rendered");
+  c->add_option("--noise", a->noise, "noise model of the rendered sensor (default none)");
+  c->add_option("--seed", a->seed, "noise seed of the first frame (default 1)");
+  c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
+      ->delimiter(',');
   return [a]() { return runSim(*a); };
 }
 
@@ -305,6 +364,8 @@ Run addExperimentCommand(CLI::App& app) {
   c->add_option("--placements", a->placements, "random object placements per world (default 500)");
   c->add_option("--seed", a->seed, "random seed (default 1)");
   c->add_flag("-q,--quiet", a->quiet, "no progress");
+  c->add_option("--sensor", a->sensor, "ideal (default) or rendered (depth frames + observe)");
+  c->add_option("--noise", a->noise, "noise model of the rendered sensor (default none)");
   return [a]() { return runExperiment(*a); };
 }
 

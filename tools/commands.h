@@ -22,6 +22,8 @@ Run addBakeCommand(CLI::App& app);
 Run addPlanCommand(CLI::App& app);
 Run addSimCommand(CLI::App& app);
 Run addExperimentCommand(CLI::App& app);
+Run addRenderCommand(CLI::App& app);
+Run addObserveCommand(CLI::App& app);
 
 /// Reads the `map:` section of a config YAML into options (strict: unknown keys are errors).
 void applyMapConfig(const std::string& path, MapOptions* options);

@@ -11,7 +11,9 @@ int main(int argc, char** argv) {
       "vantage: find objects fast with a depth camera on a mobile robot.\n"
       "Stages: map (world -> OctoMap), bake (map -> bundle), plan (next best view), sim (one "
       "search),\n"
-      "experiment (the paper's comparison), info (describe a world, map or bundle)."};
+      "experiment (the paper's comparison), render (a depth frame), observe (explored cells from a "
+      "cloud),\n"
+      "info (describe a world, map or bundle)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(VANTAGE_VERSION));
   const vantage::cli::Run run_map = vantage::cli::addMapCommand(app);
@@ -20,6 +22,8 @@ int main(int argc, char** argv) {
   const vantage::cli::Run run_plan = vantage::cli::addPlanCommand(app);
   const vantage::cli::Run run_sim = vantage::cli::addSimCommand(app);
   const vantage::cli::Run run_experiment = vantage::cli::addExperimentCommand(app);
+  const vantage::cli::Run run_render = vantage::cli::addRenderCommand(app);
+  const vantage::cli::Run run_observe = vantage::cli::addObserveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,6 +43,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("plan")) return run_plan();
     if (app.got_subcommand("sim")) return run_sim();
     if (app.got_subcommand("experiment")) return run_experiment();
+    if (app.got_subcommand("render")) return run_render();
+    if (app.got_subcommand("observe")) return run_observe();
   } catch (const vantage::Error& e) {
     std::cerr << "vantage: error: " << vantage::cli::forCommandLine(e) << "\n";
     return 1;

@@ -9,29 +9,38 @@
 
 namespace vantage::sim {
 
+Sensor idealSensor(const Bundle& b) {
+  return [&b](int64_t v) {
+    const int64_t* ip = b.v_indptr.as<int64_t>();
+    const int32_t* ix = b.v_indices.as<int32_t>();
+    return std::vector<int32_t>(ix + ip[v], ix + ip[v + 1]);
+  };
+}
+
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
-                   int max_steps) {
+                   int max_steps, const Sensor& sensor) {
   Episode e;
   e.policy = policyName(policy);
   e.start = start;
   e.first_seen_s.assign(static_cast<size_t>(b.cells()), std::numeric_limits<double>::infinity());
   SearchState s(b);
   Pose2 pose = start;
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  const int32_t* ix = b.v_indices.as<int32_t>();
+  const Sensor see = sensor ? sensor : idealSensor(b);
+  DecideOptions visited;
   for (int step = 0; step < max_steps; ++step) {
     const TravelTimes tt = travelTimes(b, pose);
-    const Decision d = decide(b, s, tt, pose, policy, r);
+    const Decision d = decide(b, s, tt, pose, policy, r, visited);
     if (d.viewpoint < 0) {
       e.end_reason = d.why_none;
       break;
     }
+    visited.blacklist.push_back(d.viewpoint);
     e.time_s += d.time_s;
     e.path_m += d.path_m;
     const int64_t p = d.viewpoint / b.orientations;
     pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
-    for (int64_t n = ip[d.viewpoint]; n < ip[d.viewpoint + 1]; ++n)
-      if (s.explore(ix[n])) e.first_seen_s[ix[n]] = e.time_s;
+    for (const int32_t c : see(d.viewpoint))
+      if (s.explore(c)) e.first_seen_s[c] = e.time_s;
     e.steps.push_back({pose.x_m, pose.y_m, pose.yaw_rad, e.time_s,
                        static_cast<double>(s.exploredCount()) / b.cells(),
                        tt.path(b.cell_of_position[p])});

@@ -1,5 +1,7 @@
 #pragma once
-// The search simulator: whole episodes over a bundle with an ideal sensor, and their plots.
+// The search simulator: whole episodes over a bundle with an ideal or a rendered sensor, and
+// their plots.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,9 +23,17 @@ struct Episode {
   std::string end_reason;
 };
 
-/// Runs one search from `start` until nothing reachable adds area (or max_steps views).
+/// What a view shows: the container cells seen from viewpoint v.
+using Sensor = std::function<std::vector<int32_t>(int64_t viewpoint)>;
+/// The ideal sensor: exactly the bake's row of V.
+Sensor idealSensor(const Bundle& b);
+
+/// Runs one search from `start` until nothing reachable and not yet visited adds area (by the
+/// bake's V, which the policy plans with), or max_steps views. Each view explores what `sensor`
+/// reports (the ideal sensor when empty); a visited viewpoint is not chosen again, since a real
+/// sensor may not deliver what V promised.
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
-                   int max_steps = 5000);
+                   int max_steps = 5000, const Sensor& sensor = {});
 
 /// Three start poses far apart on the navigable grid (for worlds without named ones): A the
 /// navigable cell nearest the grid's lower-left corner, B the farthest from A by path, C the

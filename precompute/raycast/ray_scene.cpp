@@ -104,6 +104,52 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
   }
 }
 
+void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
+                         Hit* hits) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[16];
+  for (int start = 0; start < n; start += 16) {
+    const int m = std::min(16, n - start);
+    for (int i = 0; i < 16; ++i) {
+      const int q = start + std::min(i, m - 1);
+      valid[i] = i < m ? -1 : 0;
+      packet.ray.org_x[i] = origins[3 * q];
+      packet.ray.org_y[i] = origins[3 * q + 1];
+      packet.ray.org_z[i] = origins[3 * q + 2];
+      packet.ray.dir_x[i] = directions[3 * q];
+      packet.ray.dir_y[i] = directions[3 * q + 1];
+      packet.ray.dir_z[i] = directions[3 * q + 2];
+      packet.ray.tnear[i] = 0.0f;
+      packet.ray.tfar[i] = t_max;
+      packet.ray.time[i] = 0.0f;
+      packet.ray.mask[i] = 0xFFFFFFFFu;
+      packet.ray.id[i] = static_cast<unsigned>(i);
+      packet.ray.flags[i] = 0;
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &ctx, &packet);
+    for (int i = 0; i < m; ++i) {
+      Hit& h = hits[start + i];
+      if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+        h = Hit{};
+        continue;
+      }
+      const float nx = packet.hit.Ng_x[i], ny = packet.hit.Ng_y[i], nz = packet.hit.Ng_z[i];
+      const float len = std::sqrt(nx * nx + ny * ny + nz * nz);
+      const float inv = len > 0.0f ? 1.0f / len : 0.0f;
+      h.t = packet.ray.tfar[i];
+      h.normal[0] = nx * inv;
+      h.normal[1] = ny * inv;
+      h.normal[2] = nz * inv;
+      h.primitive = packet.hit.primID[i];
+    }
+  }
+}
+
 void RayScene::occluded(const float* origins, const float* directions, const float* t_far, int n,
                         uint8_t* blocked) const {
   // 16-ray packets (SoA): rays of one camera position share their origin and are coherent.

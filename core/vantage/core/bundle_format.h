@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/sensor_mount.h"
+
 namespace vantage::bundle {
 
 inline constexpr const char* kFormatName = "vantage-bundle";
@@ -93,6 +95,9 @@ struct Manifest {
   std::string options_json = "{}";
   /// Read from options.object: the object the containers were chosen for ("" = all).
   std::string object;
+  /// Read from options.camera, camera_height_m, camera_pitch_down_deg, tilts_deg and
+  /// floor_height_m: the camera the bake assumed (what the runtime's observation must use).
+  CameraMount camera;
   Sizes sizes;
   std::map<std::string, double> timings_s;  ///< per bake phase
   double floor_height_m = 0;

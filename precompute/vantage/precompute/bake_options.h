@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/sensor_mount.h"
 #include "vantage/kernels/camera.h"
 
 namespace vantage {
@@ -55,6 +56,10 @@ struct BakeOptions {
   bool isValid(std::string* error) const;
   int orientations() const { return yaws * static_cast<int>(tilts_deg.size()); }
   double floor() const { return std::isnan(floor_height_m) ? 0.0 : floor_height_m; }
+  /// The camera as mounted (floor() as its floor): what the renderer and observe() use.
+  CameraMount mount() const {
+    return {camera, camera_height_m, camera_pitch_down_deg, tilts_deg, floor()};
+  }
 };
 
 /// The options as a JSON object, keys = field names (what a bundle's manifest records).

@@ -3,6 +3,7 @@
 /// The one wrapper around Embree: a static triangle scene and batched closest-hit queries.
 /// No Embree type appears here (pimpl).
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -33,6 +34,18 @@ class RayScene {
   /// Thread-safe: many threads may call it at once.
   void intersect(const float* origins, const float* directions, int n, float t_max,
                  float* t_hit) const;
+  /// The closest hit of a ray: distance, the surface's geometric normal (unit length, facing
+  /// whichever side the triangle's winding gives; compare with the ray to get the incidence) and
+  /// the triangle's index in the mesh.
+  struct Hit {
+    float t = INFINITY;  ///< metres along the unit direction; +inf: no hit within t_max
+    float normal[3] = {0, 0, 0};
+    uint32_t primitive = UINT32_MAX;
+  };
+  /// Closest hits of n rays in 16-ray packets: order the rays so that each run of 16 is coherent
+  /// (a 4×4 pixel tile of one camera), which is what makes packets fast. Thread-safe.
+  void intersect(const float* origins, const float* directions, int n, float t_max,
+                 Hit* hits) const;
   /// Whether each segment origin + t·direction, t ∈ [0, t_far[i]], is blocked (1) or clear (0).
   /// Directions need not be unit length; t_far is in their units. Thread-safe.
   void occluded(const float* origins, const float* directions, const float* t_far, int n,

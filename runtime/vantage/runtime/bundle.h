@@ -34,6 +34,7 @@ class Bundle {
   double total_area_m2 = 0;
   int orientations = 0;
   std::vector<double> yaw_rad;                  ///< per orientation
+  std::vector<double> tilt_rad;                 ///< per orientation, added to the camera's pitch
   std::vector<std::array<float, 2>> positions;  ///< per position (row p·orientations + o of V)
   std::vector<int32_t> position_of_cell;        ///< grid cell → position index, or -1
   std::vector<int32_t> cell_of_position;
@@ -49,6 +50,8 @@ class Bundle {
   double cellArea() const { return resolution_m * resolution_m; }
   /// The grid cell holding (x, y), or -1 outside the grid.
   int32_t cellAt(double x, double y) const;
+  /// Where viewpoint v puts the camera: T_map_camera (optical frame) from the bake's mount.
+  Eigen::Isometry3d cameraPose(int64_t viewpoint) const;
   /// Bytes of the mapped arrays (what memory the bundle takes when touched).
   size_t mappedBytes() const;
 };

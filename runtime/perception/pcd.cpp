@@ -1,0 +1,166 @@
+// PCD files through PCL (pcd.h). PCL's own messages are silenced: every failure becomes one
+// vantage::Error naming the file.
+#include "vantage/perception/pcd.h"
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int64_t kMaxPoints = 50'000'000;
+
+void quietPcl() {
+  static const bool once = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)once;
+}
+
+/// The offset and type of field `name`, or false when the cloud has no usable such field.
+bool field(const pcl::PCLPointCloud2& c, const char* name, uint32_t* offset, uint8_t* type) {
+  for (const auto& f : c.fields)
+    if (f.name == name) {
+      if (f.count < 1) return false;
+      if (f.datatype != pcl::PCLPointField::FLOAT32 && f.datatype != pcl::PCLPointField::FLOAT64)
+        return false;
+      *offset = f.offset;
+      *type = f.datatype;
+      return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+PointCloud readPcd(const fs::path& path) {
+  quietPcl();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw Error(path.string() + ": point cloud file does not exist");
+  const auto file_size = static_cast<int64_t>(fs::file_size(path, ec));
+  pcl::PCDReader reader;
+  pcl::PCLPointCloud2 header;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_idx = 0;
+  int rc_header = -1;
+  try {
+    rc_header = reader.readHeader(path.string(), header, origin, orientation, version, data_type,
+                                  data_idx);
+  } catch (const std::exception&) {  // PCL throws (bad_alloc, its own IOException) on garbage
+    rc_header = -1;
+  }
+  if (rc_header < 0 || header.fields.empty())
+    throw Error(path.string() + ": not a readable PCD file (its header is missing or malformed)");
+  const int64_t n = static_cast<int64_t>(header.width) * header.height;
+  if (n > kMaxPoints)
+    throw Error(path.string() + ": the header declares " + std::to_string(n) +
+                " points, more than the 50 million vantage reads");
+  uint32_t ox = 0, oy = 0, oz = 0;
+  uint8_t tx = 0, ty = 0, tz = 0;
+  if (!field(header, "x", &ox, &tx) || !field(header, "y", &oy, &ty) ||
+      !field(header, "z", &oz, &tz)) {
+    std::string names;
+    for (const auto& f : header.fields) names += (names.empty() ? "" : " ") + f.name;
+    throw Error(path.string() + ": the cloud has no float x, y, z fields (fields: " +
+                (names.empty() ? "none" : names) + "); vantage needs 3D points in metres");
+  }
+  // The body must be as large as the header says before anything is allocated for it.
+  if (data_type == 1 && data_idx + n * static_cast<int64_t>(header.point_step) > file_size)
+    throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
+                " binary points (truncated?)");
+  if (data_type == 2) {
+    uint32_t sizes[2] = {0, 0};
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(data_idx);
+    in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
+    if (!in || data_idx + 8 + static_cast<int64_t>(sizes[0]) > file_size ||
+        static_cast<int64_t>(sizes[1]) != n * static_cast<int64_t>(header.point_step))
+      throw Error(path.string() + ": the compressed body does not match its header (truncated?)");
+  }
+  pcl::PCLPointCloud2 blob;
+  int rc = -1;
+  try {
+    rc = reader.read(path.string(), blob, origin, orientation, version);
+  } catch (const std::exception&) {
+    rc = -1;
+  }
+  if (rc < 0 || static_cast<int64_t>(blob.width) * blob.height != n ||
+      blob.data.size() < static_cast<size_t>(n) * blob.point_step)
+    throw Error(path.string() + ": the PCD body cannot be read (corrupt or truncated)");
+  PointCloud out;
+  out.width = static_cast<int32_t>(blob.width);
+  out.height = static_cast<int32_t>(blob.height);
+  out.points.resize(static_cast<size_t>(n));
+  auto value = [&](const uint8_t* p, uint32_t off, uint8_t type) {
+    if (type == pcl::PCLPointField::FLOAT32) {
+      float f;
+      std::memcpy(&f, p + off, sizeof f);
+      return f;
+    }
+    double d;
+    std::memcpy(&d, p + off, sizeof d);
+    return static_cast<float>(d);
+  };
+  for (int64_t i = 0; i < n; ++i) {
+    const uint8_t* p = blob.data.data() + static_cast<size_t>(i) * blob.point_step;
+    out.points[static_cast<size_t>(i)] = {value(p, ox, tx), value(p, oy, ty), value(p, oz, tz)};
+  }
+  out.sensor_pose = Eigen::Isometry3d::Identity();
+  out.sensor_pose.linear() = orientation.cast<double>().normalized().toRotationMatrix();
+  out.sensor_pose.translation() = origin.head<3>().cast<double>();
+  return out;
+}
+
+void writePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encoding) {
+  quietPcl();
+  if (static_cast<size_t>(cloud.width) * std::max(cloud.height, 1) != cloud.points.size())
+    throw Error(path.string() + ": the cloud's width × height is not its point count");
+  pcl::PointCloud<pcl::PointXYZ> c;
+  c.width = static_cast<uint32_t>(cloud.width);
+  c.height = static_cast<uint32_t>(std::max(cloud.height, 1));
+  c.is_dense = true;
+  c.points.resize(cloud.points.size());
+  for (size_t i = 0; i < cloud.points.size(); ++i) {
+    const auto& p = cloud.points[i];
+    c.points[i].x = p[0];
+    c.points[i].y = p[1];
+    c.points[i].z = p[2];
+    if (!isFinitePoint(p)) c.is_dense = false;
+  }
+  const Eigen::Vector3d t = cloud.sensor_pose.translation();
+  c.sensor_origin_ = Eigen::Vector4f(static_cast<float>(t.x()), static_cast<float>(t.y()),
+                                     static_cast<float>(t.z()), 0.0f);
+  c.sensor_orientation_ = Eigen::Quaternionf(cloud.sensor_pose.linear().cast<float>());
+  pcl::PCDWriter writer;
+  int rc = -1;
+  try {
+    if (encoding == PcdEncoding::kBinaryCompressed)
+      rc = writer.writeBinaryCompressed(path.string(), c);
+    else if (encoding == PcdEncoding::kBinary)
+      rc = writer.writeBinary(path.string(), c);
+    else
+      rc = writer.writeASCII(path.string(), c, 8);
+  } catch (const std::exception&) {
+    rc = -1;
+  }
+  if (rc < 0) throw Error(path.string() + ": the point cloud cannot be written");
+}
+
+}  // namespace vantage

@@ -1,0 +1,436 @@
+// The depth camera and observation against independent truth: rendered depths against the
+// analytic plane, the noise against the published formulas (σ measured by a plane fit), the
+// disparity lattice, PCD round trips and hostile files, and observe() against hand-placed points
+// and against the bake's V on a mapped and baked room.
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <set>
+
+#include "noise_check.h"
+#include "test_support.h"
+#include "vantage/core/error.h"
+#include "vantage/perception/observe.h"
+#include "vantage/perception/pcd.h"
+#include "vantage/precompute/bake.h"
+#include "vantage/precompute/bundle_writer.h"
+#include "vantage/precompute/depth_camera.h"
+#include "vantage/precompute/map_builder.h"
+#include "vantage/precompute/octomap_io.h"
+#include "vantage/precompute/scene_objects.h"
+#include "vantage/precompute/voxel_map.h"
+
+namespace vantage {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(CameraMount, AgreesWithTheKernelsProjection) {
+  CameraMount m;
+  m.height_m = 1.2;
+  m.floor_height_m = 0.1;
+  const Pose2 robot{1.0, 2.0, 0.7};
+  const Eigen::Isometry3d T = m.cameraInMap(robot, 5.0);
+  EXPECT_NEAR(T.translation().z(), 1.3, 1e-12);
+  const kernels::CameraAxes ax = kernels::cameraAxes(0.7, 25.0 * M_PI / 180.0);
+  const Eigen::Vector3d p(3.0, 2.5, 0.8);
+  double v[3];
+  for (int i = 0; i < 3; ++i) v[i] = p[i] - T.translation()[i];
+  double u_px, v_px, depth;
+  ASSERT_TRUE(kernels::project(m.camera, ax, v, &u_px, &v_px, &depth));
+  const Eigen::Vector3d q = T.inverse() * p;  // the point in the optical frame
+  EXPECT_NEAR(q.z(), depth, 1e-12);
+  EXPECT_NEAR(m.camera.fx_px * q.x() / q.z() + m.camera.cx_px, u_px, 1e-9);
+  EXPECT_NEAR(m.camera.fy_px * q.y() / q.z() + m.camera.cy_px, v_px, 1e-9);
+}
+
+TEST(NoiseModels, FormulasAtHandComputedPoints) {
+  EXPECT_DOUBLE_EQ(axialSigmaM(NoiseModel::kNone, 3.0, 0.3), 0.0);
+  EXPECT_NEAR(axialSigmaM(NoiseModel::kNguyen2012, 1.0, 0.0), 0.0012 + 0.0019 * 0.36, 1e-15);
+  EXPECT_NEAR(axialSigmaM(NoiseModel::kNguyen2012, 2.0, M_PI / 4), 0.0012 + 0.0019 * 2.56, 1e-15);
+  const double t = 70 * M_PI / 180;  // beyond 60°: the angle term
+  EXPECT_NEAR(axialSigmaM(NoiseModel::kNguyen2012, 2.0, t),
+              0.0012 + 0.0019 * 2.56 + 0.0001 * t * t / (std::sqrt(2.0) * std::pow(M_PI / 2 - t, 2)),
+              1e-15);
+  EXPECT_NEAR(axialSigmaM(NoiseModel::kKhoshelham2012, 5.0, 1.0), 0.035625, 1e-12);
+  EXPECT_NEAR(lateralSigmaPx(NoiseModel::kNguyen2012, 0.0), 0.8, 1e-15);
+  EXPECT_NEAR(lateralSigmaPx(NoiseModel::kNguyen2012, M_PI / 4), 0.835, 1e-12);
+  EXPECT_THROW(parseNoiseModel("kinect"), Error);
+  EXPECT_EQ(parseNoiseModel("khoshelham2012"), NoiseModel::kKhoshelham2012);
+}
+
+TEST(NoiseModels, DisparityLattice) {
+  DisparityQuantization q;
+  q.enabled = true;
+  // b·f = 43.5 px·m: z = 1 m is disparity 43.5 = 348 steps of 1/8, a lattice depth.
+  EXPECT_NEAR(q.quantize(1.0), 1.0, 1e-12);
+  // Between two lattice depths, the nearer disparity wins.
+  const double z1 = 43.5 / (43.5 - 0.125), z0 = 1.0;
+  EXPECT_NEAR(q.quantize(z0 + 0.4 * (z1 - z0)), z0, 1e-12);
+  EXPECT_NEAR(q.quantize(z0 + 0.6 * (z1 - z0)), z1, 1e-12);
+  EXPECT_NEAR(q.depthStepM(1.0), 1.0 / (8 * 43.5), 1e-15);  // ≈ 2.9 mm (PLATFORM-NOTES)
+  EXPECT_NEAR(q.depthStepM(5.0), 25.0 / (8 * 43.5), 1e-12);  // ≈ 7 cm
+  DisparityQuantization off;
+  EXPECT_DOUBLE_EQ(off.quantize(1.2345), 1.2345);
+}
+
+TEST(Render, NoiseFreeDepthsAreTheAnalyticPlane) {
+  for (const double angle : {0.0, 40.0}) {
+    test::WallScene s(2.0, angle);
+    const DepthRenderer r(s.world);
+    const RenderedFrame f = r.render(s.mount.camera, s.pose(), {});
+    ASSERT_EQ(f.cloud.width, 640);
+    ASSERT_EQ(f.cloud.height, 480);
+    EXPECT_EQ(f.returns, 640 * 480);
+    const double a = angle * M_PI / 180.0;
+    // The plane in the optical frame (x right = −y_map, z forward = x_map):
+    // cos a·(x_map − d) + sin a·y_map = 0 → z = d·cos a / (cos a − sin a·(−x/z)).
+    double worst = 0;
+    for (int v = 0; v < 480; v += 7)
+      for (int u = 0; u < 640; u += 7) {
+        const auto& p = f.cloud.points[static_cast<size_t>(v) * 640 + u];
+        const double xn = (u - 319.5) / 525.0;
+        const double z = 2.0 * std::cos(a) / (std::cos(a) - std::sin(a) * xn);
+        worst = std::max(worst, std::abs(p[2] - z));
+        EXPECT_NEAR(p[0], xn * p[2], 1e-5);
+        EXPECT_NEAR(p[1], (v - 239.5) / 525.0 * p[2], 1e-5);
+      }
+    EXPECT_LT(worst, 2e-4) << "angle " << angle;
+    EXPECT_EQ(f.object_of_pixel[240 * 640 + 320], 0);
+  }
+}
+
+TEST(Render, NoReturnAtGrazingIncidenceOrOutOfRange) {
+  {
+    test::WallScene s(2.0, 80.0);
+    RenderOptions o;
+    o.max_incidence_deg = 85.0;
+    const RenderedFrame f = DepthRenderer(s.world).render(s.mount.camera, s.pose(), o);
+    EXPECT_TRUE(isFinitePoint(f.cloud.points[240 * 640 + 320]));
+    o.max_incidence_deg = 75.0;
+    const RenderedFrame g = DepthRenderer(s.world).render(s.mount.camera, s.pose(), o);
+    EXPECT_FALSE(isFinitePoint(g.cloud.points[240 * 640 + 320]));
+    EXPECT_GT(g.grazing, 0);
+  }
+  test::WallScene far(4.5, 0.0);
+  far.mount.camera.max_range_m = 4.0;
+  const RenderedFrame f = DepthRenderer(far.world).render(far.mount.camera, far.pose(), {});
+  EXPECT_EQ(f.returns, 0);
+  EXPECT_EQ(f.out_of_range, 640 * 480);
+}
+
+TEST(Render, MeasuredAxialNoiseMatchesThePublishedFormulas) {
+  for (const double d : {0.5, 1.0, 2.0, 4.0})
+    for (const double angle : {0.0, 30.0, 60.0}) {
+      const auto [got, want] = test::measuredSigma(NoiseModel::kNguyen2012, d, angle);
+      EXPECT_NEAR(got, want, 0.1 * want) << "nguyen2012 at " << d << " m, " << angle << "°";
+    }
+  for (const double d : {1.0, 3.0}) {
+    const auto [got, want] = test::measuredSigma(NoiseModel::kKhoshelham2012, d, 0.0);
+    EXPECT_NEAR(got, want, 0.1 * want) << "khoshelham2012 at " << d << " m";
+  }
+}
+
+TEST(Render, QuantisedDepthsLieOnTheDisparityLattice) {
+  for (const double d : {1.0, 3.0}) {
+    const DisparityQuantization q = DepthNoise{}.quantization;
+    const double step = test::measuredDepthStep(d);
+    EXPECT_NEAR(step, q.depthStepM(d), 0.1 * q.depthStepM(d)) << "at " << d << " m";
+  }
+}
+
+TEST(Render, SeededAndIndependentOfTheThreadCount) {
+  test::WallScene s(2.0, 20.0);
+  RenderOptions o;
+  o.noise.model = NoiseModel::kNguyen2012;
+  o.noise.quantization.enabled = true;
+  o.noise.seed = 42;
+  const DepthRenderer r(s.world);
+  const RenderedFrame a = r.render(s.mount.camera, s.pose(), o);
+  RenderedFrame one;
+  tbb::task_arena(1).execute([&] { one = r.render(s.mount.camera, s.pose(), o); });
+  EXPECT_EQ(0, std::memcmp(a.cloud.points.data(), one.cloud.points.data(),
+                           a.cloud.points.size() * sizeof(a.cloud.points[0])));
+  o.noise.seed = 43;
+  const RenderedFrame b = r.render(s.mount.camera, s.pose(), o);
+  EXPECT_NE(0, std::memcmp(a.cloud.points.data(), b.cloud.points.data(),
+                           a.cloud.points.size() * sizeof(a.cloud.points[0])));
+}
+
+TEST(Pcd, RoundTripsOrganizedCloudsWithNaNsAndViewpoint) {
+  test::WallScene s(1.5, 10.0);
+  s.world.addObject("post", "wall", makeBox({0.1, 0.1, 3}), Eigen::Affine3d::Identity());
+  PointCloud c = toMapFrame(DepthRenderer(s.world).render(s.mount.camera, s.pose(), {}).cloud,
+                            s.mount.cameraInMap(Pose2{0.3, -0.2, 0.4}));
+  c.points[5] = {NAN, NAN, NAN};
+  const fs::path dir = test::scratchDir();
+  for (const auto enc : {PcdEncoding::kBinaryCompressed, PcdEncoding::kBinary, PcdEncoding::kAscii}) {
+    const fs::path p = dir / ("c" + std::to_string(static_cast<int>(enc)) + ".pcd");
+    writePcd(p, c, enc);
+    const PointCloud r = readPcd(p);
+    ASSERT_EQ(r.width, 640);
+    ASSERT_EQ(r.height, 480);
+    ASSERT_EQ(r.points.size(), c.points.size());
+    EXPECT_TRUE(r.sensor_pose.isApprox(c.sensor_pose, 1e-6));
+    size_t same = 0;
+    for (size_t i = 0; i < c.points.size(); ++i) {
+      const auto &a = c.points[i], &b = r.points[i];
+      if (!isFinitePoint(a))
+        same += !isFinitePoint(b);
+      else
+        same += std::abs(a[0] - b[0]) < 1e-6 && std::abs(a[1] - b[1]) < 1e-6 &&
+                std::abs(a[2] - b[2]) < 1e-6;
+    }
+    EXPECT_EQ(same, c.points.size());
+  }
+}
+
+/// readPcd's message for `text` written as a file, or "" when it reads.
+std::string pcdError(const std::string& text, const std::string& name) {
+  const fs::path p = test::scratchDir() / name;
+  std::ofstream(p, std::ios::binary) << text;
+  try {
+    readPcd(p);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Pcd, HostileFilesGetOneClearMessage) {
+  const std::string head =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  EXPECT_NE(pcdError("hello", "a.pcd").find("not a readable PCD"), std::string::npos);
+  EXPECT_NE(pcdError("# .PCD v0.7\nVERSION 0.7\nFIELDS intensity\nSIZE 4\nTYPE F\nCOUNT 1\n"
+                     "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n3\n",
+                     "b.pcd")
+                .find("no float x, y, z fields (fields: intensity)"),
+            std::string::npos);
+  EXPECT_NE(pcdError(head + "WIDTH 1000\nHEIGHT 1000\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000000\n"
+                            "DATA binary\nabc",
+                     "c.pcd")
+                .find("shorter than its header"),
+            std::string::npos);
+  EXPECT_NE(pcdError(head + "WIDTH 100000\nHEIGHT 100000\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                            "POINTS 10000000000\nDATA binary\n",
+                     "d.pcd"),
+            "");
+  EXPECT_NE(pcdError("", "e.pcd"), "");
+  // An empty but well-formed cloud reads (observe() says what is wrong with it).
+  EXPECT_EQ(pcdError(head + "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n",
+                     "f.pcd"),
+            "");
+}
+
+TEST(Pcd, ReadsTheRealKinectFrames) {
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const PointCloud c = readPcd(test::sharedData() / "pcd_tabletop/mosd/learn0.pcd");
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_GT(c.finiteCount(), 10000u);
+  EXPECT_LT(c.finiteCount(), c.size());
+  const PointCloud t = readPcd(test::sharedData() / "pcd_tabletop/pcl_test/table_scene_mug_stereo_textured.pcd");
+  EXPECT_EQ(t.finiteCount(), 209280u);  // SOURCES.md
+}
+
+/// The test room mapped and baked once (the real pipeline), with its world.
+struct BakedRoom {
+  World world;
+  std::unique_ptr<Bundle> bundle;
+  fs::path dir;
+  static BakedRoom& get() {
+    static BakedRoom r;
+    return r;
+  }
+
+ private:
+  BakedRoom() {
+    dir = fs::temp_directory_path() / "vantage-tests" / "perception-room";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    world = loadWorld(test::sourceDir() / "tests/data/room.yaml");
+    const MapResult m = buildMap(world, MapOptions{});
+    writeOctoMap(*m.tree, dir / "room.bt", true);
+    Semantics sem;
+    sem.classes.push_back({"table", 0.6, 0.9, 0.05, 10.0});
+    const fs::path sem_path = dir / "sem.yaml";
+    std::ofstream(sem_path) << "semantics for the test\n";
+    BakeOptions bo;
+    const BakeResult br = bake(VoxelMap::fromOcTree(*m.tree), sem, bo);
+    writeBundle(dir / "bundle", br, bo,
+                bundle::provenanceFor(dir / "room.bt", sem_path, {"test"}, "test"), true);
+    bundle = std::make_unique<Bundle>(Bundle::load(dir / "bundle"));
+  }
+};
+
+TEST(Observe, MarksExactlyTheCellsHandPlacedPointsLieOn) {
+  const Bundle& b = *BakedRoom::get().bundle;
+  ASSERT_GT(b.cells(), 100);
+  const CloudObserver obs(b);
+  const float* t = b.targets.as<float>();
+  // A registered cloud (map frame, VIEWPOINT = a camera over the table's middle looking down
+  // onto it from 1.5 m): points on cells 0, 10, 20 (two each), one point 0.2 m above cell 30,
+  // NaNs, and one point off the map.
+  PointCloud c;
+  Eigen::Isometry3d cam = Eigen::Isometry3d::Identity();
+  cam.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // z down
+  cam.translation() = Eigen::Vector3d(t[0], t[1], t[2] + 1.5);
+  c.sensor_pose = cam;
+  for (const int k : {0, 10, 20})
+    for (int rep = 0; rep < 2; ++rep)
+      c.points.push_back({t[4 * k] + 0.01f * rep, t[4 * k + 1], t[4 * k + 2] + 0.01f});
+  c.points.push_back({t[4 * 30], t[4 * 30 + 1], t[4 * 30 + 2] + 0.2f});
+  c.points.push_back({NAN, NAN, NAN});
+  c.points.push_back({NAN, 1.0f, 1.0f});
+  c.points.push_back({-50.0f, -50.0f, t[2] + 1.0f});  // off the map but within the depth range?
+  c.width = static_cast<int32_t>(c.points.size());
+  c.height = 1;
+  std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
+  explored[10] = 1;
+  const Observation o = obs.observe(c, Eigen::Isometry3d::Identity(), explored);
+  EXPECT_EQ(o.seen_cells, (std::vector<int32_t>{0, 10, 20}));
+  EXPECT_EQ(o.new_cells, (std::vector<int32_t>{0, 20}));
+  EXPECT_NEAR(o.new_area_m2, 2 * b.cellArea(), 1e-12);
+  EXPECT_EQ(o.used, 6);
+  EXPECT_EQ(o.off_container, 1);
+  EXPECT_EQ(o.non_finite, 2);
+  EXPECT_EQ(o.off_map + o.out_of_range, 1);
+  EXPECT_TRUE(o.problem.empty()) << o.problem;
+  // Two points per cell needed: the same three cells; three: none, and a warning.
+  ObserveOptions two;
+  two.min_points_per_cell = 2;
+  EXPECT_EQ(CloudObserver(b, two).observe(c, Eigen::Isometry3d::Identity(), {}).seen_cells.size(),
+            3u);
+  two.min_points_per_cell = 3;
+  const Observation none = CloudObserver(b, two).observe(c, Eigen::Isometry3d::Identity(), {});
+  EXPECT_TRUE(none.seen_cells.empty());
+}
+
+TEST(Observe, SaysWhatIsWrongWithAnImpossibleCloud) {
+  const Bundle& b = *BakedRoom::get().bundle;
+  const CloudObserver obs(b);
+  const Eigen::Isometry3d T = b.cameraPose(0);
+  PointCloud empty;
+  EXPECT_NE(obs.observe(empty, T, {}).problem.find("empty"), std::string::npos);
+  PointCloud nan;
+  nan.points.assign(100, {NAN, NAN, NAN});
+  EXPECT_NE(obs.observe(nan, T, {}).problem.find("NaN"), std::string::npos);
+  PointCloud mm;  // a frame in millimetres
+  mm.points.assign(100, {100.0f, 50.0f, 2000.0f});
+  EXPECT_NE(obs.observe(mm, T, {}).problem.find("millimetres"), std::string::npos);
+  PointCloud behind;
+  behind.points.assign(100, {0.0f, 0.0f, 2.0f});
+  Eigen::Isometry3d far = T;
+  far.translation() += Eigen::Vector3d(100, 100, 0);
+  EXPECT_NE(obs.observe(behind, far, {}).problem.find("no point falls on the map"),
+            std::string::npos);
+  EXPECT_THROW(obs.observe(behind, T, std::vector<uint8_t>(3, 0)), Error);
+}
+
+TEST(Observe, NoiseFreeFramesAgreeWithTheBakesV) {
+  const BakedRoom& room = BakedRoom::get();
+  const Bundle& b = *room.bundle;
+  const DepthRenderer r(room.world);
+  const CloudObserver obs(b);
+  const int64_t* ip = b.v_indptr.as<int64_t>();
+  const int32_t* ix = b.v_indices.as<int32_t>();
+  size_t inter = 0, uni = 0, rows = 0;
+  for (int64_t v = 0; v < b.viewpoints(); v += 37) {
+    std::vector<int32_t> baked(ix + ip[v], ix + ip[v + 1]);
+    if (baked.empty()) continue;
+    ++rows;
+    const Eigen::Isometry3d T = b.cameraPose(v);
+    const RenderedFrame f = r.render(b.manifest.camera.camera, T, {});
+    const Observation o = obs.observe(f.cloud, T, {});
+    std::vector<int32_t> i, u;
+    std::set_intersection(baked.begin(), baked.end(), o.seen_cells.begin(), o.seen_cells.end(),
+                          std::back_inserter(i));
+    std::set_union(baked.begin(), baked.end(), o.seen_cells.begin(), o.seen_cells.end(),
+                   std::back_inserter(u));
+    inter += i.size();
+    uni += u.size();
+  }
+  ASSERT_GT(rows, 10u);
+  const double j = static_cast<double>(inter) / uni;
+  std::cout << "noise-free rendered vs V over " << rows << " views: Jaccard " << j << "\n";
+  EXPECT_GT(j, 0.85);
+}
+
+TEST(Observe, AnUnorganizedCopyObservesTheSame) {
+  const BakedRoom& room = BakedRoom::get();
+  const Bundle& b = *room.bundle;
+  int64_t v = 0;
+  const int64_t* ip = b.v_indptr.as<int64_t>();
+  while (ip[v + 1] - ip[v] < 50) ++v;
+  const Eigen::Isometry3d T = b.cameraPose(v);
+  RenderOptions o;
+  o.noise.model = NoiseModel::kNguyen2012;
+  const RenderedFrame f = DepthRenderer(room.world).render(b.manifest.camera.camera, T, o);
+  PointCloud flat;
+  for (const auto& p : f.cloud.points)
+    if (isFinitePoint(p)) flat.points.push_back(p);
+  flat.width = static_cast<int32_t>(flat.points.size());
+  flat.height = 1;
+  const CloudObserver obs(b);
+  EXPECT_EQ(obs.observe(flat, T, {}).seen_cells, obs.observe(f.cloud, T, {}).seen_cells);
+  EXPECT_GT(obs.observe(flat, T, {}).seen_cells.size(), 20u);
+}
+
+TEST(Objects, StandOnContainersAndNowhereElse) {
+  World w = loadWorld(test::sourceDir() / "tests/data/room.yaml");
+  Semantics sem;
+  sem.classes.push_back({"table", 0.6, 0.9, 0.05, 10.0});
+  const ObjectPlacer placer(w, sem, 0.0);
+  ObjectCatalog cat = loadObjectCatalog(test::sourceDir() / "maps/objects.yaml",
+                                        test::sharedData() / "objects");
+  const CatalogObject box = cat.find("box:0.1x0.1x0.2");
+  const PlacedObject p = placer.place(&w, box, 1.0, 2.0, 0.3);
+  EXPECT_NEAR(p.z_m, 0.75, 1e-4);  // the table top (0.725 + 0.025)
+  EXPECT_EQ(p.support, "table");
+  const Aabb bb = w.objects[p.world_object].bounds;
+  EXPECT_NEAR(bb.min.z(), 0.75, 1e-4);
+  EXPECT_NEAR(bb.max.z(), 0.95, 1e-4);
+  EXPECT_THROW(placer.place(&w, box, 2.5, 1.5, 0), Error);   // the floor
+  EXPECT_THROW(placer.place(&w, box, 3.0, 0.5, 0), Error);   // the cabinet (1.0 m, no band)
+  EXPECT_THROW(placer.place(&w, box, 50.0, 50.0, 0), Error);  // nothing there
+  EXPECT_THROW(cat.find("teapot"), Error);
+  EXPECT_THROW(objectMesh(cat.find("box:0x1x1")), Error);
+  EXPECT_THROW(parseObjectRequest("mug"), Error);
+  EXPECT_THROW(parseObjectRequest("mug@1"), Error);
+  EXPECT_THROW(parseObjectRequest("mug@#x"), Error);
+  const ObjectRequest r = parseObjectRequest("mug@#12,1.5");
+  EXPECT_TRUE(r.by_cell);
+  EXPECT_EQ(r.cell, 12);
+  EXPECT_DOUBLE_EQ(r.yaw_rad, 1.5);
+}
+
+TEST(Objects, EveryCatalogueMeshStandsUprightAtItsPublishedSize) {
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const ObjectCatalog cat = loadObjectCatalog(test::sourceDir() / "maps/objects.yaml",
+                                              test::sharedData() / "objects");
+  // Heights from ../shared/data/SOURCES.md (cm); others: a tabletop object 3-30 cm tall.
+  const std::map<std::string, double> height_cm = {
+      {"mug", 7.2}, {"coke_can", 12.4}, {"plastic_cup", 13.0}, {"beer", 23.0},
+      {"master_chef_can", 14.0}, {"mustard_bottle", 19.1}, {"foam_brick", 5.0}};
+  for (const auto& o : cat.objects) {
+    const TriangleMesh m = objectMesh(o);
+    const Aabb b = m.triangleBounds();
+    EXPECT_NEAR(b.min.z(), 0.0, 1e-6) << o.name;
+    EXPECT_NEAR(b.min.x() + b.max.x(), 0.0, 1e-6) << o.name;
+    const double h = b.max.z() - b.min.z();
+    const double wide = std::max(b.max.x() - b.min.x(), b.max.y() - b.min.y());
+    if (height_cm.count(o.name)) {
+      EXPECT_NEAR(h, height_cm.at(o.name) / 100, 0.1 * height_cm.at(o.name) / 100) << o.name;
+    }
+    EXPECT_GT(h, 0.03) << o.name;
+    EXPECT_LT(h, 0.30) << o.name;
+    EXPECT_LT(wide, 0.30) << o.name;
+  }
+}
+
+}  // namespace
+}  // namespace vantage

@@ -1,0 +1,363 @@
+// vantage render (a depth frame of a world, Kinect noise, objects on containers) and
+// vantage observe (the explored mask from a point cloud, paper §4.3).
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <iostream>
+
+#include "commands.h"
+#include "vantage/core/atomic_write.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/image.h"
+#include "vantage/core/npy.h"
+#include "vantage/perception/observe.h"
+#include "vantage/perception/pcd.h"
+#include "vantage/precompute/depth_camera.h"
+#include "vantage/precompute/scene_objects.h"
+#include "vantage/runtime/bundle.h"
+
+namespace vantage::cli {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+fs::path defaultObjectsDir() {
+  if (const char* env = std::getenv("VANTAGE_OBJECTS_DIR")) return env;
+  return fs::path(VANTAGE_SOURCE_DIR) / ".." / "shared" / "data" / "objects";
+}
+
+json poseJson(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const Eigen::Vector3d t = T.translation();
+  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+json cameraJson(const CameraMount& m) {
+  const auto& c = m.camera;
+  return {{"width_px", c.width_px},       {"height_px", c.height_px},
+          {"fx_px", c.fx_px},             {"fy_px", c.fy_px},
+          {"cx_px", c.cx_px},             {"cy_px", c.cy_px},
+          {"min_range_m", c.min_range_m}, {"max_range_m", c.max_range_m},
+          {"height_m", m.height_m},       {"pitch_down_deg", m.pitch_down_deg},
+          {"floor_height_m", m.floor_height_m}};
+}
+
+/// A false-colour preview of a camera-frame cloud: depth through the colour map, black where
+/// there is no return.
+Image depthPreview(const PointCloud& cloud, double min_m, double max_m) {
+  Image img(cloud.width, cloud.height, {0, 0, 0});
+  for (int v = 0; v < cloud.height; ++v)
+    for (int u = 0; u < cloud.width; ++u) {
+      const auto& p = cloud.points[static_cast<size_t>(v) * cloud.width + u];
+      if (isFinitePoint(p)) img.set(u, v, colormap((p[2] - min_m) / (max_m - min_m)));
+    }
+  return img;
+}
+
+struct RenderArgs {
+  std::string world, pose, noise = "none", quantize = "auto", out, frame = "camera", depth_png,
+                          preview, config, bundle, semantics, objects_dir, catalog;
+  std::vector<std::string> objects, model_path;
+  uint64_t seed = 1;
+  double max_incidence_deg = 85.0, tilt_deg = 0.0;
+  bool force = false;
+};
+
+int runRender(const RenderArgs& a) {
+  // Everything the command line says is checked before anything is loaded.
+  const Pose2 pose = parsePoseArg(a.pose, "--pose", false);
+  RenderOptions ro;
+  ro.noise.model = parseNoiseModel(a.noise);
+  ro.noise.seed = a.seed;
+  if (a.quantize != "auto" && a.quantize != "on" && a.quantize != "off")
+    throw Error("--quantize must be auto, on or off", {});
+  ro.noise.quantization.enabled =
+      a.quantize == "on" || (a.quantize == "auto" && ro.noise.model != NoiseModel::kNone);
+  if (!(a.max_incidence_deg > 0 && a.max_incidence_deg <= 90))
+    throw Error("--max-incidence must be in (0, 90] degrees");
+  ro.max_incidence_deg = a.max_incidence_deg;
+  if (a.frame != "camera" && a.frame != "map")
+    throw Error("--frame must be camera (the optical frame, as a Kinect driver) or map");
+  std::vector<ObjectRequest> requests;
+  for (const auto& o : a.objects) requests.push_back(parseObjectRequest(o));
+  const fs::path out(a.out), sidecar(a.out + ".json");
+  checkOutput(out, a.force);
+  checkOutput(sidecar, a.force);
+  if (!a.depth_png.empty()) checkOutput(a.depth_png, a.force);
+  if (!a.preview.empty()) checkOutput(a.preview, a.force);
+
+  SdfOptions sdf;
+  for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
+  World world = loadWorld(a.world, sdf);
+  // The camera: the bundle's (what it was baked with), else the config's bake section.
+  CameraMount mount;
+  std::optional<Bundle> bundle;
+  if (!a.bundle.empty()) {
+    bundle.emplace(Bundle::load(a.bundle));
+    mount = bundle->manifest.camera;
+  } else {
+    BakeOptions bo;
+    if (!a.config.empty()) applyBakeConfig(a.config, &bo);
+    mount = bo.mount();
+    mount.floor_height_m = worldFloorHeight(world, pose.x_m, pose.y_m);
+  }
+  json placed = json::array();
+  if (!requests.empty()) {
+    const fs::path maps = fs::path(VANTAGE_SOURCE_DIR) / "maps";
+    const ObjectCatalog catalog = loadObjectCatalog(
+        a.catalog.empty() ? maps / "objects.yaml" : fs::path(a.catalog),
+        a.objects_dir.empty() ? defaultObjectsDir() : fs::path(a.objects_dir));
+    const Semantics sem =
+        readSemantics(a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
+    const World original = world;
+    const ObjectPlacer placer(original, sem, mount.floor_height_m);
+    std::optional<CloudObserver> cells;
+    if (bundle) cells.emplace(*bundle);
+    for (const auto& r : requests) {
+      const CatalogObject obj = catalog.find(r.name);
+      double x = r.x_m, y = r.y_m, z_expected = NAN;
+      if (r.by_cell) {
+        if (!bundle)
+          throw Error("--object " + r.name + "@#" + std::to_string(r.cell) +
+                      ": a container cell needs --bundle (the bake that numbered the cells)");
+        if (r.cell >= bundle->cells())
+          throw Error("--object " + r.name + "@#" + std::to_string(r.cell) + ": the bundle has " +
+                      std::to_string(bundle->cells()) + " container cells (0 to " +
+                      std::to_string(bundle->cells() - 1) + ")");
+        const float* t = bundle->targets.as<float>() + 4 * r.cell;
+        x = t[0];
+        y = t[1];
+        z_expected = t[2];
+      }
+      const PlacedObject p = placer.place(&world, obj, x, y, r.yaw_rad);
+      if (bundle) {
+        const double z_top = std::isnan(z_expected) ? p.z_m : z_expected;
+        if (cells->cellAt(x, y, z_top) < 0 ||
+            std::abs(p.z_m - z_top) > 2 * bundle->resolution_m)
+          throw Error("--object " + r.name + " at (" + std::to_string(x) + ", " +
+                      std::to_string(y) + "): not on a container cell of " + a.bundle +
+                      " (the world's surface there is '" + p.support +
+                      "'); was the bundle baked from a map of this world?");
+      }
+      placed.push_back({{"name", p.name},
+                        {"class", p.cls},
+                        {"on", p.support},
+                        {"x_m", p.x_m},
+                        {"y_m", p.y_m},
+                        {"z_m", p.z_m},
+                        {"yaw_rad", p.yaw_rad},
+                        {"file", obj.file.empty() ? obj.primitive : obj.file.string()},
+                        {"sha256", obj.file.empty() ? "" : sha256File(obj.file)}});
+    }
+  }
+  const Eigen::Isometry3d T = mount.cameraInMap(pose, a.tilt_deg);
+  const DepthRenderer renderer(world);
+  const RenderedFrame f = renderer.render(mount.camera, T, ro);
+  const PointCloud cloud = a.frame == "map" ? toMapFrame(f.cloud, T) : f.cloud;
+
+  const json record = {
+      {"vantage_version", VANTAGE_VERSION},
+      {"command", commandLine()},
+      {"created_utc", utcNow()},
+      {"world", {{"path", a.world}, {"sha256", sha256File(a.world)}}},
+      {"bundle", a.bundle},
+      {"frame", a.frame},
+      {"robot_pose", {pose.x_m, pose.y_m, pose.yaw_rad}},
+      {"tilt_deg", a.tilt_deg},
+      {"camera_pose_in_map", poseJson(T)},
+      {"camera", cameraJson(mount)},
+      {"noise",
+       {{"model", noiseModelName(ro.noise.model)},
+        {"seed", ro.noise.seed},
+        {"disparity_quantization", ro.noise.quantization.enabled},
+        {"baseline_m", ro.noise.quantization.baseline_m},
+        {"focal_ir_px", ro.noise.quantization.focal_ir_px},
+        {"disparity_step_px", ro.noise.quantization.step_px}}},
+      {"max_incidence_deg", ro.max_incidence_deg},
+      {"objects", placed},
+      {"pixels",
+       {{"rays", f.rays},
+        {"returns", f.returns},
+        {"grazing", f.grazing},
+        {"out_of_range", f.out_of_range}}}};
+  AtomicOutputs outs(a.force);
+  outs.file(out, [&](const fs::path& tmp) { writePcd(tmp, cloud); });
+  outs.file(sidecar, [&](const fs::path& tmp) {
+    std::ofstream(tmp) << record.dump(2) << "\n";
+  });
+  if (!a.depth_png.empty())
+    outs.file(a.depth_png, [&](const fs::path& tmp) {
+      std::vector<uint16_t> mm(f.cloud.points.size(), 0);  // 0 = no return (ROS convention)
+      for (size_t i = 0; i < mm.size(); ++i)
+        if (isFinitePoint(f.cloud.points[i]))
+          mm[i] = static_cast<uint16_t>(std::lround(std::min(65.535f, f.cloud.points[i][2]) * 1000));
+      writeGrayPng(tmp, f.cloud.width, f.cloud.height, mm, true);
+    });
+  if (!a.preview.empty())
+    outs.file(a.preview, [&](const fs::path& tmp) {
+      depthPreview(f.cloud, mount.camera.min_range_m, mount.camera.max_range_m).writePng(tmp);
+    });
+  outs.commit();
+  std::cout << "rendered " << f.returns << " of " << f.rays << " pixels (" << f.grazing
+            << " grazing, " << f.out_of_range << " out of range), noise "
+            << noiseModelName(ro.noise.model) << ", " << placed.size() << " objects; wrote "
+            << out.string() << " and " << sidecar.string() << "\n";
+  return 0;
+}
+
+struct ObserveArgs {
+  std::string bundle, cloud, pose, explored, write_explored;
+  double tolerance_m = 0, tilt_deg = 0;
+  int min_points = 1;
+  bool all_depths = false, force = false;
+};
+
+/// Whether an existing file is an explored mask of this bundle (so it may be replaced).
+bool isMaskOf(const fs::path& p, int64_t cells) {
+  try {
+    const NpyArray a = readNpy(p);
+    return a.dtype == "|u1" && a.count() == cells;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+int runObserve(const ObserveArgs& a) {
+  std::optional<Pose2> pose;
+  if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
+  const Bundle b = Bundle::load(a.bundle);
+  ObserveOptions oo;
+  oo.height_tolerance_m = a.tolerance_m;
+  oo.min_points_per_cell = a.min_points;
+  oo.clip_to_depth_range = !a.all_depths;
+  const CloudObserver observer(b, oo);
+  std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
+  if (!a.explored.empty()) {
+    const NpyArray m = readNpy(a.explored);
+    if (m.dtype != "|u1" || m.count() != b.cells())
+      throw Error(a.explored + ": explored mask must be a uint8 .npy of " +
+                  std::to_string(b.cells()) + " cells (this bundle's)");
+    explored.assign(m.data.begin(), m.data.end());
+  }
+  if (!a.write_explored.empty() && fs::exists(a.write_explored) &&
+      !isMaskOf(a.write_explored, b.cells()))
+    checkOutput(a.write_explored, a.force);  // not one of our masks: only with --force
+  const PointCloud cloud = readPcd(a.cloud);
+  const bool registered = !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (pose)
+    T = b.manifest.camera.cameraInMap(*pose, a.tilt_deg);
+  else if (!registered)
+    throw Error(a.cloud +
+                ": the cloud is in the camera frame (VIEWPOINT is identity); give the robot's "
+                "--pose X,Y,YAW so it can be put into the map",
+                {});
+  if (pose) {
+    for (const double v : {pose->x_m, pose->y_m})
+      if (!std::isfinite(v)) throw Error("--pose must be finite");
+    const double gx = (pose->x_m - b.origin_x_m) / b.stride_m,
+                 gy = (pose->y_m - b.origin_y_m) / b.stride_m;
+    if (gx < 0 || gy < 0 || gx >= b.grid_width || gy >= b.grid_height)
+      throw Error("--pose " + a.pose + " is off the map of " + a.bundle + " (x " +
+                  std::to_string(b.origin_x_m) + " to " +
+                  std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
+                  std::to_string(b.origin_y_m) + " to " +
+                  std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
+  }
+  const Observation o = observer.observe(cloud, T, explored);
+  if (!o.problem.empty()) throw Error(a.cloud + ": " + o.problem);
+  for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
+  int64_t explored_count = 0;
+  for (const uint8_t e : explored) explored_count += e;
+  json j = {{"new_area_m2", o.new_area_m2},
+            {"new_cells", o.new_cells.size()},
+            {"seen_cells", o.seen_cells.size()},
+            {"explored_m2", explored_count * b.cellArea()},
+            {"total_m2", b.cells() * b.cellArea()},
+            {"height_tolerance_m", observer.toleranceM()},
+            {"points",
+             {{"total", o.points},
+              {"used", o.used},
+              {"non_finite", o.non_finite},
+              {"out_of_range", o.out_of_range},
+              {"off_map", o.off_map},
+              {"off_container", o.off_container}}},
+            {"cloud_frame", pose ? "camera" : "map"},
+            {"warnings", o.warnings}};
+  if (!a.write_explored.empty()) {
+    writeAtomically(
+        a.write_explored,
+        [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); }, true);
+    j["wrote_explored"] = a.write_explored;
+  }
+  for (const auto& w : o.warnings) std::cerr << "vantage: warning: " << w << "\n";
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Run addRenderCommand(CLI::App& app) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App* c = app.add_subcommand(
+      "render",
+      "Render the depth camera's frame of a world from a pose (Embree against the world's "
+      "triangles), with objects on containers and a Kinect noise model: an organized PCD.");
+  c->add_option("world", a->world, "world file (.yaml scene, .world/.sdf Gazebo)")->required();
+  c->add_option("--pose", a->pose, "robot pose X,Y,YAW (m, m, rad)")->required();
+  c->add_option("-o,--output", a->out, "output PCD (binary_compressed); its record is OUT.json")
+      ->required();
+  c->add_option("--object", a->objects,
+                "place an object: NAME@X,Y[,YAW] or NAME@#CELL[,YAW] (with --bundle); NAME from "
+                "maps/objects.yaml or box:LxWxH, cylinder:RxH, sphere:R (repeatable)");
+  c->add_option("--noise", a->noise, "none (default), nguyen2012 or khoshelham2012");
+  c->add_option("--quantize", a->quantize,
+                "Kinect disparity quantisation: auto (on with noise, default), on, off");
+  c->add_option("--seed", a->seed, "noise seed (default 1)");
+  c->add_option("--frame", a->frame,
+                "camera (optical frame, VIEWPOINT identity; default) or map (VIEWPOINT = pose)");
+  c->add_option("--depth-png", a->depth_png, "also write a 16-bit depth PNG in mm (0 = none)");
+  c->add_option("--preview", a->preview, "also write a false-colour depth preview PNG");
+  c->add_option("--config", a->config, "the camera from this config's bake: section");
+  c->add_option("--bundle", a->bundle, "the camera (and container cells) of this bake bundle");
+  c->add_option("--semantics", a->semantics, "container classes (default maps/semantics.yaml)");
+  c->add_option("--objects-dir", a->objects_dir,
+                "folder of the object meshes (default ../shared/data/objects, or "
+                "$VANTAGE_OBJECTS_DIR)");
+  c->add_option("--catalog", a->catalog, "object catalogue (default maps/objects.yaml)");
+  c->add_option("--max-incidence", a->max_incidence_deg,
+                "no return beyond this angle from the surface normal (deg, default 85)");
+  c->add_option("--tilt", a->tilt_deg, "extra camera tilt down (deg, default 0)");
+  c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
+      ->delimiter(',');
+  c->add_flag("--force", a->force, "replace existing outputs");
+  return [a]() { return runRender(*a); };
+}
+
+Run addObserveCommand(CLI::App& app) {
+  auto a = std::make_shared<ObserveArgs>();
+  CLI::App* c = app.add_subcommand(
+      "observe",
+      "Mark the container cells a point cloud shows as explored (paper §4.3) and print the newly "
+      "explored area as JSON.");
+  c->add_option("bundle", a->bundle, "bake bundle folder")->required();
+  c->add_option("--cloud", a->cloud, "point cloud (PCD: ascii, binary or binary_compressed)")
+      ->required();
+  c->add_option("--pose", a->pose,
+                "robot pose X,Y,YAW of a camera-frame cloud (omit for a cloud in the map frame)");
+  c->add_option("--tilt", a->tilt_deg, "extra camera tilt down (deg, default 0)");
+  c->add_option("--explored", a->explored, "explored mask before (.npy uint8 per cell)");
+  c->add_option("--write-explored", a->write_explored, "write the mask after this frame");
+  c->add_option("--tolerance", a->tolerance_m,
+                "height tolerance to a container top (m; default one voxel)");
+  c->add_option("--min-points", a->min_points, "points a cell needs (default 1)");
+  c->add_flag("--all-depths", a->all_depths,
+              "count points outside the camera's depth range too");
+  c->add_flag("--force", a->force, "replace a --write-explored file that is not a mask");
+  return [a]() { return runObserve(*a); };
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,32 @@
+#include "rendered_sensor.h"
+
+#include <chrono>
+
+namespace vantage::sim {
+
+RenderedSensor::RenderedSensor(const Bundle& b, const World& world, const RenderOptions& render,
+                               const ObserveOptions& observe)
+    : b_(&b), renderer_(world), observer_(b, observe), render_(render) {}
+
+Observation RenderedSensor::observeViewpoint(int64_t viewpoint, RenderedFrame* out) {
+  using clock = std::chrono::steady_clock;
+  RenderOptions ro = render_;
+  ro.noise.seed = render_.noise.seed + static_cast<uint64_t>(frames_);
+  const Eigen::Isometry3d T = b_->cameraPose(viewpoint);
+  const auto t0 = clock::now();
+  RenderedFrame f = renderer_.render(b_->manifest.camera.camera, T, ro);
+  const auto t1 = clock::now();
+  Observation o = observer_.observe(f.cloud, T, {});
+  const auto t2 = clock::now();
+  ++frames_;
+  render_s_ += std::chrono::duration<double>(t1 - t0).count();
+  observe_s_ += std::chrono::duration<double>(t2 - t1).count();
+  if (out) *out = std::move(f);
+  return o;
+}
+
+std::vector<int32_t> RenderedSensor::see(int64_t viewpoint) {
+  return observeViewpoint(viewpoint).seen_cells;
+}
+
+}  // namespace vantage::sim
