@@ -31,3 +31,20 @@ if(VANTAGE_BUILD_TESTS)
   add_test(NAME bench_bake_bundle_is_readable
     COMMAND sh -c "set -e; d=$(mktemp -d); \"$<TARGET_FILE:bench_bake>\" --runs 1 --keep $d \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" > $d/bench.md 2> $d/bench.log || { cat $d/bench.log; exit 1; }; \"$<TARGET_FILE:vantage>\" info $d/room_bundle; \"$<TARGET_FILE:vantage>\" plan $d/room_bundle --pose 2.5,1.5,0 --map $d/room.bt; rm -rf $d")
 endif()
+
+# The depth camera and observe(): the noise check, render and observe speed against the bake's
+# Embree rates and PCL's VoxelGrid, and observe() against V (bench_sensor.cpp says what it prints).
+find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
+find_package(TBB REQUIRED)
+add_executable(bench_sensor bench_sensor.cpp)
+target_link_libraries(bench_sensor PRIVATE vantage_cli_config vantage::perception vantage::precompute
+                      TBB::tbb ${PCL_LIBRARIES} vantage_warnings)
+target_include_directories(bench_sensor PRIVATE ${PROJECT_SOURCE_DIR}/tests ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(bench_sensor SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(bench_sensor PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# observe() on the real Kinect frames of ../shared/data/pcd_tabletop (eval_real_clouds.cpp).
+find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus segmentation)
+add_executable(eval_real_clouds eval_real_clouds.cpp)
+target_link_libraries(eval_real_clouds PRIVATE vantage::perception ${PCL_LIBRARIES} vantage_warnings)
+target_include_directories(eval_real_clouds SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -2,7 +2,8 @@
 # The main job on the built-in default world: install what is missing, build, map
 # maps/office.yaml into out/office.bt, bake it into out/office_bundle (containers, viewpoints,
 # visibility, strengths, heatmaps), describe both, plan the next view from start pose A and
-# simulate a whole search with its path plot.
+# simulate a whole search with its path plot; then the depth camera: render the Kinect frame of
+# one view (a mug-sized cylinder on a desk, nguyen2012 noise) and observe the container cells it shows.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -16,5 +17,13 @@ mkdir -p out
 # One search from the world's start pose A with the paper's policy, and its path plot.
 ./build/tools/vantage plan out/office_bundle --pose 1.0,1.0,0
 ./build/tools/vantage sim out/office_bundle --start 1.0,1.0,0 --policy viewpoint_time --plot out/office_search.png
+# The depth camera at the view plan chooses from pose B, with a mug-sized cylinder on a desk.
+./build/tools/vantage render maps/office.yaml --pose 1.05,7.25,5.4978 --bundle out/office_bundle \
+  --object cylinder:0.04x0.1@2.2,6.0 --noise nguyen2012 --seed 1 \
+  -o out/office_frame.pcd --preview out/office_frame.png --depth-png out/office_depth.png --force
+./build/tools/vantage observe out/office_bundle --cloud out/office_frame.pcd --pose 1.05,7.25,5.4978 \
+  --write-explored out/office_explored.npy --plot out/office_observed.png --force
+./build/tools/vantage sim out/office_bundle --start 1.0,1.0,0 --sensor rendered --world maps/office.yaml --noise nguyen2012
 echo "demo: heatmaps of viewpoint strength in out/office_bundle/heatmap_*.png (fused: heatmap_fused.png);"
-echo "demo: the search path in out/office_search.png"
+echo "demo: the search path in out/office_search.png; the rendered frame in out/office_frame.png"
+echo "demo: (PCD: out/office_frame.pcd), the cells it showed in out/office_observed.png"

@@ -72,24 +72,24 @@ inline std::array<double, 2> measuredSigma(NoiseModel model, double d, double an
   return {std::sqrt(sum2 / (n - 3)), std::sqrt(expected2 / n)};
 }
 
-/// The median spacing of the distinct quantised depths along the middle row of a wall at d m
-/// turned 45° (so the row spans many depth levels), noise off, quantisation on.
-inline double measuredDepthStep(double d) {
-  WallScene s(d, 45.0);
+/// The quantisation step at d, measured: a wall at d m turned 20° (so that neighbouring pixels
+/// differ by less than one step and no level is skipped) with noise off and quantisation on; the
+/// two distinct depths along the middle row that bracket d are adjacent levels of the lattice.
+/// Returns {their spacing, the formula z²·s/(b·f) at their midpoint}.
+inline std::array<double, 2> measuredDepthStep(double d) {
+  WallScene s(d, 20.0);
   RenderOptions o;
   o.noise.quantization.enabled = true;
   const RenderedFrame f = DepthRenderer(s.world).render(s.mount.camera, s.pose(), o);
-  std::set<float> levels;
+  std::set<double> levels;
   for (int u = 0; u < f.cloud.width; ++u) {
     const float z = f.cloud.points[static_cast<size_t>(f.cloud.height / 2) * f.cloud.width + u][2];
-    if (std::isfinite(z) && std::abs(z - d) < 0.2 * d) levels.insert(z);
+    if (std::isfinite(z)) levels.insert(z);
   }
-  std::vector<double> steps;
-  for (auto it = std::next(levels.begin()); it != levels.end(); ++it)
-    steps.push_back(*it - *std::prev(it));
-  if (steps.empty()) return NAN;
-  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-  return steps[steps.size() / 2];
+  const auto above = levels.upper_bound(d);
+  if (above == levels.begin() || above == levels.end()) return {NAN, NAN};
+  const double hi = *above, lo = *std::prev(above);
+  return {hi - lo, o.noise.quantization.depthStepM((hi + lo) / 2)};
 }
 
 }  // namespace vantage::test

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "test_support.h"
 #include "vantage/core/error.h"
@@ -314,6 +315,120 @@ TEST(Cli, BakeBadInputIsOneLineNonZeroAndLeavesNothing) {
   expectOneLineError(vantage("bake room.bt" + sem + " -o b --backend optix", dir),
                      "unknown backend 'optix'");
   EXPECT_EQ(filesIn(dir), before);
+}
+
+/// An ASCII PCD of x y z points (NAN for none), organized as width × height.
+std::string asciiPcd(const std::vector<std::array<float, 3>>& pts, int width, int height) {
+  std::ostringstream s;
+  s << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+    << width << "\nHEIGHT " << height << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << pts.size()
+    << "\nDATA ascii\n";
+  for (const auto& p : pts) s << p[0] << " " << p[1] << " " << p[2] << "\n";
+  return s.str();
+}
+
+TEST(Cli, RendersAFrameAndObservesIt) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  // From the room's middle looking west at the table (1.0, 2.0), with a box standing on it.
+  const std::string pose = "--pose 2.3,1.6,2.6";
+  const CliRun r = vantage("render '" + kRoom + "' " + pose +
+                               " --bundle b -o f.pcd --preview f.png --depth-png d.png "
+                               "--object box:0.1x0.1x0.2@1.2,2.0,0.3 --noise nguyen2012 --seed 3",
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"f.pcd", "f.pcd.json", "f.png", "d.png"}) EXPECT_TRUE(fs::exists(dir / f));
+  const auto rec = nlohmann::json::parse(std::ifstream(dir / "f.pcd.json"));
+  EXPECT_EQ(rec["world"]["sha256"], sha256File(kRoom));
+  EXPECT_EQ(rec["noise"]["model"], "nguyen2012");
+  EXPECT_EQ(rec["noise"]["seed"], 3);
+  EXPECT_TRUE(rec["noise"]["disparity_quantization"].get<bool>());
+  ASSERT_EQ(rec["objects"].size(), 1u);
+  EXPECT_NEAR(rec["objects"][0]["z_m"].get<double>(), 0.75, 1e-3);  // on the table top
+  EXPECT_EQ(rec["objects"][0]["on"], "table");
+  EXPECT_DOUBLE_EQ(rec["camera_pose_in_map"]["translation_m"][2].get<double>(), 1.0);
+  // observe: the table's cells, then nothing new with the mask it wrote.
+  const CliRun o = vantage("observe b --cloud f.pcd " + pose + " --write-explored m.npy", dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_GT(j["new_area_m2"].get<double>(), 0.05);
+  EXPECT_GT(j["points"]["used"].get<int64_t>(), 1000);
+  EXPECT_EQ(j["points"]["total"].get<int64_t>(), 640 * 480);
+  const CliRun again = vantage("observe b --cloud f.pcd " + pose + " --explored m.npy", dir);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["new_cells"], 0);
+  // The same frame registered into the map (VIEWPOINT = the camera) needs no pose and sees the
+  // same cells.
+  ASSERT_EQ(vantage("render '" + kRoom + "' " + pose +
+                        " --bundle b -o g.pcd --frame map --object "
+                        "box:0.1x0.1x0.2@1.2,2.0,0.3 --noise nguyen2012 --seed 3",
+                    dir)
+                .code,
+            0);
+  const CliRun om = vantage("observe b --cloud g.pcd", dir);
+  ASSERT_EQ(om.code, 0) << om.err;
+  EXPECT_EQ(nlohmann::json::parse(om.out)["seen_cells"], j["seen_cells"]);
+  EXPECT_EQ(nlohmann::json::parse(om.out)["cloud_frame"], "map");
+  // The simulator with the rendered sensor runs a whole search.
+  const CliRun sim =
+      vantage("sim b --start 2.5,1.5,0 --sensor rendered --world '" + kRoom + "'", dir);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  EXPECT_NE(sim.out.find("rendered sensor"), std::string::npos) << sim.out;
+}
+
+TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  const auto before = filesIn(dir);
+  const std::string render = "render '" + kRoom + "' --pose 2.3,1.6,2.6 -o x.pcd ";
+  expectOneLineError(vantage(render + "--object teapot@1.0,2.0", dir), "unknown object 'teapot'");
+  expectOneLineError(vantage(render + "--object box:0.1x0.1x0.1@2.5,1.5", dir), "not a container");
+  expectOneLineError(vantage(render + "--object box:0.1x0.1x0.1@2.0,0.0", dir), "not a container");
+  expectOneLineError(vantage(render + "--object mug", dir), "NAME@X,Y");
+  expectOneLineError(vantage(render + "--object box:0.1x0.1x0.1@#5", dir), "needs --bundle");
+  expectOneLineError(vantage(render + "--bundle b --object box:0.1x0.1x0.1@#99999999", dir),
+                     "container cells");
+  expectOneLineError(vantage(render + "--noise gaussian", dir), "unknown noise model");
+  expectOneLineError(vantage(render + "--frame world", dir), "--frame");
+  expectOneLineError(vantage("render nowhere.yaml --pose 1,1,0 -o x.pcd", dir), "does not exist");
+  EXPECT_EQ(filesIn(dir), before);  // nothing left behind
+  // An existing output is kept unless --force.
+  test::writeText(dir / "mine.pcd", "precious");
+  expectOneLineError(vantage("render '" + kRoom + "' --pose 2.3,1.6,2.6 -o mine.pcd", dir),
+                     "--force");
+  std::ifstream mine(dir / "mine.pcd");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(mine), std::istreambuf_iterator<char>()),
+            "precious");
+  fs::remove(dir / "mine.pcd");
+
+  // Clouds: the frame's shape does not matter (an unorganized cloud works), its content does.
+  const std::string obs = "observe b --pose 2.3,1.6,2.6 --cloud ";
+  ASSERT_EQ(vantage(render + "--bundle b", dir).code, 0);
+  const CliRun seen = vantage(obs + "x.pcd", dir);
+  ASSERT_EQ(seen.code, 0) << seen.err;
+  test::writeText(dir / "nan.pcd",
+                  asciiPcd(std::vector<std::array<float, 3>>(12, {NAN, NAN, NAN}), 4, 3));
+  expectOneLineError(vantage(obs + "nan.pcd", dir), "NaN");
+  test::writeText(dir / "empty.pcd", asciiPcd({}, 0, 1));
+  expectOneLineError(vantage(obs + "empty.pcd", dir), "empty");
+  test::writeText(dir / "mm.pcd", asciiPcd({{100, 50, 2000}, {120, 40, 2100}, {0, 0, 1900}}, 3, 1));
+  expectOneLineError(vantage(obs + "mm.pcd", dir), "millimetres");
+  test::writeText(dir / "flat.pcd", asciiPcd({{0.0f, 0.2f, 1.5f}, {0.1f, 0.2f, 1.6f}}, 2, 1));
+  EXPECT_EQ(vantage(obs + "flat.pcd", dir).code, 0);  // unorganized, in range: fine
+  test::writeText(dir / "noxyz.pcd",
+                  "# .PCD v0.7\nVERSION 0.7\nFIELDS intensity\nSIZE 4\nTYPE F\nCOUNT 1\n"
+                  "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n3\n");
+  expectOneLineError(vantage(obs + "noxyz.pcd", dir), "no float x, y, z fields");
+  test::writeText(dir / "junk.pcd", "not a point cloud");
+  expectOneLineError(vantage(obs + "junk.pcd", dir), "not a readable PCD");
+  expectOneLineError(vantage(obs + "missing.pcd", dir), "does not exist");
+  expectOneLineError(vantage("observe b --pose 40,40,0 --cloud x.pcd", dir), "off the map");
+  expectOneLineError(vantage("observe b --cloud x.pcd", dir), "--pose");
+  expectOneLineError(vantage(obs + "x.pcd --tolerance 2", dir), "--tolerance");
+  test::writeText(dir / "precious.npy", "not a mask");
+  expectOneLineError(vantage(obs + "x.pcd --write-explored precious.npy", dir), "--force");
 }
 
 }  // namespace

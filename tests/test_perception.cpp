@@ -53,9 +53,10 @@ TEST(NoiseModels, FormulasAtHandComputedPoints) {
   EXPECT_NEAR(axialSigmaM(NoiseModel::kNguyen2012, 1.0, 0.0), 0.0012 + 0.0019 * 0.36, 1e-15);
   EXPECT_NEAR(axialSigmaM(NoiseModel::kNguyen2012, 2.0, M_PI / 4), 0.0012 + 0.0019 * 2.56, 1e-15);
   const double t = 70 * M_PI / 180;  // beyond 60°: the angle term
-  EXPECT_NEAR(axialSigmaM(NoiseModel::kNguyen2012, 2.0, t),
-              0.0012 + 0.0019 * 2.56 + 0.0001 * t * t / (std::sqrt(2.0) * std::pow(M_PI / 2 - t, 2)),
-              1e-15);
+  EXPECT_NEAR(
+      axialSigmaM(NoiseModel::kNguyen2012, 2.0, t),
+      0.0012 + 0.0019 * 2.56 + 0.0001 * t * t / (std::sqrt(2.0) * std::pow(M_PI / 2 - t, 2)),
+      1e-15);
   EXPECT_NEAR(axialSigmaM(NoiseModel::kKhoshelham2012, 5.0, 1.0), 0.035625, 1e-12);
   EXPECT_NEAR(lateralSigmaPx(NoiseModel::kNguyen2012, 0.0), 0.8, 1e-15);
   EXPECT_NEAR(lateralSigmaPx(NoiseModel::kNguyen2012, M_PI / 4), 0.835, 1e-12);
@@ -72,7 +73,7 @@ TEST(NoiseModels, DisparityLattice) {
   const double z1 = 43.5 / (43.5 - 0.125), z0 = 1.0;
   EXPECT_NEAR(q.quantize(z0 + 0.4 * (z1 - z0)), z0, 1e-12);
   EXPECT_NEAR(q.quantize(z0 + 0.6 * (z1 - z0)), z1, 1e-12);
-  EXPECT_NEAR(q.depthStepM(1.0), 1.0 / (8 * 43.5), 1e-15);  // ≈ 2.9 mm (PLATFORM-NOTES)
+  EXPECT_NEAR(q.depthStepM(1.0), 1.0 / (8 * 43.5), 1e-15);   // ≈ 2.9 mm (PLATFORM-NOTES)
   EXPECT_NEAR(q.depthStepM(5.0), 25.0 / (8 * 43.5), 1e-12);  // ≈ 7 cm
   DisparityQuantization off;
   EXPECT_DOUBLE_EQ(off.quantize(1.2345), 1.2345);
@@ -136,10 +137,9 @@ TEST(Render, MeasuredAxialNoiseMatchesThePublishedFormulas) {
 }
 
 TEST(Render, QuantisedDepthsLieOnTheDisparityLattice) {
-  for (const double d : {1.0, 3.0}) {
-    const DisparityQuantization q = DepthNoise{}.quantization;
-    const double step = test::measuredDepthStep(d);
-    EXPECT_NEAR(step, q.depthStepM(d), 0.1 * q.depthStepM(d)) << "at " << d << " m";
+  for (const double d : {0.5, 1.0, 3.0}) {
+    const auto [step, want] = test::measuredDepthStep(d);
+    EXPECT_NEAR(step, want, 0.1 * want) << "at " << d << " m";
   }
 }
 
@@ -168,7 +168,8 @@ TEST(Pcd, RoundTripsOrganizedCloudsWithNaNsAndViewpoint) {
                             s.mount.cameraInMap(Pose2{0.3, -0.2, 0.4}));
   c.points[5] = {NAN, NAN, NAN};
   const fs::path dir = test::scratchDir();
-  for (const auto enc : {PcdEncoding::kBinaryCompressed, PcdEncoding::kBinary, PcdEncoding::kAscii}) {
+  for (const auto enc :
+       {PcdEncoding::kBinaryCompressed, PcdEncoding::kBinary, PcdEncoding::kAscii}) {
     const fs::path p = dir / ("c" + std::to_string(static_cast<int>(enc)) + ".pcd");
     writePcd(p, c, enc);
     const PointCloud r = readPcd(p);
@@ -233,7 +234,8 @@ TEST(Pcd, ReadsTheRealKinectFrames) {
   EXPECT_EQ(c.height, 480);
   EXPECT_GT(c.finiteCount(), 10000u);
   EXPECT_LT(c.finiteCount(), c.size());
-  const PointCloud t = readPcd(test::sharedData() / "pcd_tabletop/pcl_test/table_scene_mug_stereo_textured.pcd");
+  const PointCloud t =
+      readPcd(test::sharedData() / "pcd_tabletop/pcl_test/table_scene_mug_stereo_textured.pcd");
   EXPECT_EQ(t.finiteCount(), 209280u);  // SOURCES.md
 }
 
@@ -308,6 +310,23 @@ TEST(Observe, MarksExactlyTheCellsHandPlacedPointsLieOn) {
   two.min_points_per_cell = 3;
   const Observation none = CloudObserver(b, two).observe(c, Eigen::Isometry3d::Identity(), {});
   EXPECT_TRUE(none.seen_cells.empty());
+}
+
+TEST(Observe, ShelfBoardsStackedInOneColumnAreSeparateCells) {
+  ContainerCells cells;
+  cells.width = 4;
+  cells.height = 2;
+  cells.resolution_m = 0.05;
+  cells.tops = {{0.025f, 0.025f, 0.55f}, {0.025f, 0.025f, 1.0f}, {0.125f, 0.025f, 0.55f}};
+  const CloudObserver obs(cells, kernels::PinholeCamera{});
+  EXPECT_EQ(obs.cellAt(0.01, 0.01, 0.52), 0);   // the lower board
+  EXPECT_EQ(obs.cellAt(0.01, 0.01, 0.98), 1);   // the upper board, same column
+  EXPECT_EQ(obs.cellAt(0.01, 0.01, 0.75), -1);  // between them
+  EXPECT_EQ(obs.cellAt(0.11, 0.04, 0.56), 2);
+  EXPECT_EQ(obs.cellAt(0.07, 0.04, 0.55), -1);   // a column without cells
+  EXPECT_EQ(obs.cellAt(-0.01, 0.04, 0.55), -1);  // off the grid
+  cells.tops.push_back({1.0f, 0.0f, 0.5f});
+  EXPECT_THROW(CloudObserver(cells, kernels::PinholeCamera{}), Error);
 }
 
 TEST(Observe, SaysWhatIsWrongWithAnImpossibleCloud) {
@@ -385,8 +404,8 @@ TEST(Objects, StandOnContainersAndNowhereElse) {
   Semantics sem;
   sem.classes.push_back({"table", 0.6, 0.9, 0.05, 10.0});
   const ObjectPlacer placer(w, sem, 0.0);
-  ObjectCatalog cat = loadObjectCatalog(test::sourceDir() / "maps/objects.yaml",
-                                        test::sharedData() / "objects");
+  ObjectCatalog cat =
+      loadObjectCatalog(test::sourceDir() / "maps/objects.yaml", test::sharedData() / "objects");
   const CatalogObject box = cat.find("box:0.1x0.1x0.2");
   const PlacedObject p = placer.place(&w, box, 1.0, 2.0, 0.3);
   EXPECT_NEAR(p.z_m, 0.75, 1e-4);  // the table top (0.725 + 0.025)
@@ -394,8 +413,8 @@ TEST(Objects, StandOnContainersAndNowhereElse) {
   const Aabb bb = w.objects[p.world_object].bounds;
   EXPECT_NEAR(bb.min.z(), 0.75, 1e-4);
   EXPECT_NEAR(bb.max.z(), 0.95, 1e-4);
-  EXPECT_THROW(placer.place(&w, box, 2.5, 1.5, 0), Error);   // the floor
-  EXPECT_THROW(placer.place(&w, box, 3.0, 0.5, 0), Error);   // the cabinet (1.0 m, no band)
+  EXPECT_THROW(placer.place(&w, box, 2.5, 1.5, 0), Error);    // the floor
+  EXPECT_THROW(placer.place(&w, box, 3.0, 0.5, 0), Error);    // the cabinet (1.0 m, no band)
   EXPECT_THROW(placer.place(&w, box, 50.0, 50.0, 0), Error);  // nothing there
   EXPECT_THROW(cat.find("teapot"), Error);
   EXPECT_THROW(objectMesh(cat.find("box:0x1x1")), Error);
@@ -410,12 +429,13 @@ TEST(Objects, StandOnContainersAndNowhereElse) {
 
 TEST(Objects, EveryCatalogueMeshStandsUprightAtItsPublishedSize) {
   VANTAGE_REQUIRE_SHARED_DATA();
-  const ObjectCatalog cat = loadObjectCatalog(test::sourceDir() / "maps/objects.yaml",
-                                              test::sharedData() / "objects");
+  const ObjectCatalog cat =
+      loadObjectCatalog(test::sourceDir() / "maps/objects.yaml", test::sharedData() / "objects");
   // Heights from ../shared/data/SOURCES.md (cm); others: a tabletop object 3-30 cm tall.
   const std::map<std::string, double> height_cm = {
-      {"mug", 7.2}, {"coke_can", 12.4}, {"plastic_cup", 13.0}, {"beer", 23.0},
-      {"master_chef_can", 14.0}, {"mustard_bottle", 19.1}, {"foam_brick", 5.0}};
+      {"mug", 7.2},       {"coke_can", 12.4},        {"plastic_cup", 13.0},
+      {"beer", 23.0},     {"master_chef_can", 14.0}, {"mustard_bottle", 19.1},
+      {"foam_brick", 5.0}};
   for (const auto& o : cat.objects) {
     const TriangleMesh m = objectMesh(o);
     const Aabb b = m.triangleBounds();

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <optional>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "commands.h"
+#include "sim.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/image.h"
@@ -32,34 +34,52 @@ fs::path defaultObjectsDir() {
 json poseJson(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
   const Eigen::Vector3d t = T.translation();
-  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+  return {{"translation_m", {t.x(), t.y(), t.z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
 json cameraJson(const CameraMount& m) {
   const auto& c = m.camera;
-  return {{"width_px", c.width_px},       {"height_px", c.height_px},
-          {"fx_px", c.fx_px},             {"fy_px", c.fy_px},
-          {"cx_px", c.cx_px},             {"cy_px", c.cy_px},
-          {"min_range_m", c.min_range_m}, {"max_range_m", c.max_range_m},
-          {"height_m", m.height_m},       {"pitch_down_deg", m.pitch_down_deg},
+  return {{"width_px", c.width_px},
+          {"height_px", c.height_px},
+          {"fx_px", c.fx_px},
+          {"fy_px", c.fy_px},
+          {"cx_px", c.cx_px},
+          {"cy_px", c.cy_px},
+          {"min_range_m", c.min_range_m},
+          {"max_range_m", c.max_range_m},
+          {"height_m", m.height_m},
+          {"pitch_down_deg", m.pitch_down_deg},
           {"floor_height_m", m.floor_height_m}};
 }
 
 /// A false-colour preview of a camera-frame cloud: depth through the colour map, black where
-/// there is no return.
+/// there is no return, and a colour bar with the depth range under the image.
 Image depthPreview(const PointCloud& cloud, double min_m, double max_m) {
-  Image img(cloud.width, cloud.height, {0, 0, 0});
+  const int bar = 34;
+  Image img(cloud.width, cloud.height + bar, {0, 0, 0});
   for (int v = 0; v < cloud.height; ++v)
     for (int u = 0; u < cloud.width; ++u) {
       const auto& p = cloud.points[static_cast<size_t>(v) * cloud.width + u];
       if (isFinitePoint(p)) img.set(u, v, colormap((p[2] - min_m) / (max_m - min_m)));
     }
+  img.fillRect(0, cloud.height, cloud.width, cloud.height + bar, {255, 255, 255});
+  std::ostringstream lo, hi;
+  lo << min_m << " m";
+  hi << max_m << " m depth; black: no return";
+  const int x0 = 10 + Image::textWidth(lo.str(), 2) + 8;
+  const int x1 = std::max(x0 + 20, cloud.width - Image::textWidth(hi.str(), 2) - 18);
+  img.text(10, cloud.height + 10, lo.str(), {0, 0, 0}, 2);
+  for (int x = x0; x < x1; ++x)
+    img.fillRect(x, cloud.height + 8, x + 1, cloud.height + 26,
+                 colormap(static_cast<double>(x - x0) / (x1 - x0)));
+  img.text(x1 + 8, cloud.height + 10, hi.str(), {0, 0, 0}, 2);
   return img;
 }
 
 struct RenderArgs {
   std::string world, pose, noise = "none", quantize = "auto", out, frame = "camera", depth_png,
-                          preview, config, bundle, semantics, objects_dir, catalog;
+                           preview, config, bundle, semantics, objects_dir, catalog;
   std::vector<std::string> objects, model_path;
   uint64_t seed = 1;
   double max_incidence_deg = 85.0, tilt_deg = 0.0;
@@ -107,9 +127,9 @@ int runRender(const RenderArgs& a) {
   json placed = json::array();
   if (!requests.empty()) {
     const fs::path maps = fs::path(VANTAGE_SOURCE_DIR) / "maps";
-    const ObjectCatalog catalog = loadObjectCatalog(
-        a.catalog.empty() ? maps / "objects.yaml" : fs::path(a.catalog),
-        a.objects_dir.empty() ? defaultObjectsDir() : fs::path(a.objects_dir));
+    const ObjectCatalog catalog =
+        loadObjectCatalog(a.catalog.empty() ? maps / "objects.yaml" : fs::path(a.catalog),
+                          a.objects_dir.empty() ? defaultObjectsDir() : fs::path(a.objects_dir));
     const Semantics sem =
         readSemantics(a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
     const World original = world;
@@ -135,8 +155,7 @@ int runRender(const RenderArgs& a) {
       const PlacedObject p = placer.place(&world, obj, x, y, r.yaw_rad);
       if (bundle) {
         const double z_top = std::isnan(z_expected) ? p.z_m : z_expected;
-        if (cells->cellAt(x, y, z_top) < 0 ||
-            std::abs(p.z_m - z_top) > 2 * bundle->resolution_m)
+        if (cells->cellAt(x, y, z_top) < 0 || std::abs(p.z_m - z_top) > 2 * bundle->resolution_m)
           throw Error("--object " + r.name + " at (" + std::to_string(x) + ", " +
                       std::to_string(y) + "): not on a container cell of " + a.bundle +
                       " (the world's surface there is '" + p.support +
@@ -158,42 +177,40 @@ int runRender(const RenderArgs& a) {
   const RenderedFrame f = renderer.render(mount.camera, T, ro);
   const PointCloud cloud = a.frame == "map" ? toMapFrame(f.cloud, T) : f.cloud;
 
-  const json record = {
-      {"vantage_version", VANTAGE_VERSION},
-      {"command", commandLine()},
-      {"created_utc", utcNow()},
-      {"world", {{"path", a.world}, {"sha256", sha256File(a.world)}}},
-      {"bundle", a.bundle},
-      {"frame", a.frame},
-      {"robot_pose", {pose.x_m, pose.y_m, pose.yaw_rad}},
-      {"tilt_deg", a.tilt_deg},
-      {"camera_pose_in_map", poseJson(T)},
-      {"camera", cameraJson(mount)},
-      {"noise",
-       {{"model", noiseModelName(ro.noise.model)},
-        {"seed", ro.noise.seed},
-        {"disparity_quantization", ro.noise.quantization.enabled},
-        {"baseline_m", ro.noise.quantization.baseline_m},
-        {"focal_ir_px", ro.noise.quantization.focal_ir_px},
-        {"disparity_step_px", ro.noise.quantization.step_px}}},
-      {"max_incidence_deg", ro.max_incidence_deg},
-      {"objects", placed},
-      {"pixels",
-       {{"rays", f.rays},
-        {"returns", f.returns},
-        {"grazing", f.grazing},
-        {"out_of_range", f.out_of_range}}}};
+  const json record = {{"vantage_version", VANTAGE_VERSION},
+                       {"command", commandLine()},
+                       {"created_utc", utcNow()},
+                       {"world", {{"path", a.world}, {"sha256", sha256File(a.world)}}},
+                       {"bundle", a.bundle},
+                       {"frame", a.frame},
+                       {"robot_pose", {pose.x_m, pose.y_m, pose.yaw_rad}},
+                       {"tilt_deg", a.tilt_deg},
+                       {"camera_pose_in_map", poseJson(T)},
+                       {"camera", cameraJson(mount)},
+                       {"noise",
+                        {{"model", noiseModelName(ro.noise.model)},
+                         {"seed", ro.noise.seed},
+                         {"disparity_quantization", ro.noise.quantization.enabled},
+                         {"baseline_m", ro.noise.quantization.baseline_m},
+                         {"focal_ir_px", ro.noise.quantization.focal_ir_px},
+                         {"disparity_step_px", ro.noise.quantization.step_px}}},
+                       {"max_incidence_deg", ro.max_incidence_deg},
+                       {"objects", placed},
+                       {"pixels",
+                        {{"rays", f.rays},
+                         {"returns", f.returns},
+                         {"grazing", f.grazing},
+                         {"out_of_range", f.out_of_range}}}};
   AtomicOutputs outs(a.force);
   outs.file(out, [&](const fs::path& tmp) { writePcd(tmp, cloud); });
-  outs.file(sidecar, [&](const fs::path& tmp) {
-    std::ofstream(tmp) << record.dump(2) << "\n";
-  });
+  outs.file(sidecar, [&](const fs::path& tmp) { std::ofstream(tmp) << record.dump(2) << "\n"; });
   if (!a.depth_png.empty())
     outs.file(a.depth_png, [&](const fs::path& tmp) {
       std::vector<uint16_t> mm(f.cloud.points.size(), 0);  // 0 = no return (ROS convention)
       for (size_t i = 0; i < mm.size(); ++i)
         if (isFinitePoint(f.cloud.points[i]))
-          mm[i] = static_cast<uint16_t>(std::lround(std::min(65.535f, f.cloud.points[i][2]) * 1000));
+          mm[i] =
+              static_cast<uint16_t>(std::lround(std::min(65.535f, f.cloud.points[i][2]) * 1000));
       writeGrayPng(tmp, f.cloud.width, f.cloud.height, mm, true);
     });
   if (!a.preview.empty())
@@ -209,7 +226,7 @@ int runRender(const RenderArgs& a) {
 }
 
 struct ObserveArgs {
-  std::string bundle, cloud, pose, explored, write_explored;
+  std::string bundle, cloud, pose, explored, write_explored, plot;
   double tolerance_m = 0, tilt_deg = 0;
   int min_points = 1;
   bool all_depths = false, force = false;
@@ -245,15 +262,25 @@ int runObserve(const ObserveArgs& a) {
   if (!a.write_explored.empty() && fs::exists(a.write_explored) &&
       !isMaskOf(a.write_explored, b.cells()))
     checkOutput(a.write_explored, a.force);  // not one of our masks: only with --force
-  const PointCloud cloud = readPcd(a.cloud);
+  if (!a.plot.empty()) checkOutput(a.plot, a.force);
+  PointCloud cloud = readPcd(a.cloud);
   const bool registered = !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity());
+  std::vector<std::string> notes;
+  if (pose && registered) {
+    // --pose says the cloud is in the camera frame; a VIEWPOINT there is a writer's quirk (some
+    // datasets store a 180° turn about x), not a pose to compose with.
+    notes.push_back(
+        "the cloud's VIEWPOINT is not identity; ignored, since --pose says the cloud "
+        "is in the camera frame");
+    cloud.sensor_pose = Eigen::Isometry3d::Identity();
+  }
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (pose)
     T = b.manifest.camera.cameraInMap(*pose, a.tilt_deg);
   else if (!registered)
     throw Error(a.cloud +
-                ": the cloud is in the camera frame (VIEWPOINT is identity); give the robot's "
-                "--pose X,Y,YAW so it can be put into the map",
+                    ": the cloud is in the camera frame (VIEWPOINT is identity); give the robot's "
+                    "--pose X,Y,YAW so it can be put into the map",
                 {});
   if (pose) {
     for (const double v : {pose->x_m, pose->y_m})
@@ -267,8 +294,25 @@ int runObserve(const ObserveArgs& a) {
                   std::to_string(b.origin_y_m) + " to " +
                   std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
   }
-  const Observation o = observer.observe(cloud, T, explored);
+  Observation o = observer.observe(cloud, T, explored);
   if (!o.problem.empty()) throw Error(a.cloud + ": " + o.problem);
+  o.warnings.insert(o.warnings.begin(), notes.begin(), notes.end());
+  if (!a.plot.empty()) {
+    // The robot as the camera's position and heading in the map.
+    const Eigen::Isometry3d S = T * cloud.sensor_pose;
+    const Eigen::Vector3d f = S.linear().col(2);
+    const Pose2 robot =
+        pose ? *pose : Pose2{S.translation().x(), S.translation().y(), std::atan2(f.y(), f.x())};
+    std::ostringstream title;
+    title << fs::path(a.cloud).filename().string() << ": " << o.new_cells.size() << " new cells ("
+          << o.new_area_m2 << " m2)";
+    writeAtomically(
+        a.plot,
+        [&](const fs::path& tmp) {
+          sim::plotObservation(b, explored, o.seen_cells, robot, title.str(), tmp.string());
+        },
+        a.force);
+  }
   for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
   int64_t explored_count = 0;
   for (const uint8_t e : explored) explored_count += e;
@@ -289,8 +333,7 @@ int runObserve(const ObserveArgs& a) {
             {"warnings", o.warnings}};
   if (!a.write_explored.empty()) {
     writeAtomically(
-        a.write_explored,
-        [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); }, true);
+        a.write_explored, [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); }, true);
     j["wrote_explored"] = a.write_explored;
   }
   for (const auto& w : o.warnings) std::cerr << "vantage: warning: " << w << "\n";
@@ -354,9 +397,11 @@ Run addObserveCommand(CLI::App& app) {
   c->add_option("--tolerance", a->tolerance_m,
                 "height tolerance to a container top (m; default one voxel)");
   c->add_option("--min-points", a->min_points, "points a cell needs (default 1)");
-  c->add_flag("--all-depths", a->all_depths,
-              "count points outside the camera's depth range too");
-  c->add_flag("--force", a->force, "replace a --write-explored file that is not a mask");
+  c->add_flag("--all-depths", a->all_depths, "count points outside the camera's depth range too");
+  c->add_option("--plot", a->plot,
+                "write the observed cells over the potential location map (PNG)");
+  c->add_flag("--force", a->force,
+              "replace an existing --plot, or a --write-explored file that is not a mask");
   return [a]() { return runObserve(*a); };
 }
 

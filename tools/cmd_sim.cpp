@@ -181,7 +181,7 @@ int runExperiment(const ExperimentArgs& a) {
   const RobotOptions robot;
   std::ofstream csv(out / "results.csv");
   csv << "world,start,start_x_m,start_y_m,policy,views,explore_time_s,path_m,coverage,"
-         "mean_find_s,median_find_s,found_fraction,end_reason\n";
+         "mean_find_s,median_find_s,found_fraction,given_up_cells,end_reason\n";
   std::ostringstream md;
   md << "| world | start | viewpoint_time explore s | viewpoint_only explore s | frontier explore "
         "s | "
@@ -231,7 +231,8 @@ int runExperiment(const ExperimentArgs& a) {
         md << " " << std::setprecision(0) << f[0] << " |";
         csv << name << "," << sn << "," << sp.x_m << "," << sp.y_m << "," << e.policy << ","
             << e.steps.size() << "," << e.time_s << "," << e.path_m << "," << e.coverage << ","
-            << f[0] << "," << f[1] << "," << f[2] << ",\"" << e.end_reason << "\"\n";
+            << f[0] << "," << f[1] << "," << f[2] << "," << e.given_up << ",\"" << e.end_reason
+            << "\"\n";
         ex.push_back(e.time_s);
         fi.push_back(f[0]);
       }
@@ -297,8 +298,12 @@ int runSim(const SimArgs& a) {
   std::cout << std::fixed << std::setprecision(1) << e.policy << " (" << a.sensor << " sensor"
             << (rendered ? std::string(", noise ") + noiseModelName(ro.noise.model) : "")
             << "): " << e.steps.size() << " views, " << e.time_s << " s, " << e.path_m
-            << " m driven, " << 100 * e.coverage
-            << "% of container area seen; ended: " << e.end_reason << "\n";
+            << " m driven, " << 100 * e.coverage << "% of container area seen"
+            << (e.given_up ? "; " + std::to_string(e.given_up) +
+                                 " cells given up (V said seen, "
+                                 "the sensor never saw them)"
+                           : std::string())
+            << "; ended: " << e.end_reason << "\n";
   if (rendered)
     std::cout << std::setprecision(1) << "rendered " << rendered->frames() << " frames: "
               << 1000 * rendered->renderSeconds() / std::max<int64_t>(1, rendered->frames())

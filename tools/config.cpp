@@ -278,6 +278,8 @@ constexpr FlagOf kFlags[] = {
     {"backend", "--backend", false},
     {"model_path", "--model-path", false},
     {"expected_resolution_m", "bake.resolution_m (in --config)", false},
+    {"height_tolerance_m", "--tolerance", false},
+    {"min_points_per_cell", "--min-points", false},
 };
 
 /// Replaces `from` where it stands as a whole word.

@@ -18,7 +18,7 @@ Sensor idealSensor(const Bundle& b) {
 }
 
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
-                   int max_steps, const Sensor& sensor) {
+                   int max_steps, const Sensor& sensor, int give_up_after) {
   Episode e;
   e.policy = policyName(policy);
   e.start = start;
@@ -27,6 +27,10 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
   Pose2 pose = start;
   const Sensor see = sensor ? sensor : idealSensor(b);
   DecideOptions visited;
+  std::vector<uint8_t> misses(static_cast<size_t>(b.cells()), 0);
+  const int64_t* ip = b.v_indptr.as<int64_t>();
+  const int32_t* ix = b.v_indices.as<int32_t>();
+  int64_t seen = 0;
   for (int step = 0; step < max_steps; ++step) {
     const TravelTimes tt = travelTimes(b, pose);
     const Decision d = decide(b, s, tt, pose, policy, r, visited);
@@ -40,13 +44,22 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
     const int64_t p = d.viewpoint / b.orientations;
     pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
     for (const int32_t c : see(d.viewpoint))
-      if (s.explore(c)) e.first_seen_s[c] = e.time_s;
+      if (std::isinf(e.first_seen_s[c])) {
+        e.first_seen_s[c] = e.time_s;
+        ++seen;
+        s.explore(c);
+      }
+    // What V promised from here and the sensor did not deliver.
+    for (int64_t n = ip[d.viewpoint]; n < ip[d.viewpoint + 1]; ++n)
+      if (!s.explored(ix[n]) && ++misses[ix[n]] >= give_up_after) {
+        s.explore(ix[n]);
+        ++e.given_up;
+      }
     e.steps.push_back({pose.x_m, pose.y_m, pose.yaw_rad, e.time_s,
-                       static_cast<double>(s.exploredCount()) / b.cells(),
-                       tt.path(b.cell_of_position[p])});
+                       static_cast<double>(seen) / b.cells(), tt.path(b.cell_of_position[p])});
   }
   if (e.end_reason.empty()) e.end_reason = "stopped after " + std::to_string(max_steps) + " views";
-  e.coverage = static_cast<double>(s.exploredCount()) / b.cells();
+  e.coverage = static_cast<double>(seen) / b.cells();
   return e;
 }
 
@@ -87,30 +100,49 @@ const Rgb kSeries[] = {
     {214, 39, 40}, {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {148, 103, 189}};
 }
 
+/// The potential location map as a picture: free white, unknown grey, occupied dark, container
+/// cells green; px/py map world metres to pixels.
+struct MapCanvas {
+  MapCanvas(const Bundle& b, int top, int bottom)
+      : g(b.potential),
+        scale(std::max(1, std::min(6, 900 / std::max(1, b.potential.width)))),
+        top(top),
+        img(g.width * scale, g.height * scale + top + bottom) {
+    for (int j = 0; j < g.height; ++j)
+      for (int i = 0; i < g.width; ++i) {
+        Rgb c{205, 205, 205};
+        if (g.at(i, j) == OccupancyGrid2D::Cell::kFree) c = {255, 255, 255};
+        if (g.at(i, j) == OccupancyGrid2D::Cell::kOccupied) c = {60, 60, 60};
+        img.fillRect(i * scale, top + (g.height - 1 - j) * scale, (i + 1) * scale,
+                     top + (g.height - j) * scale, c);
+      }
+    const float* t = b.targets.as<float>();
+    for (int64_t c = 0; c < b.cells(); ++c) cell(t[4 * c], t[4 * c + 1], {60, 170, 70});
+  }
+  double px(double x) const { return (x - g.origin_x_m) / g.resolution_m * scale; }
+  double py(double y) const {
+    return top + (g.height - (y - g.origin_y_m) / g.resolution_m) * scale;
+  }
+  /// Fills the map cell centred at (x, y).
+  void cell(double x, double y, Rgb c) {
+    const double h = g.resolution_m / 2;
+    img.fillRect(static_cast<int>(px(x - h)), static_cast<int>(py(y + h)),
+                 static_cast<int>(px(x + h)) + 1, static_cast<int>(py(y - h)) + 1, c);
+  }
+  const OccupancyGrid2D& g;
+  int scale, top;
+  Image img;
+};
+
 void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes,
                const std::string& title, const std::string& png) {
-  const auto& g = b.potential;
-  const int scale = std::max(1, std::min(6, 900 / std::max(1, g.width)));
   const int top = 40, legend = 24 * static_cast<int>(episodes.size()) + 10;
-  Image img(g.width * scale, g.height * scale + top + legend);
-  for (int j = 0; j < g.height; ++j)
-    for (int i = 0; i < g.width; ++i) {
-      Rgb c{205, 205, 205};
-      if (g.at(i, j) == OccupancyGrid2D::Cell::kFree) c = {255, 255, 255};
-      if (g.at(i, j) == OccupancyGrid2D::Cell::kOccupied) c = {60, 60, 60};
-      img.fillRect(i * scale, top + (g.height - 1 - j) * scale, (i + 1) * scale,
-                   top + (g.height - j) * scale, c);
-    }
-  auto px = [&](double x) { return (x - g.origin_x_m) / g.resolution_m * scale; };
-  auto py = [&](double y) {
-    return top + (g.height - (y - g.origin_y_m) / g.resolution_m) * scale;
-  };
-  const float* t = b.targets.as<float>();
-  for (int64_t c = 0; c < b.cells(); ++c)  // container cells in green
-    img.fillRect(static_cast<int>(px(t[4 * c] - g.resolution_m / 2)),
-                 static_cast<int>(py(t[4 * c + 1] + g.resolution_m / 2)),
-                 static_cast<int>(px(t[4 * c] + g.resolution_m / 2)) + 1,
-                 static_cast<int>(py(t[4 * c + 1] - g.resolution_m / 2)) + 1, {60, 170, 70});
+  MapCanvas m(b, top, legend);
+  const auto& g = m.g;
+  const int scale = m.scale;
+  Image& img = m.img;
+  auto px = [&](double x) { return m.px(x); };
+  auto py = [&](double y) { return m.py(y); };
   auto cellXY = [&](int32_t cell) {
     return std::array<double, 2>{b.origin_x_m + (cell % b.grid_width + 0.5) * b.stride_m,
                                  b.origin_y_m + (cell / b.grid_width + 0.5) * b.stride_m};
@@ -184,6 +216,43 @@ void plotBars(const std::string& title, const std::vector<std::string>& groups,
   img.text(8, 10, title, {0, 0, 0}, 2);
   img.text(8, 32, unit, {0, 0, 0}, 1);
   img.writePng(png);
+}
+
+void plotObservation(const Bundle& b, const std::vector<uint8_t>& explored_before,
+                     const std::vector<int32_t>& seen, const Pose2& robot, const std::string& title,
+                     const std::string& png) {
+  const int top = 40;
+  MapCanvas m(b, top, 58);
+  const float* t = b.targets.as<float>();
+  for (size_t c = 0; c < explored_before.size(); ++c)
+    if (explored_before[c]) m.cell(t[4 * c], t[4 * c + 1], {150, 150, 220});  // seen before
+  for (const int32_t c : seen)
+    m.cell(t[4 * c], t[4 * c + 1],
+           explored_before.empty() || !explored_before[static_cast<size_t>(c)]
+               ? Rgb{214, 39, 40}     // new in this frame
+               : Rgb{120, 60, 160});  // seen again
+  const double x = m.px(robot.x_m), y = m.py(robot.y_m);
+  m.img.fillRect(static_cast<int>(x) - 5, static_cast<int>(y) - 5, static_cast<int>(x) + 6,
+                 static_cast<int>(y) + 6, {0, 0, 0});
+  m.img.line(x, y, m.px(robot.x_m + 0.6 * std::cos(robot.yaw_rad)),
+             m.py(robot.y_m + 0.6 * std::sin(robot.yaw_rad)), {0, 0, 0}, 2);
+  m.img.text(10, 12, title, {0, 0, 0}, 2);
+  int ly = m.img.height() - 48;
+  const std::pair<Rgb, const char*> legend[] = {{{60, 170, 70}, "container"},
+                                                {{214, 39, 40}, "new in this frame"},
+                                                {{120, 60, 160}, "seen again"},
+                                                {{150, 150, 220}, "explored before"}};
+  int lx = 10;
+  for (const auto& [c, label] : legend) {
+    if (lx + 40 + Image::textWidth(label, 2) > m.img.width()) {
+      lx = 10;
+      ly += 24;
+    }
+    m.img.fillRect(lx, ly, lx + 16, ly + 12, c);
+    m.img.text(lx + 22, ly, label, {0, 0, 0}, 2);
+    lx += 40 + Image::textWidth(label, 2);
+  }
+  m.img.writePng(png);
 }
 
 }  // namespace vantage::sim

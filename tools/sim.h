@@ -20,6 +20,7 @@ struct Episode {
   std::vector<Step> steps;
   double time_s = 0, path_m = 0, coverage = 0;
   std::vector<double> first_seen_s;  ///< per container cell: when it was first seen (inf: never)
+  int64_t given_up = 0;  ///< cells V promised but the sensor missed from give_up_after views
   std::string end_reason;
 };
 
@@ -30,10 +31,12 @@ Sensor idealSensor(const Bundle& b);
 
 /// Runs one search from `start` until nothing reachable and not yet visited adds area (by the
 /// bake's V, which the policy plans with), or max_steps views. Each view explores what `sensor`
-/// reports (the ideal sensor when empty); a visited viewpoint is not chosen again, since a real
-/// sensor may not deliver what V promised.
+/// reports (the ideal sensor when empty). A real sensor may not deliver what V promised: a
+/// visited viewpoint is not chosen again, and a cell that V said `give_up_after` visited views
+/// would see but the sensor never did is given up (marked explored so NewA stops counting it,
+/// never "seen"), as a robot would stop chasing a cell it cannot make out.
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
-                   int max_steps = 5000, const Sensor& sensor = {});
+                   int max_steps = 5000, const Sensor& sensor = {}, int give_up_after = 3);
 
 /// Three start poses far apart on the navigable grid (for worlds without named ones): A the
 /// navigable cell nearest the grid's lower-left corner, B the farthest from A by path, C the
@@ -44,6 +47,11 @@ std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b);
 void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes,
                const std::string& title, const std::string& png);
 
+/// What one frame showed over the potential location map: container cells, those explored
+/// before, those the frame saw (new ones and seen again), and the robot's pose.
+void plotObservation(const Bundle& b, const std::vector<uint8_t>& explored_before,
+                     const std::vector<int32_t>& seen, const Pose2& robot, const std::string& title,
+                     const std::string& png);
 /// Grouped bar chart (paper Fig. 9): groups × series values, with labels.
 void plotBars(const std::string& title, const std::vector<std::string>& groups,
               const std::vector<std::string>& series,

@@ -124,9 +124,9 @@ RenderedFrame DepthRenderer::render(const kernels::PinholeCamera& cam,
         for (int i = 0; i < m; ++i) {
           const RayScene::Hit& hit = hits[i];
           if (!std::isfinite(hit.t)) continue;
-          const double cos_inc = std::abs(dirs[3 * i] * hit.normal[0] +
-                                          dirs[3 * i + 1] * hit.normal[1] +
-                                          dirs[3 * i + 2] * hit.normal[2]);
+          const double cos_inc =
+              std::abs(dirs[3 * i] * hit.normal[0] + dirs[3 * i + 1] * hit.normal[1] +
+                       dirs[3 * i + 2] * hit.normal[2]);
           if (cos_inc < cos_max) {
             ++n.grazing;
             continue;

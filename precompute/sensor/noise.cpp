@@ -11,8 +11,7 @@ NoiseModel parseNoiseModel(const std::string& name) {
   if (name == "none") return NoiseModel::kNone;
   if (name == "nguyen2012") return NoiseModel::kNguyen2012;
   if (name == "khoshelham2012") return NoiseModel::kKhoshelham2012;
-  throw Error("unknown noise model '" + name + "'; use none, nguyen2012 or khoshelham2012",
-              {"noise"});
+  throw Error("unknown noise model '" + name + "'; use none, nguyen2012 or khoshelham2012");
 }
 
 const char* noiseModelName(NoiseModel m) {

@@ -55,7 +55,8 @@ ObjectCatalog loadObjectCatalog(const fs::path& yaml, const fs::path& objects_di
     throw Error(yaml.string() + ":" + std::to_string(n.Mark().line + 1) + ": " + msg);
   };
   if (!root.IsMap() || !root["vantage_objects"] || !root["objects"] || !root["objects"].IsMap())
-    throw Error(yaml.string() + ": not an object catalogue (needs vantage_objects: 1 and objects:)");
+    throw Error(yaml.string() +
+                ": not an object catalogue (needs vantage_objects: 1 and objects:)");
   try {
     if (root["vantage_objects"].as<int>() != 1)
       fail(root["vantage_objects"], "unsupported vantage_objects version (this vantage reads 1)");
@@ -249,8 +250,8 @@ PlacedObject ObjectPlacer::place(World* world, const CatalogObject& object, doub
   p.y_m = y;
   p.z_m = z;
   p.yaw_rad = yaw;
-  const Eigen::Affine3d T = Eigen::Translation3d(x, y, z) *
-                            Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  const Eigen::Affine3d T =
+      Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
   int copy = 0;
   std::string name = object.name;
   for (const auto& o : world->objects)

@@ -37,7 +37,9 @@ CloudObserver::CloudObserver(ContainerCells cells, const kernels::PinholeCamera&
       static_cast<int64_t>(cells_.width) * cells_.height > 1'000'000'000)
     throw Error("container cells need a grid with resolution > 0 and at most 10^9 columns");
   tolerance_m_ = options.height_tolerance_m > 0 ? options.height_tolerance_m : cells_.resolution_m;
-  cell_of_column_.assign(static_cast<size_t>(cells_.width) * cells_.height, -1);
+  const size_t columns = static_cast<size_t>(cells_.width) * cells_.height;
+  std::vector<int64_t> column_of(cells_.tops.size());
+  column_start_.assign(columns + 1, 0);
   for (size_t c = 0; c < cells_.tops.size(); ++c) {
     const auto& t = cells_.tops[c];
     const double fi = std::floor((t[0] - cells_.origin_x_m) / cells_.resolution_m);
@@ -45,19 +47,38 @@ CloudObserver::CloudObserver(ContainerCells cells, const kernels::PinholeCamera&
     if (!(fi >= 0 && fj >= 0 && fi < cells_.width && fj < cells_.height))
       throw Error("container cell " + std::to_string(c) +
                   " lies outside its grid (a bundle: re-run vantage bake)");
-    cell_of_column_[static_cast<size_t>(fj) * cells_.width + static_cast<size_t>(fi)] =
-        static_cast<int32_t>(c);
+    column_of[c] = static_cast<int64_t>(fj) * cells_.width + static_cast<int64_t>(fi);
+    ++column_start_[static_cast<size_t>(column_of[c]) + 1];
   }
+  for (size_t k = 0; k < columns; ++k) column_start_[k + 1] += column_start_[k];
+  cells_in_column_.resize(cells_.tops.size());
+  std::vector<int32_t> fill(column_start_.begin(), column_start_.end() - 1);
+  for (size_t c = 0; c < cells_.tops.size(); ++c)
+    cells_in_column_[static_cast<size_t>(fill[static_cast<size_t>(column_of[c])]++)] =
+        static_cast<int32_t>(c);
+}
+
+int32_t CloudObserver::lookup(double x, double y, double z) const {
+  const double fi = std::floor((x - cells_.origin_x_m) / cells_.resolution_m);
+  const double fj = std::floor((y - cells_.origin_y_m) / cells_.resolution_m);
+  if (!(fi >= 0 && fj >= 0 && fi < cells_.width && fj < cells_.height)) return kNoColumn;
+  const size_t col = static_cast<size_t>(fj) * cells_.width + static_cast<size_t>(fi);
+  int32_t best = -1;
+  double best_dz = tolerance_m_;
+  for (int32_t k = column_start_[col]; k < column_start_[col + 1]; ++k) {
+    const int32_t c = cells_in_column_[static_cast<size_t>(k)];
+    const double dz = std::abs(z - cells_.tops[static_cast<size_t>(c)][2]);
+    if (dz <= best_dz) {
+      best_dz = dz;
+      best = c;
+    }
+  }
+  return best;
 }
 
 int32_t CloudObserver::cellAt(double x, double y, double z) const {
-  const double fi = std::floor((x - cells_.origin_x_m) / cells_.resolution_m);
-  const double fj = std::floor((y - cells_.origin_y_m) / cells_.resolution_m);
-  if (!(fi >= 0 && fj >= 0 && fi < cells_.width && fj < cells_.height)) return -1;
-  const int32_t c =
-      cell_of_column_[static_cast<size_t>(fj) * cells_.width + static_cast<size_t>(fi)];
-  if (c < 0 || std::abs(z - cells_.tops[static_cast<size_t>(c)][2]) > tolerance_m_) return -1;
-  return c;
+  const int32_t c = lookup(x, y, z);
+  return c == kNoColumn ? -1 : c;
 }
 
 Observation CloudObserver::observe(const PointCloud& cloud, const Eigen::Isometry3d& T_map_cloud,
@@ -92,15 +113,12 @@ Observation CloudObserver::observe(const PointCloud& cloud, const Eigen::Isometr
       if (far_depths.size() < 4096) far_depths.push_back(depth);
       continue;
     }
-    const double fi = std::floor((q.x() - cells_.origin_x_m) / cells_.resolution_m);
-    const double fj = std::floor((q.y() - cells_.origin_y_m) / cells_.resolution_m);
-    if (!(fi >= 0 && fj >= 0 && fi < cells_.width && fj < cells_.height)) {
+    const int32_t c = lookup(q.x(), q.y(), q.z());
+    if (c == kNoColumn) {
       ++o.off_map;
       continue;
     }
-    const int32_t c =
-        cell_of_column_[static_cast<size_t>(fj) * cells_.width + static_cast<size_t>(fi)];
-    if (c < 0 || std::abs(q.z() - cells_.tops[static_cast<size_t>(c)][2]) > tolerance_m_) {
+    if (c < 0) {
       ++o.off_container;
       continue;
     }

@@ -61,8 +61,8 @@ PointCloud readPcd(const fs::path& path) {
   unsigned int data_idx = 0;
   int rc_header = -1;
   try {
-    rc_header = reader.readHeader(path.string(), header, origin, orientation, version, data_type,
-                                  data_idx);
+    rc_header =
+        reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_idx);
   } catch (const std::exception&) {  // PCL throws (bad_alloc, its own IOException) on garbage
     rc_header = -1;
   }

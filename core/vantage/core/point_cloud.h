@@ -13,8 +13,8 @@
 namespace vantage {
 
 struct PointCloud {
-  int32_t width = 0, height = 0;              ///< organized when height > 1
-  std::vector<std::array<float, 3>> points;   ///< row-major, width × height; NaN = no return
+  int32_t width = 0, height = 0;             ///< organized when height > 1
+  std::vector<std::array<float, 3>> points;  ///< row-major, width × height; NaN = no return
   Eigen::Isometry3d sensor_pose = Eigen::Isometry3d::Identity();  ///< VIEWPOINT
 
   size_t size() const { return points.size(); }

@@ -39,9 +39,9 @@ double lateralSigmaPx(NoiseModel m, double theta_rad);
 /// How a Kinect v1 turns disparity into depth: z = b·f / d with d in 1/8-pixel steps.
 struct DisparityQuantization {
   bool enabled = false;
-  double baseline_m = 0.075;       ///< IR projector to IR camera
-  double focal_ir_px = 580.0;      ///< the IR camera's focal length
-  double step_px = 0.125;          ///< the disparity step (1/8 pixel)
+  double baseline_m = 0.075;   ///< IR projector to IR camera
+  double focal_ir_px = 580.0;  ///< the IR camera's focal length
+  double step_px = 0.125;      ///< the disparity step (1/8 pixel)
   /// The depth of the disparity step nearest to z's disparity.
   double quantize(double z_m) const;
   /// The spacing of representable depths at z: z² · step / (b·f) (to first order).

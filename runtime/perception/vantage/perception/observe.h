@@ -26,12 +26,12 @@ struct ObserveOptions {
 
 /// What one frame showed, and why points were not used.
 struct Observation {
-  int64_t points = 0;         ///< in the cloud
-  int64_t non_finite = 0;     ///< NaN or inf (no return)
-  int64_t out_of_range = 0;   ///< outside the camera's depth range
-  int64_t off_map = 0;        ///< outside the map's potential grid
-  int64_t off_container = 0;  ///< in the map but not on a container top
-  int64_t used = 0;           ///< on a container top
+  int64_t points = 0;               ///< in the cloud
+  int64_t non_finite = 0;           ///< NaN or inf (no return)
+  int64_t out_of_range = 0;         ///< outside the camera's depth range
+  int64_t off_map = 0;              ///< outside the map's potential grid
+  int64_t off_container = 0;        ///< in the map but not on a container top
+  int64_t used = 0;                 ///< on a container top
   std::vector<int32_t> seen_cells;  ///< container cells with min_points_per_cell points
   std::vector<int32_t> new_cells;   ///< of those, the ones not explored before
   double new_area_m2 = 0;
@@ -41,13 +41,13 @@ struct Observation {
   std::vector<std::string> warnings;  ///< e.g. nothing near any container (not wrong in itself)
 };
 
-/// Container cells as observe() needs them: a grid at the map resolution (one cell per column)
-/// and each cell's top-face centre.
+/// Container cells as observe() needs them: a grid at the map resolution and each cell's
+/// top-face centre. A column may hold several cells (the boards of a shelf).
 struct ContainerCells {
-  int32_t width = 0, height = 0;                ///< columns of the grid
-  double origin_x_m = 0, origin_y_m = 0;        ///< the grid's lower-left corner
-  double resolution_m = 0.05;                   ///< the map resolution
-  std::vector<std::array<float, 3>> tops;       ///< per cell: x, y, z of its top-face centre
+  int32_t width = 0, height = 0;           ///< columns of the grid
+  double origin_x_m = 0, origin_y_m = 0;   ///< the grid's lower-left corner
+  double resolution_m = 0.05;              ///< the map resolution
+  std::vector<std::array<float, 3>> tops;  ///< per cell: x, y, z of its top-face centre
   /// A bundle's cells (targets.npy over its potential map's grid).
   static ContainerCells of(const Bundle& b);
 };
@@ -69,7 +69,8 @@ class CloudObserver {
   Observation observe(const PointCloud& cloud, const Eigen::Isometry3d& T_map_cloud,
                       const std::vector<uint8_t>& explored) const;
 
-  /// The container cell whose column holds (x, y) with its top within the tolerance of z, or -1.
+  /// The container cell of the column holding (x, y) whose top is nearest z, if within the
+  /// tolerance; else -1.
   int32_t cellAt(double x_m, double y_m, double z_m) const;
 
   double toleranceM() const { return tolerance_m_; }
@@ -81,7 +82,12 @@ class CloudObserver {
   kernels::PinholeCamera camera_;
   ObserveOptions options_;
   double tolerance_m_;
-  std::vector<int32_t> cell_of_column_;  ///< grid column → container cell, or -1
+  /// The cells of each grid column (CSR: column c holds cells_in_column_[column_start_[c] ..
+  /// column_start_[c + 1])), so a point finds its cell in O(cells in its column).
+  std::vector<int32_t> column_start_, cells_in_column_;
+  /// The cell at (column, z) or -1; kNoColumn when the column is outside the grid.
+  static constexpr int32_t kNoColumn = -2;
+  int32_t lookup(double x, double y, double z) const;
 };
 
 /// Marks an observation's new cells explored in the search state (NewA follows through Vᵀ).
