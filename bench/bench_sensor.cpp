@@ -20,8 +20,10 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
+#include "commands.h"
 #include "noise_check.h"
 #include "vantage/core/error.h"
 #include "vantage/core/image.h"
@@ -32,7 +34,6 @@
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/voxel_map.h"
-#include "commands.h"
 
 using namespace vantage;
 namespace fs = std::filesystem;
@@ -91,8 +92,9 @@ void plotSeries(const std::string& title, const std::string& xlabel, const std::
       const double x = X(s.points[i][0]), y = Y(s.points[i][1]);
       if (s.line && i > 0)
         img.line(X(s.points[i - 1][0]), Y(s.points[i - 1][1]), x, y, s.colour, 2);
-      if (!s.line) img.fillRect(static_cast<int>(x) - 4, static_cast<int>(y) - 4,
-                                static_cast<int>(x) + 5, static_cast<int>(y) + 5, s.colour);
+      if (!s.line)
+        img.fillRect(static_cast<int>(x) - 4, static_cast<int>(y) - 4, static_cast<int>(x) + 5,
+                     static_cast<int>(y) + 5, s.colour);
     }
     if (s.line)
       img.line(W - R + 15, legend + 7, W - R + 45, legend + 7, s.colour, 2);
@@ -125,8 +127,8 @@ void noiseCheck(const fs::path& out) {
     formula->points.push_back({d, 1000 * want});
   };
   for (size_t a = 0; a < 3; ++a) {
-    Series meas{"nguyen " + std::to_string(static_cast<int>(angles[a])) + " deg", colours[a], {},
-                false};
+    Series meas{
+        "nguyen " + std::to_string(static_cast<int>(angles[a])) + " deg", colours[a], {}, false};
     Series formula{"formula", colours[a], {}, true};
     for (const double d : distances) row(NoiseModel::kNguyen2012, angles[a], d, &meas, &formula);
     series.push_back(formula);
@@ -136,7 +138,8 @@ void noiseCheck(const fs::path& out) {
   for (const double d : distances) row(NoiseModel::kKhoshelham2012, 0.0, d, &km, &kf);
   series.push_back(kf);
   series.push_back(km);
-  md << "\n| distance m | measured depth step mm | z²·(1/8)/(b·f) mm | ratio |\n|---|---|---|---|\n";
+  md << "\n| distance m | measured depth step mm | z²·(1/8)/(b·f) mm | ratio "
+        "|\n|---|---|---|---|\n";
   Series qs{"quantisation step", {0, 0, 0}, {}, false}, qf{"formula", {0, 0, 0}, {}, true};
   for (const double d : distances) {
     const auto [got, want] = test::measuredDepthStep(d);
@@ -153,14 +156,41 @@ void noiseCheck(const fs::path& out) {
   std::ofstream(out / "noise_check.md") << md.str();
   plotSeries("Kinect depth noise: measured (dots) against the formulas (lines)", "distance (m)",
              "sigma_z / step (mm)", series, out / "noise_check.png");
-  std::cout << "## Noise check\n\n" << md.str() << "\n(" << (out / "noise_check.png").string()
-            << ")\n\n";
+  std::cout << "## Noise check\n\n"
+            << md.str() << "\n(" << (out / "noise_check.png").string() << ")\n\n";
 }
 
 /// Why a cell one side saw and the other did not: edge-on (the camera within 10° of its
 /// plane), partly in view (its footprint crosses the image border or the depth range), or
 /// neither (an occluding edge: the voxel map's faces and the world's triangles disagree).
 enum Why { kEdgeOn, kPartial, kEdge, kWhyCount };
+
+/// Whether each cell is on its container's border (a 4-neighbour column has no cell of the same
+/// container within one voxel of its top): there the container's edge face, seen head-on by a
+/// camera level with it, puts points within the tolerance of the top.
+std::vector<uint8_t> borderCells(const Bundle& b) {
+  const float* t = b.targets.as<float>();
+  const double r = b.resolution_m;
+  std::map<std::pair<int64_t, int64_t>, std::vector<int64_t>> columns;
+  auto key = [&](double x, double y) {
+    return std::make_pair(static_cast<int64_t>(std::floor(x / r)),
+                          static_cast<int64_t>(std::floor(y / r)));
+  };
+  for (int64_t c = 0; c < b.cells(); ++c) columns[key(t[4 * c], t[4 * c + 1])].push_back(c);
+  std::vector<uint8_t> border(static_cast<size_t>(b.cells()), 0);
+  for (int64_t c = 0; c < b.cells(); ++c) {
+    const auto [i, j] = key(t[4 * c], t[4 * c + 1]);
+    for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      bool same = false;
+      const auto it = columns.find({i + di, j + dj});
+      if (it != columns.end())
+        for (const int64_t n : it->second)
+          same |= t[4 * n + 3] == t[4 * c + 3] && std::abs(t[4 * n + 2] - t[4 * c + 2]) <= r;
+      if (!same) border[static_cast<size_t>(c)] = 1;
+    }
+  }
+  return border;
+}
 
 Why classify(const Bundle& b, int64_t viewpoint, const std::array<float, 3>& top) {
   const Eigen::Isometry3d T = b.cameraPose(viewpoint);
@@ -174,7 +204,8 @@ Why classify(const Bundle& b, int64_t viewpoint, const std::array<float, 3>& top
   for (const double dx : {-h, h})
     for (const double dy : {-h, h}) {
       const Eigen::Vector3d q = T.inverse() * Eigen::Vector3d(p.x() + dx, p.y() + dy, p.z());
-      const double u = cam.fx_px * q.x() / q.z() + cam.cx_px, v = cam.fy_px * q.y() / q.z() + cam.cy_px;
+      const double u = cam.fx_px * q.x() / q.z() + cam.cx_px,
+                   v = cam.fy_px * q.y() / q.z() + cam.cy_px;
       inside += q.z() >= cam.min_range_m && q.z() <= cam.max_range_m && u >= -0.5 &&
                 u < cam.width_px - 0.5 && v >= -0.5 && v < cam.height_px - 0.5;
     }
@@ -189,6 +220,8 @@ struct WorldRow {
   double observe_ms = 0, pcl_ms = 0;
   double jaccard_none = 0, jaccard_noisy = 0;
   int64_t v_only[kWhyCount] = {}, seen_only[kWhyCount] = {};
+  int64_t seen_only_edge_on_border = 0;  ///< of seen_only[kEdgeOn], cells on a container border
+  int64_t seen_only_below_5deg = 0;      ///< of seen_only[kEdgeOn], below the bake's 5°
   int64_t v_cells = 0, seen_cells = 0, both = 0, noisy_v_cells = 0, noisy_seen = 0, noisy_both = 0;
 };
 
@@ -233,8 +266,8 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
   const Semantics sem = cli::readSemantics(sem_path.string());
   BakeOptions bo;
   const BakeResult br = bake(vm, sem, bo);
-  writeBundle(dir / "bundle", br, bo, bundle::provenanceFor(dir / "map.bt", sem_path, {"bench_sensor"}, "bench"),
-              true);
+  writeBundle(dir / "bundle", br, bo,
+              bundle::provenanceFor(dir / "map.bt", sem_path, {"bench_sensor"}, "bench"), true);
   const Bundle b = Bundle::load(dir / "bundle");
   row.cells = b.cells();
   // The bake's Embree rates in this run: occlusion rays (the default backend) and pixel rays.
@@ -270,6 +303,7 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
   noisy.noise.quantization.enabled = true;
   std::vector<double> one_core, all_cores, observe_s, pcl_s;
   const float* tg = b.targets.as<float>();
+  const std::vector<uint8_t> border = borderCells(b);
   for (size_t k = 0; k < chosen.size(); ++k) {
     const int64_t v = chosen[k];
     const Eigen::Isometry3d T = b.cameraPose(v);
@@ -303,9 +337,19 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
     row.v_cells += static_cast<int64_t>(baked.size());
     row.seen_cells += static_cast<int64_t>(o.seen_cells.size());
     row.both += static_cast<int64_t>(both.size());
-    for (const int32_t c : v_only) ++row.v_only[classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]})];
-    for (const int32_t c : seen_only)
-      ++row.seen_only[classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]})];
+    for (const int32_t c : v_only)
+      ++row.v_only[classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]})];
+    for (const int32_t c : seen_only) {
+      const Why w = classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]});
+      ++row.seen_only[w];
+      if (w == kEdgeOn && border[static_cast<size_t>(c)]) ++row.seen_only_edge_on_border;
+      if (w == kEdgeOn) {
+        const Eigen::Vector3d cc = b.cameraPose(v).translation();
+        const Eigen::Vector3d p(tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]);
+        if (std::asin((cc.z() - p.z()) / (cc - p).norm()) < 5.0 * M_PI / 180)
+          ++row.seen_only_below_5deg;
+      }
+    }
     noisy.noise.seed = static_cast<uint64_t>(k + 1);
     const Observation on = obs.observe(renderer.render(cam, T, noisy).cloud, T, {});
     std::vector<int32_t> nb;
@@ -360,7 +404,9 @@ int main(int argc, char** argv) {
           "vs nguyen2012 |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::ostringstream why;
     why << "| world | cells in V only: edge-on / partly in view / occluding edge | cells observed "
-           "only: edge-on / partly in view / occluding edge |\n|---|---|---|\n";
+           "only: edge-on (of which on a container border; below 5°) / partly in view / occluding "
+           "edge "
+           "|\n|---|---|---|\n";
     for (const auto& w : worlds) {
       const WorldRow r = benchWorld(w, out, runs, views);
       md << std::fixed << "| " << r.name << " | " << r.cells << " | " << r.views << " | "
@@ -370,9 +416,10 @@ int main(int argc, char** argv) {
          << std::setprecision(2) << r.observe_ms << " | " << r.pcl_ms << " | "
          << std::setprecision(1) << r.pcl_ms / r.observe_ms << "× | " << std::setprecision(3)
          << r.jaccard_none << " | " << r.jaccard_noisy << " |\n";
-      why << "| " << r.name << " | " << r.v_only[0] << " / " << r.v_only[1] << " / "
-          << r.v_only[2] << " of " << r.v_cells << " | " << r.seen_only[0] << " / "
-          << r.seen_only[1] << " / " << r.seen_only[2] << " of " << r.seen_cells << " |\n";
+      why << "| " << r.name << " | " << r.v_only[0] << " / " << r.v_only[1] << " / " << r.v_only[2]
+          << " of " << r.v_cells << " | " << r.seen_only[0] << " (" << r.seen_only_edge_on_border
+          << "; " << r.seen_only_below_5deg << ") / " << r.seen_only[1] << " / " << r.seen_only[2]
+          << " of " << r.seen_cells << " |\n";
     }
     md << "\n" << why.str();
     std::ofstream(out / "sensor.md") << md.str();

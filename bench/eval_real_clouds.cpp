@@ -197,10 +197,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::vector<std::pair<std::string, std::string>> frames = {
-      {"mosd/learn0.pcd", "boxes"},        {"mosd/learn17.pcd", "stacked"},
-      {"mosd/learn25.pcd", "occluded"},    {"mosd/learn33.pcd", "cylindrical"},
-      {"mosd/learn35.pcd", "cylindrical"}, {"mosd/learn38.pcd", "cylindrical"},
-      {"mosd/learn41.pcd", "cylindrical"}, {"mosd/learn44.pcd", "cylindrical"},
+      {"mosd/learn0.pcd", "boxes"},
+      {"mosd/learn17.pcd", "stacked"},
+      {"mosd/learn25.pcd", "occluded"},
+      {"mosd/learn33.pcd", "cylindrical"},
+      {"mosd/learn35.pcd", "cylindrical"},
+      {"mosd/learn38.pcd", "cylindrical"},
+      {"mosd/learn41.pcd", "cylindrical"},
+      {"mosd/learn44.pcd", "cylindrical"},
       {"pcl_test/table_scene_mug_stereo_textured.pcd", "stereo, no labels"}};
   std::ostringstream md;
   md << "Map resolution " << resolution

@@ -221,6 +221,11 @@ TEST(Pcd, HostileFilesGetOneClearMessage) {
                      "d.pcd"),
             "");
   EXPECT_NE(pcdError("", "e.pcd"), "");
+  EXPECT_NE(pcdError(head + "WIDTH 5000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 5000000\n"
+                            "DATA ascii\n1 2 3\n",
+                     "g.pcd")
+                .find("shorter than its header"),
+            std::string::npos);
   // An empty but well-formed cloud reads (observe() says what is wrong with it).
   EXPECT_EQ(pcdError(head + "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n",
                      "f.pcd"),

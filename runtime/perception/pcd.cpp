@@ -82,6 +82,15 @@ PointCloud readPcd(const fs::path& path) {
                 (names.empty() ? "none" : names) + "); vantage needs 3D points in metres");
   }
   // The body must be as large as the header says before anything is allocated for it.
+  const int64_t body_bytes = n * static_cast<int64_t>(header.point_step);
+  if (header.point_step > 1 << 20 || body_bytes > (int64_t{4} << 30))
+    throw Error(path.string() + ": the header declares " + std::to_string(body_bytes >> 20) +
+                " MiB of points, more than vantage reads (4 GiB)");
+  size_t values = 0;
+  for (const auto& f : header.fields) values += f.count;
+  if (data_type == 0 && static_cast<int64_t>(values) * n > 2 * file_size)
+    throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
+                " ascii points (truncated?)");
   if (data_type == 1 && data_idx + n * static_cast<int64_t>(header.point_step) > file_size)
     throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
                 " binary points (truncated?)");
