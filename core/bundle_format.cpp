@@ -1,5 +1,6 @@
 #include "vantage/core/bundle_format.h"
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -63,6 +64,12 @@ class Reader {
     if (!n.is_number_integer()) fail(path, "is not a whole number");
     return n.get<int64_t>();
   }
+  /// A whole number in [lo, hi], checked before it is narrowed.
+  int32_t integer32(const std::string& path, int64_t lo, int64_t hi) const {
+    const int64_t v = integer(path);
+    if (v < lo || v > hi) fail(path, "must be " + std::to_string(lo) + " to " + std::to_string(hi));
+    return static_cast<int32_t>(v);
+  }
   std::string text(const std::string& path) const {
     return at(path, json::value_t::string).get<std::string>();
   }
@@ -79,8 +86,8 @@ class Reader {
   }
   GridRecord grid(const std::string& path, const char* cell_key) const {
     GridRecord g;
-    g.width = static_cast<int32_t>(integer(path + ".width"));
-    g.height = static_cast<int32_t>(integer(path + ".height"));
+    g.width = integer32(path + ".width", 0, 1 << 20);
+    g.height = integer32(path + ".height", 0, 1 << 20);
     g.cell_m = number(path + "." + cell_key);
     const auto o = numbers<2>(path + ".origin_m");
     g.origin_x_m = o[0];
@@ -188,7 +195,11 @@ Manifest readManifest(const fs::path& dir) {
   m.map_resolution_m = r.number("map.resolution_m");
   m.map_grid_origin_m = r.numbers<3>("map.grid.origin_m");
   const auto size = r.numbers<3>("map.grid.size");
-  for (int a = 0; a < 3; ++a) m.map_grid_size[a] = static_cast<int32_t>(size[a]);
+  for (int a = 0; a < 3; ++a) {
+    if (!(size[a] >= 0 && size[a] <= (1 << 20) && size[a] == std::floor(size[a])))
+      r.fail("map.grid.size", "must hold three whole numbers 0 to 2^20");
+    m.map_grid_size[a] = static_cast<int32_t>(size[a]);
+  }
   if (!(m.map_resolution_m > 0)) r.fail("map.resolution_m", "must be > 0");
   const json& options = r.at("options", json::value_t::object);
   m.options_json = options.dump();
@@ -196,23 +207,29 @@ Manifest readManifest(const fs::path& dir) {
                  ? options["object"].get<std::string>()
                  : "";
   auto& c = m.camera;
-  c.camera.width_px = static_cast<int32_t>(r.integer("options.camera.width_px"));
-  c.camera.height_px = static_cast<int32_t>(r.integer("options.camera.height_px"));
+  c.camera.width_px = r.integer32("options.camera.width_px", 1, 16384);
+  c.camera.height_px = r.integer32("options.camera.height_px", 1, 16384);
   c.camera.fx_px = r.number("options.camera.fx_px");
   c.camera.fy_px = r.number("options.camera.fy_px");
   c.camera.cx_px = r.number("options.camera.cx_px");
   c.camera.cy_px = r.number("options.camera.cy_px");
   c.camera.min_range_m = r.number("options.camera.min_range_m");
   c.camera.max_range_m = r.number("options.camera.max_range_m");
-  if (c.camera.width_px < 1 || c.camera.height_px < 1 || c.camera.width_px > 100000 ||
-      c.camera.height_px > 100000 || !(c.camera.fx_px > 0) || !(c.camera.fy_px > 0) ||
-      !(c.camera.max_range_m > c.camera.min_range_m))
+  if (c.camera.width_px < 1 || c.camera.height_px < 1 || c.camera.width_px > 16384 ||
+      c.camera.height_px > 16384 || !(c.camera.fx_px > 0 && c.camera.fx_px < 1e6) ||
+      !(c.camera.fy_px > 0 && c.camera.fy_px < 1e6) || !std::isfinite(c.camera.cx_px) ||
+      !std::isfinite(c.camera.cy_px) || !(c.camera.min_range_m >= 0) ||
+      !(c.camera.max_range_m > c.camera.min_range_m && c.camera.max_range_m < 1000))
     r.fail("options.camera", "is not a valid pinhole camera");
   c.height_m = r.number("options.camera_height_m");
   c.pitch_down_deg = r.number("options.camera_pitch_down_deg");
+  if (!(c.height_m > 0 && c.height_m < 3)) r.fail("options.camera_height_m", "must be in (0, 3) m");
+  if (!(std::abs(c.pitch_down_deg) < 90))
+    r.fail("options.camera_pitch_down_deg", "must be in (-90, 90) degrees");
   c.tilts_deg.clear();
   for (const auto& t : r.at("options.tilts_deg", json::value_t::array)) {
-    if (!t.is_number()) r.fail("options.tilts_deg", "must hold numbers");
+    if (!t.is_number() || !(std::abs(c.pitch_down_deg + t.get<double>()) < 90))
+      r.fail("options.tilts_deg", "must hold numbers that keep the pitch within ±90°");
     c.tilts_deg.push_back(t.get<double>());
   }
   auto& s = m.sizes;
@@ -237,7 +254,7 @@ Manifest readManifest(const fs::path& dir) {
   auto& v = m.visibility;
   v.backend = r.text("visibility_stats.backend");
   v.device = r.text("visibility_stats.device");
-  v.tiles = static_cast<int32_t>(r.integer("visibility_stats.tiles"));
+  v.tiles = r.integer32("visibility_stats.tiles", 0, 1 << 30);
   v.rays = r.integer("visibility_stats.rays");
   v.pairs_in_range = r.integer("visibility_stats.pairs_in_range");
   v.seconds = r.number("visibility_stats.seconds");

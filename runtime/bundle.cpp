@@ -66,6 +66,13 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
       b.vt_indices.count() != b.v_indices.count())
     throw Error(dir.string() + ": visibility arrays do not match the viewpoints and cells" + fix);
   b.potential = readMapServerYaml(dir / f::kPotentialYaml);
+  const auto& pm = m.sizes.potential_map;
+  if (b.potential.width != pm.width || b.potential.height != pm.height ||
+      std::abs(b.potential.resolution_m - pm.cell_m) > 1e-9 ||
+      std::abs(b.potential.origin_x_m - pm.origin_x_m) > 1e-6 ||
+      std::abs(b.potential.origin_y_m - pm.origin_y_m) > 1e-6)
+    throw Error(dir.string() + ": potential.yaml/.pgm does not match the manifest's potential map" +
+                fix);
   return b;
 }
 

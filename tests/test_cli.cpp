@@ -384,8 +384,11 @@ TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
   const auto before = filesIn(dir);
   const std::string render = "render '" + kRoom + "' --pose 2.3,1.6,2.6 -o x.pcd ";
   expectOneLineError(vantage(render + "--object teapot@1.0,2.0", dir), "unknown object 'teapot'");
-  expectOneLineError(vantage(render + "--object box:0.1x0.1x0.1@2.5,1.5", dir), "not a container");
-  expectOneLineError(vantage(render + "--object box:0.1x0.1x0.1@2.0,0.0", dir), "not a container");
+  expectOneLineError(
+      vantage(render + "--object box:0.1x0.1x0.1@2.5,1.5", dir),
+      "'floor' (floor, 0.00 m above the floor), and nothing under it is a container");
+  expectOneLineError(vantage(render + "--object box:0.1x0.1x0.1@2.0,0.0", dir),
+                     "nothing under it is a container");
   expectOneLineError(vantage(render + "--object mug", dir), "NAME@X,Y");
   expectOneLineError(vantage(render + "--object box:0.1x0.1x0.1@#5", dir), "needs --bundle");
   expectOneLineError(vantage(render + "--bundle b --object box:0.1x0.1x0.1@#99999999", dir),
@@ -393,6 +396,8 @@ TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
   expectOneLineError(vantage(render + "--noise gaussian", dir), "unknown noise model");
   expectOneLineError(vantage(render + "--frame world", dir), "--frame");
   expectOneLineError(vantage("render nowhere.yaml --pose 1,1,0 -o x.pcd", dir), "does not exist");
+  expectOneLineError(vantage("render '" + kRoom + "' --pose 30,1,0 -o x.pcd", dir),
+                     "off the world");
   EXPECT_EQ(filesIn(dir), before);  // nothing left behind
   // An existing output is kept unless --force.
   test::writeText(dir / "mine.pcd", "precious");
@@ -402,6 +407,13 @@ TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(mine), std::istreambuf_iterator<char>()),
             "precious");
   fs::remove(dir / "mine.pcd");
+
+  // A bundle of another world: the frame renders, with a warning.
+  const std::string office = (test::sourceDir() / "maps/office.yaml").string();
+  const CliRun other =
+      vantage("render '" + office + "' --pose 2.3,1.6,2.6 --bundle b -o other.pcd", dir);
+  EXPECT_EQ(other.code, 0) << other.err;
+  EXPECT_NE(other.err.find("mapped from another world"), std::string::npos) << other.err;
 
   // Clouds: the frame's shape does not matter (an unorganized cloud works), its content does.
   const std::string obs = "observe b --pose 2.3,1.6,2.6 --cloud ";

@@ -105,6 +105,31 @@ TEST(Render, NoiseFreeDepthsAreTheAnalyticPlane) {
   }
 }
 
+TEST(Render, ImageRowsGrowDownwardsOntoTheFloor) {
+  // An absolute check of the optical frame: a level camera 1 m above an endless floor sees the
+  // floor in the lower half of the image only (y down), at depth h·f_y / (v − c_y).
+  World w;
+  w.addObject("floor", "floor", makeBox({200, 200, 0.1}),
+              Eigen::Affine3d(Eigen::Translation3d(0, 0, -0.05)));
+  CameraMount m;
+  m.pitch_down_deg = 0;
+  m.camera.max_range_m = 10;
+  const RenderedFrame f =
+      DepthRenderer(w).render(m.camera, m.cameraInMap(Pose2{0, 0, 0.3}), RenderOptions{});
+  for (int v = 0; v < 480; v += 20) {
+    const auto& p = f.cloud.points[static_cast<size_t>(v) * 640 + 100];
+    const double expected = 525.0 / (v - 239.5);
+    if (v < 240 || expected > 10) {
+      EXPECT_FALSE(isFinitePoint(p)) << "row " << v;
+    } else {
+      ASSERT_TRUE(isFinitePoint(p)) << "row " << v;
+      EXPECT_NEAR(p[2], expected, 1e-3 * expected) << "row " << v;
+      EXPECT_GT(p[1], 0.0f);  // y down: the floor is below the optical axis
+    }
+  }
+  EXPECT_THROW(DepthRenderer(w).render(m.camera, m.cameraInMap(Pose2{NAN, 0, 0}), {}), Error);
+}
+
 TEST(Render, NoReturnAtGrazingIncidenceOrOutOfRange) {
   {
     test::WallScene s(2.0, 80.0);
@@ -218,13 +243,36 @@ TEST(Pcd, HostileFilesGetOneClearMessage) {
             std::string::npos);
   EXPECT_NE(pcdError(head + "WIDTH 100000\nHEIGHT 100000\nVIEWPOINT 0 0 0 1 0 0 0\n"
                             "POINTS 10000000000\nDATA binary\n",
-                     "d.pcd"),
-            "");
-  EXPECT_NE(pcdError("", "e.pcd"), "");
+                     "d.pcd")
+                .find("not a readable PCD"),  // PCL refuses POINTS ≠ WIDTH × HEIGHT (32 bits)
+            std::string::npos);
+  EXPECT_NE(pcdError(head + "WIDTH 10000\nHEIGHT 10000\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                            "POINTS 100000000\nDATA binary\n",
+                     "d2.pcd")
+                .find("more than the 50 million"),
+            std::string::npos);
+  EXPECT_NE(pcdError("", "e.pcd").find("not a readable PCD"), std::string::npos);
+  // A COUNT whose size × count wraps PCL's 32-bit point size (it crashed PCL's binary reader).
+  EXPECT_NE(pcdError("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\n"
+                     "COUNT 1 1 1 1073741824\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                     "POINTS 2\nDATA binary\n" +
+                         std::string(64, '\0'),
+                     "h.pcd")
+                .find("COUNT outside 1 to 65536"),
+            std::string::npos);
+  // ASCII bodies that PCL would silently fill with zeros.
+  const std::string three =
+      head + "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
+  EXPECT_NE(pcdError(three + "1 2 3\n1 2 3\n1 2\n", "i.pcd").find("row 3 has 2 values"),
+            std::string::npos);
+  EXPECT_NE(pcdError(three + "1 2 3\nabc def ghi\n1 2 3\n", "j.pcd").find("not a number"),
+            std::string::npos);
+  EXPECT_NE(pcdError(three + "1 2 3\n", "k.pcd").find("the body has 1 rows"), std::string::npos);
+  EXPECT_EQ(pcdError(three + "1 2 3\nnan nan nan\n-1e-3 2.5 3\n", "l.pcd"), "");
   EXPECT_NE(pcdError(head + "WIDTH 5000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 5000000\n"
                             "DATA ascii\n1 2 3\n",
                      "g.pcd")
-                .find("shorter than its header"),
+                .find("the body has 1 rows, the header 5000000"),
             std::string::npos);
   // An empty but well-formed cloud reads (observe() says what is wrong with it).
   EXPECT_EQ(pcdError(head + "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n",
@@ -394,9 +442,10 @@ TEST(Observe, AnUnorganizedCopyObservesTheSame) {
   RenderOptions o;
   o.noise.model = NoiseModel::kNguyen2012;
   const RenderedFrame f = DepthRenderer(room.world).render(b.manifest.camera.camera, T, o);
-  PointCloud flat;
+  PointCloud flat;  // the finite points, in another order
   for (const auto& p : f.cloud.points)
     if (isFinitePoint(p)) flat.points.push_back(p);
+  std::reverse(flat.points.begin(), flat.points.end());
   flat.width = static_cast<int32_t>(flat.points.size());
   flat.height = 1;
   const CloudObserver obs(b);
@@ -421,6 +470,19 @@ TEST(Objects, StandOnContainersAndNowhereElse) {
   EXPECT_THROW(placer.place(&w, box, 2.5, 1.5, 0), Error);    // the floor
   EXPECT_THROW(placer.place(&w, box, 3.0, 0.5, 0), Error);    // the cabinet (1.0 m, no band)
   EXPECT_THROW(placer.place(&w, box, 50.0, 50.0, 0), Error);  // nothing there
+  // Under a ceiling (the shared small house has one), and on a lower board from just above it.
+  World roofed = loadWorld(test::sourceDir() / "tests/data/room.yaml");
+  roofed.addObject("roof", "ceiling", makeBox({5, 4, 0.1}),
+                   Eigen::Affine3d(Eigen::Translation3d(2, 1.5, 2.45)));
+  roofed.addObject("board", "shelf", makeBox({0.5, 0.3, 0.02}),
+                   Eigen::Affine3d(Eigen::Translation3d(3.6, 2.5, 0.99)));  // top at 1.0
+  roofed.addObject("low_board", "shelf", makeBox({0.5, 0.3, 0.02}),
+                   Eigen::Affine3d(Eigen::Translation3d(3.6, 2.5, 0.64)));  // top at 0.65
+  const ObjectPlacer under_roof(roofed, sem, 0.0);
+  EXPECT_NEAR(under_roof.place(&roofed, box, 1.0, 2.0, 0).z_m, 0.75, 1e-4);
+  // The board at 1.0 m is in no band of these semantics: the object goes to the board below.
+  EXPECT_NEAR(under_roof.place(&roofed, box, 3.6, 2.5, 0).z_m, 0.65, 1e-4);
+  EXPECT_NEAR(under_roof.place(&roofed, box, 3.6, 2.5, 0, 0.7).z_m, 0.65, 1e-4);
   EXPECT_THROW(cat.find("teapot"), Error);
   EXPECT_THROW(objectMesh(cat.find("box:0x1x1")), Error);
   EXPECT_THROW(parseObjectRequest("mug"), Error);

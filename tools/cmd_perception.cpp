@@ -77,6 +77,28 @@ Image depthPreview(const PointCloud& cloud, double min_m, double max_m) {
   return img;
 }
 
+}  // namespace
+
+void warnIfOtherWorld(const Bundle& b, const std::string& world) {
+  // The bundle names its map; `vantage map` wrote the map's record beside it, with the world's
+  // hash first among its inputs. Where either is gone, there is nothing to compare.
+  const fs::path record = b.manifest.provenance.map.path + ".json";
+  std::error_code ec;
+  if (!fs::is_regular_file(record, ec) || fs::file_size(record, ec) > (64u << 20)) return;
+  const json r = json::parse(std::ifstream(record), nullptr, false);
+  if (r.is_discarded() || !r.contains("inputs") || !r["inputs"].is_array() || r["inputs"].empty() ||
+      !r["inputs"][0].is_object() || !r["inputs"][0].contains("sha256") ||
+      !r["inputs"][0]["sha256"].is_string())
+    return;
+  if (r["inputs"][0]["sha256"].get<std::string>() != sha256File(world))
+    std::cerr << "vantage: warning: " << b.dir.string() << " was baked from "
+              << b.manifest.provenance.map.path << ", whose record says it was mapped from "
+              << "another world than " << world
+              << "; frames of this world need not match the bundle's cells\n";
+}
+
+namespace {
+
 struct RenderArgs {
   std::string world, pose, noise = "none", quantize = "auto", out, frame = "camera", depth_png,
                            preview, config, bundle, semantics, objects_dir, catalog;
@@ -99,6 +121,7 @@ int runRender(const RenderArgs& a) {
   if (!(a.max_incidence_deg > 0 && a.max_incidence_deg <= 90))
     throw Error("--max-incidence must be in (0, 90] degrees");
   ro.max_incidence_deg = a.max_incidence_deg;
+  if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   if (a.frame != "camera" && a.frame != "map")
     throw Error("--frame must be camera (the optical frame, as a Kinect driver) or map");
   std::vector<ObjectRequest> requests;
@@ -112,12 +135,21 @@ int runRender(const RenderArgs& a) {
   SdfOptions sdf;
   for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
   World world = loadWorld(a.world, sdf);
+  const Aabb wb = world.bounds();
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || pose.x_m < wb.min.x() ||
+      pose.x_m > wb.max.x() || pose.y_m < wb.min.y() || pose.y_m > wb.max.y()) {
+    std::ostringstream e;
+    e << "--pose " << a.pose << " is off the world " << a.world << " (x " << wb.min.x() << " to "
+      << wb.max.x() << ", y " << wb.min.y() << " to " << wb.max.y() << " m)";
+    throw Error(e.str());
+  }
   // The camera: the bundle's (what it was baked with), else the config's bake section.
   CameraMount mount;
   std::optional<Bundle> bundle;
   if (!a.bundle.empty()) {
     bundle.emplace(Bundle::load(a.bundle));
     mount = bundle->manifest.camera;
+    warnIfOtherWorld(*bundle, a.world);
   } else {
     BakeOptions bo;
     if (!a.config.empty()) applyBakeConfig(a.config, &bo);
@@ -152,7 +184,9 @@ int runRender(const RenderArgs& a) {
         y = t[1];
         z_expected = t[2];
       }
-      const PlacedObject p = placer.place(&world, obj, x, y, r.yaw_rad);
+      // A cell: its own surface, found from just above its top (a lower shelf board too).
+      const PlacedObject p = placer.place(&world, obj, x, y, r.yaw_rad,
+                                          std::isnan(z_expected) ? NAN : z_expected + 0.1);
       if (bundle) {
         const double z_top = std::isnan(z_expected) ? p.z_m : z_expected;
         if (cells->cellAt(x, y, z_top) < 0 || std::abs(p.z_m - z_top) > 2 * bundle->resolution_m)
@@ -172,6 +206,8 @@ int runRender(const RenderArgs& a) {
                         {"sha256", obj.file.empty() ? "" : sha256File(obj.file)}});
     }
   }
+  if (!(std::abs(mount.pitch_down_deg + a.tilt_deg) < 90))
+    throw Error("--tilt " + std::to_string(a.tilt_deg) + " turns the camera past straight down");
   const Eigen::Isometry3d T = mount.cameraInMap(pose, a.tilt_deg);
   const DepthRenderer renderer(world);
   const RenderedFrame f = renderer.render(mount.camera, T, ro);
@@ -203,7 +239,11 @@ int runRender(const RenderArgs& a) {
                          {"out_of_range", f.out_of_range}}}};
   AtomicOutputs outs(a.force);
   outs.file(out, [&](const fs::path& tmp) { writePcd(tmp, cloud); });
-  outs.file(sidecar, [&](const fs::path& tmp) { std::ofstream(tmp) << record.dump(2) << "\n"; });
+  outs.file(sidecar, [&](const fs::path& tmp) {
+    std::ofstream f(tmp);
+    f << record.dump(2) << "\n";
+    if (!f.flush()) throw Error(sidecar.string() + ": cannot be written (disk full?)");
+  });
   if (!a.depth_png.empty())
     outs.file(a.depth_png, [&](const fs::path& tmp) {
       std::vector<uint16_t> mm(f.cloud.points.size(), 0);  // 0 = no return (ROS convention)
@@ -245,6 +285,7 @@ bool isMaskOf(const fs::path& p, int64_t cells) {
 int runObserve(const ObserveArgs& a) {
   std::optional<Pose2> pose;
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
+  if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   const Bundle b = Bundle::load(a.bundle);
   ObserveOptions oo;
   oo.height_tolerance_m = a.tolerance_m;
@@ -297,6 +338,7 @@ int runObserve(const ObserveArgs& a) {
   Observation o = observer.observe(cloud, T, explored);
   if (!o.problem.empty()) throw Error(a.cloud + ": " + o.problem);
   o.warnings.insert(o.warnings.begin(), notes.begin(), notes.end());
+  AtomicOutputs outs(true);  // the mask and the plot appear together or not at all
   if (!a.plot.empty()) {
     // The robot as the camera's position and heading in the map.
     const Eigen::Isometry3d S = T * cloud.sensor_pose;
@@ -306,12 +348,10 @@ int runObserve(const ObserveArgs& a) {
     std::ostringstream title;
     title << fs::path(a.cloud).filename().string() << ": " << o.new_cells.size() << " new cells ("
           << o.new_area_m2 << " m2)";
-    writeAtomically(
-        a.plot,
-        [&](const fs::path& tmp) {
-          sim::plotObservation(b, explored, o.seen_cells, robot, title.str(), tmp.string());
-        },
-        a.force);
+    const std::vector<uint8_t> before = explored;
+    outs.file(a.plot, [&, before, robot, t = title.str()](const fs::path& tmp) {
+      sim::plotObservation(b, before, o.seen_cells, robot, t, tmp.string());
+    });
   }
   for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
   int64_t explored_count = 0;
@@ -332,10 +372,10 @@ int runObserve(const ObserveArgs& a) {
             {"cloud_frame", pose ? "camera" : "map"},
             {"warnings", o.warnings}};
   if (!a.write_explored.empty()) {
-    writeAtomically(
-        a.write_explored, [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); }, true);
+    outs.file(a.write_explored, [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); });
     j["wrote_explored"] = a.write_explored;
   }
+  outs.commit();
   for (const auto& w : o.warnings) std::cerr << "vantage: warning: " << w << "\n";
   std::cout << j.dump(2) << "\n";
   return 0;

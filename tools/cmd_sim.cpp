@@ -289,6 +289,7 @@ int runSim(const SimArgs& a) {
     SdfOptions sdf;
     for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
     world.emplace(loadWorld(a.world, sdf));
+    warnIfOtherWorld(b, a.world);
     rendered = std::make_unique<sim::RenderedSensor>(b, *world, ro);
   }
   const auto t0 = std::chrono::steady_clock::now();

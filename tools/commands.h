@@ -12,6 +12,10 @@
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
 
+namespace vantage {
+class Bundle;
+}
+
 namespace vantage::cli {
 
 using Run = std::function<int()>;
@@ -46,6 +50,9 @@ ProgressFn progressPrinter(bool quiet);
 /// @throws Error naming the option and the expected form.
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional);
 
+/// Warns (stderr) when the record of the map a bundle was baked from says that map was made
+/// from another world than `world` (silent where the record cannot be found).
+void warnIfOtherWorld(const Bundle& b, const std::string& world);
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();
 void setCommandLine(int argc, char** argv);

@@ -16,7 +16,7 @@ class RenderedSensor {
   /// `world` must outlive the sensor; the bundle should be baked from a map of it.
   RenderedSensor(const Bundle& b, const World& world, const RenderOptions& render,
                  const ObserveOptions& observe = {});
-  /// Renders viewpoint v's frame (seed = the options' seed + frame number) and observes it.
+  /// Renders viewpoint v's frame (its noise seeded from the options' seed and v) and observes it.
   std::vector<int32_t> see(int64_t viewpoint);
   /// As a simulator sensor (this object must outlive it).
   Sensor sensor() {

@@ -73,6 +73,10 @@ RenderedFrame DepthRenderer::render(const kernels::PinholeCamera& cam,
   const int w = cam.width_px, h = cam.height_px;
   if (w < 1 || h < 1 || w > 16384 || h > 16384 || !(cam.fx_px > 0) || !(cam.fy_px > 0))
     throw Error("the camera's image size must be 1 to 16384 pixels and its focal lengths > 0");
+  if (!T_map_camera.matrix().allFinite() ||
+      T_map_camera.translation().cwiseAbs().maxCoeff() > 1e6 ||
+      !T_map_camera.linear().isUnitary(1e-6))
+    throw Error("the camera pose must be a finite rigid transform within 1000 km of the origin");
   RenderedFrame f;
   f.cloud.width = w;
   f.cloud.height = h;

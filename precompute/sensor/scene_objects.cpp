@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -193,14 +194,20 @@ ObjectPlacer::ObjectPlacer(const World& world, const Semantics& semantics, doubl
 
 ObjectPlacer::~ObjectPlacer() = default;
 
-bool ObjectPlacer::surfaceAt(double x, double y, double* z, size_t* object) const {
-  const float o[3] = {static_cast<float>(x), static_cast<float>(y),
-                      static_cast<float>(impl_->top + 1.0)};
+namespace {
+const std::set<std::string> kNotContainers = {"floor", "wall",   "ceiling",
+                                              "door",  "window", "building"};
+}  // namespace
+
+bool ObjectPlacer::surfaceAt(double x, double y, double from_z, double* z, size_t* object,
+                             bool* horizontal) const {
+  const float o[3] = {static_cast<float>(x), static_cast<float>(y), static_cast<float>(from_z)};
   const float d[3] = {0, 0, -1};
   RayScene::Hit hit;
-  impl_->scene.intersect(o, d, 1, 1e4f, &hit);
+  impl_->scene.intersect(o, d, 1, 1e5f, &hit);
   if (!std::isfinite(hit.t)) return false;
-  *z = impl_->top + 1.0 - hit.t;
+  *z = from_z - hit.t;
+  *horizontal = std::abs(hit.normal[2]) > 0.9f;
   *object = SIZE_MAX;
   const auto& objs = impl_->world->objects;
   for (size_t i = 0; i < objs.size(); ++i)
@@ -211,41 +218,60 @@ bool ObjectPlacer::surfaceAt(double x, double y, double* z, size_t* object) cons
 }
 
 PlacedObject ObjectPlacer::place(World* world, const CatalogObject& object, double x, double y,
-                                 double yaw) const {
+                                 double yaw, double below_z) const {
   std::ostringstream where;
   where << "object '" << object.name << "' at (" << x << ", " << y << ")";
+  const auto& objs = impl_->world->objects;
+  // Down from above everything (or from just above a given cell), surface after surface: the
+  // first horizontal one of a container (not a floor, wall or ceiling, at a container class's
+  // height) carries the object; a ceiling or a shelf's top board above it is passed through.
+  double from = std::isfinite(below_z) ? below_z : impl_->top + 1.0;
   double z = 0;
   size_t support = SIZE_MAX;
-  if (!surfaceAt(x, y, &z, &support))
-    throw Error(where.str() + ": nothing is under it; place it on a container of the world");
-  const std::string support_name =
-      support < impl_->world->objects.size() ? impl_->world->objects[support].name : "?";
-  const std::string support_cls =
-      support < impl_->world->objects.size() ? impl_->world->objects[support].cls : "?";
-  static const std::set<std::string> kNotContainers = {"floor", "wall",   "ceiling",
-                                                       "door",  "window", "building"};
-  const double height = z - impl_->floor_height_m;
-  bool in_band = false;
+  bool found = false;
+  std::string first;  // the first horizontal surface met, for the message
+  double first_height = 0;
   std::string bands;
   for (const auto& c : impl_->semantics.classes) {
-    // Container bands are for voxel tops (the true top rounded up to the map resolution): allow
-    // one coarse voxel below the band.
-    in_band |= height >= c.min_height_m - 0.1 && height <= c.max_height_m + 0.01;
-    std::ostringstream b;
-    b << c.name << " " << c.min_height_m << "-" << c.max_height_m << " m";
-    bands += (bands.empty() ? "" : ", ") + b.str();
+    std::ostringstream band;
+    band << c.name << " " << c.min_height_m << "-" << c.max_height_m << " m";
+    bands += (bands.empty() ? "" : ", ") + band.str();
   }
-  if (kNotContainers.count(support_cls) || !in_band) {
+  for (int hits = 0; hits < 256 && !found; ++hits) {
+    size_t obj = SIZE_MAX;
+    bool horizontal = false;
+    if (!surfaceAt(x, y, from, &z, &obj, &horizontal)) break;
+    from = z - 1e-4;
+    if (!horizontal) continue;
+    const std::string cls = obj < objs.size() ? objs[obj].cls : "?";
+    const double height = z - impl_->floor_height_m;
+    if (first.empty()) {
+      std::ostringstream f;
+      f << (obj < objs.size() ? objs[obj].name : std::string("?")) << "' (" << cls;
+      first = f.str();
+      first_height = height;
+    }
+    if (kNotContainers.count(cls)) continue;
+    for (const auto& c : impl_->semantics.classes)
+      // Container bands are for voxel tops (the true top rounded up to the map resolution):
+      // allow one coarse voxel below the band.
+      if (height >= c.min_height_m - 0.1 && height <= c.max_height_m + 0.01) found = true;
+    if (found) support = obj;
+  }
+  if (!found) {
+    if (first.empty())
+      throw Error(where.str() + ": nothing is under it; place it on a container of the world");
     std::ostringstream e;
-    e << where.str() << ": the surface there is '" << support_name << "' (" << support_cls << ", "
-      << height << " m above the floor), not a container (" << bands
+    e << where.str() << ": the surface there is '" << first << ", " << std::fixed
+      << std::setprecision(2) << first_height << std::defaultfloat
+      << " m above the floor), and nothing under it is a container (" << bands
       << "); give a point on a table, desk or counter top";
     throw Error(e.str());
   }
   PlacedObject p;
   p.name = object.name;
   p.cls = object.cls;
-  p.support = support_name;
+  p.support = support < objs.size() ? objs[support].name : "?";
   p.x_m = x;
   p.y_m = y;
   p.z_m = z;
@@ -253,11 +279,12 @@ PlacedObject ObjectPlacer::place(World* world, const CatalogObject& object, doub
   const Eigen::Affine3d T =
       Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
   int copy = 0;
-  std::string name = object.name;
   for (const auto& o : world->objects)
     if (o.name.rfind(object.name, 0) == 0) ++copy;
-  if (copy) name += "_" + std::to_string(copy);
-  p.world_object = world->addObject(name, "object:" + object.cls, objectMesh(object), T);
+  std::ostringstream name;  // mug, mug_1, mug_2, ...
+  name << object.name;
+  if (copy) name << "_" << copy;
+  p.world_object = world->addObject(name.str(), "object:" + object.cls, objectMesh(object), T);
   return p;
 }
 

@@ -10,13 +10,15 @@
 namespace vantage {
 
 ContainerCells ContainerCells::of(const Bundle& b) {
+  // The potential map's grid as read from its PGM (which Bundle::load checked against the
+  // manifest), so the column table is never larger than a file the bundle really holds.
   ContainerCells c;
-  const auto& g = b.manifest.sizes.potential_map;
+  const auto& g = b.potential;
   c.width = g.width;
   c.height = g.height;
   c.origin_x_m = g.origin_x_m;
   c.origin_y_m = g.origin_y_m;
-  c.resolution_m = g.cell_m;
+  c.resolution_m = g.resolution_m;
   const float* t = b.targets.as<float>();
   c.tops.resize(static_cast<size_t>(b.cells()));
   for (int64_t i = 0; i < b.cells(); ++i) c.tops[i] = {t[4 * i], t[4 * i + 1], t[4 * i + 2]};
@@ -34,8 +36,8 @@ CloudObserver::CloudObserver(ContainerCells cells, const kernels::PinholeCamera&
   if (options.min_points_per_cell < 1 || options.min_points_per_cell > 100000)
     throw Error("min_points_per_cell must be 1 to 100000", {"min_points_per_cell"});
   if (!(cells_.resolution_m > 0) || cells_.width < 0 || cells_.height < 0 ||
-      static_cast<int64_t>(cells_.width) * cells_.height > 1'000'000'000)
-    throw Error("container cells need a grid with resolution > 0 and at most 10^9 columns");
+      static_cast<int64_t>(cells_.width) * cells_.height > (int64_t{1} << 28))
+    throw Error("container cells need a grid with resolution > 0 and at most 2^28 columns");
   tolerance_m_ = options.height_tolerance_m > 0 ? options.height_tolerance_m : cells_.resolution_m;
   const size_t columns = static_cast<size_t>(cells_.width) * cells_.height;
   std::vector<int64_t> column_of(cells_.tops.size());

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "vantage/core/error.h"
 
@@ -43,6 +44,38 @@ bool field(const pcl::PCLPointCloud2& c, const char* name, uint32_t* offset, uin
       return true;
     }
   return false;
+}
+
+/// Whether the ASCII body after the DATA line has `n` rows of `values` numbers each (PCL's own
+/// reader fills a short or non-numeric row with zeros and says nothing).
+std::string asciiBodyProblem(const fs::path& path, int64_t n, size_t values) {
+  std::ifstream in(path);
+  std::string line;
+  bool body = false;
+  int64_t rows = 0;
+  while (rows < n && std::getline(in, line)) {
+    if (!body) {
+      body = line.rfind("DATA", 0) == 0;
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream tokens(line);
+    size_t count = 0;
+    for (std::string t; tokens >> t; ++count) {
+      char* end = nullptr;
+      std::strtod(t.c_str(), &end);
+      if (end == t.c_str() || *end != '\0')
+        return "row " + std::to_string(rows + 1) + " holds '" + t.substr(0, 20) + "', not a number";
+    }
+    if (count != values)
+      return "row " + std::to_string(rows + 1) + " has " + std::to_string(count) +
+             " values, the header " + std::to_string(values);
+    ++rows;
+  }
+  if (rows < n)
+    return "the body has " + std::to_string(rows) + " rows, the header " + std::to_string(n) +
+           " (truncated?)";
+  return "";
 }
 
 }  // namespace
@@ -81,16 +114,27 @@ PointCloud readPcd(const fs::path& path) {
     throw Error(path.string() + ": the cloud has no float x, y, z fields (fields: " +
                 (names.empty() ? "none" : names) + "); vantage needs 3D points in metres");
   }
-  // The body must be as large as the header says before anything is allocated for it.
-  const int64_t body_bytes = n * static_cast<int64_t>(header.point_step);
-  if (header.point_step > 1 << 20 || body_bytes > (int64_t{4} << 30))
+  // The point layout, recomputed in 64 bits (PCL sums sizes × counts in 32 and can wrap), then
+  // the body must be as large as the header says before anything is allocated for it.
+  int64_t step = 0;
+  size_t values = 0;
+  for (const auto& f : header.fields) {
+    const int64_t size = pcl::getFieldSize(f.datatype);
+    if (size == 0 || f.count < 1 || f.count > 65536 || f.offset != step)
+      throw Error(path.string() + ": field '" + f.name.substr(0, 40) +
+                  "' has an unknown type, a COUNT outside 1 to 65536 or an inconsistent offset");
+    step += size * f.count;
+    values += f.count;
+  }
+  if (step != header.point_step)
+    throw Error(path.string() + ": the fields' sizes do not add up to the point size");
+  const int64_t body_bytes = n * step;
+  if (body_bytes > (int64_t{4} << 30))
     throw Error(path.string() + ": the header declares " + std::to_string(body_bytes >> 20) +
                 " MiB of points, more than vantage reads (4 GiB)");
-  size_t values = 0;
-  for (const auto& f : header.fields) values += f.count;
-  if (data_type == 0 && static_cast<int64_t>(values) * n > 2 * file_size)
-    throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
-                " ascii points (truncated?)");
+  if (data_type == 0)
+    if (const std::string why = asciiBodyProblem(path, n, values); !why.empty())
+      throw Error(path.string() + ": " + why);
   if (data_type == 1 && data_idx + n * static_cast<int64_t>(header.point_step) > file_size)
     throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
                 " binary points (truncated?)");

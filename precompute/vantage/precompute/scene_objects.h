@@ -3,6 +3,7 @@
 /// Tabletop objects placed into a world for a rendered frame: the catalogue of meshes
 /// (maps/objects.yaml over ../shared/data/objects) and primitives, and placement standing on a
 /// container's top at (x, y) with a yaw.
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -66,14 +67,18 @@ class ObjectPlacer {
   /// from.
   ObjectPlacer(const World& world, const Semantics& semantics, double floor_height_m);
   ~ObjectPlacer();
-  /// The top surface under (x, y): its height and the world object it belongs to.
-  /// @return false when nothing is under (x, y).
-  bool surfaceAt(double x_m, double y_m, double* z_m, size_t* object) const;
-  /// Adds `object` to `world` standing on the surface under (x, y).
-  /// @throws Error when nothing is under (x, y), or the surface is not a container (floor, wall,
-  ///         or a height in no container class's band), naming what is there.
+  /// The first surface below (x, y, from_z): its height, the world object it belongs to and
+  /// whether it is horizontal. @return false when nothing is below.
+  bool surfaceAt(double x_m, double y_m, double from_z, double* z_m, size_t* object,
+                 bool* horizontal) const;
+  /// Adds `object` to `world` standing on the first container surface below (x, y, below_z)
+  /// (from above everything when below_z is NaN): a horizontal surface that is not a floor,
+  /// wall or ceiling, at a height in a container class's band. Ceilings and shelf tops above
+  /// it are passed through.
+  /// @throws Error when nothing is under (x, y), or no surface under it is a container, naming
+  ///         what is there.
   PlacedObject place(World* world, const CatalogObject& object, double x_m, double y_m,
-                     double yaw_rad) const;
+                     double yaw_rad, double below_z = NAN) const;
 
  private:
   struct Impl;
