@@ -263,8 +263,8 @@ PlacedObject ObjectPlacer::place(World* world, const CatalogObject& object, doub
       throw Error(where.str() + ": nothing is under it; place it on a container of the world");
     std::ostringstream e;
     e << where.str() << ": the surface there is '" << first << ", " << std::fixed
-      << std::setprecision(2) << first_height << std::defaultfloat
-      << " m above the floor), and nothing under it is a container (" << bands
+      << std::setprecision(2) << (std::abs(first_height) < 0.005 ? 0.0 : first_height)
+      << std::defaultfloat << " m above the floor), and nothing under it is a container (" << bands
       << "); give a point on a table, desk or counter top";
     throw Error(e.str());
   }
