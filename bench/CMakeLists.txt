@@ -48,3 +48,8 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus segmentatio
 add_executable(eval_real_clouds eval_real_clouds.cpp)
 target_link_libraries(eval_real_clouds PRIVATE vantage::perception ${PCL_LIBRARIES} vantage_warnings)
 target_include_directories(eval_real_clouds SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# Tabletop segmentation against the labelled mOSD frames (eval_segmentation.cpp).
+add_executable(eval_segmentation eval_segmentation.cpp)
+target_link_libraries(eval_segmentation PRIVATE vantage::perception ${PCL_LIBRARIES} vantage_warnings)
+target_include_directories(eval_segmentation SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -4,6 +4,7 @@
 // and against the bake's V on a mapped and baked room.
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "vantage/core/error.h"
 #include "vantage/perception/observe.h"
 #include "vantage/perception/pcd.h"
+#include "vantage/perception/segment.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/depth_camera.h"
@@ -301,10 +303,16 @@ struct BakedRoom {
     static BakedRoom r;
     return r;
   }
+  ~BakedRoom() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
 
  private:
   BakedRoom() {
-    dir = fs::temp_directory_path() / "vantage-tests" / "perception-room";
+    // One folder per process: CTest runs each test in its own process, several at once.
+    dir = fs::temp_directory_path() / "vantage-tests" /
+          ("perception-room-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     world = loadWorld(test::sourceDir() / "tests/data/room.yaml");
@@ -517,6 +525,64 @@ TEST(Objects, EveryCatalogueMeshStandsUprightAtItsPublishedSize) {
     EXPECT_LT(h, 0.30) << o.name;
     EXPECT_LT(wide, 0.30) << o.name;
   }
+}
+
+TEST(Segment, RenderedObjectsOnATableAreTheClusters) {
+  // Independent truth: the renderer says which world object each pixel saw.
+  World w = loadWorld(test::sourceDir() / "tests/data/room.yaml");
+  Semantics sem;
+  sem.classes.push_back({"table", 0.6, 0.9, 0.05, 10.0});
+  const ObjectPlacer placer(w, sem, 0.0);
+  ObjectCatalog cat;
+  const size_t box = placer.place(&w, cat.find("box:0.08x0.06x0.15"), 0.85, 2.0, 0.4).world_object;
+  const size_t can = placer.place(&w, cat.find("cylinder:0.035x0.12"), 1.15, 1.95, 0).world_object;
+  CameraMount m;
+  const Eigen::Isometry3d T = m.cameraInMap(Pose2{2.2, 2.0, M_PI});  // 1.2 m from the table
+  RenderOptions o;
+  o.noise.model = NoiseModel::kNguyen2012;
+  o.noise.quantization.enabled = true;
+  const RenderedFrame f = DepthRenderer(w).render(m.camera, T, o);
+  SegmentOptions so;
+  const Eigen::Vector3d up = T.linear().transpose() * Eigen::Vector3d::UnitZ();
+  so.up = std::array<double, 3>{up.x(), up.y(), up.z()};
+  // The floor is the larger plane in this view: RANSAC alone takes it.
+  EXPECT_NEAR(segmentTabletop(f.cloud, so).plane[3], 1.0, 0.01);
+  so.max_plane_distance_m = 0.7;  // containers are 0.3-0.9 m high, the camera at 1.0 m
+  const TabletopSegmentation s = segmentTabletop(f.cloud, so);
+  ASSERT_TRUE(s.plane_found) << s.problem;
+  // The table top (0.75 m) seen from the camera at 1.0 m: 0.25 m away.
+  EXPECT_NEAR(s.plane[3], 0.25, 0.01);
+  ASSERT_EQ(s.clusters.size(), 2u);
+  for (const size_t obj : {box, can}) {
+    int64_t truth = 0;
+    for (const int32_t p : f.object_of_pixel) truth += p == static_cast<int32_t>(obj);
+    double best = 0;
+    for (const auto& c : s.clusters) {
+      int64_t inter = 0;
+      for (const int32_t i : c)
+        inter += f.object_of_pixel[static_cast<size_t>(i)] == static_cast<int32_t>(obj);
+      best = std::max(best, static_cast<double>(inter) / (c.size() + truth - inter));
+    }
+    EXPECT_GT(best, 0.8) << w.objects[obj].name;
+  }
+  // The same frame through PCL's Euclidean clustering (unorganized) finds the same two.
+  so.organized = false;
+  EXPECT_EQ(segmentTabletop(f.cloud, so).clusters.size(), 2u);
+  // Without a plane: a clear problem, no clusters.
+  PointCloud few;
+  few.points = {{0, 0, 1}, {0, 0, 1}};
+  EXPECT_FALSE(segmentTabletop(few).plane_found);
+  SegmentOptions bad;
+  bad.plane_threshold_m = -1;
+  EXPECT_THROW(segmentTabletop(f.cloud, bad), Error);
+}
+
+TEST(Segment, FindsTheBoxesOfARealKinectFrame) {
+  VANTAGE_REQUIRE_SHARED_DATA();
+  PointCloud c = readPcd(test::sharedData() / "pcd_tabletop/mosd/learn0.pcd");
+  const TabletopSegmentation s = segmentTabletop(c);
+  ASSERT_TRUE(s.plane_found);
+  EXPECT_EQ(s.clusters.size(), 2u);  // two boxes (labels 20 and 30: bench/eval_segmentation)
 }
 
 }  // namespace

@@ -1,0 +1,310 @@
+// Tabletop segmentation (segment.h).
+#include "vantage/perception/segment.h"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/extract_polygonal_prism_data.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/surface/convex_hull.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// Connected components of the points listed in `members` (input indices): over the image's
+/// 8-neighbourhood for an organized cloud, with PCL's Euclidean clustering otherwise. Two
+/// neighbours join when closer than `tolerance_m`, scaled by depth beyond 1 m in the image case.
+std::vector<std::vector<int32_t>> components(const PointCloud& cloud,
+                                             const std::vector<int32_t>& members,
+                                             double tolerance_m, bool organized) {
+  std::vector<std::vector<int32_t>> out;
+  const size_t n = cloud.size();
+  if (organized) {
+    std::vector<uint8_t> in(n, 0), seen(n, 0);
+    for (const int32_t i : members) in[static_cast<size_t>(i)] = 1;
+    const int W = cloud.width, H = cloud.height;
+    std::vector<int32_t> stack;
+    for (const int32_t seed : members) {
+      if (seen[static_cast<size_t>(seed)]) continue;
+      std::vector<int32_t> c;
+      stack.assign(1, seed);
+      seen[static_cast<size_t>(seed)] = 1;
+      while (!stack.empty()) {
+        const int32_t i = stack.back();
+        stack.pop_back();
+        c.push_back(i);
+        const auto& p = cloud.points[static_cast<size_t>(i)];
+        const double tol = tolerance_m * std::max(1.0, static_cast<double>(p[2]));
+        const int u = i % W, v = i / W;
+        for (int dv = -1; dv <= 1; ++dv)
+          for (int du = -1; du <= 1; ++du) {
+            const int uu = u + du, vv = v + dv;
+            if ((du == 0 && dv == 0) || uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+            const int32_t j = vv * W + uu;
+            if (!in[static_cast<size_t>(j)] || seen[static_cast<size_t>(j)]) continue;
+            const auto& q = cloud.points[static_cast<size_t>(j)];
+            const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+            if (dx * dx + dy * dy + dz * dz > tol * tol) continue;
+            seen[static_cast<size_t>(j)] = 1;
+            stack.push_back(j);
+          }
+      }
+      out.push_back(std::move(c));
+    }
+    return out;
+  }
+  Cloud::Ptr pts(new Cloud);
+  for (const int32_t i : members) {
+    const auto& p = cloud.points[static_cast<size_t>(i)];
+    pts->points.emplace_back(p[0], p[1], p[2]);
+  }
+  pts->width = static_cast<uint32_t>(pts->points.size());
+  pts->height = 1;
+  if (pts->points.empty()) return out;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(pts);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(tolerance_m);
+  ec.setMinClusterSize(1);
+  ec.setMaxClusterSize(std::numeric_limits<int>::max());
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(pts);
+  std::vector<pcl::PointIndices> found;
+  ec.extract(found);
+  for (const auto& f : found) {
+    std::vector<int32_t> c;
+    for (const int k : f.indices) c.push_back(members[static_cast<size_t>(k)]);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+}  // namespace
+
+bool SegmentOptions::isValid(std::string* error) const {
+  std::ostringstream e;
+  if (!(plane_threshold_m > 0 && plane_threshold_m < 0.2))
+    e << "plane_threshold_m must be in (0, 0.2) m";
+  else if (plane_iterations < 1 || plane_iterations > 100000)
+    e << "plane_iterations must be 1 to 100000";
+  else if (plane_stride_px < 1 || plane_stride_px > 64)
+    e << "plane_stride_px must be 1 to 64";
+  else if (!(min_plane_distance_m >= 0 && min_plane_distance_m < max_plane_distance_m))
+    e << "min_plane_distance_m must be >= 0 and below max_plane_distance_m";
+  else if (!(up_tolerance_deg > 0 && up_tolerance_deg < 90))
+    e << "up_tolerance_deg must be in (0, 90)";
+  else if (!(min_height_m >= 0 && min_height_m < max_height_m && max_height_m < 5))
+    e << "min_height_m and max_height_m must satisfy 0 <= min < max < 5 m";
+  else if (!(cluster_tolerance_m > 0 && cluster_tolerance_m < 1))
+    e << "cluster_tolerance_m must be in (0, 1) m";
+  else if (min_cluster_points < 1 || max_cluster_points < min_cluster_points)
+    e << "min_cluster_points must be >= 1 and <= max_cluster_points";
+  else if (up && !(std::isfinite((*up)[0]) && std::isfinite((*up)[1]) && std::isfinite((*up)[2]) &&
+                   std::hypot((*up)[0], (*up)[1], (*up)[2]) > 1e-6))
+    e << "up must be a finite, non-zero vector";
+  if (error) *error = e.str();
+  return e.str().empty();
+}
+
+TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptions& o) {
+  std::string why;
+  if (!o.isValid(&why)) throw Error(why);
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
+  TabletopSegmentation s;
+  const size_t n = cloud.size();
+  s.label.assign(n, 0);
+  const bool organized =
+      o.organized && cloud.organized() && static_cast<size_t>(cloud.width) * cloud.height == n;
+
+  // 1. The plane, by RANSAC on a subsample.
+  auto t = Clock::now();
+  Cloud::Ptr sample(new Cloud);
+  const int stride = o.plane_stride_px;
+  for (size_t i = 0; i < n; ++i) {
+    const bool keep = organized ? (static_cast<int>(i % cloud.width) % stride == 0 &&
+                                   static_cast<int>(i / cloud.width) % stride == 0)
+                                : i % static_cast<size_t>(stride * stride) == 0;
+    if (keep && isFinitePoint(cloud.points[i]))
+      sample->points.emplace_back(cloud.points[i][0], cloud.points[i][1], cloud.points[i][2]);
+  }
+  sample->width = static_cast<uint32_t>(sample->points.size());
+  sample->height = 1;
+  if (sample->points.size() < 3) {
+    s.problem = "the cloud has fewer than 3 finite points";
+    return s;
+  }
+  pcl::SACSegmentation<pcl::PointXYZ> sac;
+  sac.setOptimizeCoefficients(true);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setDistanceThreshold(o.plane_threshold_m);
+  sac.setMaxIterations(o.plane_iterations);
+  if (o.up) {
+    sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    sac.setAxis(Eigen::Vector3f(static_cast<float>((*o.up)[0]), static_cast<float>((*o.up)[1]),
+                                static_cast<float>((*o.up)[2]))
+                    .normalized());
+    sac.setEpsAngle(o.up_tolerance_deg * M_PI / 180.0);
+  } else {
+    sac.setModelType(pcl::SACMODEL_PLANE);
+  }
+  Eigen::Vector3d nrm = Eigen::Vector3d::Zero();
+  double d = 0;
+  bool found = false;
+  for (int attempt = 0; attempt < 4 && !found && sample->points.size() >= 3; ++attempt) {
+    sac.setInputCloud(sample);
+    pcl::PointIndices sample_inliers;
+    pcl::ModelCoefficients coef;
+    try {
+      sac.segment(sample_inliers, coef);
+    } catch (const std::exception&) {
+      coef.values.clear();
+    }
+    if (coef.values.size() != 4 || sample_inliers.indices.size() < 3) break;
+    nrm = Eigen::Vector3d(coef.values[0], coef.values[1], coef.values[2]);
+    d = coef.values[3] / nrm.norm();
+    nrm.normalize();
+    if (d < 0) {  // the camera (the origin) on the positive side
+      nrm = -nrm;
+      d = -d;
+    }
+    found = d >= o.min_plane_distance_m && d <= o.max_plane_distance_m;
+    if (!found) {  // set this plane aside and look again
+      std::vector<uint8_t> drop(sample->points.size(), 0);
+      for (const int k : sample_inliers.indices) drop[static_cast<size_t>(k)] = 1;
+      Cloud::Ptr rest(new Cloud);
+      for (size_t k = 0; k < sample->points.size(); ++k)
+        if (!drop[k]) rest->points.push_back(sample->points[k]);
+      rest->width = static_cast<uint32_t>(rest->points.size());
+      rest->height = 1;
+      sample = rest;
+    }
+  }
+  s.seconds["plane"] = since(t);
+  if (!found) {
+    s.problem = o.up ? "no plane within the tolerance of horizontal at the expected distance"
+                     : "no plane in the cloud at the expected distance";
+    return s;
+  }
+  s.plane_found = true;
+  s.plane = {nrm.x(), nrm.y(), nrm.z(), d};
+
+  // 2. Inliers over the whole cloud; the convex hull of their largest connected piece (the
+  //    plane's inliers also include stripes of walls and chairs at the table's height, which
+  //    would widen the hull and let the walls into the prism); the prism above it.
+  t = Clock::now();
+  Cloud::Ptr all(new Cloud);
+  std::vector<int32_t> index_of, inliers;  // all's point → input index; the plane's inliers
+  for (size_t i = 0; i < n; ++i) {
+    const auto& p = cloud.points[i];
+    if (!isFinitePoint(p)) continue;
+    const double h = nrm.x() * p[0] + nrm.y() * p[1] + nrm.z() * p[2] + d;
+    if (std::abs(h) <= o.plane_threshold_m) {
+      s.label[i] = -1;
+      inliers.push_back(static_cast<int32_t>(i));
+    }
+    all->points.emplace_back(p[0], p[1], p[2]);
+    index_of.push_back(static_cast<int32_t>(i));
+  }
+  s.plane_inliers = static_cast<int64_t>(inliers.size());
+  all->width = static_cast<uint32_t>(all->points.size());
+  all->height = 1;
+  std::vector<int32_t> hull_members;
+  if (!o.hull_of_largest_piece) {
+    hull_members = inliers;
+  } else {
+    // Unorganized: cluster a subsample (PCL's k-d tree over every inlier would dominate).
+    std::vector<int32_t> pool;
+    if (organized)
+      pool = inliers;
+    else
+      for (size_t k = 0; k < inliers.size(); k += static_cast<size_t>(stride * stride))
+        pool.push_back(inliers[k]);
+    auto pieces = components(cloud, pool, organized ? 0.02 : 0.02 * stride, organized);
+    size_t best = 0;
+    for (size_t k = 1; k < pieces.size(); ++k)
+      if (pieces[k].size() > pieces[best].size()) best = k;
+    if (!pieces.empty()) hull_members = std::move(pieces[best]);
+  }
+  Cloud::Ptr hull_input(new Cloud);
+  for (size_t k = 0; k < hull_members.size(); k += static_cast<size_t>(stride * stride)) {
+    const auto& p = cloud.points[static_cast<size_t>(hull_members[k])];
+    const double h = nrm.x() * p[0] + nrm.y() * p[1] + nrm.z() * p[2] + d;
+    hull_input->points.emplace_back(p[0] - h * nrm.x(), p[1] - h * nrm.y(), p[2] - h * nrm.z());
+  }
+  hull_input->width = static_cast<uint32_t>(hull_input->points.size());
+  hull_input->height = 1;
+  Cloud::Ptr hull(new Cloud);
+  if (hull_input->points.size() >= 3) {
+    pcl::ConvexHull<pcl::PointXYZ> ch;
+    ch.setDimension(2);
+    ch.setInputCloud(hull_input);
+    try {
+      ch.reconstruct(*hull);
+    } catch (const std::exception&) {
+      hull->clear();
+    }
+  }
+  s.seconds["hull"] = since(t);
+  if (hull->points.size() < 3) {
+    s.problem = "the plane's points have no 2D outline";
+    return s;
+  }
+  t = Clock::now();
+  const double lo = o.min_height_m > 0 ? o.min_height_m : o.plane_threshold_m + 0.005;
+  pcl::ExtractPolygonalPrismData<pcl::PointXYZ> prism;
+  prism.setInputCloud(all);
+  prism.setInputPlanarHull(hull);
+  // PCL measures heights along the plane normal it fits to the hull, whose sign need not be the
+  // camera's side: take the band on both sides and keep the camera's side below.
+  prism.setHeightLimits(-o.max_height_m, o.max_height_m);
+  pcl::PointIndices in_prism;
+  prism.segment(in_prism);
+  std::vector<int32_t> candidates;  // input indices
+  for (const int k : in_prism.indices) {
+    const auto& p = all->points[static_cast<size_t>(k)];
+    const double h = nrm.x() * p.x + nrm.y() * p.y + nrm.z() * p.z + d;
+    if (h > lo && h < o.max_height_m) candidates.push_back(index_of[static_cast<size_t>(k)]);
+  }
+  s.above_plane = static_cast<int64_t>(candidates.size());
+  s.seconds["prism"] = since(t);
+
+  // 3. Clusters.
+  t = Clock::now();
+  std::vector<std::vector<int32_t>> clusters =
+      components(cloud, candidates, o.cluster_tolerance_m, organized);
+  for (auto& c : clusters)
+    if (static_cast<int>(c.size()) >= o.min_cluster_points &&
+        static_cast<int>(c.size()) <= o.max_cluster_points) {
+      std::sort(c.begin(), c.end());
+      s.clusters.push_back(std::move(c));
+    }
+  std::sort(s.clusters.begin(), s.clusters.end(),
+            [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  for (size_t k = 0; k < s.clusters.size(); ++k)
+    for (const int32_t i : s.clusters[k])
+      s.label[static_cast<size_t>(i)] = static_cast<int32_t>(k + 1);
+  s.seconds["clusters"] = since(t);
+  return s;
+}
+
+}  // namespace vantage
