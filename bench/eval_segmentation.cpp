@@ -7,7 +7,8 @@
 //             the hull of every inlier, prism from 1 cm, Euclidean clustering at 1 cm;
 //   vantage:  segmentTabletop's defaults (RANSAC on every second pixel, the hull of the inliers'
 //             largest piece, prism above the inlier band, clusters grown over the image with a
-//             depth-scaled tolerance).
+//             depth-scaled tolerance, occluded pieces merged by footprint and height).
+// VANTAGE_MERGE / VANTAGE_MERGE_H override merge_gap_m / merge_height_m (for the sweep).
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
@@ -150,6 +151,7 @@ int main(int argc, char** argv) {
       base.min_height_m = 0.01;
       base.organized = false;
       base.hull_of_largest_piece = false;
+      base.merge_gap_m = 0;
       base.min_cluster_points = 40;  // 150 at full resolution, a quarter of the pixels here
       std::array<Score, 4> s;
       auto t0 = std::chrono::steady_clock::now();
@@ -160,7 +162,10 @@ int main(int argc, char** argv) {
       s[2] = score(b, gt_half, 25, true);
       s[0].ms = base_ms;
       t0 = std::chrono::steady_clock::now();
-      const TabletopSegmentation v = segmentTabletop(cloud, SegmentOptions{});
+      SegmentOptions ours;
+      if (const char* c = std::getenv("VANTAGE_MERGE")) ours.merge_gap_m = std::atof(c);
+      if (const char* c = std::getenv("VANTAGE_MERGE_H")) ours.merge_height_m = std::atof(c);
+      const TabletopSegmentation v = segmentTabletop(cloud, ours);
       s[1] = score(v, gt, 100, false);
       s[3] = score(v, gt, 100, true);
       s[1].ms =

@@ -577,6 +577,35 @@ TEST(Segment, RenderedObjectsOnATableAreTheClusters) {
   EXPECT_THROW(segmentTabletop(f.cloud, bad), Error);
 }
 
+TEST(Segment, AnObjectCutInTwoByAnOccluderIsOneCluster) {
+  World w = loadWorld(test::sourceDir() / "tests/data/room.yaml");
+  Semantics sem;
+  sem.classes.push_back({"table", 0.6, 0.9, 0.05, 10.0});
+  const ObjectPlacer placer(w, sem, 0.0);
+  ObjectCatalog cat;
+  // A can behind a thin, tall post, as the camera sees them: two arcs of one footprint.
+  const size_t box = placer.place(&w, cat.find("cylinder:0.05x0.12"), 0.8, 2.0, 0).world_object;
+  placer.place(&w, cat.find("cylinder:0.008x0.25"), 1.1, 2.0, 0);
+  CameraMount m;
+  const Eigen::Isometry3d T = m.cameraInMap(Pose2{2.0, 2.0, M_PI});
+  const RenderedFrame f = DepthRenderer(w).render(m.camera, T, {});
+  SegmentOptions so;
+  const Eigen::Vector3d up = T.linear().transpose() * Eigen::Vector3d::UnitZ();
+  so.up = std::array<double, 3>{up.x(), up.y(), up.z()};
+  so.max_plane_distance_m = 0.7;
+  EXPECT_EQ(segmentTabletop(f.cloud, so).clusters.size(), 2u);  // the can (merged), the post
+  so.merge_gap_m = 0;
+  EXPECT_EQ(segmentTabletop(f.cloud, so).clusters.size(), 3u);  // the can in two pieces
+  so.merge_gap_m = SegmentOptions{}.merge_gap_m;
+  const TabletopSegmentation s = segmentTabletop(f.cloud, so);
+  int64_t truth = 0, inter = 0;
+  for (const int32_t p : f.object_of_pixel) truth += p == static_cast<int32_t>(box);
+  for (const int32_t i : s.clusters[0])
+    inter += f.object_of_pixel[static_cast<size_t>(i)] == static_cast<int32_t>(box);
+  // (The can's lowest 1.5 cm are below the prism: IoU a little under 1.)
+  EXPECT_GT(static_cast<double>(inter) / (s.clusters[0].size() + truth - inter), 0.8);
+}
+
 TEST(Segment, FindsTheBoxesOfARealKinectFrame) {
   VANTAGE_REQUIRE_SHARED_DATA();
   PointCloud c = readPcd(test::sharedData() / "pcd_tabletop/mosd/learn0.pcd");

@@ -292,6 +292,60 @@ TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptio
   t = Clock::now();
   std::vector<std::vector<int32_t>> clusters =
       components(cloud, candidates, o.cluster_tolerance_m, organized);
+  if (o.merge_gap_m > 0 && clusters.size() > 1) {
+    // Footprints on the plane (a 2D basis of it, subsampled to at most 400 points) and top
+    // heights; two pieces join when their footprints come within merge_gap_m of each other,
+    // their tops agree within merge_height_m and together they are no wider than an object.
+    const Eigen::Vector3d e1 = nrm.unitOrthogonal(), e2 = nrm.cross(e1);
+    struct Foot {
+      std::vector<std::array<double, 2>> xy;
+      double top = 0, x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    };
+    std::vector<Foot> feet(clusters.size());
+    for (size_t k = 0; k < clusters.size(); ++k) {
+      const size_t step = std::max<size_t>(1, clusters[k].size() / 400);
+      for (size_t m = 0; m < clusters[k].size(); ++m) {
+        const auto& q = cloud.points[static_cast<size_t>(clusters[k][m])];
+        const Eigen::Vector3d p(q[0], q[1], q[2]);
+        const double x = p.dot(e1), y = p.dot(e2);
+        feet[k].top = std::max(feet[k].top, p.dot(nrm) + d);
+        feet[k].x0 = std::min(feet[k].x0, x);
+        feet[k].x1 = std::max(feet[k].x1, x);
+        feet[k].y0 = std::min(feet[k].y0, y);
+        feet[k].y1 = std::max(feet[k].y1, y);
+        if (m % step == 0) feet[k].xy.push_back({x, y});
+      }
+    }
+    auto gap = [&](const Foot& a, const Foot& b) {
+      double best = 1e300;
+      for (const auto& p : a.xy)
+        for (const auto& q : b.xy) best = std::min(best, std::hypot(p[0] - q[0], p[1] - q[1]));
+      return best;
+    };
+    std::vector<int> parent(clusters.size());
+    for (size_t k = 0; k < parent.size(); ++k) parent[k] = static_cast<int>(k);
+    auto root = [&](int k) {
+      while (parent[static_cast<size_t>(k)] != k) k = parent[static_cast<size_t>(k)];
+      return k;
+    };
+    for (size_t a = 0; a < clusters.size(); ++a)
+      for (size_t b = a + 1; b < clusters.size(); ++b) {
+        const Foot &fa = feet[a], &fb = feet[b];
+        const double wide = std::max(std::max(fa.x1, fb.x1) - std::min(fa.x0, fb.x0),
+                                     std::max(fa.y1, fb.y1) - std::min(fa.y0, fb.y0));
+        if (std::abs(fa.top - fb.top) < o.merge_height_m && wide <= o.merge_max_width_m &&
+            gap(fa, fb) < o.merge_gap_m)
+          parent[static_cast<size_t>(root(static_cast<int>(b)))] = root(static_cast<int>(a));
+      }
+    std::vector<std::vector<int32_t>> merged(clusters.size());
+    for (size_t k = 0; k < clusters.size(); ++k) {
+      auto& into = merged[static_cast<size_t>(root(static_cast<int>(k)))];
+      into.insert(into.end(), clusters[k].begin(), clusters[k].end());
+    }
+    clusters.clear();
+    for (auto& m : merged)
+      if (!m.empty()) clusters.push_back(std::move(m));
+  }
   for (auto& c : clusters)
     if (static_cast<int>(c.size()) >= o.min_cluster_points &&
         static_cast<int>(c.size()) <= o.max_cluster_points) {

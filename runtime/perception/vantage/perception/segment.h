@@ -46,6 +46,14 @@ struct SegmentOptions {
   /// Organized clouds: grow clusters over the image's 8-neighbourhood (fast, and it does not
   /// join objects that only look close in 3D through a gap). false: PCL's Euclidean clustering.
   bool organized = true;
+  /// Occlusion cuts an object standing behind another into pieces: clusters whose footprints
+  /// on the plane come within merge_gap_m of each other, whose tops agree within
+  /// merge_height_m, and which together are no wider than merge_max_width_m, are joined.
+  /// 0: never. Chosen on the 8 mOSD learn frames (bench/results/segmentation.md has the
+  /// sweep): tuned there, not validated on other data.
+  double merge_gap_m = 0.05;
+  double merge_height_m = 0.02;
+  double merge_max_width_m = 0.3;
   int min_cluster_points = 150;  ///< smaller clusters are noise or slivers of occluded objects
   int max_cluster_points = 250000;
   /// @param[out] error what is wrong, naming the field. @return whether the options are in range.
