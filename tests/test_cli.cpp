@@ -370,6 +370,20 @@ TEST(Cli, RendersAFrameAndObservesIt) {
   ASSERT_EQ(om.code, 0) << om.err;
   EXPECT_EQ(nlohmann::json::parse(om.out)["seen_cells"], j["seen_cells"]);
   EXPECT_EQ(nlohmann::json::parse(om.out)["cloud_frame"], "map");
+  // recognize (segmentation only so far): the box on the table is the one cluster, in the map
+  // where it was placed; --labels writes the cloud with each point's cluster id.
+  const CliRun seg = vantage("recognize f.pcd " + pose + " --bundle b --labels l.pcd", dir);
+  ASSERT_EQ(seg.code, 0) << seg.err;
+  const auto rj = nlohmann::json::parse(seg.out);
+  EXPECT_NEAR(rj["plane"]["height_above_floor_m"].get<double>(), 0.75, 0.02);
+  ASSERT_EQ(rj["clusters"].size(), 1u) << seg.out;
+  EXPECT_NEAR(rj["clusters"][0]["centroid_map_m"][0].get<double>(), 1.2, 0.06);
+  EXPECT_NEAR(rj["clusters"][0]["centroid_map_m"][1].get<double>(), 2.0, 0.06);
+  EXPECT_TRUE(rj["clusters"][0]["class"].is_null());
+  std::ifstream labels(dir / "l.pcd");
+  std::string header((std::istreambuf_iterator<char>(labels)), std::istreambuf_iterator<char>());
+  EXPECT_NE(header.find("FIELDS x y z label"), std::string::npos);
+  EXPECT_NE(header.find("WIDTH 640"), std::string::npos);
   // The simulator with the rendered sensor runs a whole search.
   const CliRun sim =
       vantage("sim b --start 2.5,1.5,0 --sensor rendered --world '" + kRoom + "'", dir);
@@ -439,6 +453,11 @@ TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
   expectOneLineError(vantage("observe b --pose 40,40,0 --cloud x.pcd", dir), "off the map");
   expectOneLineError(vantage("observe b --cloud x.pcd", dir), "--pose");
   expectOneLineError(vantage(obs + "x.pcd --tolerance 2", dir), "--tolerance");
+  expectOneLineError(vantage("recognize nan.pcd", dir), "NaN");
+  expectOneLineError(vantage("recognize empty.pcd", dir), "empty");
+  expectOneLineError(vantage("recognize flat.pcd", dir), "fewer than 3 finite points");
+  expectOneLineError(vantage("recognize x.pcd --models m", dir), "not built yet");
+  expectOneLineError(vantage("recognize x.pcd --pose 2.3,1.6,2.6", dir), "--bundle");
   test::writeText(dir / "precious.npy", "not a mask");
   expectOneLineError(vantage(obs + "x.pcd --write-explored precious.npy", dir), "--force");
 }

@@ -15,6 +15,7 @@
 #include "vantage/core/npy.h"
 #include "vantage/perception/observe.h"
 #include "vantage/perception/pcd.h"
+#include "vantage/perception/segment.h"
 #include "vantage/precompute/depth_camera.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/runtime/bundle.h"
@@ -381,6 +382,102 @@ int runObserve(const ObserveArgs& a) {
   return 0;
 }
 
+struct RecognizeArgs {
+  std::string cloud, models, pose, bundle, labels;
+  double plane_threshold_m = 0.01, cluster_tolerance_m = 0.01, tilt_deg = 0;
+  int min_points = 150;
+  bool force = false;
+};
+
+int runRecognize(const RecognizeArgs& a) {
+  if (!a.models.empty())
+    throw Error(
+        "--models: classification (VFH + FLANN over a trained model store) is not built "
+        "yet; run without --models to segment only");
+  if (a.pose.empty() != a.bundle.empty())
+    throw Error("--pose and --bundle go together: the pose puts the camera in the bundle's map");
+  if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
+  std::optional<Pose2> pose;
+  if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
+  if (!a.labels.empty()) checkOutput(a.labels, a.force);
+  SegmentOptions so;
+  so.plane_threshold_m = a.plane_threshold_m;
+  so.cluster_tolerance_m = a.cluster_tolerance_m;
+  so.min_cluster_points = a.min_points;
+  std::string why;
+  if (!so.isValid(&why)) throw Error(why);
+  std::optional<Bundle> bundle;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (pose) {
+    bundle.emplace(Bundle::load(a.bundle));
+    T = bundle->manifest.camera.cameraInMap(*pose, a.tilt_deg);
+    // Known pose: the support is horizontal, at a container's height below the camera.
+    const Eigen::Vector3d up = T.linear().transpose() * Eigen::Vector3d::UnitZ();
+    so.up = std::array<double, 3>{up.x(), up.y(), up.z()};
+    const float* t = bundle->targets.as<float>();
+    double lo = 1e300, hi = -1e300;
+    for (int64_t c = 0; c < bundle->cells(); ++c) {
+      lo = std::min(lo, static_cast<double>(t[4 * c + 2]));
+      hi = std::max(hi, static_cast<double>(t[4 * c + 2]));
+    }
+    if (bundle->cells() > 0) {
+      // Voxel tops are the true tops rounded up by up to a voxel.
+      so.min_plane_distance_m = std::max(0.0, T.translation().z() - hi - 0.02);
+      so.max_plane_distance_m = T.translation().z() - lo + bundle->resolution_m + 0.02;
+    }
+  }
+  PointCloud cloud = readPcd(a.cloud);
+  if (cloud.size() == 0) throw Error(a.cloud + ": the cloud is empty");
+  if (cloud.finiteCount() == 0) throw Error(a.cloud + ": every point of the cloud is NaN");
+  if (pose && !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity()))
+    cloud.sensor_pose = Eigen::Isometry3d::Identity();  // --pose: the camera frame (see observe)
+  const TabletopSegmentation s = segmentTabletop(cloud, so);
+  if (!s.plane_found)
+    throw Error(a.cloud + ": " + s.problem +
+                "; recognition needs the support (a table top) in view");
+  json clusters = json::array();
+  for (size_t k = 0; k < s.clusters.size(); ++k) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const int32_t i : s.clusters[k]) {
+      const auto& p = cloud.points[static_cast<size_t>(i)];
+      c += Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+    c /= static_cast<double>(s.clusters[k].size());
+    json j = {{"id", k + 1},
+              {"points", s.clusters[k].size()},
+              {"class", nullptr},
+              {"centroid_camera_m", {c.x(), c.y(), c.z()}}};
+    if (pose) {
+      const Eigen::Vector3d m = T * c;
+      j["centroid_map_m"] = {m.x(), m.y(), m.z()};
+    }
+    clusters.push_back(j);
+  }
+  const json out = {{"cloud", a.cloud},
+                    {"models", nullptr},
+                    {"note", "segmentation only: no model store given, so no cluster has a class"},
+                    {"plane",
+                     {{"coefficients_camera", s.plane},
+                      {"inliers", s.plane_inliers},
+                      {"height_above_floor_m", pose ? json(T.translation().z() - s.plane[3] -
+                                                           bundle->manifest.camera.floor_height_m)
+                                                    : json(nullptr)}}},
+                    {"points_above_plane", s.above_plane},
+                    {"clusters", clusters},
+                    {"seconds", s.seconds}};
+  if (!a.labels.empty()) {
+    std::vector<uint32_t> labels(cloud.size(), 0);
+    for (size_t i = 0; i < labels.size(); ++i)
+      labels[i] = s.label[i] > 0 ? static_cast<uint32_t>(s.label[i]) : 0;
+    writeAtomically(
+        a.labels,
+        [&](const fs::path& tmp) { writePcd(tmp, cloud, PcdEncoding::kBinaryCompressed, &labels); },
+        a.force);
+  }
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 Run addRenderCommand(CLI::App& app) {
@@ -418,6 +515,29 @@ Run addRenderCommand(CLI::App& app) {
       ->delimiter(',');
   c->add_flag("--force", a->force, "replace existing outputs");
   return [a]() { return runRender(*a); };
+}
+
+Run addRecognizeCommand(CLI::App& app) {
+  auto a = std::make_shared<RecognizeArgs>();
+  CLI::App* c = app.add_subcommand(
+      "recognize",
+      "Segment a cloud into the objects on its support plane (paper §5) and print them as JSON; "
+      "classification against a model store comes with vantage train.");
+  c->add_option("cloud", a->cloud, "point cloud (PCD), camera frame")->required();
+  c->add_option("--models", a->models, "model store (not built yet)");
+  c->add_option("--pose", a->pose,
+                "robot pose X,Y,YAW (with --bundle): horizontal support, map "
+                "coordinates for the clusters");
+  c->add_option("--bundle", a->bundle, "bake bundle (its camera and container heights)");
+  c->add_option("--tilt", a->tilt_deg, "extra camera tilt down (deg, default 0)");
+  c->add_option("--labels", a->labels,
+                "write the cloud with a label field: each point's cluster id (0: none)");
+  c->add_option("--plane-threshold", a->plane_threshold_m, "RANSAC inlier band (m, default 0.01)");
+  c->add_option("--cluster-tolerance", a->cluster_tolerance_m,
+                "cluster distance at 1 m depth (m, default 0.01)");
+  c->add_option("--min-points", a->min_points, "smallest cluster (points, default 150)");
+  c->add_flag("--force", a->force, "replace an existing --labels file");
+  return [a]() { return runRecognize(*a); };
 }
 
 Run addObserveCommand(CLI::App& app) {

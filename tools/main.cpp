@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   const vantage::cli::Run run_experiment = vantage::cli::addExperimentCommand(app);
   const vantage::cli::Run run_render = vantage::cli::addRenderCommand(app);
   const vantage::cli::Run run_observe = vantage::cli::addObserveCommand(app);
+  const vantage::cli::Run run_recognize = vantage::cli::addRecognizeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("experiment")) return run_experiment();
     if (app.got_subcommand("render")) return run_render();
     if (app.got_subcommand("observe")) return run_observe();
+    if (app.got_subcommand("recognize")) return run_recognize();
   } catch (const vantage::Error& e) {
     std::cerr << "vantage: error: " << vantage::cli::forCommandLine(e) << "\n";
     return 1;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "vantage/core/error.h"
 
@@ -181,11 +182,11 @@ PointCloud readPcd(const fs::path& path) {
   return out;
 }
 
-void writePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encoding) {
-  quietPcl();
-  if (static_cast<size_t>(cloud.width) * std::max(cloud.height, 1) != cloud.points.size())
-    throw Error(path.string() + ": the cloud's width × height is not its point count");
-  pcl::PointCloud<pcl::PointXYZ> c;
+namespace {
+template <typename Point>
+void writeAs(const fs::path& path, const PointCloud& cloud, PcdEncoding encoding,
+             const std::vector<uint32_t>* labels) {
+  pcl::PointCloud<Point> c;
   c.width = static_cast<uint32_t>(cloud.width);
   c.height = static_cast<uint32_t>(std::max(cloud.height, 1));
   c.is_dense = true;
@@ -195,6 +196,7 @@ void writePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encodin
     c.points[i].x = p[0];
     c.points[i].y = p[1];
     c.points[i].z = p[2];
+    if constexpr (std::is_same_v<Point, pcl::PointXYZL>) c.points[i].label = (*labels)[i];
     if (!isFinitePoint(p)) c.is_dense = false;
   }
   const Eigen::Vector3d t = cloud.sensor_pose.translation();
@@ -214,6 +216,20 @@ void writePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encodin
     rc = -1;
   }
   if (rc < 0) throw Error(path.string() + ": the point cloud cannot be written");
+}
+}  // namespace
+
+void writePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encoding,
+              const std::vector<uint32_t>* labels) {
+  quietPcl();
+  if (static_cast<size_t>(cloud.width) * std::max(cloud.height, 1) != cloud.points.size())
+    throw Error(path.string() + ": the cloud's width × height is not its point count");
+  if (labels && labels->size() != cloud.points.size())
+    throw Error(path.string() + ": one label per point is needed");
+  if (labels)
+    writeAs<pcl::PointXYZL>(path, cloud, encoding, labels);
+  else
+    writeAs<pcl::PointXYZ>(path, cloud, encoding, labels);
 }
 
 }  // namespace vantage

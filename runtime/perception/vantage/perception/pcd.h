@@ -3,7 +3,9 @@
 /// Point Cloud Data files (PCD v0.7) through PCL's reader and writer: ascii, binary and
 /// binary_compressed (LZF, what PCL writes by default for large clouds). No PCL type appears
 /// here: clouds are vantage::PointCloud.
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "vantage/core/point_cloud.h"
 
@@ -20,7 +22,10 @@ enum class PcdEncoding { kBinaryCompressed, kBinary, kAscii };
 /// Writes x, y, z and VIEWPOINT (the sensor pose) to `path` (stage it through AtomicOutputs or
 /// writeAtomically for an output that appears whole or not at all).
 /// @throws Error naming the file when it cannot be written.
+/// With `labels` (one per point), the file has a `label` field too (x y z label, PCL's
+/// PointXYZL): what a viewer colours a segmentation by.
 void writePcd(const std::filesystem::path& path, const PointCloud& cloud,
-              PcdEncoding encoding = PcdEncoding::kBinaryCompressed);
+              PcdEncoding encoding = PcdEncoding::kBinaryCompressed,
+              const std::vector<uint32_t>* labels = nullptr);
 
 }  // namespace vantage
