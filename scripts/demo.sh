@@ -3,7 +3,8 @@
 # maps/office.yaml into out/office.bt, bake it into out/office_bundle (containers, viewpoints,
 # visibility, strengths, heatmaps), describe both, plan the next view from start pose A and
 # simulate a whole search with its path plot; then the depth camera: render the Kinect frame of
-# one view (a mug-sized cylinder on a desk, nguyen2012 noise) and observe the container cells it shows.
+# one view (a mug-sized cylinder on a desk, nguyen2012 noise), observe the container cells it shows
+# and segment the object on the desk.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -23,6 +24,8 @@ mkdir -p out
   -o out/office_frame.pcd --preview out/office_frame.png --depth-png out/office_depth.png --force
 ./build/tools/vantage observe out/office_bundle --cloud out/office_frame.pcd --pose 1.05,7.25,5.4978 \
   --write-explored out/office_explored.npy --plot out/office_observed.png --force
+./build/tools/vantage recognize out/office_frame.pcd --pose 1.05,7.25,5.4978 --bundle out/office_bundle \
+  --labels out/office_segments.pcd --force
 ./build/tools/vantage sim out/office_bundle --start 1.0,1.0,0 --sensor rendered --world maps/office.yaml --noise nguyen2012
 echo "demo: heatmaps of viewpoint strength in out/office_bundle/heatmap_*.png (fused: heatmap_fused.png);"
 echo "demo: the search path in out/office_search.png; the rendered frame in out/office_frame.png"
