@@ -13,6 +13,7 @@ endif()
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VANTAGE_BUILD_BENCH "Build the benchmarks under bench/" ON)
 option(VANTAGE_WITH_CUDA "Build the cuda bake backend (needs nvcc; runs where a GPU is)" OFF)
+option(VANTAGE_WITH_PCL "PCD files and segmentation in vantage::perception (libpcl-dev)" ON)
 set(VANTAGE_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Third-party data used by the larger tests and benchmarks (tests skip without it)")
 

@@ -32,6 +32,7 @@ if(VANTAGE_BUILD_TESTS)
     COMMAND sh -c "set -e; d=$(mktemp -d); \"$<TARGET_FILE:bench_bake>\" --runs 1 --keep $d \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" > $d/bench.md 2> $d/bench.log || { cat $d/bench.log; exit 1; }; \"$<TARGET_FILE:vantage>\" info $d/room_bundle; \"$<TARGET_FILE:vantage>\" plan $d/room_bundle --pose 2.5,1.5,0 --map $d/room.bt; rm -rf $d")
 endif()
 
+if(VANTAGE_WITH_PCL)
 # The depth camera and observe(): the noise check, render and observe speed against the bake's
 # Embree rates and PCL's VoxelGrid, and observe() against V (bench_sensor.cpp says what it prints).
 find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
@@ -53,3 +54,4 @@ target_include_directories(eval_real_clouds SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 add_executable(eval_segmentation eval_segmentation.cpp)
 target_link_libraries(eval_segmentation PRIVATE vantage::perception ${PCL_LIBRARIES} vantage_warnings)
 target_include_directories(eval_segmentation SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+endif()

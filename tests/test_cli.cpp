@@ -328,6 +328,7 @@ std::string asciiPcd(const std::vector<std::array<float, 3>>& pts, int width, in
 }
 
 TEST(Cli, RendersAFrameAndObservesIt) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no PCD files";
   const fs::path dir = test::scratchDir();
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
   ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
@@ -392,6 +393,7 @@ TEST(Cli, RendersAFrameAndObservesIt) {
 }
 
 TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no PCD files";
   const fs::path dir = test::scratchDir();
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
   ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);

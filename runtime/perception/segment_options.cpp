@@ -1,0 +1,34 @@
+// SegmentOptions' ranges (segment.h); built with or without PCL.
+#include <cmath>
+#include <sstream>
+
+#include "vantage/perception/segment.h"
+
+namespace vantage {
+
+bool SegmentOptions::isValid(std::string* error) const {
+  std::ostringstream e;
+  if (!(plane_threshold_m > 0 && plane_threshold_m < 0.2))
+    e << "plane_threshold_m must be in (0, 0.2) m";
+  else if (plane_iterations < 1 || plane_iterations > 100000)
+    e << "plane_iterations must be 1 to 100000";
+  else if (plane_stride_px < 1 || plane_stride_px > 64)
+    e << "plane_stride_px must be 1 to 64";
+  else if (!(min_plane_distance_m >= 0 && min_plane_distance_m < max_plane_distance_m))
+    e << "min_plane_distance_m must be >= 0 and below max_plane_distance_m";
+  else if (!(up_tolerance_deg > 0 && up_tolerance_deg < 90))
+    e << "up_tolerance_deg must be in (0, 90)";
+  else if (!(min_height_m >= 0 && min_height_m < max_height_m && max_height_m < 5))
+    e << "min_height_m and max_height_m must satisfy 0 <= min < max < 5 m";
+  else if (!(cluster_tolerance_m > 0 && cluster_tolerance_m < 1))
+    e << "cluster_tolerance_m must be in (0, 1) m";
+  else if (min_cluster_points < 1 || max_cluster_points < min_cluster_points)
+    e << "min_cluster_points must be >= 1 and <= max_cluster_points";
+  else if (up && !(std::isfinite((*up)[0]) && std::isfinite((*up)[1]) && std::isfinite((*up)[2]) &&
+                   std::hypot((*up)[0], (*up)[1], (*up)[2]) > 1e-6))
+    e << "up must be a finite, non-zero vector";
+  if (error) *error = e.str();
+  return e.str().empty();
+}
+
+}  // namespace vantage
