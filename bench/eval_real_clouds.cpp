@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "vantage/core/error.h"
+#include "vantage/core/geometry.h"
 #include "vantage/perception/observe.h"
 #include "vantage/perception/pcd.h"
 
@@ -36,32 +37,9 @@ namespace {
 
 constexpr double kTableZ = 0.75;  // the table top's height in the made-up map frame
 
-/// Area of the convex hull of 2D points (Andrew's monotone chain).
+/// Area of the convex hull of 2D points.
 double hullArea(std::vector<std::array<double, 2>> p) {
-  if (p.size() < 3) return 0;
-  std::sort(p.begin(), p.end());
-  auto cross = [](const std::array<double, 2>& o, const std::array<double, 2>& a,
-                  const std::array<double, 2>& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-  };
-  std::vector<std::array<double, 2>> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  double a = 0;
-  for (size_t i = 0; i < h.size(); ++i) {
-    const auto& u = h[i];
-    const auto& v = h[(i + 1) % h.size()];
-    a += u[0] * v[1] - v[0] * u[1];
-  }
-  return std::abs(a) / 2;
+  return polygonArea(convexHull(std::move(p)));
 }
 
 struct Frame {

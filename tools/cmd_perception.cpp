@@ -165,8 +165,9 @@ int runRender(const RenderArgs& a) {
                           a.objects_dir.empty() ? defaultObjectsDir() : fs::path(a.objects_dir));
     const Semantics sem =
         readSemantics(a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
-    const World original = world;
-    const ObjectPlacer placer(original, sem, mount.floor_height_m);
+    // The placer's scene holds the world as it is now, so placements do not stack; the objects
+    // added below only append to `world`.
+    const ObjectPlacer placer(world, sem, mount.floor_height_m);
     std::optional<CloudObserver> cells;
     if (bundle) cells.emplace(*bundle);
     for (const auto& r : requests) {
@@ -276,8 +277,8 @@ struct ObserveArgs {
 /// Whether an existing file is an explored mask of this bundle (so it may be replaced).
 bool isMaskOf(const fs::path& p, int64_t cells) {
   try {
-    const NpyArray a = readNpy(p);
-    return a.dtype == "|u1" && a.count() == cells;
+    readExploredMask(p.string(), cells);
+    return true;
   } catch (const Error&) {
     return false;
   }
@@ -288,19 +289,20 @@ int runObserve(const ObserveArgs& a) {
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
   if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   const Bundle b = Bundle::load(a.bundle);
+  if (pose && (!std::isfinite(pose->x_m) || !std::isfinite(pose->y_m) ||
+               b.cellAt(pose->x_m, pose->y_m) < 0))
+    throw Error("--pose " + a.pose + " is off the map of " + a.bundle + " (x " +
+                std::to_string(b.origin_x_m) + " to " +
+                std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
+                std::to_string(b.origin_y_m) + " to " +
+                std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
   ObserveOptions oo;
   oo.height_tolerance_m = a.tolerance_m;
   oo.min_points_per_cell = a.min_points;
   oo.clip_to_depth_range = !a.all_depths;
   const CloudObserver observer(b, oo);
   std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
-  if (!a.explored.empty()) {
-    const NpyArray m = readNpy(a.explored);
-    if (m.dtype != "|u1" || m.count() != b.cells())
-      throw Error(a.explored + ": explored mask must be a uint8 .npy of " +
-                  std::to_string(b.cells()) + " cells (this bundle's)");
-    explored.assign(m.data.begin(), m.data.end());
-  }
+  if (!a.explored.empty()) explored = readExploredMask(a.explored, b.cells());
   if (!a.write_explored.empty() && fs::exists(a.write_explored) &&
       !isMaskOf(a.write_explored, b.cells()))
     checkOutput(a.write_explored, a.force);  // not one of our masks: only with --force
@@ -324,18 +326,6 @@ int runObserve(const ObserveArgs& a) {
                     ": the cloud is in the camera frame (VIEWPOINT is identity); give the robot's "
                     "--pose X,Y,YAW so it can be put into the map",
                 {});
-  if (pose) {
-    for (const double v : {pose->x_m, pose->y_m})
-      if (!std::isfinite(v)) throw Error("--pose must be finite");
-    const double gx = (pose->x_m - b.origin_x_m) / b.stride_m,
-                 gy = (pose->y_m - b.origin_y_m) / b.stride_m;
-    if (gx < 0 || gy < 0 || gx >= b.grid_width || gy >= b.grid_height)
-      throw Error("--pose " + a.pose + " is off the map of " + a.bundle + " (x " +
-                  std::to_string(b.origin_x_m) + " to " +
-                  std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
-                  std::to_string(b.origin_y_m) + " to " +
-                  std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
-  }
   Observation o = observer.observe(cloud, T, explored);
   if (!o.problem.empty()) throw Error(a.cloud + ": " + o.problem);
   o.warnings.insert(o.warnings.begin(), notes.begin(), notes.end());

@@ -29,14 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<uint8_t> readMask(const std::string& path, int64_t cells) {
-  const NpyArray a = readNpy(path);
-  if (a.dtype != "|u1" || a.count() != cells)
-    throw Error(path + ": explored mask must be a uint8 .npy of " + std::to_string(cells) +
-                " cells (this bundle's), got " + a.dtype + " with " + std::to_string(a.count()));
-  return std::vector<uint8_t>(a.data.begin(), a.data.end());
-}
-
 /// "x,y;x,y;x,y" → polygon.
 std::vector<std::array<double, 2>> parseRegion(const std::string& text) {
   std::vector<std::array<double, 2>> poly;
@@ -66,7 +58,7 @@ int runPlan(const PlanArgs& a) {
   lo.expected_map = a.map;
   const Bundle b = Bundle::load(a.bundle, lo);
   SearchState s(b);
-  if (!a.explored.empty()) s.setExploredMask(readMask(a.explored, b.cells()));
+  if (!a.explored.empty()) s.setExploredMask(readExploredMask(a.explored, b.cells()));
   const RobotOptions r;
   const TravelTimes tt = travelTimes(b, pose);
   DecideOptions d;
@@ -350,7 +342,9 @@ Run addSimCommand(CLI::App& app) {
                 "a depth frame of --world and explores what observe finds in it)");
   c->add_option("--world", a->world, "the world, for --sensor rendered");
   c->add_option("--noise", a->noise, "noise model of the rendered sensor (default none)");
-  c->add_option("--seed", a->seed, "noise seed of the first frame (default 1)");
+  c->add_option(
+      "--seed", a->seed,
+      "noise seed; each viewpoint's frame is seeded from it and the viewpoint (default 1)");
   c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
       ->delimiter(',');
   return [a]() { return runSim(*a); };

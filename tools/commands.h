@@ -51,6 +51,9 @@ ProgressFn progressPrinter(bool quiet);
 /// @throws Error naming the option and the expected form.
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional);
 
+/// Reads an explored mask (.npy, one uint8 per container cell of a bundle with `cells` cells).
+/// @throws Error naming the file, what it holds and what it must hold.
+std::vector<uint8_t> readExploredMask(const std::string& path, int64_t cells);
 /// Warns (stderr) when the record of the map a bundle was baked from says that map was made
 /// from another world than `world` (silent where the record cannot be found).
 void warnIfOtherWorld(const Bundle& b, const std::string& world);

@@ -12,6 +12,7 @@
 
 #include "commands.h"
 #include "vantage/core/error.h"
+#include "vantage/core/npy.h"
 
 namespace vantage::cli {
 
@@ -20,6 +21,14 @@ std::vector<std::string> g_command_line;
 }
 
 const std::vector<std::string>& commandLine() { return g_command_line; }
+
+std::vector<uint8_t> readExploredMask(const std::string& path, int64_t cells) {
+  const NpyArray a = readNpy(path);
+  if (a.dtype != "|u1" || a.count() != cells)
+    throw Error(path + ": explored mask must be a uint8 .npy of " + std::to_string(cells) +
+                " cells (this bundle's), got " + a.dtype + " with " + std::to_string(a.count()));
+  return std::vector<uint8_t>(a.data.begin(), a.data.end());
+}
 
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional) {
   std::stringstream ss(text);

@@ -13,10 +13,7 @@ Observation RenderedSensor::observeViewpoint(int64_t viewpoint, RenderedFrame* o
   RenderOptions ro = render_;
   // Each viewpoint's frame has its own seed, so an episode's noise does not depend on what ran
   // before it (policies compare under the same noise, and one episode reruns alone).
-  uint64_t z = render_.noise.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(viewpoint);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  ro.noise.seed = z ^ (z >> 31);
+  ro.noise.seed = mixSeed(render_.noise.seed, static_cast<uint64_t>(viewpoint));
   const Eigen::Isometry3d T = b_->cameraPose(viewpoint);
   const auto t0 = clock::now();
   RenderedFrame f = renderer_.render(b_->manifest.camera.camera, T, ro);

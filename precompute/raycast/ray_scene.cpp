@@ -104,6 +104,31 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
   }
 }
 
+namespace {
+/// Fills a 16-ray packet (SoA) with rays start .. start + m − 1 (lanes past m repeat the last ray
+/// and are masked off in `valid`); the far distance of ray q is t_far(q).
+template <typename TFar>
+void fillPacket(RTCRay16& packet, int* valid, const float* origins, const float* directions,
+                int start, int m, const TFar& t_far) {
+  for (int i = 0; i < 16; ++i) {
+    const int q = start + std::min(i, m - 1);
+    valid[i] = i < m ? -1 : 0;
+    packet.org_x[i] = origins[3 * q];
+    packet.org_y[i] = origins[3 * q + 1];
+    packet.org_z[i] = origins[3 * q + 2];
+    packet.dir_x[i] = directions[3 * q];
+    packet.dir_y[i] = directions[3 * q + 1];
+    packet.dir_z[i] = directions[3 * q + 2];
+    packet.tnear[i] = 0.0f;
+    packet.tfar[i] = t_far(q);
+    packet.time[i] = 0.0f;
+    packet.mask[i] = 0xFFFFFFFFu;
+    packet.id[i] = static_cast<unsigned>(i);
+    packet.flags[i] = 0;
+  }
+}
+}  // namespace
+
 void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
                          Hit* hits) const {
   RTCIntersectContext ctx;
@@ -113,21 +138,8 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
   alignas(64) int valid[16];
   for (int start = 0; start < n; start += 16) {
     const int m = std::min(16, n - start);
+    fillPacket(packet.ray, valid, origins, directions, start, m, [t_max](int) { return t_max; });
     for (int i = 0; i < 16; ++i) {
-      const int q = start + std::min(i, m - 1);
-      valid[i] = i < m ? -1 : 0;
-      packet.ray.org_x[i] = origins[3 * q];
-      packet.ray.org_y[i] = origins[3 * q + 1];
-      packet.ray.org_z[i] = origins[3 * q + 2];
-      packet.ray.dir_x[i] = directions[3 * q];
-      packet.ray.dir_y[i] = directions[3 * q + 1];
-      packet.ray.dir_z[i] = directions[3 * q + 2];
-      packet.ray.tnear[i] = 0.0f;
-      packet.ray.tfar[i] = t_max;
-      packet.ray.time[i] = 0.0f;
-      packet.ray.mask[i] = 0xFFFFFFFFu;
-      packet.ray.id[i] = static_cast<unsigned>(i);
-      packet.ray.flags[i] = 0;
       packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     }
@@ -160,22 +172,7 @@ void RayScene::occluded(const float* origins, const float* directions, const flo
   alignas(64) int valid[16];
   for (int start = 0; start < n; start += 16) {
     const int m = std::min(16, n - start);
-    for (int i = 0; i < 16; ++i) {
-      const int q = start + std::min(i, m - 1);
-      valid[i] = i < m ? -1 : 0;
-      packet.org_x[i] = origins[3 * q];
-      packet.org_y[i] = origins[3 * q + 1];
-      packet.org_z[i] = origins[3 * q + 2];
-      packet.dir_x[i] = directions[3 * q];
-      packet.dir_y[i] = directions[3 * q + 1];
-      packet.dir_z[i] = directions[3 * q + 2];
-      packet.tnear[i] = 0.0f;
-      packet.tfar[i] = t_far[q];
-      packet.time[i] = 0.0f;
-      packet.mask[i] = 0xFFFFFFFFu;
-      packet.id[i] = static_cast<unsigned>(i);
-      packet.flags[i] = 0;
-    }
+    fillPacket(packet, valid, origins, directions, start, m, [t_far](int q) { return t_far[q]; });
     rtcOccluded16(valid, impl_->scene, &ctx, &packet);
     // Embree sets tfar to -inf for occluded rays.
     for (int i = 0; i < m; ++i) blocked[start + i] = packet.tfar[i] < 0.0f ? 1 : 0;

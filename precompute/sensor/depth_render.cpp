@@ -45,6 +45,11 @@ constexpr int kTile = 4;  // 4×4 pixels = one 16-ray packet
 
 }  // namespace
 
+uint64_t mixSeed(uint64_t seed, uint64_t k) {
+  SplitMix64 g{seed * 0x9E3779B97F4A7C15ull + k};
+  return g.next();
+}
+
 struct DepthRenderer::Impl {
   explicit Impl(const World& world) : scene(world.mesh) {
     object_of_triangle.assign(world.mesh.triangles.size(), -1);

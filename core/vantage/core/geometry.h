@@ -40,6 +40,10 @@ struct Aabb {
   }
 };
 
+/// Convex hull of 2D points (Andrew's monotone chain), counter-clockwise, duplicates removed.
+std::vector<std::array<double, 2>> convexHull(std::vector<std::array<double, 2>> points);
+/// Area of a simple polygon (shoelace formula; vertices in order, either orientation).
+double polygonArea(const std::vector<std::array<double, 2>>& polygon);
 /// Whether (x, y) lies inside the polygon (even-odd rule; vertices in order, ≥ 3).
 bool insidePolygon(const std::vector<std::array<double, 2>>& polygon, double x, double y);
 

@@ -48,6 +48,10 @@ struct DisparityQuantization {
   double depthStepM(double z_m) const;
 };
 
+/// A seed for item k of a run seeded with `seed` (SplitMix64's finaliser of the pair): streams
+/// for different k are unrelated, and item k's does not depend on which items ran before it.
+uint64_t mixSeed(uint64_t seed, uint64_t k);
+
 struct DepthNoise {
   NoiseModel model = NoiseModel::kNone;
   DisparityQuantization quantization;

@@ -60,7 +60,8 @@ struct PlacedObject {
 };
 
 /// Places objects standing on the world's surfaces. Holds a ray-casting scene of the world as it
-/// was given, so placements do not stack on each other.
+/// was given, so placements do not stack on each other; `world` must outlive the placer, and
+/// objects may be placed into that same world (they only append to it).
 class ObjectPlacer {
  public:
   /// `semantics` gives the container height bands; `floor_height_m` the floor they are measured
