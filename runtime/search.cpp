@@ -4,6 +4,7 @@
 #include <cmath>
 #include <queue>
 #include <sstream>
+#include <unordered_map>
 
 #include "vantage/core/error.h"
 #include "vantage/core/sparse.h"
@@ -152,7 +153,9 @@ Policy parsePolicy(const std::string& name) {
   if (name == "viewpoint_time") return Policy::kViewpointTime;
   if (name == "viewpoint_only") return Policy::kViewpointOnly;
   if (name == "frontier") return Policy::kFrontier;
-  throw Error("unknown policy '" + name + "' (use viewpoint_time, viewpoint_only or frontier)");
+  if (name == "frontier_clusters") return Policy::kFrontierClusters;
+  throw Error("unknown policy '" + name +
+              "' (use viewpoint_time, viewpoint_only, frontier or frontier_clusters)");
 }
 
 const char* policyName(Policy p) {
@@ -161,37 +164,65 @@ const char* policyName(Policy p) {
       return "viewpoint_time";
     case Policy::kViewpointOnly:
       return "viewpoint_only";
+    case Policy::kFrontierClusters:
+      return "frontier_clusters";
     default:
       return "frontier";
   }
 }
 
+bool FrontierOptions::isValid(std::string* error) const {
+  std::string e;
+  if (!(potential_scale >= 0) || !std::isfinite(potential_scale))
+    e = "potential_scale must be finite and >= 0";
+  else if (!(gain_scale >= 0) || !std::isfinite(gain_scale))
+    e = "gain_scale must be finite and >= 0";
+  else if (!(min_frontier_size_m >= 0) || !std::isfinite(min_frontier_size_m))
+    e = "min_frontier_size_m must be finite and >= 0";
+  if (error) *error = e;
+  return e.empty();
+}
+
 namespace {
+/// Container cells by their map-resolution grid key, for neighbour look-ups (the bake keeps one
+/// surface cell per map column, so a key holds at most one cell).
+class CellIndex {
+ public:
+  explicit CellIndex(const Bundle& b) : t_(b.targets.as<float>()), r_(b.resolution_m) {
+    keyed_.resize(static_cast<size_t>(b.cells()));
+    for (int64_t c = 0; c < b.cells(); ++c)
+      keyed_[c] = {key(t_[4 * c], t_[4 * c + 1]), static_cast<int32_t>(c)};
+    std::sort(keyed_.begin(), keyed_.end());
+  }
+  /// The cell (du, dv) map cells away from cell c, or -1 where there is no container cell.
+  int32_t neighbour(int64_t c, int du, int dv) const {
+    const int64_t k = key(t_[4 * c] + du * r_, t_[4 * c + 1] + dv * r_);
+    auto it = std::lower_bound(keyed_.begin(), keyed_.end(), std::make_pair(k, int32_t{-1}));
+    return it != keyed_.end() && it->first == k ? it->second : -1;
+  }
+  /// The container id of cell c (the 4th value of its target row).
+  float container(int64_t c) const { return t_[4 * c + 3]; }
+
+ private:
+  int64_t key(double x, double y) const {
+    return (static_cast<int64_t>(std::floor(y / r_)) << 32) +
+           static_cast<int64_t>(std::floor(x / r_) + (1 << 30));
+  }
+  const float* t_;
+  double r_;
+  std::vector<std::pair<int64_t, int32_t>> keyed_;
+};
+
 /// Unexplored cells on the border of their container's unexplored area (the adapted frontiers).
-std::vector<uint8_t> frontierCells(const Bundle& b, const SearchState& s) {
+std::vector<uint8_t> frontierCells(const Bundle& b, const SearchState& s, const CellIndex& idx) {
   const int64_t M = b.cells();
-  const float* t = b.targets.as<float>();
-  const double r = b.resolution_m;
-  // Cells by their map-resolution grid key.
-  std::vector<std::pair<int64_t, int32_t>> keyed(static_cast<size_t>(M));
-  auto key = [&](double x, double y) {
-    return (static_cast<int64_t>(std::floor(y / r)) << 32) +
-           static_cast<int64_t>(std::floor(x / r) + (1 << 30));
-  };
-  for (int64_t c = 0; c < M; ++c) keyed[c] = {key(t[4 * c], t[4 * c + 1]), static_cast<int32_t>(c)};
-  std::sort(keyed.begin(), keyed.end());
-  auto find = [&](int64_t k) -> int32_t {
-    auto it = std::lower_bound(keyed.begin(), keyed.end(), std::make_pair(k, int32_t{-1}));
-    return it != keyed.end() && it->first == k ? it->second : -1;
-  };
   std::vector<uint8_t> f(static_cast<size_t>(M), 0);
   for (int64_t c = 0; c < M; ++c) {
     if (s.explored(c)) continue;
-    const double x = t[4 * c], y = t[4 * c + 1];
     const int off[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     for (const auto& o : off) {
-      const int32_t n = find(key(x + o[0] * r, y + o[1] * r));
-      if (n < 0 || s.explored(n) || t[4 * n + 3] != t[4 * c + 3]) {
+      const int32_t n = idx.neighbour(c, o[0], o[1]);
+      if (n < 0 || s.explored(n) || idx.container(n) != idx.container(c)) {
         f[c] = 1;
         break;
       }
@@ -199,7 +230,120 @@ std::vector<uint8_t> frontierCells(const Bundle& b, const SearchState& s) {
   }
   return f;
 }
+
+/// The marked cells grouped by 8-connectivity on the map grid within one container (breadth
+/// first, as explore_lite's buildNewFrontier); clusters by their first cell, cells ascending.
+std::vector<std::vector<int32_t>> clusterCells(const std::vector<uint8_t>& marked,
+                                               const CellIndex& idx) {
+  std::vector<std::vector<int32_t>> clusters;
+  std::vector<uint8_t> done(marked.size(), 0);
+  std::vector<int32_t> queue;
+  for (size_t seed = 0; seed < marked.size(); ++seed) {
+    if (!marked[seed] || done[seed]) continue;
+    done[seed] = 1;
+    queue.assign(1, static_cast<int32_t>(seed));
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int32_t c = queue[q];
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          if (!du && !dv) continue;
+          const int32_t n = idx.neighbour(c, du, dv);
+          if (n < 0 || !marked[n] || done[n] || idx.container(n) != idx.container(c)) continue;
+          done[n] = 1;
+          queue.push_back(n);
+        }
+    }
+    std::sort(queue.begin(), queue.end());
+    clusters.push_back(queue);
+  }
+  return clusters;
+}
+
+/// Policy::kFrontierClusters over the viewpoints `eligible` marks (reachable, not blacklisted,
+/// inside the region); a decision with viewpoint −1 when no eligible view sees a cluster.
+Decision decideFrontierClusters(const Bundle& b, const SearchState& s, const TravelTimes& tt,
+                                const Pose2& robot, const RobotOptions& r,
+                                const FrontierOptions& fo, const std::vector<uint8_t>& eligible) {
+  const CellIndex idx(b);
+  const int64_t* ip = b.vt_indptr.as<int64_t>();
+  const int32_t* ix = b.vt_indices.as<int32_t>();
+  auto path_m = [&](int64_t v) { return tt.distance_m[b.cell_of_position[v / b.orientations]]; };
+  std::vector<std::vector<int32_t>> clusters = clusterCells(frontierCells(b, s, idx), idx);
+  // Safety net, not in explore_lite: an unexplored cell that a reachable view sees can be walled
+  // in by cells that none sees, and so never become a frontier cell. When no frontier is left in
+  // view, the unexplored cells in view are clustered instead, so that the search ends only when
+  // nothing reachable adds area, as the other policies do.
+  auto in_view = [&](int32_t c) {
+    for (int64_t n = ip[c]; n < ip[c + 1]; ++n)
+      if (eligible[ix[n]]) return true;
+    return false;
+  };
+  const bool any_in_view = std::any_of(clusters.begin(), clusters.end(), [&](const auto& cl) {
+    return std::any_of(cl.begin(), cl.end(), in_view);
+  });
+  if (!any_in_view) {
+    std::vector<uint8_t> seen(static_cast<size_t>(b.cells()), 0);
+    for (int64_t c = 0; c < b.cells(); ++c) seen[c] = !s.explored(c) && in_view(c);
+    clusters = clusterCells(seen, idx);
+  }
+
+  // explore_lite's frontierCost. Its distance is the straight line from the robot to the nearest
+  // frontier cell, which the robot can drive to in its free-space frontiers; a container cell is
+  // never driven to but looked at from a standoff, often from the far side of a wall, so the
+  // distance here is the robot's path (TravelTimes) to the nearest position with a view of
+  // a cell of the cluster. (explore_lite also multiplies its distance, already in metres, by the
+  // resolution; here both terms are in metres as its parameters are documented.)
+  struct Candidate {
+    double cost;
+    bool small;
+    size_t cluster;
+  };
+  std::vector<Candidate> candidates;
+  for (size_t k = 0; k < clusters.size(); ++k) {
+    double distance = std::numeric_limits<double>::infinity();
+    for (int32_t c : clusters[k])
+      for (int64_t n = ip[c]; n < ip[c + 1]; ++n)
+        if (eligible[ix[n]]) distance = std::min(distance, path_m(ix[n]));
+    // No eligible view of it: dropped, as explore_lite blacklists a frontier it cannot reach.
+    if (!std::isfinite(distance)) continue;
+    const double size_m = clusters[k].size() * b.resolution_m;
+    candidates.push_back({fo.potential_scale * distance - fo.gain_scale * size_m,
+                          size_m < fo.min_frontier_size_m - 1e-9, k});
+  }
+  if (candidates.empty()) return {};
+  // The cheapest cluster; those shorter than min_frontier_size_m only when no longer one is left.
+  const Candidate& pick = *std::min_element(
+      candidates.begin(), candidates.end(),
+      [](const auto& x, const auto& y) { return x.small != y.small ? y.small : x.cost < y.cost; });
+  // The goal: the eligible view that sees most of the cluster, then the quicker one.
+  std::unordered_map<int64_t, int32_t> sees;
+  for (int32_t c : clusters[pick.cluster])
+    for (int64_t n = ip[c]; n < ip[c + 1]; ++n)
+      if (eligible[ix[n]]) ++sees[ix[n]];
+  Decision best;
+  int32_t most = 0;
+  double quickest = std::numeric_limits<double>::infinity();
+  for (const auto& [v, count] : sees) {
+    const double t = viewpointTime(b, tt, robot, v, r);
+    if (count > most ||
+        (count == most && (t < quickest || (t == quickest && v < best.viewpoint)))) {
+      most = count;
+      quickest = t;
+      best.viewpoint = v;
+    }
+  }
+  best.score = -pick.cost;
+  best.new_area_m2 = s.newArea(best.viewpoint) * b.cellArea();
+  best.time_s = quickest;
+  best.path_m = path_m(best.viewpoint);
+  return best;
+}
 }  // namespace
+
+std::vector<std::vector<int32_t>> frontierClusters(const Bundle& b, const SearchState& s) {
+  const CellIndex idx(b);
+  return clusterCells(frontierCells(b, s, idx), idx);
+}
 
 Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
                 Policy policy, const RobotOptions& r, const DecideOptions& d) {
@@ -212,9 +356,13 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
   std::vector<uint8_t> banned(static_cast<size_t>(b.viewpoints()), 0);
   for (int64_t v : d.blacklist)
     if (v >= 0 && v < b.viewpoints()) banned[v] = 1;
+  if (policy == Policy::kFrontierClusters) {
+    std::string why;
+    if (!d.frontier.isValid(&why)) throw Error("invalid frontier options: " + why);
+  }
   std::vector<uint8_t> sees_frontier;
   if (policy == Policy::kFrontier) {
-    const std::vector<uint8_t> f = frontierCells(b, s);
+    const std::vector<uint8_t> f = frontierCells(b, s, CellIndex(b));
     sees_frontier.assign(banned.size(), 0);
     const int64_t* ip = b.vt_indptr.as<int64_t>();
     const int32_t* ix = b.vt_indices.as<int32_t>();
@@ -222,6 +370,8 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
       if (f[c])
         for (int64_t n = ip[c]; n < ip[c + 1]; ++n) sees_frontier[ix[n]] = 1;
   }
+  std::vector<uint8_t> eligible;  // kFrontierClusters: reachable, not banned, inside the region
+  if (policy == Policy::kFrontierClusters) eligible.assign(banned.size(), 0);
   bool any_reachable = false, any_new = false;
   double best_score = -1, best_time = 1e300;
   for (int64_t v = 0; v < b.viewpoints(); ++v) {
@@ -231,6 +381,7 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
     if (d.region.size() >= 3 && !insidePolygon(d.region, b.positions[p][0], b.positions[p][1]))
       continue;
     any_reachable = true;
+    if (!eligible.empty()) eligible[v] = 1;
     const int32_t newa = s.newArea(v);
     if (newa <= 0) continue;
     any_new = true;
@@ -247,6 +398,8 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
         if (!sees_frontier[v]) continue;
         score = 1.0 / t;
         break;
+      case Policy::kFrontierClusters:
+        continue;  // chosen by cluster below
     }
     // Ties: the quicker view, then the one that adds more.
     if (score > best_score || (score == best_score && t < best_time)) {
@@ -254,6 +407,10 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
       best_time = t;
       best.viewpoint = v;
     }
+  }
+  if (policy == Policy::kFrontierClusters && any_new) {
+    const Decision c = decideFrontierClusters(b, s, tt, robot, r, d.frontier, eligible);
+    if (c.viewpoint >= 0) return c;
   }
   if (best.viewpoint < 0) {
     best.why_none =

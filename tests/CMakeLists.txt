@@ -27,6 +27,8 @@ add_vantage_test(test_precompute
 if(VANTAGE_WITH_PCL)
   add_vantage_test(test_perception SOURCES test_perception.cpp
     LIBS vantage::perception vantage::precompute TBB::tbb)
+  add_vantage_test(test_recognition SOURCES test_recognition.cpp
+    LIBS vantage_training nlohmann_json::nlohmann_json)
   # A runtime built without PCL still builds and runs, and says what is missing: a build of its
   # own (no CUDA, tests or benchmarks), then the commands that need PCL and one that does not.
   add_test(NAME runtime_without_pcl

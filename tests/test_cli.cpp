@@ -234,6 +234,9 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   const CliRun s = vantage("sim b --start 2.5,1.5,0 --policy frontier --plot path.png", dir);
   EXPECT_EQ(s.code, 0) << s.err;
   EXPECT_TRUE(fs::exists(dir / "path.png"));
+  const CliRun fc = vantage("sim b --start 2.5,1.5,0 --policy frontier_clusters", dir);
+  EXPECT_EQ(fc.code, 0) << fc.err;
+  EXPECT_NE(fc.out.find("frontier_clusters"), std::string::npos) << fc.out;
   // Bounded to a region with no viewpoint in it: nothing reachable, a clear error.
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '20,20;21,20;21,21'", dir),
                      "no viewpoint is reachable");
@@ -261,7 +264,7 @@ TEST(Cli, ExperimentWritesTablesAndPlots) {
   EXPECT_EQ(header.rfind("world,start,", 0), 0u);
   int rows = 0;
   while (std::getline(csv, line)) rows += !line.empty();
-  EXPECT_EQ(rows, 9);  // 3 starts × 3 policies
+  EXPECT_EQ(rows, 12);  // 3 starts × 4 policies
   for (const char* f :
        {"exp/results.md", "exp/plots/meeting_rooms_explore.png", "exp/plots/meeting_rooms_find.png",
         "exp/plots/meeting_rooms_paths_A.png", "exp/bundles/meeting_rooms/manifest.json"})
@@ -458,10 +461,108 @@ TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
   expectOneLineError(vantage("recognize nan.pcd", dir), "NaN");
   expectOneLineError(vantage("recognize empty.pcd", dir), "empty");
   expectOneLineError(vantage("recognize flat.pcd", dir), "fewer than 3 finite points");
-  expectOneLineError(vantage("recognize x.pcd --models m", dir), "not built yet");
+  expectOneLineError(vantage("recognize x.pcd --models m", dir), "no such model store folder");
   expectOneLineError(vantage("recognize x.pcd --pose 2.3,1.6,2.6", dir), "--bundle");
   test::writeText(dir / "precious.npy", "not a mask");
   expectOneLineError(vantage(obs + "x.pcd --write-explored precious.npy", dir), "--force");
+}
+
+TEST(Cli, TrainsAStoreRecognisesWithItAndSearchesUntilFound) {
+  if (!VANTAGE_HAVE_PCL)
+    GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no recognition";
+  const fs::path dir = test::scratchDir();
+  const std::string catalog = (test::sourceDir() / "maps/objects.yaml").string();
+  // Two primitives of the catalogue (no mesh files needed): a 7.5 cm cube and a bottle-sized
+  // cylinder, a few views each, and two test scenes each for K.
+  const std::string train = "train '" + catalog +
+                            "' --only wood_cube_7_5cm,beer --azimuths 8 --distances 1.0,1.4 "
+                            "--heights 1.0,1.3 --test-scenes 2 --accumulate 2 -q -o models";
+  const CliRun t = vantage(train, dir);
+  ASSERT_EQ(t.code, 0) << t.err;
+  for (const char* f : {"manifest.json", "signatures.npy", "labels.npy", "views.npy", "index.flann",
+                        "pr_curves.png", "confusion.png", "confusion.md"})
+    EXPECT_TRUE(fs::exists(dir / "models" / f)) << f;
+  const auto m = nlohmann::json::parse(std::ifstream(dir / "models/manifest.json"));
+  EXPECT_EQ(m["classes"], nlohmann::json({"cube", "water_bottle"}));
+  EXPECT_EQ(m["signatures"].get<int64_t>(), readNpy(dir / "models/labels.npy").count());
+  EXPECT_GE(m["k"].get<int>(), 1);
+  EXPECT_EQ(m["files_sha256"]["signatures.npy"], sha256File(dir / "models/signatures.npy"));
+  EXPECT_EQ(m["evaluation"]["scenes"], 4);
+  EXPECT_GT(m["unknown_distance"].get<double>(), 0);
+  // Again: refused without --force; a folder that is not a store is never replaced.
+  expectOneLineError(vantage(train, dir), "--force");
+  fs::create_directories(dir / "mine");
+  test::writeText(dir / "mine/notes.txt", "precious");
+  expectOneLineError(vantage("train '" + catalog + "' --only beer -o mine --force", dir), "mine");
+  EXPECT_TRUE(fs::exists(dir / "mine/notes.txt"));
+
+  // A frame of the room with the bottle on the table: one cluster, recognised as a water bottle.
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  const std::string pose = "--pose 2.3,1.6,2.6";
+  ASSERT_EQ(vantage("render '" + kRoom + "' " + pose +
+                        " --bundle b -o f.pcd --object beer@1.2,2.0 --noise nguyen2012",
+                    dir)
+                .code,
+            0);
+  const std::string rec = "recognize f.pcd " + pose + " --bundle b --models models";
+  const CliRun r = vantage(rec, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rj = nlohmann::json::parse(r.out);
+  ASSERT_EQ(rj["clusters"].size(), 1u) << r.out;
+  EXPECT_EQ(rj["clusters"][0]["class"], "water_bottle") << r.out;
+  EXPECT_GE(rj["clusters"][0]["votes"]["water_bottle"].get<int>(), 1);
+  EXPECT_NEAR(rj["clusters"][0]["centroid_map_m"][0].get<double>(), 1.2, 0.06);
+  EXPECT_EQ(vantage(rec + " --find water_bottle", dir).code, 0);
+  EXPECT_EQ(vantage(rec + " --find cube", dir).code, 4);  // searched for, not there
+  // Two frames from the pose, merged per pixel.
+  ASSERT_EQ(vantage("render '" + kRoom + "' " + pose +
+                        " --bundle b -o g.pcd --object beer@1.2,2.0 --noise nguyen2012 --seed 2",
+                    dir)
+                .code,
+            0);
+  const CliRun two = vantage("recognize f.pcd g.pcd " + pose + " --bundle b --models models", dir);
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_EQ(nlohmann::json::parse(two.out)["frames"], 2);
+
+  // A search that stops when the bottle is recognised.
+  const CliRun s = vantage("sim b --start 2.5,1.5,0 --sensor rendered --world '" + kRoom +
+                               "' --find water_bottle --models models --distractors 1 --catalog '" +
+                               catalog + "'",
+                           dir);
+  ASSERT_EQ(s.code, 0) << s.err;
+  const auto sj = nlohmann::json::parse(s.out);
+  EXPECT_EQ(sj["objects"].size(), 2u);
+  EXPECT_EQ(sj["objects"][0]["class"], "water_bottle");
+  EXPECT_TRUE(sj["outcome"] == "found" || sj["outcome"] == "false_stop" ||
+              sj["outcome"] == "not_found");
+  EXPECT_GE(sj["views"].get<int>(), 1);
+
+  // Bad input: one line, non-zero, nothing written.
+  const auto before = filesIn(dir);
+  expectOneLineError(vantage(rec + " --find teapot", dir), "unknown class 'teapot'");
+  expectOneLineError(vantage("train '" + catalog + "' --only teapot -o x", dir),
+                     "unknown object 'teapot'");
+  expectOneLineError(vantage("train '" + catalog + "' --azimuths 0 -o x", dir), "--azimuths");
+  expectOneLineError(vantage("train '" + catalog + "' --distances 9 -o x", dir), "--distances");
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --find cube", dir), "--sensor rendered");
+  expectOneLineError(
+      vantage("sim b --start 2.5,1.5,0 --sensor rendered --world '" + kRoom + "' --find cube", dir),
+      "--models");
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --sensor rendered --world '" + kRoom +
+                                 "' --find teapot --models models",
+                             dir),
+                     "unknown class 'teapot'");
+  fs::copy(dir / "models", dir / "old", fs::copy_options::recursive);
+  nlohmann::json old = m;
+  old["vantage_model_store"] = 0;
+  std::ofstream(dir / "old/manifest.json") << old.dump();
+  expectOneLineError(vantage("recognize f.pcd --models old", dir), "model store format 0");
+  fs::remove(dir / "models/index.flann");
+  expectOneLineError(vantage("recognize f.pcd --models models", dir), "index.flann is missing");
+  fs::remove_all(dir / "old");
+  auto after = filesIn(dir);
+  EXPECT_EQ(after, before);
 }
 
 }  // namespace

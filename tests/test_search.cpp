@@ -3,10 +3,12 @@
 // right answer is obvious. Bundles are built by hand here (the runtime reads only files).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "test_support.h"
 #include "vantage/core/bundle_format.h"
@@ -21,13 +23,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr Policy kAllPolicies[] = {Policy::kViewpointTime, Policy::kViewpointOnly,
+                                   Policy::kFrontier, Policy::kFrontierClusters};
+
 /// A hand-made bundle: a W × H viewpoint grid (stride 1 m) with blocked cells, one orientation
-/// (yaw 0) unless told, the given rows of V over `cells` container cells.
+/// (yaw 0) unless told, the given rows of V over `cells` container cells (map resolution 0.05 m).
 struct HandBundle {
   int W, H, O = 1;
   std::vector<std::string> rows;  ///< grid, top row first: '.' navigable, '#' blocked
   int64_t cells = 0;
-  std::vector<std::vector<int32_t>> v;  ///< per viewpoint (position-major), the cells it sees
+  std::vector<std::vector<int32_t>> v = {};  ///< per viewpoint (position-major), the cells it sees
+  /// Target rows (x, y, z, container id), one per cell; when empty, cell c lies alone at
+  /// (100 + c, 100) on container 1.
+  std::vector<std::array<float, 4>> targets = {};
 
   fs::path write(const fs::path& dir) const {
     fs::create_directories(dir);
@@ -42,7 +50,10 @@ struct HandBundle {
         }
       }
     for (int64_t c = 0; c < cells; ++c) {
-      tg.insert(tg.end(), {100.0f + c, 100.0f, 0.75f, 1.0f});
+      if (targets.empty())
+        tg.insert(tg.end(), {100.0f + c, 100.0f, 0.75f, 1.0f});
+      else
+        tg.insert(tg.end(), targets.at(c).begin(), targets.at(c).end());
     }
     const int64_t n = static_cast<int64_t>(vp.size() / 3);
     CsrPattern V;
@@ -157,6 +168,8 @@ TEST(Policies, NearTableVersusFarBiggerTable) {
   EXPECT_EQ(decide(b, s, tt, robot, Policy::kViewpointTime, r).viewpoint, 2);   // near, cheap
   EXPECT_EQ(decide(b, s, tt, robot, Policy::kViewpointOnly, r).viewpoint, 11);  // biggest view
   EXPECT_EQ(decide(b, s, tt, robot, Policy::kFrontier, r).viewpoint, 2);        // nearest frontier
+  // Each cell lies alone (one-cell clusters, all short): near 3 · 2 − 0.05 beats far 3 · 11 − 0.05.
+  EXPECT_EQ(decide(b, s, tt, robot, Policy::kFrontierClusters, r).viewpoint, 2);
   // Blacklisting the near view, and bounding the search to the far half.
   DecideOptions d;
   d.blacklist = {2};
@@ -173,10 +186,248 @@ TEST(Policies, UnreachableViewsAreNeverChosen) {
   const SearchState s(b);
   const Pose2 robot{0.5, 0.5, 0};
   const TravelTimes tt = travelTimes(b, robot);
-  for (Policy p : {Policy::kViewpointTime, Policy::kViewpointOnly, Policy::kFrontier}) {
+  for (Policy p : kAllPolicies) {
     const Decision d = decide(b, s, tt, robot, p, RobotOptions{});
     EXPECT_EQ(d.viewpoint, -1) << policyName(p);
     EXPECT_NE(d.why_none.find("no reachable viewpoint"), std::string::npos) << d.why_none;
+  }
+}
+
+/// Target row of map cell (i, j) (0.05 m cells) on a container.
+std::array<float, 4> mapCell(int i, int j, float container) {
+  return {10 + (i + 0.5f) * 0.05f, 10 + (j + 0.5f) * 0.05f, 0.75f, container};
+}
+
+/// Appends a strip of n map cells from (i, j) along +i on a container; returns its first cell.
+int32_t addStrip(std::vector<std::array<float, 4>>* t, int i, int j, int n, float container) {
+  const auto first = static_cast<int32_t>(t->size());
+  for (int k = 0; k < n; ++k) t->push_back(mapCell(i + k, j, container));
+  return first;
+}
+
+/// Cells first .. first + n − 1.
+std::vector<int32_t> range(int32_t first, int n) {
+  std::vector<int32_t> r(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) r[k] = first + k;
+  return r;
+}
+
+TEST(FrontierClusters, EightConnectedWithinOneContainer) {
+  std::vector<std::array<float, 4>> t;
+  addStrip(&t, 0, 0, 6, 1);       // cells 0-5
+  addStrip(&t, 0, 3, 6, 1);       // cells 6-11: same container, two rows apart
+  addStrip(&t, 6, 1, 3, 2);       // cells 12-14: touches cell 5 diagonally, container 2
+  t.push_back(mapCell(6, 4, 1));  // cell 15: diagonal to cell 11, same container
+  for (int j = 0; j < 3; ++j)     // cells 16-27: a 4 × 3 table, container 3
+    addStrip(&t, 20, j, 4, 3);
+  HandBundle h{3, 1, 1, {"..."}, static_cast<int64_t>(t.size()), {{0}}, t};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  SearchState s(b);
+  // The table's two inner cells (21, 1) and (22, 1) are no frontier: their 4 neighbours are its
+  // own.
+  std::vector<int32_t> ring = range(16, 12);
+  ring.erase(std::remove_if(ring.begin(), ring.end(), [](int32_t c) { return c == 21 || c == 22; }),
+             ring.end());
+  std::vector<int32_t> second = range(6, 6);
+  second.push_back(15);
+  EXPECT_EQ(frontierClusters(b, s),
+            (std::vector<std::vector<int32_t>>{range(0, 6), second, range(12, 3), ring}));
+  // Exploring the table's column i = 21 cuts it in two: column 20 and columns 22-23.
+  for (int32_t c : {17, 21, 25}) s.explore(c);
+  const auto after = frontierClusters(b, s);
+  ASSERT_EQ(after.size(), 5u);
+  EXPECT_EQ(after[3], (std::vector<int32_t>{16, 20, 24}));
+  EXPECT_EQ(after[4], (std::vector<int32_t>{18, 19, 22, 23, 26, 27}));
+}
+
+TEST(FrontierClusters, GainPicksTheLongFarClusterAndDistanceTheShortNearOne) {
+  // Corridor; the robot at x = 0. Near: 12 cells (0.6 m) seen from x = 1; far: 100 cells (5 m)
+  // seen from x = 2.
+  std::vector<std::array<float, 4>> t;
+  const int32_t near = addStrip(&t, 0, 0, 12, 1), far = addStrip(&t, 0, 10, 100, 2);
+  HandBundle h{4, 1, 1, {"...."}, 112, {{}, range(near, 12), range(far, 100), {}}, t};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  const SearchState s(b);
+  const Pose2 robot{0.5, 0.5, 0};
+  const TravelTimes tt = travelTimes(b, robot);
+  const RobotOptions r;
+  // explore_lite's defaults: near 3.0 · 1 − 1.0 · 0.6 = 2.4, far 3.0 · 2 − 1.0 · 5 = 1.
+  const Decision d = decide(b, s, tt, robot, Policy::kFrontierClusters, r);
+  EXPECT_EQ(d.viewpoint, 2);
+  EXPECT_NEAR(d.score, -1.0, 1e-9);
+  EXPECT_NEAR(d.new_area_m2, 100 * 0.0025, 1e-12);
+  EXPECT_NEAR(d.time_s, 2 / 0.3 + 1, 1e-12);
+  EXPECT_NEAR(d.path_m, 2.0, 1e-12);
+  // Distance weighted 10: near 10 − 0.6 = 9.4, far 20 − 5 = 15.
+  DecideOptions o;
+  o.frontier.potential_scale = 10;
+  const Decision n = decide(b, s, tt, robot, Policy::kFrontierClusters, r, o);
+  EXPECT_EQ(n.viewpoint, 1);
+  EXPECT_NEAR(n.score, -9.4, 1e-9);
+  o.frontier.potential_scale = -1;
+  EXPECT_THROW(decide(b, s, tt, robot, Policy::kFrontierClusters, r, o), Error);
+}
+
+TEST(FrontierClusters, DistanceIsThePathNotTheStraightLine) {
+  // A wall between the robot (0, 0) and the view of A at (2, 0): 2 m straight, 6 m around the
+  // wall. B is seen from (0, 2), 2 m up. A: 20 cells (1 m), B: 10 cells (0.5 m).
+  // Path: A 3 · 6 − 1 = 17, B 3 · 2 − 0.5 = 5.5 → B (straight lines would give A 5 < B 5.5).
+  std::vector<std::array<float, 4>> t;
+  const int32_t a = addStrip(&t, 0, 0, 20, 1), bb = addStrip(&t, 0, 5, 10, 2);
+  // Positions: (0,0) 0, (2,0) 1, (0,1) 2, (2,1) 3, (0,2) 4, (1,2) 5, (2,2) 6.
+  HandBundle h{3, 3, 1, {"...", ".#.", ".#."}, 30, {{}, range(a, 20), {}, {}, range(bb, 10)}, t};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  const SearchState s(b);
+  const Pose2 robot{0.5, 0.5, 0};
+  const TravelTimes tt = travelTimes(b, robot);
+  const Decision d = decide(b, s, tt, robot, Policy::kFrontierClusters, RobotOptions{});
+  EXPECT_EQ(d.viewpoint, 4);
+  EXPECT_NEAR(d.score, -5.5, 1e-9);
+}
+
+TEST(FrontierClusters, GoalIsTheViewThatSeesMostOfTheCluster) {
+  // One 12-cell cluster: x = 1 sees 3 of it, x = 3 and x = 4 see 8 each (x = 3 is quicker).
+  // Cost from the nearest view: 3 · 1 − 0.6 = 2.4.
+  std::vector<std::array<float, 4>> t;
+  addStrip(&t, 0, 0, 12, 1);
+  HandBundle h{5, 1, 1, {"....."}, 12, {{}, range(0, 3), {}, range(0, 8), range(4, 8)}, t};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  const SearchState s(b);
+  const Pose2 robot{0.5, 0.5, 0};
+  const TravelTimes tt = travelTimes(b, robot);
+  const RobotOptions r;
+  const Decision d = decide(b, s, tt, robot, Policy::kFrontierClusters, r);
+  EXPECT_EQ(d.viewpoint, 3);
+  EXPECT_NEAR(d.score, -2.4, 1e-9);
+  EXPECT_NEAR(d.time_s, 3 / 0.3 + 1, 1e-12);
+  EXPECT_NEAR(d.path_m, 3.0, 1e-12);
+  DecideOptions o;
+  o.blacklist = {3};
+  EXPECT_EQ(decide(b, s, tt, robot, Policy::kFrontierClusters, r, o).viewpoint, 4);
+  o.blacklist = {3, 4};
+  EXPECT_EQ(decide(b, s, tt, robot, Policy::kFrontierClusters, r, o).viewpoint, 1);
+  DecideOptions region;
+  region.region = {{3.8, 0}, {5, 0}, {5, 1}, {3.8, 1}};
+  EXPECT_EQ(decide(b, s, tt, robot, Policy::kFrontierClusters, r, region).viewpoint, 4);
+}
+
+TEST(FrontierClusters, ClustersWithoutAnEligibleViewAreDropped) {
+  // Corridor "..#..": C (100 cells) is seen from here (x = 0, cost 0 − 5 = −5), B (100 cells)
+  // only from behind the wall (x = 3), A (12 cells) from x = 1 (cost 3 − 0.6 = 2.4).
+  std::vector<std::array<float, 4>> t;
+  const int32_t a = addStrip(&t, 0, 0, 12, 1), bb = addStrip(&t, 0, 5, 100, 2),
+                c = addStrip(&t, 0, 10, 100, 3);
+  // Positions: x = 0 → 0, 1 → 1, 3 → 2, 4 → 3.
+  HandBundle h{5, 1, 1, {"..#.."}, 212, {range(c, 100), range(a, 12), range(bb, 100), {}}, t};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  const SearchState s(b);
+  const Pose2 robot{0.5, 0.5, 0};
+  const TravelTimes tt = travelTimes(b, robot);
+  const RobotOptions r;
+  const Decision d = decide(b, s, tt, robot, Policy::kFrontierClusters, r);
+  EXPECT_EQ(d.viewpoint, 0);
+  EXPECT_NEAR(d.score, 5.0, 1e-9);
+  // C's only view blacklisted (a failed goal): C is dropped, and B has no reachable view: A.
+  DecideOptions o;
+  o.blacklist = {0};
+  const Decision e = decide(b, s, tt, robot, Policy::kFrontierClusters, r, o);
+  EXPECT_EQ(e.viewpoint, 1);
+  EXPECT_NEAR(e.score, -2.4, 1e-9);
+  o.blacklist = {0, 1};
+  const Decision none = decide(b, s, tt, robot, Policy::kFrontierClusters, r, o);
+  EXPECT_EQ(none.viewpoint, -1);
+  EXPECT_NE(none.why_none.find("no viewpoint is reachable"), std::string::npos) << none.why_none;
+}
+
+TEST(FrontierClusters, ShortClustersWaitUntilNothingLongerIsLeft) {
+  // A 1-cell cluster (0.05 m < min_frontier_size_m 0.5) at x = 1, cost 3 − 0.05 = 2.95; a 12-cell
+  // one at x = 3, cost 9 − 0.6 = 8.4. The short one only once the long one is explored.
+  std::vector<std::array<float, 4>> t;
+  const int32_t tiny = addStrip(&t, 0, 0, 1, 1), strip = addStrip(&t, 0, 5, 12, 2);
+  HandBundle h{4, 1, 1, {"...."}, 13, {{}, {tiny}, {}, range(strip, 12)}, t};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  SearchState s(b);
+  const Pose2 robot{0.5, 0.5, 0};
+  const TravelTimes tt = travelTimes(b, robot);
+  const RobotOptions r;
+  const Decision d = decide(b, s, tt, robot, Policy::kFrontierClusters, r);
+  EXPECT_EQ(d.viewpoint, 3);
+  EXPECT_NEAR(d.score, -8.4, 1e-9);
+  DecideOptions any_size;
+  any_size.frontier.min_frontier_size_m = 0;
+  EXPECT_EQ(decide(b, s, tt, robot, Policy::kFrontierClusters, r, any_size).viewpoint, 1);
+  s.observe(3);
+  const Decision e = decide(b, s, tt, robot, Policy::kFrontierClusters, r);
+  EXPECT_EQ(e.viewpoint, 1);
+  EXPECT_NEAR(e.score, -2.95, 1e-9);
+}
+
+TEST(FrontierClusters, ACellWalledInByCellsNoViewSeesIsStillExplored) {
+  // A 3 × 3 table whose ring no view sees: its centre is never a frontier cell. The nearest
+  // frontier view stops there; frontier_clusters clusters the unexplored cells in view instead.
+  std::vector<std::array<float, 4>> t;
+  for (int j = 0; j < 3; ++j) addStrip(&t, 0, j, 3, 1);
+  HandBundle h{2, 1, 1, {".."}, 9, {{}, {4}}, t};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  const SearchState s(b);
+  const Pose2 robot{0.5, 0.5, 0};
+  const TravelTimes tt = travelTimes(b, robot);
+  const Decision f = decide(b, s, tt, robot, Policy::kFrontier, RobotOptions{});
+  EXPECT_EQ(f.viewpoint, -1);
+  EXPECT_NE(f.why_none.find("frontier"), std::string::npos) << f.why_none;
+  const Decision d = decide(b, s, tt, robot, Policy::kFrontierClusters, RobotOptions{});
+  EXPECT_EQ(d.viewpoint, 1);
+  EXPECT_NEAR(d.score, -(3.0 * 1 - 0.05), 1e-9);
+}
+
+TEST(Policies, AnEpisodeExploresEverythingAReachableViewSees) {
+  // Three containers (a 8 × 6 and a 5 × 5 table, a 12-cell shelf edge), random V over a 10 × 5
+  // grid with 4 orientations, a wall that cuts off the east part. Each policy, run to its end
+  // with the ideal sensor and visited views blacklisted, explores exactly the union of the rows
+  // of V of the reachable viewpoints.
+  std::vector<std::array<float, 4>> t;
+  for (int j = 0; j < 6; ++j) addStrip(&t, 0, j, 8, 1);
+  for (int j = 0; j < 5; ++j) addStrip(&t, 20, j, 5, 2);
+  addStrip(&t, 0, 20, 12, 3);
+  const auto M = static_cast<int32_t>(t.size());
+  std::mt19937 rng(7);
+  HandBundle h{10, 5, 4, std::vector<std::string>(5, "......#..."), M, {}, t};
+  // Views west of the wall (the first 6 positions of each row) never see every 4th cell.
+  h.v.resize(5 * 9 * 4);
+  for (size_t v = 0; v < h.v.size(); ++v) {
+    const bool west = v / 4 % 9 < 6;
+    std::set<int32_t> cells;
+    const int n = std::uniform_int_distribution<int>(0, 12)(rng);
+    for (int k = 0; k < n; ++k) {
+      const int32_t c = std::uniform_int_distribution<int32_t>(0, M - 1)(rng);
+      if (!west || c % 4 != 0) cells.insert(c);
+    }
+    h.v[v].assign(cells.begin(), cells.end());
+  }
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  const Pose2 start{0.5, 0.5, 0};
+  const TravelTimes t0 = travelTimes(b, start);
+  std::set<int32_t> reachable_cells;
+  for (int64_t v = 0; v < b.viewpoints(); ++v)
+    if (std::isfinite(t0.distance_m[b.cell_of_position[v / b.orientations]]))
+      reachable_cells.insert(h.v[v].begin(), h.v[v].end());
+  ASSERT_LT(static_cast<int32_t>(reachable_cells.size()), M);  // the wall hides some
+  for (Policy p : kAllPolicies) {
+    SearchState s(b);
+    Pose2 pose = start;
+    DecideOptions visited;
+    Decision d;
+    for (int step = 0; step < 500; ++step) {
+      d = decide(b, s, travelTimes(b, pose), pose, p, RobotOptions{}, visited);
+      if (d.viewpoint < 0) break;
+      EXPECT_GT(d.new_area_m2, 0) << policyName(p);
+      visited.blacklist.push_back(d.viewpoint);
+      s.observe(d.viewpoint);
+      const int64_t q = d.viewpoint / b.orientations;
+      pose = Pose2{b.positions[q][0], b.positions[q][1], b.yaw_rad[d.viewpoint % b.orientations]};
+    }
+    EXPECT_EQ(s.exploredCount(), static_cast<int64_t>(reachable_cells.size())) << policyName(p);
+    EXPECT_EQ(d.viewpoint, -1) << policyName(p);
   }
 }
 

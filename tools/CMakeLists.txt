@@ -8,8 +8,17 @@ target_include_directories(vantage_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(vantage_cli_config PUBLIC vantage::precompute CLI11::CLI11
                       nlohmann_json::nlohmann_json PRIVATE yaml-cpp vantage_warnings)
 
+# Training and testing of the recognition (renderer + perception), shared by the CLI and bench/.
+find_package(TBB REQUIRED)
+add_library(vantage_training STATIC train.cpp)
+target_include_directories(vantage_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vantage_training PUBLIC vantage::precompute vantage::perception
+                      PRIVATE TBB::tbb vantage_warnings)
+
 add_executable(vantage
   main.cpp
+  cmd_train.cpp
+  find_search.cpp
   cmd_bake.cpp
   cmd_info.cpp
   cmd_map.cpp
@@ -18,7 +27,7 @@ add_executable(vantage
   rendered_sensor.cpp
   sim.cpp
 )
-target_link_libraries(vantage PRIVATE vantage_cli_config vantage::precompute vantage::runtime vantage::perception CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(vantage PRIVATE vantage_cli_config vantage_training vantage::precompute vantage::runtime vantage::perception CLI11::CLI11 nlohmann_json::nlohmann_json
                       yaml-cpp vantage_warnings)
 target_include_directories(vantage PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"

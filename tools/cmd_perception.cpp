@@ -1,5 +1,6 @@
 // vantage render (a depth frame of a world, Kinect noise, objects on containers) and
 // vantage observe (the explored mask from a point cloud, paper §4.3).
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -9,12 +10,14 @@
 
 #include "commands.h"
 #include "sim.h"
+#include "train.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/image.h"
 #include "vantage/core/npy.h"
 #include "vantage/perception/observe.h"
 #include "vantage/perception/pcd.h"
+#include "vantage/perception/recognize.h"
 #include "vantage/perception/segment.h"
 #include "vantage/precompute/depth_camera.h"
 #include "vantage/precompute/scene_objects.h"
@@ -373,20 +376,21 @@ int runObserve(const ObserveArgs& a) {
 }
 
 struct RecognizeArgs {
-  std::string cloud, models, pose, bundle, labels;
-  double plane_threshold_m = 0.01, cluster_tolerance_m = 0.01, tilt_deg = 0;
-  int min_points = 150;
+  std::vector<std::string> clouds;
+  std::string models, pose, bundle, labels, find, accumulate = "pixel";
+  double plane_threshold_m = 0.01, cluster_tolerance_m = 0.01, tilt_deg = 0, unknown_distance = -1,
+         accumulate_voxel_m = 0.003;
+  int min_points = 150, k = 0;
   bool force = false;
 };
 
 int runRecognize(const RecognizeArgs& a) {
-  if (!a.models.empty())
-    throw Error(
-        "--models: classification (VFH + FLANN over a trained model store) is not built "
-        "yet; run without --models to segment only");
   if (a.pose.empty() != a.bundle.empty())
     throw Error("--pose and --bundle go together: the pose puts the camera in the bundle's map");
   if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
+  if (a.k < 0 || a.k > 1000) throw Error("-k must be in 1..1000 (0: the store's K)");
+  if (a.accumulate != "pixel" && a.accumulate != "voxel")
+    throw Error("--accumulate must be pixel (per-pixel mean) or voxel (voxel-downsampled)");
   std::optional<Pose2> pose;
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
   if (!a.labels.empty()) checkOutput(a.labels, a.force);
@@ -396,65 +400,121 @@ int runRecognize(const RecognizeArgs& a) {
   so.min_cluster_points = a.min_points;
   std::string why;
   if (!so.isValid(&why)) throw Error(why);
+  std::optional<ModelStore> store;
+  if (!a.models.empty()) store.emplace(ModelStore::load(a.models));
+  std::optional<int32_t> wanted;
+  if (!a.find.empty()) {
+    if (!store) throw Error("--find " + a.find + " needs --models (the store that knows it)");
+    wanted = store->classIndex(a.find);
+  }
   std::optional<Bundle> bundle;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (pose) {
     bundle.emplace(Bundle::load(a.bundle));
     T = bundle->manifest.camera.cameraInMap(*pose, a.tilt_deg);
-    // Known pose: the support is horizontal, at a container's height below the camera.
-    const Eigen::Vector3d up = T.linear().transpose() * Eigen::Vector3d::UnitZ();
-    so.up = std::array<double, 3>{up.x(), up.y(), up.z()};
-    const float* t = bundle->targets.as<float>();
-    double lo = 1e300, hi = -1e300;
-    for (int64_t c = 0; c < bundle->cells(); ++c) {
-      lo = std::min(lo, static_cast<double>(t[4 * c + 2]));
-      hi = std::max(hi, static_cast<double>(t[4 * c + 2]));
-    }
     if (bundle->cells() > 0) {
-      // Voxel tops are the true tops rounded up by up to a voxel.
-      so.min_plane_distance_m = std::max(0.0, T.translation().z() - hi - 0.02);
-      so.max_plane_distance_m = T.translation().z() - lo + bundle->resolution_m + 0.02;
+      // Known pose: the support is horizontal, at a container's height below the camera
+      // (voxel tops are the true tops rounded up by up to a voxel).
+      const float* t = bundle->targets.as<float>();
+      double lo = 1e300, hi = -1e300;
+      for (int64_t c = 0; c < bundle->cells(); ++c) {
+        lo = std::min(lo, static_cast<double>(t[4 * c + 2]));
+        hi = std::max(hi, static_cast<double>(t[4 * c + 2]));
+      }
+      so = supportAt(so, T, lo - bundle->resolution_m, hi);
     }
   }
-  PointCloud cloud = readPcd(a.cloud);
-  if (cloud.size() == 0) throw Error(a.cloud + ": the cloud is empty");
-  if (cloud.finiteCount() == 0) throw Error(a.cloud + ": every point of the cloud is NaN");
-  if (pose && !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity()))
-    cloud.sensor_pose = Eigen::Isometry3d::Identity();  // --pose: the camera frame (see observe)
+  std::vector<PointCloud> frames;
+  for (const auto& path : a.clouds) {
+    PointCloud cloud = readPcd(path);
+    if (cloud.size() == 0) throw Error(path + ": the cloud is empty");
+    if (cloud.finiteCount() == 0) throw Error(path + ": every point of the cloud is NaN");
+    if (pose && !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity()))
+      cloud.sensor_pose = Eigen::Isometry3d::Identity();  // --pose: the camera frame (see observe)
+    if (!frames.empty() && !cloud.sensor_pose.isApprox(frames.front().sensor_pose, 1e-6))
+      throw Error(path + ": its VIEWPOINT differs from " + a.clouds.front() +
+                  "'s; frames are merged only when taken from one pose");
+    frames.push_back(std::move(cloud));
+  }
+  if (frames.size() > 1 && !a.labels.empty())
+    throw Error("--labels labels the points of one cloud; give one cloud, or no --labels");
+  const PointCloud cloud =
+      frames.size() == 1
+          ? std::move(frames.front())
+          : accumulateFrames(
+                frames, a.accumulate == "pixel" ? Accumulation::kPixelMean : Accumulation::kVoxel,
+                a.accumulate_voxel_m);
+  const std::string& name = a.clouds.front();
+  const auto t0 = std::chrono::steady_clock::now();
   const TabletopSegmentation s = segmentTabletop(cloud, so);
   if (!s.plane_found)
-    throw Error(a.cloud + ": " + s.problem +
-                "; recognition needs the support (a table top) in view");
+    throw Error(name + ": " + s.problem + "; recognition needs the support (a table top) in view");
+  const int k = store ? (a.k > 0 ? a.k : store->info().k) : 0;
   json clusters = json::array();
-  for (size_t k = 0; k < s.clusters.size(); ++k) {
+  double describe_s = 0, match_s = 0;
+  bool found = false;
+  for (size_t i = 0; i < s.clusters.size(); ++i) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const int32_t i : s.clusters[k]) {
-      const auto& p = cloud.points[static_cast<size_t>(i)];
-      c += Eigen::Vector3d(p[0], p[1], p[2]);
+    for (const int32_t p : s.clusters[i]) {
+      const auto& q = cloud.points[static_cast<size_t>(p)];
+      c += Eigen::Vector3d(q[0], q[1], q[2]);
     }
-    c /= static_cast<double>(s.clusters[k].size());
-    json j = {{"id", k + 1},
-              {"points", s.clusters[k].size()},
+    c /= static_cast<double>(s.clusters[i].size());
+    json j = {{"id", i + 1},
+              {"points", s.clusters[i].size()},
               {"class", nullptr},
               {"centroid_camera_m", {c.x(), c.y(), c.z()}}};
     if (pose) {
       const Eigen::Vector3d m = T * c;
       j["centroid_map_m"] = {m.x(), m.y(), m.z()};
     }
+    if (store) {
+      const auto d0 = std::chrono::steady_clock::now();
+      const std::vector<float> sig = vfhSignature(cloud, s.clusters[i], store->info().descriptor);
+      const auto d1 = std::chrono::steady_clock::now();
+      describe_s += std::chrono::duration<double>(d1 - d0).count();
+      if (sig.empty()) {
+        j["class"] = "unknown";
+        j["why"] = "too few points for a signature";
+      } else {
+        const Classification r = store->classify(sig.data(), k, a.unknown_distance);
+        match_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - d1).count();
+        json votes = json::object();
+        for (const auto& [cls, n] : r.votes_by_class) votes[cls] = n;
+        j["class"] = r.cls;
+        j["votes"] = votes;
+        j["nearest_distance"] = r.nearest_distance;
+        if (r.unknown)
+          j["nearest_class"] = r.votes_by_class.empty() ? "" : r.votes_by_class[0].first;
+        found |= wanted && !r.unknown && r.label == *wanted;
+      }
+    }
     clusters.push_back(j);
   }
-  const json out = {{"cloud", a.cloud},
-                    {"models", nullptr},
-                    {"note", "segmentation only: no model store given, so no cluster has a class"},
-                    {"plane",
-                     {{"coefficients_camera", s.plane},
-                      {"inliers", s.plane_inliers},
-                      {"height_above_floor_m", pose ? json(T.translation().z() - s.plane[3] -
-                                                           bundle->manifest.camera.floor_height_m)
-                                                    : json(nullptr)}}},
-                    {"points_above_plane", s.above_plane},
-                    {"clusters", clusters},
-                    {"seconds", s.seconds}};
+  json seconds = s.seconds;
+  seconds["describe"] = describe_s;
+  seconds["match"] = match_s;
+  seconds["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  json out = {{"cloud", a.clouds.size() == 1 ? json(name) : json(a.clouds)},
+              {"frames", a.clouds.size()},
+              {"models", store ? json(a.models) : json(nullptr)},
+              {"plane",
+               {{"coefficients_camera", s.plane},
+                {"inliers", s.plane_inliers},
+                {"height_above_floor_m", pose ? json(T.translation().z() - s.plane[3] -
+                                                     bundle->manifest.camera.floor_height_m)
+                                              : json(nullptr)}}},
+              {"points_above_plane", s.above_plane},
+              {"clusters", clusters},
+              {"seconds", seconds}};
+  if (store) {
+    out["k"] = k;
+    out["unknown_distance"] =
+        a.unknown_distance >= 0 ? a.unknown_distance : store->info().unknown_distance;
+  } else {
+    out["note"] = "segmentation only: no model store given, so no cluster has a class";
+  }
+  if (wanted) out["found"] = {{"class", a.find}, {"found", found}};
   if (!a.labels.empty()) {
     std::vector<uint32_t> labels(cloud.size(), 0);
     for (size_t i = 0; i < labels.size(); ++i)
@@ -465,7 +525,7 @@ int runRecognize(const RecognizeArgs& a) {
         a.force);
   }
   std::cout << out.dump(2) << "\n";
-  return 0;
+  return wanted && !found ? 4 : 0;
 }
 
 }  // namespace
@@ -511,10 +571,17 @@ Run addRecognizeCommand(CLI::App& app) {
   auto a = std::make_shared<RecognizeArgs>();
   CLI::App* c = app.add_subcommand(
       "recognize",
-      "Segment a cloud into the objects on its support plane (paper §5) and print them as JSON; "
-      "classification against a model store comes with vantage train.");
-  c->add_option("cloud", a->cloud, "point cloud (PCD), camera frame")->required();
-  c->add_option("--models", a->models, "model store (not built yet)");
+      "Segment a cloud into the objects on its support plane and, with --models, classify each "
+      "by VFH and a K-NN vote over a trained model store (paper §5); prints JSON.");
+  c->add_option("cloud", a->clouds,
+                "point cloud (PCD), camera frame; several: frames from one pose, merged")
+      ->required();
+  c->add_option("--models", a->models, "model store (vantage train); without: segment only");
+  c->add_option("-k", a->k, "neighbours that vote (default: the store's K)");
+  c->add_option("--unknown-distance", a->unknown_distance,
+                "nearest χ² distance beyond which a cluster is unknown (default: the store's)");
+  c->add_option("--find", a->find,
+                "the class searched for: exit status 4 when no cluster is recognised as it");
   c->add_option("--pose", a->pose,
                 "robot pose X,Y,YAW (with --bundle): horizontal support, map "
                 "coordinates for the clusters");
@@ -526,6 +593,11 @@ Run addRecognizeCommand(CLI::App& app) {
   c->add_option("--cluster-tolerance", a->cluster_tolerance_m,
                 "cluster distance at 1 m depth (m, default 0.01)");
   c->add_option("--min-points", a->min_points, "smallest cluster (points, default 150)");
+  c->add_option("--accumulate", a->accumulate,
+                "how several clouds merge: pixel (per-pixel mean of organized frames; default) or "
+                "voxel");
+  c->add_option("--accumulate-voxel", a->accumulate_voxel_m,
+                "voxel of merged frames (m, default 0.003)");
   c->add_flag("--force", a->force, "replace an existing --labels file");
   return [a]() { return runRecognize(*a); };
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -14,6 +15,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "find_search.h"
 #include "rendered_sensor.h"
 #include "sim.h"
 #include "vantage/core/error.h"
@@ -105,8 +107,117 @@ struct ExperimentArgs {
   int placements = 500;
   uint64_t seed = 1;
   bool quiet = false;
-  std::string sensor = "ideal", noise = "none";
+  std::string sensor = "ideal", noise = "auto";
+  // Recognition in the loop (--find).
+  std::string find, models, catalog, objects_dir;
+  int find_placements = 12, distractors = 3, confirm = 3;
 };
+
+/// The noise of a rendered sensor: "auto" is none, or nguyen2012 when recognition runs (the
+/// model store was trained with it).
+std::string noiseFor(const std::string& noise, bool recognising) {
+  return noise != "auto" ? noise : recognising ? "nguyen2012" : "none";
+}
+
+fs::path catalogPath(const std::string& catalog) {
+  return catalog.empty() ? fs::path(VANTAGE_SOURCE_DIR) / "maps" / "objects.yaml"
+                         : fs::path(catalog);
+}
+fs::path objectsDir(const std::string& dir) {
+  if (!dir.empty()) return dir;
+  if (const char* env = std::getenv("VANTAGE_OBJECTS_DIR")) return env;
+  return fs::path(VANTAGE_SOURCE_DIR) / ".." / "shared" / "data" / "objects";
+}
+
+sim::FindOptions findOptions(const std::string& cls, int distractors, int confirm) {
+  if (distractors < 0 || distractors > 50) throw Error("--distractors must be in 0..50");
+  if (confirm < 1 || confirm > 30) throw Error("--confirm must be in 1..30 frames");
+  sim::FindOptions fo;
+  fo.target_class = cls;
+  fo.distractors = distractors;
+  fo.confirm_frames = confirm;
+  return fo;
+}
+
+/// One world of `experiment --find`: placements × policies, each a search with recognition in
+/// the loop, beside the ideal sensor's first sight of the same cell.
+void findExperimentWorld(const std::string& name, const Bundle& b, const World& w,
+                         const std::vector<std::pair<std::string, Pose2>>& starts,
+                         const std::vector<Policy>& policies, const ModelStore& store,
+                         const ObjectCatalog& catalog, const Semantics& sem,
+                         const RenderOptions& ro, const sim::FindOptions& fo,
+                         const ExperimentArgs& a, std::ostream& md, std::ostream& csv,
+                         const fs::path& plots) {
+  const RobotOptions robot;
+  std::map<std::pair<size_t, Policy>, sim::Episode> ideal;
+  for (size_t si = 0; si < starts.size(); ++si)
+    for (Policy p : policies) ideal[{si, p}] = sim::runEpisode(b, starts[si].second, p, robot);
+  struct Sum {
+    int n = 0, found = 0, false_stops = 0, both = 0;
+    double t_found = 0, t_ideal_all = 0, t_rec_both = 0, t_ideal_both = 0;
+    int64_t views = 0, visible = 0, misses = 0, candidates = 0, unconfirmed = 0;
+    double recog_s = 0;
+  };
+  std::map<Policy, Sum> sums;
+  for (int i = 0; i < a.find_placements; ++i) {
+    const sim::FindScene scene =
+        sim::placeFindScene(b, w, catalog, sem, fo, mixSeed(a.seed, static_cast<uint64_t>(i)));
+    const size_t si = static_cast<size_t>(i) % starts.size();
+    for (Policy p : policies) {
+      const sim::FindTrial t =
+          sim::runFindTrial(b, scene, store, starts[si].second, p, robot, ro, fo, ideal[{si, p}]);
+      Sum& s = sums[p];
+      ++s.n;
+      const bool found = t.result.stopped && t.result.correct;
+      s.found += found;
+      s.false_stops += t.result.stopped && !t.result.correct;
+      if (found) s.t_found += t.episode.time_s;
+      if (std::isfinite(t.ideal_find_s)) s.t_ideal_all += t.ideal_find_s;
+      if (found && std::isfinite(t.ideal_find_s)) {
+        ++s.both;
+        s.t_rec_both += t.episode.time_s;
+        s.t_ideal_both += t.ideal_find_s;
+      }
+      s.views += t.result.views;
+      s.visible += t.result.views_target_visible;
+      s.misses += t.result.misses;
+      s.candidates += t.result.candidates;
+      s.unconfirmed += t.result.unconfirmed;
+      s.recog_s += t.result.recognition_s;
+      csv << name << "," << i << "," << starts[si].first << "," << policyName(p) << ","
+          << scene.objects.front().name << "," << scene.objects.front().x_m << ","
+          << scene.objects.front().y_m << "," << scene.objects.size() - 1 << ","
+          << (found              ? "found"
+              : t.result.stopped ? "false_stop"
+                                 : "not_found")
+          << "," << t.episode.time_s << "," << t.ideal_find_s << "," << t.result.views << ","
+          << t.result.views_target_visible << "," << t.result.misses << "," << t.result.candidates
+          << "," << t.result.unconfirmed << ",\"" << t.episode.end_reason << "\"\n";
+      if (!a.quiet)
+        std::cerr << "[vantage] experiment --find: " << name << " placement " << i + 1 << "/"
+                  << a.find_placements << " " << policyName(p) << ": " << t.episode.end_reason
+                  << " after " << std::fixed << std::setprecision(0) << t.episode.time_s << " s\n";
+    }
+  }
+  std::vector<std::vector<double>> bars;
+  std::vector<std::string> groups;
+  for (Policy p : policies) {
+    const Sum& s = sums[p];
+    auto pct = [&](int k) { return s.n ? 100.0 * k / s.n : 0.0; };
+    md << "| " << name << " | " << policyName(p) << " | " << std::fixed << std::setprecision(0)
+       << pct(s.found) << "% | " << pct(s.false_stops) << "% | "
+       << pct(s.n - s.found - s.false_stops) << "% | " << (s.both ? s.t_rec_both / s.both : NAN)
+       << " | " << (s.both ? s.t_ideal_both / s.both : NAN) << " | " << std::setprecision(1)
+       << (s.n ? double(s.views) / s.n : 0) << " | " << (s.n ? double(s.misses) / s.n : 0) << " | "
+       << (s.visible ? 100.0 * (s.visible - s.misses) / s.visible : NAN) << "% | "
+       << std::setprecision(0) << (s.views ? 1000 * s.recog_s / s.views : 0) << " ms |\n";
+    groups.push_back(policyName(p));
+    bars.push_back({s.both ? s.t_rec_both / s.both : NAN, s.both ? s.t_ideal_both / s.both : NAN});
+  }
+  sim::plotBars(name + ": time to find the " + fo.target_class + " (searches that found it)",
+                groups, {"recognition in the loop", "ideal sensor"}, bars, "seconds",
+                (plots / (name + "_find_" + fo.target_class + ".png")).string());
+}
 
 /// Mean and median of first-seen times over random object placements (uniform over cells).
 std::array<double, 3> findTimes(const sim::Episode& e, const std::vector<int64_t>& placements) {
@@ -162,7 +273,26 @@ RenderOptions renderedSensorOptions(const std::string& noise, uint64_t seed) {
 int runExperiment(const ExperimentArgs& a) {
   if (a.sensor != "ideal" && a.sensor != "rendered")
     throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
-  const RenderOptions ro = renderedSensorOptions(a.noise, a.seed);
+  const bool finding = !a.find.empty();
+  if (finding && a.models.empty())
+    throw Error("--find " + a.find + " needs --models (a store from vantage train)");
+  if (!finding && !a.models.empty()) throw Error("--models is for --find CLASS");
+  if (a.find_placements < 1 || a.find_placements > 100000)
+    throw Error("--find-placements must be in 1..100000");
+  const RenderOptions ro = renderedSensorOptions(noiseFor(a.noise, finding), a.seed);
+  const sim::FindOptions fo = findOptions(a.find, a.distractors, a.confirm);
+  std::optional<ModelStore> store;
+  std::optional<ObjectCatalog> catalog;
+  if (finding) {
+    store.emplace(ModelStore::load(a.models));
+    store->classIndex(a.find);  // an unknown class fails before any bake
+    catalog.emplace(loadObjectCatalog(catalogPath(a.catalog), objectsDir(a.objects_dir)));
+  }
+  std::ostringstream find_md;
+  find_md << "| world | policy | found | false stops | not found | time to find s (recognition) "
+             "| time to find s (ideal, same searches) | views | misses per search | "
+             "recognised when visible | recognition per view |\n"
+             "|---|---|---|---|---|---|---|---|---|---|---|\n";
   const fs::path out(a.out);
   fs::create_directories(out / "maps");
   fs::create_directories(out / "bundles");
@@ -171,15 +301,22 @@ int runExperiment(const ExperimentArgs& a) {
   const auto worlds = experimentWorlds(a, maps_dir);
   const Semantics sem = readSemantics((maps_dir / "semantics.yaml").string());
   const RobotOptions robot;
-  std::ofstream csv(out / "results.csv");
+  std::ofstream find_csv;
+  std::ofstream csv;
+  if (!finding) csv.open(out / "results.csv");
   csv << "world,start,start_x_m,start_y_m,policy,views,explore_time_s,path_m,coverage,"
          "mean_find_s,median_find_s,found_fraction,given_up_cells,end_reason\n";
   std::ostringstream md;
-  md << "| world | start | viewpoint_time explore s | viewpoint_only explore s | frontier explore "
-        "s | "
-        "viewpoint_time find s | viewpoint_only find s | frontier find s "
-        "|\n|---|---|---|---|---|---|---|---|\n";
-  const Policy policies[3] = {Policy::kViewpointTime, Policy::kViewpointOnly, Policy::kFrontier};
+  const std::vector<Policy> policies = {Policy::kViewpointTime, Policy::kViewpointOnly,
+                                        Policy::kFrontier, Policy::kFrontierClusters};
+  std::vector<std::string> series;
+  for (Policy p : policies) series.push_back(policyName(p));
+  md << "| world | start |";
+  for (const auto& n : series) md << " " << n << " explore s |";
+  for (const auto& n : series) md << " " << n << " find s |";
+  md << "\n|---|---|";
+  for (size_t k = 0; k < 2 * series.size(); ++k) md << "---|";
+  md << "\n";
   for (const auto& [name, path] : worlds) {
     const auto t0 = std::chrono::steady_clock::now();
     // Map and bake as the user would (the same library calls as vantage map / bake).
@@ -200,6 +337,17 @@ int runExperiment(const ExperimentArgs& a) {
     std::vector<std::pair<std::string, Pose2>> starts;
     for (const auto& [sn, p] : w.start_poses) starts.emplace_back(sn, p);
     if (starts.empty()) starts = sim::farApartStarts(b);
+    if (finding) {
+      if (!find_csv.is_open()) {
+        find_csv.open(out / "results_find.csv");
+        find_csv << "world,placement,start,policy,target,target_x_m,target_y_m,distractors,"
+                    "outcome,time_s,ideal_find_s,views,views_target_visible,misses,candidates,"
+                    "unconfirmed,end_reason\n";
+      }
+      findExperimentWorld(name, b, w, starts, policies, *store, *catalog, sem, ro, fo, a, find_md,
+                          find_csv, out / "plots");
+      continue;
+    }
     std::mt19937_64 rng(a.seed);
     std::uniform_int_distribution<int64_t> cell(0, b.cells() - 1);
     std::vector<int64_t> placements(static_cast<size_t>(a.placements));
@@ -232,10 +380,11 @@ int runExperiment(const ExperimentArgs& a) {
       explore_bars.push_back(ex);
       find_bars.push_back(fi);
       start_names.push_back(sn);
-      sim::plotPaths(b, {&eps[0], &eps[1], &eps[2]}, name + " from " + sn,
+      std::vector<const sim::Episode*> plotted;
+      for (const auto& e : eps) plotted.push_back(&e);
+      sim::plotPaths(b, plotted, name + " from " + sn,
                      (out / "plots" / (name + "_paths_" + sn + ".png")).string());
     }
-    const std::vector<std::string> series = {"viewpoint_time", "viewpoint_only", "frontier"};
     sim::plotBars(name + ": time to explore all container area", start_names, series, explore_bars,
                   "seconds", (out / "plots" / (name + "_explore.png")).string());
     sim::plotBars(name + ": mean time to find an object", start_names, series, find_bars, "seconds",
@@ -245,6 +394,21 @@ int runExperiment(const ExperimentArgs& a) {
                 << std::setprecision(1)
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
                 << " s\n";
+  }
+  if (finding) {
+    std::ofstream(out / "results_find.md")
+        << "Searches for a " << a.find << " with recognition in the loop: rendered frames (noise "
+        << noiseModelName(ro.noise.model)
+        << "), observe, segmentation + VFH + K-NN (K = " << store->info().k << ", " << a.models
+        << "), a candidate confirmed on " << a.confirm << " frames merged at its pose; "
+        << a.find_placements << " placements per world (the "
+        << "target and " << a.distractors << " distractors on random container cells, seed "
+        << a.seed << "), starts in turn. Time to find: mean over the searches that found it, "
+        << "next to the ideal sensor's first sight of the same cell under the same policy.\n\n"
+        << find_md.str();
+    std::cout << find_md.str() << "wrote " << (out / "results_find.csv").string()
+              << ", results_find.md and plots/\n";
+    return 0;
   }
   std::ofstream(out / "results.md")
       << "Sensor: " << a.sensor
@@ -261,17 +425,72 @@ int runExperiment(const ExperimentArgs& a) {
 
 struct SimArgs {
   std::string bundle, start, policy = "viewpoint_time", plot, sensor = "ideal", world,
-                             noise = "none";
+                             noise = "auto";
   std::vector<std::string> model_path;
   uint64_t seed = 1;
+  std::string find, models, catalog, objects_dir;
+  int distractors = 3, confirm = 3;
 };
+
+/// sim --find: one search that ends when the target is recognised.
+int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOptions& ro,
+               Policy policy, const Pose2& start) {
+  const sim::FindOptions fo = findOptions(a.find, a.distractors, a.confirm);
+  const ModelStore store = ModelStore::load(a.models);
+  store.classIndex(a.find);
+  const ObjectCatalog catalog =
+      loadObjectCatalog(catalogPath(a.catalog), objectsDir(a.objects_dir));
+  const Semantics sem =
+      readSemantics((fs::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string());
+  const sim::FindScene scene = sim::placeFindScene(b, w, catalog, sem, fo, a.seed);
+  const sim::Episode ideal = sim::runEpisode(b, start, policy, RobotOptions{});
+  const sim::FindTrial t =
+      sim::runFindTrial(b, scene, store, start, policy, RobotOptions{}, ro, fo, ideal);
+  const auto& tg = scene.objects.front();
+  nlohmann::json objects = nlohmann::json::array();
+  for (const auto& o : scene.objects)
+    objects.push_back({{"name", o.name},
+                       {"class", o.cls},
+                       {"on", o.support},
+                       {"x_m", o.x_m},
+                       {"y_m", o.y_m},
+                       {"z_m", o.z_m}});
+  const nlohmann::json j = {
+      {"policy", t.episode.policy},
+      {"find", a.find},
+      {"objects", objects},
+      {"outcome", t.result.stopped ? (t.result.correct ? "found" : "false_stop") : "not_found"},
+      {"detected_on", t.result.detected_on},
+      {"time_s", t.episode.time_s},
+      {"ideal_find_s",
+       std::isfinite(t.ideal_find_s) ? nlohmann::json(t.ideal_find_s) : nlohmann::json(nullptr)},
+      {"views", t.result.views},
+      {"views_target_visible", t.result.views_target_visible},
+      {"misses", t.result.misses},
+      {"candidates", t.result.candidates},
+      {"unconfirmed", t.result.unconfirmed},
+      {"recognition_ms_per_view",
+       t.result.views ? 1000 * t.result.recognition_s / t.result.views : 0.0},
+      {"end_reason", t.episode.end_reason}};
+  std::cout << j.dump(2) << "\n";
+  if (!a.plot.empty()) {
+    sim::plotPaths(b, {&t.episode},
+                   t.episode.policy + ": find the " + a.find + " (" + tg.name + ")", a.plot);
+    std::cerr << "wrote " << a.plot << "\n";
+  }
+  return 0;
+}
 
 int runSim(const SimArgs& a) {
   if (a.sensor != "ideal" && a.sensor != "rendered")
     throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
   if (a.sensor == "rendered" && a.world.empty())
     throw Error("--sensor rendered needs --world WORLD (the world the bundle's map was made of)");
-  const RenderOptions ro = renderedSensorOptions(a.noise, a.seed);
+  if (!a.find.empty() && a.sensor != "rendered")
+    throw Error("--find needs --sensor rendered --world WORLD (recognition sees rendered frames)");
+  if (!a.find.empty() && a.models.empty())
+    throw Error("--find " + a.find + " needs --models (a store from vantage train)");
+  const RenderOptions ro = renderedSensorOptions(noiseFor(a.noise, !a.find.empty()), a.seed);
   const Policy policy = parsePolicy(a.policy);
   const Pose2 start = parsePoseArg(a.start, "--start", false);
   const Bundle b = Bundle::load(a.bundle);
@@ -282,6 +501,7 @@ int runSim(const SimArgs& a) {
     for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
     world.emplace(loadWorld(a.world, sdf));
     warnIfOtherWorld(b, a.world);
+    if (!a.find.empty()) return runFindSim(a, b, *world, ro, policy, start);
     rendered = std::make_unique<sim::RenderedSensor>(b, *world, ro);
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -319,7 +539,8 @@ Run addPlanCommand(CLI::App& app) {
                                    "NewA m², time s, path).");
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
   c->add_option("--pose", a->pose, "robot pose X,Y,YAW (m, m, rad)")->required();
-  c->add_option("--policy", a->policy, "viewpoint_time (default), viewpoint_only or frontier");
+  c->add_option("--policy", a->policy,
+                "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
   c->add_option("--explored", a->explored, "explored mask (.npy uint8, one per container cell)");
   c->add_option("--write-explored", a->write_explored,
                 "write the mask after taking the chosen view");
@@ -335,18 +556,29 @@ Run addSimCommand(CLI::App& app) {
       "sim", "Simulate one search (ideal or rendered sensor) and plot its path.");
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
   c->add_option("--start", a->start, "start pose X,Y,YAW")->required();
-  c->add_option("--policy", a->policy, "viewpoint_time (default), viewpoint_only or frontier");
+  c->add_option("--policy", a->policy,
+                "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
   c->add_option("--plot", a->plot, "write the path over the potential location map (PNG)");
   c->add_option("--sensor", a->sensor,
                 "ideal (each view explores its row of V; default) or rendered (each view renders "
                 "a depth frame of --world and explores what observe finds in it)");
   c->add_option("--world", a->world, "the world, for --sensor rendered");
-  c->add_option("--noise", a->noise, "noise model of the rendered sensor (default none)");
+  c->add_option("--noise", a->noise,
+                "noise model of the rendered sensor (default none; nguyen2012 with --find)");
   c->add_option(
       "--seed", a->seed,
       "noise seed; each viewpoint's frame is seeded from it and the viewpoint (default 1)");
   c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
       ->delimiter(',');
+  c->add_option("--find", a->find,
+                "place an object of this class (and distractors) on random container cells and "
+                "search until recognition finds it (needs --models, --sensor rendered)");
+  c->add_option("--models", a->models, "model store for --find (vantage train)");
+  c->add_option("--distractors", a->distractors, "objects of other classes placed (default 3)");
+  c->add_option("--confirm", a->confirm,
+                "frames merged at a candidate's pose to confirm it (default 3; 1: one frame)");
+  c->add_option("--catalog", a->catalog, "object catalogue (default maps/objects.yaml)");
+  c->add_option("--objects-dir", a->objects_dir, "folder of the object meshes");
   return [a]() { return runSim(*a); };
 }
 
@@ -355,7 +587,7 @@ Run addExperimentCommand(CLI::App& app) {
   CLI::App* c =
       app.add_subcommand("experiment",
                          "The paper's experiment: every built-in world and the "
-                         "shared small house and cafe, starts A/B/C, three policies: time to "
+                         "shared small house and cafe, starts A/B/C, four policies: time to "
                          "explore, time to find random objects; CSV, Markdown, bar charts, paths.");
   c->add_option("-o,--output", a->out, "output folder (default out/experiment)");
   c->add_option("--shared-data", a->shared, "folder of the shared data (default ../shared/data)");
@@ -365,7 +597,18 @@ Run addExperimentCommand(CLI::App& app) {
   c->add_option("--seed", a->seed, "random seed (default 1)");
   c->add_flag("-q,--quiet", a->quiet, "no progress");
   c->add_option("--sensor", a->sensor, "ideal (default) or rendered (depth frames + observe)");
-  c->add_option("--noise", a->noise, "noise model of the rendered sensor (default none)");
+  c->add_option("--noise", a->noise,
+                "noise model of the rendered sensor (default none; nguyen2012 with --find)");
+  c->add_option("--find", a->find,
+                "searches with recognition in the loop for this class instead (needs --models)");
+  c->add_option("--models", a->models, "model store for --find (vantage train)");
+  c->add_option("--find-placements", a->find_placements,
+                "placements of target and distractors per world for --find (default 12)");
+  c->add_option("--distractors", a->distractors, "objects of other classes placed (default 3)");
+  c->add_option("--confirm", a->confirm,
+                "frames merged at a candidate's pose to confirm it (default 3; 1: one frame)");
+  c->add_option("--catalog", a->catalog, "object catalogue (default maps/objects.yaml)");
+  c->add_option("--objects-dir", a->objects_dir, "folder of the object meshes");
   return [a]() { return runExperiment(*a); };
 }
 

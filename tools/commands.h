@@ -29,6 +29,7 @@ Run addExperimentCommand(CLI::App& app);
 Run addRenderCommand(CLI::App& app);
 Run addObserveCommand(CLI::App& app);
 Run addRecognizeCommand(CLI::App& app);
+Run addTrainCommand(CLI::App& app);
 
 /// Reads the `map:` section of a config YAML into options (strict: unknown keys are errors).
 void applyMapConfig(const std::string& path, MapOptions* options);

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
       "search),\n"
       "experiment (the paper's comparison), render (a depth frame), observe (explored cells from a "
       "cloud),\n"
-      "info (describe a world, map or bundle)."};
+      "train (a recognition model store), recognize (objects in a cloud), info (describe a world, "
+      "map, bundle or model store)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(VANTAGE_VERSION));
   const vantage::cli::Run run_map = vantage::cli::addMapCommand(app);
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   const vantage::cli::Run run_render = vantage::cli::addRenderCommand(app);
   const vantage::cli::Run run_observe = vantage::cli::addObserveCommand(app);
   const vantage::cli::Run run_recognize = vantage::cli::addRecognizeCommand(app);
+  const vantage::cli::Run run_train = vantage::cli::addTrainCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("render")) return run_render();
     if (app.got_subcommand("observe")) return run_observe();
     if (app.got_subcommand("recognize")) return run_recognize();
+    if (app.got_subcommand("train")) return run_train();
   } catch (const vantage::Error& e) {
     std::cerr << "vantage: error: " << vantage::cli::forCommandLine(e) << "\n";
     return 1;

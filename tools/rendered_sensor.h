@@ -22,6 +22,9 @@ class RenderedSensor {
   Sensor sensor() {
     return [this](int64_t v) { return see(v); };
   }
+  /// Another frame at viewpoint v, as the camera gives it a moment later (repeat ≥ 1: its own
+  /// noise; repeat 0 is the frame observeViewpoint renders).
+  RenderedFrame frame(int64_t viewpoint, uint64_t repeat) const;
   /// The frame of viewpoint v and what observe() makes of it (explored: none).
   Observation observeViewpoint(int64_t viewpoint, RenderedFrame* frame = nullptr);
   int64_t frames() const { return frames_; }

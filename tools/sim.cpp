@@ -18,7 +18,7 @@ Sensor idealSensor(const Bundle& b) {
 }
 
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
-                   int max_steps, const Sensor& sensor, int give_up_after) {
+                   int max_steps, const Sensor& sensor, int give_up_after, const StopFn& stop) {
   Episode e;
   e.policy = policyName(policy);
   e.start = start;
@@ -57,6 +57,10 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
       }
     e.steps.push_back({pose.x_m, pose.y_m, pose.yaw_rad, e.time_s,
                        static_cast<double>(seen) / b.cells(), tt.path(b.cell_of_position[p])});
+    if (stop) {
+      e.end_reason = stop(d.viewpoint);
+      if (!e.end_reason.empty()) break;
+    }
   }
   if (e.end_reason.empty()) e.end_reason = "stopped after " + std::to_string(max_steps) + " views";
   e.coverage = static_cast<double>(seen) / b.cells();
@@ -208,8 +212,11 @@ void plotBars(const std::string& title, const std::vector<std::string>& groups,
     }
     img.text(gx + 10, H - bottom + 8, groups[gi], {0, 0, 0}, 2);
   }
+  // Legend entries 190 px apart, closer where that would run past the right edge.
+  const int legend_step =
+      std::min(190, (W - left) / std::max<int>(1, static_cast<int>(series.size())));
   for (size_t si = 0; si < series.size(); ++si) {
-    const int lx = left + static_cast<int>(si) * 190;
+    const int lx = left + static_cast<int>(si) * legend_step;
     img.fillRect(lx, H - 24, lx + 14, H - 12, kSeries[si % 5]);
     img.text(lx + 20, H - 24, series[si], {0, 0, 0}, 1);
   }

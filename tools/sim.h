@@ -26,6 +26,9 @@ struct Episode {
 
 /// What a view shows: the container cells seen from viewpoint v.
 using Sensor = std::function<std::vector<int32_t>(int64_t viewpoint)>;
+/// Asked after each view (the viewpoint just taken): a reason to end the search there (e.g. the
+/// object was recognised), or "" to go on.
+using StopFn = std::function<std::string(int64_t viewpoint)>;
 /// The ideal sensor: exactly the bake's row of V.
 Sensor idealSensor(const Bundle& b);
 
@@ -35,8 +38,10 @@ Sensor idealSensor(const Bundle& b);
 /// visited viewpoint is not chosen again, and a cell that V said `give_up_after` visited views
 /// would see but the sensor never did is given up (marked explored so NewA stops counting it,
 /// never "seen"), as a robot would stop chasing a cell it cannot make out.
+/// `stop`, when given, can end the search after any view.
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
-                   int max_steps = 5000, const Sensor& sensor = {}, int give_up_after = 3);
+                   int max_steps = 5000, const Sensor& sensor = {}, int give_up_after = 3,
+                   const StopFn& stop = {});
 
 /// Three start poses far apart on the navigable grid (for worlds without named ones): A the
 /// navigable cell nearest the grid's lower-left corner, B the farthest from A by path, C the

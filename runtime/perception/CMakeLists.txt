@@ -1,20 +1,25 @@
 # vantage::perception — the runtime's perception, its own part (DESIGN.md): the explored mask from
-# point clouds (paper §4.3), PCD files and tabletop segmentation (paper §5). PCL lives here and
+# point clouds (paper §4.3), PCD files, tabletop segmentation and VFH + FLANN recognition (§5). PCL lives here and
 # nowhere else in the runtime; never Embree, OctoMap or CUDA. With VANTAGE_WITH_PCL=OFF the
 # library still builds (observe() on clouds the caller brings), and reading PCD files or
 # segmenting says that PCL is missing and how to get it.
-vantage_library(perception
-  observe.cpp
-  segment_options.cpp
-  $<IF:$<BOOL:${VANTAGE_WITH_PCL}>,pcd.cpp,without_pcl.cpp>
-  $<$<BOOL:${VANTAGE_WITH_PCL}>:segment.cpp>
-)
+if(VANTAGE_WITH_PCL)
+  set(perception_pcl_sources pcd.cpp segment.cpp recognize.cpp model_store.cpp)
+else()
+  set(perception_pcl_sources without_pcl.cpp)
+endif()
+vantage_library(perception observe.cpp segment_options.cpp knn_vote.cpp ${perception_pcl_sources})
 target_link_libraries(vantage_perception PUBLIC vantage::runtime
                       PRIVATE $<BUILD_INTERFACE:vantage_warnings>)
 if(VANTAGE_WITH_PCL)
   find_package(PCL 1.10 REQUIRED COMPONENTS common io search kdtree filters sample_consensus
                segmentation surface)
-  target_link_libraries(vantage_perception PRIVATE ${PCL_LIBRARIES})
+  # FLANN (PCL's own k-NN library) for the model store's index; its serialisation uses LZ4.
+  find_package(nlohmann_json REQUIRED)
+  find_library(FLANN_CPP_LIBRARY flann_cpp REQUIRED)
+  find_library(LZ4_LIBRARY lz4 REQUIRED)
+  target_link_libraries(vantage_perception PRIVATE ${PCL_LIBRARIES} ${FLANN_CPP_LIBRARY}
+                        ${LZ4_LIBRARY} nlohmann_json::nlohmann_json)
   target_include_directories(vantage_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(vantage_perception PRIVATE ${PCL_DEFINITIONS})
 endif()

@@ -1,4 +1,5 @@
 // SegmentOptions' ranges (segment.h); built with or without PCL.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -29,6 +30,17 @@ bool SegmentOptions::isValid(std::string* error) const {
     e << "up must be a finite, non-zero vector";
   if (error) *error = e.str();
   return e.str().empty();
+}
+
+SegmentOptions supportAt(const SegmentOptions& base, const Eigen::Isometry3d& T,
+                         double lowest_top_z, double highest_top_z) {
+  SegmentOptions so = base;
+  const Eigen::Vector3d up = T.linear().transpose() * Eigen::Vector3d::UnitZ();
+  so.up = std::array<double, 3>{up.x(), up.y(), up.z()};
+  so.min_plane_distance_m = std::max(0.0, T.translation().z() - highest_top_z - 0.02);
+  so.max_plane_distance_m =
+      std::max(so.min_plane_distance_m + 0.04, T.translation().z() - lowest_top_z + 0.02);
+  return so;
 }
 
 }  // namespace vantage

@@ -1,7 +1,8 @@
 #pragma once
 /// @file search.h
 /// Next best view (paper §4.2): the search state over container cells, travel times from the
-/// robot, and the three policies. Depends on the bundle only (no Embree, OctoMap or CUDA).
+/// robot, and the policies: the paper's method and the baselines it is compared with (§6).
+/// Depends on the bundle only (no Embree, OctoMap or CUDA).
 
 #include <array>
 #include <cstdint>
@@ -68,9 +69,23 @@ class SearchState {
   int64_t explored_count_ = 0;
 };
 
-enum class Policy { kViewpointTime, kViewpointOnly, kFrontier };
-/// "viewpoint_time", "viewpoint_only", "frontier". @throws Error for anything else.
+/// How decide() picks the next viewpoint.
+enum class Policy {
+  kViewpointTime,  ///< argmax NewA / (TotalA − PrevA) / t: the paper's eq. 1 over time
+  kViewpointOnly,  ///< argmax NewA, travel ignored
+  /// Nearest frontier view: the quickest view that sees any frontier cell (Yamauchi's nearest
+  /// frontier, adapted to container borders; each view tends to add a thin strip).
+  kFrontier,
+  /// explore_lite (hrnr/m-explore): frontier cells clustered, the cluster of least
+  /// FrontierOptions cost chosen, and the view that sees most of it. Where no view sees a
+  /// frontier cell but some see unexplored cells, those cells are clustered instead, so that the
+  /// search ends, as the others do, only when no reachable view adds area.
+  kFrontierClusters,
+};
+/// "viewpoint_time", "viewpoint_only", "frontier", "frontier_clusters".
+/// @throws Error for anything else, listing the names.
 Policy parsePolicy(const std::string& name);
+/// The name parsePolicy() reads.
 const char* policyName(Policy p);
 
 struct Decision {
@@ -80,12 +95,34 @@ struct Decision {
   std::string why_none;  ///< when viewpoint == -1
 };
 
+/// explore_lite's frontier weighting (its explore.launch defaults), for
+/// Policy::kFrontierClusters: cost = potential_scale · distance_m − gain_scale · size_m, where
+/// distance_m is the robot's path to the nearest position with a view of the cluster and size_m
+/// is the cluster's cell count · map resolution (explore_lite's frontier length).
+struct FrontierOptions {
+  double potential_scale = 3.0;      ///< cost per metre of travel
+  double gain_scale = 1.0;           ///< gain per metre of frontier
+  double min_frontier_size_m = 0.5;  ///< shorter clusters wait until no longer one is left
+  /// @param[out] error why not, when given; empty when valid.
+  /// @return whether both scales are finite and ≥ 0 and the minimum size is finite and ≥ 0.
+  bool isValid(std::string* error) const;
+};
+
 struct DecideOptions {
   std::vector<int64_t> blacklist;             ///< viewpoints never to choose (failed goals)
   std::vector<std::array<double, 2>> region;  ///< when ≥ 3 points: only viewpoints inside
+  FrontierOptions frontier;                   ///< for Policy::kFrontierClusters
 };
 
+/// Frontier cells (unexplored container cells with a 4-neighbour on the map grid that is
+/// explored, not a container cell or of another container) grouped into clusters by
+/// 8-connectivity on the map grid, within one container (the 4th value of a target row), as
+/// explore_lite's buildNewFrontier groups frontier cells.
+/// @return per cluster its cell indices, ascending; clusters ordered by their first cell.
+std::vector<std::vector<int32_t>> frontierClusters(const Bundle& b, const SearchState& s);
+
 /// The next viewpoint under a policy. Unreachable and blacklisted viewpoints are never returned.
+/// @throws Error when the policy is kFrontierClusters and d.frontier is not valid.
 Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
                 Policy policy, const RobotOptions& r, const DecideOptions& d = {});
 

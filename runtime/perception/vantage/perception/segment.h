@@ -71,6 +71,12 @@ struct TabletopSegmentation {
   std::string problem;                    ///< why nothing was found ("" when a plane was)
 };
 
+/// The options for a frame whose camera pose in the map (T_map_camera) is known and whose
+/// support tops lie between the two heights (map z): the plane must be horizontal and at that
+/// distance below the camera (±2 cm), which keeps RANSAC off the floor and the walls.
+SegmentOptions supportAt(const SegmentOptions& base, const Eigen::Isometry3d& T_map_camera,
+                         double lowest_top_z, double highest_top_z);
+
 /// Segments `cloud` (in the camera frame or any frame `options.up` is given in).
 /// @throws Error when the options are out of range.
 TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptions& options = {});

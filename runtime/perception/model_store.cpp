@@ -1,0 +1,303 @@
+// The model store: signatures, labels and FLANN's kd-tree as plain files with a manifest
+// (recognize.h), and the K-NN vote.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <flann/flann.hpp>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/npy.h"
+#include "vantage/perception/recognize.h"
+
+namespace vantage {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+constexpr int kStoreFormat = 1;
+constexpr const char* kFiles[] = {"signatures.npy", "labels.npy", "views.npy", "index.flann"};
+constexpr int64_t kMaxSignatures = 10'000'000;  // 12 GB of signatures: far beyond any store
+using Chi2 = flann::ChiSquareDistance<float>;
+
+std::string fixHint(const fs::path& dir) {
+  return "; make the store again with vantage train OBJECTS.yaml -o " + dir.string() + " --force";
+}
+}  // namespace
+
+struct ModelStore::Impl {
+  fs::path dir;
+  ModelStoreInfo info;
+  std::vector<float> signatures;
+  std::vector<int32_t> labels;
+  std::unique_ptr<flann::Index<Chi2>> index;
+};
+
+ModelStore::ModelStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ModelStore::ModelStore(ModelStore&&) noexcept = default;
+ModelStore& ModelStore::operator=(ModelStore&&) noexcept = default;
+ModelStore::~ModelStore() = default;
+
+const ModelStoreInfo& ModelStore::info() const { return impl_->info; }
+const fs::path& ModelStore::dir() const { return impl_->dir; }
+int64_t ModelStore::size() const { return static_cast<int64_t>(impl_->labels.size()); }
+const float* ModelStore::signature(int64_t i) const {
+  return impl_->signatures.data() + i * kVfhBins;
+}
+int32_t ModelStore::label(int64_t i) const { return impl_->labels[static_cast<size_t>(i)]; }
+
+int32_t ModelStore::classIndex(const std::string& name) const {
+  const auto& c = impl_->info.classes;
+  const auto it = std::find(c.begin(), c.end(), name);
+  if (it != c.end()) return static_cast<int32_t>(it - c.begin());
+  std::string list;
+  for (const auto& n : c) list += (list.empty() ? "" : ", ") + n;
+  throw Error("unknown class '" + name + "': the model store " + impl_->dir.string() + " knows " +
+              list);
+}
+
+std::vector<Neighbour> ModelStore::nearest(const float* signature, int k) const {
+  k = std::clamp<int>(k, 1, static_cast<int>(std::min<int64_t>(size(), 1 << 20)));
+  flann::Matrix<float> q(const_cast<float*>(signature), 1, kVfhBins);
+  std::vector<size_t> idx(static_cast<size_t>(k));
+  std::vector<float> dist(static_cast<size_t>(k));
+  flann::Matrix<size_t> mi(idx.data(), 1, idx.size());
+  flann::Matrix<float> md(dist.data(), 1, dist.size());
+  flann::SearchParams sp(impl_->info.index_checks);
+  sp.cores = 1;
+  const int found = impl_->index->knnSearch(q, mi, md, static_cast<size_t>(k), sp);
+  std::vector<Neighbour> out;
+  for (int i = 0; i < found && i < k; ++i) {
+    if (idx[i] >= static_cast<size_t>(size())) continue;
+    out.push_back({static_cast<int32_t>(idx[i]), impl_->labels[idx[i]], dist[i]});
+  }
+  return out;
+}
+
+std::vector<Neighbour> ModelStore::nearestExact(const float* signature, int k) const {
+  std::vector<Neighbour> all(static_cast<size_t>(size()));
+  for (int64_t i = 0; i < size(); ++i)
+    all[i] = {static_cast<int32_t>(i), impl_->labels[i],
+              static_cast<float>(chiSquare(signature, this->signature(i)))};
+  k = std::clamp<int>(k, 1, static_cast<int>(all.size()));
+  std::partial_sort(all.begin(), all.begin() + k, all.end(), [](const auto& a, const auto& b) {
+    return a.distance != b.distance ? a.distance < b.distance : a.signature < b.signature;
+  });
+  all.resize(static_cast<size_t>(k));
+  return all;
+}
+
+Classification ModelStore::classify(const float* signature, int k, double unknown_distance) const {
+  return voteNeighbours(nearest(signature, k), impl_->info.classes,
+                        unknown_distance >= 0 ? unknown_distance : impl_->info.unknown_distance);
+}
+
+bool ModelStore::isStore(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path m = dir / "manifest.json";
+  if (!fs::is_regular_file(m, ec) || fs::file_size(m, ec) > (16u << 20)) return false;
+  const json j = json::parse(std::ifstream(m), nullptr, false);
+  return j.is_object() && j.contains("vantage_model_store");
+}
+
+void ModelStore::write(const fs::path& dir, const ModelStoreInfo& info, const ModelStoreData& data,
+                       bool manifest_only) {
+  const int64_t n = data.count();
+  if (n == 0) throw Error("no training signature to store: every view failed to segment");
+  if (static_cast<int64_t>(data.signatures.size()) != n * kVfhBins ||
+      static_cast<int64_t>(data.views.size()) != n * 5)
+    throw Error("model store: signatures, labels and views disagree in count");
+  if (!manifest_only) {
+    writeNpy(dir / "signatures.npy", {n, kVfhBins}, data.signatures);
+    writeNpy(dir / "labels.npy", {n}, data.labels);
+    writeNpy(dir / "views.npy", {n, 5}, data.views);
+    std::vector<float> copy = data.signatures;  // FLANN wants a non-const matrix
+    flann::Matrix<float> m(copy.data(), static_cast<size_t>(n), kVfhBins);
+    flann::Index<Chi2> index(m, flann::KDTreeIndexParams(info.index_trees));
+    std::srand(20121);  // FLANN's randomised trees draw from rand(): the same store every time
+    index.buildIndex();
+    index.save((dir / "index.flann").string());
+  }
+  json objects = json::array();
+  for (const auto& o : info.objects)
+    objects.push_back({{"name", o.name},
+                       {"class", o.cls},
+                       {"file", o.file},
+                       {"sha256", o.sha256},
+                       {"views", o.views}});
+  json files;
+  for (const char* f : kFiles) files[f] = sha256File(dir / f);
+  json m = {
+      {"vantage_model_store", kStoreFormat},
+      {"descriptor",
+       {{"name", "vfh"},
+        {"bins", kVfhBins},
+        {"implementation", "pcl::VFHEstimation (normalized bins, size component in cm)"},
+        {"voxel_m", info.descriptor.voxel_m},
+        {"normal_radius_m", info.descriptor.normal_radius_m},
+        {"size_component", info.descriptor.size_component},
+        {"min_points", info.descriptor.min_points}}},
+      {"metric", "chi_square"},
+      {"index",
+       {{"type", "flann_kdtree"}, {"trees", info.index_trees}, {"checks", info.index_checks}}},
+      {"classes", info.classes},
+      {"objects", objects},
+      {"signatures", n},
+      {"k", info.k},
+      {"k_source", info.k_source},
+      {"unknown_distance", info.unknown_distance},
+      {"unknown_rule", info.unknown_rule},
+      {"files_sha256", files}};
+  const json extra = json::parse(info.extra_json, nullptr, false);
+  if (extra.is_object())
+    for (const auto& [key, v] : extra.items()) m[key] = v;
+  std::ofstream f(dir / "manifest.json");
+  f << m.dump(2) << "\n";
+  if (!f.flush())
+    throw Error((dir / "manifest.json").string() + ": cannot be written (disk full?)");
+}
+
+ModelStore ModelStore::load(const fs::path& dir) {
+  auto impl = std::make_unique<Impl>();
+  impl->dir = dir;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error(dir.string() + ": no such model store folder; make one with vantage train");
+  const fs::path mpath = dir / "manifest.json";
+  if (!fs::is_regular_file(mpath, ec))
+    throw Error(dir.string() + " is not a model store (no manifest.json)" + fixHint(dir));
+  if (fs::file_size(mpath, ec) > (16u << 20))
+    throw Error(mpath.string() + " is larger than 16 MB: not a model store manifest");
+  const json m = json::parse(std::ifstream(mpath), nullptr, false);
+  if (!m.is_object()) throw Error(mpath.string() + ": not valid JSON" + fixHint(dir));
+  if (!m.contains("vantage_model_store"))
+    throw Error(mpath.string() + " is not a model store manifest" + fixHint(dir));
+  const json& ver = m["vantage_model_store"];
+  if (!ver.is_number_integer() || ver.get<int64_t>() != kStoreFormat)
+    throw Error(dir.string() + ": model store format " + ver.dump() + ", this vantage reads " +
+                std::to_string(kStoreFormat) + fixHint(dir));
+  // Every field as the writer wrote it; anything else is a damaged or foreign manifest.
+  auto field = [&](const json& j, const char* key, auto check, const char* what) -> const json& {
+    if (!j.is_object() || !j.contains(key) || !check(j[key]))
+      throw Error(mpath.string() + ": '" + key + "' must be " + what + fixHint(dir));
+    return j[key];
+  };
+  const auto is_num = [](const json& v) { return v.is_number(); };
+  const auto is_int = [](const json& v) { return v.is_number_integer(); };
+  const auto is_str = [](const json& v) { return v.is_string(); };
+  const auto is_obj = [](const json& v) { return v.is_object(); };
+  const json& d = field(m, "descriptor", is_obj, "an object");
+  if (field(d, "name", is_str, "a string").get<std::string>() != "vfh" ||
+      field(d, "bins", is_int, "an integer").get<int64_t>() != kVfhBins)
+    throw Error(mpath.string() + ": the descriptor is " + d["name"].dump() + " with " +
+                d["bins"].dump() + " bins; this vantage matches VFH (308)" + fixHint(dir));
+  ModelStoreInfo& info = impl->info;
+  info.descriptor.voxel_m = field(d, "voxel_m", is_num, "a number").get<double>();
+  info.descriptor.normal_radius_m = field(d, "normal_radius_m", is_num, "a number").get<double>();
+  info.descriptor.size_component =
+      field(
+          d, "size_component", [](const json& v) { return v.is_boolean(); }, "true or false")
+          .get<bool>();
+  const int64_t min_points = field(d, "min_points", is_int, "an integer").get<int64_t>();
+  info.descriptor.min_points = static_cast<int>(std::clamp<int64_t>(min_points, 0, 1 << 20));
+  std::string why;
+  if (!info.descriptor.isValid(&why)) throw Error(mpath.string() + ": " + why + fixHint(dir));
+  if (field(m, "metric", is_str, "a string").get<std::string>() != "chi_square")
+    throw Error(mpath.string() + ": metric " + m["metric"].dump() +
+                ", this vantage matches by chi_square" + fixHint(dir));
+  const json& ix = field(m, "index", is_obj, "an object");
+  info.index_trees =
+      static_cast<int>(std::clamp<int64_t>(field(ix, "trees", is_int, "an integer"), 1, 64));
+  info.index_checks =
+      static_cast<int>(std::clamp<int64_t>(field(ix, "checks", is_int, "an integer"), 1, 1 << 24));
+  const json& classes = field(
+      m, "classes", [](const json& v) { return v.is_array() && !v.empty() && v.size() < 100000; },
+      "a non-empty list of class names");
+  std::set<std::string> seen;
+  for (const auto& c : classes) {
+    if (!c.is_string() || c.get<std::string>().empty() || !seen.insert(c.get<std::string>()).second)
+      throw Error(mpath.string() + ": 'classes' must hold distinct, non-empty names" +
+                  fixHint(dir));
+    info.classes.push_back(c.get<std::string>());
+  }
+  const json& objects = field(
+      m, "objects", [](const json& v) { return v.is_array(); }, "a list");
+  for (const auto& o : objects) {
+    if (!o.is_object())
+      throw Error(mpath.string() + ": 'objects' must hold objects" + fixHint(dir));
+    ModelObject mo;
+    mo.name = field(o, "name", is_str, "a string");
+    mo.cls = field(o, "class", is_str, "a string");
+    mo.file = field(o, "file", is_str, "a string");
+    mo.sha256 = field(o, "sha256", is_str, "a string");
+    mo.views = field(o, "views", is_int, "an integer");
+    info.objects.push_back(mo);
+  }
+  const int64_t n = field(m, "signatures", is_int, "an integer").get<int64_t>();
+  if (n < 1 || n > kMaxSignatures)
+    throw Error(mpath.string() + ": " + std::to_string(n) + " signatures is out of range (1 to " +
+                std::to_string(kMaxSignatures) + ")" + fixHint(dir));
+  const int64_t k = field(m, "k", is_int, "an integer").get<int64_t>();
+  if (k < 1 || k > n)
+    throw Error(mpath.string() + ": k = " + std::to_string(k) + " must be in [1, " +
+                std::to_string(n) + "]" + fixHint(dir));
+  info.k = static_cast<int>(k);
+  info.k_source = field(m, "k_source", is_str, "a string");
+  info.unknown_distance = field(m, "unknown_distance", is_num, "a number").get<double>();
+  if (!(info.unknown_distance >= 0) || !std::isfinite(info.unknown_distance))
+    throw Error(mpath.string() + ": unknown_distance must be a finite number ≥ 0" + fixHint(dir));
+  info.unknown_rule = field(m, "unknown_rule", is_str, "a string");
+  // The files: present, plain files (not FIFOs or devices), and what the manifest hashed.
+  const json& files = field(m, "files_sha256", is_obj, "an object");
+  for (const char* f : kFiles) {
+    const fs::path p = dir / f;
+    if (!fs::exists(p, ec)) throw Error(dir.string() + ": " + f + " is missing" + fixHint(dir));
+    if (!fs::is_regular_file(p, ec))
+      throw Error(p.string() + " is not a regular file" + fixHint(dir));
+    if (fs::file_size(p, ec) > static_cast<uintmax_t>(n) * kVfhBins * 8 + (64u << 20))
+      throw Error(p.string() + " is far larger than " + std::to_string(n) + " signatures need" +
+                  fixHint(dir));
+    const std::string want = field(files, f, is_str, "a SHA-256");
+    if (sha256File(p) != want)
+      throw Error(p.string() + " does not match its hash in manifest.json (changed or damaged)" +
+                  fixHint(dir));
+  }
+  const NpyArray sig = readNpy(dir / "signatures.npy");
+  if (sig.dtype != "<f4" || sig.shape != std::vector<int64_t>{n, kVfhBins})
+    throw Error((dir / "signatures.npy").string() + ": must be float32 of shape (" +
+                std::to_string(n) + ", " + std::to_string(kVfhBins) + ")" + fixHint(dir));
+  const NpyArray lab = readNpy(dir / "labels.npy");
+  if (lab.dtype != "<i4" || lab.shape != std::vector<int64_t>{n})
+    throw Error((dir / "labels.npy").string() + ": must be int32 of shape (" + std::to_string(n) +
+                ")" + fixHint(dir));
+  impl->signatures.assign(sig.as<float>(), sig.as<float>() + n * kVfhBins);
+  for (const float v : impl->signatures)
+    if (!std::isfinite(v) || v < 0)
+      throw Error((dir / "signatures.npy").string() +
+                  ": holds a negative or non-finite value; VFH bins are ≥ 0" + fixHint(dir));
+  impl->labels.assign(lab.as<int32_t>(), lab.as<int32_t>() + n);
+  for (const int32_t l : impl->labels)
+    if (l < 0 || static_cast<size_t>(l) >= info.classes.size())
+      throw Error((dir / "labels.npy").string() + ": label " + std::to_string(l) +
+                  " is not a class index (0 to " + std::to_string(info.classes.size() - 1) + ")" +
+                  fixHint(dir));
+  flann::Matrix<float> mat(impl->signatures.data(), static_cast<size_t>(n), kVfhBins);
+  try {
+    impl->index = std::make_unique<flann::Index<Chi2>>(
+        mat, flann::SavedIndexParams((dir / "index.flann").string()));
+  } catch (const std::exception&) {
+    throw Error((dir / "index.flann").string() + ": FLANN cannot read the index" + fixHint(dir));
+  }
+  if (impl->index->size() != static_cast<size_t>(n) || impl->index->veclen() != kVfhBins)
+    throw Error((dir / "index.flann").string() + ": the index is not of these signatures" +
+                fixHint(dir));
+  return ModelStore(std::move(impl));
+}
+
+}  // namespace vantage

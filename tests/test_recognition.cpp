@@ -1,0 +1,412 @@
+// Recognition against independent truth: VFH's invariance to the frame and its normalised
+// histograms (PCL's definition), the K-NN vote on hand-made neighbours, the FLANN index against
+// brute force, frame accumulation against the √n the statistics promise, hostile model stores,
+// precision/recall on hand-counted samples, and rendered views of unseen poses classified right.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
+
+#include "test_support.h"
+#include "train.h"
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/npy.h"
+#include "vantage/perception/recognize.h"
+#include "vantage/perception/segment.h"
+
+namespace vantage {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A rendered frame of `object` on the training table from (distance, azimuth, height).
+struct View {
+  RenderedFrame frame;
+  Eigen::Isometry3d T;
+  size_t object = 0;
+};
+View renderView(const std::string& object, double d, double az, double h, uint64_t seed = 1,
+                double yaw = 0) {
+  train::TrainOptions o = train::trainDefaults();
+  o.render.noise.seed = seed;
+  World w = train::tableWorld(o);
+  ObjectCatalog cat;
+  const TriangleMesh mesh = objectMesh(cat.find(object));
+  Eigen::Affine3d P = Eigen::Affine3d::Identity();
+  P.translate(Eigen::Vector3d(0, 0, o.table_height_m));
+  P.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  View v;
+  v.object = w.addObject("obj", "object:obj", mesh, P);
+  const double top = mesh.triangleBounds().max.z();
+  v.T = train::lookAt({d * std::cos(az), d * std::sin(az), h}, {0, 0, o.table_height_m + top / 2});
+  v.frame = DepthRenderer(w).render(o.camera, v.T, o.render);
+  return v;
+}
+
+std::vector<int32_t> objectPixels(const View& v) {
+  std::vector<int32_t> idx;
+  for (size_t i = 0; i < v.frame.object_of_pixel.size(); ++i)
+    if (v.frame.object_of_pixel[i] == static_cast<int32_t>(v.object) &&
+        isFinitePoint(v.frame.cloud.points[i]))
+      idx.push_back(static_cast<int32_t>(i));
+  return idx;
+}
+
+TEST(LookAt, TheOpticalAxisMeetsTheTargetAndImageDownIsDown) {
+  const Eigen::Vector3d eye(1.0, 2.0, 1.5), target(0.2, 0.5, 0.8);
+  const Eigen::Isometry3d T = train::lookAt(eye, target);
+  const Eigen::Vector3d z = T.linear().col(2), y = T.linear().col(1);
+  EXPECT_NEAR((z - (target - eye).normalized()).norm(), 0, 1e-12);
+  EXPECT_LT(y.z(), 0);                           // image rows grow towards the floor
+  EXPECT_NEAR(T.linear().col(0).z(), 0, 1e-12);  // no roll: x stays level
+  EXPECT_NEAR((T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
+  // The target projects onto the principal point.
+  const Eigen::Vector3d c = T.inverse() * target;
+  EXPECT_NEAR(c.x() / c.z(), 0, 1e-12);
+  EXPECT_NEAR(c.y() / c.z(), 0, 1e-12);
+}
+
+TEST(Vfh, NormalisedHistogramsInvariantToTheFrame) {
+  const View v = renderView("cylinder:0.035x0.12", 1.0, 0.3, 1.2);
+  const std::vector<int32_t> idx = objectPixels(v);
+  ASSERT_GT(idx.size(), 500u);
+  const std::vector<float> cam = vfhSignature(v.frame.cloud, idx);
+  ASSERT_EQ(cam.size(), static_cast<size_t>(kVfhBins));
+  // PCL's layout: f1, f2, f3 (45 bins each), the distance (45), the viewpoint (128); with
+  // normalised bins each of the first four sums to 100 over the voxels but the centroid, and
+  // the viewpoint part to 100.
+  auto sum = [&](int from, int n) {
+    return std::accumulate(cam.begin() + from, cam.begin() + from + n, 0.0);
+  };
+  for (int part = 0; part < 4; ++part) EXPECT_NEAR(sum(45 * part, 45), 100, 1.5) << part;
+  EXPECT_NEAR(sum(180, 128), 100, 1e-3);
+  // The same points in the map frame, seen from the camera's place there: the same signature
+  // (VFH depends on the points, their normals and the viewpoint, not on the frame).
+  // Without downsampling the point sets are the same up to rounding; with the default 5 mm
+  // voxels (aligned with each frame's axes) they differ a little, far less than another view.
+  const PointCloud map = toMapFrame(v.frame.cloud, v.T);
+  DescriptorOptions fine;
+  fine.voxel_m = 0.0002;
+  const auto fine_cam = vfhSignature(v.frame.cloud, idx, fine);
+  const auto fine_map = vfhSignature(map, idx, fine);
+  ASSERT_EQ(fine_map.size(), fine_cam.size());
+  EXPECT_LT(chiSquare(fine_cam.data(), fine_map.data()), 0.5);
+  const std::vector<float> in_map = vfhSignature(map, idx);
+  ASSERT_EQ(in_map.size(), cam.size());
+  const View other = renderView("cylinder:0.035x0.12", 1.0, 0.3, 1.6);  // seen from higher up
+  const auto from_above = vfhSignature(other.frame.cloud, objectPixels(other));
+  EXPECT_LT(chiSquare(cam.data(), in_map.data()), 0.25 * chiSquare(cam.data(), from_above.data()));
+  // Too few points: no signature, not a garbage one.
+  EXPECT_TRUE(vfhSignature(v.frame.cloud, {idx[0], idx[1], idx[2]}).empty());
+  DescriptorOptions bad;
+  bad.voxel_m = 0;
+  EXPECT_THROW(vfhSignature(v.frame.cloud, idx, bad), Error);
+}
+
+TEST(Vfh, TheSizeComponentTellsACubeFromABiggerOne) {
+  // Same shape, twice the size: the angle histograms agree, the centimetre distances do not.
+  const View small = renderView("box:0.05x0.05x0.05", 1.0, 0.5, 1.2, 1, 0.3);
+  const View big = renderView("box:0.1x0.1x0.1", 1.0, 0.5, 1.2, 1, 0.3);
+  DescriptorOptions shape_only;
+  shape_only.size_component = false;
+  const auto a = vfhSignature(small.frame.cloud, objectPixels(small), shape_only);
+  const auto b = vfhSignature(big.frame.cloud, objectPixels(big), shape_only);
+  const auto sa = vfhSignature(small.frame.cloud, objectPixels(small));
+  const auto sb = vfhSignature(big.frame.cloud, objectPixels(big));
+  ASSERT_FALSE(a.empty() || b.empty() || sa.empty() || sb.empty());
+  for (int i = 135; i < 180; ++i) EXPECT_EQ(a[i], 0.0f);  // PCL's default: no size part
+  EXPECT_GT(chiSquare(sa.data(), sb.data()), 2 * chiSquare(a.data(), b.data()) + 20);
+}
+
+TEST(Knn, TheVoteByHand) {
+  const std::vector<std::string> classes = {"mug", "can", "box"};
+  // Ranks: can (0.1), mug (0.2), mug (0.3), can (0.4), box (0.5).
+  const std::vector<Neighbour> nn = {
+      {0, 1, 0.1f}, {1, 0, 0.2f}, {2, 0, 0.3f}, {3, 1, 0.4f}, {4, 2, 0.5f}};
+  auto first = [&](int k) { return std::vector<Neighbour>(nn.begin(), nn.begin() + k); };
+  EXPECT_EQ(voteNeighbours(first(1), classes, 0).cls, "can");
+  EXPECT_EQ(voteNeighbours(first(3), classes, 0).cls, "mug");  // 2 votes to 1
+  const Classification tie = voteNeighbours(first(4), classes, 0);
+  EXPECT_EQ(tie.cls, "can");  // 2 : 2, the nearer neighbour's class wins
+  EXPECT_EQ(tie.votes, 2);
+  ASSERT_EQ(tie.votes_by_class.size(), 2u);
+  EXPECT_EQ(tie.votes_by_class[1].first, "mug");
+  const Classification far = voteNeighbours(first(5), classes, 0.05);
+  EXPECT_TRUE(far.unknown);
+  EXPECT_EQ(far.cls, "unknown");
+  EXPECT_EQ(far.votes_by_class.front().first, "can");  // what it would have been
+  EXPECT_TRUE(voteNeighbours({}, classes, 1).unknown);
+  // χ² by hand: (1−3)²/4 + (2−0)²/2 + 0 = 1 + 2.
+  const float x[3] = {1, 2, 0}, y[3] = {3, 0, 0};
+  EXPECT_DOUBLE_EQ(chiSquare(x, y, 3), 3.0);
+}
+
+/// A store of n random histograms in `classes` classes.
+ModelStoreData randomStore(int n, int classes, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::gamma_distribution<float> g(0.5f, 1.0f);
+  ModelStoreData d;
+  for (int i = 0; i < n; ++i) {
+    for (int b = 0; b < kVfhBins; ++b) d.signatures.push_back(g(rng));
+    d.labels.push_back(i % classes);
+    d.views.insert(d.views.end(), {0, 0, 1, 1, 100});
+  }
+  return d;
+}
+ModelStoreInfo infoFor(int classes) {
+  ModelStoreInfo info;
+  for (int c = 0; c < classes; ++c) info.classes.push_back("class" + std::to_string(c));
+  info.unknown_distance = 1e9;
+  return info;
+}
+
+TEST(ModelStore, TheIndexFindsWhatBruteForceFinds) {
+  const fs::path dir = test::scratchDir();
+  const ModelStoreData d = randomStore(1600, 4, 1);
+  ModelStoreInfo info = infoFor(4);
+  info.index_checks = 1600;  // as many leaves as signatures: FLANN's search is then exact
+  ModelStore::write(dir, info, d);
+  const ModelStore s = ModelStore::load(dir);
+  ASSERT_EQ(s.size(), 1600);
+  EXPECT_TRUE(ModelStore::isStore(dir));
+  // A stored signature is its own nearest, at distance 0.
+  const auto self = s.nearest(s.signature(123), 1);
+  ASSERT_EQ(self.size(), 1u);
+  EXPECT_EQ(self[0].signature, 123);
+  EXPECT_EQ(self[0].distance, 0.0f);
+  // New queries: FLANN's approximate kd-tree against the exact answer.
+  const ModelStoreData q = randomStore(200, 4, 2);
+  int same = 0;
+  for (int i = 0; i < 200; ++i) {
+    const float* sig = q.signatures.data() + static_cast<size_t>(i) * kVfhBins;
+    const auto a = s.nearest(sig, 5), e = s.nearestExact(sig, 5);
+    ASSERT_EQ(a.size(), 5u);
+    ASSERT_EQ(e.size(), 5u);
+    EXPECT_NEAR(e[0].distance, chiSquare(sig, s.signature(e[0].signature)), 1e-2);
+    EXPECT_GE(a[0].distance, e[0].distance - 1e-3);  // nothing nearer than the nearest
+    same += a[0].signature == e[0].signature;
+  }
+  // (With fewer checks the search is approximate; bench_recognition measures how often it is
+  // exact on real signatures, and what it saves.)
+  EXPECT_EQ(same, 200) << "the index found the exact nearest for " << same << " of 200";
+}
+
+TEST(ModelStore, HostileStoresGetOneClearMessage) {
+  const fs::path dir = test::scratchDir();
+  const ModelStoreData d = randomStore(50, 2, 3);
+  auto fresh = [&](const std::string& name) {
+    const fs::path p = dir / name;
+    fs::create_directories(p);
+    ModelStore::write(p, infoFor(2), d);
+    return p;
+  };
+  auto expectError = [](const fs::path& p, const std::string& what) {
+    try {
+      ModelStore::load(p);
+      ADD_FAILURE() << p << " loaded";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+  };
+  expectError(dir / "nowhere", "no such model store");
+  fs::create_directories(dir / "empty");
+  expectError(dir / "empty", "not a model store (no manifest.json)");
+  {
+    const fs::path p = fresh("missing");
+    fs::remove(p / "labels.npy");
+    expectError(p, "labels.npy is missing");
+  }
+  {
+    const fs::path p = fresh("edited");
+    std::vector<int32_t> labels(50, 1);
+    writeNpy(p / "labels.npy", {50}, labels);
+    expectError(p, "does not match its hash");
+  }
+  auto editManifest = [&](const std::string& name, const std::function<void(nlohmann::json&)>& f) {
+    const fs::path p = fresh(name);
+    nlohmann::json m = nlohmann::json::parse(std::ifstream(p / "manifest.json"));
+    f(m);
+    std::ofstream(p / "manifest.json") << m.dump();
+    return p;
+  };
+  expectError(editManifest("version", [](auto& m) { m["vantage_model_store"] = 99; }),
+              "model store format 99, this vantage reads 1");
+  expectError(editManifest("descriptor", [](auto& m) { m["descriptor"]["name"] = "esf"; }),
+              "this vantage matches VFH");
+  expectError(editManifest("k", [](auto& m) { m["k"] = 51; }), "k = 51 must be in [1, 50]");
+  expectError(editManifest("count", [](auto& m) { m["signatures"] = 1LL << 40; }),
+              "is out of range");
+  expectError(editManifest("classes",
+                           [](auto& m) {
+                             m["classes"] = {"a", "a"};
+                           }),
+              "distinct, non-empty names");
+  expectError(editManifest("metric", [](auto& m) { m["metric"] = "l2"; }), "chi_square");
+  expectError(editManifest("nohash", [](auto& m) { m["files_sha256"].erase("index.flann"); }),
+              "'index.flann' must be a SHA-256");
+  {
+    // A label out of range, with its hash updated to match: the check is on the content.
+    const fs::path p = fresh("label");
+    std::vector<int32_t> labels(50, 0);
+    labels[7] = 5;
+    writeNpy(p / "labels.npy", {50}, labels);
+    nlohmann::json m = nlohmann::json::parse(std::ifstream(p / "manifest.json"));
+    m["files_sha256"]["labels.npy"] = sha256File(p / "labels.npy");
+    std::ofstream(p / "manifest.json") << m.dump();
+    expectError(p, "label 5 is not a class index");
+  }
+  {
+    // An index of other signatures, its hash updated: FLANN's header disagrees.
+    const fs::path p = fresh("index");
+    const fs::path q = fresh("other");
+    ModelStore::write(q, infoFor(2), randomStore(60, 2, 4));
+    fs::copy_file(q / "index.flann", p / "index.flann", fs::copy_options::overwrite_existing);
+    nlohmann::json m = nlohmann::json::parse(std::ifstream(p / "manifest.json"));
+    m["files_sha256"]["index.flann"] = sha256File(p / "index.flann");
+    std::ofstream(p / "manifest.json") << m.dump();
+    expectError(p, "index.flann");
+  }
+  const ModelStore ok = ModelStore::load(fresh("ok"));
+  EXPECT_THROW(ok.classIndex("teapot"), Error);
+  EXPECT_EQ(ok.classIndex("class1"), 1);
+}
+
+TEST(Accumulate, ThePixelMeanOfNFramesHasNoiseOverRootN) {
+  // The table top seen from 1 m away and 0.85 m above it: the depth error of one frame and of
+  // the per-pixel mean of four.
+  const View a = renderView("box:0.02x0.02x0.02", 1.0, 0, 1.6, 1);
+  std::vector<PointCloud> frames;
+  for (uint64_t s = 1; s <= 4; ++s)
+    frames.push_back(renderView("box:0.02x0.02x0.02", 1.0, 0, 1.6, s).frame.cloud);
+  const PointCloud mean = accumulateFrames(frames);
+  ASSERT_TRUE(mean.organized());
+  ASSERT_EQ(mean.size(), frames[0].size());
+  // Against the noise-free frame, over the table top's pixels.
+  train::TrainOptions o = train::trainDefaults();
+  o.render.noise.model = NoiseModel::kNone;
+  o.render.noise.quantization.enabled = false;
+  World w = train::tableWorld(o);
+  const RenderedFrame exact = DepthRenderer(w).render(o.camera, a.T, o.render);
+  double e1 = 0, e4 = 0;
+  int n = 0;
+  for (size_t i = 0; i < exact.cloud.size(); ++i) {
+    if (exact.object_of_pixel[i] != 1 || !isFinitePoint(exact.cloud.points[i]))
+      continue;  // the table top
+    bool all = isFinitePoint(mean.points[i]);
+    for (const auto& f : frames) all &= isFinitePoint(f.points[i]);
+    if (!all) continue;
+    const double z = exact.cloud.points[i][2];
+    e1 += std::pow(frames[0].points[i][2] - z, 2);
+    e4 += std::pow(mean.points[i][2] - z, 2);
+    ++n;
+  }
+  ASSERT_GT(n, 10000);
+  // Quantisation to the disparity lattice is not independent between frames, so a little more
+  // than 1/√4 remains.
+  const double ratio = std::sqrt(e4 / e1);
+  EXPECT_LT(ratio, 0.62) << "rms " << std::sqrt(e1 / n) << " → " << std::sqrt(e4 / n);
+  EXPECT_GT(ratio, 0.4);
+  // Voxel merging: unorganized, no NaN, fewer points than all frames together.
+  const PointCloud vox = accumulateFrames(frames, Accumulation::kVoxel, 0.005);
+  EXPECT_FALSE(vox.organized());
+  EXPECT_EQ(vox.finiteCount(), vox.size());
+  EXPECT_LT(vox.size(), 4 * frames[0].finiteCount());
+  EXPECT_THROW(accumulateFrames({}), Error);
+}
+
+TEST(PrCurves, PrecisionAndRecallByHand) {
+  const std::vector<std::string> classes = {"a", "b"};
+  train::TestSet t;
+  auto sample = [&](int truth, std::vector<int> labels) {
+    train::TestSample s;
+    s.truth = truth;
+    float d = 1;
+    for (int l : labels) s.neighbours.push_back({0, l, d++});
+    t.samples.push_back(s);
+  };
+  // K = 1: predictions a, a, b, a (truths a, a, b, b) → precision a 2/3, b 1; recall a 1, b 1/2.
+  // K = 3: a, b, b, b → a 1, b 2/3; recall a 1/2, b 1.
+  sample(0, {0, 0, 0});
+  sample(0, {0, 1, 1});
+  sample(1, {1, 1, 1});
+  sample(1, {0, 1, 1});
+  const train::PrCurves pr = train::prCurves(t, classes, 0, 0, 0.75);
+  EXPECT_DOUBLE_EQ(pr.precision[0][0], 2.0 / 3);
+  EXPECT_DOUBLE_EQ(pr.precision[1][0], 1.0);
+  EXPECT_DOUBLE_EQ(pr.recall[1][0], 0.5);
+  EXPECT_DOUBLE_EQ(pr.precision[0][2], 1.0);
+  EXPECT_DOUBLE_EQ(pr.precision[1][2], 2.0 / 3);
+  EXPECT_DOUBLE_EQ(pr.recall[0][2], 0.5);
+  // K = 2: a (1 vote each, nearer is a), a, b, a: as K = 1. No K keeps both above 0.75... K ≥ 3
+  // has b at 2/3: the rule falls back to the best lowest precision (2/3 at K = 1).
+  EXPECT_EQ(pr.chosen_k, 1);
+  EXPECT_NE(pr.k_rule.find("no K keeps precision"), std::string::npos);
+  const train::PrCurves lax = train::prCurves(t, classes, 0, 0, 0.6);
+  EXPECT_EQ(lax.chosen_k, train::kMaxK);  // every K has both ≥ 2/3 > 0.6
+  EXPECT_EQ(lax.confusion[1][0] + lax.confusion[1][1], 2);
+}
+
+TEST(Train, RenderedViewsOfUnseenPosesAreRecognised) {
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const ObjectCatalog cat =
+      loadObjectCatalog(test::sourceDir() / "maps/objects.yaml", test::sharedData() / "objects");
+  std::vector<CatalogObject> objects;
+  for (const char* n : {"mug", "coke_can", "cracker_box", "bowl"}) objects.push_back(cat.find(n));
+  train::TrainOptions o = train::trainDefaults();
+  o.azimuths = 12;
+  o.distances_m = {1.0, 1.5};
+  o.camera_heights_m = {1.2};
+  const train::TrainingSet ts = train::renderTrainingSet(objects, o);
+  EXPECT_EQ(ts.views, 4 * 12 * 2);
+  EXPECT_LT(ts.failed, ts.views / 10) << (ts.failures.empty() ? "" : ts.failures[0]);
+  const fs::path dir = test::scratchDir();
+  ModelStoreInfo info;
+  info.classes = ts.classes;
+  info.objects = ts.objects;
+  info.k = 3;
+  ModelStore::write(dir, info, ts.data);
+  const ModelStore store = ModelStore::load(dir);
+  // Views the training never had: other bearings, yaws, a distance between its rings, new noise.
+  int right = 0, total = 0;
+  for (size_t i = 0; i < objects.size(); ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double az = 0.37 + 2.1 * j, d = 1.25;
+      train::TrainOptions t = o;
+      t.render.noise.seed = 1000 + 10 * i + j;
+      World w = train::tableWorld(t);
+      const TriangleMesh mesh = objectMesh(objects[i]);
+      Eigen::Affine3d P = Eigen::Affine3d::Identity();
+      P.translate(Eigen::Vector3d(0.05, -0.03, t.table_height_m));
+      P.rotate(Eigen::AngleAxisd(0.9 * j + 0.2, Eigen::Vector3d::UnitZ()));
+      const size_t obj = w.addObject("o", "object:o", mesh, P);
+      const Eigen::Vector3d target(0.05, -0.03,
+                                   t.table_height_m + mesh.triangleBounds().max.z() / 2);
+      const Eigen::Isometry3d T =
+          train::lookAt(target + Eigen::Vector3d(d * std::cos(az), d * std::sin(az), 0) +
+                            Eigen::Vector3d(0, 0, 1.3 - target.z()),
+                        target);
+      const RenderedFrame f = DepthRenderer(w).render(t.camera, T, t.render);
+      const TabletopSegmentation s =
+          segmentTabletop(f.cloud, supportAt(t.segment, T, t.table_height_m, t.table_height_m));
+      const auto m = train::matchClusters(s, f.object_of_pixel, {obj}, 0.5);
+      for (size_t k = 0; k < m.size(); ++k) {
+        if (m[k].object < 0) continue;
+        const auto sig = vfhSignature(f.cloud, s.clusters[k]);
+        ASSERT_FALSE(sig.empty());
+        const Classification c = store.classify(sig.data(), 3);
+        right += c.cls == objects[i].cls;
+        ++total;
+      }
+    }
+  EXPECT_GE(total, 11);  // each object segmented in (nearly) every view
+  EXPECT_GE(right, total - 2) << right << " of " << total << " classified right";
+}
+
+}  // namespace
+}  // namespace vantage
