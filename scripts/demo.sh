@@ -4,7 +4,9 @@
 # visibility, strengths, heatmaps), describe both, plan the next view from start pose A and
 # simulate a whole search with its path plot; then the depth camera: render the Kinect frame of
 # one view (a mug-sized cylinder on a desk, nguyen2012 noise), observe the container cells it shows
-# and segment the object on the desk.
+# and segment the object on the desk; then recognition: train a model store on the catalogue
+# (a quick one: 12 bearings, 4 test scenes per object), recognise the objects of a frame with it,
+# and simulate a search that stops when the mug is recognised.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -27,6 +29,22 @@ mkdir -p out
 ./build/tools/vantage recognize out/office_frame.pcd --pose 1.05,7.25,5.4978 --bundle out/office_bundle \
   --labels out/office_segments.pcd --force
 ./build/tools/vantage sim out/office_bundle --start 1.0,1.0,0 --sensor rendered --world maps/office.yaml --noise nguyen2012
+# Recognition needs the object meshes of ../shared/data/objects; without them, the catalogue's
+# primitives (two cubes and a bottle-sized cylinder).
+only=()
+[ -d ../shared/data/objects ] || only=(--only wood_cube_5cm,wood_cube_7_5cm,beer)
+./build/tools/vantage train maps/objects.yaml -o out/models "${only[@]}" --azimuths 12 --test-scenes 4 --force
+object=mug; cls=mug
+[ -d ../shared/data/objects ] || { object=beer; cls=water_bottle; }
+./build/tools/vantage render maps/office.yaml --pose 1.05,7.25,5.4978 --bundle out/office_bundle \
+  --object "$object@2.2,6.0" --object wood_cube_7_5cm@2.0,5.75 --noise nguyen2012 --seed 2 \
+  -o out/office_objects.pcd --force
+./build/tools/vantage recognize out/office_objects.pcd --pose 1.05,7.25,5.4978 --bundle out/office_bundle \
+  --models out/models --labels out/office_objects_labels.pcd --force
+./build/tools/vantage sim out/office_bundle --start 1.0,1.0,0 --sensor rendered --world maps/office.yaml \
+  --find "$cls" --models out/models --plot out/office_find.png
 echo "demo: heatmaps of viewpoint strength in out/office_bundle/heatmap_*.png (fused: heatmap_fused.png);"
 echo "demo: the search path in out/office_search.png; the rendered frame in out/office_frame.png"
-echo "demo: (PCD: out/office_frame.pcd), the cells it showed in out/office_observed.png"
+echo "demo: (PCD: out/office_frame.pcd), the cells it showed in out/office_observed.png;"
+echo "demo: the model store in out/models (pr_curves.png, confusion.png), the search that found"
+echo "demo: the object in out/office_find.png"
