@@ -489,6 +489,9 @@ TEST(Cli, TrainsAStoreRecognisesWithItAndSearchesUntilFound) {
   EXPECT_EQ(m["files_sha256"]["signatures.npy"], sha256File(dir / "models/signatures.npy"));
   EXPECT_EQ(m["evaluation"]["scenes"], 4);
   EXPECT_GT(m["unknown_distance"].get<double>(), 0);
+  const CliRun info = vantage("info models", dir);
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_NE(info.out.find("classes    cube ("), std::string::npos) << info.out;
   // Again: refused without --force; a folder that is not a store is never replaced.
   expectOneLineError(vantage(train, dir), "--force");
   fs::create_directories(dir / "mine");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
@@ -121,6 +122,47 @@ TEST(Vfh, TheSizeComponentTellsACubeFromABiggerOne) {
   ASSERT_FALSE(a.empty() || b.empty() || sa.empty() || sb.empty());
   for (int i = 135; i < 180; ++i) EXPECT_EQ(a[i], 0.0f);  // PCL's default: no size part
   EXPECT_GT(chiSquare(sa.data(), sb.data()), 2 * chiSquare(a.data(), b.data()) + 20);
+}
+
+TEST(Segment, ASecondTableInViewIsASecondSupport) {
+  // The training table (top 0.75 m) and a low side table (top 0.45 m) beside it, a box on each.
+  train::TrainOptions o = train::trainDefaults();
+  World w = train::tableWorld(o);
+  Eigen::Affine3d P = Eigen::Affine3d::Identity();
+  P.translate(Eigen::Vector3d(0, 0.85, 0.225));
+  w.addObject("side_table", "table", makeBox({0.6, 0.6, 0.45}), P);
+  ObjectCatalog cat;
+  const TriangleMesh box = objectMesh(cat.find("box:0.08x0.08x0.12"));
+  Eigen::Affine3d A = Eigen::Affine3d::Identity(), B = Eigen::Affine3d::Identity();
+  A.translate(Eigen::Vector3d(0.1, 0.0, 0.75));
+  B.translate(Eigen::Vector3d(0.0, 0.85, 0.45));
+  w.addObject("a", "object:a", box, A);
+  w.addObject("b", "object:b", box, B);
+  const Eigen::Isometry3d T = train::lookAt({1.6, 0.4, 1.3}, {0, 0.4, 0.5});
+  const RenderedFrame f = DepthRenderer(w).render(o.camera, T, o.render);
+  SegmentOptions so = supportAt(o.segment, T, 0.4, 0.8);
+  const TabletopSegmentation one = segmentTabletop(f.cloud, so);
+  ASSERT_TRUE(one.plane_found) << one.problem;
+  EXPECT_EQ(one.clusters.size(), 1u);
+  EXPECT_TRUE(one.more_planes.empty());
+  so.max_supports = 3;
+  const TabletopSegmentation both = segmentTabletop(f.cloud, so);
+  ASSERT_EQ(both.clusters.size(), 2u);
+  ASSERT_EQ(both.more_planes.size(), 1u);
+  EXPECT_EQ(both.cluster_support, (std::vector<int32_t>{0, 1}));
+  // The planes: 1.3 − 0.75 and 1.3 − 0.45 m below the camera, whichever RANSAC took first.
+  const double d0 = both.plane[3], d1 = both.more_planes[0][3];
+  EXPECT_NEAR(std::min(d0, d1), 0.55, 0.02);
+  EXPECT_NEAR(std::max(d0, d1), 0.85, 0.02);
+  // Each cluster is its box.
+  for (size_t k = 0; k < 2; ++k) {
+    std::map<int32_t, int> votes;
+    for (const int32_t i : both.clusters[k]) ++votes[f.object_of_pixel[static_cast<size_t>(i)]];
+    const auto best = std::max_element(votes.begin(), votes.end(),
+                                       [](auto& a, auto& b) { return a.second < b.second; });
+    EXPECT_EQ(w.objects[static_cast<size_t>(best->first)].name,
+              k == 0 ? (d0 < d1 ? "a" : "b") : (d0 < d1 ? "b" : "a"));
+  }
 }
 
 TEST(Knn, TheVoteByHand) {

@@ -10,6 +10,7 @@
 #include "vantage/core/bundle_format.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
+#include "vantage/perception/recognize.h"
 #include "vantage/precompute/octomap_io.h"
 
 namespace vantage::cli {
@@ -168,6 +169,39 @@ int bundleInfo(const InfoArgs& a) {
   return 0;
 }
 
+/// A model store (vantage train): loaded and checked as recognize would, then summarised.
+int storeInfo(const InfoArgs& a) {
+  const ModelStore store = ModelStore::load(a.file);
+  const fs::path dir(a.file);
+  if (a.json) {
+    std::ifstream in(dir / "manifest.json");
+    std::cout << in.rdbuf();
+    return 0;
+  }
+  const ModelStoreInfo& info = store.info();
+  std::vector<int64_t> per_class(info.classes.size(), 0);
+  for (int64_t i = 0; i < store.size(); ++i) ++per_class[static_cast<size_t>(store.label(i))];
+  std::cout << "model store " << a.file << " (VFH " << kVfhBins << " bins, χ² metric, FLANN "
+            << info.index_trees << " kd-trees; every file matches its hash)\n"
+            << "  signatures " << store.size() << " from " << info.objects.size()
+            << " objects\n  classes   ";
+  for (size_t c = 0; c < info.classes.size(); ++c)
+    std::cout << " " << info.classes[c] << " (" << per_class[c] << ")";
+  std::cout << "\n  K          " << info.k << " (" << info.k_source << ")\n"
+            << "  unknown    nearest χ² above " << std::fixed << std::setprecision(1)
+            << info.unknown_distance << " (" << info.unknown_rule << ")\n";
+  const nlohmann::json m =
+      nlohmann::json::parse(std::ifstream(dir / "manifest.json"), nullptr, false);
+  if (m.is_object() && m.contains("evaluation") && m["evaluation"].is_object()) {
+    const auto& e = m["evaluation"];
+    std::cout << "  tested     " << e.value("scenes", 0) << " scenes, "
+              << e.value("objects_segmented", 0) << " of " << e.value("objects_visible", 0)
+              << " visible objects segmented, accuracy " << std::setprecision(3)
+              << e.value("accuracy_at_k", 0.0) << " at K (confusion.md, pr_curves.png)\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 Run addInfoCommand(CLI::App& app) {
@@ -175,14 +209,16 @@ Run addInfoCommand(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "info",
       "Describe a world (.yaml/.world/.sdf: objects, classes, table tops, start poses), "
-      "a map (.bt/.ot: resolution, bounds, occupied/free/unknown voxels, memory) or a "
-      "bake bundle (folder: sizes, timings; checks every file against its hash).");
-  c->add_option("file", a->file, "world or map file")->required();
+      "a map (.bt/.ot: resolution, bounds, occupied/free/unknown voxels, memory), a "
+      "bake bundle (folder: sizes, timings; checks every file against its hash) or a model "
+      "store (folder: classes, signatures, K, test accuracy; checked the same way).");
+  c->add_option("file", a->file, "world, map, bundle or model store")->required();
   c->add_option("--model-path", a->model_path, "folder holding Gazebo models (repeatable)");
   c->add_flag("--json", a->json, "print JSON instead of text");
   return [a]() {
     std::error_code ec;
-    if (fs::is_directory(a->file, ec)) return bundleInfo(*a);
+    if (fs::is_directory(a->file, ec))
+      return ModelStore::isStore(a->file) ? storeInfo(*a) : bundleInfo(*a);
     std::string ext = fs::path(a->file).extension().string();
     if (ext == ".bt" || ext == ".ot") return mapInfo(*a);
     if (ext == ".yaml" || ext == ".yml" || ext == ".world" || ext == ".sdf") return worldInfo(*a);

@@ -30,11 +30,6 @@ using nlohmann::json;
 
 namespace {
 
-fs::path defaultObjectsDir() {
-  if (const char* env = std::getenv("VANTAGE_OBJECTS_DIR")) return env;
-  return fs::path(VANTAGE_SOURCE_DIR) / ".." / "shared" / "data" / "objects";
-}
-
 json poseJson(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
   const Eigen::Vector3d t = T.translation();
@@ -82,6 +77,17 @@ Image depthPreview(const PointCloud& cloud, double min_m, double max_m) {
 }
 
 }  // namespace
+
+ObjectCatalog loadCatalog(const std::string& catalog, const std::string& objects_dir) {
+  fs::path dir = objects_dir;
+  if (dir.empty()) {
+    const char* env = std::getenv("VANTAGE_OBJECTS_DIR");
+    dir = env ? fs::path(env) : fs::path(VANTAGE_SOURCE_DIR) / ".." / "shared" / "data" / "objects";
+  }
+  return loadObjectCatalog(
+      catalog.empty() ? fs::path(VANTAGE_SOURCE_DIR) / "maps" / "objects.yaml" : fs::path(catalog),
+      dir);
+}
 
 void warnIfOtherWorld(const Bundle& b, const std::string& world) {
   // The bundle names its map; `vantage map` wrote the map's record beside it, with the world's
@@ -163,9 +169,7 @@ int runRender(const RenderArgs& a) {
   json placed = json::array();
   if (!requests.empty()) {
     const fs::path maps = fs::path(VANTAGE_SOURCE_DIR) / "maps";
-    const ObjectCatalog catalog =
-        loadObjectCatalog(a.catalog.empty() ? maps / "objects.yaml" : fs::path(a.catalog),
-                          a.objects_dir.empty() ? defaultObjectsDir() : fs::path(a.objects_dir));
+    const ObjectCatalog catalog = loadCatalog(a.catalog, a.objects_dir);
     const Semantics sem =
         readSemantics(a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
     // The placer's scene holds the world as it is now, so placements do not stack; the objects
@@ -380,7 +384,7 @@ struct RecognizeArgs {
   std::string models, pose, bundle, labels, find, accumulate = "pixel";
   double plane_threshold_m = 0.01, cluster_tolerance_m = 0.01, tilt_deg = 0, unknown_distance = -1,
          accumulate_voxel_m = 0.003;
-  int min_points = 150, k = 0;
+  int min_points = 150, k = 0, supports = 1;
   bool force = false;
 };
 
@@ -398,6 +402,7 @@ int runRecognize(const RecognizeArgs& a) {
   so.plane_threshold_m = a.plane_threshold_m;
   so.cluster_tolerance_m = a.cluster_tolerance_m;
   so.min_cluster_points = a.min_points;
+  so.max_supports = a.supports;
   std::string why;
   if (!so.isValid(&why)) throw Error(why);
   std::optional<ModelStore> store;
@@ -462,6 +467,7 @@ int runRecognize(const RecognizeArgs& a) {
     c /= static_cast<double>(s.clusters[i].size());
     json j = {{"id", i + 1},
               {"points", s.clusters[i].size()},
+              {"support", s.cluster_support.empty() ? 0 : s.cluster_support[i]},
               {"class", nullptr},
               {"centroid_camera_m", {c.x(), c.y(), c.z()}}};
     if (pose) {
@@ -593,6 +599,9 @@ Run addRecognizeCommand(CLI::App& app) {
   c->add_option("--cluster-tolerance", a->cluster_tolerance_m,
                 "cluster distance at 1 m depth (m, default 0.01)");
   c->add_option("--min-points", a->min_points, "smallest cluster (points, default 150)");
+  c->add_option("--supports", a->supports,
+                "support planes to segment, largest first (default 1; e.g. 3 with two tables "
+                "in view)");
   c->add_option("--accumulate", a->accumulate,
                 "how several clouds merge: pixel (per-pixel mean of organized frames; default) or "
                 "voxel");

@@ -101,6 +101,22 @@ int runPlan(const PlanArgs& a) {
   return 0;
 }
 
+/// The options of a search with recognition in the loop, shared by sim and experiment.
+struct FindArgs {
+  std::string find, models, catalog, objects_dir;
+  int distractors = 3, frames_per_view = 3;
+};
+
+void addFindOptions(CLI::App* c, FindArgs* f, const std::string& find_help) {
+  c->add_option("--find", f->find, find_help);
+  c->add_option("--models", f->models, "model store for --find (vantage train)");
+  c->add_option("--distractors", f->distractors, "objects of other classes placed (default 3)");
+  c->add_option("--frames-per-view", f->frames_per_view,
+                "frames merged per pixel at each view before recognition (default 3; 1: one)");
+  c->add_option("--catalog", f->catalog, "object catalogue (default maps/objects.yaml)");
+  c->add_option("--objects-dir", f->objects_dir, "folder of the object meshes");
+}
+
 struct ExperimentArgs {
   std::string out = "out/experiment", shared = "../shared/data";
   std::vector<std::string> worlds;
@@ -108,9 +124,8 @@ struct ExperimentArgs {
   uint64_t seed = 1;
   bool quiet = false;
   std::string sensor = "ideal", noise = "auto";
-  // Recognition in the loop (--find).
-  std::string find, models, catalog, objects_dir;
-  int find_placements = 12, distractors = 3, confirm = 3;
+  FindArgs f;  ///< recognition in the loop (--find)
+  int find_placements = 12;
 };
 
 /// The noise of a rendered sensor: "auto" is none, or nguyen2012 when recognition runs (the
@@ -119,23 +134,13 @@ std::string noiseFor(const std::string& noise, bool recognising) {
   return noise != "auto" ? noise : recognising ? "nguyen2012" : "none";
 }
 
-fs::path catalogPath(const std::string& catalog) {
-  return catalog.empty() ? fs::path(VANTAGE_SOURCE_DIR) / "maps" / "objects.yaml"
-                         : fs::path(catalog);
-}
-fs::path objectsDir(const std::string& dir) {
-  if (!dir.empty()) return dir;
-  if (const char* env = std::getenv("VANTAGE_OBJECTS_DIR")) return env;
-  return fs::path(VANTAGE_SOURCE_DIR) / ".." / "shared" / "data" / "objects";
-}
-
-sim::FindOptions findOptions(const std::string& cls, int distractors, int confirm) {
+sim::FindOptions findOptions(const std::string& cls, int distractors, int frames) {
   if (distractors < 0 || distractors > 50) throw Error("--distractors must be in 0..50");
-  if (confirm < 1 || confirm > 30) throw Error("--confirm must be in 1..30 frames");
+  if (frames < 1 || frames > 30) throw Error("--frames-per-view must be in 1..30");
   sim::FindOptions fo;
   fo.target_class = cls;
   fo.distractors = distractors;
-  fo.confirm_frames = confirm;
+  fo.frames_per_view = frames;
   return fo;
 }
 
@@ -155,7 +160,8 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
   struct Sum {
     int n = 0, found = 0, false_stops = 0, both = 0;
     double t_found = 0, t_ideal_all = 0, t_rec_both = 0, t_ideal_both = 0;
-    int64_t views = 0, visible = 0, misses = 0, candidates = 0, unconfirmed = 0;
+    int64_t views = 0, visible = 0, misses = 0, candidates = 0;
+    int64_t far = 0, unsegmented = 0, misclassified = 0;
     double recog_s = 0;
   };
   std::map<Policy, Sum> sums;
@@ -182,8 +188,10 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
       s.visible += t.result.views_target_visible;
       s.misses += t.result.misses;
       s.candidates += t.result.candidates;
-      s.unconfirmed += t.result.unconfirmed;
       s.recog_s += t.result.recognition_s;
+      s.far += t.result.missed_beyond_range;
+      s.unsegmented += t.result.missed_unsegmented;
+      for (const auto& [cls, n] : t.result.missed_as) s.misclassified += n;
       csv << name << "," << i << "," << starts[si].first << "," << policyName(p) << ","
           << scene.objects.front().name << "," << scene.objects.front().x_m << ","
           << scene.objects.front().y_m << "," << scene.objects.size() - 1 << ","
@@ -192,7 +200,7 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
                                  : "not_found")
           << "," << t.episode.time_s << "," << t.ideal_find_s << "," << t.result.views << ","
           << t.result.views_target_visible << "," << t.result.misses << "," << t.result.candidates
-          << "," << t.result.unconfirmed << ",\"" << t.episode.end_reason << "\"\n";
+          << ",\"" << t.episode.end_reason << "\"\n";
       if (!a.quiet)
         std::cerr << "[vantage] experiment --find: " << name << " placement " << i + 1 << "/"
                   << a.find_placements << " " << policyName(p) << ": " << t.episode.end_reason
@@ -210,7 +218,8 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
        << " | " << (s.both ? s.t_ideal_both / s.both : NAN) << " | " << std::setprecision(1)
        << (s.n ? double(s.views) / s.n : 0) << " | " << (s.n ? double(s.misses) / s.n : 0) << " | "
        << (s.visible ? 100.0 * (s.visible - s.misses) / s.visible : NAN) << "% | "
-       << std::setprecision(0) << (s.views ? 1000 * s.recog_s / s.views : 0) << " ms |\n";
+       << std::setprecision(0) << s.far << " / " << s.unsegmented << " / " << s.misclassified
+       << " | " << (s.views ? 1000 * s.recog_s / s.views : 0) << " ms |\n";
     groups.push_back(policyName(p));
     bars.push_back({s.both ? s.t_rec_both / s.both : NAN, s.both ? s.t_ideal_both / s.both : NAN});
   }
@@ -273,26 +282,27 @@ RenderOptions renderedSensorOptions(const std::string& noise, uint64_t seed) {
 int runExperiment(const ExperimentArgs& a) {
   if (a.sensor != "ideal" && a.sensor != "rendered")
     throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
-  const bool finding = !a.find.empty();
-  if (finding && a.models.empty())
-    throw Error("--find " + a.find + " needs --models (a store from vantage train)");
-  if (!finding && !a.models.empty()) throw Error("--models is for --find CLASS");
+  const bool finding = !a.f.find.empty();
+  if (finding && a.f.models.empty())
+    throw Error("--find " + a.f.find + " needs --models (a store from vantage train)");
+  if (!finding && !a.f.models.empty()) throw Error("--models is for --find CLASS");
   if (a.find_placements < 1 || a.find_placements > 100000)
     throw Error("--find-placements must be in 1..100000");
   const RenderOptions ro = renderedSensorOptions(noiseFor(a.noise, finding), a.seed);
-  const sim::FindOptions fo = findOptions(a.find, a.distractors, a.confirm);
+  const sim::FindOptions fo = findOptions(a.f.find, a.f.distractors, a.f.frames_per_view);
   std::optional<ModelStore> store;
   std::optional<ObjectCatalog> catalog;
   if (finding) {
-    store.emplace(ModelStore::load(a.models));
-    store->classIndex(a.find);  // an unknown class fails before any bake
-    catalog.emplace(loadObjectCatalog(catalogPath(a.catalog), objectsDir(a.objects_dir)));
+    store.emplace(ModelStore::load(a.f.models));
+    store->classIndex(a.f.find);  // an unknown class fails before any bake
+    catalog.emplace(loadCatalog(a.f.catalog, a.f.objects_dir));
   }
   std::ostringstream find_md;
   find_md << "| world | policy | found | false stops | not found | time to find s (recognition) "
              "| time to find s (ideal, same searches) | views | misses per search | "
-             "recognised when visible | recognition per view |\n"
-             "|---|---|---|---|---|---|---|---|---|---|---|\n";
+             "recognised when visible | misses: beyond the trained range / not segmented / "
+             "taken for another class | recognition per view |\n"
+             "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const fs::path out(a.out);
   fs::create_directories(out / "maps");
   fs::create_directories(out / "bundles");
@@ -342,7 +352,7 @@ int runExperiment(const ExperimentArgs& a) {
         find_csv.open(out / "results_find.csv");
         find_csv << "world,placement,start,policy,target,target_x_m,target_y_m,distractors,"
                     "outcome,time_s,ideal_find_s,views,views_target_visible,misses,candidates,"
-                    "unconfirmed,end_reason\n";
+                    "end_reason\n";
       }
       findExperimentWorld(name, b, w, starts, policies, *store, *catalog, sem, ro, fo, a, find_md,
                           find_csv, out / "plots");
@@ -397,12 +407,12 @@ int runExperiment(const ExperimentArgs& a) {
   }
   if (finding) {
     std::ofstream(out / "results_find.md")
-        << "Searches for a " << a.find << " with recognition in the loop: rendered frames (noise "
+        << "Searches for a " << a.f.find << " with recognition in the loop: rendered frames (noise "
         << noiseModelName(ro.noise.model)
-        << "), observe, segmentation + VFH + K-NN (K = " << store->info().k << ", " << a.models
-        << "), a candidate confirmed on " << a.confirm << " frames merged at its pose; "
+        << "), observe, segmentation + VFH + K-NN (K = " << store->info().k << ", " << a.f.models
+        << ") on " << a.f.frames_per_view << " frames merged per pixel at each view; "
         << a.find_placements << " placements per world (the "
-        << "target and " << a.distractors << " distractors on random container cells, seed "
+        << "target and " << a.f.distractors << " distractors on random container cells, seed "
         << a.seed << "), starts in turn. Time to find: mean over the searches that found it, "
         << "next to the ideal sensor's first sight of the same cell under the same policy.\n\n"
         << find_md.str();
@@ -428,18 +438,16 @@ struct SimArgs {
                              noise = "auto";
   std::vector<std::string> model_path;
   uint64_t seed = 1;
-  std::string find, models, catalog, objects_dir;
-  int distractors = 3, confirm = 3;
+  FindArgs f;
 };
 
 /// sim --find: one search that ends when the target is recognised.
 int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOptions& ro,
                Policy policy, const Pose2& start) {
-  const sim::FindOptions fo = findOptions(a.find, a.distractors, a.confirm);
-  const ModelStore store = ModelStore::load(a.models);
-  store.classIndex(a.find);
-  const ObjectCatalog catalog =
-      loadObjectCatalog(catalogPath(a.catalog), objectsDir(a.objects_dir));
+  const sim::FindOptions fo = findOptions(a.f.find, a.f.distractors, a.f.frames_per_view);
+  const ModelStore store = ModelStore::load(a.f.models);
+  store.classIndex(a.f.find);
+  const ObjectCatalog catalog = loadCatalog(a.f.catalog, a.f.objects_dir);
   const Semantics sem =
       readSemantics((fs::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string());
   const sim::FindScene scene = sim::placeFindScene(b, w, catalog, sem, fo, a.seed);
@@ -457,7 +465,7 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
                        {"z_m", o.z_m}});
   const nlohmann::json j = {
       {"policy", t.episode.policy},
-      {"find", a.find},
+      {"find", a.f.find},
       {"objects", objects},
       {"outcome", t.result.stopped ? (t.result.correct ? "found" : "false_stop") : "not_found"},
       {"detected_on", t.result.detected_on},
@@ -467,15 +475,17 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
       {"views", t.result.views},
       {"views_target_visible", t.result.views_target_visible},
       {"misses", t.result.misses},
+      {"missed_beyond_training_range", t.result.missed_beyond_range},
+      {"missed_not_segmented", t.result.missed_unsegmented},
+      {"missed_taken_for", t.result.missed_as},
       {"candidates", t.result.candidates},
-      {"unconfirmed", t.result.unconfirmed},
       {"recognition_ms_per_view",
        t.result.views ? 1000 * t.result.recognition_s / t.result.views : 0.0},
       {"end_reason", t.episode.end_reason}};
   std::cout << j.dump(2) << "\n";
   if (!a.plot.empty()) {
     sim::plotPaths(b, {&t.episode},
-                   t.episode.policy + ": find the " + a.find + " (" + tg.name + ")", a.plot);
+                   t.episode.policy + ": find the " + a.f.find + " (" + tg.name + ")", a.plot);
     std::cerr << "wrote " << a.plot << "\n";
   }
   return 0;
@@ -486,11 +496,11 @@ int runSim(const SimArgs& a) {
     throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
   if (a.sensor == "rendered" && a.world.empty())
     throw Error("--sensor rendered needs --world WORLD (the world the bundle's map was made of)");
-  if (!a.find.empty() && a.sensor != "rendered")
+  if (!a.f.find.empty() && a.sensor != "rendered")
     throw Error("--find needs --sensor rendered --world WORLD (recognition sees rendered frames)");
-  if (!a.find.empty() && a.models.empty())
-    throw Error("--find " + a.find + " needs --models (a store from vantage train)");
-  const RenderOptions ro = renderedSensorOptions(noiseFor(a.noise, !a.find.empty()), a.seed);
+  if (!a.f.find.empty() && a.f.models.empty())
+    throw Error("--find " + a.f.find + " needs --models (a store from vantage train)");
+  const RenderOptions ro = renderedSensorOptions(noiseFor(a.noise, !a.f.find.empty()), a.seed);
   const Policy policy = parsePolicy(a.policy);
   const Pose2 start = parsePoseArg(a.start, "--start", false);
   const Bundle b = Bundle::load(a.bundle);
@@ -501,7 +511,7 @@ int runSim(const SimArgs& a) {
     for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
     world.emplace(loadWorld(a.world, sdf));
     warnIfOtherWorld(b, a.world);
-    if (!a.find.empty()) return runFindSim(a, b, *world, ro, policy, start);
+    if (!a.f.find.empty()) return runFindSim(a, b, *world, ro, policy, start);
     rendered = std::make_unique<sim::RenderedSensor>(b, *world, ro);
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -570,15 +580,9 @@ Run addSimCommand(CLI::App& app) {
       "noise seed; each viewpoint's frame is seeded from it and the viewpoint (default 1)");
   c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
       ->delimiter(',');
-  c->add_option("--find", a->find,
-                "place an object of this class (and distractors) on random container cells and "
-                "search until recognition finds it (needs --models, --sensor rendered)");
-  c->add_option("--models", a->models, "model store for --find (vantage train)");
-  c->add_option("--distractors", a->distractors, "objects of other classes placed (default 3)");
-  c->add_option("--confirm", a->confirm,
-                "frames merged at a candidate's pose to confirm it (default 3; 1: one frame)");
-  c->add_option("--catalog", a->catalog, "object catalogue (default maps/objects.yaml)");
-  c->add_option("--objects-dir", a->objects_dir, "folder of the object meshes");
+  addFindOptions(c, &a->f,
+                 "place an object of this class (and distractors) on random container cells and "
+                 "search until recognition finds it (needs --models, --sensor rendered)");
   return [a]() { return runSim(*a); };
 }
 
@@ -599,16 +603,10 @@ Run addExperimentCommand(CLI::App& app) {
   c->add_option("--sensor", a->sensor, "ideal (default) or rendered (depth frames + observe)");
   c->add_option("--noise", a->noise,
                 "noise model of the rendered sensor (default none; nguyen2012 with --find)");
-  c->add_option("--find", a->find,
-                "searches with recognition in the loop for this class instead (needs --models)");
-  c->add_option("--models", a->models, "model store for --find (vantage train)");
+  addFindOptions(c, &a->f,
+                 "searches with recognition in the loop for this class instead (needs --models)");
   c->add_option("--find-placements", a->find_placements,
                 "placements of target and distractors per world for --find (default 12)");
-  c->add_option("--distractors", a->distractors, "objects of other classes placed (default 3)");
-  c->add_option("--confirm", a->confirm,
-                "frames merged at a candidate's pose to confirm it (default 3; 1: one frame)");
-  c->add_option("--catalog", a->catalog, "object catalogue (default maps/objects.yaml)");
-  c->add_option("--objects-dir", a->objects_dir, "folder of the object meshes");
   return [a]() { return runExperiment(*a); };
 }
 

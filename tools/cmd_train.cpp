@@ -29,11 +29,6 @@ struct TrainArgs {
   bool force = false, quiet = false;
 };
 
-fs::path defaultObjectsDir() {
-  if (const char* env = std::getenv("VANTAGE_OBJECTS_DIR")) return env;
-  return fs::path(VANTAGE_SOURCE_DIR) / ".." / "shared" / "data" / "objects";
-}
-
 std::string fmt(double v, int digits = 3) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << v;
@@ -62,8 +57,7 @@ int runTrain(const TrainArgs& a) {
   const fs::path out(a.out);
   checkOutput(out, a.force, ModelStore::isStore);
 
-  const ObjectCatalog catalog = loadObjectCatalog(
-      a.catalog, a.objects_dir.empty() ? defaultObjectsDir() : fs::path(a.objects_dir));
+  const ObjectCatalog catalog = loadCatalog(a.catalog, a.objects_dir);
   std::vector<CatalogObject> objects;
   if (a.only.empty()) {
     objects = catalog.objects;
@@ -265,7 +259,8 @@ Run addTrainCommand(CLI::App& app) {
   c->add_option("--noise", a->noise, "nguyen2012 (default), khoshelham2012 or none");
   c->add_option("--seed", a->seed, "noise and test-scene seed (default 1)");
   c->add_option("--azimuths", a->azimuths, "views around each object (default 24: every 15°)");
-  c->add_option("--distances", a->distances, "camera distances (m, default 0.7,1.0,1.4,1.9)")
+  c->add_option("--distances", a->distances,
+                "camera distances (m, default 0.7,1.0,1.4,1.9,2.6,3.4)")
       ->delimiter(',');
   c->add_option("--heights", a->heights, "camera heights above the floor (m, default 0.9,1.2,1.5)")
       ->delimiter(',');

@@ -11,6 +11,7 @@
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/precompute/scene_objects.h"
 
 namespace vantage {
 class Bundle;
@@ -58,6 +59,9 @@ std::vector<uint8_t> readExploredMask(const std::string& path, int64_t cells);
 /// Warns (stderr) when the record of the map a bundle was baked from says that map was made
 /// from another world than `world` (silent where the record cannot be found).
 void warnIfOtherWorld(const Bundle& b, const std::string& world);
+/// The object catalogue (default maps/objects.yaml) with its meshes in `objects_dir` (default
+/// $VANTAGE_OBJECTS_DIR, else ../shared/data/objects beside the source tree).
+ObjectCatalog loadCatalog(const std::string& catalog, const std::string& objects_dir);
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();
 void setCommandLine(int argc, char** argv);

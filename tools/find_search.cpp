@@ -7,6 +7,7 @@
 #include <optional>
 #include <random>
 
+#include "train.h"
 #include "vantage/core/error.h"
 #include "vantage/perception/segment.h"
 
@@ -85,6 +86,9 @@ RecognitionSensor::RecognitionSensor(const Bundle& b, const FindScene& scene,
       rendered_(b, scene.world, render),
       target_label_(store.classIndex(o.target_class)) {
   if (o_.k <= 0) o_.k = store.info().k;
+  // Training views look at the object from up to its farthest distance and ~0.8 m above it.
+  if (store.info().max_training_distance_m > 0)
+    o_.trained_range_m = std::hypot(store.info().max_training_distance_m, 0.8);
   const float* t = b.targets.as<float>();
   lo_top_ = 1e300;
   hi_top_ = -1e300;
@@ -120,14 +124,25 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
   const bool visible = target_px >= so.min_cluster_points;
   result_.views_target_visible += visible;
   so = supportAt(so, T, lo_top_ - b_->resolution_m, hi_top_);
-  // Clusters of the target class in a cloud, as map-frame centroids.
-  auto detect = [&](const PointCloud& cloud) {
+  so.max_supports = o_.max_supports;
+  // Clusters of the target class in a cloud, as map-frame centroids; `target_class` gets what
+  // the cluster that is the target (IoU ≥ 0.5 with its pixels) was taken for ("" none is).
+  const std::vector<int32_t> truth =
+      visible ? train::standingPixels(f.cloud, f.object_of_pixel, T, target.z_m, so)
+              : std::vector<int32_t>{};
+  auto detect = [&](const PointCloud& cloud, std::string* target_class) {
     std::vector<Eigen::Vector3d> hits;
     const TabletopSegmentation s = segmentTabletop(cloud, so);
-    for (const auto& cluster : s.clusters) {
+    std::vector<train::ClusterMatch> m;
+    if (target_class && visible) m = train::matchClusters(s, truth, {target.world_object}, 0.5);
+    for (size_t k = 0; k < s.clusters.size(); ++k) {
+      const auto& cluster = s.clusters[k];
       const std::vector<float> sig = vfhSignature(cloud, cluster, store_->info().descriptor);
-      if (sig.empty()) continue;
-      const Classification c = store_->classify(sig.data(), o_.k);
+      Classification c;
+      c.cls = "unknown";
+      c.unknown = true;
+      if (!sig.empty()) c = store_->classify(sig.data(), o_.k);
+      if (k < m.size() && m[k].object >= 0) *target_class = c.cls;
       if (c.unknown || c.label != target_label_) continue;
       Eigen::Vector3d m = Eigen::Vector3d::Zero();
       for (const int32_t i : cluster) {
@@ -138,23 +153,18 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
     }
     return hits;
   };
-  const std::vector<Eigen::Vector3d> candidates = detect(f.cloud);
+  // The paper merges several frames because one Kinect frame is noisy: at 30 Hz a few more at
+  // the pose cost a fraction of the dwell. Recognition runs on their per-pixel mean.
+  std::vector<PointCloud> frames{f.cloud};
+  for (int r = 1; r < o_.frames_per_view; ++r)
+    frames.push_back(rendered_.frame(viewpoint, static_cast<uint64_t>(r)).cloud);
+  std::string taken_for;
+  const std::vector<Eigen::Vector3d> hits = detect(
+      frames.size() > 1 ? accumulateFrames(frames, Accumulation::kPixelMean) : f.cloud, &taken_for);
   std::optional<Eigen::Vector3d> confirmed;
-  if (!candidates.empty()) {
+  if (!hits.empty()) {
     ++result_.candidates;
-    if (o_.confirm_frames <= 1) {
-      confirmed = candidates.front();
-    } else {
-      // The paper merges several frames because one Kinect frame is noisy: take more at this
-      // pose (30 Hz: a fraction of the dwell), merge, and look again near the candidates.
-      std::vector<PointCloud> frames{f.cloud};
-      for (int r = 1; r < o_.confirm_frames; ++r)
-        frames.push_back(rendered_.frame(viewpoint, static_cast<uint64_t>(r)).cloud);
-      for (const auto& h : detect(accumulateFrames(frames, Accumulation::kPixelMean)))
-        for (const auto& c : candidates)
-          if (!confirmed && (h - c).head<2>().norm() <= o_.match_radius_m) confirmed = h;
-      if (!confirmed) ++result_.unconfirmed;
-    }
+    confirmed = hits.front();
   }
   if (confirmed) {
     result_.stopped = true;
@@ -167,7 +177,20 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
         break;
       }
   }
-  if (visible && !(confirmed && result_.correct)) ++result_.misses;
+  if (visible && !(confirmed && result_.correct)) {
+    // Why the target in view was missed.
+    ++result_.misses;
+    const double range =
+        (T.translation() - Eigen::Vector3d(target.x_m, target.y_m, target.z_m)).norm();
+    if (range > o_.trained_range_m)
+      ++result_.missed_beyond_range;
+    else if (taken_for.empty())
+      ++result_.missed_unsegmented;
+    else if (taken_for != o_.target_class)
+      ++result_.missed_as[taken_for];
+    else
+      ++result_.missed_as["(another cluster taken first)"];
+  }
   result_.recognition_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return obs.seen_cells;

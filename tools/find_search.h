@@ -1,9 +1,10 @@
 #pragma once
 // Searches that end when the object is recognised (paper §4.3 with §5 in the loop): the target
 // and distractors placed on container cells of a world, a depth frame rendered at each view,
-// observe() for the explored mask, and segmentation + VFH + K-NN on the same frame; a candidate
-// is confirmed on frames merged at the same pose before the search stops.
+// observe() for the explored mask, and segmentation + VFH + K-NN on frames merged per pixel at
+// the pose; the search stops at the first view that recognises the target class.
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,11 +18,14 @@ namespace vantage::sim {
 
 struct FindOptions {
   std::string target_class;
-  int distractors = 3;           ///< objects of other classes on other container cells
-  int confirm_frames = 3;        ///< frames merged at the pose to confirm a candidate (1: no check)
-  int k = 0;                     ///< 0: the model store's K
-  double match_radius_m = 0.15;  ///< a detection this close (xy) to the target is the target
+  int distractors = 3;            ///< objects of other classes on other container cells
+  int frames_per_view = 3;        ///< frames merged per pixel at each view before recognition
+  int k = 0;                      ///< 0: the model store's K
+  double match_radius_m = 0.15;   ///< a detection this close (xy) to the target is the target
   double min_separation_m = 0.3;  ///< between placed objects
+  int max_supports = 3;           ///< container tops segmented per frame (several tables in view)
+  /// Misses farther than this count as beyond the training (from the store when it says).
+  double trained_range_m = 2.2;
 };
 
 /// A world with the target and distractors standing on container cells of a bundle.
@@ -43,8 +47,13 @@ struct FindResult {
   std::string detected_on;  ///< what the detection really was: the target, a distractor's name,
                             ///< or "no object"
   int64_t views = 0, views_target_visible = 0, misses = 0;  ///< misses: visible, not recognised
-  int64_t candidates = 0, unconfirmed = 0;  ///< single-frame detections; those not confirmed
-  double recognition_s = 0;                 ///< compute time of segmentation + VFH + K-NN
+  /// Why: the target farther than trained_range_m from the camera; no cluster was it (another
+  /// plane taken, cut by the image border, merged with a neighbour); its cluster taken for
+  /// another class (or unknown).
+  int64_t missed_beyond_range = 0, missed_unsegmented = 0;
+  std::map<std::string, int64_t> missed_as;
+  int64_t candidates = 0;    ///< views with a cluster recognised as the target class
+  double recognition_s = 0;  ///< compute time of segmentation + VFH + K-NN
 };
 
 /// A rendered sensor that also recognises. Use sensor() and stop() in one runEpisode.

@@ -223,6 +223,10 @@ TestSet renderTestSet(const std::vector<CatalogObject>& objects, const ModelStor
   std::atomic<int64_t> done{0};
   std::mutex mu;
   const double reach_x = o.table_length_m / 2 - 0.1, reach_y = o.table_width_m / 2 - 0.1;
+  const double d_lo = *std::min_element(o.distances_m.begin(), o.distances_m.end()),
+               d_hi = *std::max_element(o.distances_m.begin(), o.distances_m.end()),
+               h_lo = *std::min_element(o.camera_heights_m.begin(), o.camera_heights_m.end()),
+               h_hi = *std::max_element(o.camera_heights_m.begin(), o.camera_heights_m.end());
   tbb::parallel_for(int64_t{0}, total, [&](int64_t scene) {
     const size_t target = static_cast<size_t>(scene / t.scenes_per_object);
     std::mt19937_64 rng(mixSeed(t.seed, static_cast<uint64_t>(scene)));
@@ -237,7 +241,9 @@ TestSet renderTestSet(const std::vector<CatalogObject>& objects, const ModelStor
         w.addObject(objects[target].name, "object:" + objects[target].name, meshes[target],
                     placement(tx, ty, o.table_height_m, uni(0, 2 * kPi))),
         target);
-    const double az = uni(0, 2 * kPi), dist = uni(0.75, 1.95), cam_h = uni(0.85, 1.55);
+    // Distances and heights over the training's span (a little beyond its ends), never its grid.
+    const double az = uni(0, 2 * kPi), dist = uni(d_lo + 0.05, d_hi + 0.05),
+                 cam_h = uni(h_lo - 0.05, h_hi + 0.05);
     const int n_distractors = static_cast<int>(std::floor(uni(0, t.distractors_max + 1 - 1e-9)));
     const bool occlude = U(rng) < t.occlusion_share && n_distractors > 0;
     for (int d = 0; d < n_distractors; ++d) {

@@ -16,9 +16,10 @@
 namespace vantage::train {
 
 struct TrainOptions {
-  /// Camera distances from the object (m, horizontal): the paper trains beyond 0.6 m, and the
-  /// Kinect's useful range for objects this small ends near 2 m.
-  std::vector<double> distances_m{0.7, 1.0, 1.4, 1.9};
+  /// Camera distances from the object (m, horizontal): the paper trains beyond 0.6 m; out to
+  /// 3.4 m because the searches' views see objects that far (the camera's range is 4 m), and a
+  /// store trained to 1.9 m missed half the objects in view there (README, recognition).
+  std::vector<double> distances_m{0.7, 1.0, 1.4, 1.9, 2.6, 3.4};
   /// Camera heights above the floor (m): a TurtleBot's Kinect (~0.9 m) to a mast (~1.5 m).
   std::vector<double> camera_heights_m{0.9, 1.2, 1.5};
   int azimuths = 24;  ///< views around the object (every 15° by default)

@@ -253,6 +253,11 @@ ModelStore ModelStore::load(const fs::path& dir) {
   if (!(info.unknown_distance >= 0) || !std::isfinite(info.unknown_distance))
     throw Error(mpath.string() + ": unknown_distance must be a finite number ≥ 0" + fixHint(dir));
   info.unknown_rule = field(m, "unknown_rule", is_str, "a string");
+  if (m.contains("training") && m["training"].is_object() &&
+      m["training"].contains("distances_m") && m["training"]["distances_m"].is_array())
+    for (const auto& d : m["training"]["distances_m"])
+      if (d.is_number() && std::isfinite(d.get<double>()))
+        info.max_training_distance_m = std::max(info.max_training_distance_m, d.get<double>());
   // The files: present, plain files (not FIFOs or devices), and what the manifest hashed.
   const json& files = field(m, "files_sha256", is_obj, "an object");
   for (const char* f : kFiles) {

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "vantage/core/error.h"
@@ -97,9 +98,11 @@ std::vector<std::vector<int32_t>> components(const PointCloud& cloud,
 }
 }  // namespace
 
-TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptions& o) {
-  std::string why;
-  if (!o.isValid(&why)) throw Error(why);
+namespace {
+/// One support and its objects. `removed` gets the points the next support's search must not
+/// see again: the support piece's inliers and everything in its prism.
+TabletopSegmentation segmentOne(const PointCloud& cloud, const SegmentOptions& o,
+                                std::vector<int32_t>* removed) {
   static const bool quiet = [] {
     pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
     return true;
@@ -262,6 +265,10 @@ TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptio
   }
   s.above_plane = static_cast<int64_t>(candidates.size());
   s.seconds["prism"] = since(t);
+  if (removed) {
+    *removed = hull_members;
+    removed->insert(removed->end(), candidates.begin(), candidates.end());
+  }
 
   // 3. Clusters.
   t = Clock::now();
@@ -333,6 +340,40 @@ TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptio
     for (const int32_t i : s.clusters[k])
       s.label[static_cast<size_t>(i)] = static_cast<int32_t>(k + 1);
   s.seconds["clusters"] = since(t);
+  return s;
+}
+
+}  // namespace
+
+TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptions& o) {
+  std::string why;
+  if (!o.isValid(&why)) throw Error(why);
+  const bool organized = o.organized && cloud.organized() &&
+                         static_cast<size_t>(cloud.width) * cloud.height == cloud.size();
+  std::vector<int32_t> removed;
+  TabletopSegmentation s = segmentOne(cloud, o, o.max_supports > 1 ? &removed : nullptr);
+  s.cluster_support.assign(s.clusters.size(), 0);
+  if (!s.plane_found || o.max_supports <= 1 || !organized) return s;
+  // Further supports: the points of the ones found so far hidden (NaN keeps the image grid).
+  PointCloud rest = cloud;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int k = 1; k < o.max_supports; ++k) {
+    for (const int32_t i : removed) rest.points[static_cast<size_t>(i)] = {nan, nan, nan};
+    removed.clear();
+    const TabletopSegmentation next = segmentOne(rest, o, &removed);
+    for (const auto& [stage, sec] : next.seconds) s.seconds[stage] += sec;
+    if (!next.plane_found || removed.empty()) break;
+    s.more_planes.push_back(next.plane);
+    s.above_plane += next.above_plane;
+    for (size_t i = 0; i < next.label.size(); ++i)
+      if (next.label[i] == -1 && s.label[i] == 0) s.label[i] = -1;
+    for (const auto& c : next.clusters) {
+      s.clusters.push_back(c);
+      s.cluster_support.push_back(k);
+      for (const int32_t i : c)
+        s.label[static_cast<size_t>(i)] = static_cast<int32_t>(s.clusters.size());
+    }
+  }
   return s;
 }
 

@@ -25,6 +25,8 @@ bool SegmentOptions::isValid(std::string* error) const {
     e << "cluster_tolerance_m must be in (0, 1) m";
   else if (min_cluster_points < 1 || max_cluster_points < min_cluster_points)
     e << "min_cluster_points must be >= 1 and <= max_cluster_points";
+  else if (max_supports < 1 || max_supports > 16)
+    e << "max_supports must be 1 to 16";
   else if (up && !(std::isfinite((*up)[0]) && std::isfinite((*up)[1]) && std::isfinite((*up)[2]) &&
                    std::hypot((*up)[0], (*up)[1], (*up)[2]) > 1e-6))
     e << "up must be a finite, non-zero vector";

@@ -80,6 +80,8 @@ struct ModelStoreInfo {
   int index_trees = 4;            ///< FLANN randomized kd-trees
   int index_checks = 256;         ///< leaves visited per query (exact search: checks ≥ N)
   std::string extra_json = "{}";  ///< training and evaluation records (a JSON object)
+  /// Read back from the training record: the farthest training view (m; 0 when not recorded).
+  double max_training_distance_m = 0;
 };
 
 /// The signatures to store, one row of kVfhBins per view.

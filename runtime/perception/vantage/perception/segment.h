@@ -55,6 +55,10 @@ struct SegmentOptions {
   double merge_height_m = 0.02;
   double merge_max_width_m = 0.3;
   int min_cluster_points = 150;  ///< smaller clusters are noise or slivers of occluded objects
+  /// Supports looked for in one frame (organized clouds): after each, its piece of plane and
+  /// everything standing on it are set aside and RANSAC looks again (a second table in view,
+  /// a shelf board). 1: the largest support only, as the paper does.
+  int max_supports = 1;
   int max_cluster_points = 250000;
   /// @param[out] error what is wrong, naming the field. @return whether the options are in range.
   bool isValid(std::string* error) const;
@@ -66,6 +70,9 @@ struct TabletopSegmentation {
   int64_t plane_inliers = 0;      ///< points of the whole cloud within the band
   int64_t above_plane = 0;        ///< points in the prism
   std::vector<std::vector<int32_t>> clusters;  ///< indices into the input cloud, largest first
+                                               ///< (per support, the first support's first)
+  std::vector<int32_t> cluster_support;  ///< per cluster: 0 `plane`, k ≥ 1 more_planes[k − 1]
+  std::vector<std::array<double, 4>> more_planes;  ///< further supports (max_supports > 1)
   std::vector<int32_t> label;  ///< per input point: 1 + its cluster, 0 in none, -1 the plane
   std::map<std::string, double> seconds;  ///< per stage
   std::string problem;                    ///< why nothing was found ("" when a plane was)
