@@ -9,7 +9,7 @@
 //             NormalEstimation (radius 3 cm, every point, as the VFH tutorial), VFHEstimation
 //             and a brute-force χ² scan of the store;
 //   vantage:  segmentTabletop's defaults, vfhSignature (5 mm voxels, normals at 2 cm),
-//             ModelStore::classify (FLANN kd-tree).
+//             ModelStore::classify (FLANN single kd-tree, exact).
 #include <pcl/features/normal_3d.h>
 #include <pcl/features/vfh.h>
 #include <pcl/point_types.h>
@@ -239,8 +239,8 @@ int main(int argc, char** argv) {
     }
     std::cout << "\n| K-NN over " << store.size() << " signatures (K = " << k
               << ", leave-one-out queries) | median µs | p90 µs |\n|---|---|---|\n"
-              << std::setprecision(0) << "| FLANN kd-tree (" << store.info().index_trees
-              << " trees, " << store.info().index_checks << " checks) | " << median(tree_us)
+              << std::setprecision(0) << "| FLANN single kd-tree (exact, leaf "
+              << store.info().index_leaf_size << ") | " << median(tree_us)
               << " | ";
     std::sort(tree_us.begin(), tree_us.end());
     std::sort(exact_us.begin(), exact_us.end());

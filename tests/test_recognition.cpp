@@ -210,9 +210,7 @@ ModelStoreInfo infoFor(int classes) {
 TEST(ModelStore, TheIndexFindsWhatBruteForceFinds) {
   const fs::path dir = test::scratchDir();
   const ModelStoreData d = randomStore(1600, 4, 1);
-  ModelStoreInfo info = infoFor(4);
-  info.index_checks = 1600;  // as many leaves as signatures: FLANN's search is then exact
-  ModelStore::write(dir, info, d);
+  ModelStore::write(dir, infoFor(4), d);
   const ModelStore s = ModelStore::load(dir);
   ASSERT_EQ(s.size(), 1600);
   EXPECT_TRUE(ModelStore::isStore(dir));
@@ -221,7 +219,7 @@ TEST(ModelStore, TheIndexFindsWhatBruteForceFinds) {
   ASSERT_EQ(self.size(), 1u);
   EXPECT_EQ(self[0].signature, 123);
   EXPECT_EQ(self[0].distance, 0.0f);
-  // New queries: FLANN's approximate kd-tree against the exact answer.
+  // New queries: FLANN's single kd-tree against brute force (both exact: the same neighbours).
   const ModelStoreData q = randomStore(200, 4, 2);
   int same = 0;
   for (int i = 0; i < 200; ++i) {
@@ -233,8 +231,6 @@ TEST(ModelStore, TheIndexFindsWhatBruteForceFinds) {
     EXPECT_GE(a[0].distance, e[0].distance - 1e-3);  // nothing nearer than the nearest
     same += a[0].signature == e[0].signature;
   }
-  // (With fewer checks the search is approximate; bench_recognition measures how often it is
-  // exact on real signatures, and what it saves.)
   EXPECT_EQ(same, 200) << "the index found the exact nearest for " << same << " of 200";
 }
 
@@ -290,6 +286,8 @@ TEST(ModelStore, HostileStoresGetOneClearMessage) {
                            }),
               "distinct, non-empty names");
   expectError(editManifest("metric", [](auto& m) { m["metric"] = "l2"; }), "chi_square");
+  expectError(editManifest("index", [](auto& m) { m["index"]["type"] = "hdf5"; }),
+              "index type \"hdf5\"");
   expectError(editManifest("nohash", [](auto& m) { m["files_sha256"].erase("index.flann"); }),
               "'index.flann' must be a SHA-256");
   {
@@ -304,7 +302,7 @@ TEST(ModelStore, HostileStoresGetOneClearMessage) {
     expectError(p, "label 5 is not a class index");
   }
   {
-    // An index of other signatures, its hash updated: FLANN's header disagrees.
+    // An index of other signatures, its hash updated: vantage rebuilds it and compares.
     const fs::path p = fresh("index");
     const fs::path q = fresh("other");
     ModelStore::write(q, infoFor(2), randomStore(60, 2, 4));
@@ -312,7 +310,11 @@ TEST(ModelStore, HostileStoresGetOneClearMessage) {
     nlohmann::json m = nlohmann::json::parse(std::ifstream(p / "manifest.json"));
     m["files_sha256"]["index.flann"] = sha256File(p / "index.flann");
     std::ofstream(p / "manifest.json") << m.dump();
-    expectError(p, "index.flann");
+    expectError(p, "not the index of these signatures");
+    test::writeText(p / "index.flann", "FLANN_INDEX garbage");  // FLANN itself would terminate
+    m["files_sha256"]["index.flann"] = sha256File(p / "index.flann");
+    std::ofstream(p / "manifest.json") << m.dump();
+    expectError(p, "not the index of these signatures");
   }
   const ModelStore ok = ModelStore::load(fresh("ok"));
   EXPECT_THROW(ok.classIndex("teapot"), Error);

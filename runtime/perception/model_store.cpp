@@ -2,7 +2,6 @@
 // (recognize.h), and the K-NN vote.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <flann/flann.hpp>
 #include <fstream>
 #include <map>
@@ -10,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
@@ -69,7 +69,7 @@ std::vector<Neighbour> ModelStore::nearest(const float* signature, int k) const 
   std::vector<float> dist(static_cast<size_t>(k));
   flann::Matrix<size_t> mi(idx.data(), 1, idx.size());
   flann::Matrix<float> md(dist.data(), 1, dist.size());
-  flann::SearchParams sp(impl_->info.index_checks);
+  flann::SearchParams sp(flann::FLANN_CHECKS_UNLIMITED);  // the single kd-tree searches exactly
   sp.cores = 1;
   const int found = impl_->index->knnSearch(q, mi, md, static_cast<size_t>(k), sp);
   std::vector<Neighbour> out;
@@ -119,8 +119,9 @@ void ModelStore::write(const fs::path& dir, const ModelStoreInfo& info, const Mo
     writeNpy(dir / "views.npy", {n, 5}, data.views);
     std::vector<float> copy = data.signatures;  // FLANN wants a non-const matrix
     flann::Matrix<float> m(copy.data(), static_cast<size_t>(n), kVfhBins);
-    flann::Index<Chi2> index(m, flann::KDTreeIndexParams(info.index_trees));
-    std::srand(20121);  // FLANN's randomised trees draw from rand(): the same store every time
+    // FLANN's single kd-tree: exact, and built without randomness (its randomised trees seed
+    // from std::random_device, so neither the index file nor borderline votes would repeat).
+    flann::Index<Chi2> index(m, flann::KDTreeSingleIndexParams(info.index_leaf_size));
     index.buildIndex();
     index.save((dir / "index.flann").string());
   }
@@ -145,7 +146,7 @@ void ModelStore::write(const fs::path& dir, const ModelStoreInfo& info, const Mo
         {"min_points", info.descriptor.min_points}}},
       {"metric", "chi_square"},
       {"index",
-       {{"type", "flann_kdtree"}, {"trees", info.index_trees}, {"checks", info.index_checks}}},
+       {{"type", "flann_kdtree_single"}, {"leaf_max_size", info.index_leaf_size}}},
       {"classes", info.classes},
       {"objects", objects},
       {"signatures", n},
@@ -212,10 +213,14 @@ ModelStore ModelStore::load(const fs::path& dir) {
     throw Error(mpath.string() + ": metric " + m["metric"].dump() +
                 ", this vantage matches by chi_square" + fixHint(dir));
   const json& ix = field(m, "index", is_obj, "an object");
-  info.index_trees =
-      static_cast<int>(std::clamp<int64_t>(field(ix, "trees", is_int, "an integer"), 1, 64));
-  info.index_checks =
-      static_cast<int>(std::clamp<int64_t>(field(ix, "checks", is_int, "an integer"), 1, 1 << 24));
+  if (field(ix, "type", is_str, "a string").get<std::string>() != "flann_kdtree_single")
+    throw Error(mpath.string() + ": index type " + ix["type"].dump() +
+                ", this vantage reads flann_kdtree_single" + fixHint(dir));
+  const int64_t leaf = field(ix, "leaf_max_size", is_int, "an integer").get<int64_t>();
+  if (leaf < 1 || leaf > 100000)
+    throw Error(mpath.string() + ": leaf_max_size " + std::to_string(leaf) +
+                " is out of range (1 to 100000)" + fixHint(dir));
+  info.index_leaf_size = static_cast<int>(leaf);
   const json& classes = field(
       m, "classes", [](const json& v) { return v.is_array() && !v.empty() && v.size() < 100000; },
       "a non-empty list of class names");
@@ -292,16 +297,25 @@ ModelStore ModelStore::load(const fs::path& dir) {
       throw Error((dir / "labels.npy").string() + ": label " + std::to_string(l) +
                   " is not a class index (0 to " + std::to_string(info.classes.size() - 1) + ")" +
                   fixHint(dir));
+  // FLANN's reader trusts its file (a damaged one ends in std::terminate from a destructor), so
+  // vantage never parses index.flann: the single kd-tree is built without randomness, so it is
+  // built again from the signatures and must save to the very bytes stored.
   flann::Matrix<float> mat(impl->signatures.data(), static_cast<size_t>(n), kVfhBins);
+  impl->index = std::make_unique<flann::Index<Chi2>>(
+      mat, flann::KDTreeSingleIndexParams(info.index_leaf_size));
+  impl->index->buildIndex();
+  const fs::path check = temporarySibling(dir / "index.flann");
   try {
-    impl->index = std::make_unique<flann::Index<Chi2>>(
-        mat, flann::SavedIndexParams((dir / "index.flann").string()));
+    impl->index->save(check.string());
   } catch (const std::exception&) {
-    throw Error((dir / "index.flann").string() + ": FLANN cannot read the index" + fixHint(dir));
+    fs::remove(check, ec);
+    throw Error(dir.string() + ": cannot write a scratch file there to check index.flann");
   }
-  if (impl->index->size() != static_cast<size_t>(n) || impl->index->veclen() != kVfhBins)
-    throw Error((dir / "index.flann").string() + ": the index is not of these signatures" +
-                fixHint(dir));
+  const bool same = sha256File(check) == sha256File(dir / "index.flann");
+  fs::remove(check, ec);
+  if (!same)
+    throw Error((dir / "index.flann").string() +
+                ": not the index of these signatures (rebuilt, it differs)" + fixHint(dir));
   return ModelStore(std::move(impl));
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file recognize.h
 /// Object classification (paper §5): a VFH signature (PCL's VFHEstimation) per segmented cluster,
-/// matched by K nearest neighbours (FLANN, χ² distance) against a model store of signatures
+/// matched by K nearest neighbours (FLANN's exact kd-tree, χ² distance) against a model store of signatures
 /// rendered and segmented by `vantage train`.
 ///
 /// A model store is a folder vantage writes itself, no HDF5:
@@ -10,7 +10,7 @@
 ///   the SHA-256 of every other file;
 /// - `signatures.npy` (float32, N × 308), `labels.npy` (int32, N: index into the classes),
 ///   `views.npy` (float32, N × 5: object index, azimuth deg, distance m, camera height m, points);
-/// - `index.flann`: FLANN's kd-tree over the signatures.
+/// - `index.flann`: FLANN's single kd-tree over the signatures (exact nearest neighbours).
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -77,8 +77,7 @@ struct ModelStoreInfo {
   std::string k_source = "paper §5 (K = 12); not evaluated";
   double unknown_distance = 0;  ///< a nearest χ² distance above this: "unknown"
   std::string unknown_rule;
-  int index_trees = 4;            ///< FLANN randomized kd-trees
-  int index_checks = 256;         ///< leaves visited per query (exact search: checks ≥ N)
+  int index_leaf_size = 10;  ///< FLANN's single kd-tree (exact search), points per leaf
   std::string extra_json = "{}";  ///< training and evaluation records (a JSON object)
   /// Read back from the training record: the farthest training view (m; 0 when not recorded).
   double max_training_distance_m = 0;
@@ -141,7 +140,7 @@ class ModelStore {
   int32_t classIndex(const std::string& name) const;
   /// The k nearest signatures to `signature` (kVfhBins values), nearest first.
   std::vector<Neighbour> nearest(const float* signature, int k) const;
-  /// The same by brute force over every signature (the exact answer the index approximates).
+  /// The same by brute force over every signature (what the index must agree with).
   std::vector<Neighbour> nearestExact(const float* signature, int k) const;
   /// nearest() then voteNeighbours() with the store's unknown distance (or the given one ≥ 0).
   Classification classify(const float* signature, int k, double unknown_distance = -1) const;
