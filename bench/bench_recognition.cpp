@@ -240,8 +240,7 @@ int main(int argc, char** argv) {
     std::cout << "\n| K-NN over " << store.size() << " signatures (K = " << k
               << ", leave-one-out queries) | median µs | p90 µs |\n|---|---|---|\n"
               << std::setprecision(0) << "| FLANN single kd-tree (exact, leaf "
-              << store.info().index_leaf_size << ") | " << median(tree_us)
-              << " | ";
+              << store.info().index_leaf_size << ") | " << median(tree_us) << " | ";
     std::sort(tree_us.begin(), tree_us.end());
     std::sort(exact_us.begin(), exact_us.end());
     std::cout << tree_us[tree_us.size() * 9 / 10] << " |\n| brute-force χ² | " << median(exact_us)

@@ -181,8 +181,9 @@ int storeInfo(const InfoArgs& a) {
   const ModelStoreInfo& info = store.info();
   std::vector<int64_t> per_class(info.classes.size(), 0);
   for (int64_t i = 0; i < store.size(); ++i) ++per_class[static_cast<size_t>(store.label(i))];
-  std::cout << "model store " << a.file << " (VFH " << kVfhBins << " bins, χ² metric, FLANN single kd-tree with "
-            << info.index_leaf_size << " signatures per leaf; every file matches its hash)\n"
+  std::cout << "model store " << a.file << " (VFH " << kVfhBins
+            << " bins, χ² metric, FLANN single kd-tree with " << info.index_leaf_size
+            << " signatures per leaf; every file matches its hash)\n"
             << "  signatures " << store.size() << " from " << info.objects.size()
             << " objects\n  classes   ";
   for (size_t c = 0; c < info.classes.size(); ++c)

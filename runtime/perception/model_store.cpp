@@ -134,27 +134,25 @@ void ModelStore::write(const fs::path& dir, const ModelStoreInfo& info, const Mo
                        {"views", o.views}});
   json files;
   for (const char* f : kFiles) files[f] = sha256File(dir / f);
-  json m = {
-      {"vantage_model_store", kStoreFormat},
-      {"descriptor",
-       {{"name", "vfh"},
-        {"bins", kVfhBins},
-        {"implementation", "pcl::VFHEstimation (normalized bins, size component in cm)"},
-        {"voxel_m", info.descriptor.voxel_m},
-        {"normal_radius_m", info.descriptor.normal_radius_m},
-        {"size_component", info.descriptor.size_component},
-        {"min_points", info.descriptor.min_points}}},
-      {"metric", "chi_square"},
-      {"index",
-       {{"type", "flann_kdtree_single"}, {"leaf_max_size", info.index_leaf_size}}},
-      {"classes", info.classes},
-      {"objects", objects},
-      {"signatures", n},
-      {"k", info.k},
-      {"k_source", info.k_source},
-      {"unknown_distance", info.unknown_distance},
-      {"unknown_rule", info.unknown_rule},
-      {"files_sha256", files}};
+  json m = {{"vantage_model_store", kStoreFormat},
+            {"descriptor",
+             {{"name", "vfh"},
+              {"bins", kVfhBins},
+              {"implementation", "pcl::VFHEstimation (normalized bins, size component in cm)"},
+              {"voxel_m", info.descriptor.voxel_m},
+              {"normal_radius_m", info.descriptor.normal_radius_m},
+              {"size_component", info.descriptor.size_component},
+              {"min_points", info.descriptor.min_points}}},
+            {"metric", "chi_square"},
+            {"index", {{"type", "flann_kdtree_single"}, {"leaf_max_size", info.index_leaf_size}}},
+            {"classes", info.classes},
+            {"objects", objects},
+            {"signatures", n},
+            {"k", info.k},
+            {"k_source", info.k_source},
+            {"unknown_distance", info.unknown_distance},
+            {"unknown_rule", info.unknown_rule},
+            {"files_sha256", files}};
   const json extra = json::parse(info.extra_json, nullptr, false);
   if (extra.is_object())
     for (const auto& [key, v] : extra.items()) m[key] = v;

@@ -1,8 +1,8 @@
 #pragma once
 /// @file recognize.h
 /// Object classification (paper §5): a VFH signature (PCL's VFHEstimation) per segmented cluster,
-/// matched by K nearest neighbours (FLANN's exact kd-tree, χ² distance) against a model store of signatures
-/// rendered and segmented by `vantage train`.
+/// matched by K nearest neighbours (FLANN's exact kd-tree, χ² distance) against a model store of
+/// signatures rendered and segmented by `vantage train`.
 ///
 /// A model store is a folder vantage writes itself, no HDF5:
 /// - `manifest.json`: format version, descriptor options, metric, classes, the objects trained
@@ -77,7 +77,7 @@ struct ModelStoreInfo {
   std::string k_source = "paper §5 (K = 12); not evaluated";
   double unknown_distance = 0;  ///< a nearest χ² distance above this: "unknown"
   std::string unknown_rule;
-  int index_leaf_size = 10;  ///< FLANN's single kd-tree (exact search), points per leaf
+  int index_leaf_size = 10;       ///< FLANN's single kd-tree (exact search), points per leaf
   std::string extra_json = "{}";  ///< training and evaluation records (a JSON object)
   /// Read back from the training record: the farthest training view (m; 0 when not recorded).
   double max_training_distance_m = 0;
