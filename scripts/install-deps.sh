@@ -6,7 +6,7 @@ pkgs=(
   libeigen3-dev libembree-dev libtbb-dev liboctomap-dev libsuitesparse-dev
   libassimp-dev libtinyxml2-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libpcl-dev
+  libpcl-dev libflann-dev liblz4-dev
   python3 python3-numpy python3-scipy time
 )
 missing=()

@@ -210,7 +210,9 @@ void plotBars(const std::string& title, const std::vector<std::string>& groups,
       img.fillRect(gx + static_cast<int>(si) * bar_w, H - bottom - h,
                    gx + static_cast<int>(si + 1) * bar_w - 3, H - bottom, kSeries[si % 5]);
     }
-    img.text(gx + 10, H - bottom + 8, groups[gi], {0, 0, 0}, 2);
+    // Long group names (policy names) in the small font, so they do not run into each other.
+    const int scale = Image::textWidth(groups[gi], 2) > group_w - 12 ? 1 : 2;
+    img.text(gx + 10, H - bottom + 8, groups[gi], {0, 0, 0}, scale);
   }
   // Legend entries 190 px apart, closer where that would run past the right edge.
   const int legend_step =
