@@ -180,7 +180,7 @@ TrainingSet renderTrainingSet(const std::vector<CatalogObject>& objects, const T
         if (out.sig.empty()) out.why = "too few points for a signature";
       }
       const int64_t n = ++done;
-      if (progress && (n % 64 == 0 || n == total)) {
+      if (progress && (n % std::max<int64_t>(1, total / 20) == 0 || n == total)) {
         const std::lock_guard<std::mutex> lock(mu);
         progress(n, total);
       }
@@ -358,7 +358,7 @@ TestSet renderTestSet(const std::vector<CatalogObject>& objects, const ModelStor
       }
     }
     const int64_t n = ++done;
-    if (progress && (n % 16 == 0 || n == total)) {
+    if (progress && (n % std::max<int64_t>(1, total / 10) == 0 || n == total)) {
       const std::lock_guard<std::mutex> lock(mu);
       progress(n, total);
     }

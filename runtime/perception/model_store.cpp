@@ -302,12 +302,15 @@ ModelStore ModelStore::load(const fs::path& dir) {
   impl->index = std::make_unique<flann::Index<Chi2>>(
       mat, flann::KDTreeSingleIndexParams(info.index_leaf_size));
   impl->index->buildIndex();
-  const fs::path check = temporarySibling(dir / "index.flann");
+  // The scratch copy goes to the temporary folder: a store may be read-only (installed models).
+  const fs::path check =
+      temporarySibling(fs::temp_directory_path(ec) / "vantage-index-check.flann");
   try {
     impl->index->save(check.string());
   } catch (const std::exception&) {
     fs::remove(check, ec);
-    throw Error(dir.string() + ": cannot write a scratch file there to check index.flann");
+    throw Error(check.string() + ": cannot be written to check " + (dir / "index.flann").string() +
+                " (is the temporary folder full? set TMPDIR)");
   }
   const bool same = sha256File(check) == sha256File(dir / "index.flann");
   fs::remove(check, ec);
