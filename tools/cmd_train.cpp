@@ -69,8 +69,6 @@ int runTrain(const TrainArgs& a) {
   }
   if (objects.empty()) throw Error(a.catalog + ": no objects to train");
   for (const auto& obj : objects) objectMesh(obj);  // a missing mesh fails before any work
-  std::set<std::string> class_set;
-  for (const auto& obj : objects) class_set.insert(obj.cls);
 
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -110,7 +108,7 @@ int runTrain(const TrainArgs& a) {
         ModelStore store = ModelStore::load(tmp);
         std::vector<double> loo;
         for (int64_t i = 0; i < store.size(); ++i) {
-          const auto nn = store.nearestExact(store.signature(i), 2);
+          const auto nn = store.nearest(store.signature(i), 2);  // exact (single kd-tree)
           if (nn.size() == 2) loo.push_back(nn[nn[0].signature == i ? 1 : 0].distance);
         }
         std::sort(loo.begin(), loo.end());

@@ -201,6 +201,10 @@ void plotBars(const std::string& title, const std::vector<std::string>& groups,
   }
   const int group_w = (W - left - 40) / std::max<int>(1, static_cast<int>(groups.size()));
   const int bar_w = std::max(4, (group_w - 30) / std::max<int>(1, static_cast<int>(series.size())));
+  // Long group names (policy names) all in the small font, so they do not run into each other.
+  int label_scale = 2;
+  for (const auto& g : groups)
+    if (Image::textWidth(g, 2) > group_w - 12) label_scale = 1;
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const int gx = left + 15 + static_cast<int>(gi) * group_w;
     for (size_t si = 0; si < series.size(); ++si) {
@@ -210,9 +214,7 @@ void plotBars(const std::string& title, const std::vector<std::string>& groups,
       img.fillRect(gx + static_cast<int>(si) * bar_w, H - bottom - h,
                    gx + static_cast<int>(si + 1) * bar_w - 3, H - bottom, kSeries[si % 5]);
     }
-    // Long group names (policy names) in the small font, so they do not run into each other.
-    const int scale = Image::textWidth(groups[gi], 2) > group_w - 12 ? 1 : 2;
-    img.text(gx + 10, H - bottom + 8, groups[gi], {0, 0, 0}, scale);
+    img.text(gx + 10, H - bottom + 8, groups[gi], {0, 0, 0}, label_scale);
   }
   // Legend entries 190 px apart, closer where that would run past the right edge.
   const int legend_step =
