@@ -144,12 +144,12 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
       if (!sig.empty()) c = store_->classify(sig.data(), o_.k);
       if (k < m.size() && m[k].object >= 0) *target_class = c.cls;
       if (c.unknown || c.label != target_label_) continue;
-      Eigen::Vector3d m = Eigen::Vector3d::Zero();
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
       for (const int32_t i : cluster) {
         const auto& p = cloud.points[static_cast<size_t>(i)];
-        m += Eigen::Vector3d(p[0], p[1], p[2]);
+        centroid += Eigen::Vector3d(p[0], p[1], p[2]);
       }
-      hits.push_back(T * (m / static_cast<double>(cluster.size())));
+      hits.push_back(T * (centroid / static_cast<double>(cluster.size())));  // largest first
     }
     return hits;
   };
