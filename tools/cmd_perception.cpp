@@ -417,17 +417,8 @@ int runRecognize(const RecognizeArgs& a) {
   if (pose) {
     bundle.emplace(Bundle::load(a.bundle));
     T = bundle->manifest.camera.cameraInMap(*pose, a.tilt_deg);
-    if (bundle->cells() > 0) {
-      // Known pose: the support is horizontal, at a container's height below the camera
-      // (voxel tops are the true tops rounded up by up to a voxel).
-      const float* t = bundle->targets.as<float>();
-      double lo = 1e300, hi = -1e300;
-      for (int64_t c = 0; c < bundle->cells(); ++c) {
-        lo = std::min(lo, static_cast<double>(t[4 * c + 2]));
-        hi = std::max(hi, static_cast<double>(t[4 * c + 2]));
-      }
-      so = supportAt(so, T, lo - bundle->resolution_m, hi);
-    }
+    // Known pose: the support is horizontal, at a container's height below the camera.
+    if (const auto tops = containerTopRange(*bundle)) so = supportAt(so, T, (*tops)[0], (*tops)[1]);
   }
   std::vector<PointCloud> frames;
   for (const auto& path : a.clouds) {

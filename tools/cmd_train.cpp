@@ -105,7 +105,7 @@ int runTrain(const TrainArgs& a) {
       out,
       [&](const fs::path& tmp) {
         ModelStore::write(tmp, info, ts.data);
-        ModelStore store = ModelStore::load(tmp);
+        const ModelStore store = ModelStore::load(tmp);
         std::vector<double> loo;
         for (int64_t i = 0; i < store.size(); ++i) {
           const auto nn = store.nearest(store.signature(i), 2);  // exact (single kd-tree)
@@ -134,7 +134,6 @@ int runTrain(const TrainArgs& a) {
                            {"min_iou", o.min_iou}}},
                          {"catalog", {{"path", a.catalog}, {"sha256", sha256File(a.catalog)}}}};
         if (a.test_scenes > 0) {
-          store = ModelStore::load(tmp);  // with the unknown distance known below
           train::TestOptions to;
           to.scenes_per_object = a.test_scenes;
           to.accumulate_frames = a.accumulate;
@@ -152,11 +151,6 @@ int runTrain(const TrainArgs& a) {
                               (tmp / "pr_curves.png").string());
           train::plotConfusion(single, "confusion at K = " + std::to_string(single.chosen_k),
                                (tmp / "confusion.png").string());
-          json accuracy_by_k = json::array();
-          for (int kk = 1; kk <= train::kMaxK; ++kk)
-            accuracy_by_k.push_back(
-                train::prCurves(test, info.classes, 0, info.unknown_distance, 0.75, kk)
-                    .accuracy_at_k);
           json per_class = json::object();
           for (size_t c = 0; c < info.classes.size(); ++c)
             per_class[info.classes[c]] = {{"precision", single.precision[c]},
@@ -168,7 +162,7 @@ int runTrain(const TrainArgs& a) {
                         {"chosen_k", single.chosen_k},
                         {"k_rule", single.k_rule},
                         {"accuracy_at_k", single.accuracy_at_k},
-                        {"accuracy_by_k", accuracy_by_k},
+                        {"accuracy_by_k", single.accuracy_by_k},
                         {"per_class_by_k", per_class},
                         {"confusion_at_k", single.confusion}};
           std::string md = "# Confusion at K = " + std::to_string(single.chosen_k) +

@@ -89,13 +89,9 @@ RecognitionSensor::RecognitionSensor(const Bundle& b, const FindScene& scene,
   // Training views look at the object from up to its farthest distance and ~0.8 m above it.
   if (store.info().max_training_distance_m > 0)
     o_.trained_range_m = std::hypot(store.info().max_training_distance_m, 0.8);
-  const float* t = b.targets.as<float>();
-  lo_top_ = 1e300;
-  hi_top_ = -1e300;
-  for (int64_t c = 0; c < b.cells(); ++c) {
-    lo_top_ = std::min(lo_top_, static_cast<double>(t[4 * c + 2]));
-    hi_top_ = std::max(hi_top_, static_cast<double>(t[4 * c + 2]));
-  }
+  const auto tops = containerTopRange(b);
+  if (!tops) throw Error("the bundle has no container cell to search");
+  tops_ = *tops;
 }
 
 Sensor RecognitionSensor::sensor() {
@@ -123,7 +119,7 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
                                        static_cast<int32_t>(target.world_object));
   const bool visible = target_px >= so.min_cluster_points;
   result_.views_target_visible += visible;
-  so = supportAt(so, T, lo_top_ - b_->resolution_m, hi_top_);
+  so = supportAt(so, T, tops_[0], tops_[1]);
   so.max_supports = o_.max_supports;
   // Clusters of the target class in a cloud, as map-frame centroids; `target_class` gets what
   // the cluster that is the target (IoU ≥ 0.5 with its pixels) was taken for ("" none is).

@@ -3,6 +3,7 @@
 // and distractors placed on container cells of a world, a depth frame rendered at each view,
 // observe() for the explored mask, and segmentation + VFH + K-NN on frames merged per pixel at
 // the pose; the search stops at the first view that recognises the target class.
+#include <array>
 #include <limits>
 #include <map>
 #include <memory>
@@ -75,7 +76,7 @@ class RecognitionSensor {
   RenderOptions render_;
   RenderedSensor rendered_;
   int32_t target_label_ = -1;
-  double lo_top_ = 0, hi_top_ = 0;
+  std::array<double, 2> tops_{};  ///< containerTopRange of the bundle
   FindResult result_;
 };
 

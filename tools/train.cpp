@@ -431,13 +431,16 @@ PrCurves prCurves(const TestSet& t, const std::vector<std::string>& classes, int
     pr.k_rule = "K = " + std::to_string(pr.chosen_k) + " as given";
   }
   pr.confusion = conf[pr.chosen_k - 1];
-  int64_t right = 0, all = 0;
-  for (size_t i = 0; i < C; ++i)
-    for (size_t j = 0; j <= C; ++j) {
-      all += pr.confusion[i][j];
-      if (i == j) right += pr.confusion[i][j];
-    }
-  pr.accuracy_at_k = all ? static_cast<double>(right) / all : 0;
+  for (int k = 0; k < kMaxK; ++k) {
+    int64_t right = 0, all = 0;
+    for (size_t i = 0; i < C; ++i)
+      for (size_t j = 0; j <= C; ++j) {
+        all += conf[k][i][j];
+        if (i == j) right += conf[k][i][j];
+      }
+    pr.accuracy_by_k.push_back(all ? static_cast<double>(right) / all : 0);
+  }
+  pr.accuracy_at_k = pr.accuracy_by_k[pr.chosen_k - 1];
   return pr;
 }
 

@@ -30,7 +30,6 @@ struct TrainOptions {
   SegmentOptions segment;
   DescriptorOptions descriptor;
   double min_iou = 0.5;  ///< a cluster stands for an object when IoU ≥ this (as in the tests)
-  int threads = 0;       ///< 0: every core
 };
 /// The defaults `vantage train` uses (Kinect noise on).
 TrainOptions trainDefaults();
@@ -111,7 +110,8 @@ struct PrCurves {
                                                        ///< row/col for none/unknown
   int chosen_k = 0;
   std::string k_rule;
-  double accuracy_at_k = 0;  ///< of samples with a true class
+  double accuracy_at_k = 0;           ///< of samples with a true class
+  std::vector<double> accuracy_by_k;  ///< the same at each K = 1..kMaxK
 };
 /// `fixed_k` > 0: report at that K instead of choosing one.
 PrCurves prCurves(const TestSet& t, const std::vector<std::string>& classes, int mode,

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "vantage/perception/segment.h"
+#include "vantage/runtime/bundle.h"
 
 namespace vantage {
 
@@ -43,6 +44,17 @@ SegmentOptions supportAt(const SegmentOptions& base, const Eigen::Isometry3d& T,
   so.max_plane_distance_m =
       std::max(so.min_plane_distance_m + 0.04, T.translation().z() - lowest_top_z + 0.02);
   return so;
+}
+
+std::optional<std::array<double, 2>> containerTopRange(const Bundle& b) {
+  if (b.cells() == 0) return std::nullopt;
+  const float* t = b.targets.as<float>();
+  double lo = 1e300, hi = -1e300;
+  for (int64_t c = 0; c < b.cells(); ++c) {
+    lo = std::min(lo, static_cast<double>(t[4 * c + 2]));
+    hi = std::max(hi, static_cast<double>(t[4 * c + 2]));
+  }
+  return std::array<double, 2>{lo - b.resolution_m, hi};
 }
 
 }  // namespace vantage

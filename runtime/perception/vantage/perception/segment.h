@@ -15,6 +15,8 @@
 
 namespace vantage {
 
+class Bundle;
+
 struct SegmentOptions {
   /// RANSAC inlier band around the plane (m). The Kinect's axial σ is 2–6 mm at 1–2 m, so 1 cm
   /// keeps a table's points at those distances.
@@ -83,6 +85,11 @@ struct TabletopSegmentation {
 /// distance below the camera (±2 cm), which keeps RANSAC off the floor and the walls.
 SegmentOptions supportAt(const SegmentOptions& base, const Eigen::Isometry3d& T_map_camera,
                          double lowest_top_z, double highest_top_z);
+
+/// The heights (map z) a bundle's container tops can have, for supportAt: from the lowest cell
+/// top less a voxel (cell tops are the true tops rounded up by up to a voxel) to the highest.
+/// Empty (nullopt) when the bundle has no container cell.
+std::optional<std::array<double, 2>> containerTopRange(const Bundle& b);
 
 /// Segments `cloud` (in the camera frame or any frame `options.up` is given in).
 /// @throws Error when the options are out of range.
