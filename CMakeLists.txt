@@ -14,9 +14,22 @@ option(VANTAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VANTAGE_BUILD_BENCH "Build the benchmarks under bench/" ON)
 option(VANTAGE_WITH_CUDA "Build the cuda bake backend (needs nvcc; runs where a GPU is)" OFF)
 option(VANTAGE_WITH_PCL "PCD files and segmentation in vantage::perception (libpcl-dev)" ON)
+set(VANTAGE_WITH_ROS AUTO CACHE STRING
+    "The ROS 1 node in ros/ (ON, OFF, AUTO: when Debian's ROS packages are installed)")
+set(VANTAGE_WITH_PYTHON AUTO CACHE STRING
+    "The Python module in python/ (ON, OFF, AUTO: when nanobind is importable by Python)")
+if(SKBUILD)
+  # pip install . (scikit-build-core): the module and the libraries beneath it, nothing else.
+  set(VANTAGE_WITH_PYTHON ON)
+  set(VANTAGE_WITH_ROS OFF)
+  set(VANTAGE_BUILD_TESTS OFF)
+  set(VANTAGE_BUILD_BENCH OFF)
+endif()
 set(VANTAGE_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Third-party data used by the larger tests and benchmarks (tests skip without it)")
 
+# The static libraries are linked into the Python module (a shared object) too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(GNUInstallDirs)
 include(cmake/VantageLayers.cmake)
 
@@ -45,6 +58,13 @@ add_subdirectory(runtime)
 add_subdirectory(precompute)
 add_subdirectory(tools)
 vantage_check_layers()
+
+# The front ends on top of the runtime: the ROS 1 node and the Python module (DESIGN.md); their
+# tests are registered with theirs.
+if(VANTAGE_BUILD_TESTS)
+  enable_testing()
+endif()
+include(cmake/VantageFrontEnds.cmake)
 
 # The installed package: find_package(vantage) gives vantage::core, vantage::runtime,
 # vantage::precompute (and vantage::kernels, vantage::densebake beneath them).

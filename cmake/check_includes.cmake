@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 # The layering test: every #include in a layer's folder points down the table of
 # cmake/VantageLayers.cmake. Run as cmake -DROOT=<source dir> -P check_includes.cmake; fails
 # naming each file, line and include that points up or sideways.
-set(layers kernels core densebake runtime perception precompute)
+set(layers kernels core densebake runtime perception precompute ros)
 # Where each layer's files are (perception is the runtime's own part, a folder inside it).
 foreach(layer ${layers})
   set(dir_${layer} ${layer})
@@ -14,6 +14,8 @@ set(allow_densebake kernels core densebake)
 set(allow_runtime kernels core runtime)
 set(allow_perception kernels core runtime perception)
 set(allow_precompute kernels core densebake precompute)
+# The ROS node is a thin layer over the runtime (a ROS 2 node can follow).
+set(allow_ros kernels core runtime perception)
 # Third-party headers a layer may not include (the heavy dependencies stay in precompute).
 set(heavy "embree3/|octomap/|cuda|cub/|pcl/|assimp/|tbb/")
 set(forbid_kernels "${heavy}|Eigen/|vector>|string>")
@@ -22,6 +24,7 @@ set(forbid_densebake "embree3/|octomap/|pcl/|assimp/")
 set(forbid_runtime "${heavy}")
 set(forbid_perception "embree3/|octomap/|cuda|cub/|assimp/|tbb/")
 set(forbid_precompute "pcl/")
+set(forbid_ros "${heavy}")
 
 set(problems "")
 set(checked 0)

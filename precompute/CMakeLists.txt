@@ -41,6 +41,7 @@ vantage_library(precompute
   bundle/bundle_writer.cpp
   bundle/heatmaps.cpp
 )
+target_compile_definitions(vantage_precompute PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}")
 target_include_directories(vantage_precompute PUBLIC $<BUILD_INTERFACE:${OCTOMAP_INCLUDE_DIRS}>)
 if(TARGET tinyxml2::tinyxml2)
   set(VANTAGE_TINYXML2 tinyxml2::tinyxml2)

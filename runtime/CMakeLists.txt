@@ -3,7 +3,10 @@
 # CUDA, so a robot-side build stays small.
 vantage_library(runtime
   bundle.cpp
+  plan.cpp
   search.cpp
 )
-target_link_libraries(vantage_runtime PUBLIC vantage::core PRIVATE $<BUILD_INTERFACE:vantage_warnings>)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(vantage_runtime PUBLIC vantage::core
+                      PRIVATE $<BUILD_INTERFACE:vantage_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 add_subdirectory(perception)

@@ -427,4 +427,24 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
   return best;
 }
 
+std::vector<int32_t> giveUpMissed(const Bundle& b, SearchState* s, int64_t viewpoint,
+                                  std::vector<uint8_t>* misses, int give_up_after) {
+  if (viewpoint < 0 || viewpoint >= b.viewpoints())
+    throw Error("viewpoint " + std::to_string(viewpoint) + " is not in the bundle (0 to " +
+                std::to_string(b.viewpoints() - 1) + ")");
+  misses->resize(static_cast<size_t>(b.cells()), 0);
+  const int64_t* ip = b.v_indptr.as<int64_t>();
+  const int32_t* ix = b.v_indices.as<int32_t>();
+  std::vector<int32_t> given_up;
+  for (int64_t n = ip[viewpoint]; n < ip[viewpoint + 1]; ++n) {
+    const int32_t c = ix[n];
+    uint8_t& m = (*misses)[static_cast<size_t>(c)];
+    if (!s->explored(c) && m < 255 && ++m >= give_up_after) {
+      s->explore(c);
+      given_up.push_back(c);
+    }
+  }
+  return given_up;
+}
+
 }  // namespace vantage

@@ -13,6 +13,11 @@ if [[ " $* " != *"VANTAGE_WITH_CUDA"* ]]; then
     echo "build: nvcc at $nvcc_path: building the cuda backend"
   fi
 fi
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${cuda[@]}" "$@" > build.log 2>&1 || { cat build.log; exit 1; }
+# The Python module builds for .venv's Python (scripts/install-deps.sh makes it, with nanobind).
+py=()
+if [[ " $* " != *"Python_EXECUTABLE"* && -x .venv/bin/python ]]; then
+  py=("-DPython_EXECUTABLE=$PWD/.venv/bin/python")
+fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${cuda[@]}" "${py[@]}" "$@" > build.log 2>&1 || { cat build.log; exit 1; }
 cmake --build build -j"$(nproc)" >> build.log 2>&1 || { tail -50 build.log; exit 1; }
 echo "build: ok (log in build.log)"

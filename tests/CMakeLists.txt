@@ -46,5 +46,16 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
 # The installed package works for a consumer: install into a temporary prefix, then configure,
 # build and run tests/consumer (find_package(vantage), one program per library).
 add_test(NAME install_consumer
-  COMMAND sh -c "set -e; d=$(mktemp -d); \"${CMAKE_COMMAND}\" --install \"${PROJECT_BINARY_DIR}\" --prefix $d/prefix > $d/install.log; \"${CMAKE_COMMAND}\" -S \"${CMAKE_CURRENT_SOURCE_DIR}/consumer\" -B $d/build -DCMAKE_PREFIX_PATH=$d/prefix -DCMAKE_BUILD_TYPE=Release > $d/configure.log || { cat $d/configure.log; exit 1; }; \"${CMAKE_COMMAND}\" --build $d/build -j2 > $d/build.log || { tail -40 $d/build.log; exit 1; }; $d/build/consumer \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\"; rm -rf $d")
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+  COMMAND sh -c "set -e; d=$(mktemp -d); \"${CMAKE_COMMAND}\" --install \"${PROJECT_BINARY_DIR}\" --prefix $d/prefix > $d/install.log; \"${CMAKE_COMMAND}\" -S \"${CMAKE_CURRENT_SOURCE_DIR}/consumer\" -B $d/build -DCMAKE_PREFIX_PATH=$d/prefix -DCMAKE_BUILD_TYPE=Release > $d/configure.log || { cat $d/configure.log; exit 1; }; \"${CMAKE_COMMAND}\" --build $d/build -j2 > $d/build.log || { tail -40 $d/build.log; exit 1; }; $d/build/consumer \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\"; $d/build/next_view \"${PROJECT_BINARY_DIR}/tests/office/office_bundle\" 1.0 1.0 0.0 > $d/next_view.txt; \"$<TARGET_FILE:vantage>\" plan \"${PROJECT_BINARY_DIR}/tests/office/office_bundle\" --pose 1.0,1.0,0.0 > $d/plan.txt; head -n \"$(wc -l < $d/plan.txt)\" $d/next_view.txt | cmp - $d/plan.txt; rm -rf $d")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED office)
+# The README shows tests/consumer/next_view.cpp as it is.
+add_test(NAME readme_example_in_sync
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/next_view.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
+
+# The default world mapped and baked once, for the Python and ROS tests (tests/office/).
+set(VANTAGE_TEST_OFFICE "${CMAKE_CURRENT_BINARY_DIR}/office")
+add_test(NAME office_bundle
+  COMMAND sh -c "set -e; mkdir -p '${VANTAGE_TEST_OFFICE}'; '$<TARGET_FILE:vantage>' map '${PROJECT_SOURCE_DIR}/maps/office.yaml' -o '${VANTAGE_TEST_OFFICE}/office.bt' -q --force; '$<TARGET_FILE:vantage>' bake '${VANTAGE_TEST_OFFICE}/office.bt' --semantics '${PROJECT_SOURCE_DIR}/maps/semantics.yaml' -o '${VANTAGE_TEST_OFFICE}/office_bundle' -q --force > /dev/null")
+set_tests_properties(office_bundle PROPERTIES FIXTURES_SETUP office TIMEOUT 600)

@@ -32,3 +32,8 @@ target_link_libraries(vantage PRIVATE vantage_cli_config vantage_training vantag
 target_include_directories(vantage PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"
                           VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(SKBUILD)
+  # pip install .: only the Python module (which uses vantage_cli_config) is wanted.
+  set_target_properties(vantage vantage_training PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()

@@ -42,38 +42,25 @@ int runBake(const BakeArgs& a) {
   o.object = a.object;
   std::string why;
   if (!o.isValid(&why)) throw Error("invalid bake option: " + why);
-  // Check the outputs and the backend before the long work.
-  const fs::path out(a.output);
-  checkOutput(out, a.force, [](const fs::path& p) { return bundle::isBundle(p); });
+  // Check the outputs before the long work (bakeFiles checks the bundle's).
   if (!a.export_grid.empty())
     checkOutput(a.export_grid, a.force,
                 [](const fs::path& p) { return densebake::isProblemFolder(p); });
-  if (o.backend == Backend::kCuda) {
-    std::string no_cuda;
-    if (!densebake::cudaAvailable(&no_cuda)) throw Error("backend cuda: " + no_cuda, {"backend"});
-  }
-  const Semantics sem = readSemantics(a.semantics);
-
   const auto t0 = std::chrono::steady_clock::now();
-  std::string tree_type;
-  const auto tree = readOctoMap(a.map, &tree_type);
-  const VoxelMap map = VoxelMap::fromOcTree(*tree);
-  const double load_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto& g = map.grid();
+  BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
   if (!a.quiet)
-    std::cerr << "[vantage] map " << a.map << ": " << g.size[0] << " x " << g.size[1] << " x "
-              << g.size[2] << " voxels at " << g.resolution_m << " m (" << std::fixed
-              << std::setprecision(2) << load_s << " s)\n";
-  BakeResult r = bake(map, sem, o, progressPrinter(a.quiet));
-  r.seconds["load_map"] = load_s;
-
-  bundle::Provenance provenance =
-      bundle::provenanceFor(a.map, a.semantics, commandLine(), VANTAGE_VERSION);
-  provenance.map_tree_type = tree_type;
-  writeBundle(out, r, o, provenance, a.force);
+    files.on_map_loaded = [&](const VoxelMap& map, double load_s) {
+      const auto& g = map.grid();
+      std::cerr << "[vantage] map " << a.map << ": " << g.size[0] << " x " << g.size[1] << " x "
+                << g.size[2] << " voxels at " << g.resolution_m << " m (" << std::fixed
+                << std::setprecision(2) << load_s << " s)\n";
+    };
+  const fs::path out(a.output);
+  BakeResult r = bakeFiles(files, readSemantics(a.semantics), o, progressPrinter(a.quiet));
   if (!a.export_grid.empty()) {
-    // The dense problem as the cpu-dda and cuda backends see it, with V from the CPU.
+    // The dense problem as the cpu-dda and cuda backends see it, with V from the CPU (the map is
+    // read again: this diagnostic is rare and the bake keeps no copy).
+    const VoxelMap map = VoxelMap::fromOcTree(*readOctoMap(a.map));
     BakeOptions used = o;
     used.floor_height_m = r.floor_height_m;
     const densebake::Problem p = denseProblem(map, r.containers.targets, r.viewpoints, used);

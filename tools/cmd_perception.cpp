@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -447,7 +448,9 @@ int runRecognize(const RecognizeArgs& a) {
     throw Error(name + ": " + s.problem + "; recognition needs the support (a table top) in view");
   const int k = store ? (a.k > 0 ? a.k : store->info().k) : 0;
   json clusters = json::array();
-  double describe_s = 0, match_s = 0;
+  std::map<std::string, double> times{{"describe", 0.0}, {"match", 0.0}};
+  std::vector<RecognizedCluster> recognized;
+  if (store) recognized = classifyClusters(cloud, s, *store, k, a.unknown_distance, &times);
   bool found = false;
   for (size_t i = 0; i < s.clusters.size(); ++i) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -466,16 +469,12 @@ int runRecognize(const RecognizeArgs& a) {
       j["centroid_map_m"] = {m.x(), m.y(), m.z()};
     }
     if (store) {
-      const auto d0 = std::chrono::steady_clock::now();
-      const std::vector<float> sig = vfhSignature(cloud, s.clusters[i], store->info().descriptor);
-      const auto d1 = std::chrono::steady_clock::now();
-      describe_s += std::chrono::duration<double>(d1 - d0).count();
-      if (sig.empty()) {
+      const RecognizedCluster& rc = recognized[i];
+      if (!rc.has_signature) {
         j["class"] = "unknown";
         j["why"] = "too few points for a signature";
       } else {
-        const Classification r = store->classify(sig.data(), k, a.unknown_distance);
-        match_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - d1).count();
+        const Classification& r = rc.classification;
         json votes = json::object();
         for (const auto& [cls, n] : r.votes_by_class) votes[cls] = n;
         j["class"] = r.cls;
@@ -489,8 +488,8 @@ int runRecognize(const RecognizeArgs& a) {
     clusters.push_back(j);
   }
   json seconds = s.seconds;
-  seconds["describe"] = describe_s;
-  seconds["match"] = match_s;
+  seconds["describe"] = times["describe"];
+  seconds["match"] = times["match"];
   seconds["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json out = {{"cloud", a.clouds.size() == 1 ? json(name) : json(a.clouds)},
               {"frames", a.clouds.size()},

@@ -23,6 +23,7 @@
 #include "vantage/core/npy.h"
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/runtime/plan.h"
 #include "vantage/runtime/search.h"
 
 namespace vantage::cli {
@@ -61,43 +62,19 @@ int runPlan(const PlanArgs& a) {
   const Bundle b = Bundle::load(a.bundle, lo);
   SearchState s(b);
   if (!a.explored.empty()) s.setExploredMask(readExploredMask(a.explored, b.cells()));
-  const RobotOptions r;
-  const TravelTimes tt = travelTimes(b, pose);
   DecideOptions d;
   d.blacklist = a.blacklist;
   if (!a.region.empty()) d.region = parseRegion(a.region);
-  const Decision dec = decide(b, s, tt, pose, policy, r, d);
-  nlohmann::json j = {{"policy", policyName(policy)},
-                      {"explored_m2", s.prevAreaM2()},
-                      {"total_m2", s.totalAreaM2()}};
-  if (dec.viewpoint < 0 && s.exploredCount() < b.cells() &&
-      dec.why_none.find("no viewpoint is reachable") != std::string::npos)
-    throw Error(a.bundle + ": " + dec.why_none + " at pose " + a.pose);
-  if (dec.viewpoint < 0) {
-    j["viewpoint"] = nullptr;  // the search is over: nothing reachable adds area
-    j["reason"] = dec.why_none;
-  } else {
-    const int64_t p = dec.viewpoint / b.orientations;
-    j["viewpoint"] = {{"index", dec.viewpoint},
-                      {"x_m", b.positions[p][0]},
-                      {"y_m", b.positions[p][1]},
-                      {"yaw_rad", b.yaw_rad[dec.viewpoint % b.orientations]}};
-    j["score"] = dec.score;
-    j["new_area_m2"] = dec.new_area_m2;
-    j["time_s"] = dec.time_s;
-    j["path_length_m"] = dec.path_m;
-    nlohmann::json path = nlohmann::json::array();
-    for (int32_t c : tt.path(b.cell_of_position[p]))
-      path.push_back({b.origin_x_m + (c % b.grid_width + 0.5) * b.stride_m,
-                      b.origin_y_m + (c / b.grid_width + 0.5) * b.stride_m});
-    j["path_m"] = path;
-    if (!a.write_explored.empty()) {
-      s.observe(dec.viewpoint);  // the ideal sensor: the view's cells become explored
-      writeNpy(a.write_explored, {b.cells()}, s.exploredMask());
-      j["wrote_explored"] = a.write_explored;
-    }
+  const Plan plan = planNextView(b, s, pose, policy, RobotOptions{}, d);
+  std::string text = planJson(plan);
+  if (!plan.done() && !a.write_explored.empty()) {
+    s.observe(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
+    writeNpy(a.write_explored, {b.cells()}, s.exploredMask());
+    nlohmann::json j = nlohmann::json::parse(text);
+    j["wrote_explored"] = a.write_explored;
+    text = j.dump(2);
   }
-  std::cout << j.dump(2) << "\n";
+  std::cout << text << "\n";
   return 0;
 }
 

@@ -131,21 +131,12 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
     const TabletopSegmentation s = segmentTabletop(cloud, so);
     std::vector<train::ClusterMatch> m;
     if (target_class && visible) m = train::matchClusters(s, truth, {target.world_object}, 0.5);
-    for (size_t k = 0; k < s.clusters.size(); ++k) {
-      const auto& cluster = s.clusters[k];
-      const std::vector<float> sig = vfhSignature(cloud, cluster, store_->info().descriptor);
-      Classification c;
-      c.cls = "unknown";
-      c.unknown = true;
-      if (!sig.empty()) c = store_->classify(sig.data(), o_.k);
+    const std::vector<RecognizedCluster> rc = classifyClusters(cloud, s, *store_, o_.k);
+    for (size_t k = 0; k < rc.size(); ++k) {
+      const Classification& c = rc[k].classification;
       if (k < m.size() && m[k].object >= 0) *target_class = c.cls;
       if (c.unknown || c.label != target_label_) continue;
-      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-      for (const int32_t i : cluster) {
-        const auto& p = cloud.points[static_cast<size_t>(i)];
-        centroid += Eigen::Vector3d(p[0], p[1], p[2]);
-      }
-      hits.push_back(T * (centroid / static_cast<double>(cluster.size())));  // largest first
+      hits.push_back(T * rc[k].centroid);  // largest first
     }
     return hits;
   };

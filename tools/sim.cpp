@@ -28,8 +28,6 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
   const Sensor see = sensor ? sensor : idealSensor(b);
   DecideOptions visited;
   std::vector<uint8_t> misses(static_cast<size_t>(b.cells()), 0);
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  const int32_t* ix = b.v_indices.as<int32_t>();
   int64_t seen = 0;
   for (int step = 0; step < max_steps; ++step) {
     const TravelTimes tt = travelTimes(b, pose);
@@ -50,11 +48,8 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
         s.explore(c);
       }
     // What V promised from here and the sensor did not deliver.
-    for (int64_t n = ip[d.viewpoint]; n < ip[d.viewpoint + 1]; ++n)
-      if (!s.explored(ix[n]) && ++misses[ix[n]] >= give_up_after) {
-        s.explore(ix[n]);
-        ++e.given_up;
-      }
+    e.given_up +=
+        static_cast<int64_t>(giveUpMissed(b, &s, d.viewpoint, &misses, give_up_after).size());
     e.steps.push_back({pose.x_m, pose.y_m, pose.yaw_rad, e.time_s,
                        static_cast<double>(seen) / b.cells(), tt.path(b.cell_of_position[p])});
     if (stop) {

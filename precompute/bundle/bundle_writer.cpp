@@ -2,6 +2,9 @@
 // owns, written atomically.
 #include "vantage/precompute/bundle_writer.h"
 
+#include <octomap/OcTree.h>
+
+#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -12,6 +15,8 @@
 #include "vantage/core/image.h"
 #include "vantage/core/map_server.h"
 #include "vantage/core/npy.h"
+#include "vantage/densebake/problem.h"
+#include "vantage/precompute/octomap_io.h"
 
 namespace vantage {
 
@@ -147,6 +152,29 @@ void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& op
       },
       [](const fs::path& existing) { return bundle::isBundle(existing); });
   out.commit();
+}
+
+BakeResult bakeFiles(const BakeFiles& f, const Semantics& sem, const BakeOptions& o,
+                     const ProgressFn& progress) {
+  std::string why;
+  if (!o.isValid(&why)) throw Error("invalid bake option: " + why);
+  checkOutput(f.out, f.overwrite, [](const fs::path& p) { return bundle::isBundle(p); });
+  if (o.backend == Backend::kCuda && !densebake::cudaAvailable(&why))
+    throw Error("backend cuda: " + why, {"backend"});
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string tree_type;
+  const auto tree = readOctoMap(f.map, &tree_type);
+  const VoxelMap map = VoxelMap::fromOcTree(*tree);
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (f.on_map_loaded) f.on_map_loaded(map, load_s);
+  BakeResult r = bake(map, sem, o, progress);
+  r.seconds["load_map"] = load_s;
+  bundle::Provenance provenance =
+      bundle::provenanceFor(f.map, f.semantics, f.command, VANTAGE_VERSION);
+  provenance.map_tree_type = tree_type;
+  writeBundle(f.out, r, o, provenance, f.overwrite);
+  return r;
 }
 
 }  // namespace vantage

@@ -1,5 +1,6 @@
 // The K-NN vote and the χ² distance (recognize.h): plain C++, built with or without PCL.
 #include <algorithm>
+#include <chrono>
 #include <map>
 
 #include "vantage/perception/recognize.h"
@@ -47,6 +48,45 @@ Classification voteNeighbours(const std::vector<Neighbour>& nn,
     c.cls = "unknown";
   }
   return c;
+}
+
+std::vector<RecognizedCluster> classifyClusters(const PointCloud& cloud,
+                                                const TabletopSegmentation& s,
+                                                const ModelStore& store, int k,
+                                                double unknown_distance,
+                                                std::map<std::string, double>* seconds) {
+  using Clock = std::chrono::steady_clock;
+  if (k <= 0) k = store.info().k;
+  double describe_s = 0, match_s = 0;
+  std::vector<RecognizedCluster> out(s.clusters.size());
+  for (size_t i = 0; i < s.clusters.size(); ++i) {
+    RecognizedCluster& r = out[i];
+    const auto& cluster = s.clusters[i];
+    for (const int32_t p : cluster) {
+      const auto& q = cloud.points[static_cast<size_t>(p)];
+      r.centroid += Eigen::Vector3d(q[0], q[1], q[2]);
+    }
+    if (!cluster.empty()) r.centroid /= static_cast<double>(cluster.size());
+    r.points = static_cast<int64_t>(cluster.size());
+    r.support = s.cluster_support.empty() ? 0 : s.cluster_support[i];
+    const auto t0 = Clock::now();
+    const std::vector<float> sig = vfhSignature(cloud, cluster, store.info().descriptor);
+    const auto t1 = Clock::now();
+    describe_s += std::chrono::duration<double>(t1 - t0).count();
+    r.has_signature = !sig.empty();
+    if (r.has_signature) {
+      r.classification = store.classify(sig.data(), k, unknown_distance);
+      match_s += std::chrono::duration<double>(Clock::now() - t1).count();
+    } else {
+      r.classification.cls = "unknown";
+      r.classification.unknown = true;
+    }
+  }
+  if (seconds) {
+    (*seconds)["describe"] += describe_s;
+    (*seconds)["match"] += match_s;
+  }
+  return out;
 }
 
 }  // namespace vantage

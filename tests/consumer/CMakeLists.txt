@@ -5,3 +5,6 @@ project(vantage_consumer LANGUAGES C CXX)
 find_package(vantage 0.1 REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE vantage::core vantage::runtime vantage::precompute)
+# The README's C++ example (the runtime alone).
+add_executable(next_view next_view.cpp)
+target_link_libraries(next_view PRIVATE vantage::runtime)

@@ -3,6 +3,9 @@
 /// Writes a bake's result as a bundle folder (the format: vantage/core/bundle_format.h).
 
 #include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "vantage/core/bundle_format.h"
 #include "vantage/precompute/bake.h"
@@ -19,5 +22,25 @@ namespace vantage {
 /// @throws Error when `dir` exists and may not be replaced, or its folder is not writable.
 void writeBundle(const std::filesystem::path& dir, const BakeResult& result,
                  const BakeOptions& options, const bundle::Provenance& provenance, bool overwrite);
+
+/// What bakeFiles() reads and writes.
+struct BakeFiles {
+  std::filesystem::path map;         ///< OctoMap .bt or .ot
+  std::filesystem::path semantics;   ///< semantics.yaml (read by the caller; hashed here)
+  std::filesystem::path out;         ///< the bundle folder
+  bool overwrite = false;            ///< replace an existing bundle at `out` (never anything else)
+  std::vector<std::string> command;  ///< who asked (the command line, "python: vantage.bake(...)")
+  /// Called once the map is read (its voxel grid, seconds it took), before the bake.
+  std::function<void(const VoxelMap&, double)> on_map_loaded;
+};
+
+/// The whole of `vantage bake`, as the command line and the Python module run it: checks the
+/// options and the output before any work, reads the map, bakes with `semantics` (the file
+/// files.semantics, as the caller read it), and writes the bundle atomically with its provenance
+/// (map and semantics hashes).
+/// @throws Error for bad options, an output that may not be replaced, an unreadable input, or any
+///         stage's error.
+BakeResult bakeFiles(const BakeFiles& files, const Semantics& semantics, const BakeOptions& options,
+                     const ProgressFn& progress = {});
 
 }  // namespace vantage

@@ -69,6 +69,15 @@ class SearchState {
   int64_t explored_count_ = 0;
 };
 
+/// A real sensor may not deliver what V promised (a grazing angle, noise, something in the way).
+/// After a view of `viewpoint`, each cell of its row of V still unexplored gets one more miss in
+/// `misses` (one count per container cell, sized on first use); a cell with `give_up_after`
+/// misses is marked explored, so NewA stops counting it, as a robot stops chasing a cell it
+/// cannot make out. The simulator and the ROS node do this after every view.
+/// @return the cells given up by this view.
+std::vector<int32_t> giveUpMissed(const Bundle& b, SearchState* s, int64_t viewpoint,
+                                  std::vector<uint8_t>* misses, int give_up_after = 3);
+
 /// How decide() picks the next viewpoint.
 enum class Policy {
   kViewpointTime,  ///< argmax NewA / (TotalA − PrevA) / t: the paper's eq. 1 over time

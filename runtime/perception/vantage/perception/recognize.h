@@ -11,14 +11,17 @@
 /// - `signatures.npy` (float32, N × 308), `labels.npy` (int32, N: index into the classes),
 ///   `views.npy` (float32, N × 5: object index, azimuth deg, distance m, camera height m, points);
 /// - `index.flann`: FLANN's single kd-tree over the signatures (exact nearest neighbours).
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "vantage/core/point_cloud.h"
+#include "vantage/perception/segment.h"
 
 namespace vantage {
 
@@ -153,5 +156,25 @@ class ModelStore {
 
 /// χ² distance between two signatures of n bins (FLANN's ChiSquareDistance).
 double chiSquare(const float* a, const float* b, int n = kVfhBins);
+
+/// One cluster of a segmented frame and what a model store takes it for.
+struct RecognizedCluster {
+  Classification classification;  ///< "unknown" (label −1) also when there is no signature
+  bool has_signature = false;     ///< false: too few points for VFH
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< in the cloud's frame
+  int64_t points = 0;
+  int32_t support = 0;  ///< as TabletopSegmentation::cluster_support
+};
+
+/// Every cluster of `s` (segmentTabletop of `cloud`) classified by the store's K-NN vote: what
+/// `vantage recognize`, the simulator's recognition and the ROS node report.
+/// @param k                K (≤ 0: the store's).
+/// @param unknown_distance < 0: the store's.
+/// @param[out] seconds     when given, adds "describe" (VFH) and "match" (K-NN) times.
+std::vector<RecognizedCluster> classifyClusters(const PointCloud& cloud,
+                                                const TabletopSegmentation& s,
+                                                const ModelStore& store, int k = 0,
+                                                double unknown_distance = -1,
+                                                std::map<std::string, double>* seconds = nullptr);
 
 }  // namespace vantage

@@ -1,0 +1,395 @@
+// The vantage Python module's native part (_vantage): the bundle with its arrays as read-only
+// numpy views of the memory-mapped files, the search (next view, observation from clouds), the
+// bake and the depth camera. The Python package (python/vantage/__init__.py) checks the arrays
+// callers pass and builds the scipy matrix; everything here goes through the same library calls
+// as the command line.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/array.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "commands.h"
+#include "vantage/core/error.h"
+#include "vantage/core/npy.h"
+#include "vantage/perception/observe.h"
+#include "vantage/perception/pcd.h"
+#include "vantage/precompute/bake_options.h"
+#include "vantage/precompute/bundle_writer.h"
+#include "vantage/precompute/depth_camera.h"
+#include "vantage/precompute/scene_objects.h"
+#include "vantage/precompute/world.h"
+#include "vantage/runtime/bundle.h"
+#include "vantage/runtime/plan.h"
+#include "vantage/runtime/search.h"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace vantage::python {
+
+namespace fs = std::filesystem;
+
+template <typename T>
+using RoArray = nb::ndarray<nb::numpy, const T>;
+template <typename T>
+using OwnedArray = nb::ndarray<nb::numpy, T>;
+
+/// A read-only view of a mapped .npy; the caller's rv_policy::reference_internal makes the
+/// Python object that holds the mapping its owner.
+template <typename T>
+RoArray<T> view(const MappedNpy& a) {
+  std::vector<size_t> shape(a.shape().begin(), a.shape().end());
+  return RoArray<T>(a.as<T>(), shape.size(), shape.data(), nb::handle());
+}
+
+/// A numpy array that owns a copy of `values` (for results, not for the bundle's arrays).
+template <typename T>
+OwnedArray<T> owned(std::vector<T> values, std::vector<size_t> shape) {
+  auto* v = new std::vector<T>(std::move(values));
+  nb::capsule owner(v, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  return OwnedArray<T>(v->data(), shape.size(), shape.data(), owner);
+}
+
+OwnedArray<double> matrix(const Eigen::Isometry3d& T) {
+  std::vector<double> m(16);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m[static_cast<size_t>(r * 4 + c)] = T.matrix()(r, c);
+  return owned(std::move(m), {4, 4});
+}
+
+Eigen::Isometry3d isometry(const nb::ndarray<const double, nb::shape<4, 4>, nb::c_contig>& m) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = m(r, c);
+  return T;
+}
+
+/// The bundle and the arrays the runtime does not keep mapped (viewpoints, strengths).
+struct PyBundle {
+  Bundle b;
+  MappedNpy viewpoints, strength, strength_fused;
+
+  PyBundle(const std::string& dir, bool verify_hashes, const std::string& expected_map) {
+    BundleLoadOptions o;
+    o.verify_hashes = verify_hashes;
+    o.expected_map = expected_map;
+    b = Bundle::load(dir, o);
+    namespace f = bundle::files;
+    viewpoints = MappedNpy(b.dir / f::kViewpoints, "<f4");
+    strength = MappedNpy(b.dir / f::kStrength, "<f4");
+    strength_fused = MappedNpy(b.dir / f::kStrengthFused, "<f4");
+  }
+  std::string manifestJson() const {
+    std::ifstream in(b.dir / bundle::files::kManifest);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+};
+
+/// One search over a bundle: the explored mask, NewA through Vᵀ, the observer of clouds.
+struct PySearch {
+  const PyBundle* bundle;
+  SearchState state;
+  CloudObserver observer;
+  RobotOptions robot;
+  Policy policy;
+
+  PySearch(const PyBundle& pb, const RobotOptions& r, const std::string& policy_name)
+      : bundle(&pb), state(pb.b), observer(pb.b), robot(r), policy(parsePolicy(policy_name)) {
+    std::string why;
+    if (!robot.isValid(&why)) throw Error("robot: " + why);
+  }
+
+  std::string nextView(const std::array<double, 3>& pose,
+                       const std::optional<std::string>& policy_name,
+                       const std::vector<int64_t>& blacklist,
+                       const std::vector<std::array<double, 2>>& region) const {
+    DecideOptions d;
+    d.blacklist = blacklist;
+    d.region = region;
+    const Policy p = policy_name ? parsePolicy(*policy_name) : policy;
+    return planJson(planNextView(bundle->b, state, {pose[0], pose[1], pose[2]}, p, robot, d));
+  }
+
+  nb::dict observe(const nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig>& points,
+                   const nb::ndarray<const double, nb::shape<4, 4>, nb::c_contig>& T_map_camera,
+                   bool apply) {
+    PointCloud cloud;
+    cloud.width = static_cast<int32_t>(points.shape(0));
+    cloud.height = 1;
+    cloud.points.resize(points.shape(0));
+    const float* p = points.data();
+    for (size_t i = 0; i < cloud.points.size(); ++i)
+      cloud.points[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
+    const Observation o = observer.observe(cloud, isometry(T_map_camera), state.exploredMask());
+    if (!o.problem.empty()) throw Error("observe: " + o.problem);
+    int64_t applied = 0;
+    if (apply) applied = applyObservation(o, &state);
+    nb::dict d;
+    d["points"] = o.points;
+    d["non_finite"] = o.non_finite;
+    d["out_of_range"] = o.out_of_range;
+    d["off_map"] = o.off_map;
+    d["off_container"] = o.off_container;
+    d["used"] = o.used;
+    d["seen_cells"] = owned(o.seen_cells, {o.seen_cells.size()});
+    d["new_cells"] = owned(o.new_cells, {o.new_cells.size()});
+    d["new_area_m2"] = o.new_area_m2;
+    d["applied"] = applied;
+    d["warnings"] = o.warnings;
+    return d;
+  }
+};
+
+/// The depth camera over one world (its Embree scene built once).
+struct PyRenderer {
+  World world;
+  std::unique_ptr<DepthRenderer> renderer;
+  CameraMount mount;
+  bool mount_from_bundle = false;
+
+  PyRenderer(const std::string& world_path, const PyBundle* b,
+             const std::vector<std::string>& model_path) {
+    SdfOptions sdf;
+    for (const auto& p : model_path) sdf.model_path.emplace_back(p);
+    world = loadWorld(world_path, sdf);
+    renderer = std::make_unique<DepthRenderer>(world);
+    if (b) {
+      mount = b->b.manifest.camera;
+      mount_from_bundle = true;
+    } else {
+      mount = BakeOptions{}.mount();
+    }
+  }
+
+  nb::dict render(const std::array<double, 3>& pose, const std::string& noise, uint64_t seed,
+                  double tilt_deg, const std::string& frame, double max_incidence_deg) const {
+    RenderOptions ro;
+    ro.noise.model = parseNoiseModel(noise);
+    ro.noise.seed = seed;
+    ro.noise.quantization.enabled = ro.noise.model != NoiseModel::kNone;
+    if (!(max_incidence_deg > 0 && max_incidence_deg <= 90))
+      throw Error("max_incidence_deg must be in (0, 90] degrees");
+    ro.max_incidence_deg = max_incidence_deg;
+    if (frame != "camera" && frame != "map")
+      throw Error("frame must be 'camera' (the optical frame, as a Kinect driver) or 'map'");
+    const Aabb wb = world.bounds();
+    if (!std::isfinite(pose[0]) || !std::isfinite(pose[1]) || !std::isfinite(pose[2]) ||
+        pose[0] < wb.min.x() || pose[0] > wb.max.x() || pose[1] < wb.min.y() ||
+        pose[1] > wb.max.y())
+      throw Error("pose (" + std::to_string(pose[0]) + ", " + std::to_string(pose[1]) +
+                  ") is off the world (x " + std::to_string(wb.min.x()) + " to " +
+                  std::to_string(wb.max.x()) + ", y " + std::to_string(wb.min.y()) + " to " +
+                  std::to_string(wb.max.y()) + " m)");
+    CameraMount m = mount;
+    if (!mount_from_bundle) m.floor_height_m = worldFloorHeight(world, pose[0], pose[1]);
+    if (!(std::abs(m.pitch_down_deg + tilt_deg) < 90))
+      throw Error("tilt_deg " + std::to_string(tilt_deg) + " turns the camera past straight down");
+    const Eigen::Isometry3d T = m.cameraInMap({pose[0], pose[1], pose[2]}, tilt_deg);
+    RenderedFrame f;
+    {
+      nb::gil_scoped_release release;
+      f = renderer->render(m.camera, T, ro);
+    }
+    std::vector<float> xyz;
+    xyz.reserve(f.cloud.points.size() * 3);
+    for (const auto& p : f.cloud.points) {
+      const Eigen::Vector3d q = frame == "map" && isFinitePoint(p)
+                                    ? Eigen::Vector3d(T * Eigen::Vector3d(p[0], p[1], p[2]))
+                                    : Eigen::Vector3d(p[0], p[1], p[2]);
+      xyz.insert(xyz.end(),
+                 {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())});
+    }
+    nb::dict d;
+    d["points"] = owned(std::move(xyz), {static_cast<size_t>(f.cloud.height),
+                                         static_cast<size_t>(f.cloud.width), 3});
+    d["T_map_camera"] = matrix(T);
+    d["frame"] = frame;
+    d["rays"] = f.rays;
+    d["returns"] = f.returns;
+    d["grazing"] = f.grazing;
+    d["out_of_range"] = f.out_of_range;
+    d["noise"] = noiseModelName(ro.noise.model);
+    return d;
+  }
+};
+
+}  // namespace vantage::python
+
+NB_MODULE(_vantage, m) {
+  using namespace vantage;
+  using namespace vantage::python;
+  m.doc() = "vantage: next best views for object search (native part; use the vantage package)";
+  nb::exception<Error>(m, "Error", PyExc_RuntimeError);
+
+  nb::class_<PyBundle>(m, "Bundle")
+      .def(nb::init<const std::string&, bool, const std::string&>(), "path"_a,
+           "verify_hashes"_a = true, "expected_map"_a = "")
+      .def_prop_ro("path", [](const PyBundle& b) { return b.b.dir.string(); })
+      .def_prop_ro(
+          "viewpoints", [](const PyBundle& b) { return view<float>(b.viewpoints); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro(
+          "targets", [](const PyBundle& b) { return view<float>(b.b.targets); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro(
+          "strength", [](const PyBundle& b) { return view<float>(b.strength); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro(
+          "strength_fused", [](const PyBundle& b) { return view<float>(b.strength_fused); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro(
+          "v_indptr", [](const PyBundle& b) { return view<int64_t>(b.b.v_indptr); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro(
+          "v_indices", [](const PyBundle& b) { return view<int32_t>(b.b.v_indices); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro(
+          "vt_indptr", [](const PyBundle& b) { return view<int64_t>(b.b.vt_indptr); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro(
+          "vt_indices", [](const PyBundle& b) { return view<int32_t>(b.b.vt_indices); },
+          nb::rv_policy::reference_internal)
+      .def_prop_ro("n_viewpoints", [](const PyBundle& b) { return b.b.viewpoints(); })
+      .def_prop_ro("n_cells", [](const PyBundle& b) { return b.b.cells(); })
+      .def_prop_ro("orientations", [](const PyBundle& b) { return b.b.orientations; })
+      .def_prop_ro("yaw_rad", [](const PyBundle& b) { return b.b.yaw_rad; })
+      .def_prop_ro("grid_shape",
+                   [](const PyBundle& b) {
+                     return std::array<int, 2>{b.b.grid_height, b.b.grid_width};
+                   })
+      .def_prop_ro("stride_m", [](const PyBundle& b) { return b.b.stride_m; })
+      .def_prop_ro("origin_m",
+                   [](const PyBundle& b) {
+                     return std::array<double, 2>{b.b.origin_x_m, b.b.origin_y_m};
+                   })
+      .def_prop_ro("resolution_m", [](const PyBundle& b) { return b.b.resolution_m; })
+      .def_prop_ro("cell_area_m2", [](const PyBundle& b) { return b.b.cellArea(); })
+      .def_prop_ro("total_area_m2", [](const PyBundle& b) { return b.b.total_area_m2; })
+      .def_prop_ro("mapped_bytes", [](const PyBundle& b) { return b.b.mappedBytes(); })
+      .def("_manifest_json", &PyBundle::manifestJson)
+      .def(
+          "camera_pose",
+          [](const PyBundle& b, int64_t v) {
+            if (v < 0 || v >= b.b.viewpoints())
+              throw Error("viewpoint " + std::to_string(v) + " is not in the bundle (0 to " +
+                          std::to_string(b.b.viewpoints() - 1) + ")");
+            return matrix(b.b.cameraPose(v));
+          },
+          "viewpoint"_a);
+
+  nb::class_<RobotOptions>(m, "Robot")
+      .def(nb::init<>())
+      .def_rw("v_lin_mps", &RobotOptions::v_lin_mps)
+      .def_rw("omega_radps", &RobotOptions::omega_radps)
+      .def_rw("t_dwell_s", &RobotOptions::t_dwell_s);
+
+  nb::class_<PySearch>(m, "Search")
+      .def(nb::init<const PyBundle&, const RobotOptions&, const std::string&>(), "bundle"_a,
+           "robot"_a, "policy"_a = "viewpoint_time", nb::keep_alive<1, 2>())
+      .def("_next_view", &PySearch::nextView, "pose"_a, "policy"_a = nb::none(),
+           "blacklist"_a = std::vector<int64_t>{},
+           "region"_a = std::vector<std::array<double, 2>>{})
+      .def("_observe", &PySearch::observe, "points"_a, "T_map_camera"_a, "apply"_a = true)
+      .def(
+          "observe_viewpoint",
+          [](PySearch& s, int64_t v) {
+            if (v < 0 || v >= s.bundle->b.viewpoints())
+              throw Error("viewpoint " + std::to_string(v) + " is not in the bundle (0 to " +
+                          std::to_string(s.bundle->b.viewpoints() - 1) + ")");
+            return s.state.observe(v);
+          },
+          "viewpoint"_a,
+          "The ideal sensor: explores every cell viewpoint v sees; returns how many were new.")
+      .def("new_area",
+           [](const PySearch& s, int64_t v) {
+             if (v < 0 || v >= s.bundle->b.viewpoints())
+               throw Error("viewpoint " + std::to_string(v) + " is not in the bundle");
+             return s.state.newArea(v) * s.bundle->b.cellArea();
+           })
+      .def_prop_ro(
+          "_explored",
+          [](const PySearch& s) {
+            const auto& m = s.state.exploredMask();
+            return owned(std::vector<uint8_t>(m), {m.size()});
+          },
+          nb::rv_policy::move)  // a copy that owns itself
+      .def("_set_explored",
+           [](PySearch& s, const nb::ndarray<const uint8_t, nb::ndim<1>, nb::c_contig>& mask) {
+             s.state.setExploredMask(std::vector<uint8_t>(mask.data(), mask.data() + mask.size()));
+           })
+      .def("reset", [](PySearch& s) { s.state = SearchState(s.bundle->b); })
+      .def_prop_ro("explored_m2", [](const PySearch& s) { return s.state.prevAreaM2(); })
+      .def_prop_ro("total_m2", [](const PySearch& s) { return s.state.totalAreaM2(); })
+      .def_prop_ro("coverage", [](const PySearch& s) {
+        return s.state.totalAreaM2() > 0 ? s.state.prevAreaM2() / s.state.totalAreaM2() : 0.0;
+      });
+
+  m.def(
+      "_bake",
+      [](const std::string& map, const std::string& semantics, const std::string& out,
+         const std::string& backend, std::optional<int> yaws, std::optional<double> stride,
+         std::optional<int> pixel_step, bool unknown_free, bool force, const std::string& config) {
+        BakeOptions o;
+        if (!config.empty()) cli::applyBakeConfig(config, &o);
+        o.backend = parseBackend(backend);
+        if (yaws) o.yaws = *yaws;
+        if (stride) o.viewpoint_stride_m = *stride;
+        if (pixel_step) o.pixel_step = *pixel_step;
+        if (unknown_free) o.unknown_occludes = false;
+        BakeFiles files{map, semantics, out, force, {"python: vantage.bake", map, semantics, out},
+                        {}};
+        BakeResult r;
+        {
+          nb::gil_scoped_release release;
+          r = bakeFiles(files, cli::readSemantics(semantics), o);
+        }
+        nb::dict d;
+        d["path"] = out;
+        d["containers"] = r.containers.containers.size();
+        d["container_area_m2"] = r.containers.total_area_m2;
+        d["positions"] = r.viewpoints.positions.size();
+        d["orientations"] = r.viewpoints.orientations();
+        d["pairs"] = r.visibility.nnz();
+        nb::dict seconds;
+        for (const auto& [k, v] : r.seconds) seconds[k.c_str()] = v;
+        d["seconds"] = seconds;
+        return d;
+      },
+      "map"_a, "semantics"_a, "out"_a, "backend"_a = "embree", "yaws"_a = nb::none(),
+      "viewpoint_stride"_a = nb::none(), "pixel_step"_a = nb::none(), "unknown_free"_a = false,
+      "force"_a = false, "config"_a = "");
+
+  nb::class_<PyRenderer>(m, "Renderer")
+      .def(nb::init<const std::string&, const PyBundle*, const std::vector<std::string>&>(),
+           "world"_a, nb::arg("bundle").none() = nb::none(),
+           "model_path"_a = std::vector<std::string>{})
+      .def("render", &PyRenderer::render, "pose"_a, "noise"_a = "none", "seed"_a = 1,
+           "tilt_deg"_a = 0.0, "frame"_a = "camera", "max_incidence_deg"_a = 85.0);
+
+  m.def(
+      "read_pcd",
+      [](const std::string& path) {
+        const PointCloud c = readPcd(path);
+        std::vector<float> xyz;
+        xyz.reserve(c.points.size() * 3);
+        for (const auto& p : c.points) xyz.insert(xyz.end(), {p[0], p[1], p[2]});
+        nb::dict d;
+        if (c.organized())
+          d["points"] = owned(std::move(xyz),
+                              {static_cast<size_t>(c.height), static_cast<size_t>(c.width), 3});
+        else
+          d["points"] = owned(std::move(xyz), {c.points.size(), 3});
+        d["sensor_pose"] = matrix(c.sensor_pose);
+        return d;
+      },
+      "path"_a, "An organized (H×W×3) or unorganized (N×3) float32 cloud and its VIEWPOINT.");
+}

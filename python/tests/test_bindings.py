@@ -1,0 +1,212 @@
+"""The Python module against the command line on the default world (maps/office.yaml, mapped and
+baked by the office_bundle test): the same next views, the same explored masks, the bundle's
+arrays sharing memory with the mapped files (checked in /proc/self/maps, not assumed), and bad
+calls answered with clear exceptions."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+import scipy.sparse
+
+import vantage
+
+BINARY = os.environ["VANTAGE_BINARY"]
+OFFICE = os.environ["VANTAGE_TEST_OFFICE"]
+SOURCE = os.environ["VANTAGE_SOURCE_DIR"]
+BUNDLE = os.path.join(OFFICE, "office_bundle")
+WORLD = os.path.join(SOURCE, "maps", "office.yaml")
+STARTS = {"A": (1.0, 1.0, 0.0), "B": (1.0, 7.2, -1.5708), "C": (11.0, 7.2, 3.1416)}
+
+
+def cli(*args):
+    r = subprocess.run([BINARY, *map(str, args)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def pose_arg(p):
+    return ",".join(repr(float(v)) for v in p)
+
+
+@pytest.fixture(scope="module")
+def bundle():
+    return vantage.Bundle(BUNDLE)
+
+
+def mapping_of(address):
+    """The file mapped at `address` in this process, from /proc/self/maps."""
+    with open("/proc/self/maps") as f:
+        for line in f:
+            fields = line.split()
+            lo, hi = (int(v, 16) for v in fields[0].split("-"))
+            if lo <= address < hi:
+                return fields[5] if len(fields) > 5 else ""
+    return None
+
+
+@pytest.mark.parametrize("name,file,dtype", [
+    ("viewpoints", "viewpoints.npy", np.float32), ("targets", "targets.npy", np.float32),
+    ("strength", "strength.npy", np.float32), ("strength_fused", "strength_fused.npy", np.float32),
+    ("v_indptr", "visibility_indptr.npy", np.int64),
+    ("v_indices", "visibility_indices.npy", np.int32),
+    ("vt_indptr", "visibility_t_indptr.npy", np.int64),
+    ("vt_indices", "visibility_t_indices.npy", np.int32)])
+def test_arrays_are_read_only_views_of_the_mapped_files(bundle, name, file, dtype):
+    a = getattr(bundle, name)
+    path = os.path.join(BUNDLE, file)
+    expected = np.load(path)
+    assert a.dtype == dtype and a.shape == expected.shape
+    np.testing.assert_array_equal(a, expected)
+    assert not a.flags.writeable
+    with pytest.raises(ValueError):
+        a.flat[0] = 0
+    # No copy: the data pointer lies in this process's mapping of that very file.
+    assert mapping_of(a.ctypes.data) == os.path.realpath(path)
+    # Two reads give the same memory.
+    assert getattr(bundle, name).ctypes.data == a.ctypes.data
+
+
+def test_arrays_keep_the_bundle_alive():
+    a = vantage.Bundle(BUNDLE).targets  # the Bundle object goes out of scope here
+    np.testing.assert_array_equal(a, np.load(os.path.join(BUNDLE, "targets.npy")))
+
+
+def test_visibility_is_a_csr_matrix_over_the_mapped_indices(bundle):
+    V = bundle.visibility
+    assert isinstance(V, scipy.sparse.csr_matrix)
+    assert V.shape == (bundle.n_viewpoints, bundle.n_cells)
+    assert np.shares_memory(V.indices, bundle.v_indices)
+    np.testing.assert_array_equal(V.indptr, np.load(os.path.join(BUNDLE, "visibility_indptr.npy")))
+    # Vᵀ is the transpose of V, and a viewpoint's row counts the cells it sees (the strengths).
+    Vt = bundle.visibility_t
+    assert (Vt != V.T.tocsr()).nnz == 0
+    seen = np.asarray(V.sum(axis=1)).ravel()
+    np.testing.assert_array_equal(seen, np.diff(bundle.v_indptr))
+
+
+@pytest.mark.parametrize("start", sorted(STARTS))
+@pytest.mark.parametrize("policy", ["viewpoint_time", "viewpoint_only", "frontier",
+                                    "frontier_clusters"])
+def test_next_view_is_what_vantage_plan_prints(bundle, start, policy):
+    pose = STARTS[start]
+    search = vantage.Search(bundle, policy=policy)
+    expected = json.loads(cli("plan", BUNDLE, "--pose", pose_arg(pose), "--policy", policy))
+    assert search.next_view(pose) == expected
+
+
+def test_a_search_with_the_ideal_sensor_matches_the_command_line(bundle, tmp_path):
+    """Five views, each planned by Python and by `vantage plan --explored --write-explored`."""
+    search = vantage.Search(bundle)
+    pose = STARTS["A"]
+    mask = tmp_path / "explored.npy"
+    np.save(mask, np.zeros(bundle.n_cells, np.uint8))
+    for step in range(5):
+        mine = search.next_view(pose)
+        theirs = json.loads(cli("plan", BUNDLE, "--pose", pose_arg(pose), "--explored", mask,
+                                "--write-explored", mask))
+        del theirs["wrote_explored"]
+        assert mine == theirs, "step %d" % step
+        search.observe_viewpoint(mine["viewpoint"]["index"])
+        np.testing.assert_array_equal(search.explored, np.load(mask))
+        v = mine["viewpoint"]
+        pose = (v["x_m"], v["y_m"], v["yaw_rad"])
+    assert 0 < search.coverage < 1
+    assert search.explored_m2 == pytest.approx(search.explored.sum() * bundle.cell_area_m2)
+
+
+def test_a_rendered_frame_observes_what_vantage_observe_finds(bundle, tmp_path):
+    pose = (1.0, 7.2, -1.5708)
+    frame = vantage.Renderer(WORLD, bundle).render(pose)
+    assert frame["points"].shape == (480, 640, 3) and frame["points"].dtype == np.float32
+    np.testing.assert_allclose(frame["T_map_camera"],
+                               vantage.Renderer(WORLD, bundle).render(pose)["T_map_camera"])
+    search = vantage.Search(bundle)
+    seen = search.observe(frame["points"], frame["T_map_camera"])
+    assert seen["new_area_m2"] > 0 and len(seen["new_cells"]) == search.explored.sum()
+
+    pcd, mask = tmp_path / "f.pcd", tmp_path / "m.npy"
+    cli("render", WORLD, "--pose", pose_arg(pose), "--bundle", BUNDLE, "-o", pcd)
+    cli("observe", BUNDLE, "--cloud", pcd, "--pose", pose_arg(pose), "--write-explored", mask)
+    np.testing.assert_array_equal(search.explored, np.load(mask))
+    # The same frame read back from the PCD the command line wrote.
+    cloud = vantage.read_pcd(pcd)
+    np.testing.assert_array_equal(np.isnan(cloud["points"]), np.isnan(frame["points"]))
+    np.testing.assert_allclose(cloud["points"], frame["points"], atol=1e-6)
+
+
+def test_explored_mask_round_trips(bundle):
+    search = vantage.Search(bundle)
+    mask = np.zeros(bundle.n_cells, np.bool_)
+    mask[::7] = True
+    search.explored = mask
+    np.testing.assert_array_equal(search.explored, mask.astype(np.uint8))
+    search.reset()
+    assert search.explored.sum() == 0
+
+
+def test_bake_from_python_is_the_command_lines_bake(tmp_path):
+    room_map = tmp_path / "room.bt"
+    cli("map", os.path.join(SOURCE, "tests", "data", "room.yaml"), "-o", room_map, "-q")
+    semantics = os.path.join(SOURCE, "maps", "semantics.yaml")
+    summary = vantage.bake(room_map, semantics, tmp_path / "py", yaws=4)
+    assert summary["pairs"] > 0 and summary["containers"] >= 1
+    cli("bake", room_map, "--semantics", semantics, "-o", tmp_path / "cli", "--yaws", 4, "-q")
+    for f in ["visibility_indptr.npy", "visibility_indices.npy", "targets.npy", "viewpoints.npy"]:
+        np.testing.assert_array_equal(np.load(tmp_path / "py" / f), np.load(tmp_path / "cli" / f))
+    manifest = vantage.Bundle(tmp_path / "py").manifest
+    assert manifest["command"][0] == "python: vantage.bake"
+    assert manifest["map"]["sha256"] == vantage.Bundle(tmp_path / "cli").manifest["map"]["sha256"]
+    with pytest.raises(vantage.Error, match="--force|exists"):
+        vantage.bake(room_map, semantics, tmp_path / "py")
+
+
+# Bad input: one clear exception, nothing internal.
+def test_bad_bundle_path():
+    with pytest.raises(vantage.Error) as e:
+        vantage.Bundle("/nonexistent/bundle")
+    assert "/nonexistent/bundle" in str(e.value)
+
+
+@pytest.mark.parametrize("points,match", [
+    (np.zeros((10, 2), np.float32), r"shape \(10, 2\) is not N×3"),
+    (np.zeros(30, np.float32), r"shape \(30,\) is not N×3"),
+    (np.zeros((10, 3), np.int64), "dtype int64 is not accepted"),
+    (np.zeros((10, 3), np.complex64), "dtype complex64 is not accepted"),
+])
+def test_observe_refuses_wrong_arrays(bundle, points, match):
+    with pytest.raises(ValueError, match=match):
+        vantage.Search(bundle).observe(points, np.eye(4))
+
+
+def test_observe_refuses_a_bad_transform_and_an_empty_view(bundle):
+    s = vantage.Search(bundle)
+    with pytest.raises(ValueError, match=r"T_map_camera: shape \(3, 4\)"):
+        s.observe(np.zeros((4, 3), np.float32), np.eye(4)[:3])
+    T = np.eye(4)
+    T[3, 3] = np.nan
+    with pytest.raises(ValueError, match="rigid transform"):
+        s.observe(np.zeros((4, 3), np.float32), T)
+    with pytest.raises(vantage.Error, match="NaN"):
+        s.observe(np.full((4, 3), np.nan, np.float32), np.eye(4))
+
+
+def test_bad_calls_of_the_search(bundle):
+    s = vantage.Search(bundle)
+    with pytest.raises(vantage.Error, match="viewpoint_time"):
+        vantage.Search(bundle, policy="greedy")
+    with pytest.raises(vantage.Error, match="off the map"):
+        s.next_view((-50.0, -50.0, 0.0))
+    with pytest.raises(ValueError, match="pose"):
+        s.next_view((1.0, 1.0))
+    with pytest.raises(ValueError, match=r"explored: shape \(3,\)"):
+        s.explored = np.zeros(3, np.uint8)
+    with pytest.raises(ValueError, match="robot: unknown field 'speed'"):
+        vantage.Search(bundle, robot={"speed": 1})
+    with pytest.raises(vantage.Error, match="viewpoint"):
+        s.observe_viewpoint(bundle.n_viewpoints)
+    with pytest.raises(vantage.Error, match="off the world"):
+        vantage.render(WORLD, (100.0, 0.0, 0.0))
+    with pytest.raises(vantage.Error, match="noise"):
+        vantage.render(WORLD, (1.0, 1.0, 0.0), noise="loud")

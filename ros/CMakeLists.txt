@@ -1,0 +1,134 @@
+# vantage_ros: the ROS 1 node, on Debian 12's own ROS packages (scripts/install-deps.sh). Built
+# by the main build when roscpp and the message packages are found; no catkin workspace is
+# needed: the messages are generated with gencpp/genpy as catkin would, and the package is
+# assembled in the build tree (build/ros/vantage_ros: package.xml, launch, rviz, test, the node),
+# so ROS_PACKAGE_PATH=build/ros makes `rosrun vantage_ros vantage_node`, roslaunch and rostest
+# find it.
+set(pkg vantage_ros)
+set(pkg_dir "${CMAKE_CURRENT_BINARY_DIR}/${pkg}")
+set(gen_cpp "${CMAKE_CURRENT_BINARY_DIR}/include/${pkg}")
+set(gen_py "${CMAKE_CURRENT_BINARY_DIR}/python/${pkg}")
+# Debian's genmsg/gencpp/genpy are modules of the system Python, whatever python3 is on PATH.
+find_program(VANTAGE_ROS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+
+set(msg_search -I${pkg}:${CMAKE_CURRENT_SOURCE_DIR}/msg)
+foreach(dep std_msgs geometry_msgs nav_msgs)
+  list(APPEND msg_search -I${dep}:${${dep}_DIR}/../msg)
+endforeach()
+
+set(cpp_headers)
+set(py_files)
+file(GLOB msgs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} msg/*.msg)
+file(GLOB srvs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} srv/*.srv)
+foreach(f ${msgs} ${srvs})
+  get_filename_component(name ${f} NAME_WE)
+  get_filename_component(kind ${f} EXT)
+  string(SUBSTRING ${kind} 1 -1 kind)  # msg or srv
+  set(headers ${gen_cpp}/${name}.h)
+  set(py_gen /usr/lib/genpy/genmsg_py.py)
+  if(kind STREQUAL "srv")
+    list(APPEND headers ${gen_cpp}/${name}Request.h ${gen_cpp}/${name}Response.h)
+    set(py_gen /usr/lib/genpy/gensrv_py.py)
+  endif()
+  add_custom_command(
+    OUTPUT ${headers} ${gen_py}/${kind}/_${name}.py
+    COMMAND ${VANTAGE_ROS_PYTHON} /usr/lib/gencpp/gen_cpp.py ${CMAKE_CURRENT_SOURCE_DIR}/${f}
+            -p ${pkg} ${msg_search} -o ${gen_cpp} -e /usr/share/gencpp
+    COMMAND ${VANTAGE_ROS_PYTHON} ${py_gen} ${CMAKE_CURRENT_SOURCE_DIR}/${f} -p ${pkg}
+            ${msg_search} -o ${gen_py}/${kind}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${msgs} ${srvs}
+    COMMENT "vantage_ros: generating ${f}")
+  list(APPEND cpp_headers ${headers})
+  list(APPEND py_files ${gen_py}/${kind}/_${name}.py)
+endforeach()
+add_custom_command(
+  OUTPUT ${gen_py}/__init__.py ${gen_py}/msg/__init__.py ${gen_py}/srv/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E touch ${gen_py}/__init__.py
+  COMMAND ${VANTAGE_ROS_PYTHON} /usr/lib/genpy/genmsg_py.py --initpy -p ${pkg} -o ${gen_py}/msg
+  COMMAND ${VANTAGE_ROS_PYTHON} /usr/lib/genpy/gensrv_py.py --initpy -p ${pkg} -o ${gen_py}/srv
+  DEPENDS ${py_files})
+add_custom_target(vantage_ros_messages DEPENDS ${cpp_headers} ${gen_py}/__init__.py)
+
+find_package(nlohmann_json REQUIRED)
+add_executable(vantage_node src/vantage_node.cpp)
+add_dependencies(vantage_node vantage_ros_messages)
+target_include_directories(vantage_node SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include
+                           ${VANTAGE_ROS_INCLUDE_DIRS})
+target_link_libraries(vantage_node PRIVATE vantage::runtime vantage::perception
+                      ${VANTAGE_ROS_LIBRARIES} nlohmann_json::nlohmann_json vantage_warnings)
+# ROS 1 message headers use std::allocator<void>::rebind, which C++20 removed.
+set_target_properties(vantage_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${pkg_dir})
+# ROS 1's message headers use std::allocator<void>::rebind, which C++20 removed: the node is
+# C++17. The libraries ask for C++20 in their interface; a source's own options come after the
+# target's on the command line, and the public headers the node includes are C++17.
+set_source_files_properties(src/vantage_node.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
+
+# The package as ROS tools look for it.
+foreach(f package.xml launch/vantage.launch rviz/vantage.rviz)
+  configure_file(${f} ${pkg_dir}/${f} COPYONLY)
+endforeach()
+file(GLOB test_files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/*)
+foreach(f ${test_files})
+  configure_file(${f} ${pkg_dir}/${f} COPYONLY)
+  file(CHMOD ${pkg_dir}/${f} PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
+       GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endforeach()
+
+install(TARGETS vantage_node RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/${pkg} COMPONENT ros)
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/${pkg} COMPONENT ros)
+install(DIRECTORY launch rviz msg srv DESTINATION ${CMAKE_INSTALL_DATADIR}/${pkg} COMPONENT ros)
+install(DIRECTORY ${gen_cpp} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT ros)
+
+# rostest with a real roscore (rostest starts one), then the bag of that run replayed offline
+# against `vantage plan`. The camera renders with the Python module, so both need it.
+if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
+  set(office "${PROJECT_BINARY_DIR}/tests/office")
+  set(ros_out "${CMAKE_CURRENT_BINARY_DIR}/test_run")
+  set(ros_env
+    "ROS_PACKAGE_PATH=${CMAKE_CURRENT_BINARY_DIR}:/usr/share"
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_BINARY_DIR}/python"
+    "ROS_HOME=${CMAKE_CURRENT_BINARY_DIR}/ros_home" "ROS_HOSTNAME=localhost"
+    "ROSCONSOLE_FORMAT=[\${severity}] [\${node}] \${message}")
+  add_test(NAME ros_prepare
+    COMMAND ${pkg_dir}/test/prepare.sh ${ros_out} $<TARGET_FILE:vantage> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ros_prepare PROPERTIES FIXTURES_SETUP ros_data FIXTURES_REQUIRED office
+                       TIMEOUT 900)
+  add_test(NAME ros_node_search
+    COMMAND rostest vantage_ros node.test bundle:=${office}/office_bundle
+            models:=${ros_out}/models object:=cube world:=${ros_out}/office_with_cube.yaml
+            "start:=[1.0, 1.0, 0.0]" bag:=${ros_out}/search.bag
+            results:=${ros_out}/search_results.json)
+  set_tests_properties(ros_node_search PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 400
+                       FIXTURES_REQUIRED "office;ros_data" FIXTURES_SETUP ros_bag
+                       RESOURCE_LOCK roscore)
+  add_test(NAME ros_replay_matches_plan
+    COMMAND ${VANTAGE_ROS_PYTHON} ${pkg_dir}/test/test_replay.py ${ros_out}/search.bag
+            ${office}/office_bundle $<TARGET_FILE:vantage>)
+  set_tests_properties(ros_replay_matches_plan PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 300
+                       FIXTURES_REQUIRED "office;ros_bag")
+
+  # The same on the shared AWS small house (a whole exploration: the cube is not in it), where
+  # the decision latency is measured; skipped without the shared data.
+  set(house_world "${VANTAGE_SHARED_DATA}/env_small_house/worlds/small_house.world")
+  if(EXISTS "${house_world}")
+    set(house "${CMAKE_CURRENT_BINARY_DIR}/test_small_house")
+    add_test(NAME ros_prepare_small_house
+      COMMAND sh -c "set -e; mkdir -p '${house}'; '$<TARGET_FILE:vantage>' map '${house_world}' -o '${house}/small_house.bt' -q --force > /dev/null; '$<TARGET_FILE:vantage>' bake '${house}/small_house.bt' --semantics '${PROJECT_SOURCE_DIR}/maps/semantics.yaml' -o '${house}/bundle' -q --force > /dev/null")
+    set_tests_properties(ros_prepare_small_house PROPERTIES FIXTURES_SETUP ros_house TIMEOUT 600)
+    add_test(NAME ros_node_small_house
+      COMMAND rostest vantage_ros node.test bundle:=${house}/bundle models:=${ros_out}/models
+              object:=cube world:=${house_world} bag:=${house}/search.bag
+              results:=${house}/search_results.json time_limit:=500)
+    set_tests_properties(ros_node_small_house PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 600
+                         FIXTURES_REQUIRED "ros_data;ros_house" FIXTURES_SETUP ros_house_bag
+                         RESOURCE_LOCK roscore)
+    add_test(NAME ros_replay_small_house
+      COMMAND ${VANTAGE_ROS_PYTHON} ${pkg_dir}/test/test_replay.py ${house}/search.bag
+              ${house}/bundle $<TARGET_FILE:vantage>)
+    set_tests_properties(ros_replay_small_house PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 600
+                         FIXTURES_REQUIRED "ros_house;ros_house_bag")
+  else()
+    message(STATUS "vantage: ${house_world} not found: the ROS test on the small house is left "
+                   "out (-DVANTAGE_SHARED_DATA=...)")
+  endif()
+endif()

@@ -1,0 +1,170 @@
+#!/usr/bin/python3
+"""rostest: vantage_node searches with a real roscore, the test-side move_base and the rendered
+camera. It records what crossed the wire in a bag (~bag) for the replay test, and the decision
+latency and the run's figures in ~results (JSON)."""
+import json
+import threading
+import time
+import unittest
+
+import rosbag
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped
+from move_base_msgs.msg import MoveBaseActionGoal, MoveBaseActionResult
+from nav_msgs.msg import OccupancyGrid
+from rosgraph_msgs.msg import Log
+from sensor_msgs.msg import PointCloud2, PointField
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+from vantage_ros.msg import DetectionArray, Status
+from vantage_ros.srv import Blacklist, PlanOnce
+from visualization_msgs.msg import MarkerArray
+
+CLOUD = "/camera/depth_registered/points"
+
+
+def wait_for(predicate, timeout, what):
+    end = time.time() + timeout
+    while time.time() < end and not rospy.is_shutdown():
+        if predicate():
+            return
+        time.sleep(0.05)
+    raise AssertionError("timed out after %.0f s waiting for %s" % (timeout, what))
+
+
+class TestSearch(unittest.TestCase):
+    def setUp(self):
+        self.lock = threading.Lock()
+        self.bag = rosbag.Bag(rospy.get_param("~bag"), "w", compression="lz4")
+        self.seen = {}
+        self.rosout = []
+        recorded = [(CLOUD, PointCloud2), ("/tf", TFMessage), ("/tf_static", TFMessage),
+                    ("/vantage/decision", String), ("/vantage/status", Status),
+                    ("/vantage/next_view", PoseStamped), ("/vantage/explored", MarkerArray),
+                    ("/vantage/detections", DetectionArray), ("/move_base/goal", MoveBaseActionGoal),
+                    ("/move_base/result", MoveBaseActionResult),
+                    ("/vantage/potential_map", OccupancyGrid)]
+        for topic, kind in recorded:
+            rospy.Subscriber(topic, kind, self.record, callback_args=topic, queue_size=50)
+        rospy.Subscriber("/rosout", Log, lambda m: self.rosout.append(m))
+        self.bad_cloud = rospy.Publisher(CLOUD, PointCloud2, queue_size=1)
+
+    def record(self, msg, topic):
+        with self.lock:
+            self.seen.setdefault(topic, []).append((time.time(), msg))
+            if self.bag is not None:
+                self.bag.write(topic, msg)
+
+    def messages(self, topic):
+        with self.lock:
+            return [m for _, m in self.seen.get(topic, [])]
+
+    def test_search(self):
+        t0 = time.time()
+        limit = rospy.get_param("~time_limit", 240) - 40  # rostest kills the test at the limit
+        wait_for(lambda: self.messages("/vantage/potential_map"), 30, "the potential map")
+        grid = self.messages("/vantage/potential_map")[-1]
+        self.assertGreater(grid.info.width * grid.info.height, 0)
+        self.assertIn(50, grid.data, "no container cell in the potential map")
+
+        wait_for(lambda: self.messages("/move_base/goal"), 30, "the first goal")
+        first_goal_s = self.seen["/move_base/goal"][0][0] - t0
+
+        # A cloud in a frame nobody publishes: dropped with a warning, the node goes on.
+        bad = PointCloud2()
+        bad.header.stamp = rospy.Time.now()
+        bad.header.frame_id = "nowhere"
+        bad.height, bad.width, bad.point_step, bad.row_step = 1, 1, 12, 12
+        bad.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate("xyz")]
+        bad.data = bytes(12)
+        bad_sent = time.time()
+        self.bad_cloud.publish(bad)
+
+        def ended():
+            st = self.messages("/vantage/status")
+            return st and st[-1].state == "ended"
+        wait_for(ended, limit, "the search to end")
+        final = self.messages("/vantage/status")[-1]
+        self.assertTrue(final.reason, "the status does not say why the search ended")
+        self.assertGreaterEqual(final.clouds_dropped, 1, "the cloud in frame 'nowhere' was used")
+        self.assertTrue(any(t > bad_sent for t, _ in self.seen["/vantage/status"]),
+                        "no status after the bad cloud: the node stopped")
+
+        # The explored markers grow with the clouds.
+        counts = [sum(len(m.points) for m in a.markers if m.ns == "explored" and m.action == 0)
+                  for a in self.messages("/vantage/explored")]
+        self.assertGreaterEqual(len(counts), 3)
+        self.assertGreater(counts[-1], 0)
+        self.assertEqual(counts, sorted(counts), "the explored area shrank")
+
+        # Goal n is decision n's viewpoint. The rejected (ordinal 1) and the aborted (3) goals are
+        # blacklisted, never sent again, and the next goal is another viewpoint.
+        decisions = [json.loads(m.data) for m in self.messages("/vantage/decision")]
+        goals = self.messages("/move_base/goal")
+        self.assertEqual(len(goals), len(decisions))
+        views = [d["plan"]["viewpoint"]["index"] for d in decisions]
+        results = {r.status.goal_id.id: r.status.status for r in self.messages("/move_base/result")}
+        for n in rospy.get_param("~reject") + rospy.get_param("~abort"):
+            self.assertGreater(len(goals), n + 1, "the search ended before goal %d" % n)
+            expected = 5 if n in rospy.get_param("~reject") else 4  # REJECTED, ABORTED
+            self.assertEqual(results.get(goals[n].goal_id.id), expected)
+            self.assertIn(views[n], final.blacklist)
+            self.assertNotIn(views[n], views[n + 1:], "a failed viewpoint was chosen again")
+            self.assertTrue(decisions[n + 1]["trigger"].startswith("goal_"))
+
+        self.assertTrue(self.messages("/vantage/detections"), "no detections were published")
+        self.assertGreater(final.latency_p50_ms, 0)
+
+        # Services: plan_once plans without moving; blacklist refuses a viewpoint not in the bundle.
+        rospy.wait_for_service("/vantage/plan_once", 5)
+        p = rospy.ServiceProxy("/vantage/plan_once", PlanOnce)("")
+        self.assertTrue(p.ok, p.message)
+        j = json.loads(p.json)
+        if p.done:
+            self.assertIsNone(j["viewpoint"])
+        else:
+            self.assertEqual(j["viewpoint"]["index"], p.viewpoint)
+        b = rospy.ServiceProxy("/vantage/blacklist", Blacklist)(10 ** 12)
+        self.assertFalse(b.ok)
+        self.assertIn("not in the bundle", b.message)
+
+        # The node given a bundle that does not exist said so in one FATAL line.
+        fatal = [m for m in self.rosout if m.name == "/vantage_bad" and m.level == Log.FATAL]
+        self.assertTrue(fatal, "vantage_bad logged no FATAL line (rosout had: %s)"
+                        % sorted({(m.name, m.level) for m in self.rosout}))
+        self.assertIn("/nonexistent/bundle", fatal[0].msg)
+        self.assertEqual(len(fatal[0].msg.splitlines()), 1)
+
+        with self.lock:
+            self.bag.close()
+            self.bag = None
+        figures = {
+            "reason": final.reason, "found": final.found, "coverage": final.coverage,
+            "views": final.views, "decisions": final.decisions, "goals_sent": final.goals_sent,
+            "goals_failed": final.goals_failed, "clouds_received": final.clouds_received,
+            "clouds_dropped": final.clouds_dropped, "elapsed_s": final.elapsed_s,
+            "latency_p50_ms": final.latency_p50_ms, "latency_p99_ms": final.latency_p99_ms,
+            "recognition_p50_ms": final.recognition_p50_ms,
+            "recognition_p99_ms": final.recognition_p99_ms,
+            "latencies_ms": [d["latency_ms"] for d in decisions if d["latency_ms"] >= 0],
+            "observe_ms": [d["observe_ms"] for d in decisions if d["observe_ms"] >= 0],
+            "plan_ms": [d["plan_ms"] for d in decisions],
+            "first_goal_after_s": first_goal_s, "bad_bundle_message": fatal[0].msg,
+        }
+        with open(rospy.get_param("~results"), "w") as f:
+            json.dump(figures, f, indent=2)
+        print("vantage_node: %s; %d views, %d decisions, latency p50 %.1f ms p99 %.1f ms"
+              % (final.reason, final.views, final.decisions, final.latency_p50_ms,
+                 final.latency_p99_ms))
+
+    def tearDown(self):
+        with self.lock:
+            if self.bag is not None:
+                self.bag.close()
+                self.bag = None
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_search")
+    rostest.rosrun("vantage_ros", "search", TestSearch)

@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+"""The rostest run's bag, replayed offline: for every decision the node published, the explored
+mask is rebuilt from the clouds the node had applied (vantage's observe through the Python
+module, each cloud's camera pose from the bag's own tf at its stamp), and `vantage plan` on the
+bundle with the node's robot pose, that mask, its blacklist and policy must print exactly the
+node's decision (viewpoint, score, NewA, time, path).
+
+usage: test_replay.py BAG BUNDLE VANTAGE_BINARY"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import rosbag
+import rospy
+import tf2_py
+import vantage
+
+CLOUD = "/camera/depth_registered/points"
+
+
+def matrix(t):
+    x, y, z, w = t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w
+    T = np.eye(4)
+    T[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                 [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                 [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    T[:3, 3] = t.translation.x, t.translation.y, t.translation.z
+    return T
+
+
+def main(bag_path, bundle_path, binary):
+    buf = tf2_py.BufferCore(rospy.Duration(3600))
+    clouds, decisions = {}, []
+    with rosbag.Bag(bag_path) as bag:
+        for topic, msg, _ in bag.read_messages():
+            if topic == "/tf":
+                for t in msg.transforms:
+                    buf.set_transform(t, "bag")
+            elif topic == "/tf_static":
+                for t in msg.transforms:
+                    buf.set_transform_static(t, "bag")
+            elif topic == CLOUD and msg.header.frame_id != "nowhere":
+                clouds[(msg.header.stamp.secs, msg.header.stamp.nsecs)] = msg
+            elif topic == "/vantage/decision":
+                decisions.append(json.loads(msg.data))
+    if not decisions:
+        sys.exit("replay: the bag holds no decision")
+    search = vantage.Search(vantage.Bundle(bundle_path))
+    applied = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        mask = os.path.join(tmp, "explored.npy")
+        for i, d in enumerate(decisions):
+            stamps = [tuple(s) for s in d["applied_clouds"]]
+            for s in stamps[applied:]:
+                if s not in clouds:
+                    sys.exit("replay: decision %d names cloud %s, which is not in the bag" % (i, s))
+                m = clouds[s]
+                T = matrix(buf.lookup_transform_core("map", m.header.frame_id, m.header.stamp)
+                           .transform)
+                pts = np.frombuffer(m.data, dtype=np.float32).reshape(
+                    m.height, m.width, m.point_step // 4)[..., :3]
+                search.observe(pts, T)
+            applied = len(stamps)
+            explored = search.explored
+            explored[d["given_up_cells"]] = 1  # V's promises the clouds never kept, given up
+            np.save(mask, explored)
+            x, y, yaw = d["robot_pose"]
+            cmd = [binary, "plan", bundle_path, "--pose", "%r,%r,%r" % (x, y, yaw), "--explored",
+                   mask, "--policy", d["policy"]]
+            if d["blacklist"]:
+                cmd += ["--blacklist", ",".join(str(v) for v in d["blacklist"])]
+            cli = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+            if cli != d["plan"]:
+                sys.exit("replay: decision %d (%s) differs from vantage plan:\n node %s\n  cli %s"
+                         % (i, d["trigger"], json.dumps(d["plan"])[:400], json.dumps(cli)[:400]))
+    print("replay: %d decisions of the node, from %d clouds, are what vantage plan prints"
+          % (len(decisions), applied))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    main(*sys.argv[1:])
