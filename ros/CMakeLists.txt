@@ -101,6 +101,11 @@ if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
   set_tests_properties(ros_node_search PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 400
                        FIXTURES_REQUIRED "office;ros_data" FIXTURES_SETUP ros_bag
                        RESOURCE_LOCK roscore)
+  add_test(NAME ros_node_publish_only
+    COMMAND rostest vantage_ros publish_only.test bundle:=${office}/office_bundle
+            world:=${PROJECT_SOURCE_DIR}/maps/office.yaml)
+  set_tests_properties(ros_node_publish_only PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 300
+                       FIXTURES_REQUIRED office RESOURCE_LOCK roscore)
   add_test(NAME ros_replay_matches_plan
     COMMAND ${VANTAGE_ROS_PYTHON} ${pkg_dir}/test/test_replay.py ${ros_out}/search.bag
             ${office}/office_bundle $<TARGET_FILE:vantage>)

@@ -4,6 +4,7 @@ share of the container area each view sees, paper Fig. 4) with the container cel
 best view from a start pose.
 
 usage: plot_strength.py BUNDLE OUT.png [X,Y,YAW]"""
+import os
 import sys
 
 import matplotlib
@@ -31,15 +32,16 @@ def main(bundle_path, out, pose="1.0,1.0,0.0"):
     if view["viewpoint"] is not None:
         v = view["viewpoint"]
         path = np.array(view["path_m"])
-        ax.plot(path[:, 0], path[:, 1], "w-", lw=1.5, label="path to the next view")
+        ax.plot(path[:, 0], path[:, 1], "k-", lw=1.5, label="path to the next view")
         ax.arrow(v["x_m"], v["y_m"], 0.5 * np.cos(v["yaw_rad"]), 0.5 * np.sin(v["yaw_rad"]),
                  width=0.05, color="red", label="next best view (%.2f m² new)" % view["new_area_m2"])
-    ax.plot(*pose[:2], "wo", label="robot")
+    ax.plot(*pose[:2], "ks", ms=7, label="robot (%.1f, %.1f)" % pose[:2])
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title("%s: fused viewpoint strength, %d viewpoints, V %d pairs"
-                 % (b.manifest.get("provenance", {}).get("map", {}).get("path", bundle_path),
-                    b.n_viewpoints, b.v_indices.shape[0]), fontsize=9)
+    ax.set_title("%s: fused viewpoint strength (white: no viewpoint sees a container), "
+                 "%d viewpoints, V %d pairs"
+                 % (os.path.basename(os.path.normpath(bundle_path)), b.n_viewpoints,
+                    b.v_indices.shape[0]), fontsize=9)
     ax.legend(loc="upper right", fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=110)

@@ -275,8 +275,15 @@ class Node {
     }
     applyObservation(o, state_.get());
     applied_.push_back(msg->header.stamp);
-    const bool at_view = state_name_ == State::kAwaitingCloud &&
-                         (msg->header.stamp >= arrived_ || atGoal(msg->header.stamp));
+    // The view's cloud: at the goal move_base reached, or (publish_only, where whoever drives the
+    // robot does not tell) taken within the tolerances of the published view.
+    const bool published = mode_ == "publish_only" && state_name_ == State::kPublished;
+    const bool at_view =
+        (state_name_ == State::kAwaitingCloud &&
+         (msg->header.stamp >= arrived_ || atGoal(msg->header.stamp))) ||
+        (published && goal_viewpoint_ >= 0 &&
+         std::find(visited_.begin(), visited_.end(), goal_viewpoint_) == visited_.end() &&
+         atGoal(msg->header.stamp));
     if (at_view && goal_viewpoint_ >= 0) {
       // As the simulator does: a view taken is not taken again, and cells it should have shown
       // but did not, give_up_after views running, are given up.
@@ -290,8 +297,7 @@ class Node {
     views_ += at_view;
     // The next view first, so that the robot is on its way while recognition looks at this
     // cloud; when it finds the object, the goal is cancelled.
-    if (at_view || (mode_ == "publish_only" && state_name_ == State::kPublished))
-      decide("cloud", received);
+    if (at_view || published) decide("cloud", received);
     if (store_ && (at_view || mode_ == "publish_only")) {
       const ros::WallTime t_recognise = ros::WallTime::now();
       recognise(cloud, T, msg->header.stamp);
@@ -404,29 +410,14 @@ class Node {
     }
     goal_viewpoint_ = plan.decision.viewpoint;
     goal_pose_ = plan.view;
-    geometry_msgs::PoseStamped view;
-    view.header.stamp = ros::Time::now();
-    view.header.frame_id = map_frame_;
-    view.pose.position.x = plan.view.x_m;
-    view.pose.position.y = plan.view.y_m;
-    view.pose.orientation = yawQuaternion(plan.view.yaw_rad);
+    const geometry_msgs::PoseStamped view = poseInMap(plan.view);
     next_view_pub_.publish(view);
     double latency_ms = -1;
     if (received) {
       latency_ms = (ros::WallTime::now() - *received).toSec() * 1000;
       latencies_ms_.push_back(latency_ms);
     }
-    nav_msgs::Path path;
-    path.header = view.header;
-    for (const auto& xy : plan.path_m) {
-      geometry_msgs::PoseStamped p;
-      p.header = view.header;
-      p.pose.position.x = xy[0];
-      p.pose.position.y = xy[1];
-      p.pose.orientation.w = 1;
-      path.poses.push_back(p);
-    }
-    path_pub_.publish(path);
+    path_pub_.publish(pathInMap(plan, view.header));
     json applied = json::array();
     for (const auto& t : applied_) applied.push_back({t.sec, t.nsec});
     std_msgs::String rec;
@@ -449,6 +440,31 @@ class Node {
       return;
     }
     sendGoal(view, State::kMoving);
+  }
+
+  /// A pose on the floor of the map frame, stamped now.
+  geometry_msgs::PoseStamped poseInMap(const Pose2& pose) const {
+    geometry_msgs::PoseStamped p;
+    p.header.stamp = ros::Time::now();
+    p.header.frame_id = map_frame_;
+    p.pose.position.x = pose.x_m;
+    p.pose.position.y = pose.y_m;
+    p.pose.orientation = yawQuaternion(pose.yaw_rad);
+    return p;
+  }
+
+  static nav_msgs::Path pathInMap(const Plan& plan, const std_msgs::Header& header) {
+    nav_msgs::Path path;
+    path.header = header;
+    for (const auto& xy : plan.path_m) {
+      geometry_msgs::PoseStamped p;
+      p.header = header;
+      p.pose.position.x = xy[0];
+      p.pose.position.y = xy[1];
+      p.pose.orientation.w = 1;
+      path.poses.push_back(p);
+    }
+    return path;
   }
 
   void sendGoal(const geometry_msgs::PoseStamped& target, State next) {
@@ -497,13 +513,7 @@ class Node {
     ROS_INFO("vantage_node: search over: %s (%.1f%% of %.2f m2 seen in %d views)", reason.c_str(),
              100 * coverage(), state_->totalAreaM2(), views_);
     if (return_home_ && move_base_ && home_) {
-      geometry_msgs::PoseStamped home;
-      home.header.stamp = ros::Time::now();
-      home.header.frame_id = map_frame_;
-      home.pose.position.x = home_->x_m;
-      home.pose.position.y = home_->y_m;
-      home.pose.orientation = yawQuaternion(home_->yaw_rad);
-      sendGoal(home, State::kReturningHome);
+      sendGoal(poseInMap(*home_), State::kReturningHome);
       status_reason_ = reason;
       publishStatus();
       return;
@@ -734,24 +744,12 @@ class Node {
       res.done = plan.done();
       res.message = plan.decision.why_none;
       res.viewpoint = plan.decision.viewpoint;
-      res.view.header.stamp = ros::Time::now();
-      res.view.header.frame_id = map_frame_;
-      res.view.pose.position.x = plan.view.x_m;
-      res.view.pose.position.y = plan.view.y_m;
-      res.view.pose.orientation = yawQuaternion(plan.view.yaw_rad);
+      res.view = poseInMap(plan.view);
       res.score = plan.decision.score;
       res.new_area_m2 = plan.decision.new_area_m2;
       res.time_s = plan.decision.time_s;
       res.path_length_m = plan.decision.path_m;
-      res.path.header = res.view.header;
-      for (const auto& xy : plan.path_m) {
-        geometry_msgs::PoseStamped p;
-        p.header = res.view.header;
-        p.pose.position.x = xy[0];
-        p.pose.position.y = xy[1];
-        p.pose.orientation.w = 1;
-        res.path.poses.push_back(p);
-      }
+      res.path = pathInMap(plan, res.view.header);
       res.json = planJson(plan);
     } catch (const Error& e) {
       res.ok = false;

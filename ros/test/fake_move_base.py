@@ -1,14 +1,16 @@
 #!/usr/bin/python3
 """A test-side move_base: a real actionlib server of move_base_msgs/MoveBaseAction that moves the
 robot's tf frame (map -> base_link) to each goal after ~travel_s, and rejects or aborts the goals
-whose ordinal (0 = the first goal) is listed in ~reject or ~abort."""
+whose ordinal (0 = the first goal) is listed in ~reject or ~abort. With ~follow, no action server:
+the robot is driven to each pose published on ~follow (as for vantage_node's publish_only mode,
+where something else drives the robot)."""
 import math
 import threading
 
 import actionlib
 import rospy
 import tf2_ros
-from geometry_msgs.msg import TransformStamped
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 
 
@@ -31,9 +33,13 @@ class FakeMoveBase:
         self.robot_frame = rospy.get_param("~robot_frame", "base_link")
         self.count = 0
         self.tf = tf2_ros.TransformBroadcaster()
-        self.server = actionlib.ActionServer("move_base", MoveBaseAction, self.on_goal,
-                                             self.on_cancel, auto_start=False)
-        self.server.start()
+        follow = rospy.get_param("~follow", "")
+        if follow:
+            rospy.Subscriber(follow, PoseStamped, self.on_pose)
+        else:
+            self.server = actionlib.ActionServer("move_base", MoveBaseAction, self.on_goal,
+                                                 self.on_cancel, auto_start=False)
+            self.server.start()
         rospy.Timer(rospy.Duration(0.05), self.publish_tf)
 
     def publish_tf(self, _event):
@@ -73,6 +79,14 @@ class FakeMoveBase:
             self.pose = [p.position.x, p.position.y, yaw]
         rospy.sleep(0.1)  # the new pose is on tf before move_base reports success
         gh.set_succeeded(MoveBaseResult(), "arrived")
+
+    def on_pose(self, msg):
+        def drive():
+            p = msg.pose
+            with self.lock:
+                self.pose = [p.position.x, p.position.y,
+                             2 * math.atan2(p.orientation.z, p.orientation.w)]
+        threading.Timer(self.travel_s, drive).start()
 
     def on_cancel(self, gh):
         gh.set_canceled()
