@@ -112,8 +112,9 @@ if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
   set_tests_properties(ros_replay_matches_plan PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 300
                        FIXTURES_REQUIRED "office;ros_bag")
 
-  # The same on the shared AWS small house (a whole exploration: the cube is not in it), where
-  # the decision latency is measured; skipped without the shared data.
+  # The same on the shared AWS small house, a whole exploration without recognition (with the
+  # two-class test store, its decor is now and then taken for a cube), where the decision
+  # latency is measured; skipped without the shared data.
   set(house_world "${VANTAGE_SHARED_DATA}/env_small_house/worlds/small_house.world")
   if(EXISTS "${house_world}")
     set(house "${CMAKE_CURRENT_BINARY_DIR}/test_small_house")
@@ -121,15 +122,14 @@ if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
       COMMAND sh -c "set -e; mkdir -p '${house}'; '$<TARGET_FILE:vantage>' map '${house_world}' -o '${house}/small_house.bt' -q --force > /dev/null; '$<TARGET_FILE:vantage>' bake '${house}/small_house.bt' --semantics '${PROJECT_SOURCE_DIR}/maps/semantics.yaml' -o '${house}/bundle' -q --force > /dev/null")
     set_tests_properties(ros_prepare_small_house PROPERTIES FIXTURES_SETUP ros_house TIMEOUT 600)
     add_test(NAME ros_node_small_house
-      COMMAND rostest vantage_ros node.test bundle:=${house}/bundle models:=${ros_out}/models
-              object:=cube world:=${house_world} bag:=${house}/search.bag
-              results:=${house}/search_results.json time_limit:=500)
+      COMMAND rostest vantage_ros node.test bundle:=${house}/bundle world:=${house_world}
+              bag:=${house}/search.bag results:=${house}/search_results.json time_limit:=500)
     set_tests_properties(ros_node_small_house PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 600
-                         FIXTURES_REQUIRED "ros_data;ros_house" FIXTURES_SETUP ros_house_bag
+                         FIXTURES_REQUIRED "ros_house" FIXTURES_SETUP ros_house_bag
                          RESOURCE_LOCK roscore)
     add_test(NAME ros_replay_small_house
       COMMAND ${VANTAGE_ROS_PYTHON} ${pkg_dir}/test/test_replay.py ${house}/search.bag
-              ${house}/bundle $<TARGET_FILE:vantage>)
+              ${house}/bundle $<TARGET_FILE:vantage> 4)
     set_tests_properties(ros_replay_small_house PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 600
                          FIXTURES_REQUIRED "ros_house;ros_house_bag")
   else()

@@ -46,5 +46,12 @@ if [ ! -x .venv/bin/python ]; then
 fi
 if ! .venv/bin/python -c "import nanobind, scikit_build_core" 2> /dev/null; then
   echo "install-deps: installing ${venv_pkgs[*]} into .venv (PyPI)"
-  .venv/bin/pip install -q "${venv_pkgs[@]}"
+  if ! .venv/bin/pip install -q "${venv_pkgs[@]}"; then
+    if [ "${VANTAGE_NO_PYTHON:-0}" = 1 ]; then
+      echo "install-deps: no nanobind (PyPI unreachable?): the Python module and the ROS tests are left out (VANTAGE_NO_PYTHON=1)" >&2
+    else
+      echo "install-deps: could not install ${venv_pkgs[*]} from PyPI; without network, set VANTAGE_NO_PYTHON=1 to build without the Python module (and the ROS tests, whose camera uses it)" >&2
+      exit 1
+    fi
+  fi
 fi

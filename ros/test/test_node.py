@@ -113,7 +113,10 @@ class TestSearch(unittest.TestCase):
             self.assertNotIn(views[n], views[n + 1:], "a failed viewpoint was chosen again")
             self.assertTrue(decisions[n + 1]["trigger"].startswith("goal_"))
 
-        self.assertTrue(self.messages("/vantage/detections"), "no detections were published")
+        if rospy.get_param("~object"):
+            self.assertTrue(self.messages("/vantage/detections"), "no detections were published")
+        else:
+            self.assertIn("no reachable viewpoint", final.reason)
         self.assertGreater(final.latency_p50_ms, 0)
 
         # Services: plan_once plans without moving; blacklist refuses a viewpoint not in the bundle.

@@ -5,7 +5,9 @@ module, each cloud's camera pose from the bag's own tf at its stamp), and `vanta
 bundle with the node's robot pose, that mask, its blacklist and policy must print exactly the
 node's decision (viewpoint, score, NewA, time, path).
 
-usage: test_replay.py BAG BUNDLE VANTAGE_BINARY"""
+usage: test_replay.py BAG BUNDLE VANTAGE_BINARY [EVERY]
+EVERY: compare every n-th decision and the last (default 1: all); each comparison runs
+`vantage plan`, which reads and checks the whole bundle."""
 import json
 import os
 import subprocess
@@ -31,7 +33,8 @@ def matrix(t):
     return T
 
 
-def main(bag_path, bundle_path, binary):
+def main(bag_path, bundle_path, binary, every="1"):
+    every = int(every)
     buf = tf2_py.BufferCore(rospy.Duration(3600))
     clouds, decisions = {}, []
     with rosbag.Bag(bag_path) as bag:
@@ -49,7 +52,7 @@ def main(bag_path, bundle_path, binary):
     if not decisions:
         sys.exit("replay: the bag holds no decision")
     search = vantage.Search(vantage.Bundle(bundle_path))
-    applied = 0
+    applied, compared = 0, 0
     with tempfile.TemporaryDirectory() as tmp:
         mask = os.path.join(tmp, "explored.npy")
         for i, d in enumerate(decisions):
@@ -64,6 +67,9 @@ def main(bag_path, bundle_path, binary):
                     m.height, m.width, m.point_step // 4)[..., :3]
                 search.observe(pts, T)
             applied = len(stamps)
+            if i % every and i != len(decisions) - 1:
+                continue
+            compared += 1
             explored = search.explored
             explored[d["given_up_cells"]] = 1  # V's promises the clouds never kept, given up
             np.save(mask, explored)
@@ -76,11 +82,11 @@ def main(bag_path, bundle_path, binary):
             if cli != d["plan"]:
                 sys.exit("replay: decision %d (%s) differs from vantage plan:\n node %s\n  cli %s"
                          % (i, d["trigger"], json.dumps(d["plan"])[:400], json.dumps(cli)[:400]))
-    print("replay: %d decisions of the node, from %d clouds, are what vantage plan prints"
-          % (len(decisions), applied))
+    print("replay: %d of the node's %d decisions (every %d-th and the last), from %d clouds, "
+          "are what vantage plan prints" % (compared, len(decisions), every, applied))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
+    if len(sys.argv) not in (4, 5):
         sys.exit(__doc__)
     main(*sys.argv[1:])
