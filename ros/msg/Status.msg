@@ -1,6 +1,6 @@
 # Where the search stands (published on every change, latched).
 Header header
-string state              # waiting_for_pose, planning, moving, awaiting_cloud, returning_home, ended
+string state              # waiting_for_pose, awaiting_cloud, moving, published (publish_only), returning_home, ended
 string reason             # why it ended (or why it waits)
 string policy
 string object             # the class searched for ("" without recognition)
