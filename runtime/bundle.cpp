@@ -96,4 +96,10 @@ Eigen::Isometry3d Bundle::cameraPose(int64_t viewpoint) const {
                                      tilt_rad[o] * 180.0 / M_PI);
 }
 
+void Bundle::checkViewpoint(int64_t viewpoint) const {
+  if (viewpoint < 0 || viewpoint >= viewpoints())
+    throw Error("viewpoint " + std::to_string(viewpoint) + " is not in the bundle (0 to " +
+                std::to_string(viewpoints() - 1) + ")");
+}
+
 }  // namespace vantage

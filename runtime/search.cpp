@@ -429,9 +429,7 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
 
 std::vector<int32_t> giveUpMissed(const Bundle& b, SearchState* s, int64_t viewpoint,
                                   std::vector<uint8_t>* misses, int give_up_after) {
-  if (viewpoint < 0 || viewpoint >= b.viewpoints())
-    throw Error("viewpoint " + std::to_string(viewpoint) + " is not in the bundle (0 to " +
-                std::to_string(b.viewpoints() - 1) + ")");
+  b.checkViewpoint(viewpoint);
   misses->resize(static_cast<size_t>(b.cells()), 0);
   const int64_t* ip = b.v_indptr.as<int64_t>();
   const int32_t* ix = b.v_indices.as<int32_t>();

@@ -453,12 +453,8 @@ int runRecognize(const RecognizeArgs& a) {
   if (store) recognized = classifyClusters(cloud, s, *store, k, a.unknown_distance, &times);
   bool found = false;
   for (size_t i = 0; i < s.clusters.size(); ++i) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const int32_t p : s.clusters[i]) {
-      const auto& q = cloud.points[static_cast<size_t>(p)];
-      c += Eigen::Vector3d(q[0], q[1], q[2]);
-    }
-    c /= static_cast<double>(s.clusters[i].size());
+    const Eigen::Vector3d c =
+        recognized.empty() ? centroidOf(cloud, s.clusters[i]) : recognized[i].centroid;
     json j = {{"id", i + 1},
               {"points", s.clusters[i].size()},
               {"support", s.cluster_support.empty() ? 0 : s.cluster_support[i]},

@@ -279,9 +279,7 @@ NB_MODULE(_vantage, m) {
       .def(
           "camera_pose",
           [](const PyBundle& b, int64_t v) {
-            if (v < 0 || v >= b.b.viewpoints())
-              throw Error("viewpoint " + std::to_string(v) + " is not in the bundle (0 to " +
-                          std::to_string(b.b.viewpoints() - 1) + ")");
+            b.b.checkViewpoint(v);
             return matrix(b.b.cameraPose(v));
           },
           "viewpoint"_a);
@@ -302,17 +300,14 @@ NB_MODULE(_vantage, m) {
       .def(
           "observe_viewpoint",
           [](PySearch& s, int64_t v) {
-            if (v < 0 || v >= s.bundle->b.viewpoints())
-              throw Error("viewpoint " + std::to_string(v) + " is not in the bundle (0 to " +
-                          std::to_string(s.bundle->b.viewpoints() - 1) + ")");
+            s.bundle->b.checkViewpoint(v);
             return s.state.observe(v);
           },
           "viewpoint"_a,
           "The ideal sensor: explores every cell viewpoint v sees; returns how many were new.")
       .def("new_area",
            [](const PySearch& s, int64_t v) {
-             if (v < 0 || v >= s.bundle->b.viewpoints())
-               throw Error("viewpoint " + std::to_string(v) + " is not in the bundle");
+             s.bundle->b.checkViewpoint(v);
              return s.state.newArea(v) * s.bundle->b.cellArea();
            })
       .def_prop_ro(

@@ -8,6 +8,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_msgs/String.h>
@@ -131,9 +132,12 @@ class Node {
         tops_ = containerTopRange(*bundle_);
       }
     } catch (const std::exception& e) {
-      // rosout drops what is published before it has connected to this node (it learns of the
-      // node from the master when the node handle registers): wait for it, then say it once.
-      ros::WallDuration(1.0).sleep();
+      // What is logged before anyone has connected to this node's /rosout is lost: wait (up to
+      // 5 s) for a subscriber (the rosout node) to the publication rosconsole shares, then say
+      // it once.
+      const ros::Publisher rosout = nh_.advertise<rosgraph_msgs::Log>("/rosout", 1);
+      for (int i = 0; i < 50 && rosout.getNumSubscribers() == 0; ++i)
+        ros::WallDuration(0.1).sleep();
       ROS_FATAL("vantage_node: %s", e.what());
       ros::WallDuration(0.5).sleep();
       return false;
@@ -189,12 +193,17 @@ class Node {
     return "";
   }
 
+  /// The robot's pose on the map at `stamp` (0: the latest); throws tf2::TransformException.
+  Pose2 robotPoseAt(const ros::Time& stamp) const {
+    const Eigen::Isometry3d T =
+        toEigen(tf_.lookupTransform(map_frame_, robot_frame_, stamp).transform);
+    const Eigen::Vector3d x = T.linear().col(0);
+    return Pose2{T.translation().x(), T.translation().y(), std::atan2(x.y(), x.x())};
+  }
+
   std::optional<Pose2> robotPose() {
     try {
-      const auto t = tf_.lookupTransform(map_frame_, robot_frame_, ros::Time(0));
-      const Eigen::Isometry3d T = toEigen(t.transform);
-      const Eigen::Vector3d x = T.linear().col(0);
-      return Pose2{T.translation().x(), T.translation().y(), std::atan2(x.y(), x.x())};
+      return robotPoseAt(ros::Time(0));
     } catch (const tf2::TransformException& e) {
       ROS_WARN_THROTTLE(5, "vantage_node: no robot pose (%s -> %s): %s", map_frame_.c_str(),
                         robot_frame_.c_str(), e.what());
@@ -310,13 +319,10 @@ class Node {
   bool atGoal(const ros::Time& stamp) {
     if (!goal_pose_) return false;
     try {
-      const Eigen::Isometry3d T =
-          toEigen(tf_.lookupTransform(map_frame_, robot_frame_, stamp).transform);
-      const Eigen::Vector3d x = T.linear().col(0);
-      const double dyaw = std::remainder(std::atan2(x.y(), x.x()) - goal_pose_->yaw_rad, 2 * M_PI);
-      return std::hypot(T.translation().x() - goal_pose_->x_m,
-                        T.translation().y() - goal_pose_->y_m) <= xy_tolerance_m_ &&
-             std::abs(dyaw) <= yaw_tolerance_rad_;
+      const Pose2 p = robotPoseAt(stamp);
+      return std::hypot(p.x_m - goal_pose_->x_m, p.y_m - goal_pose_->y_m) <= xy_tolerance_m_ &&
+             std::abs(std::remainder(p.yaw_rad - goal_pose_->yaw_rad, 2 * M_PI)) <=
+                 yaw_tolerance_rad_;
     } catch (const tf2::TransformException&) {
       return false;
     }
@@ -760,12 +766,16 @@ class Node {
 
   bool onBlacklist(vantage_ros::Blacklist::Request& req, vantage_ros::Blacklist::Response& res) {
     const int64_t v = req.viewpoint < 0 ? goal_viewpoint_ : req.viewpoint;
-    if (v < 0 || v >= bundle_->viewpoints()) {
+    if (v < 0) {
       res.ok = false;
-      res.message = req.viewpoint < 0
-                        ? "there is no current goal"
-                        : "viewpoint " + std::to_string(v) + " is not in the bundle (0 to " +
-                              std::to_string(bundle_->viewpoints() - 1) + ")";
+      res.message = "there is no current goal";
+      return true;
+    }
+    try {
+      bundle_->checkViewpoint(v);
+    } catch (const Error& e) {
+      res.ok = false;
+      res.message = e.what();
       return true;
     }
     if (std::find(blacklist_.begin(), blacklist_.end(), v) == blacklist_.end())

@@ -62,11 +62,7 @@ std::vector<RecognizedCluster> classifyClusters(const PointCloud& cloud,
   for (size_t i = 0; i < s.clusters.size(); ++i) {
     RecognizedCluster& r = out[i];
     const auto& cluster = s.clusters[i];
-    for (const int32_t p : cluster) {
-      const auto& q = cloud.points[static_cast<size_t>(p)];
-      r.centroid += Eigen::Vector3d(q[0], q[1], q[2]);
-    }
-    if (!cluster.empty()) r.centroid /= static_cast<double>(cluster.size());
+    r.centroid = centroidOf(cloud, cluster);
     r.points = static_cast<int64_t>(cluster.size());
     r.support = s.cluster_support.empty() ? 0 : s.cluster_support[i];
     const auto t0 = Clock::now();

@@ -57,4 +57,13 @@ std::optional<std::array<double, 2>> containerTopRange(const Bundle& b) {
   return std::array<double, 2>{lo - b.resolution_m, hi};
 }
 
+Eigen::Vector3d centroidOf(const PointCloud& cloud, const std::vector<int32_t>& indices) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const int32_t i : indices) {
+    const auto& q = cloud.points[static_cast<size_t>(i)];
+    c += Eigen::Vector3d(q[0], q[1], q[2]);
+  }
+  return indices.empty() ? c : Eigen::Vector3d(c / static_cast<double>(indices.size()));
+}
+
 }  // namespace vantage

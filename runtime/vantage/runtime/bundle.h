@@ -50,6 +50,8 @@ class Bundle {
   double cellArea() const { return resolution_m * resolution_m; }
   /// The grid cell holding (x, y), or -1 outside the grid.
   int32_t cellAt(double x, double y) const;
+  /// @throws Error naming the range when `viewpoint` is not a row of V.
+  void checkViewpoint(int64_t viewpoint) const;
   /// Where viewpoint v puts the camera: T_map_camera (optical frame) from the bake's mount.
   Eigen::Isometry3d cameraPose(int64_t viewpoint) const;
   /// Bytes of the mapped arrays (what memory the bundle takes when touched).

@@ -91,6 +91,9 @@ SegmentOptions supportAt(const SegmentOptions& base, const Eigen::Isometry3d& T_
 /// Empty (nullopt) when the bundle has no container cell.
 std::optional<std::array<double, 2>> containerTopRange(const Bundle& b);
 
+/// The mean of the cloud's points at `indices` (a cluster), in the cloud's frame; zero when empty.
+Eigen::Vector3d centroidOf(const PointCloud& cloud, const std::vector<int32_t>& indices);
+
 /// Segments `cloud` (in the camera frame or any frame `options.up` is given in).
 /// @throws Error when the options are out of range.
 TabletopSegmentation segmentTabletop(const PointCloud& cloud, const SegmentOptions& options = {});
