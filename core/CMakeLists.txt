@@ -20,6 +20,7 @@ vantage_library(core
   hash.cpp
   image.cpp
   map_server.cpp
+  memory.cpp
   npy.cpp
   point_cloud.cpp
   sensor_mount.cpp

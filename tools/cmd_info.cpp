@@ -49,6 +49,8 @@ int worldInfo(const InfoArgs& a) {
                       {"bounds", aabbJson(b)},
                       {"classes", per_class},
                       {"warnings", w.warnings}};
+  for (const auto& p : w.skipped)
+    j["skipped"].push_back({{"name", p.name}, {"where", p.where}, {"reason", p.reason}});
   for (const auto& [name, p] : w.start_poses) j["start_poses"][name] = {p.x_m, p.y_m, p.yaw_rad};
   for (const auto& pl : w.planes) j["planes"].push_back({{"name", pl.name}, {"z_m", pl.z_m}});
   for (const auto& o : w.objects)

@@ -25,8 +25,8 @@ namespace {
 struct MapArgs {
   std::string world, output, config;
   std::vector<std::string> model_path, seed_poses;
-  std::string geometry = "visual";
-  bool force = false, quiet = false;
+  std::string geometry = "visual", bounds;
+  bool force = false, quiet = false, strict = false;
   MapOptions options;
   // Command-line values override the config file only when given.
   std::optional<double> resolution, stride, angular, range, radius;
@@ -48,6 +48,11 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
     all_hashes += h;
     inputs.push_back({{"path", f.string()}, {"sha256", h}});
   }
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const auto& p : world.skipped)
+    skipped.push_back({{"name", p.name}, {"where", p.where}, {"reason", p.reason}});
+  nlohmann::json starts = nlohmann::json::object();
+  for (const auto& [name, p] : world.start_poses) starts[name] = {p.x_m, p.y_m, p.yaw_rad};
   return nlohmann::json{{"format", "vantage-map-provenance/1"},
                         {"vantage_version", VANTAGE_VERSION},
                         {"created_utc", utcNow()},
@@ -57,7 +62,10 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
                           {"name", world.name},
                           {"objects", world.objects.size()},
                           {"triangles", world.mesh.triangles.size()},
-                          {"geometry", a.geometry}}},
+                          {"geometry", a.geometry},
+                          {"start_poses", starts},
+                          {"skipped", skipped},
+                          {"warnings", world.warnings}}},
                         {"inputs_sha256", sha256Hex(all_hashes)},
                         {"inputs", inputs},
                         {"options", toJson(a.options)},
@@ -103,6 +111,8 @@ int runMap(MapArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   SdfOptions sdf;
   sdf.geometry = a.geometry;
+  sdf.strict = a.strict;
+  if (!a.bounds.empty()) sdf.bounds = parseBounds(a.bounds);
   for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
   const World world = loadWorld(a.world, sdf);
   const double seconds_load =
@@ -169,11 +179,20 @@ Run addMapCommand(CLI::App& app) {
   c->add_option("--seed-pose", a->seed_poses,
                 "X,Y[,YAW]: also map the floor region around "
                 "this pose (repeatable)");
-  c->add_option("--model-path", a->model_path,
-                "folder holding Gazebo models for model:// "
-                "(repeatable; GAZEBO_MODEL_PATH and the world's ../models are searched too)");
+  c->add_option(
+      "--model-path", a->model_path,
+      "folder holding Gazebo models for model:// "
+      "(repeatable; then GAZEBO_MODEL_PATH, GZ_SIM_RESOURCE_PATH, the world's ../models and "
+      "models/; relative URIs also GAZEBO_RESOURCE_PATH, the world's folder and its "
+      "parent)");
   c->add_option("--geometry", a->geometry, "Gazebo geometry to map: visual or collision")
       ->check(CLI::IsMember({"visual", "collision"}));
+  c->add_flag("--strict", a->strict,
+              "a model or mesh that cannot be loaded is an error (default: a warning, the piece "
+              "skipped and listed in MAP.bt.json, as Gazebo loads such a world)");
+  c->add_option("--bounds", a->bounds,
+                "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (m): map only objects inside this box (default: "
+                "the world's main region; objects more than 100 m from the rest are skipped)");
   c->add_flag("--force", a->force, "overwrite an existing output");
   c->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
   return [a]() { return runMap(*a); };

@@ -53,6 +53,9 @@ ProgressFn progressPrinter(bool quiet);
 /// @throws Error naming the option and the expected form.
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional);
 
+/// Parses "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX" (metres) for --bounds. @throws Error on anything else.
+Aabb parseBounds(const std::string& text);
+
 /// Reads an explored mask (.npy, one uint8 per container cell of a bundle with `cells` cells).
 /// @throws Error naming the file, what it holds and what it must hold.
 std::vector<uint8_t> readExploredMask(const std::string& path, int64_t cells);

@@ -50,6 +50,30 @@ Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_op
   return Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
 }
 
+Aabb parseBounds(const std::string& text) {
+  std::stringstream ss(text);
+  std::vector<double> v;
+  std::string item;
+  bool ok = true;
+  while (ok && std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      ok = used == item.size() && std::isfinite(v.back());
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok || v.size() != 6 || text.back() == ',' || !(v[0] < v[3] && v[1] < v[4] && v[2] < v[5]))
+    throw Error("--bounds '" + text +
+                "': expected XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX in metres, each minimum below its "
+                "maximum");
+  Aabb b;
+  b.min = Eigen::Vector3d(v[0], v[1], v[2]);
+  b.max = Eigen::Vector3d(v[3], v[4], v[5]);
+  return b;
+}
+
 void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "vantage/core/error.h"
+#include "vantage/core/memory.h"
 
 namespace vantage {
 
@@ -120,6 +121,13 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
     g.origin_m[a] = static_cast<double>(k0 - half) * res;
     g.size[a] = static_cast<int32_t>(hi[a] - lo[a] + 1 + 2 * margin_voxels);
   }
+  std::ostringstream what;
+  what << "the map's dense grid (" << g.size[0] << " x " << g.size[1] << " x " << g.size[2]
+       << " voxels of " << res << " m between its known voxels)";
+  // Two bits a voxel here; the bake's bit grids and per-voxel passes take about a byte more.
+  checkMemory(static_cast<double>(g.size[0]) * g.size[1] * g.size[2] * 1.25, what.str(),
+              "the map spans more space than its content needs (stray voxels far from the rest?); "
+              "crop it, or re-map at a coarser resolution");
   VoxelMap m(g);
   const int64_t base[3] = {static_cast<int64_t>(lo[0]) - margin_voxels,
                            static_cast<int64_t>(lo[1]) - margin_voxels,

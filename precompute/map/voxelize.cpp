@@ -5,7 +5,10 @@
 
 #include <atomic>
 #include <cmath>
+#include <sstream>
 
+#include "vantage/core/error.h"
+#include "vantage/core/memory.h"
 #include "vantage/precompute/map_builder.h"
 
 namespace vantage {
@@ -53,14 +56,31 @@ kernels::GridGeometry gridForWorld(const World& world, double resolution_m, doub
   kernels::GridGeometry g;
   g.resolution_m = resolution_m;
   if (b.empty()) return g;
+  // Sizes in doubles first: a world kilometres wide (or a model posed far away) must give a
+  // clear refusal, not an overflowed int or std::bad_alloc.
+  double lo[3], n[3], voxels = 1;
   for (int a = 0; a < 3; ++a) {
     // The plane of a floor must get the voxel layer below it too.
-    const double lo = b.min[a] - margin_m - (a == 2 ? resolution_m : 0.0);
-    const double hi = b.max[a] + margin_m;
-    const auto i0 = static_cast<int64_t>(std::floor(lo / resolution_m));
-    const auto i1 = static_cast<int64_t>(std::ceil(hi / resolution_m));
-    g.origin_m[a] = static_cast<double>(i0) * resolution_m;
-    g.size[a] = static_cast<int32_t>(std::max<int64_t>(1, i1 - i0));
+    lo[a] = std::floor((b.min[a] - margin_m - (a == 2 ? resolution_m : 0.0)) / resolution_m);
+    const double hi = std::ceil((b.max[a] + margin_m) / resolution_m);
+    n[a] = std::max(1.0, hi - lo[a]);
+    voxels *= n[a];
+  }
+  std::ostringstream what;
+  what.precision(4);
+  what << "the map's grid (" << n[0] << " x " << n[1] << " x " << n[2] << " voxels of "
+       << resolution_m << " m, for a world of " << b.max.x() - b.min.x() << " x "
+       << b.max.y() - b.min.y() << " x " << b.max.z() - b.min.z() << " m)";
+  const char* fix =
+      "map a smaller region (bounds: objects far from the rest are outliers) or a coarser "
+      "resolution_m";
+  if (n[0] > 2e9 || n[1] > 2e9 || n[2] > 2e9)
+    throw Error(what.str() + " is too large to index; " + fix, {"bounds", "resolution_m"});
+  // The surface grid (1 byte a voxel), the carved map (2 bits) and the scan's scratch.
+  checkMemory(voxels * 2.0, what.str(), fix, {"bounds", "resolution_m"});
+  for (int a = 0; a < 3; ++a) {
+    g.origin_m[a] = lo[a] * resolution_m;
+    g.size[a] = static_cast<int32_t>(n[a]);
   }
   return g;
 }

@@ -6,7 +6,8 @@ namespace vantage {
 
 void TriangleMesh::append(const TriangleMesh& other, const Eigen::Affine3d& T) {
   const auto base = static_cast<uint32_t>(vertices.size());
-  vertices.reserve(vertices.size() + other.vertices.size());
+  // No reserve(size + n): reserving exactly the new size on every append makes loading N
+  // objects quadratic; the vectors' own geometric growth keeps it linear.
   for (const auto& v : other.vertices) {
     const Eigen::Vector3d w = T * Eigen::Vector3d(v[0], v[1], v[2]);
     vertices.push_back(
@@ -14,7 +15,6 @@ void TriangleMesh::append(const TriangleMesh& other, const Eigen::Affine3d& T) {
   }
   // A mirroring transform (negative scale) flips winding; keep outward normals outward.
   const bool flip = T.linear().determinant() < 0;
-  triangles.reserve(triangles.size() + other.triangles.size());
   for (const auto& t : other.triangles) {
     if (flip)
       triangles.push_back({base + t[0], base + t[2], base + t[1]});

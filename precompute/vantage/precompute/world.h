@@ -30,6 +30,14 @@ struct HorizontalPlane {
   double z_m = 0.0;
 };
 
+/// A piece of a world left out of the map: a model or mesh that could not be loaded (as Gazebo
+/// loads a world with a broken model), or an object outside the mapped region.
+struct SkippedPiece {
+  std::string name;    ///< the model instance or object
+  std::string where;   ///< file:line that names it, or its position
+  std::string reason;  ///< what is wrong and how to fix it
+};
+
 struct World {
   std::string name;
   std::string description;
@@ -40,6 +48,7 @@ struct World {
   std::map<std::string, Pose2> start_poses;        ///< e.g. "A", "B", "C"
   std::vector<std::filesystem::path> input_files;  ///< everything read, for provenance hashes
   std::vector<std::string> warnings;               ///< non-fatal notes for the user (ignored parts)
+  std::vector<SkippedPiece> skipped;               ///< what is not in `mesh`, and why
 
   /// Bounds of all triangles (planes excluded: they are infinite).
   Aabb bounds() const;
@@ -53,14 +62,28 @@ const std::vector<std::string>& knownClasses();
 /// Whether `cls` is a known class or "object:<name>".
 bool isValidClass(const std::string& cls);
 
-/// Options for reading Gazebo worlds.
+/// Options for reading worlds (the Gazebo ones; `bounds` applies to every format).
 struct SdfOptions {
-  /// Folders searched for model://NAME (each holds NAME/model.sdf); the world's ../models and
-  /// GAZEBO_MODEL_PATH are appended by loadWorld().
+  /// Folders searched for model://NAME (each holds NAME/model.sdf) and for relative URIs; then
+  /// GAZEBO_MODEL_PATH, GZ_SIM_RESOURCE_PATH, IGN_GAZEBO_RESOURCE_PATH, the world's ../models
+  /// and models/; relative and file:// URIs also GAZEBO_RESOURCE_PATH, the world's folder and
+  /// its parent. Fuel URLs are looked up in the local Fuel cache (~/.gz/fuel, GZ_FUEL_CACHE_PATH).
   std::vector<std::filesystem::path> model_path;
   /// Which geometry to read: "visual" (what a sensor sees, default) or "collision".
   std::string geometry = "visual";
+  /// A model or mesh that cannot be loaded is an error, not a warning and a skipped piece.
+  bool strict = false;
+  /// When set, objects entirely outside are skipped (and listed); otherwise boundWorld()'s
+  /// automatic region applies.
+  std::optional<Aabb> bounds;
 };
+
+/// Keeps the objects of the world's main region and skips the rest (World::skipped, a warning
+/// each): within `bounds` when given; otherwise the objects are clustered by their centres along
+/// each axis, a gap wider than `gap_m` splitting clusters, and the cluster with the most
+/// triangles is kept (a model that a saved simulation state put kilometres away is dropped).
+/// @throws Error when nothing is left, naming the region and the fix.
+void boundWorld(World* world, const std::optional<Aabb>& bounds, double gap_m = 100.0);
 
 /// Reads a world; dispatches on the extension: .yaml/.yml → scene format, .world/.sdf → SDF.
 /// @throws Error naming the file (and line/key where known) and the fix.

@@ -1,0 +1,27 @@
+#pragma once
+/// @file memory.h
+/// Dense allocations sized from input files (a map's grid, a world's extent) are checked here
+/// before they are made: a size computed in 64 bits against the memory this machine has, refused
+/// with the size, its cause and the fix instead of ending in std::bad_alloc.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vantage {
+
+/// Memory available to this process, bytes: MemAvailable of /proc/meminfo, else the physical
+/// memory; VANTAGE_MAX_MEMORY_MB, when set, lowers it (for tests and shared machines).
+uint64_t availableMemoryBytes();
+
+/// "1.5 GiB", "320 MiB".
+std::string bytesText(double bytes);
+
+/// @param[in] bytes what the allocation would take (a double: products of untrusted sizes).
+/// @param[in] what  what is allocated and why it is that big ("the map's grid, 4000 × 4000 × 60
+///                  voxels at 0.05 m").
+/// @param[in] fix   how to make it smaller, naming option fields (listed in `options`).
+/// @throws Error "<what> needs X, more than the Y this machine has available; <fix>".
+void checkMemory(double bytes, const std::string& what, const std::string& fix,
+                 std::vector<std::string> options = {});
+
+}  // namespace vantage
