@@ -19,6 +19,8 @@ bool RobotOptions::isValid(std::string* error) const {
     e = "omega_radps must be > 0";
   else if (!(t_dwell_s > 0))
     e = "t_dwell_s must be > 0 (it keeps 1/t finite at the robot's own cell)";
+  else if (!(tilt_radps > 0))
+    e = "tilt_radps must be > 0";
   if (error) *error = e;
   return e.empty();
 }
@@ -96,12 +98,13 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
 }
 
 double viewpointTime(const Bundle& b, const TravelTimes& tt, const Pose2& robot, int64_t vp,
-                     const RobotOptions& r) {
+                     const RobotOptions& r, double camera_tilt_rad) {
   const int64_t p = vp / b.orientations;
   const int o = static_cast<int>(vp % b.orientations);
   const double d = tt.distance_m[b.cell_of_position[p]];
-  double turn = std::remainder(b.yaw_rad[o] - robot.yaw_rad, 2 * M_PI);
-  return d / r.v_lin_mps + std::abs(turn) / r.omega_radps + r.t_dwell_s;
+  const double turn = std::abs(std::remainder(b.yaw_rad[o] - robot.yaw_rad, 2 * M_PI));
+  const double tilt = std::abs(b.tilt_rad[o] - camera_tilt_rad);
+  return d / r.v_lin_mps + std::max(turn / r.omega_radps, tilt / r.tilt_radps) + r.t_dwell_s;
 }
 
 SearchState::SearchState(const Bundle& b) : b_(&b) {
@@ -262,7 +265,7 @@ std::vector<std::vector<int32_t>> clusterCells(const std::vector<uint8_t>& marke
 /// Policy::kFrontierClusters over the viewpoints `eligible` marks (reachable, not blacklisted,
 /// inside the region); a decision with viewpoint −1 when no eligible view sees a cluster.
 Decision decideFrontierClusters(const Bundle& b, const SearchState& s, const TravelTimes& tt,
-                                const Pose2& robot, const RobotOptions& r,
+                                const Pose2& robot, const RobotOptions& r, double camera_tilt_rad,
                                 const FrontierOptions& fo, const std::vector<uint8_t>& eligible) {
   const CellIndex idx(b);
   const int64_t* ip = b.vt_indptr.as<int64_t>();
@@ -324,7 +327,7 @@ Decision decideFrontierClusters(const Bundle& b, const SearchState& s, const Tra
   int32_t most = 0;
   double quickest = std::numeric_limits<double>::infinity();
   for (const auto& [v, count] : sees) {
-    const double t = viewpointTime(b, tt, robot, v, r);
+    const double t = viewpointTime(b, tt, robot, v, r, camera_tilt_rad);
     if (count > most ||
         (count == most && (t < quickest || (t == quickest && v < best.viewpoint)))) {
       most = count;
@@ -385,7 +388,7 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
     const int32_t newa = s.newArea(v);
     if (newa <= 0) continue;
     any_new = true;
-    const double t = viewpointTime(b, tt, robot, v, r);
+    const double t = viewpointTime(b, tt, robot, v, r, d.camera_tilt_rad);
     double score = 0;
     switch (policy) {
       case Policy::kViewpointTime:
@@ -409,7 +412,7 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
     }
   }
   if (policy == Policy::kFrontierClusters && any_new) {
-    const Decision c = decideFrontierClusters(b, s, tt, robot, r, d.frontier, eligible);
+    const Decision c = decideFrontierClusters(b, s, tt, robot, r, d.camera_tilt_rad, d.frontier, eligible);
     if (c.viewpoint >= 0) return c;
   }
   if (best.viewpoint < 0) {

@@ -5,8 +5,10 @@ find_package(yaml-cpp REQUIRED)
 # Config and semantics parsing (YAML lives in tools/), shared by the CLI and the benchmarks.
 add_library(vantage_cli_config STATIC config.cpp)
 target_include_directories(vantage_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vantage_cli_config PUBLIC vantage::precompute CLI11::CLI11
+target_link_libraries(vantage_cli_config PUBLIC vantage::precompute vantage::runtime CLI11::CLI11
                       nlohmann_json::nlohmann_json PRIVATE yaml-cpp vantage_warnings)
+# Built-in robot profiles are read from maps/robots.
+target_compile_definitions(vantage_cli_config PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Training and testing of the recognition (renderer + perception), shared by the CLI and bench/.
 find_package(TBB REQUIRED)

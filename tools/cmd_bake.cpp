@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct BakeArgs {
-  std::string map, semantics, config, output, object, export_grid;
+  std::string map, semantics, config, output, object, export_grid, robot;
   std::optional<std::string> backend;
   std::optional<int> yaws, pixel_step;
   std::optional<double> stride, device_memory_mb;
@@ -32,6 +32,8 @@ struct BakeArgs {
 
 int runBake(const BakeArgs& a) {
   BakeOptions o;
+  // A robot profile first; a config file and the flags override it.
+  if (!a.robot.empty()) loadRobotProfile(a.robot).applyTo(&o);
   if (!a.config.empty()) applyBakeConfig(a.config, &o);
   if (a.backend) o.backend = parseBackend(*a.backend);
   if (a.yaws) o.yaws = *a.yaws;
@@ -117,6 +119,10 @@ Run addBakeCommand(CLI::App& app) {
   c->add_option("-o,--output", a->output, "bundle folder to write")->required();
   c->add_option("--config", a->config, "YAML config; its 'bake:' section sets options")
       ->check(CLI::ExistingFile);
+  c->add_option("--robot", a->robot,
+                "robot profile: a name in maps/robots (turtlebot2_kinect, fetch_head, "
+                "pan_tilt_kinect) or a profile file; sets the camera, its mount and tilts and the "
+                "robot radius (--config and the flags override it)");
   c->add_option("--object", a->object, "only containers of this object's classes");
   c->add_option("--backend", a->backend,
                 "embree (target-centric, default), embree-pixel, cpu-dda "

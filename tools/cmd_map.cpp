@@ -25,7 +25,8 @@ namespace {
 struct MapArgs {
   std::string world, output, config;
   std::vector<std::string> model_path, seed_poses;
-  std::string geometry = "visual", bounds;
+  std::string geometry = "visual", bounds, robot;
+  std::optional<RobotProfile> profile;
   bool force = false, quiet = false, strict = false;
   MapOptions options;
   // Command-line values override the config file only when given.
@@ -69,6 +70,7 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
                         {"inputs_sha256", sha256Hex(all_hashes)},
                         {"inputs", inputs},
                         {"options", toJson(a.options)},
+                        {"robot", a.profile ? a.profile->record() : nlohmann::json(nullptr)},
                         {"build",
                          {{"navigable_cells", s.navigable_cells},
                           {"scan_positions", s.scan_positions},
@@ -89,6 +91,10 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
 
 int runMap(MapArgs& a) {
   MapOptions& o = a.options;
+  if (!a.robot.empty()) {
+    a.profile = loadRobotProfile(a.robot);
+    a.profile->applyTo(&o);
+  }
   if (!a.config.empty()) applyMapConfig(a.config, &o);
   if (a.resolution) o.resolution_m = *a.resolution;
   if (a.stride) o.scan_stride_m = *a.stride;
@@ -187,6 +193,9 @@ Run addMapCommand(CLI::App& app) {
       "parent)");
   c->add_option("--geometry", a->geometry, "Gazebo geometry to map: visual or collision")
       ->check(CLI::IsMember({"visual", "collision"}));
+  c->add_option("--robot", a->robot,
+                "robot profile (maps/robots NAME or a file): the mapping robot's radius; recorded "
+                "in MAP.bt.json");
   c->add_flag("--strict", a->strict,
               "a model or mesh that cannot be loaded is an error (default: a warning, the piece "
               "skipped and listed in MAP.bt.json, as Gazebo loads such a world)");

@@ -50,9 +50,31 @@ std::vector<std::array<double, 2>> parseRegion(const std::string& text) {
 }
 
 struct PlanArgs {
-  std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map, region;
+  std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map, region,
+      robot;
+  double camera_tilt_deg = 0.0;
   std::vector<int64_t> blacklist;
 };
+
+/// The motion of --robot (defaults when none), with a warning when the bundle was baked for
+/// another robot: its camera is the one the bundle's V assumed.
+RobotOptions robotFor(const std::string& robot, const Bundle& b,
+                      std::optional<RobotProfile>* profile) {
+  if (robot.empty()) return RobotOptions{};
+  profile->emplace(loadRobotProfile(robot));
+  const auto options = nlohmann::json::parse(b.manifest.options_json, nullptr, false);
+  const std::string baked =
+      options.is_object() && options.contains("robot") && options["robot"].is_string()
+          ? options["robot"].get<std::string>()
+          : "";
+  if (baked != (*profile)->name)
+    std::cerr << "[vantage] warning: " << b.dir.string() << " was baked "
+              << (baked.empty() ? std::string("without a robot profile")
+                                : "for robot '" + baked + "'")
+              << "; --robot " << (*profile)->name
+              << " sets only the speeds and dwell here (bake with --robot for its camera)\n";
+  return (*profile)->motion;
+}
 
 int runPlan(const PlanArgs& a) {
   const Policy policy = parsePolicy(a.policy);
@@ -64,14 +86,22 @@ int runPlan(const PlanArgs& a) {
   if (!a.explored.empty()) s.setExploredMask(readExploredMask(a.explored, b.cells()));
   DecideOptions d;
   d.blacklist = a.blacklist;
+  if (!std::isfinite(a.camera_tilt_deg) || std::abs(a.camera_tilt_deg) > 90)
+    throw Error("--camera-tilt must be in [-90, 90] degrees");
+  d.camera_tilt_rad = a.camera_tilt_deg * M_PI / 180.0;
   if (!a.region.empty()) d.region = parseRegion(a.region);
-  const Plan plan = planNextView(b, s, pose, policy, RobotOptions{}, d);
+  std::optional<RobotProfile> profile;
+  const RobotOptions robot = robotFor(a.robot, b, &profile);
+  const Plan plan = planNextView(b, s, pose, policy, robot, d);
   std::string text = planJson(plan);
-  if (!plan.done() && !a.write_explored.empty()) {
-    s.observe(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
-    writeNpy(a.write_explored, {b.cells()}, s.exploredMask());
+  if (profile || (!plan.done() && !a.write_explored.empty())) {
     nlohmann::json j = nlohmann::json::parse(text);
-    j["wrote_explored"] = a.write_explored;
+    if (profile) j["robot"] = profile->record();
+    if (!plan.done() && !a.write_explored.empty()) {
+      s.observe(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
+      writeNpy(a.write_explored, {b.cells()}, s.exploredMask());
+      j["wrote_explored"] = a.write_explored;
+    }
     text = j.dump(2);
   }
   std::cout << text << "\n";
@@ -100,7 +130,7 @@ struct ExperimentArgs {
   int placements = 500;
   uint64_t seed = 1;
   bool quiet = false;
-  std::string sensor = "ideal", noise = "auto";
+  std::string sensor = "ideal", noise = "auto", robot;
   FindArgs f;  ///< recognition in the loop (--find)
   int find_placements = 12;
 };
@@ -130,7 +160,7 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
                          const RenderOptions& ro, const sim::FindOptions& fo,
                          const ExperimentArgs& a, std::ostream& md, std::ostream& csv,
                          const fs::path& plots) {
-  const RobotOptions robot;
+  const RobotOptions robot = a.robot.empty() ? RobotOptions{} : loadRobotProfile(a.robot).motion;
   std::map<std::pair<size_t, Policy>, sim::Episode> ideal;
   for (size_t si = 0; si < starts.size(); ++si)
     for (Policy p : policies) ideal[{si, p}] = sim::runEpisode(b, starts[si].second, p, robot);
@@ -287,7 +317,9 @@ int runExperiment(const ExperimentArgs& a) {
   const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
   const auto worlds = experimentWorlds(a, maps_dir);
   const Semantics sem = readSemantics((maps_dir / "semantics.yaml").string());
-  const RobotOptions robot;
+  std::optional<RobotProfile> profile;
+  if (!a.robot.empty()) profile = loadRobotProfile(a.robot);
+  const RobotOptions robot = profile ? profile->motion : RobotOptions{};
   std::ofstream find_csv;
   std::ofstream csv;
   if (!finding) csv.open(out / "results.csv");
@@ -308,11 +340,14 @@ int runExperiment(const ExperimentArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     // Map and bake as the user would (the same library calls as vantage map / bake).
     const World w = loadWorld(path);
-    const MapResult m = buildMap(w, MapOptions{});
+    MapOptions mo;
+    if (profile) profile->applyTo(&mo);
+    const MapResult m = buildMap(w, mo);
     const fs::path bt = out / "maps" / (name + ".bt");
     writeOctoMap(*m.tree, bt, true);
     const VoxelMap vm = VoxelMap::fromOcTree(*m.tree);
     BakeOptions bo;
+    if (profile) profile->applyTo(&bo);
     const BakeResult br = bake(vm, sem, bo);
     const fs::path bdir = out / "bundles" / name;
     const std::string sem_path = (maps_dir / "semantics.yaml").string();
@@ -398,7 +433,8 @@ int runExperiment(const ExperimentArgs& a) {
     return 0;
   }
   std::ofstream(out / "results.md")
-      << "Sensor: " << a.sensor
+      << "Robot: " << (profile ? profile->name + " (" + profile->file + ")" : std::string("defaults"))
+      << ". Sensor: " << a.sensor
       << (a.sensor == "rendered" ? std::string(" (noise ") + noiseModelName(ro.noise.model) + ")"
                                  : std::string(" (each view explores its row of V)"))
       << ". Explore: time until nothing reachable adds area (final coverage); "
@@ -412,7 +448,7 @@ int runExperiment(const ExperimentArgs& a) {
 
 struct SimArgs {
   std::string bundle, start, policy = "viewpoint_time", plot, sensor = "ideal", world,
-                             noise = "auto";
+                             noise = "auto", robot;
   std::vector<std::string> model_path;
   uint64_t seed = 1;
   FindArgs f;
@@ -420,7 +456,8 @@ struct SimArgs {
 
 /// sim --find: one search that ends when the target is recognised.
 int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOptions& ro,
-               Policy policy, const Pose2& start) {
+               Policy policy, const Pose2& start, const RobotOptions& robot,
+               const std::optional<RobotProfile>& profile) {
   const sim::FindOptions fo = findOptions(a.f.find, a.f.distractors, a.f.frames_per_view);
   const ModelStore store = ModelStore::load(a.f.models);
   store.classIndex(a.f.find);
@@ -428,9 +465,8 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
   const Semantics sem =
       readSemantics((fs::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string());
   const sim::FindScene scene = sim::placeFindScene(b, w, catalog, sem, fo, a.seed);
-  const sim::Episode ideal = sim::runEpisode(b, start, policy, RobotOptions{});
-  const sim::FindTrial t =
-      sim::runFindTrial(b, scene, store, start, policy, RobotOptions{}, ro, fo, ideal);
+  const sim::Episode ideal = sim::runEpisode(b, start, policy, robot);
+  const sim::FindTrial t = sim::runFindTrial(b, scene, store, start, policy, robot, ro, fo, ideal);
   const auto& tg = scene.objects.front();
   nlohmann::json objects = nlohmann::json::array();
   for (const auto& o : scene.objects)
@@ -442,6 +478,7 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
                        {"z_m", o.z_m}});
   const nlohmann::json j = {
       {"policy", t.episode.policy},
+      {"robot", profile ? profile->record() : nlohmann::json(nullptr)},
       {"find", a.f.find},
       {"objects", objects},
       {"outcome", t.result.stopped ? (t.result.correct ? "found" : "false_stop") : "not_found"},
@@ -481,6 +518,8 @@ int runSim(const SimArgs& a) {
   const Policy policy = parsePolicy(a.policy);
   const Pose2 start = parsePoseArg(a.start, "--start", false);
   const Bundle b = Bundle::load(a.bundle);
+  std::optional<RobotProfile> profile;
+  const RobotOptions robot = robotFor(a.robot, b, &profile);
   std::optional<World> world;
   std::unique_ptr<sim::RenderedSensor> rendered;
   if (a.sensor == "rendered") {
@@ -488,14 +527,15 @@ int runSim(const SimArgs& a) {
     for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
     world.emplace(loadWorld(a.world, sdf));
     warnIfOtherWorld(b, a.world);
-    if (!a.f.find.empty()) return runFindSim(a, b, *world, ro, policy, start);
+    if (!a.f.find.empty()) return runFindSim(a, b, *world, ro, policy, start, robot, profile);
     rendered = std::make_unique<sim::RenderedSensor>(b, *world, ro);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Episode e = sim::runEpisode(b, start, policy, RobotOptions{}, 5000,
+  const sim::Episode e = sim::runEpisode(b, start, policy, robot, 5000,
                                          rendered ? rendered->sensor() : sim::Sensor{});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(1) << e.policy << " (" << a.sensor << " sensor"
+            << (profile ? ", robot " + profile->name : std::string())
             << (rendered ? std::string(", noise ") + noiseModelName(ro.noise.model) : "")
             << "): " << e.steps.size() << " views, " << e.time_s << " s, " << e.path_m
             << " m driven, " << 100 * e.coverage << "% of container area seen"
@@ -534,6 +574,12 @@ Run addPlanCommand(CLI::App& app) {
   c->add_option("--map", a->map, "refuse the bundle unless it was baked from this map");
   c->add_option("--blacklist", a->blacklist, "viewpoint indices never to choose")->delimiter(',');
   c->add_option("--region", a->region, "only viewpoints inside this polygon: X,Y;X,Y;X,Y");
+  c->add_option("--robot", a->robot,
+                "robot profile (maps/robots NAME or a file): its speeds, tilt speed and dwell "
+                "time the views (default 0.3 m/s, 0.6 rad/s, 1 s)");
+  c->add_option("--camera-tilt", a->camera_tilt_deg,
+                "the camera's tilt now, degrees beyond the mount's pitch (bundles baked with "
+                "tilts; default 0)");
   return [a]() { return runPlan(*a); };
 }
 
@@ -546,6 +592,8 @@ Run addSimCommand(CLI::App& app) {
   c->add_option("--policy", a->policy,
                 "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
   c->add_option("--plot", a->plot, "write the path over the potential location map (PNG)");
+  c->add_option("--robot", a->robot,
+                "robot profile (maps/robots NAME or a file): its speeds, tilt speed and dwell");
   c->add_option("--sensor", a->sensor,
                 "ideal (each view explores its row of V; default) or rendered (each view renders "
                 "a depth frame of --world and explores what observe finds in it)");
@@ -577,6 +625,8 @@ Run addExperimentCommand(CLI::App& app) {
   c->add_option("--placements", a->placements, "random object placements per world (default 500)");
   c->add_option("--seed", a->seed, "random seed (default 1)");
   c->add_flag("-q,--quiet", a->quiet, "no progress");
+  c->add_option("--robot", a->robot,
+                "robot profile (maps/robots NAME or a file) for the maps, bakes and searches");
   c->add_option("--sensor", a->sensor, "ideal (default) or rendered (depth frames + observe)");
   c->add_option("--noise", a->noise,
                 "noise model of the rendered sensor (default none; nguyen2012 with --find)");

@@ -12,6 +12,7 @@
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/scene_objects.h"
+#include "vantage/runtime/search.h"
 
 namespace vantage {
 class Bundle;
@@ -52,6 +53,26 @@ ProgressFn progressPrinter(bool quiet);
 /// Parses "X,Y,YAW" (metres, metres, radians), or also "X,Y" when yaw_optional, for option `flag`.
 /// @throws Error naming the option and the expected form.
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional);
+
+/// A robot as maps/robots/*.yaml describes it: the camera, its mount (height, pitch, the tilts
+/// of a pan/tilt unit or head), the base (radius, speeds) and the time a view takes.
+struct RobotProfile {
+  std::string name, description, file, sha256;
+  kernels::PinholeCamera camera;
+  double camera_height_m = 1.0, camera_pitch_down_deg = 20.0;
+  std::vector<double> tilts_deg{0.0};
+  double robot_radius_m = 0.20;
+  RobotOptions motion;
+  /// name, file, sha256 and every value, for the records of map, bake, sim and plan.
+  nlohmann::json record() const;
+  void applyTo(BakeOptions* o) const;
+  void applyTo(MapOptions* o) const;
+};
+/// NAME (maps/robots/NAME.yaml) or a profile file (strict: unknown keys are errors).
+/// @throws Error naming the file, line and key, or listing the built-in profiles.
+RobotProfile loadRobotProfile(const std::string& name_or_file);
+/// The built-in profiles' names (maps/robots/*.yaml).
+std::vector<std::string> builtinRobots();
 
 /// Parses "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX" (metres) for --bounds. @throws Error on anything else.
 Aabb parseBounds(const std::string& text);

@@ -1,6 +1,8 @@
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <cmath>
 #include <ctime>
 #include <functional>
@@ -12,6 +14,7 @@
 
 #include "commands.h"
 #include "vantage/core/error.h"
+#include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
 
 namespace vantage::cli {
@@ -184,6 +187,129 @@ void applyBakeConfig(const std::string& path, BakeOptions* o) {
        {"pixel_step", to(&o->pixel_step)},
        {"device_memory_mb", to(&o->device_memory_mb)}});
 }
+
+std::vector<std::string> builtinRobots() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::path(VANTAGE_SOURCE_DIR) / "maps" / "robots";
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+RobotProfile loadRobotProfile(const std::string& name_or_file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path file(name_or_file);
+  const bool is_name = name_or_file.find('/') == std::string::npos &&
+                       fs::path(name_or_file).extension() != ".yaml" &&
+                       fs::path(name_or_file).extension() != ".yml";
+  if (is_name) {
+    file = fs::path(VANTAGE_SOURCE_DIR) / "maps" / "robots" / (name_or_file + ".yaml");
+    if (!fs::is_regular_file(file, ec)) {
+      std::string list;
+      for (const auto& n : builtinRobots()) list += (list.empty() ? "" : ", ") + n;
+      throw Error("--robot " + name_or_file + ": no such built-in robot profile (built in: " +
+                  list + "); or give a profile file (see maps/robots/README.md)");
+    }
+  } else if (!fs::is_regular_file(file, ec)) {
+    throw Error(name_or_file + ": robot profile does not exist or is not a file");
+  }
+  const std::string path = file.string();
+  const YAML::Node root = loadYaml(path, "robot profile");
+  if (!root.IsMap()) throw Error(path + ": a robot profile must be a YAML mapping");
+  RobotProfile r;
+  r.file = path;
+  r.sha256 = sha256File(file);
+  r.name = file.stem().string();
+  std::string version;
+  auto& c = r.camera;
+  auto& m = r.motion;
+  readSection(
+      path, root, "robot",
+      {{"vantage_robot", to(&version)},
+       {"name", to(&r.name)},
+       {"description", to(&r.description)},
+       {"camera",
+        [&](const YAML::Node& n) {
+          readSection(path, n, "camera",
+                      {{"model", [](const YAML::Node&) {}},
+                       {"width_px", to(&c.width_px)},
+                       {"height_px", to(&c.height_px)},
+                       {"fx_px", to(&c.fx_px)},
+                       {"fy_px", to(&c.fy_px)},
+                       {"cx_px", to(&c.cx_px)},
+                       {"cy_px", to(&c.cy_px)},
+                       {"min_range_m", to(&c.min_range_m)},
+                       {"max_range_m", to(&c.max_range_m)}});
+        }},
+       {"mount",
+        [&](const YAML::Node& n) {
+          readSection(path, n, "mount",
+                      {{"height_m", to(&r.camera_height_m)},
+                       {"pitch_down_deg", to(&r.camera_pitch_down_deg)},
+                       {"tilts_deg", to(&r.tilts_deg)},
+                       {"tilt_speed_radps", to(&m.tilt_radps)}});
+        }},
+       {"base",
+        [&](const YAML::Node& n) {
+          readSection(path, n, "base",
+                      {{"radius_m", to(&r.robot_radius_m)},
+                       {"linear_speed_mps", to(&m.v_lin_mps)},
+                       {"angular_speed_radps", to(&m.omega_radps)}});
+        }},
+       {"dwell_s", to(&m.t_dwell_s)}});
+  if (version != "1")
+    throw Error(path + ": 'vantage_robot: 1' must name the profile format (got '" + version +
+                "')");
+  for (const char* key : {"mount", "base"})
+    if (!root[key]) throw Error(path + ": the profile has no '" + key + ":' section");
+  std::string why;
+  BakeOptions check;
+  r.applyTo(&check);
+  if (!check.isValid(&why)) throw Error(path + ": " + why);
+  if (!m.isValid(&why)) throw Error(path + ": " + why);
+  return r;
+}
+
+nlohmann::json RobotProfile::record() const {
+  const auto& c = camera;
+  return {{"name", name},
+          {"file", file},
+          {"sha256", sha256},
+          {"camera",
+           {{"width_px", c.width_px},
+            {"height_px", c.height_px},
+            {"fx_px", c.fx_px},
+            {"fy_px", c.fy_px},
+            {"cx_px", c.cx_px},
+            {"cy_px", c.cy_px},
+            {"min_range_m", c.min_range_m},
+            {"max_range_m", c.max_range_m}}},
+          {"mount",
+           {{"height_m", camera_height_m},
+            {"pitch_down_deg", camera_pitch_down_deg},
+            {"tilts_deg", tilts_deg},
+            {"tilt_speed_radps", motion.tilt_radps}}},
+          {"base",
+           {{"radius_m", robot_radius_m},
+            {"linear_speed_mps", motion.v_lin_mps},
+            {"angular_speed_radps", motion.omega_radps}}},
+          {"dwell_s", motion.t_dwell_s}};
+}
+
+void RobotProfile::applyTo(BakeOptions* o) const {
+  o->camera = camera;
+  o->camera_height_m = camera_height_m;
+  o->camera_pitch_down_deg = camera_pitch_down_deg;
+  o->tilts_deg = tilts_deg;
+  o->robot_radius_m = robot_radius_m;
+  o->robot = name;
+  o->robot_sha256 = sha256;
+}
+
+void RobotProfile::applyTo(MapOptions* o) const { o->robot_radius_m = robot_radius_m; }
 
 Semantics readSemantics(const std::string& path) {
   const YAML::Node root = loadYaml(path, "semantics file");

@@ -41,6 +41,7 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
     e.path_m += d.path_m;
     const int64_t p = d.viewpoint / b.orientations;
     pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
+    visited.camera_tilt_rad = b.tilt_rad[d.viewpoint % b.orientations];
     for (const int32_t c : see(d.viewpoint))
       if (std::isinf(e.first_seen_s[c])) {
         e.first_seen_s[c] = e.time_s;

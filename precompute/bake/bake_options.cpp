@@ -91,6 +91,8 @@ std::string optionsRecord(const BakeOptions& o) {
       {"pixel_step", o.pixel_step},
       {"device_memory_mb", o.device_memory_mb},
       {"object", o.object},
+      {"robot", o.robot},
+      {"robot_sha256", o.robot_sha256},
       {"expected_resolution_m", o.expected_resolution_m}};
   return j.dump();
 }

@@ -288,7 +288,8 @@ NB_MODULE(_vantage, m) {
       .def(nb::init<>())
       .def_rw("v_lin_mps", &RobotOptions::v_lin_mps)
       .def_rw("omega_radps", &RobotOptions::omega_radps)
-      .def_rw("t_dwell_s", &RobotOptions::t_dwell_s);
+      .def_rw("t_dwell_s", &RobotOptions::t_dwell_s)
+      .def_rw("tilt_radps", &RobotOptions::tilt_radps);
 
   nb::class_<PySearch>(m, "Search")
       .def(nb::init<const PyBundle&, const RobotOptions&, const std::string&>(), "bundle"_a,

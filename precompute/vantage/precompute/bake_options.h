@@ -50,6 +50,9 @@ struct BakeOptions {
   double device_memory_mb = 0;
   int pixel_step = 1;                  ///< embree-pixel: cast every n-th pixel in u and v
   std::string object;                  ///< when set, only its container classes count
+  /// The robot profile the camera and radius came from (name and SHA-256 of its file), recorded
+  /// in the manifest; empty when the options were set one by one.
+  std::string robot, robot_sha256;
   double expected_resolution_m = 0.0;  ///< when > 0, the map must have this resolution
 
   /// @param[out] error what is wrong, naming the field. @return whether every option is in range.

@@ -20,6 +20,9 @@ struct RobotOptions {
   double v_lin_mps = 0.3;    ///< forward speed
   double omega_radps = 0.6;  ///< turning speed
   double t_dwell_s = 1.0;    ///< time to take one view (keeps 1/t finite at the robot's cell)
+  /// How fast a pan/tilt unit (or a head) tilts the camera between the bake's tilt settings;
+  /// it tilts while the base turns (bundles with one tilt never need it).
+  double tilt_radps = 1.0;
   bool isValid(std::string* error) const;
 };
 
@@ -37,9 +40,10 @@ struct TravelTimes {
 TravelTimes travelTimes(const Bundle& b, const Pose2& robot);
 
 /// Time to reach viewpoint (position p, orientation o) and take the view:
-/// path / v_lin + |yaw change| / ω + t_dwell.
+/// path / v_lin + max(|yaw change| / ω, |tilt change| / ω_tilt) + t_dwell, the camera tilting
+/// from `camera_tilt_rad` (its tilt now, relative to the mount's pitch) while the base turns.
 double viewpointTime(const Bundle& b, const TravelTimes& tt, const Pose2& robot, int64_t viewpoint,
-                     const RobotOptions& r);
+                     const RobotOptions& r, double camera_tilt_rad = 0.0);
 
 /// What has been seen: an explored flag per container cell; NewA (cells) per viewpoint, kept up to
 /// date incrementally through Vᵀ.
@@ -118,6 +122,7 @@ struct FrontierOptions {
 };
 
 struct DecideOptions {
+  double camera_tilt_rad = 0.0;               ///< the camera's tilt now (bundles with tilts)
   std::vector<int64_t> blacklist;             ///< viewpoints never to choose (failed goals)
   std::vector<std::array<double, 2>> region;  ///< when ≥ 3 points: only viewpoints inside
   FrontierOptions frontier;                   ///< for Policy::kFrontierClusters
