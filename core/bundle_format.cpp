@@ -123,6 +123,9 @@ std::string toJson(const Manifest& m) {
   const auto& v = m.visibility;
   json options = json::parse(m.options_json, nullptr, false);
   if (!options.is_object()) throw Error("bundle manifest: the options record is not a JSON object");
+  json coverage = json::parse(m.coverage_json, nullptr, false);
+  if (!coverage.is_object())
+    throw Error("bundle manifest: the coverage record is not a JSON object");
   const json j = {{"format", kFormatName},
                   {"format_version", kFormatVersion},
                   {"vantage_version", p.tool_version},
@@ -136,6 +139,7 @@ std::string toJson(const Manifest& m) {
                     {"grid", {{"origin_m", m.map_grid_origin_m}, {"size", m.map_grid_size}}}}},
                   {"semantics", {{"path", p.semantics.path}, {"sha256", p.semantics.sha256}}},
                   {"options", options},
+                  {"coverage", coverage},
                   {"units",
                    {{"lengths", "m"},
                     {"angles", "rad in .npy files, deg in options named _deg"},
@@ -203,6 +207,7 @@ Manifest readManifest(const fs::path& dir) {
   if (!(m.map_resolution_m > 0)) r.fail("map.resolution_m", "must be > 0");
   const json& options = r.at("options", json::value_t::object);
   m.options_json = options.dump();
+  if (root.contains("coverage")) m.coverage_json = r.at("coverage", json::value_t::object).dump();
   m.object = options.contains("object") && options["object"].is_string()
                  ? options["object"].get<std::string>()
                  : "";

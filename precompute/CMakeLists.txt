@@ -38,6 +38,7 @@ vantage_library(precompute
   visibility/reference.cpp
   bake/bake.cpp
   bake/bake_options.cpp
+  bake/coverage.cpp
   bundle/bundle_writer.cpp
   bundle/heatmaps.cpp
 )

@@ -1,6 +1,8 @@
 #include "vantage/runtime/bundle.h"
 
 #include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -81,6 +83,14 @@ int32_t Bundle::cellAt(double x, double y) const {
   const auto w = static_cast<int32_t>(std::floor((y - origin_y_m) / stride_m));
   if (u < 0 || w < 0 || u >= grid_width || w >= grid_height) return -1;
   return w * grid_width + u;
+}
+
+double Bundle::coverageCeiling() const {
+  const auto j = nlohmann::json::parse(manifest.coverage_json, nullptr, false);
+  if (!j.is_object() || !j.contains("ceiling") || !j["ceiling"].is_number())
+    return std::numeric_limits<double>::quiet_NaN();
+  const double c = j["ceiling"].get<double>();
+  return c >= 0 && c <= 1 ? c : std::numeric_limits<double>::quiet_NaN();
 }
 
 size_t Bundle::mappedBytes() const {

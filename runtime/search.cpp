@@ -412,7 +412,8 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
     }
   }
   if (policy == Policy::kFrontierClusters && any_new) {
-    const Decision c = decideFrontierClusters(b, s, tt, robot, r, d.camera_tilt_rad, d.frontier, eligible);
+    const Decision c =
+        decideFrontierClusters(b, s, tt, robot, r, d.camera_tilt_rad, d.frontier, eligible);
     if (c.viewpoint >= 0) return c;
   }
   if (best.viewpoint < 0) {

@@ -570,3 +570,121 @@ TEST(Cli, TrainsAStoreRecognisesWithItAndSearchesUntilFound) {
 
 }  // namespace
 }  // namespace vantage
+
+namespace vantage {
+namespace {
+
+TEST(Cli, RobotProfilesSetTheCameraAndAreRecorded) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q --robot turtlebot2_kinect", dir).code, 0);
+  const std::string sem = (test::sourceDir() / "maps/semantics.yaml").string();
+  const CliRun bake =
+      vantage("bake room.bt --semantics '" + sem + "' -o b --robot fetch_head -q", dir);
+  ASSERT_EQ(bake.code, 0) << bake.err;
+  std::ifstream in(dir / "b/manifest.json");
+  const auto m = nlohmann::json::parse(in);
+  EXPECT_EQ(m["options"]["robot"], "fetch_head");
+  EXPECT_EQ(m["options"]["camera_height_m"], 1.3);
+  EXPECT_EQ(m["options"]["tilts_deg"].size(), 3u);
+  EXPECT_EQ(m["sizes"]["orientations"], 24);  // 8 yaws × 3 tilts
+  EXPECT_EQ(m["options"]["robot_sha256"].get<std::string>().size(), 64u);
+  // The room's start pose, from room.bt.json, chose the reachable region.
+  EXPECT_EQ(m["options"]["start_positions_m"].size(), 1u);
+  EXPECT_NE(m["coverage"]["reachable_region"].get<std::string>().find("1 start pose"),
+            std::string::npos);
+  std::ifstream rec(dir / "room.bt.json");
+  EXPECT_EQ(nlohmann::json::parse(rec)["robot"]["name"], "turtlebot2_kinect");
+  // plan --robot: the profile's speeds, recorded in the JSON; a warning when the bundle was
+  // baked for another robot.
+  const CliRun plan = vantage("plan b --pose 2.5,1.5,0 --robot fetch_head", dir);
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  EXPECT_EQ(nlohmann::json::parse(plan.out)["robot"]["base"]["linear_speed_mps"], 0.5);
+  EXPECT_TRUE(plan.err.empty()) << plan.err;
+  const CliRun other = vantage("plan b --pose 2.5,1.5,0 --robot turtlebot2_kinect", dir);
+  ASSERT_EQ(other.code, 0);
+  EXPECT_NE(other.err.find("baked for robot 'fetch_head'"), std::string::npos) << other.err;
+  const CliRun info = vantage("info b", dir);
+  EXPECT_NE(info.out.find("robot      fetch_head"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("coverage   ceiling"), std::string::npos) << info.out;
+}
+
+TEST(Cli, BadRobotProfilesAreOneLineErrors) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  const std::string bake = "bake room.bt --semantics '" +
+                           (test::sourceDir() / "maps/semantics.yaml").string() +
+                           "' -o b -q --robot ";
+  expectOneLineError(vantage(bake + "nobody", dir), "built in: fetch_head, pan_tilt_kinect");
+  test::writeText(dir / "typo.yaml",
+                  "vantage_robot: 1\nmount:\n  height_m: 1.0\n  pich_down_deg: 20\nbase:\n  "
+                  "radius_m: 0.2\n");
+  expectOneLineError(vantage(bake + "typo.yaml", dir),
+                     "typo.yaml:4: unknown key 'mount.pich_down_deg'");
+  test::writeText(dir / "version.yaml", "vantage_robot: 1.5\nmount: {height_m: 1}\nbase: {}\n");
+  expectOneLineError(vantage(bake + "version.yaml", dir), "'vantage_robot: 1'");
+  test::writeText(dir / "nobase.yaml", "vantage_robot: 1\nmount: {height_m: 1}\n");
+  expectOneLineError(vantage(bake + "nobase.yaml", dir), "no 'base:' section");
+  test::writeText(dir / "slow.yaml",
+                  "vantage_robot: 1\nmount: {height_m: 1}\nbase: {linear_speed_mps: 0}\n");
+  expectOneLineError(vantage(bake + "slow.yaml", dir), "v_lin_mps must be > 0");
+  EXPECT_FALSE(fs::exists(dir / "b"));
+}
+
+TEST(Cli, BakeWarnsWhenMostOfTheContainerAreaCanNeverBeSeen) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  const CliRun r =
+      vantage("bake room.bt --semantics '" + (test::sourceDir() / "maps/semantics.yaml").string() +
+                  "' -o b -q --robot turtlebot2_stock",
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: 100% of the container area can never be seen"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("raise camera_height_m above them"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("coverage ceiling: 0.0%"), std::string::npos) << r.out;
+}
+
+TEST(Cli, AnIdealSearchReachesTheCoverageCeiling) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" +
+                        (test::sourceDir() / "maps/semantics.yaml").string() + "' -o b -q",
+                    dir)
+                .code,
+            0);
+  const CliRun r = vantage("sim b --start 2.5,1.5,0", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The search ends when no reachable view adds area: exactly the ceiling the bake computed.
+  EXPECT_NE(r.out.find("(100% of the "), std::string::npos) << r.out;
+}
+
+TEST(Cli, MapsAGazeboWorldWithABrokenModelAndListsWhatItSkipped) {
+  const fs::path dir = test::scratchDir();
+  fs::create_directories(dir / "worlds");
+  test::writeText(
+      dir / "worlds/w.world",
+      "<sdf version='1.9'><world name='w'>"
+      "<include><uri>https://fuel.gazebosim.org/1.0/OpenRobotics/models/Ground "
+      "Plane</uri></include>"
+      "<model name='floor'><link name='l'><visual name='v'><geometry><box><size>4 3 "
+      "0.1</size></box></geometry></visual></link><pose>2 1.5 -0.05 0 0 0</pose></model>"
+      "<model name='table'><pose>2 1.5 0.7 0 0 0</pose><link name='l'><visual "
+      "name='v'><geometry><box><size>1 0.6 0.05</size></box></geometry></visual>"
+      "</link></model>"
+      "<include><uri>model://missing_chair</uri><pose>1 1 0 0 0 0</pose></include>"
+      "</world></sdf>");
+  const CliRun r = vantage("map worlds/w.world -o w.bt -q --seed-pose 1,2.5", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream rec(dir / "w.bt.json");
+  const auto j = nlohmann::json::parse(rec);
+  ASSERT_EQ(j["world"]["skipped"].size(), 1u);
+  EXPECT_EQ(j["world"]["skipped"][0]["name"], "model://missing_chair");
+  const CliRun strict = vantage("map worlds/w.world -o s.bt -q --strict --seed-pose 1,2.5", dir);
+  expectOneLineError(strict, "--strict");
+  EXPECT_FALSE(fs::exists(dir / "s.bt"));
+  expectOneLineError(vantage("map worlds/w.world -o b.bt -q --bounds 1,2,3", dir),
+                     "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX");
+}
+
+}  // namespace
+}  // namespace vantage

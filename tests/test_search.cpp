@@ -36,6 +36,8 @@ struct HandBundle {
   /// Target rows (x, y, z, container id), one per cell; when empty, cell c lies alone at
   /// (100 + c, 100) on container 1.
   std::vector<std::array<float, 4>> targets = {};
+  /// When set, O = yaws × tilts: orientation o has yaw 2π (o / T) / (O / T), tilt tilts[o % T].
+  std::vector<double> tilts_deg = {};
 
   fs::path write(const fs::path& dir) const {
     fs::create_directories(dir);
@@ -43,10 +45,12 @@ struct HandBundle {
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x) {
         if (rows[H - 1 - y][x] != '.') continue;
+        const int T = tilts_deg.empty() ? 1 : static_cast<int>(tilts_deg.size());
         for (int o = 0; o < O; ++o) {
           vp.push_back(x + 0.5f);
           vp.push_back(y + 0.5f);
-          vp.push_back(static_cast<float>(2 * M_PI * o / O));
+          vp.push_back(static_cast<float>(2 * M_PI * (o / T) / (O / T)));
+          if (!tilts_deg.empty()) vp.push_back(static_cast<float>(tilts_deg[o % T] * M_PI / 180));
         }
       }
     for (int64_t c = 0; c < cells; ++c) {
@@ -55,7 +59,8 @@ struct HandBundle {
       else
         tg.insert(tg.end(), targets.at(c).begin(), targets.at(c).end());
     }
-    const int64_t n = static_cast<int64_t>(vp.size() / 3);
+    const int cols = tilts_deg.empty() ? 3 : 4;
+    const int64_t n = static_cast<int64_t>(vp.size() / cols);
     CsrPattern V;
     V.rows = n;
     V.cols = cells;
@@ -66,7 +71,7 @@ struct HandBundle {
       V.indptr.push_back(static_cast<int64_t>(V.indices.size()));
     }
     const CsrPattern Vt = transposePattern(V);
-    writeNpy(dir / "viewpoints.npy", {n, 3}, vp);
+    writeNpy(dir / "viewpoints.npy", {n, cols}, vp);
     writeNpy(dir / "targets.npy", {cells, 4}, tg);
     writeNpy(dir / "visibility_indptr.npy", {n + 1}, V.indptr);
     writeNpy(dir / "visibility_indices.npy", {static_cast<int64_t>(V.indices.size())}, V.indices);
@@ -151,6 +156,28 @@ TEST(Score, MatchesThePapersFormulaByHand) {
   EXPECT_NEAR(d2.score, 4.0 / 8.0 / (3.0 / 0.3 + 1.0), 1e-12);
   EXPECT_NEAR(d2.new_area_m2, 4 * 0.0025, 1e-12);
   EXPECT_NEAR(d2.path_m, 3.0, 1e-12);
+}
+
+TEST(Score, TiltingTheCameraTakesTimeWhileTheBaseTurns) {
+  // One position, 2 yaws × 3 tilts (-20°, 0°, 30°): viewpoint time = dwell + the longer of the
+  // turn and the tilt.
+  HandBundle h{1, 1, 6, {"."}, 1};
+  h.tilts_deg = {-20, 0, 30};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  ASSERT_EQ(b.orientations, 6);
+  const Pose2 robot{0.5, 0.5, 0.0};
+  const TravelTimes tt = travelTimes(b, robot);
+  RobotOptions r;
+  r.tilt_radps = 0.5;
+  const double deg = M_PI / 180;
+  // Orientation 2: yaw 0, tilt 30° from 0: 30° / 0.5 rad/s, no turn.
+  EXPECT_NEAR(viewpointTime(b, tt, robot, 2, r), 1.0 + 30 * deg / 0.5, 1e-6);
+  // From a camera at -20°: 50°.
+  EXPECT_NEAR(viewpointTime(b, tt, robot, 2, r, -20 * deg), 1.0 + 50 * deg / 0.5, 1e-6);
+  // Orientation 4: yaw π (π / 0.6 rad/s = 5.2 s) and tilt 0: the turn is the longer.
+  EXPECT_NEAR(viewpointTime(b, tt, robot, 4, r, -20 * deg), 1.0 + M_PI / 0.6, 1e-6);
+  // Orientation 1: no turn, no tilt: the dwell alone.
+  EXPECT_NEAR(viewpointTime(b, tt, robot, 1, r), 1.0, 1e-6);
 }
 
 TEST(Policies, NearTableVersusFarBiggerTable) {

@@ -94,6 +94,24 @@ int runBake(const BakeArgs& a) {
     std::cout << "  " << std::setw(3) << c.id << " " << std::left << std::setw(14) << c.cls
               << std::right << " " << std::setw(6) << c.area_m2 << " m² at " << c.height_m << " m"
               << (c.hand_given ? " (hand-given)" : "") << "\n";
+  const CoverageReport& cov = r.coverage;
+  std::cout << "coverage ceiling: " << std::setprecision(1) << 100 * cov.ceiling()
+            << "% of the container area (" << std::setprecision(2) << cov.visible * cov.cell_area_m2
+            << " of " << cov.cells * cov.cell_area_m2 << " m²) is seen from " << cov.region << " ("
+            << cov.positions_reachable << " of " << cov.positions << " positions)\n";
+  const std::vector<std::string> advice = cov.advice(o);
+  for (const auto& line : advice)
+    std::cout << "  never seen: " << forCommandLine(Error(line, CoverageReport::adviceOptions()))
+              << "\n";
+  if (cov.ceiling() < 0.8 && !advice.empty())
+    std::cerr << "[vantage] warning: " << std::fixed << std::setprecision(0)
+              << 100 * (1 - cov.ceiling())
+              << "% of the container area can never be seen; biggest cause: "
+              << forCommandLine(Error(advice.front(), CoverageReport::adviceOptions()))
+              << (advice.size() > 1 ? "; then " + forCommandLine(Error(
+                                                      advice[1], CoverageReport::adviceOptions()))
+                                    : std::string())
+              << " (camera and mount options: a --robot profile or a --config bake: section)\n";
   const auto& vs = r.visibility_stats;
   std::cout << "viewpoints: " << r.viewpoints.positions.size() << " positions x "
             << r.viewpoints.orientations() << " orientations; V: " << r.visibility.nnz()

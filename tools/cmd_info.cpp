@@ -168,6 +168,29 @@ int bundleInfo(const InfoArgs& a) {
   for (const auto& [phase, s] : m.timings_s) std::cout << phase << " " << s << " s  ";
   std::cout << "\n  heatmaps   " << (dir / bundle::files::kHeatmapFused).string() << " (+"
             << (m.heatmaps.empty() ? 0 : m.heatmaps.size() - 1) << " per orientation)\n";
+  const nlohmann::json options = nlohmann::json::parse(m.options_json, nullptr, false);
+  if (options.is_object() && options.contains("robot") && options["robot"].is_string() &&
+      !options["robot"].get<std::string>().empty())
+    std::cout << "  robot      " << options["robot"].get<std::string>() << "\n";
+  const nlohmann::json c = nlohmann::json::parse(m.coverage_json, nullptr, false);
+  if (c.is_object() && c.contains("ceiling") && c["ceiling"].is_number()) {
+    std::cout << "  coverage   ceiling " << std::setprecision(1) << 100 * c["ceiling"].get<double>()
+              << "% of the container area, seen from "
+              << c.value("reachable_region", std::string("?")) << "\n";
+    if (c.contains("unseen") && c["unseen"].is_object())
+      for (const auto& [cause, v] : c["unseen"].items())
+        if (v.is_object() && v.value("cells", int64_t{0}) > 0)
+          std::cout << "             never seen, " << cause << ": " << std::setprecision(2)
+                    << v.value("area_m2", 0.0) << " m²\n";
+    if (c.contains("containers") && c["containers"].is_array())
+      for (const auto& k : c["containers"])
+        if (k.is_object() && k.value("ceiling", 1.0) < 0.999)
+          std::cout << "             " << k.value("name", std::string("?")) << " ("
+                    << k.value("class", std::string("?")) << "): " << std::setprecision(0)
+                    << 100 * k.value("ceiling", 1.0) << "% can be seen\n";
+  } else {
+    std::cout << "  coverage   not recorded (baked before vantage reported it; re-bake)\n";
+  }
   return 0;
 }
 

@@ -50,8 +50,7 @@ std::vector<std::array<double, 2>> parseRegion(const std::string& text) {
 }
 
 struct PlanArgs {
-  std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map, region,
-      robot;
+  std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map, region, robot;
   double camera_tilt_deg = 0.0;
   std::vector<int64_t> blacklist;
 };
@@ -324,16 +323,17 @@ int runExperiment(const ExperimentArgs& a) {
   std::ofstream csv;
   if (!finding) csv.open(out / "results.csv");
   csv << "world,start,start_x_m,start_y_m,policy,views,explore_time_s,path_m,coverage,"
+         "coverage_ceiling,"
          "mean_find_s,median_find_s,found_fraction,given_up_cells,end_reason\n";
   std::ostringstream md;
   const std::vector<Policy> policies = {Policy::kViewpointTime, Policy::kViewpointOnly,
                                         Policy::kFrontier, Policy::kFrontierClusters};
   std::vector<std::string> series;
   for (Policy p : policies) series.push_back(policyName(p));
-  md << "| world | start |";
+  md << "| world | start | coverage ceiling |";
   for (const auto& n : series) md << " " << n << " explore s |";
   for (const auto& n : series) md << " " << n << " find s |";
-  md << "\n|---|---|";
+  md << "\n|---|---|---|";
   for (size_t k = 0; k < 2 * series.size(); ++k) md << "---|";
   md << "\n";
   for (const auto& [name, path] : worlds) {
@@ -348,6 +348,7 @@ int runExperiment(const ExperimentArgs& a) {
     const VoxelMap vm = VoxelMap::fromOcTree(*m.tree);
     BakeOptions bo;
     if (profile) profile->applyTo(&bo);
+    for (const auto& [sn, p] : w.start_poses) bo.start_positions_m.push_back({p.x_m, p.y_m});
     const BakeResult br = bake(vm, sem, bo);
     const fs::path bdir = out / "bundles" / name;
     const std::string sem_path = (maps_dir / "semantics.yaml").string();
@@ -384,7 +385,8 @@ int runExperiment(const ExperimentArgs& a) {
         eps.push_back(
             sim::runEpisode(b, sp, p, robot, 5000, rendered ? rendered->sensor() : sim::Sensor{}));
       std::vector<double> ex, fi;
-      md << "| " << name << " | " << sn << " |";
+      md << "| " << name << " | " << sn << " | " << std::fixed << std::setprecision(0)
+         << 100 * b.coverageCeiling() << "% |";
       for (const auto& e : eps)
         md << " " << std::fixed << std::setprecision(0) << e.time_s << " (" << std::setprecision(0)
            << 100 * e.coverage << "%) |";
@@ -393,8 +395,8 @@ int runExperiment(const ExperimentArgs& a) {
         md << " " << std::setprecision(0) << f[0] << " |";
         csv << name << "," << sn << "," << sp.x_m << "," << sp.y_m << "," << e.policy << ","
             << e.steps.size() << "," << e.time_s << "," << e.path_m << "," << e.coverage << ","
-            << f[0] << "," << f[1] << "," << f[2] << "," << e.given_up << ",\"" << e.end_reason
-            << "\"\n";
+            << b.coverageCeiling() << "," << f[0] << "," << f[1] << "," << f[2] << "," << e.given_up
+            << ",\"" << e.end_reason << "\"\n";
         ex.push_back(e.time_s);
         fi.push_back(f[0]);
       }
@@ -433,11 +435,13 @@ int runExperiment(const ExperimentArgs& a) {
     return 0;
   }
   std::ofstream(out / "results.md")
-      << "Robot: " << (profile ? profile->name + " (" + profile->file + ")" : std::string("defaults"))
+      << "Robot: "
+      << (profile ? profile->name + " (" + profile->file + ")" : std::string("defaults"))
       << ". Sensor: " << a.sensor
       << (a.sensor == "rendered" ? std::string(" (noise ") + noiseModelName(ro.noise.model) + ")"
                                  : std::string(" (each view explores its row of V)"))
-      << ". Explore: time until nothing reachable adds area (final coverage); "
+      << ". Explore: time until nothing reachable adds area (final coverage of the container "
+         "area; the coverage ceiling is the share any reachable view sees, from the bake); "
          "find: mean over "
       << a.placements << " random object cells (seed " << a.seed << ").\n\n"
       << md.str();
@@ -531,14 +535,22 @@ int runSim(const SimArgs& a) {
     rendered = std::make_unique<sim::RenderedSensor>(b, *world, ro);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Episode e = sim::runEpisode(b, start, policy, robot, 5000,
-                                         rendered ? rendered->sensor() : sim::Sensor{});
+  const sim::Episode e =
+      sim::runEpisode(b, start, policy, robot, 5000, rendered ? rendered->sensor() : sim::Sensor{});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(1) << e.policy << " (" << a.sensor << " sensor"
             << (profile ? ", robot " + profile->name : std::string())
             << (rendered ? std::string(", noise ") + noiseModelName(ro.noise.model) : "")
             << "): " << e.steps.size() << " views, " << e.time_s << " s, " << e.path_m
             << " m driven, " << 100 * e.coverage << "% of container area seen"
+            << (std::isnan(b.coverageCeiling())
+                    ? std::string()
+                    : " (" +
+                          std::to_string(static_cast<int>(std::lround(
+                              100 * e.coverage / std::max(1e-9, b.coverageCeiling())))) +
+                          "% of the " +
+                          std::to_string(static_cast<int>(std::lround(100 * b.coverageCeiling()))) +
+                          "% any reachable view sees)")
             << (e.given_up ? "; " + std::to_string(e.given_up) +
                                  " cells given up (V said seen, "
                                  "the sensor never saw them)"

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
-#include <filesystem>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -226,43 +226,41 @@ RobotProfile loadRobotProfile(const std::string& name_or_file) {
   std::string version;
   auto& c = r.camera;
   auto& m = r.motion;
-  readSection(
-      path, root, "robot",
-      {{"vantage_robot", to(&version)},
-       {"name", to(&r.name)},
-       {"description", to(&r.description)},
-       {"camera",
-        [&](const YAML::Node& n) {
-          readSection(path, n, "camera",
-                      {{"model", [](const YAML::Node&) {}},
-                       {"width_px", to(&c.width_px)},
-                       {"height_px", to(&c.height_px)},
-                       {"fx_px", to(&c.fx_px)},
-                       {"fy_px", to(&c.fy_px)},
-                       {"cx_px", to(&c.cx_px)},
-                       {"cy_px", to(&c.cy_px)},
-                       {"min_range_m", to(&c.min_range_m)},
-                       {"max_range_m", to(&c.max_range_m)}});
-        }},
-       {"mount",
-        [&](const YAML::Node& n) {
-          readSection(path, n, "mount",
-                      {{"height_m", to(&r.camera_height_m)},
-                       {"pitch_down_deg", to(&r.camera_pitch_down_deg)},
-                       {"tilts_deg", to(&r.tilts_deg)},
-                       {"tilt_speed_radps", to(&m.tilt_radps)}});
-        }},
-       {"base",
-        [&](const YAML::Node& n) {
-          readSection(path, n, "base",
-                      {{"radius_m", to(&r.robot_radius_m)},
-                       {"linear_speed_mps", to(&m.v_lin_mps)},
-                       {"angular_speed_radps", to(&m.omega_radps)}});
-        }},
-       {"dwell_s", to(&m.t_dwell_s)}});
+  readSection(path, root, "robot",
+              {{"vantage_robot", to(&version)},
+               {"name", to(&r.name)},
+               {"description", to(&r.description)},
+               {"camera",
+                [&](const YAML::Node& n) {
+                  readSection(path, n, "camera",
+                              {{"model", [](const YAML::Node&) {}},
+                               {"width_px", to(&c.width_px)},
+                               {"height_px", to(&c.height_px)},
+                               {"fx_px", to(&c.fx_px)},
+                               {"fy_px", to(&c.fy_px)},
+                               {"cx_px", to(&c.cx_px)},
+                               {"cy_px", to(&c.cy_px)},
+                               {"min_range_m", to(&c.min_range_m)},
+                               {"max_range_m", to(&c.max_range_m)}});
+                }},
+               {"mount",
+                [&](const YAML::Node& n) {
+                  readSection(path, n, "mount",
+                              {{"height_m", to(&r.camera_height_m)},
+                               {"pitch_down_deg", to(&r.camera_pitch_down_deg)},
+                               {"tilts_deg", to(&r.tilts_deg)},
+                               {"tilt_speed_radps", to(&m.tilt_radps)}});
+                }},
+               {"base",
+                [&](const YAML::Node& n) {
+                  readSection(path, n, "base",
+                              {{"radius_m", to(&r.robot_radius_m)},
+                               {"linear_speed_mps", to(&m.v_lin_mps)},
+                               {"angular_speed_radps", to(&m.omega_radps)}});
+                }},
+               {"dwell_s", to(&m.t_dwell_s)}});
   if (version != "1")
-    throw Error(path + ": 'vantage_robot: 1' must name the profile format (got '" + version +
-                "')");
+    throw Error(path + ": 'vantage_robot: 1' must name the profile format (got '" + version + "')");
   for (const char* key : {"mount", "base"})
     if (!root[key]) throw Error(path + ": the profile has no '" + key + ":' section");
   std::string why;
@@ -436,6 +434,9 @@ constexpr FlagOf kFlags[] = {
     {"viewpoint_stride_m", "--viewpoint-stride", false},
     {"backend", "--backend", false},
     {"model_path", "--model-path", false},
+    {"strict", "--strict", true},
+    {"bounds", "--bounds", false},
+    {"resolution_m", "--resolution", false},
     {"expected_resolution_m", "bake.resolution_m (in --config)", false},
     {"height_tolerance_m", "--tolerance", false},
     {"min_points_per_cell", "--min-points", false},

@@ -51,6 +51,10 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
   const double cell = map.grid().resolution_m * map.grid().resolution_m;
   r.strengths = computeStrengths(r.visibility, r.viewpoints, cell, r.containers.total_area_m2);
   lap("strengths");
+  report("coverage", 0);
+  r.coverage =
+      coverageCeiling(r.containers, r.viewpoints, r.visibility_t, opt, opt.start_positions_m);
+  lap("coverage");
   return r;
 }
 

@@ -93,6 +93,7 @@ std::string optionsRecord(const BakeOptions& o) {
       {"object", o.object},
       {"robot", o.robot},
       {"robot_sha256", o.robot_sha256},
+      {"start_positions_m", o.start_positions_m},
       {"expected_resolution_m", o.expected_resolution_m}};
   return j.dump();
 }

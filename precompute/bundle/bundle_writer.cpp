@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -105,6 +106,7 @@ bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,
     m.map_grid_size[a] = g.size[a];
   }
   m.options_json = optionsRecord(opt);
+  m.coverage_json = r.coverage.json();
   const auto& vps = r.viewpoints;
   const auto& p = r.potential;
   auto& s = m.sizes;
@@ -127,6 +129,22 @@ bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,
 }
 
 }  // namespace
+
+std::vector<std::array<double, 2>> mapStartPositions(const fs::path& map) {
+  std::vector<std::array<double, 2>> starts;
+  std::ifstream in(fs::path(map.string() + ".json"));
+  if (!in) return starts;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_object() || !j.contains("world") || !j["world"].is_object()) return starts;
+  const auto& w = j["world"];
+  if (!w.contains("start_poses") || !w["start_poses"].is_object()) return starts;
+  for (const auto& [name, p] : w["start_poses"].items())
+    if (p.is_array() && p.size() >= 2 && p[0].is_number() && p[1].is_number()) {
+      const double x = p[0].get<double>(), y = p[1].get<double>();
+      if (std::isfinite(x) && std::isfinite(y)) starts.push_back({x, y});
+    }
+  return starts;
+}
 
 void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& opt,
                  const bundle::Provenance& provenance, bool overwrite) {
@@ -168,12 +186,14 @@ BakeResult bakeFiles(const BakeFiles& f, const Semantics& sem, const BakeOptions
   const double load_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (f.on_map_loaded) f.on_map_loaded(map, load_s);
-  BakeResult r = bake(map, sem, o, progress);
+  BakeOptions opt = o;
+  if (opt.start_positions_m.empty()) opt.start_positions_m = mapStartPositions(f.map);
+  BakeResult r = bake(map, sem, opt, progress);
   r.seconds["load_map"] = load_s;
   bundle::Provenance provenance =
       bundle::provenanceFor(f.map, f.semantics, f.command, VANTAGE_VERSION);
   provenance.map_tree_type = tree_type;
-  writeBundle(f.out, r, o, provenance, f.overwrite);
+  writeBundle(f.out, r, opt, provenance, f.overwrite);
   return r;
 }
 

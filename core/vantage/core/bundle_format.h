@@ -93,6 +93,9 @@ struct Manifest {
   std::array<int32_t, 3> map_grid_size{};
   /// The bake options as a JSON object (precompute writes them; the format does not fix them).
   std::string options_json = "{}";
+  /// The coverage ceiling (precompute's CoverageReport) as a JSON object; "{}" in bundles baked
+  /// before it existed.
+  std::string coverage_json = "{}";
   /// Read from options.object: the object the containers were chosen for ("" = all).
   std::string object;
   /// Read from options.camera, camera_height_m, camera_pitch_down_deg, tilts_deg and

@@ -12,6 +12,7 @@
 #include "vantage/kernels/grid_view.h"
 #include "vantage/precompute/bake_options.h"
 #include "vantage/precompute/containers.h"
+#include "vantage/precompute/coverage.h"
 #include "vantage/precompute/potential_map.h"
 #include "vantage/precompute/semantics.h"
 #include "vantage/precompute/strengths.h"
@@ -30,6 +31,7 @@ struct BakeResult {
   CsrPattern visibility;    ///< V: viewpoints × container cells
   CsrPattern visibility_t;  ///< Vᵀ: per container cell, the viewpoints that see it (CHOLMOD)
   Strengths strengths;
+  CoverageReport coverage;  ///< the share of the container area a search can ever see, and why
   VisibilityStats visibility_stats;
   std::map<std::string, double> seconds;  ///< per phase
   double floor_height_m = 0;              ///< the floor the heights were measured from

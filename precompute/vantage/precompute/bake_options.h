@@ -3,6 +3,7 @@
 /// Every option of the bake, with its default, in one struct (units in the names), and the
 /// visibility backends.
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -48,11 +49,14 @@ struct BakeOptions {
   /// cpu-dda and cuda: memory one tile may use, MiB (0: 1 GiB on the CPU, 80% of the free GPU
   /// memory); larger maps are baked in tiles.
   double device_memory_mb = 0;
-  int pixel_step = 1;                  ///< embree-pixel: cast every n-th pixel in u and v
-  std::string object;                  ///< when set, only its container classes count
+  int pixel_step = 1;  ///< embree-pixel: cast every n-th pixel in u and v
+  std::string object;  ///< when set, only its container classes count
   /// The robot profile the camera and radius came from (name and SHA-256 of its file), recorded
   /// in the manifest; empty when the options were set one by one.
   std::string robot, robot_sha256;
+  /// Where searches start (x, y in metres; the map record's start poses): the coverage ceiling
+  /// counts only viewpoints reachable from them. Empty: the largest navigable region.
+  std::vector<std::array<double, 2>> start_positions_m;
   double expected_resolution_m = 0.0;  ///< when > 0, the map must have this resolution
 
   /// @param[out] error what is wrong, naming the field. @return whether every option is in range.

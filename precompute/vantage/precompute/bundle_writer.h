@@ -2,6 +2,7 @@
 /// @file bundle_writer.h
 /// Writes a bake's result as a bundle folder (the format: vantage/core/bundle_format.h).
 
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -22,6 +23,10 @@ namespace vantage {
 /// @throws Error when `dir` exists and may not be replaced, or its folder is not writable.
 void writeBundle(const std::filesystem::path& dir, const BakeResult& result,
                  const BakeOptions& options, const bundle::Provenance& provenance, bool overwrite);
+
+/// The start poses (x, y) that `vantage map` recorded beside `map` (MAP.bt.json), or none when
+/// there is no such record or it has none.
+std::vector<std::array<double, 2>> mapStartPositions(const std::filesystem::path& map);
 
 /// What bakeFiles() reads and writes.
 struct BakeFiles {

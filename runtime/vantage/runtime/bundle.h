@@ -54,6 +54,9 @@ class Bundle {
   void checkViewpoint(int64_t viewpoint) const;
   /// Where viewpoint v puts the camera: T_map_camera (optical frame) from the bake's mount.
   Eigen::Isometry3d cameraPose(int64_t viewpoint) const;
+  /// The bake's coverage ceiling: the share of the container area some viewpoint reachable from
+  /// the start sees (manifest "coverage"); NaN for bundles baked before it was recorded.
+  double coverageCeiling() const;
   /// Bytes of the mapped arrays (what memory the bundle takes when touched).
   size_t mappedBytes() const;
 };
