@@ -235,6 +235,12 @@ NB_MODULE(_vantage, m) {
            "verify_hashes"_a = true, "expected_map"_a = "")
       .def_prop_ro("path", [](const PyBundle& b) { return b.b.dir.string(); })
       .def_prop_ro(
+          "coverage_ceiling", [](const PyBundle& b) { return b.b.coverageCeiling(); },
+          "share of the container area some reachable viewpoint sees (NaN: not recorded)")
+      .def_prop_ro(
+          "coverage", [](const PyBundle& b) { return b.b.manifest.coverage_json; },
+          "the bake's coverage report as JSON text (why cells are never seen)")
+      .def_prop_ro(
           "viewpoints", [](const PyBundle& b) { return view<float>(b.viewpoints); },
           nb::rv_policy::reference_internal)
       .def_prop_ro(

@@ -210,3 +210,10 @@ def test_bad_calls_of_the_search(bundle):
         vantage.render(WORLD, (100.0, 0.0, 0.0))
     with pytest.raises(vantage.Error, match="noise"):
         vantage.render(WORLD, (1.0, 1.0, 0.0), noise="loud")
+
+
+def test_the_coverage_ceiling_is_the_manifests(bundle):
+    manifest = json.loads(open(os.path.join(bundle.path, "manifest.json")).read())
+    assert 0.0 < bundle.coverage_ceiling <= 1.0
+    assert bundle.coverage_ceiling == manifest["coverage"]["ceiling"]
+    assert json.loads(bundle.coverage)["cells"] == bundle.targets.shape[0]
