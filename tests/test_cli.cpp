@@ -679,6 +679,7 @@ TEST(Cli, MapsAGazeboWorldWithABrokenModelAndListsWhatItSkipped) {
   const auto j = nlohmann::json::parse(rec);
   ASSERT_EQ(j["world"]["skipped"].size(), 1u);
   EXPECT_EQ(j["world"]["skipped"][0]["name"], "model://missing_chair");
+  EXPECT_EQ(j["world"]["start_poses"]["seed_pose_1"][0], 1.0);  // the bake starts there
   const CliRun strict = vantage("map worlds/w.world -o s.bt -q --strict --seed-pose 1,2.5", dir);
   expectOneLineError(strict, "--strict");
   EXPECT_FALSE(fs::exists(dir / "s.bt"));

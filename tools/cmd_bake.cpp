@@ -24,6 +24,7 @@ namespace {
 
 struct BakeArgs {
   std::string map, semantics, config, output, object, export_grid, robot;
+  std::vector<std::string> starts;
   std::optional<std::string> backend;
   std::optional<int> yaws, pixel_step;
   std::optional<double> stride, device_memory_mb;
@@ -42,6 +43,10 @@ int runBake(const BakeArgs& a) {
   if (a.device_memory_mb) o.device_memory_mb = *a.device_memory_mb;
   if (a.unknown_free) o.unknown_occludes = false;
   o.object = a.object;
+  for (const auto& s : a.starts) {
+    const Pose2 p = parsePoseArg(s, "--start", true);
+    o.start_positions_m.push_back({p.x_m, p.y_m});
+  }
   std::string why;
   if (!o.isValid(&why)) throw Error("invalid bake option: " + why);
   // Check the outputs before the long work (bakeFiles checks the bundle's).
@@ -142,6 +147,10 @@ Run addBakeCommand(CLI::App& app) {
                 "pan_tilt_kinect) or a profile file; sets the camera, its mount and tilts and the "
                 "robot radius (--config and the flags override it)");
   c->add_option("--object", a->object, "only containers of this object's classes");
+  c->add_option("--start", a->starts,
+                "X,Y: where searches start, for the coverage ceiling's reachable region "
+                "(repeatable; default: the start poses in MAP.bt.json, else the largest "
+                "navigable region)");
   c->add_option("--backend", a->backend,
                 "embree (target-centric, default), embree-pixel, cpu-dda "
                 "(the kernels' DDA), cuda (the same kernels on an NVIDIA GPU) or reference "

@@ -54,6 +54,11 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
     skipped.push_back({{"name", p.name}, {"where", p.where}, {"reason", p.reason}});
   nlohmann::json starts = nlohmann::json::object();
   for (const auto& [name, p] : world.start_poses) starts[name] = {p.x_m, p.y_m, p.yaw_rad};
+  // --seed-pose: where this robot starts too (the bake's coverage ceiling starts there).
+  for (size_t i = 0; i < a.options.extra_seeds.size(); ++i) {
+    const Pose2& p = a.options.extra_seeds[i];
+    starts["seed_pose_" + std::to_string(i + 1)] = {p.x_m, p.y_m, p.yaw_rad};
+  }
   return nlohmann::json{{"format", "vantage-map-provenance/1"},
                         {"vantage_version", VANTAGE_VERSION},
                         {"created_utc", utcNow()},
@@ -184,7 +189,7 @@ Run addMapCommand(CLI::App& app) {
       ->check(CLI::IsMember({"dense", "octomap"}));
   c->add_option("--seed-pose", a->seed_poses,
                 "X,Y[,YAW]: also map the floor region around "
-                "this pose (repeatable)");
+                "this pose, and start searches there (recorded as a start pose; repeatable)");
   c->add_option(
       "--model-path", a->model_path,
       "folder holding Gazebo models for model:// "

@@ -11,6 +11,7 @@
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <std_msgs/Float64.h>
 #include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -150,6 +151,9 @@ class Node {
     explored_pub_ = latched(visualization_msgs::MarkerArray{}, "explored");
     viewpoints_pub_ = latched(visualization_msgs::MarkerArray{}, "viewpoints");
     next_view_pub_ = latched(geometry_msgs::PoseStamped{}, "next_view");
+    // For bundles baked with tilts (a pan/tilt unit, a head): the next view's camera tilt,
+    // radians beyond the mount's pitch, for the unit's controller.
+    next_tilt_pub_ = latched(std_msgs::Float64{}, "next_tilt");
     path_pub_ = latched(nav_msgs::Path{}, "path");
     detections_pub_ = latched(vantage_ros::DetectionArray{}, "detections");
     status_pub_ = latched(vantage_ros::Status{}, "status");
@@ -418,6 +422,9 @@ class Node {
     goal_pose_ = plan.view;
     const geometry_msgs::PoseStamped view = poseInMap(plan.view);
     next_view_pub_.publish(view);
+    std_msgs::Float64 tilt;
+    tilt.data = bundle_->tilt_rad[static_cast<size_t>(goal_viewpoint_ % bundle_->orientations)];
+    next_tilt_pub_.publish(tilt);
     double latency_ms = -1;
     if (received) {
       latency_ms = (ros::WallTime::now() - *received).toSec() * 1000;
@@ -707,6 +714,10 @@ class Node {
     DecideOptions d;
     d.blacklist = blacklist_;
     d.blacklist.insert(d.blacklist.end(), visited_.begin(), visited_.end());
+    // The camera is tilted as the last view taken had it.
+    if (!visited_.empty())
+      d.camera_tilt_rad =
+          bundle_->tilt_rad[static_cast<size_t>(visited_.back() % bundle_->orientations)];
     return d;
   }
 
@@ -794,6 +805,7 @@ class Node {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
   std::unique_ptr<MoveBase> move_base_;
+  ros::Publisher next_tilt_pub_;
   ros::Publisher potential_pub_, strength_pub_, explored_pub_, viewpoints_pub_, next_view_pub_,
       path_pub_, detections_pub_, status_pub_, decision_pub_;
   ros::Subscriber cloud_sub_;
