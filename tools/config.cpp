@@ -21,7 +21,25 @@ namespace vantage::cli {
 
 namespace {
 std::vector<std::string> g_command_line;
+
+/// Comma-separated finite numbers ("1,2.5,-3"); false on anything else (a trailing comma too).
+bool parseNumberList(const std::string& text, std::vector<double>* v) {
+  std::stringstream ss(text);
+  std::string item;
+  if (text.empty() || text.back() == ',') return false;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v->push_back(std::stod(item, &used));
+      if (used != item.size() || !std::isfinite(v->back())) return false;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return true;
 }
+
+}  // namespace
 
 const std::vector<std::string>& commandLine() { return g_command_line; }
 
@@ -34,19 +52,8 @@ std::vector<uint8_t> readExploredMask(const std::string& path, int64_t cells) {
 }
 
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional) {
-  std::stringstream ss(text);
   std::vector<double> v;
-  std::string item;
-  bool ok = true;
-  while (ok && std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      ok = used == item.size() && std::isfinite(v.back());
-    } catch (const std::exception&) {
-      ok = false;
-    }
-  }
+  const bool ok = parseNumberList(text, &v);
   if (!ok || v.size() > 3 || v.size() < (yaw_optional ? 2u : 3u))
     throw Error(flag + " '" + text + "': expected " + (yaw_optional ? "X,Y or " : "") +
                 "X,Y,YAW (metres, metres, radians)");
@@ -54,20 +61,9 @@ Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_op
 }
 
 Aabb parseBounds(const std::string& text) {
-  std::stringstream ss(text);
   std::vector<double> v;
-  std::string item;
-  bool ok = true;
-  while (ok && std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      ok = used == item.size() && std::isfinite(v.back());
-    } catch (const std::exception&) {
-      ok = false;
-    }
-  }
-  if (!ok || v.size() != 6 || text.back() == ',' || !(v[0] < v[3] && v[1] < v[4] && v[2] < v[5]))
+  const bool ok = parseNumberList(text, &v);
+  if (!ok || v.size() != 6 || !(v[0] < v[3] && v[1] < v[4] && v[2] < v[5]))
     throw Error("--bounds '" + text +
                 "': expected XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX in metres, each minimum below its "
                 "maximum");
@@ -272,19 +268,14 @@ RobotProfile loadRobotProfile(const std::string& name_or_file) {
 }
 
 nlohmann::json RobotProfile::record() const {
-  const auto& c = camera;
+  BakeOptions o;
+  applyTo(&o);
+  // The camera as a bake records it (one spelling of its fields).
+  const nlohmann::json camera_record = nlohmann::json::parse(optionsRecord(o))["camera"];
   return {{"name", name},
           {"file", file},
           {"sha256", sha256},
-          {"camera",
-           {{"width_px", c.width_px},
-            {"height_px", c.height_px},
-            {"fx_px", c.fx_px},
-            {"fy_px", c.fy_px},
-            {"cx_px", c.cx_px},
-            {"cy_px", c.cy_px},
-            {"min_range_m", c.min_range_m},
-            {"max_range_m", c.max_range_m}}},
+          {"camera", camera_record},
           {"mount",
            {{"height_m", camera_height_m},
             {"pitch_down_deg", camera_pitch_down_deg},
