@@ -309,6 +309,36 @@ TEST(SdfConventions, BrokenMeshesAreSkippedOrMatchedIgnoringCase) {
   EXPECT_THROW(loadWorld(dir / "worlds/w.world", strict), Error);
 }
 
+TEST(SdfConventions, AnExactMatchOnALaterRootWinsOverACaseMatchOnAnEarlierOne) {
+  const auto dir = test::scratchDir();
+  writeModel(dir / "first", "Desk", "meshes/cube.obj");  // model://desk only up to case
+  writeCube(dir / "first/Desk/meshes/cube.obj");
+  writeModel(dir / "second", "desk", "meshes/cube.obj");
+  writeCube(dir / "second/desk/meshes/cube.obj");
+  write(dir / "w.world", world("<include><uri>model://desk</uri></include>"));
+  SdfOptions o;
+  o.model_path = {dir / "first", dir / "second"};
+  const World w = loadWorld(dir / "w.world", o);
+  ASSERT_EQ(w.objects.size(), 1u);
+  EXPECT_FALSE(contains(allWarnings(w), "letter case")) << allWarnings(w);
+  bool from_second = false;
+  for (const auto& f : w.input_files) from_second |= contains(f.string(), "second/desk/model.sdf");
+  EXPECT_TRUE(from_second);
+}
+
+TEST(SdfConventions, AModelWithInvalidXmlIsSkippedLikeAnyBrokenModel) {
+  const auto dir = test::scratchDir();
+  write(dir / "models/broken/model.sdf", "<sdf><model name='broken'><link>");
+  write(dir / "worlds/w.world",
+        world("<include><uri>model://broken</uri></include><model name='box'><link name='l'>"
+              "<visual name='v'><geometry><box><size>1 1 1</size></box></geometry></visual>"
+              "</link></model>"));
+  const World w = loadWorld(dir / "worlds/w.world");
+  ASSERT_EQ(w.objects.size(), 1u);
+  ASSERT_EQ(w.skipped.size(), 1u);
+  EXPECT_TRUE(contains(w.skipped[0].reason, "invalid XML")) << w.skipped[0].reason;
+}
+
 TEST(SdfConventions, RecursiveIncludesAndUrdfModels) {
   const auto dir = test::scratchDir();
   write(dir / "models/a/model.sdf",

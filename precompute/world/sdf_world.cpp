@@ -403,11 +403,13 @@ class SdfReader {
     return s;
   }
 
-  /// `p` under `root`, or a path differing from it only in letter case (*case_note says which).
-  static fs::path existing(const fs::path& root, const fs::path& p, std::string* case_note) {
+  /// `p` under `root`; with ignore_case, also a path differing from it only in letter case
+  /// (*case_note says which).
+  static fs::path existing(const fs::path& root, const fs::path& p, bool ignore_case,
+                           std::string* case_note) {
     std::error_code ec;
     if (fs::exists(root / p, ec)) return root / p;
-    if (!fs::is_directory(root, ec)) return {};
+    if (!ignore_case || !fs::is_directory(root, ec)) return {};
     fs::path at = root;
     for (const auto& part : p) {
       if (part == "." || part.empty()) continue;
@@ -429,6 +431,17 @@ class SdfReader {
     return at;
   }
 
+  /// The first root holding `p` exactly; else the first holding it up to letter case.
+  static fs::path firstExisting(const std::vector<fs::path>& roots, const fs::path& p,
+                                std::string* case_note) {
+    for (bool ignore_case : {false, true})
+      for (const auto& root : roots) {
+        const fs::path hit = existing(root, p, ignore_case, case_note);
+        if (!hit.empty()) return hit;
+      }
+    return {};
+  }
+
   enum class Lookup { kModel, kFile };
 
   /// Resolves a URI: model://NAME/rest on the model roots; file://, relative paths in `base`
@@ -442,10 +455,8 @@ class SdfReader {
       const std::string name = rest.substr(0, slash);
       const fs::path sub =
           slash == std::string::npos ? fs::path() : fs::path(rest.substr(slash + 1));
-      for (const auto& root : model_roots_) {
-        const fs::path hit = existing(root, fs::path(name) / sub, case_note);
-        if (!hit.empty()) return hit;
-      }
+      const fs::path hit = firstExisting(model_roots_, fs::path(name) / sub, case_note);
+      if (!hit.empty()) return hit;
       *why = "cannot resolve '" + uri + "': no folder '" + name + "' in any model root (" +
              rootList(model_roots_) +
              "); add its parent folder to model_path, GAZEBO_MODEL_PATH or GZ_SIM_RESOURCE_PATH";
@@ -454,7 +465,7 @@ class SdfReader {
     if (const auto fuel = parseFuel(uri)) return resolveFuel(uri, *fuel, why, case_note);
     fs::path p = uri.rfind("file://", 0) == 0 ? fs::path(uri.substr(7)) : fs::path(uri);
     if (p.is_absolute()) {
-      const fs::path hit = existing(p.root_path(), p.relative_path(), case_note);
+      const fs::path hit = firstExisting({p.root_path()}, p.relative_path(), case_note);
       if (!hit.empty()) return hit;
       *why = "'" + uri + "' does not exist";
       return {};
@@ -462,10 +473,8 @@ class SdfReader {
     std::vector<fs::path> roots{base};
     if (kind == Lookup::kModel) roots.insert(roots.end(), model_roots_.begin(), model_roots_.end());
     roots.insert(roots.end(), file_roots_.begin(), file_roots_.end());
-    for (const auto& root : roots) {
-      const fs::path hit = existing(root, p, case_note);
-      if (!hit.empty()) return hit;
-    }
+    const fs::path hit = firstExisting(roots, p, case_note);
+    if (!hit.empty()) return hit;
     *why = "cannot resolve '" + uri + "' in any of " + rootList(roots) +
            "; add the folder it is relative to to model_path or GAZEBO_RESOURCE_PATH";
     return {};
@@ -494,7 +503,7 @@ class SdfReader {
         }
         if (best.empty()) continue;
         if (f.rest.empty()) return best;
-        const fs::path hit = existing(best, f.rest, case_note);
+        const fs::path hit = firstExisting({best}, f.rest, case_note);
         if (!hit.empty()) return hit;
       }
     *why = "'" + uri +
@@ -553,7 +562,11 @@ class SdfReader {
     bool urdf = lower(sdf_file.extension().string()) == ".urdf";
     if (fs::is_directory(dir, ec) && fs::exists(dir / "model.config", ec)) {
       tinyxml2::XMLDocument cfg;
-      parse(dir / "model.config", &cfg);
+      try {
+        parse(dir / "model.config", &cfg);
+      } catch (const Error& e) {
+        return skip(where(f, inc), label, std::string("broken model: ") + e.what());
+      }
       // Several <sdf version=...> entries may be listed: take the newest one that exists.
       double best = -1;
       if (const XMLElement* m = cfg.FirstChildElement("model"))
@@ -584,7 +597,11 @@ class SdfReader {
     if (include_stack_.size() >= 64)
       throw Error(where(f, inc) + ": <include>s nested more than 64 deep");
     auto doc = std::make_unique<tinyxml2::XMLDocument>();
-    parse(sdf_file, doc.get());
+    try {
+      parse(sdf_file, doc.get());
+    } catch (const Error& e) {
+      return skip(where(f, inc), label, std::string("broken model: ") + e.what());
+    }
     const XMLElement* sdf = doc->FirstChildElement("sdf");
     if (!sdf && doc->FirstChildElement("robot"))
       return skip(
