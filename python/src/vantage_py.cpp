@@ -295,7 +295,11 @@ NB_MODULE(_vantage, m) {
       .def_rw("v_lin_mps", &RobotOptions::v_lin_mps)
       .def_rw("omega_radps", &RobotOptions::omega_radps)
       .def_rw("t_dwell_s", &RobotOptions::t_dwell_s)
-      .def_rw("tilt_radps", &RobotOptions::tilt_radps);
+      .def_rw("tilt_radps", &RobotOptions::tilt_radps)
+      .def_static(
+          "profile", [](const std::string& name) { return cli::loadRobotProfile(name).motion; },
+          "name"_a,
+          "the speeds, tilt speed and dwell of a robot profile (maps/robots NAME or a file)");
 
   nb::class_<PySearch>(m, "Search")
       .def(nb::init<const PyBundle&, const RobotOptions&, const std::string&>(), "bundle"_a,
@@ -339,8 +343,10 @@ NB_MODULE(_vantage, m) {
       "_bake",
       [](const std::string& map, const std::string& semantics, const std::string& out,
          const std::string& backend, std::optional<int> yaws, std::optional<double> stride,
-         std::optional<int> pixel_step, bool unknown_free, bool force, const std::string& config) {
+         std::optional<int> pixel_step, bool unknown_free, bool force, const std::string& config,
+         const std::string& robot) {
         BakeOptions o;
+        if (!robot.empty()) cli::loadRobotProfile(robot).applyTo(&o);
         if (!config.empty()) cli::applyBakeConfig(config, &o);
         o.backend = parseBackend(backend);
         if (yaws) o.yaws = *yaws;
@@ -361,6 +367,7 @@ NB_MODULE(_vantage, m) {
         d["positions"] = r.viewpoints.positions.size();
         d["orientations"] = r.viewpoints.orientations();
         d["pairs"] = r.visibility.nnz();
+        d["coverage_ceiling"] = r.coverage.ceiling();
         nb::dict seconds;
         for (const auto& [k, v] : r.seconds) seconds[k.c_str()] = v;
         d["seconds"] = seconds;
@@ -368,7 +375,7 @@ NB_MODULE(_vantage, m) {
       },
       "map"_a, "semantics"_a, "out"_a, "backend"_a = "embree", "yaws"_a = nb::none(),
       "viewpoint_stride"_a = nb::none(), "pixel_step"_a = nb::none(), "unknown_free"_a = false,
-      "force"_a = false, "config"_a = "");
+      "force"_a = false, "config"_a = "", "robot"_a = "");
 
   nb::class_<PyRenderer>(m, "Renderer")
       .def(nb::init<const std::string&, const PyBundle*, const std::vector<std::string>&>(),

@@ -162,6 +162,21 @@ def test_bake_from_python_is_the_command_lines_bake(tmp_path):
         vantage.bake(room_map, semantics, tmp_path / "py")
 
 
+def test_bake_and_search_with_a_robot_profile(tmp_path):
+    room_map = tmp_path / "room.bt"
+    cli("map", os.path.join(SOURCE, "tests", "data", "room.yaml"), "-o", room_map, "-q")
+    semantics = os.path.join(SOURCE, "maps", "semantics.yaml")
+    summary = vantage.bake(room_map, semantics, tmp_path / "py", robot="fetch_head", yaws=4)
+    assert summary["orientations"] == 12  # 4 yaws x 3 tilts
+    b = vantage.Bundle(tmp_path / "py")
+    assert b.manifest["options"]["robot"] == "fetch_head"
+    assert summary["coverage_ceiling"] == b.coverage_ceiling
+    robot = vantage.Robot.profile("fetch_head")
+    assert robot.v_lin_mps == 0.5 and robot.tilt_radps == 1.0
+    with pytest.raises(vantage.Error, match="no such built-in robot profile"):
+        vantage.Robot.profile("nobody")
+
+
 # Bad input: one clear exception, nothing internal.
 def test_bad_bundle_path():
     with pytest.raises(vantage.Error) as e:

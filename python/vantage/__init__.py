@@ -148,8 +148,9 @@ def render(world, pose, bundle=None, model_path=(), **options):
 
 def bake(map, semantics, out, **options):
     """Bakes an OctoMap (.bt/.ot) with its semantics into a bundle folder, as ``vantage bake``.
-    Options: backend (embree, embree-pixel, cpu-dda, cuda, reference), yaws, viewpoint_stride,
-    pixel_step, unknown_free, force. Returns a summary dict."""
+    Options: robot (a profile of maps/robots, or a file: camera, mount, tilts, radius), config,
+    backend (embree, embree-pixel, cpu-dda, cuda, reference), yaws, viewpoint_stride, pixel_step,
+    unknown_free, force. Returns a summary dict (with the coverage ceiling)."""
     return _vantage._bake(str(map), str(semantics), str(out), **options)
 
 
