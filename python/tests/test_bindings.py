@@ -173,6 +173,8 @@ def test_bake_and_search_with_a_robot_profile(tmp_path):
     assert summary["coverage_ceiling"] == b.coverage_ceiling
     robot = vantage.Robot.profile("fetch_head")
     assert robot.v_lin_mps == 0.5 and robot.tilt_radps == 1.0
+    view = vantage.Search(b, robot=robot).next_view((2.5, 1.5, 0.0))
+    assert view["viewpoint"] is not None
     with pytest.raises(vantage.Error, match="no such built-in robot profile"):
         vantage.Robot.profile("nobody")
 

@@ -89,7 +89,7 @@ class Search(_vantage.Search):
         elif robot is not None:
             for key, value in dict(robot).items():
                 if not hasattr(r, key):
-                    raise ValueError(f"robot: unknown field '{key}' (v_lin_mps, omega_radps, t_dwell_s)")
+                    raise ValueError(f"robot: unknown field '{key}' (v_lin_mps, omega_radps, t_dwell_s, tilt_radps)")
                 setattr(r, key, float(value))
         super().__init__(bundle, r, policy)
         self.bundle = bundle
