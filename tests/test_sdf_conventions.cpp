@@ -244,6 +244,32 @@ TEST(SdfConventions, PosesRelativeToFramesQuaternionsAndDegrees) {
   EXPECT_LT((centre(object(w, "robot")) - Eigen::Vector3d(0, 6.5, 2)).norm(), 1e-6);
 }
 
+TEST(SdfConventions, FramesInsideNestedModelsByScopedName) {
+  const auto dir = test::scratchDir();
+  const std::string cube = "<geometry><box><size>0.2 0.2 0.2</size></box></geometry>";
+  write(dir / "w.sdf",
+        world("<model name='cart'><pose>1 2 0 0 0 0</pose>"
+              "<model name='shelf'><pose>0.5 0 0 0 0 0</pose>"
+              "<link name='board'><pose>0 0 0.8 0 0 0</pose></link></model>"
+              // A link of the cart posed on the nested shelf's board: (1.5, 2, 0.8) + 0.1 up.
+              "<link name='box'><pose relative_to='shelf::board'>0 0 0.1 0 0 0</pose>"
+              "<visual name='v'>" +
+              cube + "</visual></link></model>"));
+  const World w = loadWorld(dir / "w.sdf");
+  ASSERT_EQ(w.objects.size(), 1u) << allWarnings(w);
+  EXPECT_LT((centre(w.objects[0]) - Eigen::Vector3d(1.5, 2, 0.9)).norm(), 1e-6);
+  write(dir / "bad.sdf",
+        world("<model name='cart'><model name='shelf'><link name='board'/></model>"
+              "<link name='box'><pose relative_to='shelf::nothing'/><visual name='v'>" +
+              cube + "</visual></link></model>"));
+  try {
+    loadWorld(dir / "bad.sdf");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_TRUE(contains(e.what(), "no frame 'nothing' in model 'cart::shelf'")) << e.what();
+  }
+}
+
 TEST(SdfConventions, BadFramesAreClearErrors) {
   const auto dir = test::scratchDir();
   const std::string cube = "<geometry><box><size>1 1 1</size></box></geometry>";

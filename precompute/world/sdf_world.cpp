@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -216,6 +217,8 @@ class SdfReader {
     std::string name;    ///< the model's scoped name ("" for the world)
     bool world = false;
     std::map<std::string, FrameEntry> frames;
+    std::map<std::string, std::unique_ptr<Scope>> nested;  ///< nested models' scopes, on demand
+    std::map<std::string, Eigen::Affine3d> scoped;         ///< "model::frame" poses resolved
   };
 
   static std::string attr(const XMLElement* e, const char* name) {
@@ -298,7 +301,8 @@ class SdfReader {
   /// degrees="true", or rotation_format="quat_xyzw" (x y z qx qy qz qw).
   Eigen::Affine3d pose(const fs::path& f, const XMLElement* e) const {
     const XMLElement* p = e->FirstChildElement("pose");
-    if (!p) return Eigen::Affine3d::Identity();
+    // An empty <pose relative_to=…/> is SDF's default pose, 0 0 0 0 0 0.
+    if (!p || trim(p->GetText() ? p->GetText() : "").empty()) return Eigen::Affine3d::Identity();
     const std::string format = attr(p, "rotation_format");
     if (format == "quat_xyzw") {
       const auto v = numbers(f, p, 7);
@@ -363,11 +367,28 @@ class SdfReader {
       std::string list;
       for (const auto& [n, _] : s->frames) list += (list.empty() ? "" : ", ") + n;
       if (!s->world) list += std::string(list.empty() ? "" : ", ") + "__model__";
+      // "child::frame": a frame of a nested model, in that model's scope.
       const auto scoped = name.find("::");
-      if (scoped != std::string::npos && s->frames.count(name.substr(0, scoped)))
-        throw Error(where(s->file, at) + ": frame '" + name +
-                    "' names a frame inside a nested model; only frames of this " +
-                    (s->world ? "world" : "model") + " are supported (" + list + ")");
+      if (scoped != std::string::npos) {
+        const std::string head = name.substr(0, scoped), rest = name.substr(scoped + 2);
+        const auto h = s->frames.find(head);
+        if (h != s->frames.end() && std::string(h->second.element->Name()) == "model") {
+          if (const auto done = s->scoped.find(name); done != s->scoped.end()) return done->second;
+          auto& child = s->nested[head];
+          if (!child) {
+            child = std::make_unique<Scope>();
+            child->file = s->file;
+            child->dir = s->dir;
+            child->name = s->name.empty() ? head : s->name + "::" + head;
+            collectFrames(h->second.element, child.get());
+          }
+          const Eigen::Affine3d T = resolve(s, head, at) * resolve(child.get(), rest, at);
+          return s->scoped[name] = T;
+        }
+        if (h != s->frames.end())
+          throw Error(where(s->file, at) + ": frame '" + name + "' names a frame inside '" + head +
+                      "', an <include>; only nested <model>s' frames can be named");
+      }
       throw Error(where(s->file, at) + ": no frame '" + name + "' in " +
                   (s->world ? "the world" : "model '" + s->name + "'") +
                   " (frames: " + (list.empty() ? "none" : list) + ")");
