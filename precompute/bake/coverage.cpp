@@ -228,7 +228,7 @@ std::vector<std::string> CoverageReport::advice(const BakeOptions& o) const {
   for (int i = 0; i < kUnseenCauses; ++i) {
     if (!unseen[i]) continue;
     const double share = cells ? static_cast<double>(unseen[i]) / cells : 0.0;
-    std::string what = metres(unseen[i] * cell_area_m2, 1) + " m² (" + percent(share) + ") ";
+    std::string what = metres(unseen[i] * cell_area_m2, 2) + " m² (" + percent(share) + ") ";
     switch (static_cast<Unseen>(i)) {
       case Unseen::kCutOff:
         what += "seen only from regions cut off from the start (robot_radius_m " +
