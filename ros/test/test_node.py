@@ -78,8 +78,23 @@ class TestSearch(unittest.TestCase):
         bad.height, bad.width, bad.point_step, bad.row_step = 1, 1, 12, 12
         bad.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate("xyz")]
         bad.data = bytes(12)
+        # A publisher made in setUp may not be connected yet (the message would be lost), and
+        # the node ignores clouds once the search has ended: send it on a live connection, again
+        # until the status counts it.
+        wait_for(lambda: self.bad_cloud.get_num_connections() > 0, 10,
+                 "the node to subscribe to %s" % CLOUD)
         bad_sent = time.time()
-        self.bad_cloud.publish(bad)
+
+        def counted():
+            st = self.messages("/vantage/status")
+            return st and (st[-1].clouds_dropped >= 1 or st[-1].state == "ended")
+        for _ in range(20):
+            self.bad_cloud.publish(bad)
+            try:
+                wait_for(counted, 0.5, "the bad cloud to be counted")
+                break
+            except AssertionError:
+                pass
 
         def ended():
             st = self.messages("/vantage/status")
