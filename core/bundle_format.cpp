@@ -208,9 +208,12 @@ Manifest readManifest(const fs::path& dir) {
   const json& options = r.at("options", json::value_t::object);
   m.options_json = options.dump();
   if (root.contains("coverage")) m.coverage_json = r.at("coverage", json::value_t::object).dump();
-  m.object = options.contains("object") && options["object"].is_string()
-                 ? options["object"].get<std::string>()
-                 : "";
+  auto optional_text = [&](const char* key) {
+    return options.contains(key) && options[key].is_string() ? options[key].get<std::string>()
+                                                             : std::string();
+  };
+  m.object = optional_text("object");
+  m.robot = optional_text("robot");
   auto& c = m.camera;
   c.camera.width_px = r.integer32("options.camera.width_px", 1, 16384);
   c.camera.height_px = r.integer32("options.camera.height_px", 1, 16384);

@@ -11,6 +11,19 @@ namespace vantage {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// manifest.json's coverage ceiling, NaN when it has none (baked before it was recorded).
+double ceilingOf(const bundle::Manifest& m) {
+  const auto j = nlohmann::json::parse(m.coverage_json, nullptr, false);
+  if (!j.is_object() || !j.contains("ceiling") || !j["ceiling"].is_number())
+    return std::numeric_limits<double>::quiet_NaN();
+  const double c = j["ceiling"].get<double>();
+  return c >= 0 && c <= 1 ? c : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
 Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   namespace f = bundle::files;
   const std::string fix = "; re-run vantage bake to make it";
@@ -75,6 +88,7 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
       std::abs(b.potential.origin_y_m - pm.origin_y_m) > 1e-6)
     throw Error(dir.string() + ": potential.yaml/.pgm does not match the manifest's potential map" +
                 fix);
+  b.coverage_ceiling_ = ceilingOf(b.manifest);
   return b;
 }
 
@@ -83,14 +97,6 @@ int32_t Bundle::cellAt(double x, double y) const {
   const auto w = static_cast<int32_t>(std::floor((y - origin_y_m) / stride_m));
   if (u < 0 || w < 0 || u >= grid_width || w >= grid_height) return -1;
   return w * grid_width + u;
-}
-
-double Bundle::coverageCeiling() const {
-  const auto j = nlohmann::json::parse(manifest.coverage_json, nullptr, false);
-  if (!j.is_object() || !j.contains("ceiling") || !j["ceiling"].is_number())
-    return std::numeric_limits<double>::quiet_NaN();
-  const double c = j["ceiling"].get<double>();
-  return c >= 0 && c <= 1 ? c : std::numeric_limits<double>::quiet_NaN();
 }
 
 size_t Bundle::mappedBytes() const {

@@ -168,10 +168,7 @@ int bundleInfo(const InfoArgs& a) {
   for (const auto& [phase, s] : m.timings_s) std::cout << phase << " " << s << " s  ";
   std::cout << "\n  heatmaps   " << (dir / bundle::files::kHeatmapFused).string() << " (+"
             << (m.heatmaps.empty() ? 0 : m.heatmaps.size() - 1) << " per orientation)\n";
-  const nlohmann::json options = nlohmann::json::parse(m.options_json, nullptr, false);
-  if (options.is_object() && options.contains("robot") && options["robot"].is_string() &&
-      !options["robot"].get<std::string>().empty())
-    std::cout << "  robot      " << options["robot"].get<std::string>() << "\n";
+  if (!m.robot.empty()) std::cout << "  robot      " << m.robot << "\n";
   const nlohmann::json c = nlohmann::json::parse(m.coverage_json, nullptr, false);
   if (c.is_object() && c.contains("ceiling") && c["ceiling"].is_number()) {
     std::cout << "  coverage   ceiling " << std::setprecision(1) << 100 * c["ceiling"].get<double>()

@@ -61,11 +61,7 @@ RobotOptions robotFor(const std::string& robot, const Bundle& b,
                       std::optional<RobotProfile>* profile) {
   if (robot.empty()) return RobotOptions{};
   profile->emplace(loadRobotProfile(robot));
-  const auto options = nlohmann::json::parse(b.manifest.options_json, nullptr, false);
-  const std::string baked =
-      options.is_object() && options.contains("robot") && options["robot"].is_string()
-          ? options["robot"].get<std::string>()
-          : "";
+  const std::string& baked = b.manifest.robot;
   if (baked != (*profile)->name)
     std::cerr << "[vantage] warning: " << b.dir.string() << " was baked "
               << (baked.empty() ? std::string("without a robot profile")

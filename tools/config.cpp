@@ -120,6 +120,18 @@ Setter to(T* field) {
   return [field](const YAML::Node& n) { *field = n.as<T>(); };
 }
 
+/// The pinhole camera's keys (a bake config's camera: and a robot profile's camera:).
+std::map<std::string, Setter> cameraSetters(kernels::PinholeCamera* c) {
+  return {{"width_px", to(&c->width_px)},
+          {"height_px", to(&c->height_px)},
+          {"fx_px", to(&c->fx_px)},
+          {"fy_px", to(&c->fy_px)},
+          {"cx_px", to(&c->cx_px)},
+          {"cy_px", to(&c->cy_px)},
+          {"min_range_m", to(&c->min_range_m)},
+          {"max_range_m", to(&c->max_range_m)}};
+}
+
 }  // namespace
 
 void applyMapConfig(const std::string& path, MapOptions* o) {
@@ -157,17 +169,7 @@ void applyBakeConfig(const std::string& path, BakeOptions* o) {
       path, root["bake"], "bake",
       {{"resolution_m", to(&o->expected_resolution_m)},
        {"camera",
-        [&](const YAML::Node& n) {
-          readSection(path, n, "bake.camera",
-                      {{"width_px", to(&c.width_px)},
-                       {"height_px", to(&c.height_px)},
-                       {"fx_px", to(&c.fx_px)},
-                       {"fy_px", to(&c.fy_px)},
-                       {"cx_px", to(&c.cx_px)},
-                       {"cy_px", to(&c.cy_px)},
-                       {"min_range_m", to(&c.min_range_m)},
-                       {"max_range_m", to(&c.max_range_m)}});
-        }},
+        [&](const YAML::Node& n) { readSection(path, n, "bake.camera", cameraSetters(&c)); }},
        {"camera_height_m", to(&o->camera_height_m)},
        {"floor_height_m", to(&o->floor_height_m)},
        {"camera_pitch_down_deg", to(&o->camera_pitch_down_deg)},
@@ -228,16 +230,9 @@ RobotProfile loadRobotProfile(const std::string& name_or_file) {
                {"description", to(&r.description)},
                {"camera",
                 [&](const YAML::Node& n) {
-                  readSection(path, n, "camera",
-                              {{"model", [](const YAML::Node&) {}},
-                               {"width_px", to(&c.width_px)},
-                               {"height_px", to(&c.height_px)},
-                               {"fx_px", to(&c.fx_px)},
-                               {"fy_px", to(&c.fy_px)},
-                               {"cx_px", to(&c.cx_px)},
-                               {"cy_px", to(&c.cy_px)},
-                               {"min_range_m", to(&c.min_range_m)},
-                               {"max_range_m", to(&c.max_range_m)}});
+                  auto setters = cameraSetters(&c);
+                  setters["model"] = [](const YAML::Node&) {};  // a description, for people
+                  readSection(path, n, "camera", setters);
                 }},
                {"mount",
                 [&](const YAML::Node& n) {

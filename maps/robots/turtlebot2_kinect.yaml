@@ -2,7 +2,7 @@
 #
 # Assumed mount: the Kinect raised on a mast to 1.0 m, pitched 20° down. Why: the stock
 # TurtleBot 2 carries the Kinect on its lowest plate, about 0.3 m above the floor
-# (turtlebot_description's kinect.urdf.xacro puts the camera 0.287 m above base_link, pitch 0).
+# (turtlebot_description's turtlebot_properties.urdf.xacro: cam_pz = 0.287 m above base_link, pitch 0).
 # A camera below a table top cannot see it at all (the top faces away from it), so the paper's
 # "modified Turtlebot" (its Fig. 13) must carry the Kinect higher; 1.0 m with 20° down sees
 # 0.7-0.8 m tables from 0.6 m to about 3 m away at more than 5° above their plane.

@@ -1,5 +1,5 @@
 # The unmodified TurtleBot 2: the Kinect on the Kobuki's lowest plate, 0.3 m above the floor,
-# looking level (turtlebot_description's kinect.urdf.xacro: 0.287 m above base_link, pitch 0).
+# looking level (turtlebot_description's turtlebot_properties.urdf.xacro: cam_pz = 0.287 m above base_link).
 # It cannot see a table top (every top above 0.3 m faces away from it): the bake's coverage
 # ceiling says so, and names the camera height as the cause.
 vantage_robot: 1

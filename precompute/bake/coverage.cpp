@@ -13,6 +13,7 @@
 
 #include "vantage/kernels/camera.h"
 #include "vantage/kernels/visibility.h"
+#include "vantage/precompute/visibility.h"
 
 namespace vantage {
 
@@ -37,12 +38,10 @@ namespace {
 /// Navigable positions reachable from the starts (or in the largest region): 4-connected on the
 /// viewpoint grid, as the runtime's Dijkstra moves (diagonals need both side cells free).
 std::vector<uint8_t> reachablePositions(const Viewpoints& vps,
+                                        const std::vector<int32_t>& position_of,
                                         const std::vector<std::array<double, 2>>& starts,
                                         std::string* region) {
   const int W = vps.grid_width, H = vps.grid_height;
-  std::vector<int32_t> position_of(static_cast<size_t>(W) * H, -1);
-  for (size_t p = 0; p < vps.positions.size(); ++p)
-    position_of[static_cast<size_t>(vps.cell[p])] = static_cast<int32_t>(p);
   std::vector<int32_t> component(vps.positions.size(), -1);
   std::vector<int64_t> size;
   for (size_t seed = 0; seed < vps.positions.size(); ++seed) {
@@ -122,25 +121,18 @@ CoverageReport coverageCeiling(const ContainerResult& cr, const Viewpoints& vps,
   const auto n = static_cast<int64_t>(t.points.size());
   r.cells = n;
   r.positions = static_cast<int64_t>(vps.positions.size());
-  const std::vector<uint8_t> reachable = reachablePositions(vps, starts, &r.region);
-  r.positions_reachable = std::count(reachable.begin(), reachable.end(), 1);
-  const int O = vps.orientations();
-
-  std::vector<kernels::CameraAxes> axes;
-  for (int o = 0; o < O; ++o)
-    axes.push_back(kernels::cameraAxes(vps.yaw_rad[o],
-                                       opt.camera_pitch_down_deg * M_PI / 180.0 + vps.tilt_rad[o]));
-  kernels::PairTest test;
-  test.camera = opt.camera;
-  test.axes = axes.data();
-  test.orientations = O;
-  test.sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
-  test.reach_m = kernels::maxSeeingDistance(opt.camera);
-  const double camera_z = opt.floor() + opt.camera_height_m;
   const int W = vps.grid_width, H = vps.grid_height;
   std::vector<int32_t> position_of(static_cast<size_t>(W) * H, -1);
   for (size_t p = 0; p < vps.positions.size(); ++p)
     position_of[static_cast<size_t>(vps.cell[p])] = static_cast<int32_t>(p);
+  const std::vector<uint8_t> reachable = reachablePositions(vps, position_of, starts, &r.region);
+  r.positions_reachable = std::count(reachable.begin(), reachable.end(), 1);
+  const int O = vps.orientations();
+
+  // The bake's own frustum test, without the rays.
+  const std::vector<kernels::CameraAxes> axes = orientationAxes(vps, opt);
+  const kernels::PairTest test = pairTest(opt, axes);
+  const double camera_z = opt.floor() + opt.camera_height_m;
   const int window = static_cast<int>(std::ceil(test.reach_m / vps.stride_m)) + 1;
 
   // -1: visible; otherwise the cause.

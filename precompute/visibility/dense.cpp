@@ -51,9 +51,7 @@ densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, con
   });
   p.unknown_occludes = opt.unknown_occludes;
   p.camera = opt.camera;
-  for (int o = 0; o < vps.orientations(); ++o)
-    p.axes.push_back(kernels::cameraAxes(
-        vps.yaw_rad[o], opt.camera_pitch_down_deg * M_PI / 180.0 + vps.tilt_rad[o]));
+  p.axes = orientationAxes(vps, opt);
   p.sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
   p.target_epsilon_m = visibility::kTargetEpsilon_m;
   const float z = static_cast<float>(opt.floor() + opt.camera_height_m);

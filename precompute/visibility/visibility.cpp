@@ -57,6 +57,25 @@ void frustumCandidates(const Job& job, const double c[3], Candidates* out) {
 
 }  // namespace visibility
 
+std::vector<kernels::CameraAxes> orientationAxes(const Viewpoints& vps, const BakeOptions& opt) {
+  std::vector<kernels::CameraAxes> axes;
+  for (int o = 0; o < vps.orientations(); ++o)
+    axes.push_back(kernels::cameraAxes(vps.yaw_rad[o],
+                                       opt.camera_pitch_down_deg * M_PI / 180.0 + vps.tilt_rad[o]));
+  return axes;
+}
+
+kernels::PairTest pairTest(const BakeOptions& opt, const std::vector<kernels::CameraAxes>& axes) {
+  kernels::PairTest t;
+  t.camera = opt.camera;
+  t.axes = axes.data();
+  t.orientations = static_cast<int32_t>(axes.size());
+  t.sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
+  t.target_epsilon_m = visibility::kTargetEpsilon_m;
+  t.reach_m = kernels::maxSeeingDistance(opt.camera);
+  return t;
+}
+
 CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,
                              const BakeOptions& opt, VisibilityStats* stats,
                              const VisibilityRequest& request) {
@@ -79,15 +98,8 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
     job.work.resize(vps.positions.size());
     std::iota(job.work.begin(), job.work.end(), int64_t{0});
   }
-  for (int o = 0; o < vps.orientations(); ++o)
-    job.axes.push_back(kernels::cameraAxes(
-        vps.yaw_rad[o], opt.camera_pitch_down_deg * M_PI / 180.0 + vps.tilt_rad[o]));
-  job.test.camera = opt.camera;
-  job.test.axes = job.axes.data();
-  job.test.orientations = vps.orientations();
-  job.test.sin_incidence = std::sin(opt.min_incidence_deg * M_PI / 180.0);
-  job.test.target_epsilon_m = visibility::kTargetEpsilon_m;
-  job.test.reach_m = kernels::maxSeeingDistance(opt.camera);
+  job.axes = orientationAxes(vps, opt);
+  job.test = pairTest(opt, job.axes);
 
   CsrPattern v;
   switch (opt.backend) {

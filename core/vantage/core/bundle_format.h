@@ -98,6 +98,8 @@ struct Manifest {
   std::string coverage_json = "{}";
   /// Read from options.object: the object the containers were chosen for ("" = all).
   std::string object;
+  /// Read from options.robot: the robot profile the bake's camera came from ("" = none).
+  std::string robot;
   /// Read from options.camera, camera_height_m, camera_pitch_down_deg, tilts_deg and
   /// floor_height_m: the camera the bake assumed (what the runtime's observation must use).
   CameraMount camera;

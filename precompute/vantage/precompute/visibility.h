@@ -51,6 +51,12 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
                              const BakeOptions& options, VisibilityStats* stats = nullptr,
                              const VisibilityRequest& request = {});
 
+/// The camera axes of each orientation of `vps` (its yaw, the options' pitch plus its tilt).
+std::vector<kernels::CameraAxes> orientationAxes(const Viewpoints& vps, const BakeOptions& options);
+/// The bake's pair test over `axes` (which must outlive it): camera, incidence limit, reach.
+kernels::PairTest pairTest(const BakeOptions& options,
+                           const std::vector<kernels::CameraAxes>& axes);
+
 /// The cpu-dda / cuda bake input: the map as brick-packed occupied/unknown bits, the camera,
 /// the camera centres of `positions` (all when empty) and the container cells.
 densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, const Viewpoints& vps,

@@ -56,9 +56,12 @@ class Bundle {
   Eigen::Isometry3d cameraPose(int64_t viewpoint) const;
   /// The bake's coverage ceiling: the share of the container area some viewpoint reachable from
   /// the start sees (manifest "coverage"); NaN for bundles baked before it was recorded.
-  double coverageCeiling() const;
+  double coverageCeiling() const { return coverage_ceiling_; }
   /// Bytes of the mapped arrays (what memory the bundle takes when touched).
   size_t mappedBytes() const;
+
+ private:
+  double coverage_ceiling_ = 0;  ///< read from the manifest once, by load()
 };
 
 }  // namespace vantage
