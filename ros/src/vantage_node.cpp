@@ -86,6 +86,22 @@ PointCloud fromMessage(const sensor_msgs::PointCloud2& m) {
   return c;
 }
 
+/// The number of nodes the master lists as subscribers of /rosout (0 when it cannot be asked).
+size_t rosoutListeners() {
+  XmlRpc::XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", request, response, payload, false)) return 0;
+  if (payload.getType() != XmlRpc::XmlRpcValue::TypeArray || payload.size() < 2) return 0;
+  XmlRpc::XmlRpcValue& subscriptions = payload[1];
+  for (int i = 0; i < subscriptions.size(); ++i) {
+    XmlRpc::XmlRpcValue& entry = subscriptions[i];
+    if (entry.getType() == XmlRpc::XmlRpcValue::TypeArray && entry.size() == 2 &&
+        std::string(entry[0]) == "/rosout")
+      return static_cast<size_t>(entry[1].size());
+  }
+  return 0;
+}
+
 class Node {
  public:
   Node() : pnh_("~"), listener_(tf_) {}
@@ -133,11 +149,12 @@ class Node {
         tops_ = containerTopRange(*bundle_);
       }
     } catch (const std::exception& e) {
-      // What is logged before anyone has connected to this node's /rosout is lost: wait (up to
-      // 5 s) for a subscriber (the rosout node) to the publication rosconsole shares, then say
-      // it once.
+      // What is logged before a listener has connected to this node's /rosout is lost: wait (up
+      // to 5 s) until every subscriber the master lists for /rosout (the rosout node, and anyone
+      // listening directly) is connected to the publication rosconsole shares, then say it once.
       const ros::Publisher rosout = nh_.advertise<rosgraph_msgs::Log>("/rosout", 1);
-      for (int i = 0; i < 50 && rosout.getNumSubscribers() == 0; ++i)
+      for (int i = 0; i < 50 && rosout.getNumSubscribers() < std::max<size_t>(1, rosoutListeners());
+           ++i)
         ros::WallDuration(0.1).sleep();
       ROS_FATAL("vantage_node: %s", e.what());
       ros::WallDuration(0.5).sleep();

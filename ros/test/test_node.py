@@ -148,7 +148,15 @@ class TestSearch(unittest.TestCase):
         self.assertIn("not in the bundle", b.message)
 
         # The node given a bundle that does not exist said so in one FATAL line.
-        fatal = [m for m in self.rosout if m.name == "/vantage_bad" and m.level == Log.FATAL]
+        # It starts 4 s after the others and a short search may be over before then: wait for it.
+        def fatal_lines():
+            return [m for m in list(self.rosout)
+                    if m.name == "/vantage_bad" and m.level == Log.FATAL]
+        try:
+            wait_for(fatal_lines, 30, "vantage_bad's FATAL line")
+        except AssertionError:
+            pass
+        fatal = fatal_lines()
         self.assertTrue(fatal, "vantage_bad logged no FATAL line (rosout had: %s)"
                         % sorted({(m.name, m.level) for m in self.rosout}))
         self.assertIn("/nonexistent/bundle", fatal[0].msg)
