@@ -15,6 +15,7 @@ find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
 vantage_library(core
   atomic_write.cpp
   bundle_format.cpp
+  file_check.cpp
   geometry.cpp
   grid2d.cpp
   hash.cpp

@@ -1,8 +1,13 @@
 #include "vantage/core/atomic_write.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <system_error>
 
 #include "vantage/core/error.h"
@@ -11,11 +16,38 @@ namespace vantage {
 
 namespace fs = std::filesystem;
 
+namespace {
+constexpr const char* kTmpMark = ".tmp-";
+}  // namespace
+
 fs::path temporarySibling(const fs::path& target) {
   static std::atomic<unsigned> counter{0};
   fs::path tmp = target;
-  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  tmp += kTmpMark + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   return tmp;
+}
+
+int removeStaleTemporaries(const fs::path& target) {
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = target.filename().string() + kTmpMark;
+  int removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    // TARGET.tmp-PID-N, and only when process PID is gone: a run still writing keeps its own.
+    const std::string rest = name.substr(prefix.size());
+    const auto dash = rest.find('-');
+    if (dash == std::string::npos || dash == 0 || dash + 1 == rest.size() ||
+        rest.find_first_not_of("0123456789-") != std::string::npos)
+      continue;
+    const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)
+      continue;
+    std::error_code rm;
+    if (fs::remove_all(it->path(), rm) > 0 && !rm) ++removed;
+  }
+  return removed;
 }
 
 void checkOutput(const fs::path& target, bool overwrite, const IsOursFn& is_ours) {
@@ -44,6 +76,7 @@ AtomicOutputs::~AtomicOutputs() {
 }
 
 void AtomicOutputs::stage(const fs::path& target, bool folder, const WriteFn& write) {
+  removeStaleTemporaries(target);  // what killed runs left beside this very target
   const fs::path tmp = temporarySibling(target);
   std::error_code ec;
   try {
@@ -80,7 +113,14 @@ void AtomicOutputs::commit() {
   std::error_code ec;
   for (auto it = staged_.begin(); it != staged_.end(); it = staged_.erase(it)) {
     if (it->folder && fs::exists(it->target, ec)) {
-      // rename() cannot replace a non-empty folder: move the old one aside, then remove it.
+      // rename() cannot replace a non-empty folder. Exchange the two in one step (Linux
+      // renameat2): at every instant the target holds the whole old or the whole new folder.
+      if (::renameat2(AT_FDCWD, it->tmp.c_str(), AT_FDCWD, it->target.c_str(), RENAME_EXCHANGE) ==
+          0) {
+        fs::remove_all(it->tmp, ec);  // now the old folder
+        continue;
+      }
+      // A file system without the exchange: move the old one aside, then remove it.
       const fs::path old = temporarySibling(it->target);
       fs::rename(it->target, old, ec);
       if (ec) throw Error(it->target.string() + ": could not be replaced: " + ec.message());

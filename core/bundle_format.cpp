@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
 
 namespace vantage::bundle {
@@ -28,6 +29,29 @@ std::string heatmap(int orientation, int yaw_deg, bool tilted, int tilt_deg) {
 namespace {
 
 constexpr const char* kFix = "; re-run vantage bake to make it";
+/// manifest.json's hash of itself: the SHA-256 of the rest of it, dumped compactly (keys sorted,
+/// numbers as nlohmann writes them: a stable text for a parsed value).
+constexpr const char* kSelfHashKey = "manifest_sha256";
+constexpr uint64_t kMaxManifestBytes = 64u << 20;
+
+std::string selfHash(json root) {
+  root.erase(kSelfHashKey);
+  return sha256Hex(root.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+/// A file name inside the bundle folder: no separator, not "." or "..", printable.
+bool plainName(const std::string& name) {
+  if (name.empty() || name.size() > 255 || name == "." || name == "..") return false;
+  for (const char c : name)
+    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20) return false;
+  return true;
+}
+
+json parseManifest(const fs::path& dir) {
+  const std::string text =
+      readSmallFile(dir / files::kManifest, kMaxManifestBytes, "bundle manifest");
+  return json::parse(text, nullptr, false);
+}
 
 json gridJson(const GridRecord& g, const char* cell_key) {
   return {{"width", g.width},
@@ -166,18 +190,20 @@ std::string toJson(const Manifest& m) {
                     {"rays_per_s", v.seconds > 0 ? static_cast<double>(v.rays) / v.seconds : 0.0}}},
                   {"heatmaps", m.heatmaps},
                   {"files_sha256", m.files_sha256}};
-  return j.dump(2) + "\n";
+  // Sealed as it will be read back (strings with invalid UTF-8 are written with U+FFFD).
+  json sealed = json::parse(j.dump(-1, ' ', false, json::error_handler_t::replace));
+  sealed[kSelfHashKey] = selfHash(sealed);
+  return sealed.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 Manifest readManifest(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw Error(dir.string() + ": bundle folder does not exist" + kFix);
-  std::ifstream in(dir / files::kManifest);
-  if (!in) throw Error(dir.string() + ": not a bake bundle (no manifest.json)" + kFix);
-  std::stringstream text;
-  text << in.rdbuf();
-  const json root = json::parse(text.str(), nullptr, false);
+  std::error_code exists;
+  if (!fs::exists(dir / files::kManifest, exists))
+    throw Error(dir.string() + ": not a bake bundle (no manifest.json)" + kFix);
+  const json root = parseManifest(dir);
   if (root.is_discarded() || !root.is_object() || !root.contains("format") ||
       root["format"] != kFormatName)
     throw Error(dir.string() + ": manifest.json is not a vantage bundle manifest" + kFix);
@@ -267,14 +293,15 @@ Manifest readManifest(const fs::path& dir) {
   v.pairs_in_range = r.integer("visibility_stats.pairs_in_range");
   v.seconds = r.number("visibility_stats.seconds");
   for (const auto& h : r.at("heatmaps", json::value_t::array)) {
-    if (!h.is_string()) r.fail("heatmaps", "must list file names");
+    if (!h.is_string() || !plainName(h.get<std::string>()))
+      r.fail("heatmaps", "must list file names inside the bundle");
     m.heatmaps.push_back(h.get<std::string>());
   }
   for (const auto& [name, hash] : r.at("files_sha256", json::value_t::object).items()) {
     if (!hash.is_string()) r.fail("files_sha256." + name, "is not a hash");
     // A listed name must be a plain file name inside the folder.
-    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
-      r.fail("files_sha256", "names a file outside the bundle ('" + name + "')");
+    if (!plainName(name))
+      r.fail("files_sha256", "names a file outside the bundle ('" + printable(name) + "')");
     m.files_sha256[name] = hash.get<std::string>();
   }
   return m;
@@ -283,6 +310,11 @@ Manifest readManifest(const fs::path& dir) {
 std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
   std::vector<std::string> problems;
   std::error_code ec;
+  const json root = parseManifest(dir);
+  if (!root.is_object() || !root.contains(kSelfHashKey) || !root[kSelfHashKey].is_string())
+    problems.push_back(std::string(files::kManifest) + " has no hash of its own");
+  else if (root[kSelfHashKey].get<std::string>() != selfHash(root))
+    problems.push_back(std::string(files::kManifest) + " was modified");
   for (const auto& [name, hash] : m.files_sha256) {
     if (!fs::is_regular_file(dir / name, ec))
       problems.push_back(name + " is missing");
@@ -293,6 +325,10 @@ std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
 }
 
 bool isBundle(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / files::kManifest, ec) ||
+      fs::file_size(dir / files::kManifest, ec) > kMaxManifestBytes)
+    return false;
   std::ifstream in(dir / files::kManifest);
   if (!in) return false;
   const json root = json::parse(in, nullptr, false);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -10,6 +11,12 @@
 #include "vantage/core/error.h"
 
 namespace vantage {
+
+namespace {
+std::atomic<uint64_t> limit_bytes{0};
+}  // namespace
+
+void setMemoryLimitBytes(uint64_t bytes) { limit_bytes = bytes; }
 
 uint64_t availableMemoryBytes() {
   uint64_t bytes = 0;
@@ -33,6 +40,8 @@ uint64_t availableMemoryBytes() {
       if (bytes == 0 || cap < bytes) bytes = cap;
     }
   }
+  const uint64_t limit = limit_bytes;
+  if (limit > 0 && (bytes == 0 || limit < bytes)) bytes = limit;
   return bytes;
 }
 
@@ -47,8 +56,10 @@ std::string bytesText(double bytes) {
     s << bytes / (1024.0 * 1024 * 1024) << " GiB";
   else if (bytes >= 1024.0 * 1024)
     s << bytes / (1024.0 * 1024) << " MiB";
-  else
+  else if (bytes >= 1024.0)
     s << bytes / 1024.0 << " KiB";
+  else
+    return std::to_string(static_cast<int64_t>(bytes)) + " bytes";
   return s.str();
 }
 

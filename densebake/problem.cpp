@@ -20,6 +20,7 @@
 
 #include "executor.h"
 #include "vantage/core/error.h"
+#include "vantage/core/memory.h"
 
 namespace vantage::densebake {
 
@@ -214,8 +215,9 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes) {
     if (budget_bytes == 0 || worst <= budget_bytes) return tiles;
     if (side < p.grid.resolution_m) {
       std::ostringstream m;
-      m << "one viewpoint position needs " << (worst >> 20) << " MiB, more than the "
-        << (budget_bytes >> 20) << " MiB memory budget; raise device_memory_mb";
+      m << "one viewpoint position needs " << bytesText(static_cast<double>(worst))
+        << ", more than the " << bytesText(static_cast<double>(budget_bytes))
+        << " memory budget; raise device_memory_mb";
       throw Error(m.str(), {"device_memory_mb"});
     }
   }

@@ -1,11 +1,14 @@
 #include "vantage/runtime/bundle.h"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
+#include "vantage/core/memory.h"
 
 namespace vantage {
 
@@ -20,6 +23,82 @@ double ceilingOf(const bundle::Manifest& m) {
     return std::numeric_limits<double>::quiet_NaN();
   const double c = j["ceiling"].get<double>();
   return c >= 0 && c <= 1 ? c : std::numeric_limits<double>::quiet_NaN();
+}
+
+using Fail = std::function<void(const std::string& file, const std::string& what)>;
+
+/// Every container cell finite, inside the 3D map's grid, on a container the manifest counts
+/// (ids 1 to sizes.containers).
+void validateTargets(const Bundle& b, const Fail& fail) {
+  const auto& m = b.manifest;
+  const float* t = b.targets.as<float>();
+  const double slack = 2 * m.map_resolution_m;
+  for (int64_t c = 0; c < b.cells(); ++c) {
+    const float* r = t + 4 * c;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = m.map_grid_origin_m[a] - slack;
+      const double hi = lo + m.map_grid_size[a] * m.map_resolution_m + 2 * slack;
+      if (!(r[a] >= lo && r[a] <= hi))
+        fail(bundle::files::kTargets, "cell " + std::to_string(c) + " lies outside the map");
+    }
+    // Container ids count from 1 (0 is "no container" in labels.png and containers.json).
+    if (!(r[3] >= 1 && r[3] <= static_cast<double>(m.sizes.containers) &&
+          r[3] == std::floor(r[3]))) {
+      std::ostringstream id;
+      id << r[3];
+      fail(bundle::files::kTargets, "cell " + std::to_string(c) + " names container " + id.str() +
+                                        ", not one of the manifest's " +
+                                        std::to_string(m.sizes.containers));
+    }
+  }
+}
+
+/// One CSR pattern: rows + 1 row pointers from 0 to nnz, never decreasing; column indices in
+/// [0, cols), strictly increasing within a row.
+void validateCsr(const MappedNpy& indptr, const MappedNpy& indices, int64_t rows, int64_t cols,
+                 const char* indptr_file, const char* indices_file, const Fail& fail) {
+  if (indptr.shape().size() != 1 || indptr.count() != rows + 1)
+    fail(indptr_file, "does not hold " + std::to_string(rows + 1) + " row pointers");
+  if (indices.shape().size() != 1) fail(indices_file, "is not one-dimensional");
+  const int64_t* ip = indptr.as<int64_t>();
+  const int32_t* ix = indices.as<int32_t>();
+  if (ip[0] != 0 || ip[rows] != indices.count())
+    fail(indptr_file, "does not run from 0 to the " + std::to_string(indices.count()) +
+                          " entries of " + indices_file);
+  for (int64_t r = 0; r < rows; ++r) {
+    if (ip[r + 1] < ip[r]) fail(indptr_file, "decreases at row " + std::to_string(r));
+    for (int64_t k = ip[r]; k < ip[r + 1]; ++k)
+      if (ix[k] < 0 || ix[k] >= cols || (k > ip[r] && ix[k] <= ix[k - 1]))
+        fail(indices_file, "row " + std::to_string(r) + " holds index " + std::to_string(ix[k]) +
+                               " (out of 0 to " + std::to_string(cols - 1) + " or out of order)");
+  }
+}
+
+/// V (viewpoints × cells) and Vᵀ (cells × viewpoints) well formed, of the manifest's size, and
+/// each the transpose of the other (one pass: V's rows in order meet each Vᵀ row in order).
+void validateVisibility(const Bundle& b, const Fail& fail) {
+  namespace f = bundle::files;
+  validateCsr(b.v_indptr, b.v_indices, b.viewpoints(), b.cells(), f::kVIndptr, f::kVIndices, fail);
+  validateCsr(b.vt_indptr, b.vt_indices, b.cells(), b.viewpoints(), f::kVtIndptr, f::kVtIndices,
+              fail);
+  if (b.v_indices.count() != b.manifest.sizes.visibility_nnz ||
+      b.vt_indices.count() != b.v_indices.count())
+    fail(f::kVIndices, "and " + std::string(f::kVtIndices) + " do not hold the manifest's " +
+                           std::to_string(b.manifest.sizes.visibility_nnz) + " pairs");
+  const int64_t* ip = b.v_indptr.as<int64_t>();
+  const int32_t* ix = b.v_indices.as<int32_t>();
+  const int64_t* tp = b.vt_indptr.as<int64_t>();
+  const int32_t* tx = b.vt_indices.as<int32_t>();
+  std::vector<int64_t> next(tp, tp + b.cells());
+  for (int64_t v = 0; v < b.viewpoints(); ++v)
+    for (int64_t k = ip[v]; k < ip[v + 1]; ++k) {
+      const int32_t c = ix[k];
+      if (next[c] >= tp[c + 1] || tx[next[c]] != v)
+        fail(f::kVtIndices, "is not the transpose of " + std::string(f::kVIndices) +
+                                " (viewpoint " + std::to_string(v) + ", cell " + std::to_string(c) +
+                                ")");
+      ++next[c];
+    }
 }
 
 }  // namespace
@@ -50,22 +129,40 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   b.resolution_m = m.map_resolution_m;
   b.total_area_m2 = m.sizes.total_area_m2;
   b.orientations = static_cast<int>(m.sizes.orientations);
+  const auto fail = [&](const std::string& file, const std::string& what) {
+    throw Error(dir.string() + ": " + file + " " + what + fix);
+  };
   const NpyArray vp = readNpy(dir / f::kViewpoints);
-  if (vp.dtype != "<f4" || vp.shape.size() != 2 || vp.shape[1] < 3 ||
+  if (vp.dtype != "<f4" || vp.shape.size() != 2 || vp.shape[1] < 3 || vp.shape[1] > 4 ||
       vp.shape[0] != m.sizes.viewpoints)
-    throw Error(dir.string() + ": " + f::kViewpoints + " does not hold the manifest's " +
-                std::to_string(m.sizes.viewpoints) + " viewpoints" + fix);
+    fail(f::kViewpoints, "does not hold the manifest's " + std::to_string(m.sizes.viewpoints) +
+                             " viewpoints (float32, 3 or 4 columns)");
+  const double grid_cells = static_cast<double>(b.grid_width) * b.grid_height;
+  checkMemory(grid_cells * (sizeof(int32_t) + 1),
+              "the bundle's viewpoint grid (" + std::to_string(b.grid_width) + " × " +
+                  std::to_string(b.grid_height) + " cells, manifest.json)",
+              "is it a real bundle? re-run vantage bake to make it");
   const float* v = vp.as<float>();
   const int64_t cols = vp.shape[1];
-  for (int o = 0; o < b.orientations; ++o) {
+  for (int64_t row = 0; row < vp.shape[0] * cols; ++row)
+    if (!std::isfinite(v[row])) fail(f::kViewpoints, "holds a NaN or infinite value");
+  for (int o = 0; o < b.orientations && o < vp.shape[0]; ++o) {
     b.yaw_rad.push_back(v[o * cols + 2]);
     b.tilt_rad.push_back(cols >= 4 ? v[o * cols + 3] : 0.0);
   }
-  b.position_of_cell.assign(static_cast<size_t>(b.grid_width) * b.grid_height, -1);
+  b.position_of_cell.assign(static_cast<size_t>(grid_cells), -1);
   for (int64_t row = 0; row < vp.shape[0]; row += b.orientations) {
     const std::array<float, 2> p{v[row * cols], v[row * cols + 1]};
+    for (int o = 0; o < b.orientations; ++o) {
+      const float* r = v + (row + o) * cols;
+      if (r[0] != p[0] || r[1] != p[1] || r[2] != v[o * cols + 2] ||
+          (cols >= 4 && r[3] != v[o * cols + 3]))
+        fail(f::kViewpoints, "row " + std::to_string(row + o) +
+                                 " breaks the layout (each position's orientations in order)");
+    }
     const int32_t cell = b.cellAt(p[0], p[1]);
-    if (cell < 0) throw Error(dir.string() + ": a viewpoint lies off the viewpoint grid" + fix);
+    if (cell < 0) fail(f::kViewpoints, "holds a viewpoint off the viewpoint grid");
+    if (b.position_of_cell[cell] >= 0) fail(f::kViewpoints, "holds two positions in one grid cell");
     b.position_of_cell[cell] = static_cast<int32_t>(b.positions.size());
     b.cell_of_position.push_back(cell);
     b.positions.push_back(p);
@@ -75,11 +172,11 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   b.v_indices = MappedNpy(dir / f::kVIndices, "<i4");
   b.vt_indptr = MappedNpy(dir / f::kVtIndptr, "<i8");
   b.vt_indices = MappedNpy(dir / f::kVtIndices, "<i4");
-  if (b.targets.shape().size() != 2 || b.targets.shape()[1] != 4 || b.cells() != m.sizes.targets ||
-      b.v_indptr.count() != b.viewpoints() + 1 || b.vt_indptr.count() != b.cells() + 1 ||
-      b.v_indptr.as<int64_t>()[b.viewpoints()] != b.v_indices.count() ||
-      b.vt_indices.count() != b.v_indices.count())
-    throw Error(dir.string() + ": visibility arrays do not match the viewpoints and cells" + fix);
+  if (b.targets.shape().size() != 2 || b.targets.shape()[1] != 4 || b.cells() != m.sizes.targets)
+    fail(f::kTargets, "does not hold the manifest's " + std::to_string(m.sizes.targets) +
+                          " container cells (float32, 4 columns)");
+  validateTargets(b, fail);
+  validateVisibility(b, fail);
   b.potential = readMapServerYaml(dir / f::kPotentialYaml);
   const auto& pm = m.sizes.potential_map;
   if (b.potential.width != pm.width || b.potential.height != pm.height ||
@@ -93,9 +190,12 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
 }
 
 int32_t Bundle::cellAt(double x, double y) const {
-  const auto u = static_cast<int32_t>(std::floor((x - origin_x_m) / stride_m));
-  const auto w = static_cast<int32_t>(std::floor((y - origin_y_m) / stride_m));
-  if (u < 0 || w < 0 || u >= grid_width || w >= grid_height) return -1;
+  const double fu = std::floor((x - origin_x_m) / stride_m);
+  const double fw = std::floor((y - origin_y_m) / stride_m);
+  // Compared as doubles first: NaN and far-off points never reach the integer casts.
+  if (!(fu >= 0 && fw >= 0 && fu < grid_width && fw < grid_height)) return -1;
+  const auto u = static_cast<int32_t>(fu);
+  const auto w = static_cast<int32_t>(fw);
   return w * grid_width + u;
 }
 

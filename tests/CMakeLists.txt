@@ -20,7 +20,7 @@ endfunction()
 add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp test_visibility_kernels.cpp LIBS vantage::kernels Eigen3::Eigen)
 add_vantage_test(test_core SOURCES test_geometry.cpp test_occupancy_grid.cpp test_bundle_format.cpp
   LIBS vantage::core nlohmann_json::nlohmann_json)
-add_vantage_test(test_runtime SOURCES test_search.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
+add_vantage_test(test_runtime SOURCES test_search.cpp test_hostile.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute
   SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_sdf_conventions.cpp test_coverage.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_backends.cpp
   LIBS vantage::precompute TBB::tbb)

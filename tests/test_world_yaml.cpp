@@ -64,7 +64,7 @@ TEST(SceneYaml, WallsStandOnTheFloorAndCloseCorners) {
   test::writeText(dir / "w.yaml", std::string(kHeader) +
                                       "  - {name: w, class: wall, wall: {from: [0, 0], to: [0, 4], "
                                       "thickness: 0.2, height: 2.5}}\n");
-  const Aabb& b = byName(loadWorld(dir / "w.yaml"), "w").bounds;
+  const Aabb b = byName(loadWorld(dir / "w.yaml"), "w").bounds;  // a copy: the World is a temporary
   EXPECT_NEAR(b.min.z(), 0.0, 1e-6);
   EXPECT_NEAR(b.max.z(), 2.5, 1e-6);
   EXPECT_NEAR(b.min.y(), -0.1, 1e-6);  // extends thickness/2 past each end
@@ -80,7 +80,7 @@ TEST(SceneYaml, MeshElementsLoadRelativeToTheWorldFile) {
   test::writeText(dir / "w.yaml",
                   std::string(kHeader) +
                       "  - {name: c, class: 'object:cube', mesh: {path: cube.obj}, scale: 0.1}\n");
-  const Aabb& b = byName(loadWorld(dir / "w.yaml"), "c").bounds;
+  const Aabb b = byName(loadWorld(dir / "w.yaml"), "c").bounds;  // a copy: the World is a temporary
   EXPECT_NEAR(b.max.z(), 0.1, 1e-6);
   EXPECT_NEAR(b.max.x() - b.min.x(), 0.1, 1e-6);
 }

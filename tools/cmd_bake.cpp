@@ -53,6 +53,13 @@ int runBake(const BakeArgs& a) {
   if (!a.export_grid.empty())
     checkOutput(a.export_grid, a.force,
                 [](const fs::path& p) { return densebake::isProblemFolder(p); });
+  if (o.start_positions_m.empty()) {
+    const MapRecord record = readMapRecord(a.map);  // where the start poses come from
+    if (!record.problem.empty())
+      std::cerr << "[vantage] warning: " << record.problem
+                << "; the coverage ceiling is taken from the largest region instead of the "
+                   "world's start poses\n";
+  }
   const auto t0 = std::chrono::steady_clock::now();
   BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
   if (!a.quiet)

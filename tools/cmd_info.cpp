@@ -12,12 +12,24 @@
 #include "vantage/core/hash.h"
 #include "vantage/perception/recognize.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/runtime/bundle.h"
 
 namespace vantage::cli {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// Records beside the outputs (MAP.bt.json, coverage, a store's evaluation) are free-form JSON
+// anyone may have edited: read a field only when it has the type, never with json::value().
+std::string text(const nlohmann::json& o, const char* key) {
+  return o.is_object() && o.contains(key) && o[key].is_string()
+             ? printable(o[key].get<std::string>())
+             : std::string("?");
+}
+double number(const nlohmann::json& o, const char* key, double otherwise = 0) {
+  return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : otherwise;
+}
 
 struct InfoArgs {
   std::string file;
@@ -96,13 +108,10 @@ int mapInfo(const InfoArgs& a) {
   MapStats s = computeMapStats(*tree);
   s.tree_type = type;
   s.file_bytes = fs::file_size(a.file);
+  const MapRecord record = readMapRecord(a.file);
+  if (!record.problem.empty()) std::cerr << "vantage: warning: " << record.problem << "\n";
   nlohmann::json prov;
-  const fs::path meta = a.file + ".json";
-  std::error_code ec;
-  if (fs::exists(meta, ec)) {
-    std::ifstream in(meta);
-    prov = nlohmann::json::parse(in, nullptr, false);
-  }
+  if (!record.json.empty()) prov = nlohmann::json::parse(record.json, nullptr, false);
   const int64_t known = s.occupied_voxels + s.free_voxels;
   const int64_t total = known + s.unknown_voxels;
   nlohmann::json j = toJson(s);
@@ -129,9 +138,13 @@ int mapInfo(const InfoArgs& a) {
             << s.free_leaves << " free leaves), " << std::setprecision(2)
             << s.memory_bytes / (1024.0 * 1024.0) << " MiB in memory\n";
   if (j.contains("provenance") && prov.contains("world"))
-    std::cout << "  made from  " << prov["world"].value("path", "?") << " by '"
-              << prov.value("command", nlohmann::json::array()).dump() << "' at "
-              << prov.value("created_utc", "?") << "\n";
+    std::cout << "  made from  " << text(prov["world"], "path") << " by '"
+              << printable(prov.contains("command")
+                               ? prov["command"].dump(-1, ' ', false,
+                                                      nlohmann::json::error_handler_t::replace)
+                               : "?",
+                           400)
+              << "' at " << text(prov, "created_utc") << "\n";
   return 0;
 }
 
@@ -144,6 +157,10 @@ int bundleInfo(const InfoArgs& a) {
     for (const auto& p : damaged) list += (list.empty() ? "" : ", ") + p;
     throw Error(a.file + ": bundle is damaged (" + list + "); re-run vantage bake");
   }
+  // What plan and sim check before they use it: shapes, index ranges, V against Vᵀ.
+  BundleLoadOptions validate;
+  validate.verify_hashes = false;  // just done, with the full list
+  Bundle::load(dir, validate);
   if (a.json) {
     std::ifstream in(dir / bundle::files::kManifest);
     std::cout << in.rdbuf();
@@ -169,22 +186,22 @@ int bundleInfo(const InfoArgs& a) {
   std::cout << "\n  heatmaps   " << (dir / bundle::files::kHeatmapFused).string() << " (+"
             << (m.heatmaps.empty() ? 0 : m.heatmaps.size() - 1) << " per orientation)\n";
   if (!m.robot.empty()) std::cout << "  robot      " << m.robot << "\n";
+  // The coverage record is free-form JSON (written by the bake): read defensively.
   const nlohmann::json c = nlohmann::json::parse(m.coverage_json, nullptr, false);
   if (c.is_object() && c.contains("ceiling") && c["ceiling"].is_number()) {
-    std::cout << "  coverage   ceiling " << std::setprecision(1) << 100 * c["ceiling"].get<double>()
-              << "% of the container area, seen from "
-              << c.value("reachable_region", std::string("?")) << "\n";
+    std::cout << "  coverage   ceiling " << std::setprecision(1) << 100 * number(c, "ceiling", 0)
+              << "% of the container area, seen from " << text(c, "reachable_region") << "\n";
     if (c.contains("unseen") && c["unseen"].is_object())
       for (const auto& [cause, v] : c["unseen"].items())
-        if (v.is_object() && v.value("cells", int64_t{0}) > 0)
-          std::cout << "             never seen, " << cause << ": " << std::setprecision(2)
-                    << v.value("area_m2", 0.0) << " m²\n";
+        if (v.is_object() && number(v, "cells", 0) > 0)
+          std::cout << "             never seen, " << printable(cause) << ": "
+                    << std::setprecision(2) << number(v, "area_m2", 0) << " m²\n";
     if (c.contains("containers") && c["containers"].is_array())
       for (const auto& k : c["containers"])
-        if (k.is_object() && k.value("ceiling", 1.0) < 0.999)
-          std::cout << "             " << k.value("name", std::string("?")) << " ("
-                    << k.value("class", std::string("?")) << "): " << std::setprecision(0)
-                    << 100 * k.value("ceiling", 1.0) << "% can be seen\n";
+        if (k.is_object() && number(k, "ceiling", 1) < 0.999)
+          std::cout << "             " << text(k, "name") << " (" << text(k, "class")
+                    << "): " << std::setprecision(0) << 100 * number(k, "ceiling", 1)
+                    << "% can be seen\n";
   } else {
     std::cout << "  coverage   not recorded (baked before vantage reported it; re-bake)\n";
   }
@@ -217,10 +234,10 @@ int storeInfo(const InfoArgs& a) {
       nlohmann::json::parse(std::ifstream(dir / "manifest.json"), nullptr, false);
   if (m.is_object() && m.contains("evaluation") && m["evaluation"].is_object()) {
     const auto& e = m["evaluation"];
-    std::cout << "  tested     " << e.value("scenes", 0) << " scenes, "
-              << e.value("objects_segmented", 0) << " of " << e.value("objects_visible", 0)
+    std::cout << "  tested     " << number(e, "scenes") << " scenes, "
+              << number(e, "objects_segmented") << " of " << number(e, "objects_visible")
               << " visible objects segmented, accuracy " << std::setprecision(3)
-              << e.value("accuracy_at_k", 0.0) << " at K (confusion.md, pr_curves.png)\n";
+              << number(e, "accuracy_at_k") << " at K (confusion.md, pr_curves.png)\n";
   }
   return 0;
 }

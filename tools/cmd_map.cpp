@@ -138,11 +138,16 @@ int runMap(MapArgs& a) {
   const MapStats ms = computeMapStats(*r.tree);
 
   const MapBuildStats& s = r.stats;
-  const nlohmann::json j = provenanceRecord(a, world, s, ms, seconds_load);
+  nlohmann::json j = provenanceRecord(a, world, s, ms, seconds_load);
 
-  // The map and its record appear together: both written to temporaries first.
+  // The map and its record appear together: both written to temporaries first, then renamed.
+  // The record holds the map's hash, so one left from another map is never read for this one
+  // (readMapRecord), should a run be killed between the two renames.
   AtomicOutputs outputs(a.force);
-  outputs.file(out, [&](const fs::path& tmp) { writeOctoMapFile(*r.tree, tmp, out); });
+  outputs.file(out, [&](const fs::path& tmp) {
+    writeOctoMapFile(*r.tree, tmp, out);
+    j["map_sha256"] = sha256File(tmp);
+  });
   outputs.file(meta, [&](const fs::path& tmp) {
     std::ofstream m(tmp);
     m << j.dump(2) << "\n";

@@ -21,6 +21,7 @@
 #include "vantage/perception/recognize.h"
 #include "vantage/perception/segment.h"
 #include "vantage/precompute/depth_camera.h"
+#include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/runtime/bundle.h"
 
@@ -93,10 +94,9 @@ ObjectCatalog loadCatalog(const std::string& catalog, const std::string& objects
 void warnIfOtherWorld(const Bundle& b, const std::string& world) {
   // The bundle names its map; `vantage map` wrote the map's record beside it, with the world's
   // hash first among its inputs. Where either is gone, there is nothing to compare.
-  const fs::path record = b.manifest.provenance.map.path + ".json";
   std::error_code ec;
-  if (!fs::is_regular_file(record, ec) || fs::file_size(record, ec) > (64u << 20)) return;
-  const json r = json::parse(std::ifstream(record), nullptr, false);
+  if (!fs::is_regular_file(b.manifest.provenance.map.path, ec)) return;
+  const json r = json::parse(readMapRecord(b.manifest.provenance.map.path).json, nullptr, false);
   if (r.is_discarded() || !r.contains("inputs") || !r["inputs"].is_array() || r["inputs"].empty() ||
       !r["inputs"][0].is_object() || !r["inputs"][0].contains("sha256") ||
       !r["inputs"][0]["sha256"].is_string())
@@ -282,16 +282,6 @@ struct ObserveArgs {
   bool all_depths = false, force = false;
 };
 
-/// Whether an existing file is an explored mask of this bundle (so it may be replaced).
-bool isMaskOf(const fs::path& p, int64_t cells) {
-  try {
-    readExploredMask(p.string(), cells);
-    return true;
-  } catch (const Error&) {
-    return false;
-  }
-}
-
 int runObserve(const ObserveArgs& a) {
   std::optional<Pose2> pose;
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
@@ -311,9 +301,7 @@ int runObserve(const ObserveArgs& a) {
   const CloudObserver observer(b, oo);
   std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
   if (!a.explored.empty()) explored = readExploredMask(a.explored, b.cells());
-  if (!a.write_explored.empty() && fs::exists(a.write_explored) &&
-      !isMaskOf(a.write_explored, b.cells()))
-    checkOutput(a.write_explored, a.force);  // not one of our masks: only with --force
+  checkMaskOutput(a.write_explored, b.cells(), a.force);
   if (!a.plot.empty()) checkOutput(a.plot, a.force);
   PointCloud cloud = readPcd(a.cloud);
   const bool registered = !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity());

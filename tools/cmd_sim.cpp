@@ -18,6 +18,7 @@
 #include "find_search.h"
 #include "rendered_sensor.h"
 #include "sim.h"
+#include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
@@ -53,6 +54,7 @@ struct PlanArgs {
   std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map, region, robot;
   double camera_tilt_deg = 0.0;
   std::vector<int64_t> blacklist;
+  bool force = false;
 };
 
 /// The motion of --robot (defaults when none), with a warning when the bundle was baked for
@@ -77,9 +79,15 @@ int runPlan(const PlanArgs& a) {
   BundleLoadOptions lo;
   lo.expected_map = a.map;
   const Bundle b = Bundle::load(a.bundle, lo);
+  checkMaskOutput(a.write_explored, b.cells(), a.force);
   SearchState s(b);
   if (!a.explored.empty()) s.setExploredMask(readExploredMask(a.explored, b.cells()));
   DecideOptions d;
+  for (const int64_t v : a.blacklist) {
+    if (v < 0 || v >= b.viewpoints())
+      throw Error("--blacklist " + std::to_string(v) + ": not a viewpoint of " + a.bundle +
+                  " (0 to " + std::to_string(b.viewpoints() - 1) + ")");
+  }
   d.blacklist = a.blacklist;
   if (!std::isfinite(a.camera_tilt_deg) || std::abs(a.camera_tilt_deg) > 90)
     throw Error("--camera-tilt must be in [-90, 90] degrees");
@@ -94,7 +102,10 @@ int runPlan(const PlanArgs& a) {
     if (profile) j["robot"] = profile->record();
     if (!plan.done() && !a.write_explored.empty()) {
       s.observe(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
-      writeNpy(a.write_explored, {b.cells()}, s.exploredMask());
+      writeAtomically(
+          a.write_explored,
+          [&](const std::filesystem::path& tmp) { writeNpy(tmp, {b.cells()}, s.exploredMask()); },
+          true);
       j["wrote_explored"] = a.write_explored;
     }
     text = j.dump(2);
@@ -452,6 +463,7 @@ struct SimArgs {
   std::vector<std::string> model_path;
   uint64_t seed = 1;
   FindArgs f;
+  bool force = false;
 };
 
 /// sim --find: one search that ends when the target is recognised.
@@ -498,8 +510,14 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
       {"end_reason", t.episode.end_reason}};
   std::cout << j.dump(2) << "\n";
   if (!a.plot.empty()) {
-    sim::plotPaths(b, {&t.episode},
-                   t.episode.policy + ": find the " + a.f.find + " (" + tg.name + ")", a.plot);
+    writeAtomically(
+        a.plot,
+        [&](const std::filesystem::path& tmp) {
+          sim::plotPaths(b, {&t.episode},
+                         t.episode.policy + ": find the " + a.f.find + " (" + tg.name + ")",
+                         tmp.string());
+        },
+        a.force);
     std::cerr << "wrote " << a.plot << "\n";
   }
   return 0;
@@ -517,6 +535,7 @@ int runSim(const SimArgs& a) {
   const RenderOptions ro = renderedSensorOptions(noiseFor(a.noise, !a.f.find.empty()), a.seed);
   const Policy policy = parsePolicy(a.policy);
   const Pose2 start = parsePoseArg(a.start, "--start", false);
+  if (!a.plot.empty()) checkOutput(a.plot, a.force);  // before the search, not after
   const Bundle b = Bundle::load(a.bundle);
   std::optional<RobotProfile> profile;
   const RobotOptions robot = robotFor(a.robot, b, &profile);
@@ -559,7 +578,10 @@ int runSim(const SimArgs& a) {
               << 1000 * rendered->observeSeconds() / std::max<int64_t>(1, rendered->frames())
               << " ms observe per frame; " << wall << " s in all\n";
   if (!a.plot.empty()) {
-    sim::plotPaths(b, {&e}, e.policy, a.plot);
+    writeAtomically(
+        a.plot,
+        [&](const std::filesystem::path& tmp) { sim::plotPaths(b, {&e}, e.policy, tmp.string()); },
+        a.force);
     std::cout << "wrote " << a.plot << "\n";
   }
   return 0;
@@ -578,7 +600,8 @@ Run addPlanCommand(CLI::App& app) {
                 "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
   c->add_option("--explored", a->explored, "explored mask (.npy uint8, one per container cell)");
   c->add_option("--write-explored", a->write_explored,
-                "write the mask after taking the chosen view");
+                "write the mask after taking the chosen view (replaces a mask of this bundle)");
+  c->add_flag("--force", a->force, "replace a --write-explored file that is not a mask");
   c->add_option("--map", a->map, "refuse the bundle unless it was baked from this map");
   c->add_option("--blacklist", a->blacklist, "viewpoint indices never to choose")->delimiter(',');
   c->add_option("--region", a->region, "only viewpoints inside this polygon: X,Y;X,Y;X,Y");
@@ -600,6 +623,7 @@ Run addSimCommand(CLI::App& app) {
   c->add_option("--policy", a->policy,
                 "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
   c->add_option("--plot", a->plot, "write the path over the potential location map (PNG)");
+  c->add_flag("--force", a->force, "replace an existing --plot file");
   c->add_option("--robot", a->robot,
                 "robot profile (maps/robots NAME or a file): its speeds, tilt speed and dwell");
   c->add_option("--sensor", a->sensor,

@@ -80,6 +80,10 @@ Aabb parseBounds(const std::string& text);
 /// Reads an explored mask (.npy, one uint8 per container cell of a bundle with `cells` cells).
 /// @throws Error naming the file, what it holds and what it must hold.
 std::vector<uint8_t> readExploredMask(const std::string& path, int64_t cells);
+/// Checks, before the work, that an explored mask may be written to `path` (when not empty):
+/// an existing explored mask of this bundle is replaced (the loop plan/observe → --explored),
+/// any other existing file only with `force`. @throws Error as checkOutput.
+void checkMaskOutput(const std::string& path, int64_t cells, bool force);
 /// Warns (stderr) when the record of the map a bundle was baked from says that map was made
 /// from another world than `world` (silent where the record cannot be found).
 void warnIfOtherWorld(const Bundle& b, const std::string& world);

@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "commands.h"
+#include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
 
@@ -51,6 +53,18 @@ std::vector<uint8_t> readExploredMask(const std::string& path, int64_t cells) {
   return std::vector<uint8_t>(a.data.begin(), a.data.end());
 }
 
+void checkMaskOutput(const std::string& path, int64_t cells, bool force) {
+  if (path.empty()) return;
+  std::error_code ec;
+  bool ours = false;
+  if (std::filesystem::is_regular_file(path, ec)) try {
+      readExploredMask(path, cells);
+      ours = true;
+    } catch (const Error&) {
+    }
+  checkOutput(path, force || ours);
+}
+
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional) {
   std::vector<double> v;
   const bool ok = parseNumberList(text, &v);
@@ -78,12 +92,14 @@ void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + 
 namespace {
 
 YAML::Node loadYaml(const std::string& path, const char* what) {
+  // A regular file of a sane size first: a folder or a FIFO never reaches the YAML reader.
+  const std::string text = readSmallFile(path, 64u << 20, what);
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": " + what + " does not exist or cannot be read");
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": invalid YAML: " + e.msg);
   }
 }
 
@@ -97,7 +113,9 @@ void readSection(const std::string& path, const YAML::Node& section, const std::
                  const std::map<std::string, Setter>& setters) {
   if (!section.IsMap()) throw Error(where(path, section) + ": '" + prefix + "' must be a mapping");
   for (const auto& kv : section) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())
+      throw Error(where(path, kv.first) + ": a key of '" + prefix + "' is not a name");
+    const std::string key = kv.first.Scalar();
     auto it = setters.find(key);
     if (it == setters.end()) {
       std::string list;
@@ -107,7 +125,7 @@ void readSection(const std::string& path, const YAML::Node& section, const std::
     }
     try {
       it->second(kv.second);
-    } catch (const YAML::BadConversion&) {
+    } catch (const YAML::Exception&) {  // a wrong type (BadConversion) or shape (InvalidNode)
       throw Error(where(path, kv.second) + ": '" + prefix + "." + key + "' has the wrong type ('" +
                   (kv.second.IsScalar() ? kv.second.Scalar() : std::string("a list or mapping")) +
                   "')");
@@ -317,7 +335,14 @@ Semantics readSemantics(const std::string& path) {
             throw Error(where(path, n) + ": 'containers' must map class names to rules");
           for (const auto& kv : n) {
             ContainerClass c;
-            c.name = kv.first.as<std::string>();
+            if (!kv.first.IsScalar())
+              throw Error(where(path, kv.first) + ": a container class name must be a name");
+            c.name = kv.first.Scalar();
+            // Both ranges are what makes a class: no defaults (a counter would become a table).
+            for (const char* required : {"height_m", "area_m2"})
+              if (!kv.second.IsMap() || !kv.second[required])
+                throw Error(where(path, kv.second) + ": container class '" + printable(c.name) +
+                            "' needs '" + required + ": [min, max]' (see maps/semantics.yaml)");
             readSection(path, kv.second, "containers." + c.name,
                         {{"height_m",
                           [&](const YAML::Node& v) {

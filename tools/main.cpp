@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "vantage/core/error.h"
+#include "vantage/core/memory.h"
 
 int main(int argc, char** argv) {
   vantage::cli::setCommandLine(argc, argv);
@@ -27,6 +28,11 @@ int main(int argc, char** argv) {
   const vantage::cli::Run run_observe = vantage::cli::addObserveCommand(app);
   const vantage::cli::Run run_recognize = vantage::cli::addRecognizeCommand(app);
   const vantage::cli::Run run_train = vantage::cli::addTrainCommand(app);
+  double max_memory_mb = 0;
+  app.add_option("--max-memory-mb", max_memory_mb,
+                 "refuse inputs whose grids and buffers need more than this (MiB; default: the "
+                 "memory this machine has available; also VANTAGE_MAX_MEMORY_MB)")
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,6 +45,8 @@ int main(int argc, char** argv) {
     std::cerr << "vantage: error: " << e.what() << " (see 'vantage" << sub << " --help')\n";
     return 2;
   }
+  if (max_memory_mb > 0)
+    vantage::setMemoryLimitBytes(static_cast<uint64_t>(max_memory_mb * 1048576.0));
   try {
     if (app.got_subcommand("map")) return run_map();
     if (app.got_subcommand("info")) return run_info();
@@ -52,6 +60,12 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("train")) return run_train();
   } catch (const vantage::Error& e) {
     std::cerr << "vantage: error: " << vantage::cli::forCommandLine(e) << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // Large allocations are checked against the memory first (vantage/core/memory.h): this is
+    // one that was not, or memory another process took meanwhile.
+    std::cerr << "vantage: error: out of memory: the input needs more memory than this machine "
+                 "has; check its sizes, or use a machine with more memory\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "vantage: internal error: " << e.what() << "\n";

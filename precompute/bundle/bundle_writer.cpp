@@ -132,9 +132,8 @@ bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,
 
 std::vector<std::array<double, 2>> mapStartPositions(const fs::path& map) {
   std::vector<std::array<double, 2>> starts;
-  std::ifstream in(fs::path(map.string() + ".json"));
-  if (!in) return starts;
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  const MapRecord record = readMapRecord(map);  // only a record of this very map
+  const nlohmann::json j = nlohmann::json::parse(record.json, nullptr, false);
   if (!j.is_object() || !j.contains("world") || !j["world"].is_object()) return starts;
   const auto& w = j["world"];
   if (!w.contains("start_poses") || !w["start_poses"].is_object()) return starts;

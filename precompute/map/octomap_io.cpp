@@ -6,10 +6,13 @@
 
 #include <algorithm>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
+#include "vantage/core/hash.h"
 
 namespace vantage {
 
@@ -44,14 +47,33 @@ Header readHeader(std::istream& in, const std::string& where) {
     } else if (token == "res") {
       has_res = static_cast<bool>(ls >> h.res);
     } else if (token == "data") {
-      if (h.id.empty() || !has_size || !has_res || !(h.res > 0))
-        throw Error(where + ": OctoMap header is incomplete (needs id, size, res > 0 before data)");
+      if (h.id.empty() || !has_size || !has_res)
+        throw Error(where + ": OctoMap header is incomplete (needs id, size and res before data)");
+      // OctoMap's keys are 16 bits a side: 0.1 mm gives a 6.5 m cube, 100 m one of 6500 km.
+      if (!(h.res >= 1e-4 && h.res <= 100))
+        throw Error(where + ": OctoMap resolution " + printable(std::to_string(h.res)) +
+                    " m is outside 0.0001 to 100 m; re-export the map");
       return h;
     } else {
-      throw Error(where + ": unexpected line in the OctoMap header: '" + line.substr(0, 60) + "'");
+      throw Error(where + ": unexpected line in the OctoMap header: '" + printable(line, 60) + "'");
     }
   }
   throw Error(where + ": OctoMap header ends before 'data' (truncated or not an OctoMap file)");
+}
+
+/// The tree read holds the header's node count, and nothing follows it.
+void checkTreeRead(std::istream& in, const Header& h, size_t nodes, const std::string& where) {
+  const std::string fix = "; re-export the map";
+  if (nodes != h.size)
+    throw Error(where + ": truncated or corrupt OctoMap data (the header says " +
+                std::to_string(h.size) + " nodes, the data holds " + std::to_string(nodes) + ")" +
+                fix);
+  if (in.fail())
+    throw Error(where + ": truncated OctoMap data (the file ends inside the tree)" + fix);
+  in >> std::ws;
+  if (in.peek() != std::char_traits<char>::eof())
+    throw Error(where + ": OctoMap data goes on after the header's " + std::to_string(h.size) +
+                " nodes (a wrong size line, or two files in one)" + fix);
 }
 
 std::unique_ptr<octomap::OcTree> readBinaryStream(std::istream& in, const std::string& where,
@@ -60,10 +82,7 @@ std::unique_ptr<octomap::OcTree> readBinaryStream(std::istream& in, const std::s
   if (tree_type) *tree_type = h.id;
   auto tree = std::make_unique<octomap::OcTree>(h.res);
   if (h.size > 0) tree->readBinaryData(in);
-  if (in.fail() || tree->size() != h.size)
-    throw Error(where + ": truncated or corrupt OctoMap data (header says " +
-                std::to_string(h.size) + " nodes, read " + std::to_string(tree->size()) +
-                "); re-export the map");
+  checkTreeRead(in, h, tree->size(), where);
   return tree;
 }
 
@@ -98,10 +117,7 @@ std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* 
       throw Error(path.string() + ": OctoMap tree type '" + h.id +
                   "' is not an occupancy tree this build knows (OcTree, ColorOcTree, ...)");
     if (h.size > 0) abstract->readData(in);
-    if (in.fail() || abstract->size() != h.size)
-      throw Error(path.string() + ": truncated or corrupt OctoMap data (header says " +
-                  std::to_string(h.size) + " nodes, read " + std::to_string(abstract->size()) +
-                  "); re-export the map");
+    checkTreeRead(in, h, abstract->size(), path.string());
     if (auto* plain = dynamic_cast<octomap::OcTree*>(abstract.get())) {
       abstract.release();
       return std::unique_ptr<octomap::OcTree>(plain);
@@ -116,7 +132,7 @@ std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* 
     std::getline(bin, ignored);
     return readBinaryStream(bin, path.string(), nullptr);
   }
-  throw Error(path.string() + ": not an OctoMap file (first line '" + first.substr(0, 40) +
+  throw Error(path.string() + ": not an OctoMap file (first line '" + printable(first, 40) +
               "'; expected '" + kBinaryHeader + "' or '" + kFullHeader + "')");
 }
 
@@ -171,6 +187,28 @@ void writeOctoMapFile(const octomap::OcTree& tree, const fs::path& path,
 void writeOctoMap(const octomap::OcTree& tree, const fs::path& path, bool overwrite) {
   writeAtomically(
       path, [&](const fs::path& tmp) { writeOctoMapFile(tree, tmp, path); }, overwrite);
+}
+
+MapRecord readMapRecord(const fs::path& map) {
+  MapRecord r;
+  const fs::path path(map.string() + ".json");
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return r;
+  const std::string fix = "; re-run vantage map to write it again";
+  try {
+    const std::string text = readSmallFile(path, 64u << 20, "map record");
+    const auto j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_object() || !j.contains("map_sha256") || !j["map_sha256"].is_string())
+      r.problem = path.string() + " holds no map_sha256 (written by an older vantage)" + fix;
+    else if (j["map_sha256"].get<std::string>() != sha256File(map))
+      r.problem = path.string() + " describes another map than " + map.string() +
+                  " (an interrupted vantage map, or a map replaced by hand)" + fix;
+    else
+      r.json = text;
+  } catch (const Error& e) {
+    r.problem = e.what();
+  }
+  return r;
 }
 
 }  // namespace vantage

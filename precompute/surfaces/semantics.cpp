@@ -1,6 +1,7 @@
 // What semantics.yaml may say: the consistency of classes, objects and hand-given containers.
 #include "vantage/precompute/semantics.h"
 
+#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -11,7 +12,8 @@ bool Semantics::isValid(std::string* error) const {
   std::set<std::string> names;
   for (const auto& c : classes) {
     if (!names.insert(c.name).second) e << "container class '" << c.name << "' is defined twice; ";
-    if (!(c.min_height_m < c.max_height_m))
+    if (!(c.min_height_m < c.max_height_m) || !std::isfinite(c.min_height_m) ||
+        !std::isfinite(c.max_height_m))
       e << "class '" << c.name << "': height range must have min < max; ";
     if (!(c.min_area_m2 >= 0 && c.min_area_m2 < c.max_area_m2))
       e << "class '" << c.name << "': area range must have 0 <= min < max; ";
@@ -26,6 +28,15 @@ bool Semantics::isValid(std::string* error) const {
     if (!names.count(h.cls))
       e << "hand container '" << h.name << "' has unknown class '" << h.cls << "'; ";
     if (h.polygon.size() < 3) e << "hand container '" << h.name << "' needs >= 3 polygon points; ";
+    if (h.polygon.size() > 10000)
+      e << "hand container '" << h.name << "' has more than 10000 polygon points; ";
+    bool finite = std::isfinite(h.height_m) && std::abs(h.height_m) < 1e4;
+    for (const auto& p : h.polygon)
+      finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::abs(p[0]) < 1e6 &&
+               std::abs(p[1]) < 1e6;
+    if (!finite)
+      e << "hand container '" << h.name
+        << "': its height and corners must be finite numbers (metres, within 1000 km); ";
   }
   if (classes.empty()) e << "no container classes defined; ";
   if (!(clearance_m > 0)) e << "clearance_m must be > 0; ";

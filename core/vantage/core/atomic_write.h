@@ -56,7 +56,12 @@ class AtomicOutputs {
 /// One file output: AtomicOutputs with a single file.
 void writeAtomically(const std::filesystem::path& target, const WriteFn& write, bool overwrite);
 
-/// A temporary path beside `target` (same folder), unique within this process.
+/// A temporary path beside `target` (same folder): TARGET.tmp-PID-N, unique within this process.
 std::filesystem::path temporarySibling(const std::filesystem::path& target);
+
+/// Removes the temporaries that runs killed while writing `target` left beside it (TARGET.tmp-
+/// PID-N whose process PID no longer exists); every staged output calls it first.
+/// @return how many were removed.
+int removeStaleTemporaries(const std::filesystem::path& target);
 
 }  // namespace vantage

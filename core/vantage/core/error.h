@@ -12,6 +12,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -27,5 +28,17 @@ class Error : public std::runtime_error {
  private:
   std::vector<std::string> options_;
 };
+
+/// Text from an untrusted file, fit to quote in a message: control and non-ASCII bytes shown as
+/// '?', cut to `max` characters ("…" marks the cut). Never echo a file's bytes back as they are.
+inline std::string printable(std::string_view text, size_t max = 80) {
+  std::string out;
+  for (const char c : text.substr(0, max)) {
+    const auto u = static_cast<unsigned char>(c);
+    out += u >= 0x20 && u < 0x7f ? c : '?';
+  }
+  if (text.size() > max) out += "…";
+  return out;
+}
 
 }  // namespace vantage

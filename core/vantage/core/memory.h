@@ -10,8 +10,13 @@
 namespace vantage {
 
 /// Memory available to this process, bytes: MemAvailable of /proc/meminfo, else the physical
-/// memory; VANTAGE_MAX_MEMORY_MB, when set, lowers it (for tests and shared machines).
+/// memory; VANTAGE_MAX_MEMORY_MB or setMemoryLimitBytes, when set, lower it (for tests and shared
+/// machines).
 uint64_t availableMemoryBytes();
+
+/// Lowers the memory checkMemory allows to `bytes` (the command line's --max-memory-mb); 0 lifts
+/// the limit back to the machine's.
+void setMemoryLimitBytes(uint64_t bytes);
 
 /// "1.5 GiB", "320 MiB".
 std::string bytesText(double bytes);

@@ -41,6 +41,15 @@ MapStats computeMapStats(const octomap::OcTree& tree);
 void writeOctoMapFile(const octomap::OcTree& tree, const std::filesystem::path& path,
                       const std::filesystem::path& format_path);
 
+/// MAP.bt.json: the record `vantage map` writes beside a map (options, inputs, start poses). It
+/// holds the map's own SHA-256 (`map_sha256`), so a record left from another map (an interrupted
+/// run, a map replaced by hand) is never taken for this one's.
+struct MapRecord {
+  std::string json;     ///< the record's text; empty when there is none or it does not fit
+  std::string problem;  ///< why a record that exists is not used; empty when there is none
+};
+MapRecord readMapRecord(const std::filesystem::path& map);
+
 /// Writes a .bt (or .ot, by extension) atomically.
 /// @throws Error when the folder is not writable or the target exists and !overwrite.
 void writeOctoMap(const octomap::OcTree& tree, const std::filesystem::path& path, bool overwrite);

@@ -1,0 +1,115 @@
+#pragma once
+// A bundle written by hand, file by file as the bake writes it (the runtime reads only files):
+// for tests of the search against hand-computed answers and of what the reader refuses.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "vantage/core/bundle_format.h"
+#include "vantage/core/map_server.h"
+#include "vantage/core/npy.h"
+#include "vantage/core/sparse.h"
+
+namespace vantage::test {
+
+namespace fs = std::filesystem;
+
+/// A hand-made bundle: a W × H viewpoint grid (stride 1 m) with blocked cells, one orientation
+/// (yaw 0) unless told, the given rows of V over `cells` container cells (map resolution 0.05 m).
+struct HandBundle {
+  int W, H, O = 1;
+  std::vector<std::string> rows;  ///< grid, top row first: '.' navigable, '#' blocked
+  int64_t cells = 0;
+  std::vector<std::vector<int32_t>> v = {};  ///< per viewpoint (position-major), the cells it sees
+  /// Target rows (x, y, z, container id), one per cell; when empty, cell c lies alone at
+  /// (100 + c, 100) on container 1.
+  std::vector<std::array<float, 4>> targets = {};
+  /// When set, O = yaws × tilts: orientation o has yaw 2π (o / T) / (O / T), tilt tilts[o % T].
+  std::vector<double> tilts_deg = {};
+
+  fs::path write(const fs::path& dir) const {
+    fs::create_directories(dir);
+    std::vector<float> vp, tg;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        if (rows[H - 1 - y][x] != '.') continue;
+        const int T = tilts_deg.empty() ? 1 : static_cast<int>(tilts_deg.size());
+        for (int o = 0; o < O; ++o) {
+          vp.push_back(x + 0.5f);
+          vp.push_back(y + 0.5f);
+          vp.push_back(static_cast<float>(2 * M_PI * (o / T) / (O / T)));
+          if (!tilts_deg.empty()) vp.push_back(static_cast<float>(tilts_deg[o % T] * M_PI / 180));
+        }
+      }
+    for (int64_t c = 0; c < cells; ++c) {
+      if (targets.empty())
+        tg.insert(tg.end(), {100.0f + c, 100.0f, 0.75f, 1.0f});
+      else
+        tg.insert(tg.end(), targets.at(c).begin(), targets.at(c).end());
+    }
+    const int cols = tilts_deg.empty() ? 3 : 4;
+    const int64_t n = static_cast<int64_t>(vp.size() / cols);
+    CsrPattern V;
+    V.rows = n;
+    V.cols = cells;
+    V.indptr.push_back(0);
+    for (int64_t r = 0; r < n; ++r) {
+      if (r < static_cast<int64_t>(v.size())) {
+        std::set<int32_t> sorted(v[r].begin(), v[r].end());  // as the bake writes rows
+        V.indices.insert(V.indices.end(), sorted.begin(), sorted.end());
+      }
+      V.indptr.push_back(static_cast<int64_t>(V.indices.size()));
+    }
+    const CsrPattern Vt = transposePattern(V);
+    writeNpy(dir / "viewpoints.npy", {n, cols}, vp);
+    writeNpy(dir / "targets.npy", {cells, 4}, tg);
+    writeNpy(dir / "visibility_indptr.npy", {n + 1}, V.indptr);
+    writeNpy(dir / "visibility_indices.npy", {static_cast<int64_t>(V.indices.size())}, V.indices);
+    writeNpy(dir / "visibility_t_indptr.npy", {cells + 1}, Vt.indptr);
+    writeNpy(dir / "visibility_t_indices.npy", {static_cast<int64_t>(Vt.indices.size())},
+             Vt.indices);
+    writeMapServerPair(dir / "potential.yaml", "potential.pgm", W, H,
+                       std::vector<uint8_t>(W * H, 254), 1.0, 0, 0);
+    // The manifest through the format module, as the bake writes it.
+    bundle::Manifest m;
+    m.provenance.map = {"hand", "x"};
+    m.map_resolution_m = 0.05;
+    // The 3D map's grid holds every target, and the containers their ids (the reader checks).
+    std::array<double, 3> lo{0, 0, 0}, hi{1, 1, 1};
+    int64_t containers = 1;
+    for (int64_t c = 0; c < cells; ++c)
+      for (int a = 0; a < 4; ++a) {
+        const float t = tg[4 * c + a];
+        if (a == 3) {
+          containers = std::max<int64_t>(containers, static_cast<int64_t>(t));  // ids from 1
+          continue;
+        }
+        lo[a] = std::min<double>(lo[a], std::floor(t));
+        hi[a] = std::max<double>(hi[a], std::ceil(t) + 1);
+      }
+    m.map_grid_origin_m = lo;
+    for (int a = 0; a < 3; ++a)
+      m.map_grid_size[a] = static_cast<int32_t>(std::ceil((hi[a] - lo[a]) / m.map_resolution_m));
+    m.sizes.containers = containers;
+    m.options_json = R"({"camera":{"width_px":640,"height_px":480,"fx_px":525.0,"fy_px":525.0,
+        "cx_px":319.5,"cy_px":239.5,"min_range_m":0.5,"max_range_m":4.0},
+        "camera_height_m":1.0,"camera_pitch_down_deg":20.0,"tilts_deg":[0.0]})";
+    m.sizes.positions = n / O;
+    m.sizes.orientations = O;
+    m.sizes.viewpoints = n;
+    m.sizes.targets = cells;
+    m.sizes.visibility_nnz = V.nnz();
+    m.sizes.total_area_m2 = cells * 0.0025;
+    m.sizes.viewpoint_grid = {W, H, 1.0, 0.0, 0.0};
+    m.sizes.potential_map = {W, H, 1.0, 0.0, 0.0};
+    std::ofstream(dir / bundle::files::kManifest) << bundle::toJson(m);
+    return dir;
+  }
+};
+
+}  // namespace vantage::test

@@ -1,0 +1,294 @@
+// Files vantage reads are untrusted (issue 14): .npy headers that claim more than the file holds,
+// bundles whose arrays were edited (with their hashes updated, so only validation stands in the
+// way), manifests edited by hand, grids sized to exhaust memory, FIFOs and folders in place of
+// files. Each is refused with one message naming the file and what is wrong — before any array
+// is used, and before anything big is allocated.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "hand_bundle.h"
+#include "test_support.h"
+#include "vantage/core/atomic_write.h"
+#include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/memory.h"
+#include "vantage/runtime/bundle.h"
+#include "vantage/runtime/search.h"
+
+namespace vantage {
+namespace {
+
+namespace fs = std::filesystem;
+using test::HandBundle;
+
+/// What loading `f` throws as vantage::Error ("" when it loads); any other exception fails.
+template <typename F>
+std::string refusal(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// An .npy file with this header dict and `data_bytes` bytes of zeros after it.
+void writeRawNpy(const fs::path& p, const std::string& dict, size_t data_bytes,
+                 size_t pad_to = 64) {
+  std::string header = dict;
+  const size_t total = 10 + header.size() + 1;
+  if (pad_to) header.append((pad_to - total % pad_to) % pad_to, ' ');
+  header += '\n';
+  std::ofstream out(p, std::ios::binary);
+  out.write("\x93NUMPY\x01\x00", 8);
+  const char len[2] = {static_cast<char>(header.size() & 0xff),
+                       static_cast<char>(header.size() >> 8)};
+  out.write(len, 2);
+  out << header << std::string(data_bytes, '\0');
+}
+
+TEST(Npy, HostileHeadersAreRefusedBeforeAnythingIsAllocated) {
+  const fs::path d = test::scratchDir();
+  const auto npy = [&](const std::string& dict, size_t bytes, size_t pad = 64) {
+    writeRawNpy(d / "a.npy", dict, bytes, pad);
+    const std::string read = refusal([&] { readNpy(d / "a.npy"); });
+    const std::string mapped = refusal([&] { MappedNpy(d / "a.npy", "<f4"); });
+    EXPECT_NE(read.find(d.string() + "/a.npy: "), std::string::npos) << read;
+    return read + " | " + mapped;
+  };
+  // 2^62 elements: the product overflows 64 bits once multiplied by the element size.
+  const std::string huge =
+      npy("{'descr': '<f4', 'fortran_order': False, 'shape': (4611686018427387904,), }", 16);
+  EXPECT_NE(huge.find("truncated .npy data"), std::string::npos) << huge;
+  EXPECT_NE(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1000, 1000), }", 16)
+                .find("the file holds 16 bytes"),
+            std::string::npos);
+  EXPECT_NE(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (-3,), }", 16).find("shape"),
+            std::string::npos);
+  EXPECT_NE(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (99999999999999999999,), }", 0)
+                .find("fit 64 bits"),
+            std::string::npos);
+  EXPECT_NE(npy("{'descr': '>f8', 'fortran_order': False, 'shape': (2,), }", 16).find("dtype"),
+            std::string::npos);
+  EXPECT_NE(npy("{'descr': '\x01\x02', 'fortran_order': False, 'shape': (2,), }", 16).find("'??'"),
+            std::string::npos)
+      << "binary bytes must not be echoed back";
+  EXPECT_NE(npy("{'descr': '<f4', 'shape': (2,), }", 8).find("fortran_order"), std::string::npos);
+  // Data that does not start on its element size (a header padded to 3) cannot be mapped.
+  writeRawNpy(d / "a.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }", 8, 3);
+  EXPECT_NE(refusal([&] { MappedNpy(d / "a.npy", "<f4"); }).find("not aligned"), std::string::npos);
+  // A header length past the end of the file.
+  std::ofstream(d / "b.npy", std::ios::binary).write("\x93NUMPY\x01\x00\xff\xff{", 11);
+  EXPECT_NE(refusal([&] { readNpy(d / "b.npy"); }).find("truncated or corrupt .npy header"),
+            std::string::npos);
+  // A folder and a FIFO (which would block a reader forever) are not files.
+  EXPECT_NE(refusal([&] { readNpy(d); }).find("is a folder"), std::string::npos);
+  ASSERT_EQ(::mkfifo((d / "fifo.npy").c_str(), 0600), 0);
+  EXPECT_NE(refusal([&] { MappedNpy(d / "fifo.npy"); }).find("not a regular file"),
+            std::string::npos);
+  // A well-formed array still reads.
+  writeNpy<float>(d / "ok.npy", {2, 2}, {1, 2, 3, 4});
+  EXPECT_EQ(readNpy(d / "ok.npy").count(), 4);
+  EXPECT_EQ(MappedNpy(d / "ok.npy", "<f4").as<float>()[3], 4.0f);
+}
+
+/// A small bundle: a 4 × 3 grid, two orientations, six cells on containers 1 and 2.
+HandBundle smallBundle() {
+  HandBundle h{4, 3, 2, {"....", ".#..", "...."}, 6};
+  h.v = {{0, 1}, {2}, {1, 3, 4}, {}, {5}, {0, 5}};
+  h.targets = {{{1.0f, 1.0f, 0.7f, 1.0f}}, {{1.05f, 1.0f, 0.7f, 1.0f}}, {{1.1f, 1.0f, 0.7f, 1.0f}},
+               {{2.0f, 2.0f, 0.7f, 2.0f}}, {{2.05f, 2.0f, 0.7f, 2.0f}}, {{2.1f, 2.0f, 0.7f, 2.0f}}};
+  return h;
+}
+
+/// Rewrites one .npy of a bundle (the edit made, then its hash recorded as the bake would), so
+/// that only the reader's validation can refuse it.
+template <typename T>
+void editArray(const fs::path& dir, const std::string& name, const std::function<void(T*)>& edit,
+               const std::vector<int64_t>& shape = {}) {
+  const NpyArray a = readNpy(dir / name);
+  std::vector<T> values(a.as<T>(), a.as<T>() + a.count());
+  edit(values.data());
+  writeNpy(dir / name, shape.empty() ? a.shape : shape, values);
+  nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "manifest.json"));
+  m["files_sha256"][name] = sha256File(dir / name);
+  m.erase("manifest_sha256");
+  m["manifest_sha256"] =
+      sha256Hex(m.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  std::ofstream(dir / "manifest.json") << m.dump(2);
+}
+
+TEST(BundleReader, RefusesEditedArraysWhoseHashesWereUpdated) {
+  const auto fresh = [](const char* name) {
+    return smallBundle().write(test::scratchDir() / name);
+  };
+  {
+    const fs::path dir = fresh("ok");
+    const Bundle b = Bundle::load(dir);
+    EXPECT_EQ(b.cells(), 6);
+    EXPECT_EQ(b.viewpoints(), 22);
+  }
+  struct Case {
+    const char* what;
+    std::function<void(const fs::path&)> edit;
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {"a column index past the cells",
+       [](const fs::path& d) {
+         editArray<int32_t>(d, "visibility_indices.npy", [](int32_t* v) { v[2] = 6; });
+       },
+       "visibility_indices.npy row 1 holds index 6"},
+      {"a negative column index",
+       [](const fs::path& d) {
+         editArray<int32_t>(d, "visibility_t_indices.npy", [](int32_t* v) { v[0] = -1; });
+       },
+       "visibility_t_indices.npy row 0 holds index -1"},
+      {"row pointers that decrease",
+       [](const fs::path& d) {
+         editArray<int64_t>(d, "visibility_indptr.npy", [](int64_t* p) { p[2] = 0; });
+       },
+       "visibility_indptr.npy decreases at row 1"},
+      {"row pointers past the indices",
+       [](const fs::path& d) {
+         editArray<int64_t>(d, "visibility_t_indptr.npy", [](int64_t* p) { p[6] = 1 << 30; });
+       },
+       "does not run from 0 to the"},
+      {"a Vt that is not V's transpose",
+       [](const fs::path& d) {
+         editArray<int32_t>(d, "visibility_t_indices.npy", [](int32_t* v) { v[0] = 3; });
+       },
+       "is not the transpose of"},
+      {"a container id past the manifest's",
+       [](const fs::path& d) {
+         editArray<float>(d, "targets.npy", [](float* t) { t[4 * 2 + 3] = 7; });
+       },
+       "cell 2 names container 7"},
+      {"a cell far outside the map",
+       [](const fs::path& d) {
+         editArray<float>(d, "targets.npy", [](float* t) { t[0] = 1e30f; });
+       },
+       "cell 0 lies outside the map"},
+      {"a NaN viewpoint",
+       [](const fs::path& d) {
+         editArray<float>(d, "viewpoints.npy", [](float* v) { v[4] = std::nanf(""); });
+       },
+       "holds a NaN"},
+      {"a position's orientations apart",
+       [](const fs::path& d) {
+         editArray<float>(d, "viewpoints.npy", [](float* v) { v[3] = 2.5f; });
+       },
+       "row 1 breaks the layout"},
+      {"two positions in one grid cell",
+       [](const fs::path& d) {
+         editArray<float>(d, "viewpoints.npy", [](float* v) { v[6] = v[9] = 0.5f; });
+       },
+       "two positions in one grid cell"},
+      {"a shape that is not the manifest's",
+       [](const fs::path& d) {
+         editArray<float>(d, "targets.npy", [](float*) {}, {8, 3});
+       },
+       "does not hold the manifest's 6 container cells"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = fresh("edited");
+    c.edit(dir);
+    const std::string why = refusal([&] { Bundle::load(dir); });
+    EXPECT_NE(why.find(c.expected), std::string::npos) << c.what << ": " << why;
+    EXPECT_NE(why.find("re-run vantage bake"), std::string::npos) << c.what << ": " << why;
+  }
+}
+
+TEST(BundleReader, TheManifestIsCoveredByItsOwnHash) {
+  const fs::path dir = smallBundle().write(test::scratchDir() / "b");
+  nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "manifest.json"));
+  ASSERT_TRUE(m.contains("manifest_sha256"));
+  m["sizes"]["total_area_m2"] = 99.0;  // an edit by hand, the hash left as it was
+  std::ofstream(dir / "manifest.json") << m.dump(2);
+  EXPECT_NE(refusal([&] { Bundle::load(dir); }).find("manifest.json was modified"),
+            std::string::npos);
+  m.erase("manifest_sha256");
+  std::ofstream(dir / "manifest.json") << m.dump(2);
+  EXPECT_NE(refusal([&] { Bundle::load(dir); }).find("manifest.json has no hash of its own"),
+            std::string::npos);
+}
+
+TEST(BundleReader, AGridSizedToExhaustMemoryIsRefusedWithItsSize) {
+  const fs::path dir = smallBundle().write(test::scratchDir() / "b");
+  nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "manifest.json"));
+  m["sizes"]["viewpoint_grid"]["width"] = 65536;
+  m["sizes"]["viewpoint_grid"]["height"] = 65537;
+  std::ofstream(dir / "manifest.json") << m.dump(2);
+  BundleLoadOptions unchecked;
+  unchecked.verify_hashes = false;  // as if the hash had been updated too
+  setMemoryLimitBytes(uint64_t{1} << 30);
+  const std::string why = refusal([&] { Bundle::load(dir, unchecked); });
+  setMemoryLimitBytes(0);
+  EXPECT_NE(why.find("viewpoint grid (65536 × 65537 cells"), std::string::npos) << why;
+  EXPECT_NE(why.find("needs 20.0 GiB, more than the 1.0 GiB"), std::string::npos) << why;
+}
+
+TEST(BundleReader, FifosAndFoldersInPlaceOfFilesAreRefusedNotWaitedOn) {
+  const fs::path dir = smallBundle().write(test::scratchDir() / "b");
+  fs::remove(dir / "targets.npy");
+  ASSERT_EQ(::mkfifo((dir / "targets.npy").c_str(), 0600), 0);
+  BundleLoadOptions unchecked;
+  unchecked.verify_hashes = false;
+  EXPECT_NE(refusal([&] { Bundle::load(dir, unchecked); }).find("not a regular file"),
+            std::string::npos);
+  fs::remove(dir / "manifest.json");
+  fs::create_directory(dir / "manifest.json");
+  EXPECT_NE(refusal([&] { Bundle::load(dir); }).find("is a folder, not a file"), std::string::npos);
+}
+
+TEST(AtomicWrite, TemporariesOfKilledRunsAreRemovedByTheNextRun) {
+  const fs::path d = test::scratchDir();
+  // A process that has ended: its pid names no process now (until reused, which a test run of a
+  // few milliseconds does not see).
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const fs::path target = d / "out.bt";
+  const fs::path dead = d / ("out.bt.tmp-" + std::to_string(child) + "-0");
+  const fs::path dead_folder = d / ("out.bt.tmp-" + std::to_string(child) + "-3");
+  const fs::path live = d / ("out.bt.tmp-" + std::to_string(::getppid()) + "-0");
+  const fs::path other = d / "out.bt.tmp-notes";
+  for (const auto& p : {dead, live, other}) test::writeText(p, "x");
+  fs::create_directories(dead_folder / "inner");
+  writeAtomically(
+      target, [](const fs::path& tmp) { test::writeText(tmp, "map"); }, false);
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(dead_folder));
+  EXPECT_TRUE(fs::exists(live)) << "a temporary of a running process is its own";
+  EXPECT_TRUE(fs::exists(other)) << "not one of our temporaries";
+  EXPECT_TRUE(fs::exists(target));
+}
+
+TEST(AtomicWrite, AReplacedFolderIsExchangedInOneStep) {
+  const fs::path d = test::scratchDir();
+  const fs::path out = d / "bundle";
+  fs::create_directories(out);
+  test::writeText(out / "mark", "old");
+  const auto ours = [](const fs::path& p) { return fs::exists(p / "mark"); };
+  AtomicOutputs outputs(true);
+  outputs.folder(
+      out, [](const fs::path& tmp) { test::writeText(tmp / "mark", "new"); }, ours);
+  outputs.commit();
+  std::ifstream in(out / "mark");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "new");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++entries;
+  EXPECT_EQ(entries, 1) << "the old folder and the temporary are gone";
+}
+
+}  // namespace
+}  // namespace vantage
