@@ -8,6 +8,9 @@ pkgs=(
   libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   libpcl-dev libflann-dev liblz4-dev
   python3 python3-numpy python3-scipy python3-matplotlib python3-pytest python3-venv time
+  # The sanitizer build and the fuzz targets (scripts/sanitize.sh, tests/fuzz): clang with its
+  # ASan/UBSan/libFuzzer runtimes; ninja builds it a little faster than make
+  clang libclang-rt-14-dev ninja-build
   # ROS 1 from Debian's own archive (the node in ros/ and its rostest; PLATFORM-NOTES.md)
   ros-core-dev rosbash python3-rostest python3-rosbag librosbag-dev
   libactionlib-dev python3-actionlib libmove-base-msgs-dev python3-move-base-msgs

@@ -8,6 +8,7 @@
 
 #include "test_support.h"
 #include "vantage/core/error.h"
+#include "vantage/core/memory.h"
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/world.h"
 
@@ -440,20 +441,35 @@ TEST(SdfConventions, FarOutliersAreSkippedNotMapped) {
 
 TEST(SdfConventions, AHugeWorldIsRefusedBeforeAllocating) {
   const auto dir = test::scratchDir();
-  write(dir / "w.sdf",
-        world("<model name='floor'><link name='l'><visual name='v'><geometry><box><size>10000 "
-              "10000 0.1</size></box></geometry></visual></link></model>"));
-  const World w = loadWorld(dir / "w.sdf");
-  try {
-    gridForWorld(w, 0.05, 0.1);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_TRUE(contains(e.what(), "the map's grid (2.000e+05 x 2.000e+05") ||
-                contains(e.what(), "the map's grid (2e+05 x 2e+05"))
-        << e.what();
-    EXPECT_TRUE(contains(e.what(), "more than")) << e.what();
-    EXPECT_TRUE(contains(e.what(), "resolution_m")) << e.what();
-  }
+  const auto floor = [&](double side_m) {
+    std::ostringstream size;
+    size << side_m << " " << side_m << " 0.1";
+    write(dir / "w.sdf", world("<model name='floor'><link name='l'><visual name='v'><geometry><box>"
+                               "<size>" +
+                               size.str() + "</size></box></geometry></visual></link></model>"));
+    return loadWorld(dir / "w.sdf");
+  };
+  const auto refusal = [](const World& w) {
+    try {
+      gridForWorld(w, 0.05, 0.1);
+    } catch (const Error& e) {
+      EXPECT_TRUE(contains(e.what(), "resolution_m")) << e.what();  // the fix
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // 10 km: wider than any building, refused by its extent.
+  std::string why = refusal(floor(10000));
+  EXPECT_TRUE(contains(why, "the map's grid (2e+05 x 2e+05")) << why;
+  EXPECT_TRUE(contains(why, "wider than the 1000 m")) << why;
+  // 900 m at 5 cm: 2.9 G voxels, more than one map may hold.
+  why = refusal(floor(900));
+  EXPECT_TRUE(contains(why, "more than the 2000 M voxels")) << why;
+  // 400 m: 0.6 G voxels, 1.1 GiB, refused against the memory limit given.
+  setMemoryLimitBytes(256u << 20);
+  why = refusal(floor(400));
+  setMemoryLimitBytes(0);
+  EXPECT_TRUE(contains(why, "needs 1.1 GiB, more than the 256.0 MiB")) << why;
 }
 
 }  // namespace

@@ -473,7 +473,9 @@ void replaceAll(std::string* s, const std::string& from, const std::string& to) 
 }  // namespace
 
 std::string forCommandLine(const Error& e) {
-  std::string m = e.what();
+  // One line, and nothing a file put into the message (an escape sequence, a bell, a stray
+  // byte) reaches the terminal as it is.
+  std::string m = printable(e.what(), 4000);
   for (const std::string& field : e.options())
     for (const auto& f : kFlags) {
       if (field != f.field) continue;

@@ -13,6 +13,7 @@
 #include "vantage/core/error.h"
 #include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
+#include "vantage/core/memory.h"
 
 namespace vantage {
 
@@ -76,10 +77,97 @@ void checkTreeRead(std::istream& in, const Header& h, size_t nodes, const std::s
                 " nodes (a wrong size line, or two files in one)" + fix);
 }
 
-std::unique_ptr<octomap::OcTree> readBinaryStream(std::istream& in, const std::string& where,
+// OctoMap's readers trust their input: a node whose children all say "has children" recurses
+// without bound (a stack overflow on a few KiB of 0xff), a stream that ends mid-tree loops on
+// stale bytes. So the encoded tree is walked here first, on the bytes in memory: every node
+// inside the file, no inner node below OctoMap's 16 levels, and its node count.
+constexpr int kTreeDepth = 16;
+
+/// The binary (.bt) encoding, as OccupancyOcTreeBase::readBinaryNode reads it: per inner node
+/// two bytes, two bits per child (bit 2i set alone: free leaf; bit 2i+1 alone: occupied leaf;
+/// both: an inner node, whose encoding follows, in child order). @return false when it runs past
+/// `n` bytes or deeper than OctoMap's tree.
+bool walkBinaryNode(const unsigned char* d, size_t n, size_t* pos, int depth, uint64_t* nodes) {
+  if (n - *pos < 2) return false;
+  const unsigned codes = d[*pos] | (static_cast<unsigned>(d[*pos + 1]) << 8);
+  *pos += 2;
+  for (int i = 0; i < 8; ++i)
+    if ((codes >> (2 * i)) & 3u) ++*nodes;
+  for (int i = 0; i < 8; ++i)
+    if (((codes >> (2 * i)) & 3u) == 3u) {
+      if (depth + 1 >= kTreeDepth || !walkBinaryNode(d, n, pos, depth + 1, nodes)) return false;
+    }
+  return true;
+}
+
+/// The full (.ot) encoding, as OcTreeBaseImpl::readNodesRecurs reads it: per node its data
+/// (`node_bytes`), then one byte with a bit per existing child, whose nodes follow in order.
+bool walkFullNode(const unsigned char* d, size_t n, size_t node_bytes, size_t* pos, int depth,
+                  uint64_t* nodes) {
+  if (n - *pos < node_bytes + 1) return false;
+  ++*nodes;
+  const unsigned children = d[*pos + node_bytes];
+  *pos += node_bytes + 1;
+  for (int i = 0; i < 8; ++i)
+    if ((children >> i) & 1u) {
+      if (depth + 1 > kTreeDepth || !walkFullNode(d, n, node_bytes, pos, depth + 1, nodes))
+        return false;
+    }
+  return true;
+}
+
+/// Checks the tree encoded from the stream's position before OctoMap reads it: inside the file,
+/// within 16 levels, the header's node count, nothing after it, and memory for it.
+void checkEncodedTree(std::istringstream& in, const Header& h, bool binary,
+                      const std::string& where) {
+  const std::string fix = "; re-export the map";
+  const std::string_view all = in.rdbuf()->view();
+  const auto start = static_cast<size_t>(in.tellg());
+  const auto* d = reinterpret_cast<const unsigned char*>(all.data());
+  size_t pos = start;
+  uint64_t nodes = 0;
+  bool ok = true;
+  if (h.size > 0) {
+    if (binary) {
+      nodes = 1;  // the root
+      ok = walkBinaryNode(d, all.size(), &pos, 0, &nodes);
+    } else {
+      size_t node_bytes = 0;
+      if (h.id == "OcTree")
+        node_bytes = 4;  // float log-odds
+      else if (h.id == "ColorOcTree")
+        node_bytes = 7;  // + r, g, b
+      else if (h.id == "OcTreeStamped")
+        node_bytes = 8;  // + a 32-bit time stamp
+      else
+        throw Error(where + ": OctoMap tree type '" + printable(h.id, 40) +
+                    "' is not one vantage reads (OcTree, ColorOcTree, OcTreeStamped)");
+      ok = walkFullNode(d, all.size(), node_bytes, &pos, 0, &nodes);
+    }
+  }
+  if (!ok)
+    throw Error(where +
+                ": truncated or corrupt OctoMap data (the tree runs past the end of the "
+                "file or deeper than OctoMap's 16 levels)" +
+                fix);
+  if (nodes != h.size)
+    throw Error(where + ": corrupt OctoMap data (the header says " + std::to_string(h.size) +
+                " nodes, the data holds " + std::to_string(nodes) + ")" + fix);
+  const std::string_view rest = all.substr(pos);
+  if (rest.find_first_not_of(" \t\r\n") != std::string_view::npos)
+    throw Error(where + ": OctoMap data goes on after the header's " + std::to_string(h.size) +
+                " nodes (a wrong size line, or two files in one)" + fix);
+  // An OcTreeNode is 16 bytes, and each inner node holds an array of 8 child pointers.
+  checkMemory(static_cast<double>(nodes) * 80.0,
+              where + ": the OctoMap tree (" + std::to_string(nodes) + " nodes)",
+              "use a machine with more memory, or a coarser map");
+}
+
+std::unique_ptr<octomap::OcTree> readBinaryStream(std::istringstream& in, const std::string& where,
                                                   std::string* tree_type) {
   const Header h = readHeader(in, where);
   if (tree_type) *tree_type = h.id;
+  checkEncodedTree(in, h, true, where);
   auto tree = std::make_unique<octomap::OcTree>(h.res);
   if (h.size > 0) tree->readBinaryData(in);
   checkTreeRead(in, h, tree->size(), where);
@@ -100,9 +188,11 @@ bool writeBinaryStream(const Tree& tree, std::ostream& out) {
 std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* tree_type) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path.string() + ": map file does not exist");
-  if (!fs::is_regular_file(path, ec)) throw Error(path.string() + ": is not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot be read");
+  const uint64_t bytes = regularFileSize(path, "map file");
+  checkMemory(static_cast<double>(bytes), path.string() + ": reading the map file",
+              "use a machine with more memory");
+  // The whole file in memory: the tree is checked on its bytes before OctoMap reads it.
+  std::istringstream in(readSmallFile(path, bytes, "map file"), std::ios::binary);
   std::string first;
   std::getline(in, first);
   if (!first.empty() && first.back() == '\r') first.pop_back();
@@ -110,6 +200,7 @@ std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* 
   if (first.rfind(kFullHeader, 0) == 0) {
     const Header h = readHeader(in, path.string());
     if (tree_type) *tree_type = h.id;
+    checkEncodedTree(in, h, false, path.string());
     std::unique_ptr<octomap::AbstractOcTree> abstract(
         octomap::AbstractOcTree::createTree(h.id, h.res));
     auto* occ = dynamic_cast<octomap::AbstractOccupancyOcTree*>(abstract.get());
@@ -123,11 +214,12 @@ std::unique_ptr<octomap::OcTree> readOctoMap(const fs::path& path, std::string* 
       return std::unique_ptr<octomap::OcTree>(plain);
     }
     // Other occupancy trees (ColorOcTree, ...) keep their structure through the binary format.
-    std::stringstream bin;
+    std::ostringstream out;
     if (auto* color = dynamic_cast<octomap::ColorOcTree*>(abstract.get()))
-      writeBinaryStream(*color, bin);
+      writeBinaryStream(*color, out);
     else
-      occ->writeBinaryConst(bin);
+      occ->writeBinaryConst(out);
+    std::istringstream bin(out.str(), std::ios::binary);
     std::string ignored;
     std::getline(bin, ignored);
     return readBinaryStream(bin, path.string(), nullptr);

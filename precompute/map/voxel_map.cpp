@@ -124,6 +124,13 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
   std::ostringstream what;
   what << "the map's dense grid (" << g.size[0] << " x " << g.size[1] << " x " << g.size[2]
        << " voxels of " << res << " m between its known voxels)";
+  const double voxels = static_cast<double>(g.size[0]) * g.size[1] * g.size[2];
+  if (voxels > kMaxDenseVoxels)
+    throw Error(what.str() + " holds " + std::to_string(static_cast<int64_t>(voxels / 1e6)) +
+                " M voxels, more than the " +
+                std::to_string(static_cast<int64_t>(kMaxDenseVoxels / 1e6)) +
+                " M a bake handles; the map spans more space than its content needs (stray "
+                "voxels far from the rest?): crop it, or re-map at a coarser resolution");
   // Two bits a voxel here; the bake's bit grids and per-voxel passes take about a byte more.
   checkMemory(static_cast<double>(g.size[0]) * g.size[1] * g.size[2] * 1.25, what.str(),
               "the map spans more space than its content needs (stray voxels far from the rest?); "

@@ -76,6 +76,17 @@ kernels::GridGeometry gridForWorld(const World& world, double resolution_m, doub
       "resolution_m";
   if (n[0] > 2e9 || n[1] > 2e9 || n[2] > 2e9)
     throw Error(what.str() + " is too large to index; " + fix, {"bounds", "resolution_m"});
+  for (int a = 0; a < 2; ++a)
+    if (b.max[a] - b.min[a] > kMaxWorldExtentM)
+      throw Error(what.str() + " is wider than the " +
+                      std::to_string(static_cast<int>(kMaxWorldExtentM)) +
+                      " m a side vantage maps; " + fix,
+                  {"bounds", "resolution_m"});
+  if (voxels > kMaxDenseVoxels)
+    throw Error(what.str() + " holds more than the " +
+                    std::to_string(static_cast<int64_t>(kMaxDenseVoxels / 1e6)) +
+                    " M voxels a map may have; " + fix,
+                {"bounds", "resolution_m"});
   // The surface grid (1 byte a voxel), the carved map (2 bits) and the scan's scratch.
   checkMemory(voxels * 2.0, what.str(), fix, {"bounds", "resolution_m"});
   for (int a = 0; a < 3; ++a) {

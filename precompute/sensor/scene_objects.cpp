@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 #include "vantage/precompute/ray_scene.h"
 
 namespace vantage {
@@ -46,7 +47,7 @@ ObjectCatalog loadObjectCatalog(const fs::path& yaml, const fs::path& objects_di
   cat.objects_dir = objects_dir;
   YAML::Node root;
   try {
-    root = YAML::LoadFile(yaml.string());
+    root = YAML::Load(readSmallFile(yaml, 64u << 20, "object catalogue"));
   } catch (const YAML::ParserException& e) {
     throw Error(yaml.string() + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   } catch (const YAML::Exception&) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 #include "vantage/precompute/world.h"
 
 namespace vantage {
@@ -22,7 +23,7 @@ class SceneReader {
   World read() {
     YAML::Node root;
     try {
-      root = YAML::LoadFile(file_.string());
+      root = YAML::Load(readSmallFile(file_, 64u << 20, "world file"));
     } catch (const YAML::ParserException& e) {
       throw Error(file_.string() + ":" + std::to_string(e.mark.line + 1) +
                   ": invalid YAML: " + e.msg);
@@ -32,10 +33,10 @@ class SceneReader {
     if (!root.IsMap()) fail(root, "a world file must be a YAML mapping (see maps/FORMAT.md)");
     checkKeys(root, {"vantage_world", "name", "description", "templates", "objects", "start_poses"},
               "the world");
-    const int version =
-        static_cast<int>(number(require(root, "vantage_world", "the world"), "vantage_world"));
+    const double version = number(require(root, "vantage_world", "the world"), "vantage_world");
     if (version != 1)
-      fail(root["vantage_world"], "unsupported vantage_world version " + std::to_string(version) +
+      fail(root["vantage_world"], "unsupported vantage_world version " +
+                                      printable(root["vantage_world"].Scalar(), 20) +
                                       " (this vantage reads version 1)");
     world_.source = file_;
     world_.input_files.push_back(file_);
@@ -78,11 +79,13 @@ class SceneReader {
   void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
                  const std::string& what) const {
     for (const auto& kv : map) {
-      const auto key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(kv.first, "a key in " + what + " is not a name");
+      const std::string& key = kv.first.Scalar();
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, "unknown key '" + key + "' in " + what + " (allowed: " + list + ")");
+        fail(kv.first,
+             "unknown key '" + printable(key) + "' in " + what + " (allowed: " + list + ")");
       }
     }
   }
@@ -94,7 +97,7 @@ class SceneReader {
       if (!std::isfinite(v)) fail(n, what + " must be finite");
       return v;
     } catch (const YAML::BadConversion&) {
-      fail(n, what + " must be a number, not '" + n.Scalar() + "'");
+      fail(n, what + " must be a number, not '" + printable(n.Scalar(), 40) + "'");
     }
   }
 
@@ -141,6 +144,11 @@ class SceneReader {
   void element(const YAML::Node& e, const Eigen::Affine3d& T_parent, const std::string& parent_cls,
                int depth) {
     if (!e.IsMap()) fail(e, "an element must be a mapping (see maps/FORMAT.md)");
+    // Templates and YAML aliases multiply: ten uses of a template of ten uses of ... is a short
+    // file that expands without end. Count every element expanded, not only those written.
+    if (++elements_ > kMaxElements)
+      fail(e, "the world expands to more than " + std::to_string(kMaxElements) +
+                  " elements (templates or YAML aliases used many times over?)");
     if (depth > 16)
       fail(e, "templates or groups nest more than 16 deep (a template using itself?)");
     const std::string what =
@@ -279,6 +287,8 @@ class SceneReader {
   std::map<std::string, YAML::Node> templates_;
   std::set<std::string> names_;
   int template_depth_ = 0;
+  static constexpr int64_t kMaxElements = 250'000;
+  int64_t elements_ = 0;
 };
 
 }  // namespace
@@ -286,7 +296,14 @@ class SceneReader {
 World loadSceneYaml(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path.string() + ": world file does not exist");
-  return SceneReader(path).read();
+  try {
+    return SceneReader(path).read();
+  } catch (const YAML::Exception& e) {
+    // A node of a shape the reader did not check first (a mapping used as a name, ...).
+    throw Error(path.string() + ":" + std::to_string(e.mark.line + 1) +
+                ": a value of the wrong kind here (a list or mapping where a name or number "
+                "belongs; see maps/FORMAT.md)");
+  }
 }
 
 }  // namespace vantage

@@ -29,15 +29,35 @@ class Error : public std::runtime_error {
   std::vector<std::string> options_;
 };
 
-/// Text from an untrusted file, fit to quote in a message: control and non-ASCII bytes shown as
-/// '?', cut to `max` characters ("…" marks the cut). Never echo a file's bytes back as they are.
+/// Text from an untrusted file, fit to quote in a message: control characters (an escape
+/// sequence, a bell, a line break) and bytes that are not UTF-8 shown as '?', cut to `max` bytes
+/// ("…" marks the cut). Valid UTF-8 (a "Küche" in a path) stays as it is.
 inline std::string printable(std::string_view text, size_t max = 80) {
   std::string out;
-  for (const char c : text.substr(0, max)) {
-    const auto u = static_cast<unsigned char>(c);
-    out += u >= 0x20 && u < 0x7f ? c : '?';
+  size_t i = 0;
+  while (i < text.size() && i < max) {
+    const auto u = static_cast<unsigned char>(text[i]);
+    if (u < 0x80) {
+      out += u >= 0x20 && u != 0x7f ? static_cast<char>(u) : '?';
+      ++i;
+      continue;
+    }
+    // The length of a UTF-8 sequence from its lead byte; its continuation bytes 10xxxxxx.
+    const size_t n = (u & 0xe0) == 0xc0 ? 2 : (u & 0xf0) == 0xe0 ? 3 : (u & 0xf8) == 0xf0 ? 4 : 0;
+    bool valid = n >= 2 && u >= 0xc2 && u <= 0xf4 && i + n <= text.size();
+    for (size_t k = 1; valid && k < n; ++k)
+      valid = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+    if (valid && u == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0)
+      valid = false;  // C1 control characters (U+0080 to U+009F)
+    if (valid) {
+      out.append(text.substr(i, n));
+      i += n;
+    } else {
+      out += '?';
+      ++i;
+    }
   }
-  if (text.size() > max) out += "…";
+  if (i < text.size()) out += "…";
   return out;
 }
 

@@ -18,6 +18,14 @@ uint64_t availableMemoryBytes();
 /// the limit back to the machine's.
 void setMemoryLimitBytes(uint64_t bytes);
 
+/// The most voxels one dense grid may hold (a 200 × 200 × 2.5 m building at 5 cm is 0.8 G):
+/// beyond it the passes over every voxel run for hours even where the memory would do.
+inline constexpr double kMaxDenseVoxels = 2.0e9;
+
+/// The widest world `vantage map` maps, metres a side: beyond it a world is a mistake (a model
+/// posed kilometres away) or needs its region given.
+inline constexpr double kMaxWorldExtentM = 1000.0;
+
 /// "1.5 GiB", "320 MiB".
 std::string bytesText(double bytes);
 
