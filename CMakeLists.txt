@@ -50,6 +50,19 @@ if(VANTAGE_WITH_CUDA)
   set(CMAKE_CUDA_STANDARD_REQUIRED ON)
 endif()
 
+# ASan + UBSan on every target, with libFuzzer's coverage hooks (tests/fuzz; scripts/sanitize.sh).
+option(VANTAGE_SANITIZE "ASan, UBSan and libFuzzer targets (clang only; tests/fuzz)" OFF)
+if(VANTAGE_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VANTAGE_SANITIZE=ON needs clang (libFuzzer): configure with "
+            "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (scripts/sanitize.sh does)")
+  endif()
+  # No -fno-sanitize=vptr: UBSan's vptr check gave no false positive across the gcc-built
+  # libraries (PCL, boost, OctoMap, assimp, yaml-cpp) in the fuzzers and the test suite.
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:-fsanitize=address,undefined;-fno-sanitize-recover=all;-fno-omit-frame-pointer;-fsanitize=fuzzer-no-link>")
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The layers, bottom up (README "Layout"): each may use only those listed before it.
 add_subdirectory(kernels)
 add_subdirectory(core)

@@ -38,7 +38,7 @@ std::string planJson(const Plan& p) {
   if (p.done()) {
     j["viewpoint"] = nullptr;  // the search is over: nothing reachable adds area
     j["reason"] = p.decision.why_none;
-    return j.dump(2);
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   }
   // Positions are float32 in the bundle: print them as the floats they are.
   j["viewpoint"] = {{"index", p.decision.viewpoint},
@@ -52,7 +52,7 @@ std::string planJson(const Plan& p) {
   nlohmann::json path = nlohmann::json::array();
   for (const auto& xy : p.path_m) path.push_back({xy[0], xy[1]});
   j["path_m"] = path;
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace vantage

@@ -61,3 +61,4 @@ set(VANTAGE_TEST_OFFICE "${CMAKE_CURRENT_BINARY_DIR}/office")
 add_test(NAME office_bundle
   COMMAND sh -c "set -e; mkdir -p '${VANTAGE_TEST_OFFICE}'; '$<TARGET_FILE:vantage>' map '${PROJECT_SOURCE_DIR}/maps/office.yaml' -o '${VANTAGE_TEST_OFFICE}/office.bt' -q --force; '$<TARGET_FILE:vantage>' bake '${VANTAGE_TEST_OFFICE}/office.bt' --semantics '${PROJECT_SOURCE_DIR}/maps/semantics.yaml' -o '${VANTAGE_TEST_OFFICE}/office_bundle' -q --force > /dev/null")
 set_tests_properties(office_bundle PROPERTIES FIXTURES_SETUP office TIMEOUT 600)
+add_subdirectory(fuzz)

@@ -86,11 +86,14 @@ int runBake(const BakeArgs& a) {
       expected = densebake::computeVisibility(p, densebake::RunOptions{}, &st);
     }
     std::ostringstream prov;
-    prov << "command " << nlohmann::json(commandLine()).dump() << "\nvantage_version "
-         << VANTAGE_VERSION << "\nmap " << a.map << " sha256 " << sha256File(a.map)
-         << "\nsemantics " << a.semantics << " sha256 " << sha256File(a.semantics)
-         << "\nexpected V from cpu-dda on " << (st.device_name.empty() ? "cpu" : st.device_name)
-         << "\noptions " << optionsRecord(used);
+    prov << "command "
+         << nlohmann::json(commandLine())
+                .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+         << "\nvantage_version " << VANTAGE_VERSION << "\nmap " << a.map << " sha256 "
+         << sha256File(a.map) << "\nsemantics " << a.semantics << " sha256 "
+         << sha256File(a.semantics) << "\nexpected V from cpu-dda on "
+         << (st.device_name.empty() ? "cpu" : st.device_name) << "\noptions "
+         << optionsRecord(used);
     densebake::writeProblem(a.export_grid, p, expected, prov.str(), a.force);
     std::cout << "exported the dense problem to " << a.export_grid << " ("
               << p.occupied.size() * 16 / 1048576.0 << " MiB of brick words; V " << expected.nnz()

@@ -72,7 +72,7 @@ int worldInfo(const InfoArgs& a) {
                                        {"top_m", o.bounds.max.z()},
                                        {"bounds", aabbJson(o.bounds)}});
   if (a.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   std::cout << std::fixed << std::setprecision(2);
@@ -121,7 +121,7 @@ int mapInfo(const InfoArgs& a) {
   j["file_bytes"] = s.file_bytes;
   if (!prov.is_discarded() && !prov.is_null()) j["provenance"] = prov;
   if (a.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   auto pct = [&](int64_t n) { return total ? 100.0 * static_cast<double>(n) / total : 0.0; };

@@ -150,7 +150,7 @@ int runMap(MapArgs& a) {
   });
   outputs.file(meta, [&](const fs::path& tmp) {
     std::ofstream m(tmp);
-    m << j.dump(2) << "\n";
+    m << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     if (!m) throw Error(meta.string() + ": could not be written (disk full?)");
   });
   outputs.commit();

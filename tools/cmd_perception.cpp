@@ -251,7 +251,7 @@ int runRender(const RenderArgs& a) {
   outs.file(out, [&](const fs::path& tmp) { writePcd(tmp, cloud); });
   outs.file(sidecar, [&](const fs::path& tmp) {
     std::ofstream f(tmp);
-    f << record.dump(2) << "\n";
+    f << record.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     if (!f.flush()) throw Error(sidecar.string() + ": cannot be written (disk full?)");
   });
   if (!a.depth_png.empty())
@@ -364,7 +364,7 @@ int runObserve(const ObserveArgs& a) {
   }
   outs.commit();
   for (const auto& w : o.warnings) std::cerr << "vantage: warning: " << w << "\n";
-  std::cout << j.dump(2) << "\n";
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return 0;
 }
 
@@ -504,7 +504,7 @@ int runRecognize(const RecognizeArgs& a) {
         [&](const fs::path& tmp) { writePcd(tmp, cloud, PcdEncoding::kBinaryCompressed, &labels); },
         a.force);
   }
-  std::cout << out.dump(2) << "\n";
+  std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return wanted && !found ? 4 : 0;
 }
 

@@ -108,7 +108,7 @@ int runPlan(const PlanArgs& a) {
           true);
       j["wrote_explored"] = a.write_explored;
     }
-    text = j.dump(2);
+    text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   }
   std::cout << text << "\n";
   return 0;
@@ -508,7 +508,7 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
       {"recognition_ms_per_view",
        t.result.views ? 1000 * t.result.recognition_s / t.result.views : 0.0},
       {"end_reason", t.episode.end_reason}};
-  std::cout << j.dump(2) << "\n";
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   if (!a.plot.empty()) {
     writeAtomically(
         a.plot,

@@ -208,7 +208,7 @@ int runTrain(const TrainArgs& a) {
                       {"seconds", elapsed()},
                       {"training", training}};
         if (!evaluation.is_null()) extra["evaluation"] = evaluation;
-        info.extra_json = extra.dump();
+        info.extra_json = extra.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
         ModelStore::write(tmp, info, ts.data, true);
       },
       ModelStore::isStore);

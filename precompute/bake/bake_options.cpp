@@ -95,7 +95,7 @@ std::string optionsRecord(const BakeOptions& o) {
       {"robot_sha256", o.robot_sha256},
       {"start_positions_m", o.start_positions_m},
       {"expected_resolution_m", o.expected_resolution_m}};
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace vantage

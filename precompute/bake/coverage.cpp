@@ -283,7 +283,7 @@ std::string CoverageReport::json() const {
                         {"positions_reachable", positions_reachable},
                         {"unseen", causes(unseen)},
                         {"containers", list}}
-      .dump();
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace vantage

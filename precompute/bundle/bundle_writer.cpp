@@ -58,7 +58,9 @@ void writeContainers(const fs::path& dir, const ContainerResult& r) {
                     {"first_target", c.first_target},
                     {"outline_m", c.outline}});
   std::ofstream f(dir / files::kContainers);
-  f << nlohmann::json{{"total_area_m2", r.total_area_m2}, {"containers", list}}.dump(2) << "\n";
+  f << nlohmann::json{{"total_area_m2", r.total_area_m2}, {"containers", list}}.dump(
+           2, ' ', false, nlohmann::json::error_handler_t::replace)
+    << "\n";
   if (!f) throw Error((dir / files::kContainers).string() + ": write failed (disk full?)");
 }
 

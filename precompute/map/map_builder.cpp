@@ -405,8 +405,9 @@ bool MapOptions::isValid(std::string* error) const {
   std::ostringstream e;
   if (!(resolution_m >= 0.005 && resolution_m <= 1.0))
     e << "resolution_m must be in [0.005, 1.0] m, got " << resolution_m;
-  else if (!(scan_stride_m >= resolution_m))
-    e << "scan_stride_m must be ≥ resolution_m (" << resolution_m << "), got " << scan_stride_m;
+  else if (!(scan_stride_m >= resolution_m && scan_stride_m <= 100))
+    e << "scan_stride_m must be in [resolution_m (" << resolution_m << "), 100] m, got "
+      << scan_stride_m;
   else if (sensor_heights_m.empty())
     e << "sensor_heights_m needs at least one height";
   else if (std::any_of(sensor_heights_m.begin(), sensor_heights_m.end(),

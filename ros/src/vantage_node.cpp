@@ -462,7 +462,7 @@ class Node {
                     {"observe_ms", received ? observe_ms_ : -1.0},
                     {"plan_ms", plan_ms},
                     {"plan", json::parse(planJson(plan))}}
-                   .dump();
+                   .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     decision_pub_.publish(rec);
     publishViewpoints(plan);
     if (mode_ == "publish_only") {

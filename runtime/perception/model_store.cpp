@@ -157,7 +157,7 @@ void ModelStore::write(const fs::path& dir, const ModelStoreInfo& info, const Mo
   if (extra.is_object())
     for (const auto& [key, v] : extra.items()) m[key] = v;
   std::ofstream f(dir / "manifest.json");
-  f << m.dump(2) << "\n";
+  f << m.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   if (!f.flush())
     throw Error((dir / "manifest.json").string() + ": cannot be written (disk full?)");
 }
@@ -179,8 +179,9 @@ ModelStore ModelStore::load(const fs::path& dir) {
     throw Error(mpath.string() + " is not a model store manifest" + fixHint(dir));
   const json& ver = m["vantage_model_store"];
   if (!ver.is_number_integer() || ver.get<int64_t>() != kStoreFormat)
-    throw Error(dir.string() + ": model store format " + ver.dump() + ", this vantage reads " +
-                std::to_string(kStoreFormat) + fixHint(dir));
+    throw Error(dir.string() + ": model store format " +
+                ver.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                ", this vantage reads " + std::to_string(kStoreFormat) + fixHint(dir));
   // Every field as the writer wrote it; anything else is a damaged or foreign manifest.
   auto field = [&](const json& j, const char* key, auto check, const char* what) -> const json& {
     if (!j.is_object() || !j.contains(key) || !check(j[key]))
@@ -194,8 +195,11 @@ ModelStore ModelStore::load(const fs::path& dir) {
   const json& d = field(m, "descriptor", is_obj, "an object");
   if (field(d, "name", is_str, "a string").get<std::string>() != "vfh" ||
       field(d, "bins", is_int, "an integer").get<int64_t>() != kVfhBins)
-    throw Error(mpath.string() + ": the descriptor is " + d["name"].dump() + " with " +
-                d["bins"].dump() + " bins; this vantage matches VFH (308)" + fixHint(dir));
+    throw Error(mpath.string() + ": the descriptor is " +
+                d["name"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                " with " +
+                d["bins"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                " bins; this vantage matches VFH (308)" + fixHint(dir));
   ModelStoreInfo& info = impl->info;
   info.descriptor.voxel_m = field(d, "voxel_m", is_num, "a number").get<double>();
   info.descriptor.normal_radius_m = field(d, "normal_radius_m", is_num, "a number").get<double>();
@@ -208,11 +212,13 @@ ModelStore ModelStore::load(const fs::path& dir) {
   std::string why;
   if (!info.descriptor.isValid(&why)) throw Error(mpath.string() + ": " + why + fixHint(dir));
   if (field(m, "metric", is_str, "a string").get<std::string>() != "chi_square")
-    throw Error(mpath.string() + ": metric " + m["metric"].dump() +
+    throw Error(mpath.string() + ": metric " +
+                m["metric"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                 ", this vantage matches by chi_square" + fixHint(dir));
   const json& ix = field(m, "index", is_obj, "an object");
   if (field(ix, "type", is_str, "a string").get<std::string>() != "flann_kdtree_single")
-    throw Error(mpath.string() + ": index type " + ix["type"].dump() +
+    throw Error(mpath.string() + ": index type " +
+                ix["type"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                 ", this vantage reads flann_kdtree_single" + fixHint(dir));
   const int64_t leaf = field(ix, "leaf_max_size", is_int, "an integer").get<int64_t>();
   if (leaf < 1 || leaf > 100000)

@@ -1,0 +1,23 @@
+# Which surfaces objects are found on (paper §3, Fig. 2). A container class is a band of top-face
+# heights above z = 0 (the floor) and a range of areas; a connected horizontal surface takes the
+# first class (in this order) whose band and area range fit. Heights are those of the top voxel
+# face, i.e. the true top rounded up to a multiple of the map resolution (a 0.74 m desk is 0.75 m
+# at 5 cm). From a 3D map alone a desk and a table of the same height are the same thing, so the
+# classes here are by height; chair seats (0.45-0.5 m, < 0.3 m²) fall below coffee_table's area.
+vantage_semantics: 1
+clearance_m: 0.30            # free space needed above a surface cell
+max_object_height_m: 0.25    # objects up to this tall standing on a surface do not hide its cells
+containers:
+  coffee_table: {height_m: [0.30, 0.55], area_m2: [0.35, 4.0]}
+  table:        {height_m: [0.60, 0.85], area_m2: [0.20, 12.0]}
+  counter:      {height_m: [0.85, 1.00], area_m2: [0.30, 15.0]}
+  high_table:   {height_m: [1.00, 1.15], area_m2: [0.15, 4.0]}
+objects:
+  coffee_mug:   [table, counter, coffee_table]
+  mug:          [table, counter, coffee_table]
+  water_bottle: [table, counter, high_table]
+  glue_bottle:  [table]
+  soda_can:     [table, counter, coffee_table, high_table]
+  tetrapack:    [counter, table]
+  cube:         [table, coffee_table]
+  cap:          [table, coffee_table, high_table]
