@@ -5,9 +5,13 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string_view>
 #include <system_error>
 
 #include "vantage/core/error.h"
@@ -18,7 +22,44 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr const char* kTmpMark = ".tmp-";
+
+/// The first `n` bytes of a regular file (fewer when it is shorter; none when it is not one).
+std::string head(const fs::path& path, size_t n) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return {};
+  std::ifstream in(path, std::ios::binary);
+  std::string s(n, '\0');
+  in.read(s.data(), static_cast<std::streamsize>(n));
+  s.resize(static_cast<size_t>(std::max<std::streamsize>(0, in.gcount())));
+  return s;
+}
+
+bool startsWith(const fs::path& path, std::string_view prefix) {
+  return head(path, prefix.size()) == prefix;
+}
+
+bool isRecord(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) > (64u << 20)) return false;
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("vantage_version");
+}
 }  // namespace
+
+namespace file_kind {
+const FileKind kAny{};
+const FileKind kOctoMap{"OctoMap file",
+                        [](const fs::path& p) { return startsWith(p, "# Octomap OcTree"); }};
+const FileKind kRecord{"record vantage wrote (JSON with vantage_version)", isRecord};
+const FileKind kPng{"PNG image",
+                    [](const fs::path& p) { return startsWith(p, "\x89PNG\r\n\x1a\n"); }};
+const FileKind kPcd{"PCD point cloud", [](const fs::path& p) {
+                      const std::string h = head(p, 64);
+                      return h.rfind("# .PCD", 0) == 0 || h.rfind("VERSION", 0) == 0;
+                    }};
+const FileKind kNpy{".npy array", [](const fs::path& p) { return startsWith(p, "\x93NUMPY"); }};
+}  // namespace file_kind
 
 fs::path temporarySibling(const fs::path& target) {
   static std::atomic<unsigned> counter{0};
@@ -70,6 +111,17 @@ void checkOutput(const fs::path& target, bool overwrite, const IsOursFn& is_ours
   }
 }
 
+void checkFileOutput(const fs::path& target, bool overwrite, const FileKind& kind) {
+  std::error_code ec;
+  if (fs::is_directory(target, ec))
+    throw Error(target.string() + ": is a folder; choose a file name for this output");
+  checkOutput(target, overwrite);
+  if (kind.looks_like && fs::exists(target, ec) && !kind.looks_like(target))
+    throw Error(target.string() + ": exists and is not a " + kind.name +
+                ", so it is not replaced (even with --force); remove it yourself or choose "
+                "another output path");
+}
+
 AtomicOutputs::~AtomicOutputs() {
   std::error_code ec;
   for (const auto& s : staged_) fs::remove_all(s.tmp, ec);
@@ -94,11 +146,8 @@ void AtomicOutputs::stage(const fs::path& target, bool folder, const WriteFn& wr
   staged_.push_back({target, tmp, folder});
 }
 
-void AtomicOutputs::file(const fs::path& target, const WriteFn& write) {
-  std::error_code ec;
-  if (fs::is_directory(target, ec))
-    throw Error(target.string() + ": is a folder; choose a file name for this output");
-  checkOutput(target, overwrite_);
+void AtomicOutputs::file(const fs::path& target, const WriteFn& write, const FileKind& kind) {
+  checkFileOutput(target, overwrite_, kind);
   stage(target, false, write);
 }
 
@@ -138,9 +187,10 @@ void AtomicOutputs::commit() {
   }
 }
 
-void writeAtomically(const fs::path& target, const WriteFn& write, bool overwrite) {
+void writeAtomically(const fs::path& target, const WriteFn& write, bool overwrite,
+                     const FileKind& kind) {
   AtomicOutputs out(overwrite);
-  out.file(target, write);
+  out.file(target, write, kind);
   out.commit();
 }
 

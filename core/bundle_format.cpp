@@ -9,6 +9,7 @@
 #include "vantage/core/error.h"
 #include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
+#include "vantage/core/memory.h"
 
 namespace vantage::bundle {
 
@@ -277,6 +278,15 @@ Manifest readManifest(const fs::path& dir) {
   s.viewpoint_grid = r.grid("sizes.viewpoint_grid", "stride_m");
   s.potential_map = r.grid("sizes.potential_map", "resolution_m");
   if (s.orientations < 1 || s.orientations > 64) r.fail("sizes.orientations", "must be 1 to 64");
+  if (s.targets < 0) r.fail("sizes.targets", "must be ≥ 0");
+  if (s.containers < 0) r.fail("sizes.containers", "must be ≥ 0");
+  if (s.visibility_nnz < 0) r.fail("sizes.visibility_nnz", "must be ≥ 0");
+  if (!(s.total_area_m2 >= 0 && s.total_area_m2 < 1e12))
+    r.fail("sizes.total_area_m2", "must be a finite area ≥ 0");
+  // The bake never makes a grid it could not hold (kMaxDenseVoxels).
+  if (static_cast<double>(m.map_grid_size[0]) * m.map_grid_size[1] * m.map_grid_size[2] >
+      kMaxDenseVoxels)
+    r.fail("map.grid.size", "is larger than any map vantage bakes");
   if (s.positions < 0 || s.viewpoints != s.positions * s.orientations)
     r.fail("sizes.viewpoints", "is not positions × orientations");
   for (const auto& [phase, t] : r.at("timings_s", json::value_t::object).items())
@@ -315,6 +325,15 @@ std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
     problems.push_back(std::string(files::kManifest) + " has no hash of its own");
   else if (root[kSelfHashKey].get<std::string>() != selfHash(root))
     problems.push_back(std::string(files::kManifest) + " was modified");
+  // Every file a reader uses must be covered: a manifest that lists fewer hashes covers less.
+  for (const char* name :
+       {files::kPotentialYaml, files::kPotentialPgm, files::kLabels, files::kContainers,
+        files::kViewpoints, files::kTargets, files::kStrength, files::kStrengthFused,
+        files::kVIndptr, files::kVIndices, files::kVtIndptr, files::kVtIndices})
+    if (!m.files_sha256.count(name))
+      problems.push_back(std::string(name) + " has no hash in manifest.json");
+  for (const auto& name : m.heatmaps)
+    if (!m.files_sha256.count(name)) problems.push_back(name + " has no hash in manifest.json");
   for (const auto& [name, hash] : m.files_sha256) {
     if (!fs::is_regular_file(dir / name, ec))
       problems.push_back(name + " is missing");
@@ -322,6 +341,47 @@ std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
       problems.push_back(name + " was modified");
   }
   return problems;
+}
+
+void checkContainers(const fs::path& dir, const Manifest& m) {
+  const fs::path path = dir / files::kContainers;
+  const auto fail = [&](const std::string& what) {
+    throw Error(path.string() + ": " + what + kFix);
+  };
+  const json root =
+      json::parse(readSmallFile(path, kMaxManifestBytes, "container list"), nullptr, false);
+  if (!root.is_object() || !root.contains("containers") || !root["containers"].is_array())
+    fail("is not a container list (an object with a \"containers\" list)");
+  const json& list = root["containers"];
+  if (static_cast<int64_t>(list.size()) != m.sizes.containers)
+    fail("lists " + std::to_string(list.size()) + " containers, the manifest " +
+         std::to_string(m.sizes.containers));
+  std::vector<bool> seen(list.size() + 1, false);
+  for (size_t k = 0; k < list.size(); ++k) {
+    const json& c = list[k];
+    const std::string where = "container " + std::to_string(k + 1);
+    const auto whole = [&](const char* key, int64_t lo, int64_t hi) {
+      if (!c.is_object() || !c.contains(key) || !c[key].is_number_integer() ||
+          c[key].get<int64_t>() < lo || c[key].get<int64_t>() > hi)
+        fail(where + ": '" + key + "' must be a whole number " + std::to_string(lo) + " to " +
+             std::to_string(hi));
+      return c[key].get<int64_t>();
+    };
+    const auto finite = [&](const char* key) {
+      if (!c.contains(key) || !c[key].is_number() || !std::isfinite(c[key].get<double>()) ||
+          c[key].get<double>() < 0)
+        fail(where + ": '" + key + "' must be a finite number ≥ 0");
+    };
+    const int64_t id = whole("id", 1, m.sizes.containers);
+    if (seen[static_cast<size_t>(id)])
+      fail(where + ": id " + std::to_string(id) + " is used twice");
+    seen[static_cast<size_t>(id)] = true;
+    const int64_t first = whole("first_target", 0, m.sizes.targets);
+    whole("cells", 0, m.sizes.targets - first);
+    finite("area_m2");
+    finite("height_m");
+    if (!c.contains("name") || !c["name"].is_string()) fail(where + ": 'name' must be text");
+  }
 }
 
 bool isBundle(const fs::path& dir) {

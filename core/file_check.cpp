@@ -37,4 +37,9 @@ std::string readSmallFile(const std::filesystem::path& path, uint64_t max_bytes,
   return text;
 }
 
+void finishWrite(std::ofstream& out, const std::filesystem::path& path) {
+  out.close();
+  if (out.fail()) throw Error(path.string() + ": could not be written (disk full or read-only?)");
+}
+
 }  // namespace vantage

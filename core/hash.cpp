@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 
 namespace vantage {
 namespace {
@@ -47,6 +48,8 @@ std::string sha256Hex(std::string_view data) {
 }
 
 std::string sha256File(const std::filesystem::path& path) {
+  // A FIFO or a device would be read forever.
+  regularFileSize(path, "file to hash");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot be read for hashing");
   Sha256 h;

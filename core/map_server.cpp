@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 
 namespace vantage {
 
@@ -113,14 +114,14 @@ void writeMapServerPair(const fs::path& yaml_path, const std::string& image_name
     for (int row = height - 1; row >= 0; --row)  // PGM rows run top to bottom
       out.write(reinterpret_cast<const char*>(pixels.data()) + static_cast<size_t>(row) * width,
                 width);
-    if (!out) throw Error(pgm.string() + ": write failed");
+    finishWrite(out, pgm);
   }
   std::ofstream y(yaml_path);
   y.precision(10);
   y << "image: " << image_name << "\nresolution: " << resolution_m << "\norigin: [" << origin_x_m
     << ", " << origin_y_m << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
     << "mode: trinary\n";
-  if (!y) throw Error(yaml_path.string() + ": write failed");
+  finishWrite(y, yaml_path);
 }
 
 }  // namespace vantage

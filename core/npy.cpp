@@ -85,7 +85,7 @@ void writeNpy(const std::filesystem::path& path, const std::string& dtype,
   out << header;
   int64_t count = std::accumulate(shape.begin(), shape.end(), int64_t{1}, std::multiplies<>());
   out.write(static_cast<const char*>(data), static_cast<std::streamsize>(count * element_bytes));
-  if (!out) throw Error(path.string() + ": write failed (disk full?)");
+  finishWrite(out, path);
 }
 
 namespace {
@@ -179,6 +179,10 @@ Header readHeader(std::istream& in, const std::filesystem::path& path, uint64_t 
                 ", the file holds " + bytesText(static_cast<double>(file_bytes - h.data_offset)) +
                 fix);
   }
+  if (bytes != file_bytes - h.data_offset)
+    throw Error(where + ".npy file holds " +
+                bytesText(static_cast<double>(file_bytes - h.data_offset - bytes)) +
+                " after its data (numpy.save writes none)" + fix);
   h.data_bytes = static_cast<size_t>(bytes);
   return h;
 }

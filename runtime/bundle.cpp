@@ -177,6 +177,14 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
                           " container cells (float32, 4 columns)");
   validateTargets(b, fail);
   validateVisibility(b, fail);
+  // The strength tensors (read by Python and the ROS node) must have the viewpoint grid's shape.
+  const MappedNpy strength(dir / f::kStrength, "<f4");
+  const MappedNpy fused(dir / f::kStrengthFused, "<f4");
+  if (strength.shape() != std::vector<int64_t>{b.orientations, b.grid_height, b.grid_width})
+    fail(f::kStrength, "is not orientations × grid height × grid width (float32)");
+  if (fused.shape() != std::vector<int64_t>{b.grid_height, b.grid_width})
+    fail(f::kStrengthFused, "is not grid height × grid width (float32)");
+  bundle::checkContainers(dir, m);
   b.potential = readMapServerYaml(dir / f::kPotentialYaml);
   const auto& pm = m.sizes.potential_map;
   if (b.potential.width != pm.width || b.potential.height != pm.height ||

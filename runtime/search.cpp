@@ -13,14 +13,15 @@ namespace vantage {
 
 bool RobotOptions::isValid(std::string* error) const {
   std::string e;
-  if (!(v_lin_mps > 0))
-    e = "v_lin_mps must be > 0";
-  else if (!(omega_radps > 0))
-    e = "omega_radps must be > 0";
-  else if (!(t_dwell_s > 0))
-    e = "t_dwell_s must be > 0 (it keeps 1/t finite at the robot's own cell)";
-  else if (!(tilt_radps > 0))
-    e = "tilt_radps must be > 0";
+  // Upper bounds far above any robot: they keep every time finite and meaningful.
+  if (!(v_lin_mps > 0 && v_lin_mps <= 100))
+    e = "v_lin_mps must be in (0, 100] m/s";
+  else if (!(omega_radps > 0 && omega_radps <= 100))
+    e = "omega_radps must be in (0, 100] rad/s";
+  else if (!(t_dwell_s > 0 && t_dwell_s <= 3600))
+    e = "t_dwell_s must be in (0, 3600] s (it keeps 1/t finite at the robot's own cell)";
+  else if (!(tilt_radps > 0 && tilt_radps <= 100))
+    e = "tilt_radps must be in (0, 100] rad/s";
   if (error) *error = e;
   return e.empty();
 }

@@ -6,11 +6,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "vantage/core/bundle_format.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/image.h"
 #include "vantage/core/map_server.h"
 #include "vantage/core/npy.h"
 #include "vantage/core/sparse.h"
@@ -96,6 +99,27 @@ struct HandBundle {
     for (int a = 0; a < 3; ++a)
       m.map_grid_size[a] = static_cast<int32_t>(std::ceil((hi[a] - lo[a]) / m.map_resolution_m));
     m.sizes.containers = containers;
+    // Every other file of a bundle: strengths (zeros), the container list, the labels picture.
+    writeNpy(dir / "strength.npy", {O, H, W}, std::vector<float>(static_cast<size_t>(O * H * W)));
+    writeNpy(dir / "strength_fused.npy", {H, W}, std::vector<float>(static_cast<size_t>(H * W)));
+    writeGrayPng(dir / "labels.png", W, H, std::vector<uint16_t>(static_cast<size_t>(W * H)), true);
+    nlohmann::json list = nlohmann::json::array();
+    for (int64_t id = 1; id <= containers; ++id) {
+      int64_t first = -1, count = 0;
+      for (int64_t c = 0; c < cells; ++c)
+        if (static_cast<int64_t>(tg[4 * c + 3]) == id) {
+          if (first < 0) first = c;
+          ++count;
+        }
+      list.push_back({{"id", id},
+                      {"name", "container_" + std::to_string(id)},
+                      {"area_m2", count * 0.0025},
+                      {"height_m", 0.75},
+                      {"cells", count},
+                      {"first_target", std::max<int64_t>(first, 0)}});
+    }
+    std::ofstream(dir / "containers.json")
+        << nlohmann::json{{"total_area_m2", cells * 0.0025}, {"containers", list}}.dump(2);
     m.options_json = R"({"camera":{"width_px":640,"height_px":480,"fx_px":525.0,"fy_px":525.0,
         "cx_px":319.5,"cy_px":239.5,"min_range_m":0.5,"max_range_m":4.0},
         "camera_height_m":1.0,"camera_pitch_down_deg":20.0,"tilts_deg":[0.0]})";
@@ -107,6 +131,9 @@ struct HandBundle {
     m.sizes.total_area_m2 = cells * 0.0025;
     m.sizes.viewpoint_grid = {W, H, 1.0, 0.0, 0.0};
     m.sizes.potential_map = {W, H, 1.0, 0.0, 0.0};
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename() != bundle::files::kManifest)
+        m.files_sha256[e.path().filename().string()] = sha256File(e.path());
     std::ofstream(dir / bundle::files::kManifest) << bundle::toJson(m);
     return dir;
   }

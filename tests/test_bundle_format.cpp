@@ -3,6 +3,7 @@
 // appear whole or not at all and never replace a folder that is not ours.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -137,9 +138,18 @@ TEST(BundleFormat, DamagedFilesAreNamed) {
                     {"c.npy", sha256Hex("gone")}};
   test::writeText(dir / "b.npy", "changed");
   const auto damaged = bundle::damagedFiles(dir, m);
-  ASSERT_EQ(damaged.size(), 2u);
-  EXPECT_EQ(damaged[0], "b.npy was modified");
-  EXPECT_EQ(damaged[1], "c.npy is missing");
+  const auto named = [&](const std::string& what) {
+    return std::find(damaged.begin(), damaged.end(), what) != damaged.end();
+  };
+  EXPECT_TRUE(named("b.npy was modified"));
+  EXPECT_TRUE(named("c.npy is missing"));
+  // A manifest that leaves out a file every bundle has covers less than the bundle: each such
+  // file is named (issue 14: a manifest with an empty hash list read as "all 0 files match").
+  for (const char* f : {"viewpoints.npy", "targets.npy", "visibility_indices.npy", "strength.npy",
+                        "containers.json", "potential.pgm"})
+    EXPECT_TRUE(named(std::string(f) + " has no hash in manifest.json")) << f;
+  m.files_sha256.clear();
+  EXPECT_GE(bundle::damagedFiles(dir, m).size(), 12u);
 }
 
 TEST(AtomicWrite, FailedWriteLeavesNothingAndKeepsTheOld) {

@@ -1,6 +1,7 @@
 // The vantage command line end to end: bad input gives one clear line, a non-zero exit and no
 // output; good input gives a map whose record matches independent hashes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -626,7 +627,7 @@ TEST(Cli, BadRobotProfilesAreOneLineErrors) {
   expectOneLineError(vantage(bake + "nobase.yaml", dir), "no 'base:' section");
   test::writeText(dir / "slow.yaml",
                   "vantage_robot: 1\nmount: {height_m: 1}\nbase: {linear_speed_mps: 0}\n");
-  expectOneLineError(vantage(bake + "slow.yaml", dir), "v_lin_mps must be > 0");
+  expectOneLineError(vantage(bake + "slow.yaml", dir), "v_lin_mps must be in (0, 100] m/s");
   EXPECT_FALSE(fs::exists(dir / "b"));
 }
 
@@ -685,6 +686,169 @@ TEST(Cli, MapsAGazeboWorldWithABrokenModelAndListsWhatItSkipped) {
   EXPECT_FALSE(fs::exists(dir / "s.bt"));
   expectOneLineError(vantage("map worlds/w.world -o b.bt -q --bounds 1,2,3", dir),
                      "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX");
+}
+
+// Issue 14, classes 6, 7 and 9: --force replaces only a file of the output's own kind (a map
+// over a map, never over a user's notes), and a disk that fills (here: RLIMIT_FSIZE 0, so every
+// write to a regular file fails as on a full disk) fails the command and leaves nothing behind.
+TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  test::writeText(dir / "notes.bt", "my notes\n");
+  test::writeText(dir / "j.bt.json", "{\"mine\": 1}\n");
+  test::writeText(dir / "essay.txt", "an essay\n");
+  const auto kept = [&] {
+    return sha256File(dir / "notes.bt") + sha256File(dir / "j.bt.json") +
+           sha256File(dir / "essay.txt");
+  };
+  const std::string before = kept();
+  expectOneLineError(vantage("map '" + kRoom + "' -o notes.bt -q --force", dir),
+                     "notes.bt: exists and is not a OctoMap file, so it is not replaced");
+  expectOneLineError(vantage("map '" + kRoom + "' -o j.bt -q --force", dir),
+                     "j.bt.json: exists and is not a record vantage wrote");
+  EXPECT_FALSE(fs::exists(dir / "j.bt"));
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot essay.txt --force", dir),
+                     "is not a PNG image");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --write-explored essay.txt --force", dir),
+                     "is not a .npy array");
+  if (VANTAGE_HAVE_PCL) {
+    expectOneLineError(
+        vantage("render '" + kRoom + "' --pose 2.5,1.5,0 -o f.pcd --depth-png essay.txt --force",
+                dir),
+        "is not a PNG image");
+    EXPECT_FALSE(fs::exists(dir / "f.pcd"));
+  }
+  EXPECT_EQ(kept(), before);
+  // Over one of its own kind, --force replaces.
+  EXPECT_EQ(vantage("map '" + kRoom + "' -o room.bt -q --force", dir).code, 0);
+  EXPECT_EQ(vantage("sim b --start 2.5,1.5,0 --plot p.png", dir).code, 0);
+  EXPECT_EQ(vantage("sim b --start 2.5,1.5,0 --plot p.png --force", dir).code, 0);
+
+  // A full disk: the write fails, the command says so, and no file (or temporary) is left.
+  const auto on_full_disk = [&](const std::string& args) {
+    const std::string cmd = "cd '" + dir.string() +
+                            "' && sh -c \"trap '' XFSZ; ulimit -f 0; exec '" + VANTAGE_BINARY +
+                            "' " + args + "\" 2>&1 >/dev/null";
+    CliRun r;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.err.append(buf.data(), n);
+    const int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+  };
+  const auto files = filesIn(dir);
+  expectOneLineError(on_full_disk("plan b --pose 2.5,1.5,0 --write-explored m.npy"),
+                     "could not be written (disk full or read-only?)");
+  expectOneLineError(on_full_disk("map '" + kRoom + "' -o full.bt -q"), "full.bt");
+  expectOneLineError(on_full_disk("sim b --start 2.5,1.5,0 --plot full.png"), "full.png");
+  EXPECT_EQ(filesIn(dir), files);
+}
+
+// Issue 14, classes 4, 8 and 9: numbers outside what they can mean, malformed lists, control
+// bytes in arguments and files, FIFOs where files belong, and profiles with infinite values are
+// one line each — never a signal, a hang, a silent acceptance or the terminal's escape codes.
+TEST(Cli, OutOfRangeNumbersMalformedArgumentsAndSpecialFilesAreOneLine) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  const auto files = filesIn(dir);
+  const std::string plan = "plan b --pose 2.5,1.5,0 ";
+  expectOneLineError(
+      vantage("bake room.bt --semantics '" + kSemantics + "' -o x -q --viewpoint-stride 1e300",
+              dir),
+      "viewpoint_stride_m must be in (0, 100] m");
+  std::string heights;
+  for (int i = 0; i < 17; ++i) heights += " 1.0";
+  expectOneLineError(vantage("map '" + kRoom + "' -o y.bt -q --sensor-heights" + heights, dir),
+                     "1 to 16 heights");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,1e300", dir), "YAW must be in radians");
+  expectOneLineError(vantage("plan b --pose 1,1,0,", dir), "X,Y,YAW");
+  expectOneLineError(vantage(plan + "--region '0,0;4,0;4,3;'", dir), "X,Y;X,Y;X,Y");
+  expectOneLineError(vantage(plan + "--blacklist -1", dir), "--blacklist -1: not a viewpoint");
+  const CliRun seed = vantage("sim b --start 2.5,1.5,0 --seed -1", dir);
+  EXPECT_EQ(seed.code, 2);
+  expectOneLineError(seed, "--seed");
+  // Control bytes in an argument come back as '?', never as escape codes.
+  const CliRun ctrl =
+      vantage("map '" + kRoom + "' -o z.bt -q --insertion \"$(printf '\\033[31mx\\a')\"", dir);
+  expectOneLineError(ctrl, "?[31mx? not in");
+  EXPECT_EQ(ctrl.err.find('\033'), std::string::npos) << ctrl.err;
+  // Robot profiles with values no robot has.
+  std::ifstream base_in(test::sourceDir() / "maps/robots/turtlebot2_kinect.yaml");
+  const std::string base((std::istreambuf_iterator<char>(base_in)), {});
+  const auto profile = [&](const std::string& name, const std::string& from,
+                           const std::string& to) {
+    std::string text = base;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    test::writeText(dir / name, text);
+    return name;
+  };
+  expectOneLineError(
+      vantage(plan + "--robot " + profile("r1.yaml", "dwell_s: 1.0", "dwell_s: .inf"), dir),
+      "t_dwell_s must be in (0, 3600] s");
+  expectOneLineError(
+      vantage(plan + "--robot " + profile("r2.yaml", "width_px: 640", "width_px: 2000000000"), dir),
+      "width_px and height_px must be 1 to 16384");
+  expectOneLineError(
+      vantage(plan + "--robot " + profile("r3.yaml", "max_range_m: 4.0", "max_range_m: 1e300"),
+              dir),
+      "below 1000 m");
+  expectOneLineError(
+      vantage(plan + "--robot " + profile("r4.yaml", "tilts_deg: [0.0]", "tilts_deg: [.nan]"), dir),
+      "every tilt must be a number");
+  // FIFOs where a map or a mesh belongs are refused, not read forever.
+  ASSERT_EQ(::mkfifo((dir / "fifo.bt").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((dir / "fifo.obj").c_str(), 0600), 0);
+  expectOneLineError(vantage(plan + "--map fifo.bt", dir), "not a regular file");
+  test::writeText(
+      dir / "fifo_mesh.yaml",
+      "vantage_world: 1\nname: t\nobjects:\n  - {class: table, mesh: {path: fifo.obj}}\n");
+  expectOneLineError(vantage("map fifo_mesh.yaml -o w.bt -q", dir), "not a regular file");
+  // A folder where the semantics file belongs.
+  fs::create_directory(dir / "sem_dir");
+  expectOneLineError(vantage("bake room.bt --semantics sem_dir -o x -q", dir),
+                     "is a folder, not a file");
+  // Maps: control bytes in the tree type, data after a header of size 0.
+  test::writeText(dir / "ctrl.bt",
+                  "# Octomap OcTree binary file\nid \033[31mEvil\a\nsize 0\nres 0.05\ndata\n");
+  const CliRun id = vantage("info ctrl.bt", dir);
+  expectOneLineError(id, "is not a class name");
+  EXPECT_EQ(id.err.find('\033'), std::string::npos) << id.err;
+  test::writeText(
+      dir / "size0.bt",
+      "# Octomap OcTree binary file\nid OcTree\nsize 0\nres 0.05\ndata\n\x55\x55\x55\x55");
+  expectOneLineError(vantage("info size0.bt", dir), "goes on after the header's 0 nodes");
+  // A class of the semantics without one of its ranges gets no default.
+  test::writeText(dir / "sem.yaml",
+                  "vantage_semantics: 1\ncontainers:\n  counter: {height_m: [0.8, 1.0]}\n");
+  expectOneLineError(vantage("bake room.bt --semantics sem.yaml -o x -q", dir),
+                     "container class 'counter' needs 'area_m2: [min, max]'");
+  for (const char* f : {"r1.yaml", "r2.yaml", "r3.yaml", "r4.yaml", "fifo.bt", "fifo.obj",
+                        "fifo_mesh.yaml", "sem_dir", "ctrl.bt", "size0.bt", "sem.yaml"})
+    fs::remove(dir / f);
+  EXPECT_EQ(filesIn(dir), files);  // nothing written, nothing half-written
+}
+
+// Issue 14, class 7: a map's record holds the map's hash, so a record left beside another map
+// (a kill between the two renames, or a copy by hand) is never read as that map's.
+TEST(Cli, AMapsRecordIsUsedOnlyForTheMapItDescribes) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o other.bt -q --resolution 0.1", dir).code, 0);
+  const CliRun ok = vantage("info room.bt", dir);
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
+  fs::copy_file(dir / "other.bt", dir / "room.bt", fs::copy_options::overwrite_existing);
+  const CliRun swapped = vantage("info room.bt --json", dir);
+  ASSERT_EQ(swapped.code, 0) << swapped.err;
+  EXPECT_NE(swapped.err.find("room.bt.json describes another map than room.bt"), std::string::npos)
+      << swapped.err;
+  EXPECT_EQ(nlohmann::json::parse(swapped.out)["resolution_m"], 0.1);  // the map, not the record
 }
 
 }  // namespace

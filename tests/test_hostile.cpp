@@ -108,8 +108,20 @@ HandBundle smallBundle() {
   return h;
 }
 
-/// Rewrites one .npy of a bundle (the edit made, then its hash recorded as the bake would), so
-/// that only the reader's validation can refuse it.
+/// Edits the manifest as JSON, then records the hash of file `name` (when given) and seals the
+/// manifest again, as a careful forger would: only the reader's validation stands in the way.
+void reseal(const fs::path& dir, const std::string& name,
+            const std::function<void(nlohmann::json&)>& edit = {}) {
+  nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "manifest.json"));
+  if (edit) edit(m);
+  if (!name.empty()) m["files_sha256"][name] = sha256File(dir / name);
+  m.erase("manifest_sha256");
+  m["manifest_sha256"] =
+      sha256Hex(m.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  std::ofstream(dir / "manifest.json") << m.dump(2);
+}
+
+/// Rewrites one .npy of a bundle (the edit made, then its hash recorded as the bake would).
 template <typename T>
 void editArray(const fs::path& dir, const std::string& name, const std::function<void(T*)>& edit,
                const std::vector<int64_t>& shape = {}) {
@@ -117,12 +129,7 @@ void editArray(const fs::path& dir, const std::string& name, const std::function
   std::vector<T> values(a.as<T>(), a.as<T>() + a.count());
   edit(values.data());
   writeNpy(dir / name, shape.empty() ? a.shape : shape, values);
-  nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "manifest.json"));
-  m["files_sha256"][name] = sha256File(dir / name);
-  m.erase("manifest_sha256");
-  m["manifest_sha256"] =
-      sha256Hex(m.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  std::ofstream(dir / "manifest.json") << m.dump(2);
+  reseal(dir, name);
 }
 
 TEST(BundleReader, RefusesEditedArraysWhoseHashesWereUpdated) {
@@ -196,13 +203,76 @@ TEST(BundleReader, RefusesEditedArraysWhoseHashesWereUpdated) {
          editArray<float>(d, "targets.npy", [](float*) {}, {8, 3});
        },
        "does not hold the manifest's 6 container cells"},
+      {"bytes after an array's data",
+       [](const fs::path& d) {
+         std::ofstream(d / "viewpoints.npy", std::ios::app | std::ios::binary)
+             << std::string(4096, '\0');
+         reseal(d, "viewpoints.npy");
+       },
+       "viewpoints.npy: .npy file holds 4.0 KiB after its data"},
+      {"strengths of another grid",
+       [](const fs::path& d) {
+         editArray<float>(d, "strength.npy", [](float*) {}, {2, 4, 3});
+       },
+       "strength.npy is not orientations × grid height × grid width"},
+      {"a fused strength of another grid",
+       [](const fs::path& d) {
+         editArray<float>(d, "strength_fused.npy", [](float*) {}, {4, 3});
+       },
+       "strength_fused.npy is not grid height × grid width"},
+      {"a container list that is not JSON",
+       [](const fs::path& d) {
+         std::ofstream(d / "containers.json") << "{not json";
+         reseal(d, "containers.json");
+       },
+       "containers.json: is not a container list"},
+      {"a container list with a wrong id",
+       [](const fs::path& d) {
+         std::ofstream(d / "containers.json") << R"({"containers": [{"id": "x"}, {"id": 2}]})";
+         reseal(d, "containers.json");
+       },
+       "container 1: 'id' must be a whole number 1 to 2"},
+      {"a container list of another bundle",
+       [](const fs::path& d) {
+         std::ofstream(d / "containers.json") << R"({"containers": []})";
+         reseal(d, "containers.json");
+       },
+       "lists 0 containers, the manifest 2"},
+      {"a file left out of the manifest's hashes",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["files_sha256"].erase("viewpoints.npy"); });
+       },
+       "viewpoints.npy has no hash in manifest.json"},
+      {"no hashes at all",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["files_sha256"] = nlohmann::json::object(); });
+       },
+       "has no hash in manifest.json"},
+      {"a file name outside the bundle",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["files_sha256"]["../../../../dev/zero"] = "0"; });
+       },
+       "names a file outside the bundle ('../../../../dev/zero')"},
+      {"a negative container area",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["sizes"]["total_area_m2"] = -1; });
+       },
+       "sizes.total_area_m2"},
+      {"a 3D map grid no bake makes",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["map"]["grid"]["size"] = {65536, 65537, 44}; });
+       },
+       "map.grid.size"},
   };
   for (const Case& c : cases) {
     const fs::path dir = fresh("edited");
     c.edit(dir);
     const std::string why = refusal([&] { Bundle::load(dir); });
     EXPECT_NE(why.find(c.expected), std::string::npos) << c.what << ": " << why;
-    EXPECT_NE(why.find("re-run vantage bake"), std::string::npos) << c.what << ": " << why;
+    // With the fix: bake again (or, for an .npy file numpy could write, write it again).
+    EXPECT_TRUE(why.find("re-run vantage bake") != std::string::npos ||
+                why.find("re-create it") != std::string::npos)
+        << c.what << ": " << why;
   }
 }
 

@@ -1,6 +1,7 @@
 // Primitives against hand-computed geometry; mesh loading with Gazebo's conventions, checked
 // against the figures in shared/data/SOURCES.md.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <map>
 
@@ -10,6 +11,8 @@
 
 namespace vantage {
 namespace {
+
+namespace fs = std::filesystem;
 
 TEST(Primitives, BoundsAndClosedSurfaces) {
   const TriangleMesh box = makeBox({2, 1, 0.5});
@@ -44,6 +47,27 @@ TEST(Mesh, AppendAppliesScaleThenPoseAndIgnoresStrayVertices) {
   EXPECT_TRUE(b.max.isApprox(Eigen::Vector3d(11, 2, 1.5)));
 }
 
+// Issue 14, class 5: appending reserved exactly the new size each time, so loading N objects
+// copied the mesh N times (40 k objects took 22 s). Counted, not timed: the vectors must move
+// O(log N) times, as geometric growth does.
+TEST(Mesh, AppendingManyObjectsMovesTheBuffersLogarithmicallyOften) {
+  const TriangleMesh box = makeBox({1, 1, 1});
+  TriangleMesh world;
+  int vertex_moves = 0, triangle_moves = 0;
+  const void* v = nullptr;
+  const void* t = nullptr;
+  for (int i = 0; i < 100000; ++i) {
+    world.append(box, Eigen::Affine3d(Eigen::Translation3d(i, 0, 0)));
+    vertex_moves += world.vertices.data() != v;
+    triangle_moves += world.triangles.data() != t;
+    v = world.vertices.data();
+    t = world.triangles.data();
+  }
+  EXPECT_EQ(world.triangles.size(), 100000 * box.triangles.size());
+  EXPECT_LE(vertex_moves, 40);  // log2(800 k) ≈ 20 with doubling
+  EXPECT_LE(triangle_moves, 40);
+}
+
 TEST(Mesh, ObjCubeLoadsExactly) {
   const TriangleMesh& m = loadMeshFile(test::sourceDir() / "tests/data/cube.obj");
   EXPECT_EQ(m.triangles.size(), 12u);  // quads triangulated
@@ -55,6 +79,17 @@ TEST(Mesh, ObjCubeLoadsExactly) {
 TEST(Mesh, BrokenAndMissingFilesThrow) {
   EXPECT_THROW(loadMeshFile(test::sourceDir() / "tests/data/broken.obj"), Error);
   EXPECT_THROW(loadMeshFile("/nonexistent/mesh.dae"), Error);
+  // A FIFO (or a folder) in place of a mesh is refused, never read (it would block forever).
+  const auto dir = test::scratchDir();
+  ASSERT_EQ(::mkfifo((dir / "fifo.dae").c_str(), 0600), 0);
+  try {
+    loadMeshFile(dir / "fifo.dae");
+    ADD_FAILURE() << "a FIFO was read as a mesh";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  fs::create_directory(dir / "folder.obj");
+  EXPECT_THROW(loadMeshFile(dir / "folder.obj"), Error);
 }
 
 TEST(Mesh, ColladaInchUnitsAndInstanceNodes) {

@@ -12,12 +12,18 @@ target_compile_definitions(vantage_cli_config PRIVATE VANTAGE_SOURCE_DIR="${PROJ
 
 # Training and testing of the recognition (renderer + perception), shared by the CLI and bench/.
 find_package(TBB REQUIRED)
-add_library(vantage_training STATIC train.cpp)
+# Compiled once as objects: vantage_training links them with vantage::perception, and the test
+# binary vantage_without_pcl (below) with the perception a build without PCL has.
+add_library(vantage_training_objects OBJECT train.cpp)
+target_link_libraries(vantage_training_objects PRIVATE vantage::precompute vantage::perception
+                      TBB::tbb vantage_warnings)
+add_library(vantage_training STATIC $<TARGET_OBJECTS:vantage_training_objects>)
 target_include_directories(vantage_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vantage_training PUBLIC vantage::precompute vantage::perception
-                      PRIVATE TBB::tbb vantage_warnings)
+                      PRIVATE TBB::tbb)
 
-add_executable(vantage
+# The command line's objects (none of them includes PCL: perception's headers are PCL-free).
+add_library(vantage_cli_objects OBJECT
   main.cpp
   cmd_train.cpp
   find_search.cpp
@@ -29,13 +35,32 @@ add_executable(vantage
   rendered_sensor.cpp
   sim.cpp
 )
-target_link_libraries(vantage PRIVATE vantage_cli_config vantage_training vantage::precompute vantage::runtime vantage::perception CLI11::CLI11 nlohmann_json::nlohmann_json
-                      yaml-cpp vantage_warnings)
-target_include_directories(vantage PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"
+target_link_libraries(vantage_cli_objects PRIVATE vantage_cli_config vantage::precompute
+                      vantage::runtime vantage::perception CLI11::CLI11
+                      nlohmann_json::nlohmann_json yaml-cpp TBB::tbb vantage_warnings)
+target_include_directories(vantage_cli_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${OCTOMAP_INCLUDE_DIRS})
+target_compile_definitions(vantage_cli_objects PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"
                           VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(vantage $<TARGET_OBJECTS:vantage_cli_objects>)
+target_link_libraries(vantage PRIVATE vantage_cli_config vantage_training vantage::precompute
+                      vantage::runtime vantage::perception CLI11::CLI11 yaml-cpp)
+
+# The same objects with the perception of a build without PCL (runtime/perception), for the
+# test runtime_without_pcl: that the command line and the runtime need no PCL, and say so.
+if(TARGET vantage_perception_without_pcl)
+  add_library(vantage_training_without_pcl STATIC $<TARGET_OBJECTS:vantage_training_objects>)
+  target_link_libraries(vantage_training_without_pcl PUBLIC vantage::precompute
+                        vantage_perception_without_pcl PRIVATE TBB::tbb)
+  add_executable(vantage_without_pcl $<TARGET_OBJECTS:vantage_cli_objects>)
+  target_link_libraries(vantage_without_pcl PRIVATE vantage_cli_config
+                        vantage_training_without_pcl vantage::precompute vantage::runtime
+                        vantage_perception_without_pcl CLI11::CLI11 yaml-cpp)
+endif()
 
 if(SKBUILD)
   # pip install .: only the Python module (which uses vantage_cli_config) is wanted.
-  set_target_properties(vantage vantage_training PROPERTIES EXCLUDE_FROM_ALL ON)
+  set_target_properties(vantage vantage_training vantage_training_objects vantage_cli_objects
+                        PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
 #include "vantage/precompute/octomap_io.h"
 
@@ -115,8 +116,8 @@ int runMap(MapArgs& a) {
   if (out.extension() != ".bt" && out.extension() != ".ot")
     throw Error(a.output + ": the map output must end in .bt (binary OctoMap) or .ot");
   const fs::path meta = fs::path(a.output + ".json");
-  checkOutput(out, a.force);
-  checkOutput(meta, a.force);
+  checkFileOutput(out, a.force, file_kind::kOctoMap);
+  checkFileOutput(meta, a.force, file_kind::kRecord);
   std::error_code ec;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -144,15 +145,21 @@ int runMap(MapArgs& a) {
   // The record holds the map's hash, so one left from another map is never read for this one
   // (readMapRecord), should a run be killed between the two renames.
   AtomicOutputs outputs(a.force);
-  outputs.file(out, [&](const fs::path& tmp) {
-    writeOctoMapFile(*r.tree, tmp, out);
-    j["map_sha256"] = sha256File(tmp);
-  });
-  outputs.file(meta, [&](const fs::path& tmp) {
-    std::ofstream m(tmp);
-    m << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    if (!m) throw Error(meta.string() + ": could not be written (disk full?)");
-  });
+  outputs.file(
+      out,
+      [&](const fs::path& tmp) {
+        writeOctoMapFile(*r.tree, tmp, out);
+        j["map_sha256"] = sha256File(tmp);
+      },
+      file_kind::kOctoMap);
+  outputs.file(
+      meta,
+      [&](const fs::path& tmp) {
+        std::ofstream m(tmp);
+        m << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        finishWrite(m, meta);
+      },
+      file_kind::kRecord);
   outputs.commit();
 
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -138,10 +138,10 @@ int runRender(const RenderArgs& a) {
   std::vector<ObjectRequest> requests;
   for (const auto& o : a.objects) requests.push_back(parseObjectRequest(o));
   const fs::path out(a.out), sidecar(a.out + ".json");
-  checkOutput(out, a.force);
-  checkOutput(sidecar, a.force);
-  if (!a.depth_png.empty()) checkOutput(a.depth_png, a.force);
-  if (!a.preview.empty()) checkOutput(a.preview, a.force);
+  checkFileOutput(out, a.force, file_kind::kPcd);
+  checkFileOutput(sidecar, a.force, file_kind::kRecord);
+  if (!a.depth_png.empty()) checkFileOutput(a.depth_png, a.force, file_kind::kPng);
+  if (!a.preview.empty()) checkFileOutput(a.preview, a.force, file_kind::kPng);
 
   SdfOptions sdf;
   for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
@@ -248,25 +248,35 @@ int runRender(const RenderArgs& a) {
                          {"grazing", f.grazing},
                          {"out_of_range", f.out_of_range}}}};
   AtomicOutputs outs(a.force);
-  outs.file(out, [&](const fs::path& tmp) { writePcd(tmp, cloud); });
-  outs.file(sidecar, [&](const fs::path& tmp) {
-    std::ofstream f(tmp);
-    f << record.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    if (!f.flush()) throw Error(sidecar.string() + ": cannot be written (disk full?)");
-  });
+  outs.file(
+      out, [&](const fs::path& tmp) { writePcd(tmp, cloud); }, file_kind::kPcd);
+  outs.file(
+      sidecar,
+      [&](const fs::path& tmp) {
+        std::ofstream f(tmp);
+        f << record.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        if (!f.flush()) throw Error(sidecar.string() + ": cannot be written (disk full?)");
+      },
+      file_kind::kRecord);
   if (!a.depth_png.empty())
-    outs.file(a.depth_png, [&](const fs::path& tmp) {
-      std::vector<uint16_t> mm(f.cloud.points.size(), 0);  // 0 = no return (ROS convention)
-      for (size_t i = 0; i < mm.size(); ++i)
-        if (isFinitePoint(f.cloud.points[i]))
-          mm[i] =
-              static_cast<uint16_t>(std::lround(std::min(65.535f, f.cloud.points[i][2]) * 1000));
-      writeGrayPng(tmp, f.cloud.width, f.cloud.height, mm, true);
-    });
+    outs.file(
+        a.depth_png,
+        [&](const fs::path& tmp) {
+          std::vector<uint16_t> mm(f.cloud.points.size(), 0);  // 0 = no return (ROS convention)
+          for (size_t i = 0; i < mm.size(); ++i)
+            if (isFinitePoint(f.cloud.points[i]))
+              mm[i] = static_cast<uint16_t>(
+                  std::lround(std::min(65.535f, f.cloud.points[i][2]) * 1000));
+          writeGrayPng(tmp, f.cloud.width, f.cloud.height, mm, true);
+        },
+        file_kind::kPng);
   if (!a.preview.empty())
-    outs.file(a.preview, [&](const fs::path& tmp) {
-      depthPreview(f.cloud, mount.camera.min_range_m, mount.camera.max_range_m).writePng(tmp);
-    });
+    outs.file(
+        a.preview,
+        [&](const fs::path& tmp) {
+          depthPreview(f.cloud, mount.camera.min_range_m, mount.camera.max_range_m).writePng(tmp);
+        },
+        file_kind::kPng);
   outs.commit();
   std::cout << "rendered " << f.returns << " of " << f.rays << " pixels (" << f.grazing
             << " grazing, " << f.out_of_range << " out of range), noise "
@@ -302,7 +312,7 @@ int runObserve(const ObserveArgs& a) {
   std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
   if (!a.explored.empty()) explored = readExploredMask(a.explored, b.cells());
   checkMaskOutput(a.write_explored, b.cells(), a.force);
-  if (!a.plot.empty()) checkOutput(a.plot, a.force);
+  if (!a.plot.empty()) checkFileOutput(a.plot, a.force, file_kind::kPng);
   PointCloud cloud = readPcd(a.cloud);
   const bool registered = !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity());
   std::vector<std::string> notes;
@@ -336,9 +346,12 @@ int runObserve(const ObserveArgs& a) {
     title << fs::path(a.cloud).filename().string() << ": " << o.new_cells.size() << " new cells ("
           << o.new_area_m2 << " m2)";
     const std::vector<uint8_t> before = explored;
-    outs.file(a.plot, [&, before, robot, t = title.str()](const fs::path& tmp) {
-      sim::plotObservation(b, before, o.seen_cells, robot, t, tmp.string());
-    });
+    outs.file(
+        a.plot,
+        [&, before, robot, t = title.str()](const fs::path& tmp) {
+          sim::plotObservation(b, before, o.seen_cells, robot, t, tmp.string());
+        },
+        file_kind::kPng);
   }
   for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
   int64_t explored_count = 0;
@@ -359,7 +372,9 @@ int runObserve(const ObserveArgs& a) {
             {"cloud_frame", pose ? "camera" : "map"},
             {"warnings", o.warnings}};
   if (!a.write_explored.empty()) {
-    outs.file(a.write_explored, [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); });
+    outs.file(
+        a.write_explored, [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); },
+        file_kind::kNpy);
     j["wrote_explored"] = a.write_explored;
   }
   outs.commit();
@@ -386,7 +401,7 @@ int runRecognize(const RecognizeArgs& a) {
     throw Error("--accumulate must be pixel (per-pixel mean) or voxel (voxel-downsampled)");
   std::optional<Pose2> pose;
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
-  if (!a.labels.empty()) checkOutput(a.labels, a.force);
+  if (!a.labels.empty()) checkFileOutput(a.labels, a.force, file_kind::kPcd);
   SegmentOptions so;
   so.plane_threshold_m = a.plane_threshold_m;
   so.cluster_tolerance_m = a.cluster_tolerance_m;
@@ -502,7 +517,7 @@ int runRecognize(const RecognizeArgs& a) {
     writeAtomically(
         a.labels,
         [&](const fs::path& tmp) { writePcd(tmp, cloud, PcdEncoding::kBinaryCompressed, &labels); },
-        a.force);
+        a.force, file_kind::kPcd);
   }
   std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return wanted && !found ? 4 : 0;
@@ -526,7 +541,7 @@ Run addRenderCommand(CLI::App& app) {
   c->add_option("--noise", a->noise, "none (default), nguyen2012 or khoshelham2012");
   c->add_option("--quantize", a->quantize,
                 "Kinect disparity quantisation: auto (on with noise, default), on, off");
-  c->add_option("--seed", a->seed, "noise seed (default 1)");
+  c->add_option("--seed", a->seed, "noise seed (default 1)")->check(CLI::NonNegativeNumber);
   c->add_option("--frame", a->frame,
                 "camera (optical frame, VIEWPOINT identity; default) or map (VIEWPOINT = pose)");
   c->add_option("--depth-png", a->depth_png, "also write a 16-bit depth PNG in mm (0 = none)");

@@ -33,23 +33,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// "x,y;x,y;x,y" → polygon.
-std::vector<std::array<double, 2>> parseRegion(const std::string& text) {
-  std::vector<std::array<double, 2>> poly;
-  std::stringstream ss(text);
-  std::string point;
-  while (std::getline(ss, point, ';')) {
-    double x = 0, y = 0;
-    char comma = 0;
-    std::stringstream ps(point);
-    if (!(ps >> x >> comma >> y) || comma != ',')
-      throw Error("--region '" + text + "': expected X,Y;X,Y;X,Y (at least 3 corners, metres)");
-    poly.push_back({x, y});
-  }
-  if (poly.size() < 3) throw Error("--region '" + text + "': a region needs at least 3 corners");
-  return poly;
-}
-
 struct PlanArgs {
   std::string bundle, pose, explored, write_explored, policy = "viewpoint_time", map, region, robot;
   double camera_tilt_deg = 0.0;
@@ -92,7 +75,7 @@ int runPlan(const PlanArgs& a) {
   if (!std::isfinite(a.camera_tilt_deg) || std::abs(a.camera_tilt_deg) > 90)
     throw Error("--camera-tilt must be in [-90, 90] degrees");
   d.camera_tilt_rad = a.camera_tilt_deg * M_PI / 180.0;
-  if (!a.region.empty()) d.region = parseRegion(a.region);
+  if (!a.region.empty()) d.region = parsePolygonArg(a.region, "--region");
   std::optional<RobotProfile> profile;
   const RobotOptions robot = robotFor(a.robot, b, &profile);
   const Plan plan = planNextView(b, s, pose, policy, robot, d);
@@ -105,7 +88,7 @@ int runPlan(const PlanArgs& a) {
       writeAtomically(
           a.write_explored,
           [&](const std::filesystem::path& tmp) { writeNpy(tmp, {b.cells()}, s.exploredMask()); },
-          true);
+          true, file_kind::kNpy);
       j["wrote_explored"] = a.write_explored;
     }
     text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
@@ -517,7 +500,7 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
                          t.episode.policy + ": find the " + a.f.find + " (" + tg.name + ")",
                          tmp.string());
         },
-        a.force);
+        a.force, file_kind::kPng);
     std::cerr << "wrote " << a.plot << "\n";
   }
   return 0;
@@ -535,7 +518,8 @@ int runSim(const SimArgs& a) {
   const RenderOptions ro = renderedSensorOptions(noiseFor(a.noise, !a.f.find.empty()), a.seed);
   const Policy policy = parsePolicy(a.policy);
   const Pose2 start = parsePoseArg(a.start, "--start", false);
-  if (!a.plot.empty()) checkOutput(a.plot, a.force);  // before the search, not after
+  if (!a.plot.empty())
+    checkFileOutput(a.plot, a.force, file_kind::kPng);  // before the search, not after
   const Bundle b = Bundle::load(a.bundle);
   std::optional<RobotProfile> profile;
   const RobotOptions robot = robotFor(a.robot, b, &profile);
@@ -581,7 +565,7 @@ int runSim(const SimArgs& a) {
     writeAtomically(
         a.plot,
         [&](const std::filesystem::path& tmp) { sim::plotPaths(b, {&e}, e.policy, tmp.string()); },
-        a.force);
+        a.force, file_kind::kPng);
     std::cout << "wrote " << a.plot << "\n";
   }
   return 0;
@@ -633,8 +617,9 @@ Run addSimCommand(CLI::App& app) {
   c->add_option("--noise", a->noise,
                 "noise model of the rendered sensor (default none; nguyen2012 with --find)");
   c->add_option(
-      "--seed", a->seed,
-      "noise seed; each viewpoint's frame is seeded from it and the viewpoint (default 1)");
+       "--seed", a->seed,
+       "noise seed; each viewpoint's frame is seeded from it and the viewpoint (default 1)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
       ->delimiter(',');
   addFindOptions(c, &a->f,
@@ -655,7 +640,7 @@ Run addExperimentCommand(CLI::App& app) {
   c->add_option("--worlds", a->worlds, "only these worlds (office, lab, ..., small_house, cafe)")
       ->delimiter(',');
   c->add_option("--placements", a->placements, "random object placements per world (default 500)");
-  c->add_option("--seed", a->seed, "random seed (default 1)");
+  c->add_option("--seed", a->seed, "random seed (default 1)")->check(CLI::NonNegativeNumber);
   c->add_flag("-q,--quiet", a->quiet, "no progress");
   c->add_option("--robot", a->robot,
                 "robot profile (maps/robots NAME or a file) for the maps, bakes and searches");

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "train.h"
 #include "vantage/core/atomic_write.h"
+#include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
 
 namespace vantage::cli {
@@ -200,7 +201,10 @@ int runTrain(const TrainArgs& a) {
                     << (nn.empty() ? NAN : nn.front().distance) << ","
                     << (nn.empty() ? "" : info.classes[nn.front().label]) << "," << c.cls << "\n";
           }
-          std::ofstream(tmp / "confusion.md") << md;
+          finishWrite(samples, tmp / "test_samples.csv");
+          std::ofstream confusion(tmp / "confusion.md");
+          confusion << md;
+          finishWrite(confusion, tmp / "confusion.md");
         }
         json extra = {{"vantage_version", VANTAGE_VERSION},
                       {"command", commandLine()},
@@ -249,7 +253,8 @@ Run addTrainCommand(CLI::App& app) {
   c->add_option("--only", a->only, "train only these objects or classes (comma-separated)")
       ->delimiter(',');
   c->add_option("--noise", a->noise, "nguyen2012 (default), khoshelham2012 or none");
-  c->add_option("--seed", a->seed, "noise and test-scene seed (default 1)");
+  c->add_option("--seed", a->seed, "noise and test-scene seed (default 1)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--azimuths", a->azimuths, "views around each object (default 24: every 15°)");
   c->add_option("--distances", a->distances,
                 "camera distances (m, default 0.7,1.0,1.4,1.9,2.6,3.4)")

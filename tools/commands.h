@@ -2,6 +2,7 @@
 // The subcommands of the vantage command line. Each registers its options on the app and returns
 // the function that runs it; YAML and argument parsing stay in tools/.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -53,6 +54,11 @@ ProgressFn progressPrinter(bool quiet);
 /// Parses "X,Y,YAW" (metres, metres, radians), or also "X,Y" when yaw_optional, for option `flag`.
 /// @throws Error naming the option and the expected form.
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional);
+
+/// "X,Y;X,Y;X,Y" (metres) as a polygon of at least 3 corners, for `flag`.
+/// @throws Error naming the flag and the expected form.
+std::vector<std::array<double, 2>> parsePolygonArg(const std::string& text,
+                                                   const std::string& flag);
 
 /// A robot as maps/robots/*.yaml describes it: the camera, its mount (height, pitch, the tilts
 /// of a pan/tilt unit or head), the base (radius, speeds) and the time a view takes.

@@ -62,7 +62,7 @@ void checkMaskOutput(const std::string& path, int64_t cells, bool force) {
       ours = true;
     } catch (const Error&) {
     }
-  checkOutput(path, force || ours);
+  checkFileOutput(path, force || ours, file_kind::kNpy);
 }
 
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional) {
@@ -71,7 +71,27 @@ Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_op
   if (!ok || v.size() > 3 || v.size() < (yaw_optional ? 2u : 3u))
     throw Error(flag + " '" + text + "': expected " + (yaw_optional ? "X,Y or " : "") +
                 "X,Y,YAW (metres, metres, radians)");
+  // Any yaw is an angle, but one beyond a few turns is a mistake (and loses its precision).
+  if (v.size() == 3 && !(std::abs(v[2]) <= 100))
+    throw Error(flag + " '" + text + "': YAW must be in radians, within ±100");
   return Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+}
+
+std::vector<std::array<double, 2>> parsePolygonArg(const std::string& text,
+                                                   const std::string& flag) {
+  const std::string expected =
+      flag + " '" + text + "': expected X,Y;X,Y;X,Y (at least 3 corners, metres)";
+  std::vector<std::array<double, 2>> poly;
+  if (text.empty() || text.back() == ';') throw Error(expected);
+  std::stringstream ss(text);
+  std::string corner;
+  while (std::getline(ss, corner, ';')) {
+    std::vector<double> v;
+    if (!parseNumberList(corner, &v) || v.size() != 2) throw Error(expected);
+    poly.push_back({v[0], v[1]});
+  }
+  if (poly.size() < 3) throw Error(expected);
+  return poly;
 }
 
 Aabb parseBounds(const std::string& text) {

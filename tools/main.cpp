@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::string sub;
     for (const auto* s : app.get_subcommands()) sub = " " + s->get_name();
-    std::cerr << "vantage: error: " << e.what() << " (see 'vantage" << sub << " --help')\n";
+    std::cerr << "vantage: error: " << vantage::printable(e.what(), 400) << " (see 'vantage" << sub
+              << " --help')\n";
     return 2;
   }
   if (max_memory_mb > 0)

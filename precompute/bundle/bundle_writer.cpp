@@ -12,6 +12,7 @@
 #include "heatmaps.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/image.h"
 #include "vantage/core/map_server.h"
@@ -61,7 +62,7 @@ void writeContainers(const fs::path& dir, const ContainerResult& r) {
   f << nlohmann::json{{"total_area_m2", r.total_area_m2}, {"containers", list}}.dump(
            2, ' ', false, nlohmann::json::error_handler_t::replace)
     << "\n";
-  if (!f) throw Error((dir / files::kContainers).string() + ": write failed (disk full?)");
+  finishWrite(f, dir / files::kContainers);
 }
 
 /// Viewpoints (x, y, yaw, + tilt when tilts are used; position-major, orientation-minor), targets
@@ -167,7 +168,7 @@ void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& op
           m.files_sha256[e.path().filename().string()] = sha256File(e.path());
         std::ofstream f(tmp / files::kManifest);
         f << bundle::toJson(m);
-        if (!f) throw Error(dir.string() + ": manifest could not be written (disk full?)");
+        finishWrite(f, tmp / files::kManifest);
       },
       [](const fs::path& existing) { return bundle::isBundle(existing); });
   out.commit();

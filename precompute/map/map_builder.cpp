@@ -408,8 +408,8 @@ bool MapOptions::isValid(std::string* error) const {
   else if (!(scan_stride_m >= resolution_m && scan_stride_m <= 100))
     e << "scan_stride_m must be in [resolution_m (" << resolution_m << "), 100] m, got "
       << scan_stride_m;
-  else if (sensor_heights_m.empty())
-    e << "sensor_heights_m needs at least one height";
+  else if (sensor_heights_m.empty() || sensor_heights_m.size() > 16)
+    e << "sensor_heights_m needs 1 to 16 heights, got " << sensor_heights_m.size();
   else if (std::any_of(sensor_heights_m.begin(), sensor_heights_m.end(),
                        [](double h) { return !(h > 0 && h < 5); }))
     e << "every sensor height must be in (0, 5) m";

@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -43,6 +44,12 @@ Header readHeader(std::istream& in, const std::string& where) {
     ls >> token;
     if (token == "id") {
       ls >> h.id;
+      // OctoMap writes its class name (OcTree, ColorOcTree, ...): a name, never free text.
+      if (h.id.empty() || h.id.size() > 64 ||
+          !std::all_of(h.id.begin(), h.id.end(),
+                       [](unsigned char ch) { return std::isalnum(ch) || ch == '_'; }))
+        throw Error(where + ": OctoMap tree type '" + printable(h.id, 40) +
+                    "' is not a class name (OcTree, ColorOcTree, ...); re-export the map");
     } else if (token == "size") {
       has_size = static_cast<bool>(ls >> h.size);
     } else if (token == "res") {
@@ -278,7 +285,8 @@ void writeOctoMapFile(const octomap::OcTree& tree, const fs::path& path,
 
 void writeOctoMap(const octomap::OcTree& tree, const fs::path& path, bool overwrite) {
   writeAtomically(
-      path, [&](const fs::path& tmp) { writeOctoMapFile(tree, tmp, path); }, overwrite);
+      path, [&](const fs::path& tmp) { writeOctoMapFile(tree, tmp, path); }, overwrite,
+      file_kind::kOctoMap);
 }
 
 MapRecord readMapRecord(const fs::path& map) {

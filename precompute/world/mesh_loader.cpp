@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "vantage/core/error.h"
+#include "vantage/core/file_check.h"
 #include "vantage/precompute/world.h"
 
 namespace vantage {
@@ -38,8 +39,8 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 }
 
 TriangleMesh readMesh(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path.string() + ": mesh file does not exist");
+  // A FIFO or device would block Assimp's reader forever; a folder reads as garbage.
+  regularFileSize(path, "mesh file");
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // Keep only geometry: no normals, UVs or materials are needed for ray casting.

@@ -23,3 +23,15 @@ if(VANTAGE_WITH_PCL)
   target_include_directories(vantage_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(vantage_perception PRIVATE ${PCL_DEFINITIONS})
 endif()
+
+# The same library as a build without PCL makes it (observe() on clouds the caller brings, PCD
+# files and segmentation saying PCL is missing), for tools/'s vantage_without_pcl: the test
+# runtime_without_pcl runs that binary instead of building the whole project again.
+if(VANTAGE_WITH_PCL AND VANTAGE_BUILD_TESTS)
+  add_library(vantage_perception_without_pcl STATIC observe.cpp
+              segment_options.cpp knn_vote.cpp without_pcl.cpp)
+  target_include_directories(vantage_perception_without_pcl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_features(vantage_perception_without_pcl PUBLIC cxx_std_20)
+  target_link_libraries(vantage_perception_without_pcl PUBLIC vantage::runtime
+                        PRIVATE vantage_warnings)
+endif()

@@ -42,14 +42,17 @@ Work& work() {
     const fs::path seed = env && *env ? fs::path(env) : fs::path(VANTAGE_FUZZ_SEED_BUNDLE);
     w.base = vantage::fuzz::subDir("bundle", "base");
     w.dir = vantage::fuzz::subDir("bundle", "bundle");
-    for (const char* name : kFiles) {
-      std::error_code ec;
-      fs::copy_file(seed / name, w.base / name, fs::copy_options::overwrite_existing, ec);
-      if (!ec) fs::copy_file(seed / name, w.dir / name, fs::copy_options::overwrite_existing, ec);
-      if (ec)
-        vantage::fuzz::fail("base bundle " + seed.string() + ": cannot copy " + name + ": " +
-                            ec.message() + " (set VANTAGE_FUZZ_BUNDLE)");
+    // Every file of the base bundle (the reader checks more files than kFiles replaces).
+    std::error_code ec;
+    for (fs::directory_iterator it(seed, ec), end; !ec && it != end; it.increment(ec)) {
+      const fs::path name = it->path().filename();
+      fs::copy_file(it->path(), w.base / name, fs::copy_options::overwrite_existing, ec);
+      if (!ec) fs::copy_file(it->path(), w.dir / name, fs::copy_options::overwrite_existing, ec);
+      if (ec) break;
     }
+    if (ec)
+      vantage::fuzz::fail("base bundle " + seed.string() + ": cannot be copied: " + ec.message() +
+                          " (set VANTAGE_FUZZ_BUNDLE)");
     try {
       vantage::BundleLoadOptions o;
       o.verify_hashes = false;

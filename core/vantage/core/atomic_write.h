@@ -17,11 +17,31 @@ using WriteFn = std::function<void(const std::filesystem::path& tmp)>;
 /// Whether an existing folder is one of ours (e.g. a bake bundle) and so may be replaced.
 using IsOursFn = std::function<bool(const std::filesystem::path& existing)>;
 
+/// The kind of file an output is, so that an existing file is replaced only when it is of the
+/// same kind (a map over a map, never over a user's notes): `looks_like` checks its first bytes.
+struct FileKind {
+  const char* name = nullptr;                                  ///< "OctoMap file", for the message
+  bool (*looks_like)(const std::filesystem::path&) = nullptr;  ///< null: any file
+};
+namespace file_kind {
+extern const FileKind kAny;      ///< no check (outputs whose earlier versions only vantage made)
+extern const FileKind kOctoMap;  ///< "# Octomap OcTree" header (.bt and .ot)
+extern const FileKind kRecord;   ///< a JSON object with "vantage_version" (a provenance record)
+extern const FileKind kPng;      ///< the PNG signature
+extern const FileKind kPcd;      ///< a PCD header ("# .PCD" or "VERSION")
+extern const FileKind kNpy;      ///< the .npy magic
+}  // namespace file_kind
+
 /// Checks, before any long work, that `target` could be written: its folder exists and is
 /// writable, and it does not exist unless `overwrite`. With `is_ours` (a folder output), an
 /// existing target must also be a folder that is_ours accepts.
 /// @throws Error naming the target and the fix; a fix that needs `overwrite` lists it in options().
 void checkOutput(const std::filesystem::path& target, bool overwrite, const IsOursFn& is_ours = {});
+
+/// checkOutput for a file output of `kind`: an existing file is replaced (with overwrite) only
+/// when it looks like one of that kind.
+/// @throws Error as checkOutput, and "<target>: exists and is not a <kind>, so it is not replaced".
+void checkFileOutput(const std::filesystem::path& target, bool overwrite, const FileKind& kind);
 
 /// A set of outputs that appear together (a map and its provenance record; a bundle folder).
 /// Each is staged to a temporary beside its target; commit() renames them all into place.
@@ -35,7 +55,8 @@ class AtomicOutputs {
 
   /// Stages a file output: write(tmp) creates the file tmp.
   /// @throws Error when checkOutput fails, or whatever write throws (the temporary is removed).
-  void file(const std::filesystem::path& target, const WriteFn& write);
+  void file(const std::filesystem::path& target, const WriteFn& write,
+            const FileKind& kind = file_kind::kAny);
   /// Stages a folder output: write(tmp) fills the new, empty folder tmp. An existing `target`
   /// is replaced only when overwrite is set and is_ours(target) says it is ours.
   void folder(const std::filesystem::path& target, const WriteFn& write, const IsOursFn& is_ours);
@@ -54,7 +75,8 @@ class AtomicOutputs {
 };
 
 /// One file output: AtomicOutputs with a single file.
-void writeAtomically(const std::filesystem::path& target, const WriteFn& write, bool overwrite);
+void writeAtomically(const std::filesystem::path& target, const WriteFn& write, bool overwrite,
+                     const FileKind& kind = file_kind::kAny);
 
 /// A temporary path beside `target` (same folder): TARGET.tmp-PID-N, unique within this process.
 std::filesystem::path temporarySibling(const std::filesystem::path& target);

@@ -122,6 +122,12 @@ Manifest readManifest(const std::filesystem::path& dir);
 /// The files that are missing or differ from their hash ("x is missing", "y was modified").
 std::vector<std::string> damagedFiles(const std::filesystem::path& dir, const Manifest& m);
 
+/// Checks `dir`/containers.json against the manifest: an object whose "containers" list holds
+/// sizes.containers records with distinct ids 1..containers, finite areas and heights, and target
+/// ranges [first_target, first_target + cells) inside sizes.targets.
+/// @throws Error naming the file, the record and what is wrong.
+void checkContainers(const std::filesystem::path& dir, const Manifest& m);
+
 /// Whether `dir` holds a vantage bundle's manifest (so a bake may replace it).
 bool isBundle(const std::filesystem::path& dir);
 

@@ -47,8 +47,21 @@ inline std::string printable(std::string_view text, size_t max = 80) {
     bool valid = n >= 2 && u >= 0xc2 && u <= 0xf4 && i + n <= text.size();
     for (size_t k = 1; valid && k < n; ++k)
       valid = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
-    if (valid && u == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0)
-      valid = false;  // C1 control characters (U+0080 to U+009F)
+    if (valid) {
+      // Well-formed UTF-8 only (no overlong forms, surrogates or code points past U+10FFFF),
+      // and no characters that control the terminal rather than show a glyph.
+      const auto b1 = static_cast<unsigned char>(text[i + 1]);
+      const auto b2 = n > 2 ? static_cast<unsigned char>(text[i + 2]) : 0;
+      if ((u == 0xc2 && b1 < 0xa0) ||                               // C1 controls U+0080..U+009F
+          (u == 0xe0 && b1 < 0xa0) ||                               // overlong 3-byte forms
+          (u == 0xed && b1 >= 0xa0) ||                              // UTF-16 surrogates
+          (u == 0xf0 && b1 < 0x90) ||                               // overlong 4-byte forms
+          (u == 0xf4 && b1 >= 0x90) ||                              // past U+10FFFF
+          (u == 0xe2 && b1 == 0x80 && b2 >= 0xa8 && b2 <= 0xae) ||  // U+2028..U+202E
+          (u == 0xe2 && b1 == 0x81 && b2 >= 0xa6 && b2 <= 0xa9) ||  // U+2066..U+2069 (bidi)
+          (u == 0xef && b1 == 0xbf && b2 >= 0xbe))                  // U+FFFE, U+FFFF
+        valid = false;
+    }
     if (valid) {
       out.append(text.substr(i, n));
       i += n;

@@ -5,6 +5,7 @@
 /// is read whole is bounded in size before anything is allocated for it.
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace vantage {
@@ -20,5 +21,10 @@ uint64_t regularFileSize(const std::filesystem::path& path, const std::string& w
 ///         file can be" when it is larger.
 std::string readSmallFile(const std::filesystem::path& path, uint64_t max_bytes,
                           const std::string& what);
+
+/// Closes `out` and checks that all that was written reached the file: a full or read-only disk
+/// shows only when the stream's buffer is flushed, after the last write "succeeded".
+/// @throws Error "<path>: could not be written (disk full or read-only?)".
+void finishWrite(std::ofstream& out, const std::filesystem::path& path);
 
 }  // namespace vantage
