@@ -21,3 +21,8 @@ objects:
   tetrapack:    [counter, table]
   cube:         [table, coffee_table]
   cap:          [table, coffee_table, high_table]
+# Containers the map does not show (drawn by hand in the map frame, metres), each with all four
+# fields, e.g.:
+# hand_containers:
+#   - {name: kitchen_island, class: counter, height_m: 0.90,
+#      polygon: [[1.0, 2.0], [2.2, 2.0], [2.2, 2.8], [1.0, 2.8]]}

@@ -26,16 +26,21 @@ struct CliRun {
   std::string out, err;
 };
 
-CliRun vantage(const std::string& args, const fs::path& dir) {
+/// Runs shell command `cmd`: its standard output, and its exit status (-1 for a signal).
+CliRun shell(const std::string& cmd) {
   CliRun r;
-  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + VANTAGE_BINARY + "' " +
-                          args + " 2> stderr.txt";
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
   size_t n;
   while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+CliRun vantage(const std::string& args, const fs::path& dir) {
+  CliRun r = shell(std::string("cd '") + dir.string() + "' && '" + VANTAGE_BINARY + "' " + args +
+                   " 2> stderr.txt");
   std::ifstream e(dir / "stderr.txt");
   r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
   fs::remove(dir / "stderr.txt");
@@ -727,16 +732,10 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
 
   // A full disk: the write fails, the command says so, and no file (or temporary) is left.
   const auto on_full_disk = [&](const std::string& args) {
-    const std::string cmd = "cd '" + dir.string() +
-                            "' && sh -c \"trap '' XFSZ; ulimit -f 0; exec '" + VANTAGE_BINARY +
-                            "' " + args + "\" 2>&1 >/dev/null";
-    CliRun r;
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf;
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.err.append(buf.data(), n);
-    const int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    // stderr through the pipe: under the limit, vantage could not write it to a file either.
+    CliRun r = shell("cd '" + dir.string() + "' && sh -c \"trap '' XFSZ; ulimit -f 0; exec '" +
+                     VANTAGE_BINARY + "' " + args + "\" 2>&1 >/dev/null");
+    r.err = r.out;
     return r;
   };
   const auto files = filesIn(dir);
@@ -828,6 +827,20 @@ TEST(Cli, OutOfRangeNumbersMalformedArgumentsAndSpecialFilesAreOneLine) {
                   "vantage_semantics: 1\ncontainers:\n  counter: {height_m: [0.8, 1.0]}\n");
   expectOneLineError(vantage("bake room.bt --semantics sem.yaml -o x -q", dir),
                      "container class 'counter' needs 'area_m2: [min, max]'");
+  test::writeText(dir / "sem.yaml",
+                  "vantage_semantics: 1\ncontainers:\n  table: {height_m: [0.6, 0.9], area_m2: "
+                  "[0.1, 9]}\nhand_containers:\n  - {name: h, class: table, polygon: [[1, 1], "
+                  "[2, 1], [2, 2]]}\n");
+  expectOneLineError(vantage("bake room.bt --semantics sem.yaml -o x -q", dir),
+                     "a hand container needs 'height_m'");
+  test::writeText(dir / "sem.yaml",
+                  "vantage_semantics: 1\nclearance_m: .inf\ncontainers:\n  table: {height_m: "
+                  "[0.6, 0.9], area_m2: [0.1, 9]}\n");
+  expectOneLineError(vantage("bake room.bt --semantics sem.yaml -o x -q", dir),
+                     "clearance_m must be in (0, 3] m");
+  expectOneLineError(
+      vantage("bake room.bt --semantics '" + kSemantics + "' -o x -q --start 100,100", dir),
+      "start position (100, 100) lies off the map");
   for (const char* f : {"r1.yaml", "r2.yaml", "r3.yaml", "r4.yaml", "fifo.bt", "fifo.obj",
                         "fifo_mesh.yaml", "sem_dir", "ctrl.bt", "size0.bt", "sem.yaml"})
     fs::remove(dir / f);

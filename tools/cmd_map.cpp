@@ -124,6 +124,7 @@ int runMap(MapArgs& a) {
   SdfOptions sdf;
   sdf.geometry = a.geometry;
   sdf.strict = a.strict;
+  sdf.progress = progressPrinter(a.quiet);
   if (!a.bounds.empty()) sdf.bounds = parseBounds(a.bounds);
   for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
   const World world = loadWorld(a.world, sdf);

@@ -389,6 +389,11 @@ Semantics readSemantics(const std::string& path) {
           if (!n.IsSequence()) throw Error(where(path, n) + ": 'hand_containers' must be a list");
           for (const auto& e : n) {
             HandContainer h;
+            // A hand container is drawn by hand: each of its fields is the user's, no default.
+            for (const char* required : {"name", "class", "height_m", "polygon"})
+              if (!e.IsMap() || !e[required])
+                throw Error(where(path, e) + ": a hand container needs '" + required +
+                            "' (name, class, height_m and polygon; see maps/semantics.yaml)");
             readSection(path, e, "hand_containers[]",
                         {{"name", to(&h.name)},
                          {"class", to(&h.cls)},

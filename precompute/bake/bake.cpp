@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "vantage/core/error.h"
 
@@ -39,6 +40,19 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
   report("potential map", 0);
   r.potential = buildPotentialMap(map, r.containers, opt);
   lap("potential_map");
+  // A start off the map is a mistake, never a fallback (a start on the map but away from every
+  // navigable position falls back to the largest region, and the coverage record says so).
+  const auto& p = r.potential;
+  const double x1 = p.origin_x_m + p.width * p.resolution_m;
+  const double y1 = p.origin_y_m + p.height * p.resolution_m;
+  for (const auto& s : opt.start_positions_m)
+    if (!(s[0] >= p.origin_x_m && s[0] <= x1 && s[1] >= p.origin_y_m && s[1] <= y1)) {
+      std::ostringstream e;
+      e << "start position (" << s[0] << ", " << s[1] << ") lies off the map (x " << p.origin_x_m
+        << " to " << x1 << " m, y " << p.origin_y_m << " to " << y1
+        << " m); give start positions on the map";
+      throw Error(e.str());
+    }
   r.viewpoints = makeViewpoints(r.potential, opt);
   lap("viewpoints");
   VisibilityRequest request;

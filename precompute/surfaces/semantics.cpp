@@ -39,7 +39,7 @@ bool Semantics::isValid(std::string* error) const {
         << "': its height and corners must be finite numbers (metres, within 1000 km); ";
   }
   if (classes.empty()) e << "no container classes defined; ";
-  if (!(clearance_m > 0)) e << "clearance_m must be > 0; ";
+  if (!(clearance_m > 0 && clearance_m <= 3)) e << "clearance_m must be in (0, 3] m; ";
   if (!(max_object_height_m >= 0 && max_object_height_m < clearance_m))
     e << "max_object_height_m must be in [0, clearance_m); ";
   std::string s = e.str();

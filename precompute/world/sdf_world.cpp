@@ -183,7 +183,11 @@ class SdfReader {
     const fs::path dir = fs::absolute(file_).parent_path();
     Scope scope{file_, dir, "", true, {}};
     collectFrames(w, &scope);
+    size_t elements = 0, done = 0;
+    for (const XMLElement* e = w->FirstChildElement(); e; e = e->NextSiblingElement()) ++elements;
     for (const XMLElement* e = w->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      if (opt_.progress && ++done % 1000 == 0)
+        opt_.progress("load world", static_cast<double>(done) / static_cast<double>(elements));
       const std::string tag = e->Name();
       if (tag == "model") {
         model(e, placed(&scope, e), dir, file_, "");

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/progress.h"
 #include "vantage/precompute/mesh.h"
 
 namespace vantage {
@@ -76,6 +77,8 @@ struct SdfOptions {
   /// When set, objects entirely outside are skipped (and listed); otherwise boundWorld()'s
   /// automatic region applies.
   std::optional<Aabb> bounds;
+  /// Called as the world's top-level models and includes are read ("load world", 0..1).
+  ProgressFn progress;
 };
 
 /// Keeps the objects of the world's main region and skips the rest (World::skipped, a warning
