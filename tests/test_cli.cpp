@@ -724,6 +724,16 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
         "is not a PNG image");
     EXPECT_FALSE(fs::exists(dir / "f.pcd"));
   }
+  // A folder that is not a bundle is never replaced by a bake, nor a file by a bundle.
+  fs::create_directory(dir / "photos");
+  test::writeText(dir / "photos/cat.jpg", "a cat");
+  expectOneLineError(
+      vantage("bake room.bt --semantics '" + kSemantics + "' -o photos -q --force", dir),
+      "exists and is not one of vantage's outputs, so it is not replaced");
+  expectOneLineError(
+      vantage("bake room.bt --semantics '" + kSemantics + "' -o essay.txt -q --force", dir),
+      "exists and is not a folder");
+  EXPECT_EQ(filesIn(dir / "photos"), std::vector<std::string>{"cat.jpg"});
   EXPECT_EQ(kept(), before);
   // Over one of its own kind, --force replaces.
   EXPECT_EQ(vantage("map '" + kRoom + "' -o room.bt -q --force", dir).code, 0);

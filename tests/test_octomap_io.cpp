@@ -98,6 +98,34 @@ TEST(OctoMapIo, RejectsMissingForeignAndTruncatedFiles) {
   EXPECT_EQ(errorOf(dir / "full.bt"), "");
 }
 
+// Issue 14, class 4: a map of a few hundred bytes whose two voxels lie kilometres apart (or a
+// resolution of 1 mm with voxels 60 m apart) asks for a dense grid of billions of voxels; it is
+// refused with the grid's size and the fix before anything is allocated.
+TEST(OctoMapIo, TwoFarVoxelsAreRefusedBeforeTheDenseGridIsAllocated) {
+  const auto dir = test::scratchDir();
+  const auto refusal = [](const octomap::OcTree& t) {
+    try {
+      VoxelMap::fromOcTree(t);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  octomap::OcTree far(0.05);
+  far.updateNode(octomap::point3d(0, 0, 0), true);
+  far.updateNode(octomap::point3d(1600, 1600, 0), true);  // OctoMap's keys reach ±1638 m here
+  far.writeBinary((dir / "far.bt").string());
+  EXPECT_LT(std::filesystem::file_size(dir / "far.bt"), 1024u);
+  const std::string e = refusal(*readOctoMap(dir / "far.bt"));
+  EXPECT_NE(e.find("the map's dense grid (32003 x 32003 x 3 voxels of 0.05 m"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("stray voxels far from the rest?"), std::string::npos) << e;
+  octomap::OcTree fine(0.001);
+  fine.updateNode(octomap::point3d(0, 0, 0), true);
+  fine.updateNode(octomap::point3d(30, 30, 30), true);
+  EXPECT_NE(refusal(fine).find("voxels of 0.001 m"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace vantage
 

@@ -107,6 +107,8 @@ TEST(SceneYaml, ErrorsNameFileLineAndKey) {
 
   e = errorOf("vantage_world: 2\nname: t\nobjects: []\n");
   EXPECT_NE(e.find("unsupported vantage_world version 2"), std::string::npos) << e;
+  e = errorOf("vantage_world: 1.5\nname: t\nobjects: []\n");  // not read as 1 (issue 14)
+  EXPECT_NE(e.find("unsupported vantage_world version 1.5"), std::string::npos) << e;
 
   e = errorOf("name: t\nobjects: []\n");
   EXPECT_NE(e.find("missing the required key 'vantage_world'"), std::string::npos) << e;
