@@ -49,16 +49,16 @@ bool isRecord(const fs::path& path) {
 
 namespace file_kind {
 const FileKind kAny{};
-const FileKind kOctoMap{"OctoMap file",
+const FileKind kOctoMap{"an OctoMap file",
                         [](const fs::path& p) { return startsWith(p, "# Octomap OcTree"); }};
-const FileKind kRecord{"record vantage wrote (JSON with vantage_version)", isRecord};
-const FileKind kPng{"PNG image",
+const FileKind kRecord{"a record vantage wrote (JSON with vantage_version)", isRecord};
+const FileKind kPng{"a PNG image",
                     [](const fs::path& p) { return startsWith(p, "\x89PNG\r\n\x1a\n"); }};
-const FileKind kPcd{"PCD point cloud", [](const fs::path& p) {
+const FileKind kPcd{"a PCD point cloud", [](const fs::path& p) {
                       const std::string h = head(p, 64);
                       return h.rfind("# .PCD", 0) == 0 || h.rfind("VERSION", 0) == 0;
                     }};
-const FileKind kNpy{".npy array", [](const fs::path& p) { return startsWith(p, "\x93NUMPY"); }};
+const FileKind kNpy{"an .npy array", [](const fs::path& p) { return startsWith(p, "\x93NUMPY"); }};
 }  // namespace file_kind
 
 fs::path temporarySibling(const fs::path& target) {
@@ -117,8 +117,8 @@ void checkFileOutput(const fs::path& target, bool overwrite, const FileKind& kin
     throw Error(target.string() + ": is a folder; choose a file name for this output");
   checkOutput(target, overwrite);
   if (kind.looks_like && fs::exists(target, ec) && !kind.looks_like(target))
-    throw Error(target.string() + ": exists and is not a " + kind.name +
-                ", so it is not replaced (even with --force); remove it yourself or choose "
+    throw Error(target.string() + ": exists and is not " + kind.name +
+                ", so it is not replaced, even when overwriting; remove it yourself or choose "
                 "another output path");
 }
 

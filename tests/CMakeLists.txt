@@ -13,7 +13,8 @@ function(add_vantage_test name)
   target_compile_definitions(${name} PRIVATE
     VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VANTAGE_SHARED_DATA="${VANTAGE_SHARED_DATA}"
-    VANTAGE_BINARY="$<TARGET_FILE:vantage>")
+    VANTAGE_BINARY="$<TARGET_FILE:vantage>"
+    VANTAGE_SANITIZED=$<BOOL:${VANTAGE_SANITIZE}>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 

@@ -3,10 +3,13 @@
 // agreement of two V matrices.
 #include <octomap/OcTree.h>
 
+#include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "test_support.h"
 #include "vantage/precompute/bake.h"
@@ -94,6 +97,18 @@ inline double jaccard(const CsrPattern& a, const CsrPattern& b, int64_t* only_a,
 
 constexpr const char* kBuiltInWorlds[] = {"office", "meeting_rooms", "apartment",
                                           "lab",    "library",       "cafeteria"};
+
+/// The worlds an agreement test loops over: all of them, except in the sanitizer build
+/// (scripts/sanitize.sh), where code runs ten times slower and the smallest world exercises the
+/// same code (the Release suite checks every world).
+inline std::vector<const char*> agreementWorlds() {
+#if VANTAGE_SANITIZED
+  std::cout << "sanitizer build: on meeting_rooms only (the Release tests cover every world)\n";
+  return {"meeting_rooms"};
+#else
+  return {std::begin(kBuiltInWorlds), std::end(kBuiltInWorlds)};
+#endif
+}
 
 /// One built-in world, mapped and prepared for the visibility stage (built once per process).
 struct WorldCase {

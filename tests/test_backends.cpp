@@ -111,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, OnBackend,
 class VersusReference : public OnBackend {};
 
 TEST_P(VersusReference, AgreesOnBuiltInWorlds) {
-  for (const char* name : kBuiltInWorlds) {
+  for (const char* name : agreementWorlds()) {
     SCOPED_TRACE(name);
     const WorldCase& w = worldCase(name);
     BakeOptions ref = options();

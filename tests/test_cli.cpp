@@ -709,14 +709,14 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
   };
   const std::string before = kept();
   expectOneLineError(vantage("map '" + kRoom + "' -o notes.bt -q --force", dir),
-                     "notes.bt: exists and is not a OctoMap file, so it is not replaced");
+                     "notes.bt: exists and is not an OctoMap file, so it is not replaced");
   expectOneLineError(vantage("map '" + kRoom + "' -o j.bt -q --force", dir),
                      "j.bt.json: exists and is not a record vantage wrote");
   EXPECT_FALSE(fs::exists(dir / "j.bt"));
   expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot essay.txt --force", dir),
                      "is not a PNG image");
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --write-explored essay.txt --force", dir),
-                     "is not a .npy array");
+                     "is not an .npy array");
   if (VANTAGE_HAVE_PCL) {
     expectOneLineError(
         vantage("render '" + kRoom + "' --pose 2.5,1.5,0 -o f.pcd --depth-png essay.txt --force",

@@ -20,7 +20,7 @@ using IsOursFn = std::function<bool(const std::filesystem::path& existing)>;
 /// The kind of file an output is, so that an existing file is replaced only when it is of the
 /// same kind (a map over a map, never over a user's notes): `looks_like` checks its first bytes.
 struct FileKind {
-  const char* name = nullptr;                                  ///< "OctoMap file", for the message
+  const char* name = nullptr;  ///< "an OctoMap file", for the message
   bool (*looks_like)(const std::filesystem::path&) = nullptr;  ///< null: any file
 };
 namespace file_kind {
