@@ -751,7 +751,10 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
   const auto files = filesIn(dir);
   expectOneLineError(on_full_disk("plan b --pose 2.5,1.5,0 --write-explored m.npy"),
                      "could not be written (disk full or read-only?)");
-  expectOneLineError(on_full_disk("map '" + kRoom + "' -o full.bt -q"), "full.bt");
+  // (A sanitizer build's OctoMap may print its own "Writing N nodes" line first.)
+  const CliRun map_full = on_full_disk("map '" + kRoom + "' -o full.bt -q");
+  EXPECT_NE(map_full.code, 0);
+  EXPECT_NE(map_full.err.find("vantage: error: full.bt"), std::string::npos) << map_full.err;
   expectOneLineError(on_full_disk("sim b --start 2.5,1.5,0 --plot full.png"), "full.png");
   EXPECT_EQ(filesIn(dir), files);
 }
