@@ -131,6 +131,12 @@ TEST(Cli, BadInputIsOneLineNonZeroAndLeavesNothing) {
 
 const std::string kSemantics = (test::sourceDir() / "maps/semantics.yaml").string();
 
+/// The fixture of many tests: tests/data/room.yaml mapped to DIR/room.bt and baked into DIR/b.
+void mapAndBakeRoom(const fs::path& dir) {
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+}
+
 TEST(Cli, BakesABundleThatChecksItself) {
   const fs::path dir = test::scratchDir();
   ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
@@ -188,8 +194,7 @@ TEST(Cli, BundleArraysLoadWithNumpyAndScipy) {
     GTEST_SKIP()
         << "numpy/scipy not installed for /usr/bin/python3 (scripts/install-deps.sh installs them)";
   const fs::path dir = test::scratchDir();
-  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
   test::writeText(dir / "check.py", R"(import json, numpy as np, scipy.sparse as sp
 m = json.load(open("b/manifest.json"))
 vp = np.load("b/viewpoints.npy"); tg = np.load("b/targets.npy"); st = np.load("b/strength.npy")
@@ -222,8 +227,7 @@ print("ok", V.shape, V.nnz)
 
 TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   const fs::path dir = test::scratchDir();
-  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
   const CliRun p = vantage("plan b --pose 2.5,1.5,0 --write-explored seen.npy --map room.bt", dir);
   ASSERT_EQ(p.code, 0) << p.err;
   const auto j = nlohmann::json::parse(p.out);
@@ -339,8 +343,7 @@ std::string asciiPcd(const std::vector<std::array<float, 3>>& pts, int width, in
 TEST(Cli, RendersAFrameAndObservesIt) {
   if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no PCD files";
   const fs::path dir = test::scratchDir();
-  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
   // From the room's middle looking west at the table (1.0, 2.0), with a box standing on it.
   const std::string pose = "--pose 2.3,1.6,2.6";
   const CliRun r = vantage("render '" + kRoom + "' " + pose +
@@ -404,8 +407,7 @@ TEST(Cli, RendersAFrameAndObservesIt) {
 TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
   if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no PCD files";
   const fs::path dir = test::scratchDir();
-  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
   const auto before = filesIn(dir);
   const std::string render = "render '" + kRoom + "' --pose 2.3,1.6,2.6 -o x.pcd ";
   expectOneLineError(vantage(render + "--object teapot@1.0,2.0", dir), "unknown object 'teapot'");
@@ -506,8 +508,7 @@ TEST(Cli, TrainsAStoreRecognisesWithItAndSearchesUntilFound) {
   EXPECT_TRUE(fs::exists(dir / "mine/notes.txt"));
 
   // A frame of the room with the bottle on the table: one cluster, recognised as a water bottle.
-  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
   const std::string pose = "--pose 2.3,1.6,2.6";
   ASSERT_EQ(vantage("render '" + kRoom + "' " + pose +
                         " --bundle b -o f.pcd --object beer@1.2,2.0 --noise nguyen2012",
@@ -698,8 +699,7 @@ TEST(Cli, MapsAGazeboWorldWithABrokenModelAndListsWhatItSkipped) {
 // write to a regular file fails as on a full disk) fails the command and leaves nothing behind.
 TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
   const fs::path dir = test::scratchDir();
-  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
   test::writeText(dir / "notes.bt", "my notes\n");
   test::writeText(dir / "j.bt.json", "{\"mine\": 1}\n");
   test::writeText(dir / "essay.txt", "an essay\n");
@@ -764,8 +764,7 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
 // one line each — never a signal, a hang, a silent acceptance or the terminal's escape codes.
 TEST(Cli, OutOfRangeNumbersMalformedArgumentsAndSpecialFilesAreOneLine) {
   const fs::path dir = test::scratchDir();
-  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
-  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b -q", dir).code, 0);
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
   const auto files = filesIn(dir);
   const std::string plan = "plan b --pose 2.5,1.5,0 ";
   expectOneLineError(
