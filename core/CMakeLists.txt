@@ -20,6 +20,7 @@ vantage_library(core
   grid2d.cpp
   hash.cpp
   image.cpp
+  isolate.cpp
   map_server.cpp
   memory.cpp
   npy.cpp

@@ -9,8 +9,11 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "hand_bundle.h"
@@ -18,6 +21,7 @@
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
+#include "vantage/core/isolate.h"
 #include "vantage/core/memory.h"
 #include "vantage/runtime/bundle.h"
 #include "vantage/runtime/search.h"
@@ -316,6 +320,50 @@ TEST(BundleReader, FifosAndFoldersInPlaceOfFilesAreRefusedNotWaitedOn) {
   fs::remove(dir / "manifest.json");
   fs::create_directory(dir / "manifest.json");
   EXPECT_NE(refusal([&] { Bundle::load(dir); }).find("is a folder, not a file"), std::string::npos);
+}
+
+// runIsolated (vantage/core/isolate.h): what the child returns or throws comes back; a crash, a
+// result larger than allowed and a loop past the time limit are each one message.
+TEST(Isolate, ResultsErrorsAndCrashesOfTheChild) {
+  EXPECT_EQ(runIsolated(
+                "w", [] { return std::string("abc\0def", 7); }, 100),
+            std::string("abc\0def", 7));
+  try {
+    runIsolated(
+        "w", []() -> std::string { throw Error("f.dae: mesh could not be loaded: x"); }, 100);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "f.dae: mesh could not be loaded: x");
+  }
+  const auto message = [](const std::function<std::string()>& work, unsigned seconds = 60) {
+    try {
+      runIsolated("f.dae: the importer", work, 100, seconds);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([]() -> std::string {
+              std::raise(SIGSEGV);
+              return "";
+            }).find("f.dae: the importer crashed (Segmentation fault) on this file"),
+            std::string::npos);
+  EXPECT_NE(message([]() -> std::string { std::abort(); }).find("crashed (Aborted)"),
+            std::string::npos);
+  EXPECT_NE(message([] { return std::string(1000, 'x'); }).find("produced more than 100 bytes"),
+            std::string::npos);
+  EXPECT_NE(message(
+                []() -> std::string {
+                  for (volatile uint64_t i = 0;; i = i + 1) {
+                  }
+                },
+                1)
+                .find("ran past its time limit"),
+            std::string::npos);
+  // The parent goes on: a second call works.
+  EXPECT_EQ(runIsolated(
+                "w", [] { return std::string("ok"); }, 100),
+            "ok");
 }
 
 TEST(AtomicWrite, TemporariesOfKilledRunsAreRemovedByTheNextRun) {

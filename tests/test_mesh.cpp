@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include "test_support.h"
@@ -90,6 +92,30 @@ TEST(Mesh, BrokenAndMissingFilesThrow) {
   }
   fs::create_directory(dir / "folder.obj");
   EXPECT_THROW(loadMeshFile(dir / "folder.obj"), Error);
+}
+
+// assimp 5.2's COLLADA importer dereferences null on this file (a <float_array> with no count
+// and a scene url naming nothing; found by fuzz_mesh): the mesh is read in a child process, so
+// the crash is one message naming the file, and the next mesh still loads.
+TEST(Mesh, AnImporterCrashIsOneMessageNamingTheFile) {
+  const auto dir = test::scratchDir();
+  std::ifstream in(test::sourceDir() / "tests/fuzz/regressions/mesh/dae_no_float_array_count_segv",
+                   std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1u);
+  {
+    std::ofstream out(dir / "crash.dae", std::ios::binary);
+    out << bytes.substr(1);  // byte 0 is the fuzz target's choice of extension
+  }
+  try {
+    loadMeshFile(dir / "crash.dae");
+    ADD_FAILURE() << "the malformed COLLADA file loaded";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find((dir / "crash.dae").string()), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  EXPECT_EQ(loadMeshFile(test::sourceDir() / "tests/data/cube.obj").triangles.size(), 12u);
 }
 
 TEST(Mesh, ColladaInchUnitsAndInstanceNodes) {

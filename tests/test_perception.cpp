@@ -246,8 +246,14 @@ TEST(Pcd, HostileFilesGetOneClearMessage) {
   EXPECT_NE(pcdError(head + "WIDTH 100000\nHEIGHT 100000\nVIEWPOINT 0 0 0 1 0 0 0\n"
                             "POINTS 10000000000\nDATA binary\n",
                      "d.pcd")
-                .find("not a readable PCD"),  // PCL refuses POINTS ≠ WIDTH × HEIGHT (32 bits)
-            std::string::npos);
+                .find("10000000000 points, more than the 50 million"),  // before PCL allocates
+            std::string::npos);                                         // 120 GB for it
+  // PCL reads "-1" into its unsigned point count as 2^32 - 1.
+  EXPECT_NE(
+      pcdError(head + "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS -1\nDATA ascii\n1 2 3\n",
+               "d3.pcd")
+          .find("POINTS holds '-1', not a count"),
+      std::string::npos);
   EXPECT_NE(pcdError(head + "WIDTH 10000\nHEIGHT 10000\nVIEWPOINT 0 0 0 1 0 0 0\n"
                             "POINTS 100000000\nDATA binary\n",
                      "d2.pcd")
@@ -274,7 +280,7 @@ TEST(Pcd, HostileFilesGetOneClearMessage) {
   EXPECT_NE(pcdError(head + "WIDTH 5000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 5000000\n"
                             "DATA ascii\n1 2 3\n",
                      "g.pcd")
-                .find("the body has 1 rows, the header 5000000"),
+                .find("rows, the header 5000000 (truncated?)"),
             std::string::npos);
   // An empty but well-formed cloud reads (observe() says what is wrong with it).
   EXPECT_EQ(pcdError(head + "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n",

@@ -1,15 +1,21 @@
 // Mesh files through assimp, with Gazebo's conventions (shared/data/SOURCES.md): COLLADA's
 // <unit meter> and node matrices applied, <up_axis> ignored; every primitive triangulated.
+// assimp runs in a child process (vantage/core/isolate.h): its COLLADA importer crashes on some
+// malformed files, which must end in one message naming the file, not a segmentation fault.
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cstring>
 #include <map>
 #include <mutex>
 
 #include "vantage/core/error.h"
 #include "vantage/core/file_check.h"
+#include "vantage/core/isolate.h"
+#include "vantage/core/memory.h"
 #include "vantage/precompute/world.h"
 
 namespace vantage {
@@ -18,10 +24,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+// Scenes are walked with every index checked: assimp's importers leave out-of-range mesh and
+// vertex indices in some malformed files.
+constexpr int kMaxNodeDepth = 256;
+
+void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, int depth,
              TriangleMesh* out) {
+  if (depth > kMaxNodeDepth)
+    throw Error("its node tree is more than " + std::to_string(kMaxNodeDepth) + " levels deep");
   const aiMatrix4x4 T = parent * node->mTransformation;
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
+    if (node->mMeshes[m] >= scene->mNumMeshes || !scene->mMeshes[node->mMeshes[m]])
+      throw Error("a node names mesh " + std::to_string(node->mMeshes[m]) + " of " +
+                  std::to_string(scene->mNumMeshes));
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
     const auto base = static_cast<uint32_t>(out->vertices.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
@@ -31,16 +46,20 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
+      for (int k = 0; k < 3; ++k)
+        if (face.mIndices[k] >= mesh->mNumVertices)
+          throw Error("a face names vertex " + std::to_string(face.mIndices[k]) + " of " +
+                      std::to_string(mesh->mNumVertices));
       out->triangles.push_back(
           {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], T, out);
+  for (unsigned c = 0; c < node->mNumChildren; ++c)
+    if (node->mChildren[c]) collect(scene, node->mChildren[c], T, depth + 1, out);
 }
 
-TriangleMesh readMesh(const fs::path& path) {
-  // A FIFO or device would block Assimp's reader forever; a folder reads as garbage.
-  regularFileSize(path, "mesh file");
+/// Runs in the child process (runIsolated): assimp's importers crash on some malformed files.
+TriangleMesh importMesh(const fs::path& path) {
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // Keep only geometry: no normals, UVs or materials are needed for ray casting.
@@ -52,7 +71,58 @@ TriangleMesh readMesh(const fs::path& path) {
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw Error(path.string() + ": mesh could not be loaded: " + importer.GetErrorString());
   TriangleMesh out;
-  collect(scene, scene->mRootNode, aiMatrix4x4(), &out);
+  try {
+    collect(scene, scene->mRootNode, aiMatrix4x4(), 0, &out);
+  } catch (const Error& e) {
+    throw Error(path.string() + ": mesh could not be loaded: " + e.what());
+  }
+  return out;
+}
+
+/// The mesh as bytes for the parent: vertex count, triangle count (8 bytes each), then the arrays.
+std::string serialise(const TriangleMesh& m) {
+  const uint64_t counts[2] = {m.vertices.size(), m.triangles.size()};
+  std::string out(reinterpret_cast<const char*>(counts), sizeof counts);
+  out.append(reinterpret_cast<const char*>(m.vertices.data()),
+             m.vertices.size() * sizeof(m.vertices[0]));
+  out.append(reinterpret_cast<const char*>(m.triangles.data()),
+             m.triangles.size() * sizeof(m.triangles[0]));
+  return out;
+}
+
+/// The child's bytes back into a mesh, every count and index checked (the child is not trusted
+/// more than the file it read).
+TriangleMesh deserialise(const std::string& bytes, const fs::path& path) {
+  uint64_t counts[2] = {0, 0};
+  const auto bad = [&] {
+    return Error(path.string() + ": the mesh importer returned a corrupt mesh");
+  };
+  if (bytes.size() < sizeof counts) throw bad();
+  std::memcpy(counts, bytes.data(), sizeof counts);
+  TriangleMesh m;
+  const uint64_t vbytes = sizeof(m.vertices[0]), tbytes = sizeof(m.triangles[0]);
+  if (counts[0] > bytes.size() / vbytes || counts[1] > bytes.size() / tbytes ||
+      sizeof counts + counts[0] * vbytes + counts[1] * tbytes != bytes.size())
+    throw bad();
+  m.vertices.resize(counts[0]);
+  m.triangles.resize(counts[1]);
+  std::memcpy(m.vertices.data(), bytes.data() + sizeof counts, counts[0] * vbytes);
+  std::memcpy(m.triangles.data(), bytes.data() + sizeof counts + counts[0] * vbytes,
+              counts[1] * tbytes);
+  for (const auto& t : m.triangles)
+    for (const uint32_t v : t)
+      if (v >= m.vertices.size()) throw bad();
+  return m;
+}
+
+TriangleMesh readMesh(const fs::path& path) {
+  // A FIFO or device would block Assimp's reader forever; a folder reads as garbage.
+  regularFileSize(path, "mesh file");
+  const uint64_t limit = std::min<uint64_t>(uint64_t{4} << 30, availableMemoryBytes() / 2);
+  TriangleMesh out = deserialise(runIsolated(
+                                     path.string() + ": the mesh importer (assimp)",
+                                     [&] { return serialise(importMesh(path)); }, limit),
+                                 path);
   if (out.triangles.empty()) throw Error(path.string() + ": mesh has no triangles");
   return out;
 }

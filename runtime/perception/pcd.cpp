@@ -9,13 +9,17 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <type_traits>
+#include <vector>
 
 #include "vantage/core/error.h"
+#include "vantage/core/memory.h"
 
 namespace vantage {
 
@@ -79,6 +83,96 @@ std::string asciiBodyProblem(const fs::path& path, int64_t n, size_t values) {
   return "";
 }
 
+/// The header's sizes, read before PCL sees the file: PCL's readHeader allocates the body at the
+/// POINTS line (POINTS × the point size, zero-filled) from whatever numbers the header holds, so
+/// a 200-byte file declaring 10¹⁰ points would take 120 GiB before anything could check it.
+/// Refuses what no real cloud has; leaves the finer checks to the ones after PCL's parse.
+void checkHeaderSizes(const fs::path& path, int64_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  const auto refuse = [&](const std::string& why) {
+    return Error(path.string() + ": not a readable PCD file (" + why + ")");
+  };
+  const auto count = [&](const std::string& key, const std::string& token) {
+    uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
+    if (ec != std::errc() || end != token.data() + token.size() || v > (uint64_t{1} << 40))
+      throw refuse(key + " holds '" + token.substr(0, 20) + "', not a count");
+    return v;
+  };
+  std::vector<uint64_t> sizes, counts;
+  uint64_t points = 0, width = 0, height = 1, values = 0;
+  std::string data;
+  std::string line;
+  int64_t header_bytes = 0;
+  while (data.empty() && std::getline(in, line)) {
+    header_bytes += static_cast<int64_t>(line.size()) + 1;
+    if (header_bytes > (1 << 20)) throw refuse("its header is longer than 1 MiB");
+    std::istringstream tokens(line);
+    std::string key;
+    if (!(tokens >> key) || key[0] == '#') continue;
+    std::vector<std::string> rest;
+    for (std::string t; tokens >> t && rest.size() <= 4096;) rest.push_back(t);
+    if (rest.size() > 4096) throw refuse(key.substr(0, 20) + " lists more than 4096 values");
+    // PCL matches each key as a prefix of the line's first word, in this order.
+    const auto is = [&](const char* k) { return key.rfind(k, 0) == 0; };
+    if (is("VERSION") || is("FIELDS") || is("COLUMNS")) continue;
+    if (is("SIZE")) {
+      sizes.clear();
+      for (const auto& t : rest) {
+        const uint64_t v = count("SIZE", t);
+        if (v != 1 && v != 2 && v != 4 && v != 8) throw refuse("a SIZE of " + t + " bytes");
+        sizes.push_back(v);
+      }
+    } else if (is("TYPE")) {
+      continue;
+    } else if (is("COUNT")) {
+      counts.clear();
+      for (const auto& t : rest) {
+        const uint64_t v = count("COUNT", t);
+        if (v > 65536) throw refuse("a field has a COUNT outside 1 to 65536: " + t);
+        counts.push_back(v);
+      }
+    } else if (is("WIDTH") || is("HEIGHT") || is("POINTS")) {
+      if (rest.empty()) throw refuse(key.substr(0, 20) + " has no value");
+      const uint64_t v = count(key.substr(0, 6), rest[0]);
+      (is("WIDTH") ? width : is("HEIGHT") ? height : points) = v;
+    } else if (is("DATA")) {
+      data = rest.empty() ? "?" : rest[0];
+    }
+  }
+  uint64_t step = 0;
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    const uint64_t c = i < counts.size() ? counts[i] : 1;
+    step += sizes[i] * c;
+    values += c;
+  }
+  // Each is at most 2^40: the product is taken in doubles.
+  const double declared = std::max(static_cast<double>(points),
+                                   static_cast<double>(width) * static_cast<double>(height));
+  if (declared > static_cast<double>(kMaxPoints))
+    throw Error(path.string() + ": the header declares " +
+                std::to_string(static_cast<int64_t>(declared)) +
+                " points, more than the 50 million vantage reads");
+  const auto n = static_cast<uint64_t>(declared);
+  const double body = static_cast<double>(n) * static_cast<double>(step);
+  if (body > static_cast<double>(int64_t{4} << 30))
+    throw Error(path.string() + ": the header declares " + bytesText(body) +
+                " of points, more than vantage reads (4 GiB)");
+  const int64_t rest_bytes = file_size - header_bytes;
+  if (data == "binary" && body > static_cast<double>(rest_bytes))
+    throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
+                " binary points (truncated?)");
+  // An ASCII row takes at least 2 bytes (a digit and its line end); the rows themselves are
+  // checked after PCL's parse (asciiBodyProblem).
+  const int64_t max_rows = std::max<int64_t>(rest_bytes + 1, 0) / 2;
+  if (data == "ascii" && n > static_cast<uint64_t>(max_rows))
+    throw Error(path.string() + ": the body has room for at most " + std::to_string(max_rows) +
+                " rows, the header " + std::to_string(n) + " (truncated?)");
+  // PCL's body, vantage's copy of it.
+  checkMemory(body + 12.0 * static_cast<double>(n),
+              path.string() + "'s " + std::to_string(n) + " points", "use a smaller cloud");
+}
+
 }  // namespace
 
 PointCloud readPcd(const fs::path& path) {
@@ -87,6 +181,7 @@ PointCloud readPcd(const fs::path& path) {
   if (!fs::is_regular_file(path, ec))
     throw Error(path.string() + ": point cloud file does not exist");
   const auto file_size = static_cast<int64_t>(fs::file_size(path, ec));
+  checkHeaderSizes(path, file_size);
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
