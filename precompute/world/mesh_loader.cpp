@@ -83,10 +83,12 @@ TriangleMesh importMesh(const fs::path& path) {
 std::string serialise(const TriangleMesh& m) {
   const uint64_t counts[2] = {m.vertices.size(), m.triangles.size()};
   std::string out(reinterpret_cast<const char*>(counts), sizeof counts);
-  out.append(reinterpret_cast<const char*>(m.vertices.data()),
-             m.vertices.size() * sizeof(m.vertices[0]));
-  out.append(reinterpret_cast<const char*>(m.triangles.data()),
-             m.triangles.size() * sizeof(m.triangles[0]));
+  if (!m.vertices.empty())
+    out.append(reinterpret_cast<const char*>(m.vertices.data()),
+               m.vertices.size() * sizeof(m.vertices[0]));
+  if (!m.triangles.empty())
+    out.append(reinterpret_cast<const char*>(m.triangles.data()),
+               m.triangles.size() * sizeof(m.triangles[0]));
   return out;
 }
 
@@ -106,9 +108,11 @@ TriangleMesh deserialise(const std::string& bytes, const fs::path& path) {
     throw bad();
   m.vertices.resize(counts[0]);
   m.triangles.resize(counts[1]);
-  std::memcpy(m.vertices.data(), bytes.data() + sizeof counts, counts[0] * vbytes);
-  std::memcpy(m.triangles.data(), bytes.data() + sizeof counts + counts[0] * vbytes,
-              counts[1] * tbytes);
+  if (counts[0] > 0)
+    std::memcpy(m.vertices.data(), bytes.data() + sizeof counts, counts[0] * vbytes);
+  if (counts[1] > 0)
+    std::memcpy(m.triangles.data(), bytes.data() + sizeof counts + counts[0] * vbytes,
+                counts[1] * tbytes);
   for (const auto& t : m.triangles)
     for (const uint32_t v : t)
       if (v >= m.vertices.size()) throw bad();
