@@ -16,12 +16,15 @@ option(VANTAGE_WITH_CUDA "Build the cuda bake backend (needs nvcc; runs where a 
 option(VANTAGE_WITH_PCL "PCD files and segmentation in vantage::perception (libpcl-dev)" ON)
 set(VANTAGE_WITH_ROS AUTO CACHE STRING
     "The ROS 1 node in ros/ (ON, OFF, AUTO: when Debian's ROS packages are installed)")
+set(VANTAGE_WITH_MPI AUTO CACHE STRING
+    "vantage bake --mpi, the bake sharded over MPI ranks (ON, OFF, AUTO: when OpenMPI is found)")
 set(VANTAGE_WITH_PYTHON AUTO CACHE STRING
     "The Python module in python/ (ON, OFF, AUTO: when nanobind is importable by Python)")
 if(SKBUILD)
   # pip install . (scikit-build-core): the module and the libraries beneath it, nothing else.
   set(VANTAGE_WITH_PYTHON ON)
   set(VANTAGE_WITH_ROS OFF)
+  set(VANTAGE_WITH_MPI OFF)
   set(VANTAGE_BUILD_TESTS OFF)
   set(VANTAGE_BUILD_BENCH OFF)
 endif()

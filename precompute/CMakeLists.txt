@@ -37,6 +37,7 @@ vantage_library(precompute
   visibility/exposed_faces.cpp
   visibility/reference.cpp
   bake/bake.cpp
+  bake/shard.cpp
   bake/bake_options.cpp
   bake/coverage.cpp
   bundle/bundle_writer.cpp

@@ -2,7 +2,7 @@
 # The sanitizer build and its checks (tests/fuzz/README.md):
 #   1. configures build-sanitize with clang, -DVANTAGE_SANITIZE=ON (ASan + UBSan + libFuzzer's
 #      coverage on every target), RelWithDebInfo at -O1 -gline-tables-only (fast to build, stack
-#      traces with file:line), no benchmarks, ROS, Python or CUDA;
+#      traces with file:line), no benchmarks, ROS, Python, CUDA or MPI;
 #   2. builds it;
 #   3. runs every libFuzzer target fuzz_NAME for $FUZZ_SECONDS (default 60) seconds on a copy of
 #      tests/fuzz/corpus/NAME (the committed corpus never grows here), printing its executions
@@ -46,7 +46,7 @@ if ! cmake -S . -B "$build" "${generator[@]}" \
     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
     -DVANTAGE_BUILD_TESTS=ON -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_WITH_ROS=OFF \
-    -DVANTAGE_WITH_PYTHON=OFF -DVANTAGE_WITH_CUDA=OFF > "$build/sanitize-configure.log" 2>&1; then
+    -DVANTAGE_WITH_PYTHON=OFF -DVANTAGE_WITH_CUDA=OFF -DVANTAGE_WITH_MPI=OFF > "$build/sanitize-configure.log" 2>&1; then
   cat "$build/sanitize-configure.log"
   exit 1
 fi

@@ -64,4 +64,11 @@ set(VANTAGE_TEST_OFFICE "${CMAKE_CURRENT_BINARY_DIR}/office")
 add_test(NAME office_bundle
   COMMAND sh -c "set -e; mkdir -p '${VANTAGE_TEST_OFFICE}'; '$<TARGET_FILE:vantage>' map '${PROJECT_SOURCE_DIR}/maps/office.yaml' -o '${VANTAGE_TEST_OFFICE}/office.bt' -q --force; '$<TARGET_FILE:vantage>' bake '${VANTAGE_TEST_OFFICE}/office.bt' --semantics '${PROJECT_SOURCE_DIR}/maps/semantics.yaml' -o '${VANTAGE_TEST_OFFICE}/office_bundle' -q --force > /dev/null")
 set_tests_properties(office_bundle PROPERTIES FIXTURES_SETUP office TIMEOUT 600)
+# bake --mpi on 2 ranks against the single process (tools/mpi_shard.cpp; OpenMPI, when built).
+if(VANTAGE_HAS_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_bake_two_ranks
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi_bake.sh" "${MPIEXEC_EXECUTABLE}" "$<TARGET_FILE:vantage>"
+            "${VANTAGE_TEST_OFFICE}/office.bt" "${PROJECT_SOURCE_DIR}/maps/semantics.yaml")
+  set_tests_properties(mpi_bake_two_ranks PROPERTIES FIXTURES_REQUIRED office TIMEOUT 300)
+endif()
 add_subdirectory(fuzz)

@@ -6,11 +6,13 @@
 #include <octomap/OcTree.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <iostream>
 
 #include "bake_fixtures.h"
 #include "vantage/core/error.h"
 #include "vantage/densebake/problem.h"
+#include "vantage/precompute/shard.h"
 
 namespace vantage {
 namespace {
@@ -174,6 +176,55 @@ TEST_P(Tiled, TilesGiveTheSameV) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Tiled, ::testing::Values("cpu-dda", "cuda"), paramName);
+
+// A bake sharded over ranks (bake --mpi): each rank's rows, computed for its run of positions
+// alone and merged, are the single process's V; the runs share the estimated cost.
+class Sharded : public OnBackend {};
+
+TEST_P(Sharded, RanksRowsMergeIntoTheSingleProcessV) {
+  const WorldCase& w = worldCase("office");
+  const BakeOptions opt = options();
+  const CsrPattern whole = computeVisibility(w.map, w.c.targets, w.vps, opt);
+  const double reach = kernels::maxSeeingDistance(opt.camera);
+  for (const int ranks : {1, 2, 3}) {
+    const ShardPlan plan = planShards(w.vps, w.c.targets, reach, ranks);
+    ASSERT_EQ(plan.chunks(), 8 * ranks);
+    EXPECT_EQ(plan.bounds.front(), 0);
+    EXPECT_EQ(plan.bounds.back(), static_cast<int64_t>(w.vps.positions.size()));
+    EXPECT_TRUE(std::is_sorted(plan.bounds.begin(), plan.bounds.end()));
+    std::vector<ShardRows> parts;
+    int64_t rays = 0, most = 0;
+    for (int r = 0; r < ranks; ++r) {
+      const std::vector<int64_t> mine = plan.positions(r);
+      VisibilityStats st;
+      const CsrPattern local = computeVisibility(w.map, w.c.targets, w.vps, opt, &st, {&mine});
+      parts.push_back(shardRows(local, plan, r));
+      EXPECT_EQ(parts.back().indices.size(), static_cast<size_t>(local.nnz()));  // all its own
+      rays += st.rays;
+      most = std::max(most, st.rays);
+    }
+    const CsrPattern merged = mergeShards(parts, plan, whole.rows, whole.cols);
+    EXPECT_EQ(merged.indptr, whole.indptr) << ranks << " ranks";
+    EXPECT_EQ(merged.indices, whole.indices) << ranks << " ranks";
+    // The busiest rank casts at most 1.3 times its fair share of the rays.
+    std::cout << GetParam() << ", " << ranks << " ranks: the busiest casts " << most << " of "
+              << rays << " rays\n";
+    EXPECT_LE(static_cast<double>(most), 1.3 * static_cast<double>(rays) / ranks);
+    if (ranks == 3) {
+      // Parts swapped, or naming a cell past the targets: refused, not merged.
+      std::vector<ShardRows> swapped = {parts[1], parts[0], parts[2]};
+      if (swapped[0].rowCount() != swapped[1].rowCount())
+        EXPECT_THROW(mergeShards(swapped, plan, whole.rows, whole.cols), Error);
+      std::vector<ShardRows> bad = parts;
+      ASSERT_FALSE(bad[1].indices.empty());
+      bad[1].indices[0] = static_cast<int32_t>(whole.cols);
+      EXPECT_THROW(mergeShards(bad, plan, whole.rows, whole.cols), Error);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Sharded, ::testing::Values("embree", "cpu-dda", "cuda"),
+                         paramName);
 
 }  // namespace
 }  // namespace vantage

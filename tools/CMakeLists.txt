@@ -25,6 +25,7 @@ target_link_libraries(vantage_training PUBLIC vantage::precompute vantage::perce
 # The command line's objects (none of them includes PCL: perception's headers are PCL-free).
 add_library(vantage_cli_objects OBJECT
   main.cpp
+  mpi_shard.cpp
   cmd_train.cpp
   find_search.cpp
   cmd_bake.cpp
@@ -43,9 +44,30 @@ target_include_directories(vantage_cli_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_compile_definitions(vantage_cli_objects PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"
                           VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# vantage bake --mpi (mpi_shard.cpp): OpenMPI when found (AUTO) or asked for (ON).
+set(vantage_mpi_libs)
+if(NOT VANTAGE_WITH_MPI STREQUAL "OFF")
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only: no deprecated C++ bindings (libmpi_cxx)
+  if(VANTAGE_WITH_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI QUIET COMPONENTS CXX)
+  endif()
+  if(MPI_CXX_FOUND)
+    target_compile_definitions(vantage_cli_objects PRIVATE VANTAGE_WITH_MPI)
+    target_link_libraries(vantage_cli_objects PRIVATE MPI::MPI_CXX)
+    set(vantage_mpi_libs MPI::MPI_CXX)
+    message(STATUS "vantage: bake --mpi with ${MPI_CXX_LIBRARIES}")
+  else()
+    message(STATUS "vantage: no MPI found; bake --mpi is refused (apt-get install libopenmpi-dev)")
+  endif()
+endif()
+set(VANTAGE_HAS_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
+
 add_executable(vantage $<TARGET_OBJECTS:vantage_cli_objects>)
 target_link_libraries(vantage PRIVATE vantage_cli_config vantage_training vantage::precompute
-                      vantage::runtime vantage::perception CLI11::CLI11 yaml-cpp)
+                      vantage::runtime vantage::perception CLI11::CLI11 yaml-cpp
+                      ${vantage_mpi_libs})
 
 # The same objects with the perception of a build without PCL (runtime/perception), for the
 # test runtime_without_pcl: that the command line and the runtime need no PCL, and say so.
@@ -56,7 +78,7 @@ if(TARGET vantage_perception_without_pcl)
   add_executable(vantage_without_pcl $<TARGET_OBJECTS:vantage_cli_objects>)
   target_link_libraries(vantage_without_pcl PRIVATE vantage_cli_config
                         vantage_training_without_pcl vantage::precompute vantage::runtime
-                        vantage_perception_without_pcl CLI11::CLI11 yaml-cpp)
+                        vantage_perception_without_pcl CLI11::CLI11 yaml-cpp ${vantage_mpi_libs})
 endif()
 
 if(SKBUILD)

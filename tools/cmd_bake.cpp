@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "mpi_shard.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -28,10 +29,11 @@ struct BakeArgs {
   std::optional<std::string> backend;
   std::optional<int> yaws, pixel_step;
   std::optional<double> stride, device_memory_mb;
-  bool unknown_free = false, force = false, quiet = false;
+  bool unknown_free = false, force = false, quiet = false, mpi = false;
 };
 
-int runBake(const BakeArgs& a) {
+int runBake(const BakeArgs& a, const MpiSession* mpi) {
+  const int rank = mpi ? mpi->rank() : 0;
   BakeOptions o;
   // A robot profile first; a config file and the flags override it.
   if (!a.robot.empty()) loadRobotProfile(a.robot).applyTo(&o);
@@ -53,7 +55,7 @@ int runBake(const BakeArgs& a) {
   if (!a.export_grid.empty())
     checkOutput(a.export_grid, a.force,
                 [](const fs::path& p) { return densebake::isProblemFolder(p); });
-  if (o.start_positions_m.empty()) {
+  if (o.start_positions_m.empty() && rank == 0) {
     const MapRecord record = readMapRecord(a.map);  // where the start poses come from
     if (!record.problem.empty())
       std::cerr << "[vantage] warning: " << record.problem
@@ -62,7 +64,13 @@ int runBake(const BakeArgs& a) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
-  if (!a.quiet)
+  BakeShard shard;
+  if (mpi) {
+    shard = mpi->shard();
+    files.shard = &shard;
+  }
+  const bool quiet = a.quiet || rank != 0;  // one progress display: rank 0's
+  if (!quiet)
     files.on_map_loaded = [&](const VoxelMap& map, double load_s) {
       const auto& g = map.grid();
       std::cerr << "[vantage] map " << a.map << ": " << g.size[0] << " x " << g.size[1] << " x "
@@ -70,7 +78,8 @@ int runBake(const BakeArgs& a) {
                 << std::setprecision(2) << load_s << " s)\n";
     };
   const fs::path out(a.output);
-  BakeResult r = bakeFiles(files, readSemantics(a.semantics), o, progressPrinter(a.quiet));
+  BakeResult r = bakeFiles(files, readSemantics(a.semantics), o, progressPrinter(quiet));
+  if (!r.complete) return 0;  // a rank > 0: its rows went to rank 0
   if (!a.export_grid.empty()) {
     // The dense problem as the cpu-dda and cuda backends see it, with V from the CPU (the map is
     // read again: this diagnostic is rare and the bake keeps no copy).
@@ -133,9 +142,36 @@ int runBake(const BakeArgs& a) {
             << " (viewpoint, cell) pairs seen; " << vs.rays / 1e6 << " M rays ("
             << backendName(o.backend) << ", " << (vs.seconds > 0 ? vs.rays / vs.seconds / 1e6 : 0.0)
             << " M rays/s)\n";
+  if (mpi && mpi->ranks() > 1)
+    std::cout << "sharded over " << mpi->ranks()
+              << " MPI ranks (rank 0's share: " << std::setprecision(2) << r.seconds["visibility"]
+              << " s of rays, merge " << r.seconds["merge"] << " s)\n";
   std::cout << "wrote " << out.string() << " in " << total << " s; heatmaps: " << out.string()
             << "/heatmap_fused.png and heatmap_o*.png\n";
   return 0;
+}
+
+/// With --mpi: the bake on every rank; a rank's error ends the job (the others would wait for its
+/// rows forever), after rank 0 (or the failing rank, naming itself) said what is wrong.
+int runBakeCommand(const BakeArgs& a) {
+  if (!a.mpi) return runBake(a, nullptr);
+  const MpiSession mpi;
+  const auto fail = [&](const std::string& what) {
+    std::cerr << "vantage: " << what
+              << (mpi.rank() ? " (rank " + std::to_string(mpi.rank()) + ")" : std::string())
+              << "\n";
+    mpi.abort(1);
+  };
+  try {
+    return runBake(a, &mpi);
+  } catch (const Error& e) {
+    fail("error: " + forCommandLine(e));
+  } catch (const std::bad_alloc&) {
+    fail("error: out of memory: the input needs more memory than this machine has");
+  } catch (const std::exception& e) {
+    fail("internal error: " + printable(e.what()));
+  }
+  return 1;
 }
 
 }  // namespace
@@ -177,7 +213,11 @@ Run addBakeCommand(CLI::App& app) {
   c->add_flag("--unknown-free", a->unknown_free, "unknown space does not occlude");
   c->add_flag("--force", a->force, "replace an existing bundle");
   c->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
-  return [a]() { return runBake(*a); };
+  c->add_flag("--mpi", a->mpi,
+              "share the bake out over the ranks of an MPI job (mpirun -np N vantage bake ... "
+              "--mpi): each rank computes V for its run of positions with the backend chosen, "
+              "rank 0 merges the rows (V identical to one process's) and writes the bundle");
+  return [a]() { return runBakeCommand(*a); };
 }
 
 }  // namespace vantage::cli

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "vantage/core/error.h"
@@ -11,7 +13,7 @@
 namespace vantage {
 
 BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& options,
-                const ProgressFn& progress) {
+                const ProgressFn& progress, const BakeShard* shard) {
   BakeOptions opt = options;
   if (std::isnan(opt.floor_height_m)) opt.floor_height_m = detectFloorHeight(map);
   std::string why;
@@ -57,9 +59,28 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
   lap("viewpoints");
   VisibilityRequest request;
   request.progress = progress;
-  r.visibility =
-      computeVisibility(map, r.containers.targets, r.viewpoints, opt, &r.visibility_stats, request);
-  lap("visibility");
+  if (shard && shard->ranks > 1) {
+    // Every rank made the same viewpoints and plan; each computes its chunks' positions.
+    const ShardPlan plan = planShards(r.viewpoints, r.containers.targets,
+                                      kernels::maxSeeingDistance(opt.camera), shard->ranks);
+    const std::vector<int64_t> mine = plan.positions(shard->rank);
+    request.only_positions = &mine;
+    const CsrPattern local = computeVisibility(map, r.containers.targets, r.viewpoints, opt,
+                                               &r.visibility_stats, request);
+    lap("visibility");
+    std::optional<CsrPattern> merged =
+        shard->combine(shardRows(local, plan, shard->rank), plan, local.rows, local.cols);
+    lap("merge");
+    if (!merged) {
+      r.complete = false;
+      return r;
+    }
+    r.visibility = std::move(*merged);
+  } else {
+    r.visibility = computeVisibility(map, r.containers.targets, r.viewpoints, opt,
+                                     &r.visibility_stats, request);
+    lap("visibility");
+  }
   r.visibility_t = transposePattern(r.visibility);
   lap("transpose");
   const double cell = map.grid().resolution_m * map.grid().resolution_m;

@@ -178,7 +178,10 @@ BakeResult bakeFiles(const BakeFiles& f, const Semantics& sem, const BakeOptions
                      const ProgressFn& progress) {
   std::string why;
   if (!o.isValid(&why)) throw Error("invalid bake option: " + why);
-  checkOutput(f.out, f.overwrite, [](const fs::path& p) { return bundle::isBundle(p); });
+  // Other ranks leave the output alone (rank 0's temporary is not theirs to judge stale).
+  const bool writes = !f.shard || f.shard->rank == 0;
+  if (writes)
+    checkOutput(f.out, f.overwrite, [](const fs::path& p) { return bundle::isBundle(p); });
   if (o.backend == Backend::kCuda && !densebake::cudaAvailable(&why))
     throw Error("backend cuda: " + why, {"backend"});
   const auto t0 = std::chrono::steady_clock::now();
@@ -190,8 +193,9 @@ BakeResult bakeFiles(const BakeFiles& f, const Semantics& sem, const BakeOptions
   if (f.on_map_loaded) f.on_map_loaded(map, load_s);
   BakeOptions opt = o;
   if (opt.start_positions_m.empty()) opt.start_positions_m = mapStartPositions(f.map);
-  BakeResult r = bake(map, sem, opt, progress);
+  BakeResult r = bake(map, sem, opt, progress, f.shard);
   r.seconds["load_map"] = load_s;
+  if (!r.complete || !writes) return r;
   bundle::Provenance provenance =
       bundle::provenanceFor(f.map, f.semantics, f.command, VANTAGE_VERSION);
   provenance.map_tree_type = tree_type;

@@ -15,6 +15,7 @@
 #include "vantage/precompute/coverage.h"
 #include "vantage/precompute/potential_map.h"
 #include "vantage/precompute/semantics.h"
+#include "vantage/precompute/shard.h"
 #include "vantage/precompute/strengths.h"
 #include "vantage/precompute/viewpoints.h"
 #include "vantage/precompute/visibility.h"
@@ -35,11 +36,16 @@ struct BakeResult {
   VisibilityStats visibility_stats;
   std::map<std::string, double> seconds;  ///< per phase
   double floor_height_m = 0;              ///< the floor the heights were measured from
+  /// false on the ranks of a sharded bake other than 0: they computed their rows of V and sent
+  /// them; only the stages before V are filled in.
+  bool complete = true;
 };
 
 /// Runs the stages in order. The floor is detected when options.floor_height_m is NaN.
+/// With a `shard` of more than one rank, V's rows are computed for this rank's positions only
+/// (shardBounds) and combined; rank 0 goes on with the merged V, the others return incomplete.
 /// @throws Error from any stage (no container, no navigable viewpoint, bad options, ...).
 BakeResult bake(const VoxelMap& map, const Semantics& semantics, const BakeOptions& options,
-                const ProgressFn& progress = {});
+                const ProgressFn& progress = {}, const BakeShard* shard = nullptr);
 
 }  // namespace vantage

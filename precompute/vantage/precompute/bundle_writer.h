@@ -37,6 +37,9 @@ struct BakeFiles {
   std::vector<std::string> command;  ///< who asked (the command line, "python: vantage.bake(...)")
   /// Called once the map is read (its voxel grid, seconds it took), before the bake.
   std::function<void(const VoxelMap&, double)> on_map_loaded;
+  /// A bake sharded over ranks (bake --mpi): only rank 0 checks and writes the bundle; the other
+  /// ranks compute their rows of V, send them and return an incomplete result.
+  const BakeShard* shard = nullptr;
 };
 
 /// The whole of `vantage bake`, as the command line and the Python module run it: checks the
