@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <queue>
 #include <random>
 
 #include "vantage/core/error.h"
@@ -38,6 +40,61 @@ uintmax_t folderBytes(const std::filesystem::path& d) {
       n += e.file_size();
   return n;
 }
+/// The previous method, kept as the baseline: Dijkstra on a binary heap with bounds tests per
+/// neighbour (the runtime's travelTimes before the two-queue version), distances only.
+std::vector<double> heapDistances(const Bundle& b, int32_t start) {
+  const int W = b.grid_width, H = b.grid_height;
+  std::vector<double> dist(static_cast<size_t>(W) * H, std::numeric_limits<double>::infinity());
+  std::vector<int32_t> previous(dist.size(), -1);
+  using Item = std::pair<double, int32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  dist[start] = 0;
+  q.push({0, start});
+  const double diag = b.stride_m * std::sqrt(2.0);
+  auto free = [&](int u, int w) {
+    return u >= 0 && w >= 0 && u < W && w < H && b.position_of_cell[w * W + u] >= 0;
+  };
+  while (!q.empty()) {
+    const auto [d, c] = q.top();
+    q.pop();
+    if (d > dist[c]) continue;
+    const int u = c % W, w = c / W;
+    for (int dw = -1; dw <= 1; ++dw)
+      for (int du = -1; du <= 1; ++du) {
+        if ((!du && !dw) || !free(u + du, w + dw)) continue;
+        if (du && dw && (!free(u + du, w) || !free(u, w + dw))) continue;
+        const int32_t n = (w + dw) * W + (u + du);
+        const double nd = d + (du && dw ? diag : b.stride_m);
+        if (nd < dist[n]) {
+          dist[n] = nd;
+          previous[n] = c;
+          q.push({nd, n});
+        }
+      }
+  }
+  return dist;
+}
+
+/// The previous scoring: viewpointTime for every viewpoint (viewpoint_time policy, no region).
+int64_t previousBest(const Bundle& b, const SearchState& s, const TravelTimes& tt,
+                     const Pose2& robot, const RobotOptions& r) {
+  const double remaining = static_cast<double>(b.cells() - s.exploredCount());
+  double best_score = -1, best_time = 1e300;
+  int64_t best = -1;
+  for (int64_t v = 0; v < b.viewpoints(); ++v) {
+    if (!std::isfinite(tt.distance_m[b.cell_of_position[v / b.orientations]])) continue;
+    const int32_t newa = s.newArea(v);
+    if (newa <= 0) continue;
+    const double t = viewpointTime(b, tt, robot, v, r);
+    const double score = newa / remaining / t;
+    if (score > best_score || (score == best_score && t < best_time)) {
+      best_score = score;
+      best_time = t;
+      best = v;
+    }
+  }
+  return best;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,16 +103,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::cout << "| bundle | grid cells | viewpoints | cells | V nnz | decision p50 / p99 ms | "
-               "travel-time part p50 ms | "
+               "travel-time part p50 ms | previous method p50 ms (heap Dijkstra + per-viewpoint "
+               "scoring) | ratio | "
                "observation p50 / p99 ms | decisions | bundle .npy MiB | peak RSS MiB |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   try {
     for (int i = 1; i < argc; ++i) {
       const Bundle b = Bundle::load(argv[i]);
       SearchState s(b);
       std::mt19937 rng(1);
       const RobotOptions r;
-      std::vector<double> decide_ms, travel_ms, observe_ms;
+      std::vector<double> decide_ms, travel_ms, observe_ms, previous_ms;
       // A viewpoint_time search from a random start; every decision and update is timed.
       // Start in the largest free region (real maps have small disconnected free islands): of 20
       // random positions, the one from which the most cells are reachable.
@@ -80,11 +138,23 @@ int main(int argc, char** argv) {
         const Decision d = decide(b, s, tt, pose, Policy::kViewpointTime, r);
         const auto t2 = Clock::now();
         if (d.viewpoint < 0) break;
+        // The previous method on the same state, checked to decide the same.
+        const auto p0 = Clock::now();
+        TravelTimes heap;
+        heap.distance_m = heapDistances(b, tt.start_cell);
+        const int64_t before = previousBest(b, s, heap, pose, r);
+        previous_ms.push_back(ms(p0, Clock::now()));
+        if (before != d.viewpoint || heap.distance_m != tt.distance_m) {
+          std::cerr << "bench_runtime: the previous method decides " << before << ", this one "
+                    << d.viewpoint << "\n";
+          return 1;
+        }
+        const auto t2b = Clock::now();
         s.observe(d.viewpoint);
         const auto t3 = Clock::now();
         travel_ms.push_back(ms(t0, t1));
         decide_ms.push_back(ms(t0, t2));
-        observe_ms.push_back(ms(t2, t3));
+        observe_ms.push_back(ms(t2b, t3));
         const int64_t p = d.viewpoint / b.orientations;
         pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
       }
@@ -93,9 +163,11 @@ int main(int argc, char** argv) {
                 << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells()
                 << " | " << b.v_indices.count() << " | " << pct(decide_ms, 0.5) << " / "
                 << pct(decide_ms, 0.99) << " | " << pct(travel_ms, 0.5) << " | "
-                << std::setprecision(3) << pct(observe_ms, 0.5) << " / " << pct(observe_ms, 0.99)
-                << " | " << decide_ms.size() << " | " << std::setprecision(1)
-                << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB() << " |\n";
+                << pct(previous_ms, 0.5) << " | " << pct(previous_ms, 0.5) / pct(decide_ms, 0.5)
+                << "x | " << std::setprecision(3) << pct(observe_ms, 0.5) << " / "
+                << pct(observe_ms, 0.99) << " | " << decide_ms.size() << " | "
+                << std::setprecision(1) << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB()
+                << " |\n";
     }
   } catch (const Error& e) {
     std::cerr << "bench_runtime: " << e.what() << "\n";

@@ -67,33 +67,52 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
   t.start_cell = start;
   t.distance_m.assign(static_cast<size_t>(W) * H, std::numeric_limits<double>::infinity());
   t.previous.assign(static_cast<size_t>(W) * H, -1);
-  using Item = std::pair<double, int32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
-  t.distance_m[start] = 0;
-  q.push({0, start});
-  const double diag = b.stride_m * std::sqrt(2.0);
-  auto free = [&](int u, int w) {
-    return u >= 0 && w >= 0 && u < W && w < H && b.position_of_cell[w * W + u] >= 0;
+  // The grid with a border of blocked cells: no bounds test per neighbour.
+  const int PW = W + 2;
+  std::vector<uint8_t> free(static_cast<size_t>(PW) * (H + 2), 0);
+  for (int w = 0; w < H; ++w)
+    for (int u = 0; u < W; ++u)
+      free[static_cast<size_t>(w + 1) * PW + u + 1] = b.position_of_cell[w * W + u] >= 0;
+  // Dijkstra with two FIFO queues, one per edge length (straight, diagonal) instead of a heap:
+  // cells are settled in order of distance, so what is pushed onto each queue (a settled distance
+  // plus that queue's one length) never decreases, and the smaller of the two fronts is the
+  // nearest unsettled cell. The same relaxations in the same arithmetic as a heap's: the same
+  // distances, in O(1) a step.
+  struct Item {
+    double d;
+    int32_t cell;
   };
-  while (!q.empty()) {
-    const auto [d, c] = q.top();
-    q.pop();
+  std::vector<Item> straight, diagonal;
+  straight.reserve(static_cast<size_t>(W) * H / 2 + 16);
+  diagonal.reserve(static_cast<size_t>(W) * H / 2 + 16);
+  size_t si = 0, di = 0;
+  t.distance_m[start] = 0;
+  straight.push_back({0, start});
+  const double diag = b.stride_m * std::sqrt(2.0);
+  constexpr int kDu[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  constexpr int kDw[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  while (si < straight.size() || di < diagonal.size()) {
+    const bool take_straight =
+        di == diagonal.size() || (si < straight.size() && straight[si].d <= diagonal[di].d);
+    const Item it = take_straight ? straight[si++] : diagonal[di++];
+    const double d = it.d;
+    const int32_t c = it.cell;
     if (d > t.distance_m[c]) continue;
     const int u = c % W, w = c / W;
-    for (int dw = -1; dw <= 1; ++dw)
-      for (int du = -1; du <= 1; ++du) {
-        if (!du && !dw) continue;
-        if (!free(u + du, w + dw)) continue;
-        // No corner cutting: a diagonal step needs both side cells free.
-        if (du && dw && (!free(u + du, w) || !free(u, w + dw))) continue;
-        const int32_t n = (w + dw) * W + (u + du);
-        const double nd = d + (du && dw ? diag : b.stride_m);
-        if (nd < t.distance_m[n]) {
-          t.distance_m[n] = nd;
-          t.previous[n] = c;
-          q.push({nd, n});
-        }
+    const size_t pc = static_cast<size_t>(w + 1) * PW + u + 1;
+    for (int k = 0; k < 8; ++k) {
+      const int du = kDu[k], dw = kDw[k];
+      if (!free[pc + dw * PW + du]) continue;
+      // No corner cutting: a diagonal step needs both side cells free.
+      if (k >= 4 && (!free[pc + du] || !free[pc + dw * PW])) continue;
+      const int32_t n = (w + dw) * W + (u + du);
+      const double nd = d + (k >= 4 ? diag : b.stride_m);
+      if (nd < t.distance_m[n]) {
+        t.distance_m[n] = nd;
+        t.previous[n] = c;
+        (k >= 4 ? diagonal : straight).push_back({nd, n});
       }
+    }
   }
   return t;
 }
@@ -378,38 +397,52 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
   if (policy == Policy::kFrontierClusters) eligible.assign(banned.size(), 0);
   bool any_reachable = false, any_new = false;
   double best_score = -1, best_time = 1e300;
-  for (int64_t v = 0; v < b.viewpoints(); ++v) {
-    if (banned[v]) continue;
-    const int64_t p = v / b.orientations;
-    if (!std::isfinite(tt.distance_m[b.cell_of_position[p]])) continue;
+  // viewpointTime's terms that depend on the orientation alone, once per decision: the time of
+  // a view is d / v + turn[o] + t_dwell, the same arithmetic in the same order.
+  const int K = b.orientations;
+  std::vector<double> turn(static_cast<size_t>(K));
+  for (int o = 0; o < K; ++o) {
+    const double yaw = std::abs(std::remainder(b.yaw_rad[o] - robot.yaw_rad, 2 * M_PI));
+    const double tilt = std::abs(b.tilt_rad[o] - d.camera_tilt_rad);
+    turn[static_cast<size_t>(o)] = std::max(yaw / r.omega_radps, tilt / r.tilt_radps);
+  }
+  const auto positions = static_cast<int64_t>(b.positions.size());
+  for (int64_t p = 0; p < positions; ++p) {
+    const double path = tt.distance_m[b.cell_of_position[p]];
+    if (!std::isfinite(path)) continue;
     if (d.region.size() >= 3 && !insidePolygon(d.region, b.positions[p][0], b.positions[p][1]))
       continue;
-    any_reachable = true;
-    if (!eligible.empty()) eligible[v] = 1;
-    const int32_t newa = s.newArea(v);
-    if (newa <= 0) continue;
-    any_new = true;
-    const double t = viewpointTime(b, tt, robot, v, r, d.camera_tilt_rad);
-    double score = 0;
-    switch (policy) {
-      case Policy::kViewpointTime:
-        score = static_cast<double>(newa) / remaining / t;
-        break;
-      case Policy::kViewpointOnly:
-        score = newa;
-        break;
-      case Policy::kFrontier:
-        if (!sees_frontier[v]) continue;
-        score = 1.0 / t;
-        break;
-      case Policy::kFrontierClusters:
-        continue;  // chosen by cluster below
-    }
-    // Ties: the quicker view, then the one that adds more.
-    if (score > best_score || (score == best_score && t < best_time)) {
-      best_score = score;
-      best_time = t;
-      best.viewpoint = v;
+    const double drive = path / r.v_lin_mps;
+    for (int o = 0; o < K; ++o) {
+      const int64_t v = p * K + o;
+      if (banned[v]) continue;
+      any_reachable = true;
+      if (!eligible.empty()) eligible[v] = 1;
+      const int32_t newa = s.newArea(v);
+      if (newa <= 0) continue;
+      any_new = true;
+      const double t = drive + turn[static_cast<size_t>(o)] + r.t_dwell_s;
+      double score = 0;
+      switch (policy) {
+        case Policy::kViewpointTime:
+          score = static_cast<double>(newa) / remaining / t;
+          break;
+        case Policy::kViewpointOnly:
+          score = newa;
+          break;
+        case Policy::kFrontier:
+          if (!sees_frontier[v]) continue;
+          score = 1.0 / t;
+          break;
+        case Policy::kFrontierClusters:
+          continue;  // chosen by cluster below
+      }
+      // Ties: the quicker view, then the one that adds more.
+      if (score > best_score || (score == best_score && t < best_time)) {
+        best_score = score;
+        best_time = t;
+        best.viewpoint = v;
+      }
     }
   }
   if (policy == Policy::kFrontierClusters && any_new) {

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <queue>
 #include <random>
 #include <set>
 
@@ -52,6 +54,60 @@ TEST(Travel, StraightDiagonalAndAroundAWall) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not navigable"), std::string::npos) << e.what();
   }
+}
+
+// The two-queue Dijkstra against a plain binary-heap Dijkstra written here, on a random grid
+// with walls and islands: the same distances, bit for bit, and every path a chain of allowed
+// steps whose lengths add up to its distance.
+TEST(Travel, TheSameDistancesAsAHeapDijkstra) {
+  const int W = 61, H = 43;
+  std::mt19937 rng(7);
+  std::vector<std::string> rows(H, std::string(W, '.'));
+  for (auto& row : rows)
+    for (char& c : row)
+      if (std::uniform_real_distribution<double>(0, 1)(rng) < 0.3) c = '#';
+  rows[H / 2][W / 2] = '.';
+  HandBundle h{W, H, 1, rows};
+  const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));
+  const TravelTimes t = travelTimes(b, Pose2{W / 2 + 0.5, H - 1 - H / 2 + 0.5, 0});
+  auto free = [&](int u, int w) {
+    return u >= 0 && w >= 0 && u < W && w < H && b.position_of_cell[w * W + u] >= 0;
+  };
+  std::vector<double> ref(static_cast<size_t>(W) * H, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  ref[t.start_cell] = 0;
+  q.push({0, t.start_cell});
+  while (!q.empty()) {
+    const auto [d, c] = q.top();
+    q.pop();
+    if (d > ref[c]) continue;
+    for (int dw = -1; dw <= 1; ++dw)
+      for (int du = -1; du <= 1; ++du) {
+        const int u = c % W + du, w = c / W + dw;
+        if ((!du && !dw) || !free(u, w)) continue;
+        if (du && dw && (!free(u, c / W) || !free(c % W, w))) continue;
+        const double nd = d + (du && dw ? std::sqrt(2.0) : 1.0);
+        if (nd < ref[w * W + u]) q.push({ref[w * W + u] = nd, w * W + u});
+      }
+  }
+  int reachable = 0;
+  for (int32_t c = 0; c < W * H; ++c) {
+    ASSERT_EQ(t.distance_m[c], ref[c]) << "cell " << c;  // bit for bit, inf included
+    if (!std::isfinite(ref[c])) continue;
+    ++reachable;
+    const std::vector<int32_t> path = t.path(c);
+    ASSERT_EQ(path.front(), t.start_cell);
+    ASSERT_EQ(path.back(), c);
+    double length = 0;
+    for (size_t i = 1; i < path.size(); ++i) {
+      const int du = path[i] % W - path[i - 1] % W, dw = path[i] / W - path[i - 1] / W;
+      ASSERT_TRUE(std::abs(du) <= 1 && std::abs(dw) <= 1 && (du || dw));
+      length += (du && dw) ? std::sqrt(2.0) : 1.0;
+    }
+    EXPECT_NEAR(length, ref[c], 1e-9);
+  }
+  EXPECT_GT(reachable, 100);
 }
 
 TEST(Travel, NoCornerCuttingAndUnreachableRegions) {
