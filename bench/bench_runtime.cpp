@@ -103,8 +103,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::cout << "| bundle | grid cells | viewpoints | cells | V nnz | decision p50 / p99 ms | "
-               "travel-time part p50 ms | previous method p50 ms (heap Dijkstra + per-viewpoint "
-               "scoring) | ratio | "
+               "full grid: travelTimes + decide p50 ms (its travel part) | "
+               "previous method p50 ms (heap Dijkstra + per-viewpoint scoring) | ratio | "
                "observation p50 / p99 ms | decisions | bundle .npy MiB | peak RSS MiB |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   try {
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
       SearchState s(b);
       std::mt19937 rng(1);
       const RobotOptions r;
-      std::vector<double> decide_ms, travel_ms, observe_ms, previous_ms;
+      std::vector<double> decide_ms, travel_ms, observe_ms, previous_ms, full_ms;
       // A viewpoint_time search from a random start; every decision and update is timed.
       // Start in the largest free region (real maps have small disconnected free islands): of 20
       // random positions, the one from which the most cells are reachable.
@@ -135,8 +135,18 @@ int main(int argc, char** argv) {
         const auto t0 = Clock::now();
         const TravelTimes tt = travelTimes(b, pose);
         const auto t1 = Clock::now();
-        const Decision d = decide(b, s, tt, pose, Policy::kViewpointTime, r);
+        const Decision full = decide(b, s, tt, pose, Policy::kViewpointTime, r);
+        const auto t1b = Clock::now();
+        // The runtime's own (plan, sim, the ROS node): the search stopped once nothing farther
+        // can win.
+        TravelTimes part;
+        const Decision d = decideNearestFirst(b, s, pose, r, {}, &part);
         const auto t2 = Clock::now();
+        if (d.viewpoint != full.viewpoint || d.score != full.score || d.time_s != full.time_s) {
+          std::cerr << "bench_runtime: the nearest-first decision differs from the full one\n";
+          return 1;
+        }
+        full_ms.push_back(ms(t0, t1b));
         if (d.viewpoint < 0) break;
         // The previous method on the same state, checked to decide the same.
         const auto p0 = Clock::now();
@@ -153,7 +163,7 @@ int main(int argc, char** argv) {
         s.observe(d.viewpoint);
         const auto t3 = Clock::now();
         travel_ms.push_back(ms(t0, t1));
-        decide_ms.push_back(ms(t0, t2));
+        decide_ms.push_back(ms(t1b, t2));
         observe_ms.push_back(ms(t2b, t3));
         const int64_t p = d.viewpoint / b.orientations;
         pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
@@ -162,12 +172,12 @@ int main(int argc, char** argv) {
                 << std::filesystem::path(argv[i]).filename().string() << " | "
                 << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells()
                 << " | " << b.v_indices.count() << " | " << pct(decide_ms, 0.5) << " / "
-                << pct(decide_ms, 0.99) << " | " << pct(travel_ms, 0.5) << " | "
-                << pct(previous_ms, 0.5) << " | " << pct(previous_ms, 0.5) / pct(decide_ms, 0.5)
-                << "x | " << std::setprecision(3) << pct(observe_ms, 0.5) << " / "
-                << pct(observe_ms, 0.99) << " | " << decide_ms.size() << " | "
-                << std::setprecision(1) << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB()
-                << " |\n";
+                << pct(decide_ms, 0.99) << " | " << pct(full_ms, 0.5) << " (" << pct(travel_ms, 0.5)
+                << ") | " << pct(previous_ms, 0.5) << " | "
+                << pct(previous_ms, 0.5) / pct(decide_ms, 0.5) << "x | " << std::setprecision(3)
+                << pct(observe_ms, 0.5) << " / " << pct(observe_ms, 0.99) << " | "
+                << decide_ms.size() << " | " << std::setprecision(1)
+                << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB() << " |\n";
     }
   } catch (const Error& e) {
     std::cerr << "bench_runtime: " << e.what() << "\n";

@@ -8,10 +8,16 @@ namespace vantage {
 
 Plan planNextView(const Bundle& b, const SearchState& s, const Pose2& robot, Policy policy,
                   const RobotOptions& r, const DecideOptions& d) {
-  const TravelTimes tt = travelTimes(b, robot);
+  // viewpoint_time stops its travel times once nothing farther can win (the same decision).
+  TravelTimes tt;
   Plan p;
   p.policy = policy;
-  p.decision = decide(b, s, tt, robot, policy, r, d);
+  if (policy == Policy::kViewpointTime) {
+    p.decision = decideNearestFirst(b, s, robot, r, d, &tt);
+  } else {
+    tt = travelTimes(b, robot);
+    p.decision = decide(b, s, tt, robot, policy, r, d);
+  }
   p.explored_m2 = s.prevAreaM2();
   p.total_m2 = s.totalAreaM2();
   if (p.done()) {

@@ -34,8 +34,10 @@ std::vector<int32_t> TravelTimes::path(int32_t cell) const {
   return p;
 }
 
-TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
-  TravelTimes t;
+namespace {
+
+/// The robot's grid cell, which must be navigable.
+int32_t startCell(const Bundle& b, const Pose2& robot) {
   const int32_t start = b.cellAt(robot.x_m, robot.y_m);
   std::ostringstream pose;
   pose << "(" << robot.x_m << ", " << robot.y_m << ")";
@@ -63,6 +65,15 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
       << near[1] << ")";
     throw Error(m.str());
   }
+  return start;
+}
+
+/// Dijkstra from `start` into *t; `settle(cell, distance)` is called as each cell's distance
+/// becomes final, in order of distance, and ends the search early by returning false. Cells not
+/// settled then are left at +inf.
+template <typename Settle>
+void shortestPaths(const Bundle& b, int32_t start, TravelTimes* out, Settle&& settle) {
+  TravelTimes& t = *out;
   const int W = b.grid_width, H = b.grid_height;
   t.start_cell = start;
   t.distance_m.assign(static_cast<size_t>(W) * H, std::numeric_limits<double>::infinity());
@@ -86,6 +97,7 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
   straight.reserve(static_cast<size_t>(W) * H / 2 + 16);
   diagonal.reserve(static_cast<size_t>(W) * H / 2 + 16);
   size_t si = 0, di = 0;
+  std::vector<uint8_t> settled(static_cast<size_t>(W) * H, 0);
   t.distance_m[start] = 0;
   straight.push_back({0, start});
   const double diag = b.stride_m * std::sqrt(2.0);
@@ -97,7 +109,19 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
     const Item it = take_straight ? straight[si++] : diagonal[di++];
     const double d = it.d;
     const int32_t c = it.cell;
-    if (d > t.distance_m[c]) continue;
+    if (d > t.distance_m[c] || settled[c]) continue;
+    if (!settle(c, d)) {
+      // Stopped: what is not settled yet (the queues' cells, and cells at the same distance as
+      // the one popped now, settled or not) is forgotten, so no tentative distance is read.
+      // Cells at exactly the popped distance that were settled before it keep theirs.
+      for (size_t n = 0; n < t.distance_m.size(); ++n)
+        if (t.distance_m[n] > d || (t.distance_m[n] == d && !settled[n])) {
+          t.distance_m[n] = std::numeric_limits<double>::infinity();
+          t.previous[n] = -1;
+        }
+      return;
+    }
+    settled[c] = 1;
     const int u = c % W, w = c / W;
     const size_t pc = static_cast<size_t>(w + 1) * PW + u + 1;
     for (int k = 0; k < 8; ++k) {
@@ -114,6 +138,13 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
       }
     }
   }
+}
+
+}  // namespace
+
+TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
+  TravelTimes t;
+  shortestPaths(b, startCell(b, robot), &t, [](int32_t, double) { return true; });
   return t;
 }
 
@@ -368,101 +399,177 @@ std::vector<std::vector<int32_t>> frontierClusters(const Bundle& b, const Search
   return clusterCells(frontierCells(b, s, idx), idx);
 }
 
-Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
-                Policy policy, const RobotOptions& r, const DecideOptions& d) {
-  Decision best;
-  const int64_t remaining = b.cells() - s.exploredCount();
-  if (remaining == 0) {
-    best.why_none = "all container area has been explored";
-    return best;
+namespace {
+
+/// What a decision scores each reachable position with, shared by decide (positions in index
+/// order) and decideNearestFirst (positions in order of distance): the same views, scores and
+/// ties either way.
+class Scorer {
+ public:
+  Scorer(const Bundle& b, const SearchState& s, const Pose2& robot, Policy policy,
+         const RobotOptions& r, const DecideOptions& d)
+      : b_(b), s_(s), policy_(policy), r_(r), d_(d), remaining_(b.cells() - s.exploredCount()) {
+    banned_.assign(static_cast<size_t>(b.viewpoints()), 0);
+    for (int64_t v : d.blacklist)
+      if (v >= 0 && v < b.viewpoints()) banned_[v] = 1;
+    if (policy == Policy::kFrontier) {
+      const std::vector<uint8_t> f = frontierCells(b, s, CellIndex(b));
+      sees_frontier_.assign(banned_.size(), 0);
+      const int64_t* ip = b.vt_indptr.as<int64_t>();
+      const int32_t* ix = b.vt_indices.as<int32_t>();
+      for (int64_t c = 0; c < b.cells(); ++c)
+        if (f[c])
+          for (int64_t n = ip[c]; n < ip[c + 1]; ++n) sees_frontier_[ix[n]] = 1;
+    }
+    // kFrontierClusters: reachable, not banned, inside the region.
+    if (policy == Policy::kFrontierClusters) eligible_.assign(banned_.size(), 0);
+    // viewpointTime's terms that depend on the orientation alone, once per decision: the time of
+    // a view is d / v + turn[o] + t_dwell, the same arithmetic in the same order.
+    turn_.resize(static_cast<size_t>(b.orientations));
+    for (int o = 0; o < b.orientations; ++o) {
+      const double yaw = std::abs(std::remainder(b.yaw_rad[o] - robot.yaw_rad, 2 * M_PI));
+      const double tilt = std::abs(b.tilt_rad[o] - d.camera_tilt_rad);
+      turn_[static_cast<size_t>(o)] = std::max(yaw / r.omega_radps, tilt / r.tilt_radps);
+    }
+    min_turn_ = *std::min_element(turn_.begin(), turn_.end());
   }
-  std::vector<uint8_t> banned(static_cast<size_t>(b.viewpoints()), 0);
-  for (int64_t v : d.blacklist)
-    if (v >= 0 && v < b.viewpoints()) banned[v] = 1;
-  if (policy == Policy::kFrontierClusters) {
-    std::string why;
-    if (!d.frontier.isValid(&why)) throw Error("invalid frontier options: " + why);
-  }
-  std::vector<uint8_t> sees_frontier;
-  if (policy == Policy::kFrontier) {
-    const std::vector<uint8_t> f = frontierCells(b, s, CellIndex(b));
-    sees_frontier.assign(banned.size(), 0);
-    const int64_t* ip = b.vt_indptr.as<int64_t>();
-    const int32_t* ix = b.vt_indices.as<int32_t>();
-    for (int64_t c = 0; c < b.cells(); ++c)
-      if (f[c])
-        for (int64_t n = ip[c]; n < ip[c + 1]; ++n) sees_frontier[ix[n]] = 1;
-  }
-  std::vector<uint8_t> eligible;  // kFrontierClusters: reachable, not banned, inside the region
-  if (policy == Policy::kFrontierClusters) eligible.assign(banned.size(), 0);
-  bool any_reachable = false, any_new = false;
-  double best_score = -1, best_time = 1e300;
-  // viewpointTime's terms that depend on the orientation alone, once per decision: the time of
-  // a view is d / v + turn[o] + t_dwell, the same arithmetic in the same order.
-  const int K = b.orientations;
-  std::vector<double> turn(static_cast<size_t>(K));
-  for (int o = 0; o < K; ++o) {
-    const double yaw = std::abs(std::remainder(b.yaw_rad[o] - robot.yaw_rad, 2 * M_PI));
-    const double tilt = std::abs(b.tilt_rad[o] - d.camera_tilt_rad);
-    turn[static_cast<size_t>(o)] = std::max(yaw / r.omega_radps, tilt / r.tilt_radps);
-  }
-  const auto positions = static_cast<int64_t>(b.positions.size());
-  for (int64_t p = 0; p < positions; ++p) {
-    const double path = tt.distance_m[b.cell_of_position[p]];
-    if (!std::isfinite(path)) continue;
-    if (d.region.size() >= 3 && !insidePolygon(d.region, b.positions[p][0], b.positions[p][1]))
-      continue;
-    const double drive = path / r.v_lin_mps;
+
+  int64_t remaining() const { return remaining_; }
+
+  /// Scores position p's views, `path` metres from the robot.
+  void position(int64_t p, double path) {
+    if (d_.region.size() >= 3 && !insidePolygon(d_.region, b_.positions[p][0], b_.positions[p][1]))
+      return;
+    const int K = b_.orientations;
+    const double drive = path / r_.v_lin_mps;
     for (int o = 0; o < K; ++o) {
       const int64_t v = p * K + o;
-      if (banned[v]) continue;
-      any_reachable = true;
-      if (!eligible.empty()) eligible[v] = 1;
-      const int32_t newa = s.newArea(v);
+      if (banned_[v]) continue;
+      any_reachable_ = true;
+      if (!eligible_.empty()) eligible_[v] = 1;
+      const int32_t newa = s_.newArea(v);
       if (newa <= 0) continue;
-      any_new = true;
-      const double t = drive + turn[static_cast<size_t>(o)] + r.t_dwell_s;
+      any_new_ = true;
+      const double t = drive + turn_[static_cast<size_t>(o)] + r_.t_dwell_s;
       double score = 0;
-      switch (policy) {
+      switch (policy_) {
         case Policy::kViewpointTime:
-          score = static_cast<double>(newa) / remaining / t;
+          score = static_cast<double>(newa) / remaining_ / t;
           break;
         case Policy::kViewpointOnly:
           score = newa;
           break;
         case Policy::kFrontier:
-          if (!sees_frontier[v]) continue;
+          if (!sees_frontier_[v]) continue;
           score = 1.0 / t;
           break;
         case Policy::kFrontierClusters:
-          continue;  // chosen by cluster below
+          continue;  // chosen by cluster, in decide
       }
-      // Ties: the quicker view, then the one that adds more.
-      if (score > best_score || (score == best_score && t < best_time)) {
-        best_score = score;
-        best_time = t;
-        best.viewpoint = v;
+      // Ties: the quicker view, then the lower index (what a scan in index order keeps).
+      if (score > best_score_ ||
+          (score == best_score_ && (t < best_time_ || (t == best_time_ && v < best_)))) {
+        best_score_ = score;
+        best_time_ = t;
+        best_ = v;
       }
     }
   }
-  if (policy == Policy::kFrontierClusters && any_new) {
-    const Decision c =
-        decideFrontierClusters(b, s, tt, robot, r, d.camera_tilt_rad, d.frontier, eligible);
-    if (c.viewpoint >= 0) return c;
+
+  /// viewpoint_time: no view of a position `path` metres or more away can score better than
+  /// the best so far (its time is at least path / v + the least turn + t_dwell, and its NewA at
+  /// most the largest; floating-point rounding is monotone, so the bound is exact).
+  bool nothingFartherWins(double path, double max_new_area) const {
+    if (best_ < 0) return false;
+    const double bound =
+        max_new_area / remaining_ / (path / r_.v_lin_mps + min_turn_ + r_.t_dwell_s);
+    return bound < best_score_;
   }
-  if (best.viewpoint < 0) {
-    best.why_none =
-        !any_reachable
-            ? "no viewpoint is reachable from the robot (outside the region or blacklisted)"
-        : !any_new ? "no reachable viewpoint sees unexplored container area"
-                   : "no reachable viewpoint sees a frontier of unexplored area";
+
+  /// The decision, with why there is none when nothing was found.
+  Decision result(const TravelTimes& tt) const {
+    Decision best;
+    if (best_ < 0) {
+      best.why_none =
+          !any_reachable_
+              ? "no viewpoint is reachable from the robot (outside the region or blacklisted)"
+          : !any_new_ ? "no reachable viewpoint sees unexplored container area"
+                      : "no reachable viewpoint sees a frontier of unexplored area";
+      return best;
+    }
+    best.viewpoint = best_;
+    best.score = best_score_;
+    best.new_area_m2 = s_.newArea(best_) * b_.cellArea();
+    best.time_s = best_time_;
+    best.path_m = tt.distance_m[b_.cell_of_position[best_ / b_.orientations]];
     return best;
   }
-  best.score = best_score;
-  best.new_area_m2 = s.newArea(best.viewpoint) * b.cellArea();
-  best.time_s = best_time;
-  best.path_m = tt.distance_m[b.cell_of_position[best.viewpoint / b.orientations]];
-  return best;
+
+  bool anyNew() const { return any_new_; }
+  const std::vector<uint8_t>& eligible() const { return eligible_; }
+
+ private:
+  const Bundle& b_;
+  const SearchState& s_;
+  Policy policy_;
+  const RobotOptions& r_;
+  const DecideOptions& d_;
+  int64_t remaining_;
+  std::vector<uint8_t> banned_, sees_frontier_, eligible_;
+  std::vector<double> turn_;
+  double min_turn_ = 0;
+  bool any_reachable_ = false, any_new_ = false;
+  double best_score_ = -1, best_time_ = 1e300;
+  int64_t best_ = -1;
+};
+
+}  // namespace
+
+Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
+                Policy policy, const RobotOptions& r, const DecideOptions& d) {
+  if (b.cells() - s.exploredCount() == 0) {
+    Decision none;
+    none.why_none = "all container area has been explored";
+    return none;
+  }
+  if (policy == Policy::kFrontierClusters) {
+    std::string why;
+    if (!d.frontier.isValid(&why)) throw Error("invalid frontier options: " + why);
+  }
+  Scorer scorer(b, s, robot, policy, r, d);
+  const auto positions = static_cast<int64_t>(b.positions.size());
+  for (int64_t p = 0; p < positions; ++p) {
+    const double path = tt.distance_m[b.cell_of_position[p]];
+    if (std::isfinite(path)) scorer.position(p, path);
+  }
+  if (policy == Policy::kFrontierClusters && scorer.anyNew()) {
+    const Decision c = decideFrontierClusters(b, s, tt, robot, r, d.camera_tilt_rad, d.frontier,
+                                              scorer.eligible());
+    if (c.viewpoint >= 0) return c;
+  }
+  return scorer.result(tt);
+}
+
+Decision decideNearestFirst(const Bundle& b, const SearchState& s, const Pose2& robot,
+                            const RobotOptions& r, const DecideOptions& d, TravelTimes* tt) {
+  *tt = TravelTimes{};
+  const int32_t start = startCell(b, robot);
+  if (b.cells() - s.exploredCount() == 0) {
+    shortestPaths(b, start, tt, [](int32_t, double) { return true; });
+    Decision none;
+    none.why_none = "all container area has been explored";
+    return none;
+  }
+  Scorer scorer(b, s, robot, Policy::kViewpointTime, r, d);
+  int32_t max_new_area = 0;
+  for (int64_t v = 0; v < b.viewpoints(); ++v) max_new_area = std::max(max_new_area, s.newArea(v));
+  const double most = max_new_area;
+  shortestPaths(b, start, tt, [&](int32_t cell, double path) {
+    if (scorer.nothingFartherWins(path, most)) return false;
+    scorer.position(b.position_of_cell[cell], path);
+    return true;
+  });
+  return scorer.result(*tt);
 }
 
 std::vector<int32_t> giveUpMissed(const Bundle& b, SearchState* s, int64_t viewpoint,

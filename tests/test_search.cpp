@@ -110,6 +110,74 @@ TEST(Travel, TheSameDistancesAsAHeapDijkstra) {
   EXPECT_GT(reachable, 100);
 }
 
+// decideNearestFirst stops its Dijkstra once nothing farther can win: on random bundles, states,
+// poses, blacklists and regions, its decision is decide's over the whole grid, field for field.
+TEST(Decide, NearestFirstIsTheFullDecision) {
+  std::mt19937 rng(11);
+  int stopped_early = 0, compared = 0;
+  for (int round = 0; round < 6; ++round) {
+    const int W = 40, H = 25, O = 4;
+    std::vector<std::string> rows(H, std::string(W, '.'));
+    for (auto& row : rows)
+      for (char& c : row)
+        if (std::uniform_real_distribution<double>(0, 1)(rng) < 0.2) c = '#';
+    HandBundle h{W, H, O, rows};
+    h.cells = 300;
+    int navigable = 0;
+    for (const auto& row : rows)
+      navigable += static_cast<int>(std::count(row.begin(), row.end(), '.'));
+    for (int v = 0; v < navigable * O; ++v) {
+      std::set<int32_t> seen;
+      const int n = std::uniform_int_distribution<int>(0, round % 2 ? 3 : 12)(rng);
+      for (int i = 0; i < n; ++i)
+        seen.insert(std::uniform_int_distribution<int32_t>(0, h.cells - 1)(rng));
+      h.v.emplace_back(seen.begin(), seen.end());
+    }
+    const Bundle b = Bundle::load(h.write(test::scratchDir() / ("b" + std::to_string(round))));
+    SearchState s(b);
+    for (int64_t c = 0; c < b.cells(); ++c)
+      if (std::uniform_real_distribution<double>(0, 1)(rng) < 0.1 * round) s.explore(c);
+    RobotOptions r;
+    for (int k = 0; k < 40; ++k) {
+      const auto& p0 =
+          b.positions[std::uniform_int_distribution<size_t>(0, b.positions.size() - 1)(rng)];
+      const Pose2 pose{p0[0], p0[1], std::uniform_real_distribution<double>(-3, 3)(rng)};
+      DecideOptions d;
+      d.camera_tilt_rad = 0;
+      if (k % 3 == 1)
+        for (int i = 0; i < 30; ++i)
+          d.blacklist.push_back(std::uniform_int_distribution<int64_t>(0, b.viewpoints() - 1)(rng));
+      if (k % 5 == 2) d.region = {{0, 0}, {W * 0.6, 0}, {W * 0.6, H * 0.7}, {0, H * 0.7}};
+      const TravelTimes full_tt = travelTimes(b, pose);
+      const Decision full = decide(b, s, full_tt, pose, Policy::kViewpointTime, r, d);
+      TravelTimes part;
+      const Decision fast = decideNearestFirst(b, s, pose, r, d, &part);
+      ++compared;
+      EXPECT_EQ(fast.viewpoint, full.viewpoint);
+      EXPECT_EQ(fast.score, full.score);
+      EXPECT_EQ(fast.time_s, full.time_s);
+      EXPECT_EQ(fast.path_m, full.path_m);
+      EXPECT_EQ(fast.new_area_m2, full.new_area_m2);
+      EXPECT_EQ(fast.why_none, full.why_none);
+      if (full.viewpoint >= 0) {
+        const int32_t cell = b.cell_of_position[full.viewpoint / O];
+        EXPECT_EQ(part.path(cell), full_tt.path(cell));
+      }
+      // Every distance it kept is final; the rest are +inf.
+      int kept = 0, reachable = 0;
+      for (size_t c = 0; c < part.distance_m.size(); ++c) {
+        if (std::isfinite(full_tt.distance_m[c])) ++reachable;
+        if (!std::isfinite(part.distance_m[c])) continue;
+        ++kept;
+        EXPECT_EQ(part.distance_m[c], full_tt.distance_m[c]);
+      }
+      if (kept < reachable) ++stopped_early;
+    }
+  }
+  std::cout << stopped_early << " of " << compared << " decisions stopped before the whole grid\n";
+  EXPECT_GT(stopped_early, compared / 4);  // the point of it
+}
+
 TEST(Travel, NoCornerCuttingAndUnreachableRegions) {
   HandBundle h{3, 3, 1, {".#.", "#..", "..#"}};
   const Bundle b = Bundle::load(h.write(test::scratchDir() / "b"));

@@ -157,9 +157,11 @@ int runBakeCommand(const BakeArgs& a) {
   if (!a.mpi) return runBake(a, nullptr);
   const MpiSession mpi;
   const auto fail = [&](const std::string& what) {
-    std::cerr << "vantage: " << what
-              << (mpi.rank() ? " (rank " + std::to_string(mpi.rank()) + ")" : std::string())
-              << "\n";
+    // One write a line: the ranks share the terminal, and pieces of their lines would mix.
+    const std::string line =
+        "vantage: " + what +
+        (mpi.rank() ? " (rank " + std::to_string(mpi.rank()) + ")" : std::string()) + "\n";
+    std::cerr << line << std::flush;
     mpi.abort(1);
   };
   try {

@@ -30,8 +30,10 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
   std::vector<uint8_t> misses(static_cast<size_t>(b.cells()), 0);
   int64_t seen = 0;
   for (int step = 0; step < max_steps; ++step) {
-    const TravelTimes tt = travelTimes(b, pose);
-    const Decision d = decide(b, s, tt, pose, policy, r, visited);
+    TravelTimes tt;
+    const Decision d = policy == Policy::kViewpointTime
+                           ? decideNearestFirst(b, s, pose, r, visited, &tt)
+                           : decide(b, s, (tt = travelTimes(b, pose)), pose, policy, r, visited);
     if (d.viewpoint < 0) {
       e.end_reason = d.why_none;
       break;

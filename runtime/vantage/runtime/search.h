@@ -140,4 +140,14 @@ std::vector<std::vector<int32_t>> frontierClusters(const Bundle& b, const Search
 Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
                 Policy policy, const RobotOptions& r, const DecideOptions& d = {});
 
+/// Policy::kViewpointTime's decision with the travel times computed nearest first, scoring each
+/// position as its distance becomes final, and stopped once no position farther away can score
+/// better (its time is at least its path's, its NewA at most the largest left): the decision of
+/// travelTimes + decide, exactly, from part of the grid when a good view is near.
+/// @param[out] tt the travel times of the cells settled before the stop (the others +inf): the
+///                decision's path and those nearer than it.
+/// @throws Error as travelTimes for a pose off the grid or not navigable.
+Decision decideNearestFirst(const Bundle& b, const SearchState& s, const Pose2& robot,
+                            const RobotOptions& r, const DecideOptions& d, TravelTimes* tt);
+
 }  // namespace vantage
