@@ -233,13 +233,13 @@ StageRates stageRates(const VoxelMap& map, const BakeResult& r, const BakeOption
 std::string tableHeader(unsigned cores) {
   std::ostringstream t;
   t << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | "
-       "RSS after MiB | occlusion rays | embree M rays/s (1 core / "
+       "RSS after MiB | embree scene: merged faces / build s | occlusion rays | embree M rays/s (1 core / "
     << cores
     << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility "
        "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
        "pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | "
        "target-centric speed-up |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   return t.str();
 }
 
@@ -317,7 +317,9 @@ int main(int argc, char** argv) {
       table << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string()
             << " | " << r.containers.containers.size() << " / " << targets.points.size() << " | "
             << vps.count() << " | " << r.visibility.nnz() << " | " << phases.str() << " | "
-            << median(whole) << " | " << rss << " | " << st.rays << " | " << rates.embree_rate / 1e6
+            << median(whole) << " | " << rss << " | " << st.occluder_faces << " / "
+            << std::setprecision(3) << st.seconds_setup << std::setprecision(2) << " | " << st.rays
+            << " | " << rates.embree_rate / 1e6
             << " / " << rates.embree_rate * cores / 1e6 << " | " << rates.dda_rate / 1e6 << " / "
             << walk_rate / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s << " ("
             << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6 << " | "

@@ -11,7 +11,11 @@ viewpoint x target pairs, log-log, with the fitted power law per backend).
     python3 bench/bench_scaling.py [--out out/scaling] [--quick]
 
 Every bake is a separate `vantage bake` process timed with /usr/bin/time (peak RSS). The
-reference backend (OctoMap castRay) is run on the office only: elsewhere it takes hours.
+reference backend (OctoMap castRay) is run on the office only: elsewhere it takes hours. With
+--ranks 1,2 (the default where mpirun is installed) the K = 8 bakes of embree and cpu-dda also run
+as `mpirun -np N vantage bake --mpi` (peak RSS: the largest rank's). The table ends with an
+estimate, from the measured rays per m² and seconds per ray, of a 200 x 200 m building baked on
+8 nodes.
 """
 import argparse
 import json
@@ -53,6 +57,35 @@ def du(path):
     return sum(os.path.getsize(os.path.join(d, f)) for d, _, fs in os.walk(path) for f in fs)
 
 
+def estimate(rows, side_m=200.0, nodes=8):
+    """A 200 x 200 m building on `nodes` nodes, scaled from the largest measured world (office_tiled,
+    else the largest) at r = 0.05, K = 8: rays, V entries and positions grow with the floor area
+    (each position sees the cells within the camera's reach, whatever the building's size), the
+    ray time with the rays at the measured seconds per ray, and the merge with V's bytes."""
+    base = [x for x in rows if x["r"] == 0.05 and x["K"] == 8 and x.get("ranks", 1) == 1
+            and x["backend"] in ("embree", "cpu-dda")]
+    if not base:
+        return []
+    big = max(x["area_m2"] for x in base)
+    out = ["", f"Estimate: a {side_m:.0f} x {side_m:.0f} m building at r = 0.05 m, K = 8, on {nodes} nodes "
+           f"(scaled from the {big:.0f} m² world measured above; rays and V grow with the floor area):", ""]
+    out.append("| backend | scale | rays | V nnz | V + Vᵀ GB | visibility, 1 node s | visibility, "
+               f"{nodes} nodes s | merge on rank 0 s (V over 10 Gb/s) |")
+    out.append("|---|---|---|---|---|---|---|---|")
+    for x in sorted((x for x in base if x["area_m2"] == big), key=lambda x: x["backend"]):
+        scale = side_m * side_m / x["area_m2"]
+        rays, nnz = x["rays"] * scale, x["nnz"] * scale
+        t1 = x["visibility_s"] * scale
+        gb = nnz * 2 * 4 / 1e9
+        merge = nnz * 4 * 8 / 10e9  # the rows of V sent to rank 0; Vᵀ is built there
+        out.append(f"| {x['backend']} (this 2-core machine per node) | {scale:.1f}x | {rays:.3g} | {nnz:.3g} | "
+                   f"{gb:.1f} | {t1:.0f} | {t1 / nodes:.0f} | {merge:.1f} |")
+    out.append("")
+    out.append("A GPU node's rate was not measured in this run (no GPU was lent): with R rays/s per GPU, the "
+               f"visibility stage takes rays / ({nodes} R); V + Vᵀ must fit rank 0's memory as written.")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--vantage", default=os.path.join(ROOT, "build/tools/vantage"))
@@ -63,7 +96,13 @@ def main():
     ap.add_argument("--backends", help="comma-separated subset to run (default: every one available)")
     ap.add_argument("--keep-from", help="scaling.json of an earlier run: its rows of the other backends are kept")
     ap.add_argument("--reuse-maps", action="store_true", help="do not rebuild maps already in --out")
+    ap.add_argument("--worlds", help="comma-separated subset of office,small_house,fr_079,office_tiled")
+    ap.add_argument("--ranks", default=None,
+                    help="comma-separated MPI rank counts for the K = 8 embree and cpu-dda bakes "
+                         "(default: 1,2 where mpirun exists, else 1)")
     a = ap.parse_args()
+    ranks = [int(x) for x in a.ranks.split(",")] if a.ranks else ([1, 2] if shutil.which("mpirun") else [1])
+    mpi_env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     os.makedirs(a.out, exist_ok=True)
     sem = os.path.join(ROOT, "maps", "semantics.yaml")
     backends = ["embree", "cpu-dda"]
@@ -87,7 +126,10 @@ def main():
     if os.path.exists(fr079):
         worlds.append(("fr_079", fr079))
     if not a.quick:
-        worlds.append(("office_tiled", tiled_office(os.path.join(a.out, "office_tiled.yaml"), 5, 8)))
+        if not a.worlds or "office_tiled" in a.worlds.split(","):
+            worlds.append(("office_tiled", tiled_office(os.path.join(a.out, "office_tiled.yaml"), 5, 8)))
+    if a.worlds:
+        worlds = [w for w in worlds if w[0] in a.worlds.split(",")]
     resolutions = [0.05, 0.10]
     yaws = [8] if a.quick else [8, 16]
     rows = []
@@ -109,18 +151,27 @@ def main():
                     map_s = time.perf_counter() - t0
             for K in yaws:
                 ref = ["reference"] if name == "office" and K == 8 and (only is None or "reference" in only) else []
-                for b in backends + ref:
+                runs = [(b, 1) for b in backends + ref]
+                runs += [(b, n) for b in backends if K == 8 and b in ("embree", "cpu-dda")
+                         for n in ranks if n > 1]
+                for b, n in runs:
                     bundle = os.path.join(a.out, "bundle")
-                    print(f"bench_scaling: {name} r={r} K={K} {b}", file=sys.stderr)
+                    print(f"bench_scaling: {name} r={r} K={K} {b} ranks={n}", file=sys.stderr)
+                    bake = [a.vantage, "bake", bt, "--semantics", sem, "-o", bundle, "--yaws", str(K),
+                            "--backend", b, "--force", "-q"]
+                    if n > 1:
+                        bake = ["mpirun", "-np", str(n), "--oversubscribe", "/usr/bin/time", "-f", "%M"] + \
+                            bake + ["--mpi"]
+                    else:
+                        bake = ["/usr/bin/time", "-f", "%M"] + bake
                     t0 = time.perf_counter()
-                    p = sh(["/usr/bin/time", "-f", "%M", a.vantage, "bake", bt, "--semantics", sem, "-o", bundle,
-                            "--yaws", str(K), "--backend", b, "--force", "-q"])
+                    p = sh(bake, env=mpi_env)
                     wall = time.perf_counter() - t0
-                    rss_mib = int(p.stderr.strip().splitlines()[-1]) / 1024
+                    rss_mib = max(int(l) for l in p.stderr.strip().splitlines() if l.strip().isdigit()) / 1024
                     m = json.load(open(os.path.join(bundle, "manifest.json")))
                     sz, vs = m["sizes"], m["visibility_stats"]
                     g = m["map"]["grid"]["size"]
-                    rows.append({"world": name, "r": r, "K": K, "backend": b, "map_s": map_s,
+                    rows.append({"world": name, "r": r, "K": K, "backend": b, "ranks": n, "map_s": map_s,
                                  "area_m2": g[0] * g[1] * m["map"]["resolution_m"] ** 2,
                                  "positions": sz["positions"], "viewpoints": sz["viewpoints"], "targets": sz["targets"],
                                  "pairs": sz["viewpoints"] * sz["targets"], "rays": vs["rays"],
@@ -131,17 +182,20 @@ def main():
                     json.dump(rows, open(os.path.join(a.out, "scaling.json"), "w"), indent=1)
     order = {n: i for i, (n, _) in enumerate(worlds)}
     rank = {"embree": 0, "cpu-dda": 1, "cuda": 2, "reference": 3}
-    rows.sort(key=lambda x: (order.get(x["world"], 99), x["r"], x["K"], rank.get(x["backend"], 9)))
+    rows.sort(key=lambda x: (order.get(x["world"], 99), x["r"], x["K"], rank.get(x["backend"], 9),
+                             x.get("ranks", 1)))
     with open(os.path.join(a.out, "scaling.csv"), "w") as f:
         f.write("backend,label,pairs,seconds\n")
         for x in rows:
-            f.write(f"{x['backend']},{x['world']}_r{x['r']}_K{x['K']},{x['pairs']},{x['visibility_s']}\n")
+            if x.get("ranks", 1) == 1:  # the fit is of single-process bakes
+                f.write(f"{x['backend']},{x['world']}_r{x['r']}_K{x['K']},{x['pairs']},{x['visibility_s']}\n")
     fit = sh([a.plot, os.path.join(a.out, "scaling.csv"), os.path.join(a.out, "scaling.png")]).stdout
-    lines = ["| world | map area m² | r m | K | backend | positions | cells | viewpoint×cell pairs | rays | "
+    lines = ["| world | map area m² | r m | K | backend | ranks | positions | cells | viewpoint×cell pairs | rays | "
              "visibility s | M rays/s | whole bake s | peak RSS MiB | V nnz | bundle MiB | tiles |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for x in rows:
-        lines.append(f"| {x['world']} | {x['area_m2']:.0f} | {x['r']:.2f} | {x['K']} | {x['backend']} | {x['positions']} | "
+        lines.append(f"| {x['world']} | {x['area_m2']:.0f} | {x['r']:.2f} | {x['K']} | {x['backend']} | "
+                     f"{x.get('ranks', 1)} | {x['positions']} | "
                      f"{x['targets']} | {x['pairs']:.3g} | {x['rays']:.3g} | {x['visibility_s']:.2f} | "
                      f"{x['rays'] / x['visibility_s'] / 1e6:.1f} | {x['bake_s']:.1f} | {x['rss_mib']:.0f} | "
                      f"{x['nnz']:.3g} | {x['bundle_mib']:.1f} | {x['tiles'] or '-'} |")
@@ -150,6 +204,7 @@ def main():
     for l in fit.strip().splitlines():
         b, alpha, c, n = l.split()
         lines.append(f"- {b}: α = {float(alpha):.2f}, c = {float(c):.3g} s ({n} bakes)")
+    lines += estimate(rows)
     text = "\n".join(lines)
     open(os.path.join(a.out, "scaling.md"), "w").write(text + "\n")
     print(text)

@@ -213,8 +213,9 @@ TEST_P(Sharded, RanksRowsMergeIntoTheSingleProcessV) {
     if (ranks == 3) {
       // Parts swapped, or naming a cell past the targets: refused, not merged.
       std::vector<ShardRows> swapped = {parts[1], parts[0], parts[2]};
-      if (swapped[0].rowCount() != swapped[1].rowCount())
+      if (swapped[0].rowCount() != swapped[1].rowCount()) {
         EXPECT_THROW(mergeShards(swapped, plan, whole.rows, whole.cols), Error);
+      }
       std::vector<ShardRows> bad = parts;
       ASSERT_FALSE(bad[1].indices.empty());
       bad[1].indices[0] = static_cast<int32_t>(whole.cols);

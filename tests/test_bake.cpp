@@ -6,15 +6,20 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <random>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "bake_fixtures.h"
 #include "test_support.h"
 #include "vantage/core/error.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
+#include "vantage/precompute/ray_scene.h"
+#include "vantage/precompute/visibility.h"
 
 namespace vantage {
 namespace {
@@ -177,6 +182,103 @@ TEST(Bake, PixelCentricAgreesWithTargetCentricOnBuiltInWorlds) {
       static_cast<double>(pooled_both) / (pooled_both + pooled_only_tc + pooled_only_px);
   std::cout << "all worlds: target- vs pixel-centric Jaccard " << pooled << "\n";
   EXPECT_GE(pooled, 0.90);
+}
+
+}  // namespace
+}  // namespace vantage
+
+namespace vantage {
+namespace {
+
+TEST(Bake, ParallelTransposeIsCholmodsTranspose) {
+  // Random patterns (empty rows and columns, several chunks' worth of entries) against
+  // transposePattern (CHOLMOD): the same matrix, entry for entry.
+  std::mt19937 rng(3);
+  for (const auto& [rows, cols, density] : std::vector<std::tuple<int64_t, int64_t, double>>{
+           {1, 1, 1.0}, {7, 0, 0.0}, {0, 5, 0.0}, {300, 40, 0.2}, {20000, 1500, 0.03}}) {
+    CsrPattern a;
+    a.rows = rows;
+    a.cols = cols;
+    a.indptr.push_back(0);
+    std::bernoulli_distribution keep(density);
+    for (int64_t r = 0; r < rows; ++r) {
+      if (r % 11 != 3)  // some empty rows
+        for (int64_t c = 0; c < cols; ++c)
+          if (c % 13 != 5 && keep(rng)) a.indices.push_back(static_cast<int32_t>(c));
+      a.indptr.push_back(static_cast<int64_t>(a.indices.size()));
+    }
+    const CsrPattern t = transposeParallel(a);
+    EXPECT_TRUE(t == transposePattern(a)) << rows << " x " << cols;
+    if (a.nnz() > 400000) {
+      EXPECT_TRUE(transposeParallel(t) == a);
+    }
+  }
+  CsrPattern bad;
+  bad.rows = 1;
+  bad.cols = 2;
+  bad.indptr = {0, 1};
+  bad.indices = {2};
+  EXPECT_THROW(transposeParallel(bad), Error);
+}
+
+TEST(Bake, CroppedOccluderScenesAnswerSegmentsInsideTheirRegionsAsTheWholeMap) {
+  // The room with random boxes in it; a scene of the faces of one region's voxels against the
+  // whole map's scene, on random segments that stay a voxel inside the region.
+  HandMap h;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int b = 0; b < 400; ++b) {
+    const double x = 0.2 + 3.4 * u(rng), y = 0.2 + 2.4 * u(rng), z = 1.6 * u(rng);
+    h.box(std::floor(x * 20) / 20, std::floor(x * 20) / 20 + 0.05 * (1 + b % 4),
+          std::floor(y * 20) / 20, std::floor(y * 20) / 20 + 0.05 * (1 + b % 3),
+          std::floor(z * 20) / 20, std::floor(z * 20) / 20 + 0.1);
+  }
+  const QuadMesh all = exposedFaces(h.map, true);
+  VoxelBox region;
+  region.lo[0] = 10, region.lo[1] = 8, region.lo[2] = 6;
+  region.hi[0] = 60, region.hi[1] = 50, region.hi[2] = 30;
+  VoxelBox other;  // a second region, partly outside the grid
+  other.lo[0] = 70, other.lo[1] = -5, other.lo[2] = 0;
+  other.hi[0] = 90, other.hi[1] = 10, other.hi[2] = 12;
+  const QuadMesh some = exposedFaces(h.map, true, {region, other});
+  ASSERT_FALSE(some.quads.empty());
+  EXPECT_LT(some.quads.size(), all.quads.size());
+  const RayScene whole(all), cropped(some);
+  const auto& g = h.g;
+  std::vector<float> org, dir, tfar;
+  for (int s = 0; s < 20000; ++s) {
+    double a[3], b[3];
+    for (int k = 0; k < 3; ++k) {
+      const double lo = g.origin_m[k] + (region.lo[k] + 1) * g.resolution_m;
+      const double hi = g.origin_m[k] + (region.hi[k] - 1) * g.resolution_m;
+      a[k] = lo + (hi - lo) * u(rng);
+      b[k] = lo + (hi - lo) * u(rng);
+    }
+    const double d = std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                               (b[2] - a[2]) * (b[2] - a[2]));
+    for (int k = 0; k < 3; ++k) {
+      org.push_back(static_cast<float>(a[k]));
+      dir.push_back(static_cast<float>((b[k] - a[k]) / d));
+    }
+    tfar.push_back(static_cast<float>(d));
+  }
+  const int n = static_cast<int>(tfar.size());
+  std::vector<uint8_t> bw(n), bc(n);
+  whole.occluded(org.data(), dir.data(), tfar.data(), n, bw.data());
+  cropped.occluded(org.data(), dir.data(), tfar.data(), n, bc.data());
+  int blocked = 0, differ = 0;
+  for (int q = 0; q < n; ++q) {
+    blocked += bw[q];
+    differ += bw[q] != bc[q];
+  }
+  EXPECT_GT(blocked, n / 10);  // the boxes do block
+  EXPECT_LT(blocked, n * 9 / 10);
+  // Only rays through a merged quad's edge may tell the two tessellations apart.
+  EXPECT_LE(differ, n / 5000) << differ << " of " << n;
+  // No regions inside the grid: nothing to cast against.
+  VoxelBox away;
+  away.lo[0] = 200, away.hi[0] = 210, away.hi[1] = 5, away.hi[2] = 5;
+  EXPECT_TRUE(exposedFaces(h.map, true, {away}).quads.empty());
 }
 
 }  // namespace

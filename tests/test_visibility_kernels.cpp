@@ -153,6 +153,81 @@ TEST(OccupancyView, PairVisibilityCombinesFrustumRangeIncidenceAndOcclusion) {
   EXPECT_TRUE(cast);
 }
 
+TEST(BoxFrustumMask, NeverRulesOutAnOrientationThatSeesAPointOfTheBox) {
+  // Random boxes around random cameras (8 yaws, pitched down as the bake's, some tilted): every
+  // orientation for which some point of the box passes inFrustum keeps its bit. Points: the
+  // corners, the centre and random points inside, also boxes flat in z (a table top's cells).
+  PinholeCamera cam;
+  std::vector<CameraAxes> axes;
+  for (int o = 0; o < 8; ++o)
+    axes.push_back(cameraAxes(o * M_PI / 4, (20.0 + 15.0 * (o % 3)) * M_PI / 180.0));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  int culled = 0, kept = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const double c = (a == 2 ? -1.2 : -5.0) + (a == 2 ? 1.4 : 10.0) * u(rng);
+      const double h = (a == 2 && trial % 2) ? 0.0 : 0.02 + 1.5 * u(rng);
+      lo[a] = c - h;
+      hi[a] = c + h;
+    }
+    const uint64_t mask = boxFrustumMask(cam, axes.data(), 8, lo, hi);
+    for (int o = 0; o < 8; ++o) {
+      if (mask >> o & 1u) {
+        ++kept;
+        continue;
+      }
+      ++culled;
+      for (int q = 0; q < 64 + 9; ++q) {
+        double v[3];
+        for (int a = 0; a < 3; ++a) {
+          const double f = q < 8 ? ((q >> a) & 1) : q == 8 ? 0.5 : u(rng);
+          v[a] = lo[a] + f * (hi[a] - lo[a]);
+        }
+        ASSERT_FALSE(inFrustum(cam, axes[o], v))
+            << "trial " << trial << " orientation " << o << " point " << q;
+      }
+    }
+  }
+  // The cull is not vacuous: it rules most orientations out and keeps some.
+  EXPECT_GT(culled, kept);
+  EXPECT_GT(kept, 1000);
+  // A candidate mask limits what is tested.
+  const double lo[3] = {0.5, -0.2, -0.9}, hi[3] = {1.5, 0.2, -0.5};
+  EXPECT_EQ(boxFrustumMask(cam, axes.data(), 8, lo, hi) & 1u, 1u);  // straight ahead of yaw 0
+  EXPECT_EQ(boxFrustumMask(cam, axes.data(), 8, lo, hi, 1e-6, ~uint64_t{1}) & 1u, 0u);
+}
+
+TEST(BoxFrustumMask, FrustumMaskWithTheBoxCandidatesIsTheFullMask) {
+  // What the bake does per cell: frustumMask restricted to the box's candidates equals the
+  // unrestricted mask for every point inside the box.
+  PinholeCamera cam;
+  std::vector<CameraAxes> axes;
+  for (int o = 0; o < 8; ++o) axes.push_back(cameraAxes(o * M_PI / 4, 20.0 * M_PI / 180.0));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  int64_t seen = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const double c = a == 2 ? -0.5 + 0.3 * u(rng) : -4.0 + 8.0 * u(rng);
+      const double h = a == 2 ? 0.0 : 0.05 + 0.8 * u(rng);
+      lo[a] = c - h;
+      hi[a] = c + h;
+    }
+    const uint64_t candidates = boxFrustumMask(cam, axes.data(), 8, lo, hi);
+    for (int q = 0; q < 50; ++q) {
+      double v[3];
+      for (int a = 0; a < 3; ++a) v[a] = lo[a] + u(rng) * (hi[a] - lo[a]);
+      const uint64_t full = frustumMask(cam, axes.data(), 8, v, 0.1);
+      ASSERT_EQ(frustumMask(cam, axes.data(), 8, v, 0.1, candidates), full);
+      seen += full != 0;
+    }
+  }
+  EXPECT_GT(seen, 10000);
+}
+
 TEST(GridGeometry, OctomapKeysFollowOctomapsFormula) {
   GridGeometry g;
   g.resolution_m = 0.05;

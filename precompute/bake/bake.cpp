@@ -1,6 +1,10 @@
 // The bake driver: the stages in order, timed; and the strength tensors (paper Fig. 4).
 #include "vantage/precompute/bake.h"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -81,7 +85,7 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
                                      &r.visibility_stats, request);
     lap("visibility");
   }
-  r.visibility_t = transposePattern(r.visibility);
+  r.visibility_t = transposeParallel(r.visibility);
   lap("transpose");
   const double cell = map.grid().resolution_m * map.grid().resolution_m;
   r.strengths = computeStrengths(r.visibility, r.viewpoints, cell, r.containers.total_area_m2);
@@ -91,6 +95,63 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
       coverageCeiling(r.containers, r.viewpoints, r.visibility_t, opt, opt.start_positions_m);
   lap("coverage");
   return r;
+}
+
+CsrPattern transposeParallel(const CsrPattern& a) {
+  if (static_cast<int64_t>(a.indptr.size()) != a.rows + 1)
+    throw Error("sparse matrix: indptr has " + std::to_string(a.indptr.size()) + " entries for " +
+                std::to_string(a.rows) + " rows");
+  // Chunks of about equal nnz; each counts its entries per column, then writes them at its own
+  // offset in every column (chunk order = row order, so the result's rows are sorted).
+  const int64_t nnz = a.nnz();
+  const int chunks = static_cast<int>(std::clamp<int64_t>(nnz / 200000, 1, 32));
+  std::vector<int64_t> first(chunks + 1, a.rows);
+  first[0] = 0;
+  if (a.rows > std::numeric_limits<int32_t>::max())
+    throw Error("sparse matrix: " + std::to_string(a.rows) +
+                " rows do not fit the transpose's 32-bit column indices");
+  int64_t r = 0;
+  for (int c = 1; c < chunks; ++c) {
+    while (r < a.rows && a.indptr[r] < nnz * c / chunks) ++r;
+    first[c] = r;
+  }
+  const auto cols = static_cast<size_t>(a.cols);
+  std::vector<int64_t> at(static_cast<size_t>(chunks) * cols, 0);  // counts, then cursors
+  std::atomic<bool> bad{false};
+  tbb::parallel_for(0, chunks, [&](int c) {
+    int64_t* count = at.data() + static_cast<size_t>(c) * cols;
+    for (int64_t n = a.indptr[first[c]]; n < a.indptr[first[c + 1]]; ++n) {
+      const int32_t j = a.indices[n];
+      if (j < 0 || j >= a.cols) {
+        bad = true;
+        return;
+      }
+      ++count[j];
+    }
+  });
+  if (bad) throw Error("sparse matrix: a column index is out of range");
+  CsrPattern t;
+  t.rows = a.cols;
+  t.cols = a.rows;
+  t.indptr.assign(cols + 1, 0);
+  for (size_t j = 0; j < cols; ++j) {
+    int64_t next = t.indptr[j];
+    for (int c = 0; c < chunks; ++c) {
+      int64_t& slot = at[static_cast<size_t>(c) * cols + j];
+      const int64_t count = slot;
+      slot = next;
+      next += count;
+    }
+    t.indptr[j + 1] = next;
+  }
+  t.indices.resize(static_cast<size_t>(nnz));
+  tbb::parallel_for(0, chunks, [&](int c) {
+    int64_t* cursor = at.data() + static_cast<size_t>(c) * cols;
+    for (int64_t r = first[c]; r < first[c + 1]; ++r)
+      for (int64_t n = a.indptr[r]; n < a.indptr[r + 1]; ++n)
+        t.indices[static_cast<size_t>(cursor[a.indices[n]]++)] = static_cast<int32_t>(r);
+  });
+  return t;
 }
 
 Strengths computeStrengths(const CsrPattern& vis, const Viewpoints& vps, double cell_area_m2,

@@ -3,7 +3,10 @@
 #include "vantage/precompute/bundle_writer.h"
 
 #include <octomap/OcTree.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -92,10 +95,16 @@ void writeArrays(const fs::path& dir, const BakeResult& r, bool tilted) {
   const auto size = [](const auto& v) {
     return std::vector<int64_t>{static_cast<int64_t>(v.size())};
   };
-  writeNpy(dir / files::kVIndptr, size(r.visibility.indptr), r.visibility.indptr);
-  writeNpy(dir / files::kVIndices, size(r.visibility.indices), r.visibility.indices);
-  writeNpy(dir / files::kVtIndptr, size(r.visibility_t.indptr), r.visibility_t.indptr);
-  writeNpy(dir / files::kVtIndices, size(r.visibility_t.indices), r.visibility_t.indices);
+  // The two big index arrays on their own threads, the rest on this one.
+  tbb::parallel_invoke(
+      [&] { writeNpy(dir / files::kVIndices, size(r.visibility.indices), r.visibility.indices); },
+      [&] {
+        writeNpy(dir / files::kVtIndices, size(r.visibility_t.indices), r.visibility_t.indices);
+      },
+      [&] {
+        writeNpy(dir / files::kVIndptr, size(r.visibility.indptr), r.visibility.indptr);
+        writeNpy(dir / files::kVtIndptr, size(r.visibility_t.indptr), r.visibility_t.indptr);
+      });
 }
 
 bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,
@@ -160,12 +169,25 @@ void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& op
       dir,
       [&](const fs::path& tmp) {
         const bool tilted = opt.tilts_deg.size() > 1 || opt.tilts_deg[0] != 0.0;
-        writePotentialMap(tmp, r.potential);
-        writeContainers(tmp, r.containers);
-        writeArrays(tmp, r, tilted);
-        m.heatmaps = writeHeatmaps(tmp, r.potential, r.viewpoints, r.strengths, tilted);
+        tbb::parallel_invoke(
+            [&] {
+              writePotentialMap(tmp, r.potential);
+              writeContainers(tmp, r.containers);
+              writeArrays(tmp, r, tilted);
+            },
+            [&] {
+              m.heatmaps = writeHeatmaps(tmp, r.potential, r.viewpoints, r.strengths, tilted);
+            });
+        // Hashed in parallel, biggest first.
+        std::vector<std::pair<uintmax_t, fs::path>> written;
         for (const auto& e : fs::directory_iterator(tmp))
-          m.files_sha256[e.path().filename().string()] = sha256File(e.path());
+          written.emplace_back(fs::file_size(e.path()), e.path());
+        std::sort(written.rbegin(), written.rend());
+        std::vector<std::string> hashes(written.size());
+        tbb::parallel_for(size_t{0}, written.size(),
+                          [&](size_t n) { hashes[n] = sha256File(written[n].second); });
+        for (size_t n = 0; n < written.size(); ++n)
+          m.files_sha256[written[n].second.filename().string()] = hashes[n];
         std::ofstream f(tmp / files::kManifest);
         f << bundle::toJson(m);
         finishWrite(f, tmp / files::kManifest);

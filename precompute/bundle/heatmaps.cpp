@@ -1,6 +1,8 @@
 // Heatmaps of viewpoint strength over the potential location map (paper Fig. 4), as PNG.
 #include "heatmaps.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -90,19 +92,22 @@ std::vector<std::string> writeHeatmaps(const fs::path& dir, const PotentialMap& 
   for (float v : s.fused)
     if (std::isfinite(v)) vmax = std::max(vmax, v);
   const size_t plane = static_cast<size_t>(s.width) * s.height;
-  std::vector<std::string> pngs;
-  for (int o = 0; o < s.orientations; ++o) {
+  std::vector<std::string> pngs(static_cast<size_t>(s.orientations) + 1);
+  // One PNG per orientation, and the fused one last; drawn and compressed in parallel.
+  tbb::parallel_for(0, s.orientations + 1, [&](int o) {
+    if (o == s.orientations) {
+      pngs[o] = bundle::files::kHeatmapFused;
+      writeHeatmap(dir / pngs[o], p, vps, s.fused.data(), vmax,
+                   "best of " + std::to_string(s.orientations) + " orientations");
+      return;
+    }
     const int yaw_deg = static_cast<int>(std::lround(vps.yaw_rad[o] * 180 / M_PI));
     const int tilt_deg = static_cast<int>(std::lround(vps.tilt_rad[o] * 180 / M_PI));
     std::string title = "yaw " + std::to_string(yaw_deg);
     if (tilted) title += " tilt " + std::to_string(tilt_deg);
-    const std::string name = bundle::files::heatmap(o, yaw_deg, tilted, tilt_deg);
-    writeHeatmap(dir / name, p, vps, s.s.data() + o * plane, vmax, title);
-    pngs.push_back(name);
-  }
-  writeHeatmap(dir / bundle::files::kHeatmapFused, p, vps, s.fused.data(), vmax,
-               "best of " + std::to_string(s.orientations) + " orientations");
-  pngs.push_back(bundle::files::kHeatmapFused);
+    pngs[o] = bundle::files::heatmap(o, yaw_deg, tilted, tilt_deg);
+    writeHeatmap(dir / pngs[o], p, vps, s.s.data() + o * plane, vmax, title);
+  });
   return pngs;
 }
 

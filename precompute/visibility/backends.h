@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -31,6 +32,10 @@ struct Job {
   std::vector<kernels::TargetBox> boxes;  ///< the targets container by container
   bool cast_rays = true;
   ProgressFn progress;
+  std::vector<std::array<double, 2>> box_z;  ///< per box: its targets' lowest and highest z
+  /// The boxes' cells in runs (densebake::targetRuns); box n's are [box_runs[n], box_runs[n+1]).
+  std::vector<kernels::TargetRun> runs;
+  std::vector<size_t> box_runs;
 
   int orientations() const { return vps.orientations(); }
   /// The camera centre of position p.
@@ -57,8 +62,10 @@ struct Counters {
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - a)
             .count();
   }
+  int64_t faces = 0;  ///< the scene's faces (embree backends)
   void fill(VisibilityStats* stats, double setup_s) const {
     if (!stats) return;
+    stats->occluder_faces = faces;
     stats->device = "cpu";
     stats->rays = rays;
     stats->pairs_tested = pairs;
@@ -67,9 +74,16 @@ struct Counters {
   }
 };
 
-/// V's rows, one per viewpoint, filled in parallel (each row by one thread).
-using Rows = std::vector<std::vector<int32_t>>;
-/// V from sorted rows; frees the rows as it goes.
+/// V's rows, one per viewpoint, kept position by position: a position's O rows (row p·O + o)
+/// lie one after the other in one buffer, filled by one thread; counts has one entry per row.
+struct Rows {
+  Rows(size_t positions, int orientations)
+      : at(positions), counts(positions * static_cast<size_t>(orientations), 0), O(orientations) {}
+  std::vector<std::vector<int32_t>> at;  ///< per position: its rows' column indices, o by o
+  std::vector<int64_t> counts;           ///< per row: its length
+  int O;
+};
+/// V from sorted rows, copied position by position in parallel; frees the rows as it goes.
 CsrPattern assemble(Rows& rows, int64_t cols);
 
 /// Runs body(p, scratch) for every position p of job.work on TBB, with one Scratch per thread,
@@ -94,9 +108,17 @@ void forEachPosition(const Job& job, Body&& body) {
                     });
 }
 
-/// The embree backends' scene: the map's exposed voxel faces in Embree. @param[out] setup_s
-/// the seconds it took. @throws Error when the map has no surface.
-std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s);
+/// The embree backends' scene: the map's exposed voxel faces in Embree, only those of
+/// `regions` when given (segmentRegions). @param[out] setup_s the seconds it took, faces how
+/// many faces it holds. @throws Error when the map has no surface there.
+std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s, int64_t* faces,
+                                    const std::vector<VoxelBox>& regions = {});
+
+/// Where the target-centric occlusion segments of job.work can run, box by box: the box's cells
+/// (their height up to the camera's) widened by the reach, within the bounds of the box and the
+/// positions, padded by a voxel. A scene of these regions' faces answers every segment as the
+/// whole map's does, with far fewer faces on a building-sized map.
+std::vector<VoxelBox> segmentRegions(const Job& job);
 
 /// The target-centric backends' frustum stage at one camera centre: the cells of the boxes
 /// within reach that some orientation sees (kernels::pairFrustum), in index order.
@@ -117,10 +139,11 @@ void frustumCandidates(const Job& job, const double c[3], Candidates* out);
 template <typename Occlude>
 Rows targetCentric(const Job& job, Counters* counters, Occlude&& occlude) {
   const int O = job.orientations();
-  Rows rows(job.vps.positions.size() * static_cast<size_t>(O));
+  Rows rows(job.vps.positions.size(), O);
   struct Scratch {
     Candidates cand;
     std::vector<uint8_t> blocked;
+    std::vector<int64_t> cursor;
   };
   forEachPosition<Scratch>(job, [&](int64_t p, Scratch& s) {
     double c[3];
@@ -133,11 +156,22 @@ Rows targetCentric(const Job& job, Counters* counters, Occlude&& occlude) {
       counters->timed([&] { occlude(c, s.cand, s.blocked.data()); });
       counters->rays += n;
     }
-    // Targets were visited in index order: every row comes out sorted.
+    // Row lengths first, then each cell into the rows its mask names. Targets were visited in
+    // index order: every row comes out sorted.
+    int64_t* count = rows.counts.data() + p * O;
     for (int q = 0; q < n; ++q) {
       if (s.blocked[q]) continue;
       for (uint64_t mask = s.cand.mask[q]; mask; mask &= mask - 1)
-        rows[p * O + __builtin_ctzll(mask)].push_back(s.cand.cell[q]);
+        ++count[kernels::lowestBit(mask)];
+    }
+    s.cursor.assign(O, 0);
+    for (int o = 1; o < O; ++o) s.cursor[o] = s.cursor[o - 1] + count[o - 1];
+    std::vector<int32_t>& out = rows.at[p];
+    out.resize(static_cast<size_t>(s.cursor[O - 1] + count[O - 1]));
+    for (int q = 0; q < n; ++q) {
+      if (s.blocked[q]) continue;
+      for (uint64_t mask = s.cand.mask[q]; mask; mask &= mask - 1)
+        out[s.cursor[kernels::lowestBit(mask)]++] = s.cand.cell[q];
     }
   });
   return rows;

@@ -11,9 +11,12 @@ namespace vantage::visibility {
 
 CsrPattern embreeTargetCentric(const Job& job, VisibilityStats* stats) {
   double setup_s = 0;
-  const std::unique_ptr<RayScene> faces = faceScene(job, &setup_s);
-  const RayScene& scene = *faces;
   Counters counters;
+  // Only the faces the segments can meet. No scene (null) answers every segment clear: there
+  // are no faces where segments run, or no segments (no positions or no cells).
+  const std::vector<VoxelBox> regions = segmentRegions(job);
+  const std::unique_ptr<RayScene> scene =
+      regions.empty() ? nullptr : faceScene(job, &setup_s, &counters.faces, regions);
   // Per thread: the packets' inputs (thread_local: the occluder runs inside targetCentric's
   // per-thread loop).
   struct Packet {
@@ -35,7 +38,7 @@ CsrPattern embreeTargetCentric(const Job& job, VisibilityStats* stats) {
           }
           pk.tfar[q] = static_cast<float>(r.distance_m - job.test.target_epsilon_m);
         }
-        scene.occluded(pk.org.data(), pk.dir.data(), pk.tfar.data(), n, blocked);
+        if (scene) scene->occluded(pk.org.data(), pk.dir.data(), pk.tfar.data(), n, blocked);
       });
   counters.fill(stats, setup_s);
   return assemble(rows, static_cast<int64_t>(job.targets.points.size()));

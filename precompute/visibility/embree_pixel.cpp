@@ -38,7 +38,8 @@ int32_t targetHit(const Job& job, const std::vector<std::pair<int64_t, int32_t>>
 
 CsrPattern embreePixel(const Job& job, VisibilityStats* stats) {
   double setup_s = 0;
-  const std::unique_ptr<RayScene> faces = faceScene(job, &setup_s);
+  int64_t face_count = 0;
+  const std::unique_ptr<RayScene> faces = faceScene(job, &setup_s, &face_count);
   const RayScene& scene = *faces;
   // Target index by voxel index.
   std::vector<std::pair<int64_t, int32_t>> by_voxel;
@@ -49,7 +50,8 @@ CsrPattern embreePixel(const Job& job, VisibilityStats* stats) {
   const int O = job.orientations(), step = job.options.pixel_step;
   const size_t M = job.targets.points.size();
   Counters counters;
-  Rows rows(job.vps.positions.size() * static_cast<size_t>(O));
+  counters.faces = face_count;
+  Rows rows(job.vps.positions.size(), O);
   forEachPosition<Scratch>(job, [&](int64_t p, Scratch& s) {
     double c[3];
     job.camera(p, c);
@@ -75,7 +77,8 @@ CsrPattern embreePixel(const Job& job, VisibilityStats* stats) {
                         s.t_hit.data());
       });
       counters.rays += n;
-      auto& row = rows[p * O + o];
+      std::vector<int32_t>& row = rows.at[p];  // row p·O + o starts at its end
+      const size_t begin = row.size();
       const double* fwd = job.axes[o].forward;
       for (int q = 0; q < n; ++q) {
         const float t = s.t_hit[q];
@@ -89,7 +92,8 @@ CsrPattern embreePixel(const Job& job, VisibilityStats* stats) {
         s.stamp[target] = s.epoch;
         row.push_back(target);
       }
-      std::sort(row.begin(), row.end());
+      std::sort(row.begin() + static_cast<std::ptrdiff_t>(begin), row.end());
+      rows.counts[p * O + o] = static_cast<int64_t>(row.size() - begin);
     }
   });
   counters.fill(stats, setup_s);

@@ -2,12 +2,14 @@
 // (backends.h; one file each) and what the target-centric ones share.
 #include "vantage/precompute/visibility.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 
 #include "backends.h"
 #include "vantage/core/error.h"
+#include "vantage/densebake/problem.h"
 
 namespace vantage {
 
@@ -15,42 +17,112 @@ namespace visibility {
 
 CsrPattern assemble(Rows& rows, int64_t cols) {
   CsrPattern v;
-  v.rows = static_cast<int64_t>(rows.size());
+  v.rows = static_cast<int64_t>(rows.counts.size());
   v.cols = cols;
-  v.indptr.assign(rows.size() + 1, 0);
-  for (size_t r = 0; r < rows.size(); ++r)
-    v.indptr[r + 1] = v.indptr[r] + static_cast<int64_t>(rows[r].size());
-  v.indices.reserve(static_cast<size_t>(v.indptr.back()));
-  for (auto& row : rows) {
-    v.indices.insert(v.indices.end(), row.begin(), row.end());
-    std::vector<int32_t>().swap(row);
-  }
+  v.indptr.assign(rows.counts.size() + 1, 0);
+  for (size_t r = 0; r < rows.counts.size(); ++r) v.indptr[r + 1] = v.indptr[r] + rows.counts[r];
+  v.indices.resize(static_cast<size_t>(v.indptr.back()));
+  tbb::parallel_for(size_t{0}, rows.at.size(), [&](size_t p) {
+    std::vector<int32_t>& at = rows.at[p];
+    std::copy(at.begin(), at.end(), v.indices.begin() + v.indptr[p * rows.O]);
+    std::vector<int32_t>().swap(at);
+  });
   return v;
 }
 
-std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s) {
+std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s, int64_t* faces,
+                                    const std::vector<VoxelBox>& regions) {
   const auto t0 = std::chrono::steady_clock::now();
-  const QuadMesh faces = exposedFaces(job.map, job.options.unknown_occludes);
-  if (faces.quads.empty()) throw Error("the map has no surfaces to cast rays against");
-  auto scene = std::make_unique<RayScene>(faces);
+  const QuadMesh mesh = exposedFaces(job.map, job.options.unknown_occludes, regions);
+  if (mesh.quads.empty()) {
+    if (regions.empty()) throw Error("the map has no surfaces to cast rays against");
+    *faces = 0;
+    *setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return nullptr;  // nothing can block a segment: every caller treats null as "all clear"
+  }
+  auto scene = std::make_unique<RayScene>(mesh);
+  *faces = static_cast<int64_t>(mesh.quads.size());
   *setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return scene;
 }
 
+std::vector<VoxelBox> segmentRegions(const Job& job) {
+  const auto& g = job.map.grid();
+  double pmin[2] = {INFINITY, INFINITY}, pmax[2] = {-INFINITY, -INFINITY};
+  for (int64_t p : job.work)
+    for (int a = 0; a < 2; ++a) {
+      pmin[a] = std::min(pmin[a], static_cast<double>(job.vps.positions[p][a]));
+      pmax[a] = std::max(pmax[a], static_cast<double>(job.vps.positions[p][a]));
+    }
+  const double reach = job.test.reach_m;
+  const double zc = job.options.floor() + job.options.camera_height_m;
+  std::vector<VoxelBox> regions;
+  if (job.work.empty()) return regions;
+  for (size_t n = 0; n < job.boxes.size(); ++n) {
+    const auto& b = job.boxes[n];
+    const double bmin[2] = {b.min_x, b.min_y}, bmax[2] = {b.max_x, b.max_y};
+    double lo[3], hi[3];
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::max(bmin[a] - reach, std::min(pmin[a], bmin[a]));
+      hi[a] = std::min(bmax[a] + reach, std::max(pmax[a], bmax[a]));
+    }
+    lo[2] = std::min(zc, job.box_z[n][0]);
+    hi[2] = std::max(zc, job.box_z[n][1]);
+    VoxelBox v;
+    for (int a = 0; a < 3; ++a) {
+      // Clamped to a voxel outside the grid before the cast (a far-off box stays an int).
+      const double lim = g.size[a] + 2.0;
+      v.lo[a] = static_cast<int>(
+          std::clamp(std::floor((lo[a] - g.origin_m[a]) / g.resolution_m) - 1.0, -2.0, lim));
+      v.hi[a] = static_cast<int>(
+          std::clamp(std::floor((hi[a] - g.origin_m[a]) / g.resolution_m) + 2.0, -2.0, lim));
+    }
+    regions.push_back(v);
+  }
+  return regions;
+}
+
+namespace {
+
+/// Appends the targets [first, last) that some orientation of `candidates` sees from c.
+void targetsInFrustum(const Job& job, const double c[3], int64_t first, int64_t last,
+                      uint64_t candidates, Candidates* out) {
+  for (int64_t t = first; t < last; ++t) {
+    const auto& tp = job.targets.points[t];
+    const double x[3] = {tp[0], tp[1], tp[2]};
+    kernels::PairRay ray;
+    const uint64_t mask = kernels::pairFrustum(job.test, c, x, &ray, candidates);
+    if (!mask) continue;
+    out->cell.push_back(static_cast<int32_t>(t));
+    out->mask.push_back(mask);
+    out->ray.push_back(ray);
+  }
+}
+
+}  // namespace
+
 void frustumCandidates(const Job& job, const double c[3], Candidates* out) {
   out->clear();
   const double reach2 = job.test.reach_m * job.test.reach_m;
-  for (const auto& b : job.boxes) {
+  // The boxes' xy bounds are floats: pad them past the rounding.
+  constexpr double kPad_m = 1e-3;
+  for (size_t n = 0; n < job.boxes.size(); ++n) {
+    const auto& b = job.boxes[n];
     if (kernels::boxDistance2(b, c[0], c[1]) > reach2) continue;
-    for (int64_t t = b.first; t < b.first + b.count; ++t) {
-      const auto& tp = job.targets.points[t];
-      const double x[3] = {tp[0], tp[1], tp[2]};
-      kernels::PairRay ray;
-      const uint64_t mask = kernels::pairFrustum(job.test, c, x, &ray);
-      if (!mask) continue;
-      out->cell.push_back(static_cast<int32_t>(t));
-      out->mask.push_back(mask);
-      out->ray.push_back(ray);
+    // The orientations that may see some cell of the box, then of each run of cells: the
+    // others are not tested per cell.
+    const double lo[3] = {b.min_x - kPad_m - c[0], b.min_y - kPad_m - c[1],
+                          job.box_z[n][0] - kPad_m - c[2]};
+    const double hi[3] = {b.max_x + kPad_m - c[0], b.max_y + kPad_m - c[1],
+                          job.box_z[n][1] + kPad_m - c[2]};
+    const uint64_t in_box =
+        kernels::boxFrustumMask(job.test.camera, job.test.axes, job.test.orientations, lo, hi);
+    if (!in_box) continue;
+    for (size_t k = job.box_runs[n]; k < job.box_runs[n + 1]; ++k) {
+      const kernels::TargetRun& run = job.runs[k];
+      const uint64_t candidates = kernels::runCandidates(job.test, c, run, in_box, kPad_m);
+      if (!candidates) continue;
+      targetsInFrustum(job, c, run.first, run.first + run.count, candidates, out);
     }
   }
 }
@@ -82,16 +154,9 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
   std::string why;
   if (!opt.isValid(&why)) throw Error("invalid bake options: " + why);
   const auto t0 = std::chrono::steady_clock::now();
-  visibility::Job job{map,
-                      targets,
-                      vps,
-                      opt,
-                      {},
-                      {},
-                      {},
-                      targetBoxes(targets),
-                      request.cast_rays,
-                      request.progress};
+  visibility::Job job{
+      map, targets, vps, opt, {}, {}, {}, targetBoxes(targets), request.cast_rays, request.progress,
+      {},  {},      {}};
   if (request.only_positions) {
     job.work = *request.only_positions;
   } else {
@@ -100,6 +165,15 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
   }
   job.axes = orientationAxes(vps, opt);
   job.test = pairTest(opt, job.axes);
+  job.runs = densebake::targetRuns(targets.points, job.boxes, &job.box_runs);
+  for (size_t n = 0; n < job.boxes.size(); ++n) {
+    std::array<double, 2> z = {INFINITY, -INFINITY};
+    for (size_t k = job.box_runs[n]; k < job.box_runs[n + 1]; ++k) {
+      z[0] = std::min(z[0], job.runs[k].lo[2]);
+      z[1] = std::max(z[1], job.runs[k].hi[2]);
+    }
+    job.box_z.push_back(z);
+  }
 
   CsrPattern v;
   switch (opt.backend) {

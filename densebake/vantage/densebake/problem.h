@@ -7,11 +7,12 @@
 /// standalone GPU check (bench/gpu_check) builds with CMake and nvcc alone.
 ///
 /// Pipeline per tile (a rectangle of positions and the part of the grid within the camera's
-/// reach of it): work items (position, container box within reach) → one thread per
+/// reach of it): work items (position, run of a container's cells it may see) → one thread per
 /// (item, cell): count pass (per-orientation mask of each pair, row counts) → exclusive scan
 /// (row pointers) → fill pass (column indices) → sort each row. The CPU and the GPU run the same
 /// pass bodies (pair_passes.h).
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -103,7 +104,38 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes);
 /// back to p's).
 Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids);
 
-/// The (position, box) pairs within reach, in position order.
+/// The boxes' cells cut into runs of at most kernels::kTargetRunCells, with their bounds; box
+/// n's runs are [(*box_runs)[n], (*box_runs)[n + 1]).
+template <typename Point>
+std::vector<kernels::TargetRun> targetRuns(const std::vector<Point>& targets,
+                                           const std::vector<TargetBox>& boxes,
+                                           std::vector<size_t>* box_runs) {
+  std::vector<kernels::TargetRun> runs;
+  box_runs->clear();
+  for (const TargetBox& b : boxes) {
+    box_runs->push_back(runs.size());
+    for (int64_t t = b.first; t < b.first + b.count; ++t) {
+      const auto& p = targets[static_cast<size_t>(t)];
+      if ((t - b.first) % kernels::kTargetRunCells == 0) {
+        kernels::TargetRun r;
+        r.first = t;
+        for (int a = 0; a < 3; ++a) r.lo[a] = r.hi[a] = p[a];
+        runs.push_back(r);
+      }
+      kernels::TargetRun& r = runs.back();
+      ++r.count;
+      for (int a = 0; a < 3; ++a) {
+        r.lo[a] = std::min(r.lo[a], static_cast<double>(p[a]));
+        r.hi[a] = std::max(r.hi[a], static_cast<double>(p[a]));
+      }
+    }
+  }
+  box_runs->push_back(runs.size());
+  return runs;
+}
+
+/// The (position, run of a box's cells) pairs that some orientation may see (runCandidates:
+/// the others hold no visible pair), in position order.
 WorkList makeWorkList(const Problem& p);
 
 /// Runs the pipeline on the whole problem. @throws vantage::Error on inconsistent input, an

@@ -7,3 +7,16 @@
 #else
 #define VANTAGE_HOST_DEVICE
 #endif
+
+#include <cstdint>
+
+namespace vantage::kernels {
+/// The index of the lowest set bit of m (m != 0).
+VANTAGE_HOST_DEVICE inline int lowestBit(uint64_t m) {
+#if defined(__CUDA_ARCH__)
+  return __ffsll(static_cast<long long>(m)) - 1;
+#else
+  return __builtin_ctzll(m);
+#endif
+}
+}  // namespace vantage::kernels

@@ -100,14 +100,65 @@ VANTAGE_HOST_DEVICE inline bool segmentClear(const OccupancyGridView& v, const d
 
 /// Bit o set when orientation o's frustum holds the target (offset v from the camera centre)
 /// and the camera is at least asin(sin_incidence) above the target's horizontal surface.
+/// Only the orientations in `candidates` are tested (boxFrustumMask rules the others out).
 VANTAGE_HOST_DEVICE inline uint64_t frustumMask(const PinholeCamera& cam, const CameraAxes* axes,
                                                 int orientations, const double v[3],
-                                                double sin_incidence) {
+                                                double sin_incidence,
+                                                uint64_t candidates = ~uint64_t{0}) {
   const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  if (-v[2] < sin_incidence * sqrt(d2)) return 0;  // grazing, or seen from below
+  // Grazing, or seen from below: -v_z < sin_incidence·|v|, squared (no square root per pair).
+  if (-v[2] < 0.0 || v[2] * v[2] < sin_incidence * sin_incidence * d2) return 0;
+  if (orientations < 64) candidates &= (uint64_t{1} << orientations) - 1;
   uint64_t mask = 0;
-  for (int o = 0; o < orientations; ++o)
+  for (uint64_t m = candidates; m; m &= m - 1) {
+    const int o = lowestBit(m);
     if (inFrustum(cam, axes[o], v)) mask |= uint64_t{1} << o;
+  }
+  return mask;
+}
+
+/// The orientations whose frustum may hold a point of the box [lo, hi] (offsets from the camera
+/// centre, metres): bit o is cleared only when the whole box lies outside one of orientation o's
+/// six planes (near, far, the four image sides) by more than `margin_m`, so no point inside it
+/// can pass inFrustum. A conservative cull: it never clears a bit inFrustum would set for a
+/// point of the box (the margin absorbs the two tests' different rounding). Only the
+/// orientations in `candidates` are tested.
+VANTAGE_HOST_DEVICE inline uint64_t boxFrustumMask(const PinholeCamera& cam, const CameraAxes* axes,
+                                                   int orientations, const double lo[3],
+                                                   const double hi[3], double margin_m = 1e-6,
+                                                   uint64_t candidates = ~uint64_t{0}) {
+  const double mid[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  const double half[3] = {0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * (hi[2] - lo[2])};
+  // The largest value of n·v over the box.
+  auto top = [&](const double n[3]) {
+    return n[0] * mid[0] + n[1] * mid[1] + n[2] * mid[2] + fabs(n[0]) * half[0] +
+           fabs(n[1]) * half[1] + fabs(n[2]) * half[2];
+  };
+  // Image sides in the form n·v >= 0 (x >= left·z, x < right·z; the same for y).
+  const double left = -0.5 - cam.cx_px, right = cam.width_px - 0.5 - cam.cx_px;
+  const double up = -0.5 - cam.cy_px, down = cam.height_px - 0.5 - cam.cy_px;
+  if (orientations < 64) candidates &= (uint64_t{1} << orientations) - 1;
+  uint64_t mask = 0;
+  for (uint64_t m = candidates; m; m &= m - 1) {
+    const int o = lowestBit(m);
+    const CameraAxes& a = axes[o];
+    const double fwd[3] = {a.forward[0], a.forward[1], a.forward[2]};
+    const double back[3] = {-a.forward[0], -a.forward[1], -a.forward[2]};
+    double sides[4][3];
+    for (int i = 0; i < 3; ++i) {
+      sides[0][i] = cam.fx_px * a.right[i] - left * a.forward[i];
+      sides[1][i] = right * a.forward[i] - cam.fx_px * a.right[i];
+      sides[2][i] = cam.fy_px * a.down[i] - up * a.forward[i];
+      sides[3][i] = down * a.forward[i] - cam.fy_px * a.down[i];
+    }
+    bool outside = top(fwd) < cam.min_range_m - margin_m || -top(back) > cam.max_range_m + margin_m;
+    // The side planes' coefficients are in pixels per metre: scale the margin alike.
+    for (int s = 0; s < 4 && !outside; ++s) {
+      const double scale = fabs(sides[s][0]) + fabs(sides[s][1]) + fabs(sides[s][2]);
+      outside = top(sides[s]) < -margin_m * scale;
+    }
+    if (!outside) mask |= uint64_t{1} << o;
+  }
   return mask;
 }
 
@@ -130,12 +181,15 @@ struct PairRay {
   double v[3];        ///< target − camera centre (m)
   double distance_m;  ///< |v|
 };
+/// `candidates` limits the orientations tested (boxFrustumMask of a box holding the target).
 VANTAGE_HOST_DEVICE inline uint64_t pairFrustum(const PairTest& t, const double c[3],
-                                                const double target[3], PairRay* ray) {
+                                                const double target[3], PairRay* ray,
+                                                uint64_t candidates = ~uint64_t{0}) {
   const double v[3] = {target[0] - c[0], target[1] - c[1], target[2] - c[2]};
   const double d2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
   if (d2 > t.reach_m * t.reach_m || d2 < t.camera.min_range_m * t.camera.min_range_m) return 0;
-  const uint64_t mask = frustumMask(t.camera, t.axes, t.orientations, v, t.sin_incidence);
+  const uint64_t mask =
+      frustumMask(t.camera, t.axes, t.orientations, v, t.sin_incidence, candidates);
   if (!mask) return 0;
   for (int a = 0; a < 3; ++a) ray->v[a] = v[a];
   ray->distance_m = sqrt(d2);
@@ -169,6 +223,37 @@ VANTAGE_HOST_DEVICE inline double boxDistance2(const TargetBox& b, double x, dou
   const double dx = fmax(fmax(double(b.min_x) - x, 0.0), x - double(b.max_x));
   const double dy = fmax(fmax(double(b.min_y) - y, 0.0), y - double(b.max_y));
   return dx * dx + dy * dy;
+}
+
+/// A run of consecutive container cells [first, first + count) of one box and the bounds of
+/// their top-face centres: the frustum stage culls a run as a whole (runCandidates) before it
+/// tests its cells one by one.
+struct TargetRun {
+  int64_t first = 0, count = 0;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+};
+
+/// The most cells a run holds (consecutive cells of a container lie side by side).
+constexpr int64_t kTargetRunCells = 32;
+
+/// The orientations of `candidates` that may see some cell of run r from the camera centre c:
+/// 0 when every cell is beyond the reach or nearer than the minimum range, else
+/// boxFrustumMask of the run's bounds (padded by pad_m for float-rounded coordinates).
+VANTAGE_HOST_DEVICE inline uint64_t runCandidates(const PairTest& t, const double c[3],
+                                                  const TargetRun& r,
+                                                  uint64_t candidates = ~uint64_t{0},
+                                                  double pad_m = 1e-3) {
+  double lo[3], hi[3], near2 = 0, far2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = r.lo[a] - pad_m - c[a];
+    hi[a] = r.hi[a] + pad_m - c[a];
+    const double near = fmax(fmax(lo[a], -hi[a]), 0.0);
+    const double far = fmax(fabs(lo[a]), fabs(hi[a]));
+    near2 += near * near;
+    far2 += far * far;
+  }
+  if (near2 > t.reach_m * t.reach_m || far2 < t.camera.min_range_m * t.camera.min_range_m) return 0;
+  return boxFrustumMask(t.camera, t.axes, t.orientations, lo, hi, 1e-6, candidates);
 }
 
 /// What one pixel ray hits: the first blocking voxel, the ray parameter (metres) where it enters

@@ -41,6 +41,11 @@ struct BakeResult {
   bool complete = true;
 };
 
+/// The transpose of a sorted CSR pattern, counted and filled in row chunks on every core (rows
+/// of the result come out sorted): the matrix transposePattern (CHOLMOD, one thread) gives, as
+/// the tests check. @throws Error when a column index is out of range.
+CsrPattern transposeParallel(const CsrPattern& a);
+
 /// Runs the stages in order. The floor is detected when options.floor_height_m is NaN.
 /// With a `shard` of more than one rank, V's rows are computed for this rank's positions only
 /// (shardBounds) and combined; rank 0 goes on with the merged V, the others return incomplete.

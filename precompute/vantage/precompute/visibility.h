@@ -20,14 +20,15 @@
 namespace vantage {
 
 struct VisibilityStats {
-  int64_t rays = 0;          ///< occlusion or pixel rays cast
-  int64_t pairs_tested = 0;  ///< (position, target) pairs within range
-  double seconds = 0;        ///< the whole call, wall clock
-  double seconds_setup = 0;  ///< building the Embree scene, the OcTree or the bit grid
-  double ray_seconds = 0;    ///< time inside ray casting calls, summed over threads
-                             ///< (cpu-dda, cuda: the count and fill passes, wall clock)
-  int tiles = 0;             ///< cpu-dda, cuda: tiles the map was split into
-  std::string device;        ///< where the rays ran
+  int64_t rays = 0;            ///< occlusion or pixel rays cast
+  int64_t pairs_tested = 0;    ///< (position, target) pairs within range
+  double seconds = 0;          ///< the whole call, wall clock
+  double seconds_setup = 0;    ///< building the Embree scene, the OcTree or the bit grid
+  double ray_seconds = 0;      ///< time inside ray casting calls, summed over threads
+                               ///< (cpu-dda, cuda: the count and fill passes, wall clock)
+  int tiles = 0;               ///< cpu-dda, cuda: tiles the map was split into
+  int64_t occluder_faces = 0;  ///< embree backends: the merged voxel faces in the scene
+  std::string device;          ///< where the rays ran
 };
 
 /// What to compute, beyond the options: a sample of positions, or the frustum stage alone.
@@ -63,8 +64,17 @@ densebake::Problem denseProblem(const VoxelMap& map, const Targets& targets, con
                                 const BakeOptions& options,
                                 const std::vector<int64_t>& positions = {});
 
+/// A box of voxels of the map's grid: indices lo[a] <= i < hi[a].
+struct VoxelBox {
+  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+};
+
 /// The faces between blocking voxels (occupied, and unknown when it occludes; outside the map
-/// counts as unknown) and the rest, coplanar neighbours merged greedily into rectangles.
-QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes);
+/// counts as unknown) and the rest, coplanar neighbours merged greedily into rectangles. With
+/// `regions`, only the faces of blocking voxels inside one of them (clamped to the grid): a
+/// segment that stays a voxel inside the regions meets exactly the faces it meets in the whole
+/// map.
+QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
+                      const std::vector<VoxelBox>& regions = {});
 
 }  // namespace vantage
