@@ -233,7 +233,8 @@ StageRates stageRates(const VoxelMap& map, const BakeResult& r, const BakeOption
 std::string tableHeader(unsigned cores) {
   std::ostringstream t;
   t << "| input | containers / cells | viewpoints | V nnz | phase times (s) | whole bake s | "
-       "RSS after MiB | embree scene: merged faces / build s | occlusion rays | embree M rays/s (1 core / "
+       "RSS after MiB | embree scene: merged faces / build s | occlusion rays | embree M rays/s (1 "
+       "core / "
     << cores
     << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility "
        "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
@@ -319,14 +320,14 @@ int main(int argc, char** argv) {
             << vps.count() << " | " << r.visibility.nnz() << " | " << phases.str() << " | "
             << median(whole) << " | " << rss << " | " << st.occluder_faces << " / "
             << std::setprecision(3) << st.seconds_setup << std::setprecision(2) << " | " << st.rays
-            << " | " << rates.embree_rate / 1e6
-            << " / " << rates.embree_rate * cores / 1e6 << " | " << rates.dda_rate / 1e6 << " / "
-            << walk_rate / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s << " ("
-            << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6 << " | "
-            << rates.emb_rate_sample / rates.ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6
-            << " | " << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
-            << castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
-            << pixel_bake_s / (rates.with_rays_s + st.seconds_setup) << "x |\n";
+            << " | " << rates.embree_rate / 1e6 << " / " << rates.embree_rate * cores / 1e6 << " | "
+            << rates.dda_rate / 1e6 << " / " << walk_rate / 1e6 << " | " << rates.with_rays_s
+            << " / " << rates.no_rays_s << " (" << rates.with_rays_s / rates.no_rays_s << "x) | "
+            << rates.ref_rate / 1e6 << " | " << rates.emb_rate_sample / rates.ref_rate << "x | "
+            << sp.rays / sp.ray_seconds / 1e6 << " | " << std::setprecision(0) << pixel_bake_s
+            << " s at " << std::setprecision(2) << castray_rate / 1e6 << " M rays/s | "
+            << std::setprecision(0) << pixel_bake_s / (rates.with_rays_s + st.seconds_setup)
+            << "x |\n";
       notes << "- " << in << ": DDA walk alone timed on " << segs.size() << " segments ("
             << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs)
             << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
