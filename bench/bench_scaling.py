@@ -97,6 +97,7 @@ def main():
     ap.add_argument("--keep-from", help="scaling.json of an earlier run: its rows of the other backends are kept")
     ap.add_argument("--reuse-maps", action="store_true", help="do not rebuild maps already in --out")
     ap.add_argument("--worlds", help="comma-separated subset of office,small_house,fr_079,office_tiled")
+    ap.add_argument("--resolutions", default="0.05,0.10", help="comma-separated map resolutions (m)")
     ap.add_argument("--ranks", default=None,
                     help="comma-separated MPI rank counts for the K = 8 embree and cpu-dda bakes "
                          "(default: 1,2 where mpirun exists, else 1)")
@@ -130,7 +131,7 @@ def main():
             worlds.append(("office_tiled", tiled_office(os.path.join(a.out, "office_tiled.yaml"), 5, 8)))
     if a.worlds:
         worlds = [w for w in worlds if w[0] in a.worlds.split(",")]
-    resolutions = [0.05, 0.10]
+    resolutions = [float(x) for x in a.resolutions.split(",")]
     yaws = [8] if a.quick else [8, 16]
     rows = []
     if a.keep_from:
