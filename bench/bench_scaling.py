@@ -201,6 +201,10 @@ def main():
                      f"{x['rays'] / x['visibility_s'] / 1e6:.1f} | {x['bake_s']:.1f} | {x['rss_mib']:.0f} | "
                      f"{x['nnz']:.3g} | {x['bundle_mib']:.1f} | {x['tiles'] or '-'} |")
     lines.append("")
+    lines.append("Rows with ranks > 1: `mpirun -np N --oversubscribe vantage bake --mpi` on this one machine; rays, "
+                 "visibility s and M rays/s are rank 0's share (from its manifest), whole bake s is the mpirun, peak "
+                 "RSS the largest rank's.")
+    lines.append("")
     lines.append("Fitted growth of the visibility stage, t = c · pairs^α (least squares on logs):")
     for l in fit.strip().splitlines():
         b, alpha, c, n = l.split()

@@ -163,25 +163,13 @@ WorkList makeWorkList(const Problem& p) {
   WorkList w;
   w.offset.push_back(0);
   const double r2 = p.reach() * p.reach();
-  std::vector<size_t> box_runs;
-  const std::vector<kernels::TargetRun> runs = targetRuns(p.targets, p.boxes, &box_runs);
-  kernels::PairTest test;
-  test.camera = p.camera;
-  test.axes = p.axes.data();
-  test.orientations = p.orientations();
-  test.reach_m = p.reach();
-  for (size_t q = 0; q < p.cameras.size(); ++q) {
-    const double c[3] = {p.cameras[q][0], p.cameras[q][1], p.cameras[q][2]};
-    for (size_t n = 0; n < p.boxes.size(); ++n) {
-      if (boxDistance2(p.boxes[n], c[0], c[1]) > r2) continue;
-      for (size_t k = box_runs[n]; k < box_runs[n + 1]; ++k) {
-        if (!kernels::runCandidates(test, c, runs[k])) continue;
-        w.position.push_back(static_cast<int32_t>(q));
-        w.first_target.push_back(runs[k].first);
-        w.offset.push_back(w.offset.back() + runs[k].count);
-      }
+  for (size_t q = 0; q < p.cameras.size(); ++q)
+    for (const auto& b : p.boxes) {
+      if (boxDistance2(b, p.cameras[q][0], p.cameras[q][1]) > r2) continue;
+      w.position.push_back(static_cast<int32_t>(q));
+      w.first_target.push_back(b.first);
+      w.offset.push_back(w.offset.back() + b.count);
     }
-  }
   return w;
 }
 

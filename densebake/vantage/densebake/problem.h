@@ -7,7 +7,7 @@
 /// standalone GPU check (bench/gpu_check) builds with CMake and nvcc alone.
 ///
 /// Pipeline per tile (a rectangle of positions and the part of the grid within the camera's
-/// reach of it): work items (position, run of a container's cells it may see) → one thread per
+/// reach of it): work items (position, container box within reach) → one thread per
 /// (item, cell): count pass (per-orientation mask of each pair, row counts) → exclusive scan
 /// (row pointers) → fill pass (column indices) → sort each row. The CPU and the GPU run the same
 /// pass bodies (pair_passes.h).
@@ -105,7 +105,9 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes);
 Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids);
 
 /// The boxes' cells cut into runs of at most kernels::kTargetRunCells, with their bounds; box
-/// n's runs are [(*box_runs)[n], (*box_runs)[n + 1]).
+/// n's runs are [(*box_runs)[n], (*box_runs)[n + 1]). The target-centric CPU backends cull by
+/// them (the dense pipeline's work items stay whole boxes: its tile planner sizes memory by
+/// them, and finer items made it split the tiled world into 4 tiles where 1 did).
 template <typename Point>
 std::vector<kernels::TargetRun> targetRuns(const std::vector<Point>& targets,
                                            const std::vector<TargetBox>& boxes,
@@ -134,8 +136,7 @@ std::vector<kernels::TargetRun> targetRuns(const std::vector<Point>& targets,
   return runs;
 }
 
-/// The (position, run of a box's cells) pairs that some orientation may see (runCandidates:
-/// the others hold no visible pair), in position order.
+/// The (position, box) pairs within reach, in position order.
 WorkList makeWorkList(const Problem& p);
 
 /// Runs the pipeline on the whole problem. @throws vantage::Error on inconsistent input, an
