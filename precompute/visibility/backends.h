@@ -7,7 +7,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -32,9 +31,9 @@ struct Job {
   std::vector<kernels::TargetBox> boxes;  ///< the targets container by container
   bool cast_rays = true;
   ProgressFn progress;
-  std::vector<std::array<double, 2>> box_z;  ///< per box: its targets' lowest and highest z
-  /// The boxes' cells in runs (densebake::targetRuns); box n's are [box_runs[n], box_runs[n+1]).
-  std::vector<kernels::TargetRun> runs;
+  /// The boxes' cells in runs of at most kernels::kTargetRunCells; box n's runs are
+  /// [box_runs[n], box_runs[n + 1]), its cells' bounds box_bounds[n] (a run of all of them).
+  std::vector<kernels::TargetRun> runs, box_bounds;
   std::vector<size_t> box_runs;
 
   int orientations() const { return vps.orientations(); }

@@ -9,7 +9,6 @@
 
 #include "backends.h"
 #include "vantage/core/error.h"
-#include "vantage/densebake/problem.h"
 
 namespace vantage {
 
@@ -47,6 +46,7 @@ std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s, int64_t* fa
 }
 
 std::vector<VoxelBox> segmentRegions(const Job& job) {
+  if (job.work.empty()) return {};
   const auto& g = job.map.grid();
   double pmin[2] = {INFINITY, INFINITY}, pmax[2] = {-INFINITY, -INFINITY};
   for (int64_t p : job.work)
@@ -57,17 +57,14 @@ std::vector<VoxelBox> segmentRegions(const Job& job) {
   const double reach = job.test.reach_m;
   const double zc = job.options.floor() + job.options.camera_height_m;
   std::vector<VoxelBox> regions;
-  if (job.work.empty()) return regions;
-  for (size_t n = 0; n < job.boxes.size(); ++n) {
-    const auto& b = job.boxes[n];
-    const double bmin[2] = {b.min_x, b.min_y}, bmax[2] = {b.max_x, b.max_y};
+  for (const kernels::TargetRun& b : job.box_bounds) {
     double lo[3], hi[3];
     for (int a = 0; a < 2; ++a) {
-      lo[a] = std::max(bmin[a] - reach, std::min(pmin[a], bmin[a]));
-      hi[a] = std::min(bmax[a] + reach, std::max(pmax[a], bmax[a]));
+      lo[a] = std::max(b.lo[a] - reach, std::min(pmin[a], b.lo[a]));
+      hi[a] = std::min(b.hi[a] + reach, std::max(pmax[a], b.hi[a]));
     }
-    lo[2] = std::min(zc, job.box_z[n][0]);
-    hi[2] = std::max(zc, job.box_z[n][1]);
+    lo[2] = std::min(zc, b.lo[2]);
+    hi[2] = std::max(zc, b.hi[2]);
     VoxelBox v;
     for (int a = 0; a < 3; ++a) {
       // Clamped to a voxel outside the grid before the cast (a far-off box stays an int).
@@ -104,19 +101,15 @@ void targetsInFrustum(const Job& job, const double c[3], int64_t first, int64_t 
 void frustumCandidates(const Job& job, const double c[3], Candidates* out) {
   out->clear();
   const double reach2 = job.test.reach_m * job.test.reach_m;
-  // The boxes' xy bounds are floats: pad them past the rounding.
+  // Pads the bounds past the targets' float rounding.
   constexpr double kPad_m = 1e-3;
   for (size_t n = 0; n < job.boxes.size(); ++n) {
     const auto& b = job.boxes[n];
     if (kernels::boxDistance2(b, c[0], c[1]) > reach2) continue;
     // The orientations that may see some cell of the box, then of each run of cells: the
     // others are not tested per cell.
-    const double lo[3] = {b.min_x - kPad_m - c[0], b.min_y - kPad_m - c[1],
-                          job.box_z[n][0] - kPad_m - c[2]};
-    const double hi[3] = {b.max_x + kPad_m - c[0], b.max_y + kPad_m - c[1],
-                          job.box_z[n][1] + kPad_m - c[2]};
     const uint64_t in_box =
-        kernels::boxFrustumMask(job.test.camera, job.test.axes, job.test.orientations, lo, hi);
+        kernels::runCandidates(job.test, c, job.box_bounds[n], ~uint64_t{0}, kPad_m);
     if (!in_box) continue;
     for (size_t k = job.box_runs[n]; k < job.box_runs[n + 1]; ++k) {
       const kernels::TargetRun& run = job.runs[k];
@@ -128,6 +121,42 @@ void frustumCandidates(const Job& job, const double c[3], Candidates* out) {
 }
 
 }  // namespace visibility
+
+namespace {
+
+/// The boxes' cells cut into runs of at most kernels::kTargetRunCells, with their bounds; box
+/// n's runs are [(*box_runs)[n], (*box_runs)[n + 1]) and (*box_bounds)[n] bounds all its cells.
+std::vector<kernels::TargetRun> targetRuns(const Targets& targets,
+                                           const std::vector<kernels::TargetBox>& boxes,
+                                           std::vector<size_t>* box_runs,
+                                           std::vector<kernels::TargetRun>* box_bounds) {
+  std::vector<kernels::TargetRun> runs;
+  auto grow = [](kernels::TargetRun& r, const std::array<float, 3>& p) {
+    for (int a = 0; a < 3; ++a) {
+      r.lo[a] = r.count ? std::min(r.lo[a], static_cast<double>(p[a])) : p[a];
+      r.hi[a] = r.count ? std::max(r.hi[a], static_cast<double>(p[a])) : p[a];
+    }
+    ++r.count;
+  };
+  for (const kernels::TargetBox& b : boxes) {
+    box_runs->push_back(runs.size());
+    kernels::TargetRun all;
+    all.first = b.first;
+    for (int64_t t = b.first; t < b.first + b.count; ++t) {
+      if ((t - b.first) % kernels::kTargetRunCells == 0) {
+        runs.emplace_back();
+        runs.back().first = t;
+      }
+      grow(runs.back(), targets.points[static_cast<size_t>(t)]);
+      grow(all, targets.points[static_cast<size_t>(t)]);
+    }
+    box_bounds->push_back(all);
+  }
+  box_runs->push_back(runs.size());
+  return runs;
+}
+
+}  // namespace
 
 std::vector<kernels::CameraAxes> orientationAxes(const Viewpoints& vps, const BakeOptions& opt) {
   std::vector<kernels::CameraAxes> axes;
@@ -165,15 +194,7 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
   }
   job.axes = orientationAxes(vps, opt);
   job.test = pairTest(opt, job.axes);
-  job.runs = densebake::targetRuns(targets.points, job.boxes, &job.box_runs);
-  for (size_t n = 0; n < job.boxes.size(); ++n) {
-    std::array<double, 2> z = {INFINITY, -INFINITY};
-    for (size_t k = job.box_runs[n]; k < job.box_runs[n + 1]; ++k) {
-      z[0] = std::min(z[0], job.runs[k].lo[2]);
-      z[1] = std::max(z[1], job.runs[k].hi[2]);
-    }
-    job.box_z.push_back(z);
-  }
+  job.runs = targetRuns(targets, job.boxes, &job.box_runs, &job.box_bounds);
 
   CsrPattern v;
   switch (opt.backend) {

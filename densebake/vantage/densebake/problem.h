@@ -12,7 +12,6 @@
 /// (row pointers) → fill pass (column indices) → sort each row. The CPU and the GPU run the same
 /// pass bodies (pair_passes.h).
 
-#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -103,38 +102,6 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes);
 /// within reach of the tile (their targets renumbered; `target_ids` maps tile-local target indices
 /// back to p's).
 Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids);
-
-/// The boxes' cells cut into runs of at most kernels::kTargetRunCells, with their bounds; box
-/// n's runs are [(*box_runs)[n], (*box_runs)[n + 1]). The target-centric CPU backends cull by
-/// them (the dense pipeline's work items stay whole boxes: its tile planner sizes memory by
-/// them, and finer items made it split the tiled world into 4 tiles where 1 did).
-template <typename Point>
-std::vector<kernels::TargetRun> targetRuns(const std::vector<Point>& targets,
-                                           const std::vector<TargetBox>& boxes,
-                                           std::vector<size_t>* box_runs) {
-  std::vector<kernels::TargetRun> runs;
-  box_runs->clear();
-  for (const TargetBox& b : boxes) {
-    box_runs->push_back(runs.size());
-    for (int64_t t = b.first; t < b.first + b.count; ++t) {
-      const auto& p = targets[static_cast<size_t>(t)];
-      if ((t - b.first) % kernels::kTargetRunCells == 0) {
-        kernels::TargetRun r;
-        r.first = t;
-        for (int a = 0; a < 3; ++a) r.lo[a] = r.hi[a] = p[a];
-        runs.push_back(r);
-      }
-      kernels::TargetRun& r = runs.back();
-      ++r.count;
-      for (int a = 0; a < 3; ++a) {
-        r.lo[a] = std::min(r.lo[a], static_cast<double>(p[a]));
-        r.hi[a] = std::max(r.hi[a], static_cast<double>(p[a]));
-      }
-    }
-  }
-  box_runs->push_back(runs.size());
-  return runs;
-}
 
 /// The (position, box) pairs within reach, in position order.
 WorkList makeWorkList(const Problem& p);
