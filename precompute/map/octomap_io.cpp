@@ -129,7 +129,14 @@ void checkEncodedTree(std::istringstream& in, const Header& h, bool binary,
                       const std::string& where) {
   const std::string fix = "; re-export the map";
   const std::string_view all = in.rdbuf()->view();
-  const auto start = static_cast<size_t>(in.tellg());
+  // A "data" line that runs to the end of the file leaves the stream at its end (tellg -1).
+  const std::streamoff at = in.tellg();
+  if (at < 0 || static_cast<uint64_t>(at) > all.size()) {
+    if (h.size > 0)
+      throw Error(where + ": truncated OctoMap data (the file ends on its 'data' line)" + fix);
+    return;
+  }
+  const auto start = static_cast<size_t>(at);
   const auto* d = reinterpret_cast<const unsigned char*>(all.data());
   size_t pos = start;
   uint64_t nodes = 0;
