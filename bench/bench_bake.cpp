@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -22,6 +23,7 @@
 
 #include "commands.h"
 #include "vantage/core/error.h"
+#include "vantage/densebake/lockstep_walk.h"
 #include "vantage/kernels/visibility.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/bundle_writer.h"
@@ -36,6 +38,14 @@ namespace {
 
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// CPU seconds of this process (every thread), or of the calling thread: on a shared virtual
+/// machine these do not count the time another guest held the core, which wall time does.
+double cpuSeconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 double peakMiB() {
   rusage u{};
@@ -55,7 +65,7 @@ double median(std::vector<double> v) {
 
 /// The occlusion segments of every 7th work item of the dense problem: the pairs the pair test
 /// (kernels::pairFrustum, as every backend runs it) sends to the walk, ending as pairVisibility's.
-std::vector<std::array<double, 6>> walkSegments(const densebake::Problem& dp) {
+std::vector<densebake::WalkSegment> walkSegments(const densebake::Problem& dp) {
   const densebake::WorkList wl = densebake::makeWorkList(dp);
   kernels::PairTest test;
   test.camera = dp.camera;
@@ -64,18 +74,17 @@ std::vector<std::array<double, 6>> walkSegments(const densebake::Problem& dp) {
   test.sin_incidence = dp.sin_incidence;
   test.target_epsilon_m = dp.target_epsilon_m;
   test.reach_m = dp.reach();
-  std::vector<std::array<double, 6>> segs;
+  std::vector<densebake::WalkSegment> segs;
   for (int64_t it = 0; it < wl.items(); it += 7) {
     const auto& cf = dp.cameras[wl.position[it]];
-    const double c[3] = {cf[0], cf[1], cf[2]};
+    densebake::WalkSegment s{{cf[0], cf[1], cf[2]}, {}};
     const int64_t count = wl.offset[it + 1] - wl.offset[it];
     for (int64_t t = wl.first_target[it]; t < wl.first_target[it] + count; ++t) {
       const double x[3] = {dp.targets[t][0], dp.targets[t][1], dp.targets[t][2]};
       kernels::PairRay ray;
-      if (!kernels::pairFrustum(test, c, x, &ray)) continue;
-      const double f = (ray.distance_m - test.target_epsilon_m) / ray.distance_m;
-      segs.push_back(
-          {c[0], c[1], c[2], c[0] + f * ray.v[0], c[1] + f * ray.v[1], c[2] + f * ray.v[2]});
+      if (!kernels::pairFrustum(test, s.a, x, &ray)) continue;
+      kernels::occlusionSegmentEnd(test, s.a, ray, s.b);
+      segs.push_back(s);
     }
   }
   return segs;
@@ -106,21 +115,41 @@ double perPixelCastRayRate(const octomap::OcTree& tree, const Viewpoints& vps,
   return castrays / since(t_px);
 }
 
-/// The occlusion walk alone (kernels::segmentClear), one thread, `runs` times over `segs`.
-/// @return the median rays/s; @param[out] blocked segments found blocked, summed over runs.
-double walkRate(const densebake::Problem& dp, const std::vector<std::array<double, 6>>& segs,
-                int runs, int64_t* blocked) {
+/// The occlusion walk alone (densebake::segmentsClear: `lockstep` in AVX-512 lanes, else
+/// kernels::segmentClear one at a time), one thread, `runs` times over `segs`.
+/// @return the median rays per CPU second; @param[out] blocked segments found blocked, summed over
+/// runs.
+double walkRate(const densebake::Problem& dp, const std::vector<densebake::WalkSegment>& segs,
+                int runs, bool lockstep, int64_t* blocked) {
   const kernels::OccupancyGridView view = dp.view();
+  const densebake::BlockingBits bits = densebake::BlockingBits::of(view);
+  std::vector<uint8_t> clear(segs.size());
   std::vector<double> walk_s;
   for (int k = 0; k < runs; ++k) {
-    const auto tw = Clock::now();
-    for (const auto& sg : segs) {
-      const double a[3] = {sg[0], sg[1], sg[2]}, b[3] = {sg[3], sg[4], sg[5]};
-      *blocked += !kernels::segmentClear(view, a, b);
-    }
-    walk_s.push_back(since(tw));
+    const double c0 = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+    densebake::segmentsClear(view, bits, segs.data(), static_cast<int64_t>(segs.size()),
+                             clear.data(), lockstep);
+    walk_s.push_back(cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0);
+    for (const uint8_t c : clear) *blocked += !c;
   }
   return segs.size() / median(walk_s);
+}
+
+/// The dense pipeline (tile set-up, count, fill, sort) on every core with the given count pass:
+/// rays per CPU second (per core), median of `runs`.
+double passRate(const densebake::Problem& dp, int runs, densebake::CpuPass pass) {
+  densebake::RunOptions run;
+  run.cpu_pass = pass;
+  std::vector<double> s;
+  int64_t rays = 0;
+  for (int k = 0; k < runs; ++k) {
+    densebake::RunStats st;
+    const double c0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
+    densebake::computeVisibility(dp, run, &st);
+    s.push_back(cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - c0);
+    rays = st.rays;
+  }
+  return rays / median(s);
 }
 
 /// A benchmark input: the map (read, or built from a world and written where --keep says).
@@ -147,24 +176,33 @@ Input loadInput(const std::string& in, const fs::path& keep) {
 /// The whole bake as vantage bake runs it (map already in memory as an OcTree), `runs` times,
 /// bundle written; @return the wall times. The last run's map, result and options (with the
 /// detected floor, so later stages measure from it) are left in *map, *r, *opt.
-std::vector<double> wholeBakes(const octomap::OcTree& tree, const Semantics& sem,
-                               const bundle::Provenance& provenance, const std::string& in,
-                               const fs::path& keep, int runs, VoxelMap* map, BakeResult* r,
-                               BakeOptions* opt) {
+/// Whole bakes: the OctoMap tree to the voxel grid, bake(), the bundle written.
+struct WholeBakes {
+  std::vector<double> whole, grid, bake, write;  ///< seconds per run
+};
+WholeBakes wholeBakes(const octomap::OcTree& tree, const Semantics& sem,
+                      const bundle::Provenance& provenance, const std::string& in,
+                      const fs::path& keep, int runs, VoxelMap* map, BakeResult* r,
+                      BakeOptions* opt) {
   const fs::path out =
       keep.empty() ? fs::temp_directory_path() / ("bench_bake_bundle_" + std::to_string(getpid()))
                    : keep / (fs::path(in).stem().string() + "_bundle");
-  std::vector<double> whole;
+  WholeBakes w;
   for (int k = 0; k < runs; ++k) {
     const auto t0 = Clock::now();
     *map = VoxelMap::fromOcTree(tree);
+    const auto t1 = Clock::now();
     *r = bake(*map, sem, *opt);
     opt->floor_height_m = r->floor_height_m;
+    const auto t2 = Clock::now();
     writeBundle(out, *r, *opt, provenance, true);
-    whole.push_back(since(t0));
+    w.whole.push_back(since(t0));
+    w.grid.push_back(std::chrono::duration<double>(t1 - t0).count());
+    w.bake.push_back(std::chrono::duration<double>(t2 - t1).count());
+    w.write.push_back(since(t2));
   }
   if (keep.empty()) fs::remove_all(out);
-  return whole;
+  return w;
 }
 
 /// The visibility stage's rates on one map: embree with rays and with ray casting off, the
@@ -236,7 +274,9 @@ std::string tableHeader(unsigned cores) {
        "RSS after MiB | embree scene: merged faces / build s | occlusion rays | embree M rays/s (1 "
        "core / "
     << cores
-    << " cores) | cpu-dda M rays/s per core (passes / DDA walk alone, 1 thread) | visibility "
+    << " cores) | cpu-dda M rays/s per core: in the bake (wall) / dense pipeline per CPU "
+       "second, batched / one pair at a time (before) / DDA walk alone per CPU second, 1 "
+       "thread, lock-step / scalar | visibility "
        "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
        "pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | "
        "target-centric speed-up |\n"
@@ -281,8 +321,8 @@ int main(int argc, char** argv) {
       BakeResult r;
       VoxelMap map;
       BakeOptions opt;
-      const std::vector<double> whole =
-          wholeBakes(*tree, sem, provenance, in, keep, runs, &map, &r, &opt);
+      const WholeBakes wb = wholeBakes(*tree, sem, provenance, in, keep, runs, &map, &r, &opt);
+      const std::vector<double>& whole = wb.whole;
       if (keep.empty() && input.map_file != in) fs::remove(input.map_file);
       const double rss = rssMiB();
       const auto& vps = r.viewpoints;
@@ -295,9 +335,14 @@ int main(int argc, char** argv) {
       dda.backend = Backend::kCpuDda;
       // The occlusion walk alone, one thread, on the segments of every 7th work item.
       const densebake::Problem dp = denseProblem(map, targets, vps, dda);
-      const std::vector<std::array<double, 6>> segs = walkSegments(dp);
-      int64_t blocked = 0;
-      const double walk_rate = walkRate(dp, segs, runs, &blocked);
+      const std::vector<densebake::WalkSegment> segs = walkSegments(dp);
+      int64_t blocked = 0, blocked_scalar = 0;
+      const double walk_rate = walkRate(dp, segs, runs, true, &blocked);
+      const double walk_scalar = walkRate(dp, segs, runs, false, &blocked_scalar);
+      if (blocked != blocked_scalar) throw Error("the lock-step and scalar walks disagree");
+      // The dense passes alone on every core, the CPU pass before the batched one.
+      const double passes_batched = passRate(dp, runs, densebake::CpuPass::kBatched);
+      const double passes_per_pair = passRate(dp, runs, densebake::CpuPass::kPerPair);
       // Pixel-centric at 80×60 on a few positions.
       std::vector<int64_t> few(sample.begin(),
                                sample.begin() + std::min<size_t>(sample.size(), 20));
@@ -321,14 +366,18 @@ int main(int argc, char** argv) {
             << median(whole) << " | " << rss << " | " << st.occluder_faces << " / "
             << std::setprecision(3) << st.seconds_setup << std::setprecision(2) << " | " << st.rays
             << " | " << rates.embree_rate / 1e6 << " / " << rates.embree_rate * cores / 1e6 << " | "
-            << rates.dda_rate / 1e6 << " / " << walk_rate / 1e6 << " | " << rates.with_rays_s
-            << " / " << rates.no_rays_s << " (" << rates.with_rays_s / rates.no_rays_s << "x) | "
-            << rates.ref_rate / 1e6 << " | " << rates.emb_rate_sample / rates.ref_rate << "x | "
-            << sp.rays / sp.ray_seconds / 1e6 << " | " << std::setprecision(0) << pixel_bake_s
-            << " s at " << std::setprecision(2) << castray_rate / 1e6 << " M rays/s | "
-            << std::setprecision(0) << pixel_bake_s / (rates.with_rays_s + st.seconds_setup)
-            << "x |\n";
-      notes << "- " << in << ": DDA walk alone timed on " << segs.size() << " segments ("
+            << rates.dda_rate / 1e6 << " / " << passes_batched / 1e6 << " / "
+            << passes_per_pair / 1e6 << " / " << walk_rate / 1e6 << " / " << walk_scalar / 1e6
+            << " | " << rates.with_rays_s << " / " << rates.no_rays_s << " ("
+            << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6 << " | "
+            << rates.emb_rate_sample / rates.ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6
+            << " | " << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
+            << castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
+            << pixel_bake_s / (rates.with_rays_s + st.seconds_setup) << "x |\n";
+      notes << "- " << in << ": whole bake " << std::setprecision(3) << median(whole)
+            << " s = tree to voxel grid " << median(wb.grid) << " s + bake() " << median(wb.bake)
+            << " s + bundle written " << median(wb.write)
+            << " s (medians); DDA walk alone timed on " << segs.size() << " segments ("
             << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs)
             << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
             << " positions (" << sr.rays << " rays, " << std::setprecision(2) << sr.seconds

@@ -37,7 +37,7 @@ auto withMask(int orientations, F&& f) {
 }
 
 CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget,
-                      RunStats* stats);
+                      CpuPass pass, RunStats* stats);
 CsrPattern runTileCuda(const Problem& tile, const WorkList& work, size_t budget, RunStats* stats);
 /// Free device memory (bytes) and the device's name; throws Error when there is no device.
 size_t cudaFreeBytes(std::string* device_name);

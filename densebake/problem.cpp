@@ -21,6 +21,7 @@
 #include "executor.h"
 #include "vantage/core/error.h"
 #include "vantage/core/memory.h"
+#include "vantage/densebake/lockstep_walk.h"
 
 namespace vantage::densebake {
 
@@ -288,8 +289,69 @@ TileView hostView(const Problem& tile, const WorkList& work) {
   return v;
 }
 
+namespace {
+
+/// The count pass over threads [b, e) on the CPU: the frustum test of every pair first, each
+/// run of up to 32 consecutive cells of an item culled as a whole (kernels::runCandidates, as
+/// the embree backend does; conservative, so the masks are countPair's), then the segments of
+/// the pairs some frustum holds, walked together (segmentsClear, in lock-step when `lockstep`).
+/// The masks and counts are countPair's. @return the walks cast.
+template <typename Mask>
+int64_t countChunk(const TileView& v, const BlockingBits& bits, bool lockstep, int64_t b, int64_t e,
+                   Mask* masks, unsigned long long* row_counts) {
+  std::vector<WalkSegment> segs;
+  std::vector<int64_t> owner;
+  std::vector<uint64_t> frustum;
+  std::vector<int32_t> position;
+  segs.reserve(static_cast<size_t>(e - b));
+  for (int64_t n = b, item = itemOf(v, b); n < e;) {
+    while (v.item_offset[item + 1] <= n) ++item;
+    // The run [n, run_end): up to kTargetRunCells threads of this item (and chunk).
+    const int64_t run_end = std::min({e, v.item_offset[item + 1], n + kernels::kTargetRunCells});
+    const int32_t p = v.item_position[item];
+    WalkSegment s;
+    double x[3];
+    for (int a = 0; a < 3; ++a) s.a[a] = v.cameras[3 * p + a];
+    kernels::TargetRun run;
+    const int64_t first = v.item_first_target[item] + (n - v.item_offset[item]);
+    for (int a = 0; a < 3; ++a) run.lo[a] = run.hi[a] = v.targets[3 * first + a];
+    for (int64_t t = first + 1; t < first + (run_end - n); ++t)
+      for (int a = 0; a < 3; ++a) {
+        run.lo[a] = std::min<double>(run.lo[a], v.targets[3 * t + a]);
+        run.hi[a] = std::max<double>(run.hi[a], v.targets[3 * t + a]);
+      }
+    const uint64_t candidates = kernels::runCandidates(v.test, s.a, run);
+    for (; n < run_end; ++n) {
+      masks[n] = 0;
+      if (!candidates) continue;
+      int32_t q, t;
+      pairOf(v, n, item, &q, &t);
+      pairPoints(v, q, t, s.a, x);
+      kernels::PairRay ray;
+      const uint64_t mask = kernels::pairFrustum(v.test, s.a, x, &ray, candidates);
+      if (!mask) continue;
+      kernels::occlusionSegmentEnd(v.test, s.a, ray, s.b);
+      segs.push_back(s);
+      owner.push_back(n);
+      frustum.push_back(mask);
+      position.push_back(p);
+    }
+  }
+  std::vector<uint8_t> clear(segs.size());
+  segmentsClear(v.grid, bits, segs.data(), static_cast<int64_t>(segs.size()), clear.data(),
+                lockstep);
+  for (size_t i = 0; i < segs.size(); ++i) {
+    if (!clear[i]) continue;
+    masks[owner[i]] = static_cast<Mask>(frustum[i]);
+    countRows(v, position[i], frustum[i], row_counts);
+  }
+  return static_cast<int64_t>(segs.size());
+}
+
+}  // namespace
+
 CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget,
-                      RunStats* stats) {
+                      CpuPass pass, RunStats* stats) {
   const TileView v = hostView(tile, work);
   const int O = tile.orientations();
   const int64_t rows = static_cast<int64_t>(tile.cameras.size()) * O;
@@ -299,8 +361,14 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
     std::vector<Mask> masks(static_cast<size_t>(v.threads));
     std::vector<unsigned long long> counts(static_cast<size_t>(rows), 0);
     std::atomic<int64_t> rays{0};
+    const bool batched = pass == CpuPass::kBatched, lockstep = batched && lockstepAvailable();
+    const BlockingBits bits = lockstep ? BlockingBits::of(v.grid) : BlockingBits{};
     // A chunk of consecutive threads: one binary search for its first item, then step along.
     parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
+      if (batched) {
+        rays += countChunk(v, bits, lockstep, b, e, masks.data(), counts.data());
+        return;
+      }
       int64_t cast = 0;
       for (int64_t n = b, item = itemOf(v, b); n < e; ++n) {
         while (v.item_offset[item + 1] <= n) ++item;
@@ -383,7 +451,7 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
     try {
       csr = options.device == Device::kCuda
                 ? detail::runTileCuda(crop, work, budget, &st)
-                : detail::runTileCpu(crop, work, options.threads, budget, &st);
+                : detail::runTileCpu(crop, work, options.threads, budget, options.cpu_pass, &st);
     } catch (const detail::TileTooLarge& big) {
       if (t.positions.size() < 2) {
         std::ostringstream m;

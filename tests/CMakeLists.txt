@@ -23,7 +23,7 @@ add_vantage_test(test_core SOURCES test_geometry.cpp test_occupancy_grid.cpp tes
   LIBS vantage::core nlohmann_json::nlohmann_json)
 add_vantage_test(test_runtime SOURCES test_search.cpp test_hostile.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute
-  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_sdf_conventions.cpp test_coverage.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_backends.cpp
+  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_sdf_conventions.cpp test_coverage.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_backends.cpp test_lockstep_walk.cpp
   LIBS vantage::precompute TBB::tbb)
 if(VANTAGE_WITH_PCL)
   add_vantage_test(test_perception SOURCES test_perception.cpp

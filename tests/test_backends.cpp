@@ -11,6 +11,7 @@
 
 #include "bake_fixtures.h"
 #include "vantage/core/error.h"
+#include "vantage/densebake/lockstep_walk.h"
 #include "vantage/densebake/problem.h"
 #include "vantage/precompute/shard.h"
 
@@ -176,6 +177,39 @@ TEST_P(Tiled, TilesGiveTheSameV) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Tiled, ::testing::Values("cpu-dda", "cuda"), paramName);
+
+// cpu-dda's batched count pass (runs culled by the frustum planes, the walks in AVX-512 lanes)
+// gives the per-pair pass's V (one pair at a time, as a GPU thread), byte for byte, on built-in
+// worlds, whole and in tiles (the tiles' crops of the grid): the office, the largest (library)
+// and the one with most tiles in 2 MiB (cafeteria). All six agreed when it was written; CI's
+// time goes to building the worlds.
+TEST(CpuPass, BatchedGivesThePerPairVOnBuiltInWorlds) {
+  if (!densebake::lockstepAvailable())
+    std::cout << "this CPU has no AVX-512 (or VANTAGE_DDA_LOCKSTEP=0): the batched pass walks "
+                 "one segment at a time; the run cull is still checked\n";
+  for (const char* name : {"office", "library", "cafeteria"}) {
+    SCOPED_TRACE(name);
+    const WorldCase& w = worldCase(name);
+    BakeOptions opt;
+    opt.backend = Backend::kCpuDda;
+    const densebake::Problem p = denseProblem(w.map, w.c.targets, w.vps, opt, w.sample);
+    for (const size_t budget : {size_t{0}, size_t{2} << 20}) {
+      densebake::RunOptions per_pair, batched;
+      per_pair.cpu_pass = densebake::CpuPass::kPerPair;
+      per_pair.memory_budget_bytes = batched.memory_budget_bytes = budget;
+      densebake::RunStats s1, s2;
+      const CsrPattern a = densebake::computeVisibility(p, per_pair, &s1);
+      const CsrPattern b = densebake::computeVisibility(p, batched, &s2);
+      EXPECT_EQ(a.indptr, b.indptr);
+      EXPECT_EQ(a.indices, b.indices);
+      EXPECT_EQ(s1.rays, s2.rays);
+      EXPECT_GT(a.nnz(), 1000);
+      std::cout << name << ": " << s1.rays << " walks, " << a.nnz() << " pairs, " << s2.tiles
+                << " tile(s), per pair " << s1.kernel_seconds << " s, batched " << s2.kernel_seconds
+                << " s\n";
+    }
+  }
+}
 
 // A bake sharded over ranks (bake --mpi): each rank's rows, computed for its run of positions
 // alone and merged, are the single process's V; the runs share the estimated cost.

@@ -7,43 +7,13 @@
 #include <random>
 #include <vector>
 
+#include "random_grid.h"
 #include "vantage/kernels/visibility.h"
 
 namespace vantage::kernels {
 namespace {
 
-/// A random brick-packed grid: occupied with probability p_occ, unknown with p_unk.
-struct RandomGrid {
-  GridGeometry g;
-  std::vector<uint64_t> occ, unk;
-  OccupancyGridView view;
-  RandomGrid(double p_occ, double p_unk, unsigned seed) {
-    g.origin_m[0] = -1.2;
-    g.origin_m[1] = 0.4;
-    g.origin_m[2] = -0.1;
-    g.resolution_m = 0.05;
-    g.size[0] = 48;
-    g.size[1] = 40;
-    g.size[2] = 24;
-    view.grid = g;
-    occ.assign(static_cast<size_t>(view.brickCount()), 0);
-    unk.assign(occ.size(), 0);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(0, 1);
-    for (int k = 0; k < g.size[2]; ++k)
-      for (int j = 0; j < g.size[1]; ++j)
-        for (int i = 0; i < g.size[0]; ++i) {
-          const double x = u(rng);
-          const uint64_t bit = uint64_t{1} << OccupancyGridView::bitOf(i, j, k);
-          if (x < p_occ)
-            occ[view.brickOf(i, j, k)] |= bit;
-          else if (x < p_occ + p_unk)
-            unk[view.brickOf(i, j, k)] |= bit;
-        }
-    view.occupied = occ.data();
-    view.unknown = unk.data();
-  }
-};
+using test::RandomGrid;
 
 TEST(OccupancyView, BitsAddressOneVoxelEach) {
   RandomGrid r(0, 0, 1);

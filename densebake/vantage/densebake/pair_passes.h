@@ -54,23 +54,38 @@ VANTAGE_HOST_DEVICE inline void pairOf(const TileView& v, int64_t n, int64_t ite
   *target = static_cast<int32_t>(v.item_first_target[item] + (n - v.item_offset[item]));
 }
 
-/// Count pass: masks[n] = which orientations see thread n's pair; one count per set bit in the
-/// row counts (row = position · O + o). @return whether an occlusion walk was cast.
-template <typename Mask>
-VANTAGE_HOST_DEVICE inline bool countPair(const TileView& v, int64_t n, int64_t item, Mask* masks,
+/// The camera centre and target of thread n's pair (position p, target t).
+VANTAGE_HOST_DEVICE inline void pairPoints(const TileView& v, int32_t p, int32_t t, double c[3],
+                                           double x[3]) {
+  for (int a = 0; a < 3; ++a) {
+    c[a] = v.cameras[3 * p + a];
+    x[a] = v.targets[3 * t + a];
+  }
+}
+
+/// One count per set bit of `mask` in the row counts of position p (row = p · O + o).
+VANTAGE_HOST_DEVICE inline void countRows(const TileView& v, int32_t p, uint64_t mask,
                                           unsigned long long* row_counts) {
-  int32_t p, t;
-  pairOf(v, n, item, &p, &t);
-  const double c[3] = {v.cameras[3 * p], v.cameras[3 * p + 1], v.cameras[3 * p + 2]};
-  const double x[3] = {v.targets[3 * t], v.targets[3 * t + 1], v.targets[3 * t + 2]};
-  bool cast = false;
-  const uint64_t mask = kernels::pairVisibility(v.test, v.grid, c, x, &cast);
-  masks[n] = static_cast<Mask>(mask);
   for (uint64_t m = mask; m; m &= m - 1) {
     int o = 0;
     while (!((m >> o) & 1u)) ++o;
     atomicAddU64(&row_counts[static_cast<int64_t>(p) * v.test.orientations + o], 1ull);
   }
+}
+
+/// Count pass: masks[n] = which orientations see thread n's pair; one count per set bit in the
+/// row counts. @return whether an occlusion walk was cast.
+template <typename Mask>
+VANTAGE_HOST_DEVICE inline bool countPair(const TileView& v, int64_t n, int64_t item, Mask* masks,
+                                          unsigned long long* row_counts) {
+  int32_t p, t;
+  pairOf(v, n, item, &p, &t);
+  double c[3], x[3];
+  pairPoints(v, p, t, c, x);
+  bool cast = false;
+  const uint64_t mask = kernels::pairVisibility(v.test, v.grid, c, x, &cast);
+  masks[n] = static_cast<Mask>(mask);
+  countRows(v, p, mask, row_counts);
   return cast;
 }
 

@@ -70,8 +70,19 @@ struct WorkList {
 
 enum class Device { kCpu, kCuda };
 
+/// How the CPU runs the count pass; both give the same V.
+enum class CpuPass {
+  /// Per chunk of pairs: runs of 32 cells culled by the frustum planes, then the chunk's walks
+  /// eight at a time in AVX-512 lanes (lockstep_walk.h), or one by one without AVX-512.
+  kBatched,
+  /// One pair after the other, each walked alone, as a GPU thread runs it (countPair): the CPU
+  /// pass before the batched one, kept as the benchmarks' baseline.
+  kPerPair,
+};
+
 struct RunOptions {
   Device device = Device::kCpu;
+  CpuPass cpu_pass = CpuPass::kBatched;
   /// Memory one tile may use (bytes); 0: no limit on the CPU, 80% of the free device memory on a
   /// GPU. Maps that do not fit are split into tiles.
   size_t memory_budget_bytes = 0;

@@ -196,6 +196,14 @@ VANTAGE_HOST_DEVICE inline uint64_t pairFrustum(const PairTest& t, const double 
   return mask;
 }
 
+/// Where the occlusion segment from the camera centre `c` along `ray` ends: target_epsilon_m
+/// short of the target.
+VANTAGE_HOST_DEVICE inline void occlusionSegmentEnd(const PairTest& t, const double c[3],
+                                                    const PairRay& ray, double end[3]) {
+  const double d = ray.distance_m, f = (d - t.target_epsilon_m) / d;
+  for (int a = 0; a < 3; ++a) end[a] = c[a] + f * ray.v[a];
+}
+
 /// Per-yaw visibility of one (camera position, container cell) pair: pairFrustum, then the
 /// segment to the cell walked through the bit grid. One occlusion walk serves every
 /// orientation. `*cast` tells whether the walk was needed.
@@ -206,8 +214,8 @@ VANTAGE_HOST_DEVICE inline uint64_t pairVisibility(const PairTest& t, const Occu
   const uint64_t mask = pairFrustum(t, c, target, &ray);
   *cast = mask != 0;
   if (!mask) return 0;
-  const double d = ray.distance_m, f = (d - t.target_epsilon_m) / d;
-  const double end[3] = {c[0] + f * ray.v[0], c[1] + f * ray.v[1], c[2] + f * ray.v[2]};
+  double end[3];
+  occlusionSegmentEnd(t, c, ray, end);
   return segmentClear(grid, c, end) ? mask : 0;
 }
 
