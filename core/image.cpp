@@ -122,18 +122,33 @@ Rgb colormap(double t) {
 }
 
 namespace {
+// libpng's own handlers print to stderr (and its error handler then aborts the write by
+// longjmp): ours keep the message for the one-line error and stay silent.
+void pngError(png_structp png, png_const_charp message) {
+  if (auto* m = static_cast<std::string*>(png_get_error_ptr(png))) *m = message ? message : "";
+  png_longjmp(png, 1);
+}
+void pngWarning(png_structp, png_const_charp) {}
+
 void writePngRows(const std::filesystem::path& path, int width, int height, int color_type,
                   int bit_depth, const std::vector<std::vector<uint8_t>>& rows) {
   FILE* fp = std::fopen(path.c_str(), "wb");
   if (!fp) throw Error(path.string() + ": cannot be created");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  std::string why;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &why, pngError, pngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     std::fclose(fp);
-    throw Error(path.string() + ": PNG write failed");
+    throw Error(path.string() + ": PNG write failed" +
+                (why.empty() ? std::string() : " (" + printable(why, 60) + ")") +
+                "; is the disk full or the folder read-only?");
   }
   png_init_io(png, fp);
+  // zlib's fastest level: these are pictures and frames written alongside bigger outputs (a
+  // bundle's heatmaps took 0.22 s at the default level 6, a fifth of writing the small house's
+  // bundle); the files come out somewhat larger, the pixels the same.
+  png_set_compression_level(png, 1);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
                bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
