@@ -5,8 +5,9 @@
 /// (one bit per voxel, x fastest) instead of the 4³ bricks. A lane whose segment ends (blocked,
 /// or at its end voxel) takes the next segment at once, so the lanes stay busy until the queue
 /// runs dry. Every lane performs the scalar walk's own double additions and comparisons in the
-/// scalar walk's order (no multiply, so no fused multiply-add), and each segment's start (the
-/// voxel, the boundary parameters, the end voxel) comes from kernels::ddaBegin: each answer is
+/// scalar walk's order, and each segment's start (the voxel, the boundary parameters, the end
+/// voxel) is kernels::ddaBegin's arithmetic done eight lanes at a time; the file is compiled
+/// without floating-point contraction (no fused multiply-add): each answer is
 /// kernels::segmentClear's, bit for bit. Without AVX-512 (another CPU, or another architecture)
 /// the same calls run the scalar walk.
 
