@@ -291,51 +291,45 @@ TileView hostView(const Problem& tile, const WorkList& work) {
 
 namespace {
 
-/// The count pass over threads [b, e) on the CPU: the frustum test of every pair first, each
-/// run of up to 32 consecutive cells of an item culled as a whole (kernels::runCandidates, as
-/// the embree backend does; conservative, so the masks are countPair's), then the segments of
-/// the pairs some frustum holds, walked together (segmentsClear, in lock-step when `lockstep`).
-/// The masks and counts are countPair's. @return the walks cast.
+/// The count pass over threads [b, e) on the CPU: each run of cells (targetRuns) culled as a
+/// whole for the pair's camera (kernels::runCandidates, as the embree backend does;
+/// conservative, so the masks are countPair's), the frustum test of the other pairs, then the
+/// segments of the pairs some frustum holds, walked together (segmentsClear, in lock-step when
+/// `lockstep`). `run_of` is each target's run. @return the walks cast.
 template <typename Mask>
-int64_t countChunk(const TileView& v, const BlockingBits& bits, bool lockstep, int64_t b, int64_t e,
-                   Mask* masks, unsigned long long* row_counts) {
+int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& runs,
+                   const std::vector<int32_t>& run_of, const BlockingBits& bits, bool lockstep,
+                   int64_t b, int64_t e, Mask* masks, unsigned long long* row_counts) {
   std::vector<WalkSegment> segs;
   std::vector<int64_t> owner;
   std::vector<uint64_t> frustum;
   std::vector<int32_t> position;
   segs.reserve(static_cast<size_t>(e - b));
-  for (int64_t n = b, item = itemOf(v, b); n < e;) {
+  int64_t culled_item = -1;
+  int32_t culled_run = -1;
+  uint64_t candidates = 0;  // of culled_run from culled_item's camera
+  for (int64_t n = b, item = itemOf(v, b); n < e; ++n) {
     while (v.item_offset[item + 1] <= n) ++item;
-    // The run [n, run_end): up to kTargetRunCells threads of this item (and chunk).
-    const int64_t run_end = std::min({e, v.item_offset[item + 1], n + kernels::kTargetRunCells});
-    const int32_t p = v.item_position[item];
+    masks[n] = 0;
+    int32_t p, t;
+    pairOf(v, n, item, &p, &t);
     WalkSegment s;
     double x[3];
-    for (int a = 0; a < 3; ++a) s.a[a] = v.cameras[3 * p + a];
-    kernels::TargetRun run;
-    const int64_t first = v.item_first_target[item] + (n - v.item_offset[item]);
-    for (int a = 0; a < 3; ++a) run.lo[a] = run.hi[a] = v.targets[3 * first + a];
-    for (int64_t t = first + 1; t < first + (run_end - n); ++t)
-      for (int a = 0; a < 3; ++a) {
-        run.lo[a] = std::min<double>(run.lo[a], v.targets[3 * t + a]);
-        run.hi[a] = std::max<double>(run.hi[a], v.targets[3 * t + a]);
-      }
-    const uint64_t candidates = kernels::runCandidates(v.test, s.a, run);
-    for (; n < run_end; ++n) {
-      masks[n] = 0;
-      if (!candidates) continue;
-      int32_t q, t;
-      pairOf(v, n, item, &q, &t);
-      pairPoints(v, q, t, s.a, x);
-      kernels::PairRay ray;
-      const uint64_t mask = kernels::pairFrustum(v.test, s.a, x, &ray, candidates);
-      if (!mask) continue;
-      kernels::occlusionSegmentEnd(v.test, s.a, ray, s.b);
-      segs.push_back(s);
-      owner.push_back(n);
-      frustum.push_back(mask);
-      position.push_back(p);
+    pairPoints(v, p, t, s.a, x);
+    if (item != culled_item || run_of[t] != culled_run) {
+      culled_item = item;
+      culled_run = run_of[t];
+      candidates = kernels::runCandidates(v.test, s.a, runs[culled_run]);
     }
+    if (!candidates) continue;
+    kernels::PairRay ray;
+    const uint64_t mask = kernels::pairFrustum(v.test, s.a, x, &ray, candidates);
+    if (!mask) continue;
+    kernels::occlusionSegmentEnd(v.test, s.a, ray, s.b);
+    segs.push_back(s);
+    owner.push_back(n);
+    frustum.push_back(mask);
+    position.push_back(p);
   }
   std::vector<uint8_t> clear(segs.size());
   segmentsClear(v.grid, bits, segs.data(), static_cast<int64_t>(segs.size()), clear.data(),
@@ -363,10 +357,19 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
     std::atomic<int64_t> rays{0};
     const bool batched = pass == CpuPass::kBatched, lockstep = batched && lockstepAvailable();
     const BlockingBits bits = lockstep ? BlockingBits::of(v.grid) : BlockingBits{};
+    std::vector<size_t> box_runs;
+    std::vector<kernels::TargetRun> runs;
+    std::vector<int32_t> run_of;  // per tile target
+    if (batched) {
+      runs = targetRuns(tile.targets, tile.boxes, &box_runs);
+      run_of.resize(tile.targets.size());
+      for (size_t r = 0; r < runs.size(); ++r)
+        std::fill_n(run_of.begin() + runs[r].first, runs[r].count, static_cast<int32_t>(r));
+    }
     // A chunk of consecutive threads: one binary search for its first item, then step along.
     parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
       if (batched) {
-        rays += countChunk(v, bits, lockstep, b, e, masks.data(), counts.data());
+        rays += countChunk(v, runs, run_of, bits, lockstep, b, e, masks.data(), counts.data());
         return;
       }
       int64_t cast = 0;

@@ -9,6 +9,7 @@
 
 #include "backends.h"
 #include "vantage/core/error.h"
+#include "vantage/densebake/problem.h"
 
 namespace vantage {
 
@@ -122,42 +123,6 @@ void frustumCandidates(const Job& job, const double c[3], Candidates* out) {
 
 }  // namespace visibility
 
-namespace {
-
-/// The boxes' cells cut into runs of at most kernels::kTargetRunCells, with their bounds; box
-/// n's runs are [(*box_runs)[n], (*box_runs)[n + 1]) and (*box_bounds)[n] bounds all its cells.
-std::vector<kernels::TargetRun> targetRuns(const Targets& targets,
-                                           const std::vector<kernels::TargetBox>& boxes,
-                                           std::vector<size_t>* box_runs,
-                                           std::vector<kernels::TargetRun>* box_bounds) {
-  std::vector<kernels::TargetRun> runs;
-  auto grow = [](kernels::TargetRun& r, const std::array<float, 3>& p) {
-    for (int a = 0; a < 3; ++a) {
-      r.lo[a] = r.count ? std::min(r.lo[a], static_cast<double>(p[a])) : p[a];
-      r.hi[a] = r.count ? std::max(r.hi[a], static_cast<double>(p[a])) : p[a];
-    }
-    ++r.count;
-  };
-  for (const kernels::TargetBox& b : boxes) {
-    box_runs->push_back(runs.size());
-    kernels::TargetRun all;
-    all.first = b.first;
-    for (int64_t t = b.first; t < b.first + b.count; ++t) {
-      if ((t - b.first) % kernels::kTargetRunCells == 0) {
-        runs.emplace_back();
-        runs.back().first = t;
-      }
-      grow(runs.back(), targets.points[static_cast<size_t>(t)]);
-      grow(all, targets.points[static_cast<size_t>(t)]);
-    }
-    box_bounds->push_back(all);
-  }
-  box_runs->push_back(runs.size());
-  return runs;
-}
-
-}  // namespace
-
 std::vector<kernels::CameraAxes> orientationAxes(const Viewpoints& vps, const BakeOptions& opt) {
   std::vector<kernels::CameraAxes> axes;
   for (int o = 0; o < vps.orientations(); ++o)
@@ -194,7 +159,7 @@ CsrPattern computeVisibility(const VoxelMap& map, const Targets& targets, const 
   }
   job.axes = orientationAxes(vps, opt);
   job.test = pairTest(opt, job.axes);
-  job.runs = targetRuns(targets, job.boxes, &job.box_runs, &job.box_bounds);
+  job.runs = densebake::targetRuns(targets.points, job.boxes, &job.box_runs, &job.box_bounds);
 
   CsrPattern v;
   switch (opt.backend) {

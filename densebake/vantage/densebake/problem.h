@@ -12,6 +12,7 @@
 /// (row pointers) → fill pass (column indices) → sort each row. The CPU and the GPU run the same
 /// pass bodies (pair_passes.h).
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -113,6 +114,40 @@ std::vector<Tile> planTiles(const Problem& p, size_t budget_bytes);
 /// within reach of the tile (their targets renumbered; `target_ids` maps tile-local target indices
 /// back to p's).
 Problem cropToTile(const Problem& p, const Tile& t, std::vector<int32_t>* target_ids);
+
+/// The boxes' cells cut into runs of at most kernels::kTargetRunCells (a box's first run starts
+/// at its first cell), with their bounds: box n's runs are [(*box_runs)[n], (*box_runs)[n + 1]),
+/// and (*box_bounds)[n], when asked for, bounds all its cells. The frustum stages cull a run as
+/// a whole (kernels::runCandidates) before they test its cells.
+inline std::vector<kernels::TargetRun> targetRuns(
+    const std::vector<std::array<float, 3>>& targets, const std::vector<TargetBox>& boxes,
+    std::vector<size_t>* box_runs, std::vector<kernels::TargetRun>* box_bounds = nullptr) {
+  std::vector<kernels::TargetRun> runs;
+  box_runs->clear();
+  auto grow = [](kernels::TargetRun& r, const std::array<float, 3>& p) {
+    for (int a = 0; a < 3; ++a) {
+      r.lo[a] = r.count ? std::min(r.lo[a], static_cast<double>(p[a])) : p[a];
+      r.hi[a] = r.count ? std::max(r.hi[a], static_cast<double>(p[a])) : p[a];
+    }
+    ++r.count;
+  };
+  for (const TargetBox& b : boxes) {
+    box_runs->push_back(runs.size());
+    kernels::TargetRun all;
+    all.first = b.first;
+    for (int64_t t = b.first; t < b.first + b.count; ++t) {
+      if ((t - b.first) % kernels::kTargetRunCells == 0) {
+        runs.emplace_back();
+        runs.back().first = t;
+      }
+      grow(runs.back(), targets[static_cast<size_t>(t)]);
+      grow(all, targets[static_cast<size_t>(t)]);
+    }
+    if (box_bounds) box_bounds->push_back(all);
+  }
+  box_runs->push_back(runs.size());
+  return runs;
+}
 
 /// The (position, box) pairs within reach, in position order.
 WorkList makeWorkList(const Problem& p);
