@@ -16,6 +16,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -23,6 +24,9 @@
 
 #include "commands.h"
 #include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/core/npy.h"
+#include "vantage/core/sparse.h"
 #include "vantage/densebake/lockstep_walk.h"
 #include "vantage/kernels/visibility.h"
 #include "vantage/precompute/bake.h"
@@ -205,6 +209,56 @@ WholeBakes wholeBakes(const octomap::OcTree& tree, const Semantics& sem,
   return w;
 }
 
+/// V and Vᵀ's files as the bundle writer makes them (format 2: packed) and as format 1 did (plain
+/// int32 CSR, the baseline), each written and then hashed as the manifest takes it, V and Vᵀ on
+/// two threads; seconds per run and bytes.
+struct VisibilityFiles {
+  std::vector<double> packed_s, plain_s;
+  uintmax_t packed_bytes = 0, plain_bytes = 0;
+};
+VisibilityFiles visibilityFiles(const BakeResult& r, int runs) {
+  const fs::path dir = fs::temp_directory_path() / ("bench_bake_v_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto both = [](const std::function<void(const CsrPattern&, const std::string&)>& f,
+                       const BakeResult& r) {
+    std::thread t([&] { f(r.visibility_t, "visibility_t"); });
+    f(r.visibility, "visibility");
+    t.join();
+  };
+  const auto write = [&](const fs::path& file, const auto& values) {
+    writeNpy(file, {static_cast<int64_t>(values.size())}, values);
+    sha256File(file);
+  };
+  VisibilityFiles out;
+  for (int k = 0; k < runs; ++k) {
+    auto t0 = Clock::now();
+    both(
+        [&](const CsrPattern& a, const std::string& name) {
+          const PackedPattern p = packPattern(a);
+          write(dir / (name + "_offsets.npy"), p.offsets);
+          write(dir / (name + "_rows.npy"), p.bytes);
+        },
+        r);
+    out.packed_s.push_back(since(t0));
+    t0 = Clock::now();
+    both(
+        [&](const CsrPattern& a, const std::string& name) {
+          write(dir / (name + "_indptr.npy"), a.indptr);
+          write(dir / (name + "_indices.npy"), a.indices);
+        },
+        r);
+    out.plain_s.push_back(since(t0));
+  }
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    (n.find("_indptr") != std::string::npos || n.find("_indices") != std::string::npos
+         ? out.plain_bytes
+         : out.packed_bytes) += e.file_size();
+  }
+  fs::remove_all(dir);
+  return out;
+}
+
 /// The visibility stage's rates on one map: embree with rays and with ray casting off, the
 /// reference against embree on the same sample of positions, cpu-dda per core.
 struct StageRates {
@@ -323,6 +377,7 @@ int main(int argc, char** argv) {
       BakeOptions opt;
       const WholeBakes wb = wholeBakes(*tree, sem, provenance, in, keep, runs, &map, &r, &opt);
       const std::vector<double>& whole = wb.whole;
+      const VisibilityFiles vf = visibilityFiles(r, runs);
       if (keep.empty() && input.map_file != in) fs::remove(input.map_file);
       const double rss = rssMiB();
       const auto& vps = r.viewpoints;
@@ -377,7 +432,11 @@ int main(int argc, char** argv) {
       notes << "- " << in << ": whole bake " << std::setprecision(3) << median(whole)
             << " s = tree to voxel grid " << median(wb.grid) << " s + bake() " << median(wb.bake)
             << " s + bundle written " << median(wb.write)
-            << " s (medians); DDA walk alone timed on " << segs.size() << " segments ("
+            << " s (medians); V and Vᵀ packed, written and hashed in " << median(vf.packed_s)
+            << " s, " << vf.packed_bytes / 1048576.0 << " MiB, against plain CSR (bundle format 1) "
+            << median(vf.plain_s) << " s, " << vf.plain_bytes / 1048576.0 << " MiB ("
+            << 100.0 * vf.packed_bytes / std::max<uintmax_t>(1, vf.plain_bytes)
+            << "% of the bytes); DDA walk alone timed on " << segs.size() << " segments ("
             << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs)
             << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
             << " positions (" << sr.rays << " rays, " << std::setprecision(2) << sr.seconds

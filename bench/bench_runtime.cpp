@@ -14,6 +14,7 @@
 #include <random>
 
 #include "vantage/core/error.h"
+#include "vantage/core/sparse.h"
 #include "vantage/runtime/search.h"
 
 using namespace vantage;
@@ -40,6 +41,32 @@ uintmax_t folderBytes(const std::filesystem::path& d) {
       n += e.file_size();
   return n;
 }
+/// The previous layout, kept as the baseline: V and Vᵀ as plain int32 CSR arrays (bundle format
+/// 1), and the observation update (SearchState::observe) over them.
+struct PlainState {
+  CsrPattern v, vt;
+  std::vector<uint8_t> explored;
+  std::vector<int32_t> new_area;
+  explicit PlainState(const Bundle& b)
+      : v(unpackPattern(b.visibility())), vt(unpackPattern(b.visibilityT())) {
+    explored.assign(static_cast<size_t>(b.cells()), 0);
+    for (int64_t r = 0; r < v.rows; ++r)
+      new_area.push_back(static_cast<int32_t>(v.indptr[r + 1] - v.indptr[r]));
+  }
+  int64_t observe(int64_t viewpoint) {
+    int64_t added = 0;
+    for (int64_t k = v.indptr[viewpoint]; k < v.indptr[viewpoint + 1]; ++k) {
+      const int32_t c = v.indices[k];
+      if (explored[c]) continue;
+      explored[c] = 1;
+      ++added;
+      for (int64_t n = vt.indptr[c]; n < vt.indptr[c + 1]; ++n) --new_area[vt.indices[n]];
+    }
+    return added;
+  }
+  static int64_t bytes(const CsrPattern& a) { return 8 * (a.rows + 1) + 4 * a.nnz(); }
+};
+
 /// The previous method, kept as the baseline: Dijkstra on a binary heap with bounds tests per
 /// neighbour (the runtime's travelTimes before the two-queue version), distances only.
 std::vector<double> heapDistances(const Bundle& b, int32_t start) {
@@ -105,15 +132,18 @@ int main(int argc, char** argv) {
   std::cout << "| bundle | grid cells | viewpoints | cells | V nnz | decision p50 / p99 ms | "
                "full grid: travelTimes + decide p50 ms (its travel part) | "
                "previous method p50 ms (heap Dijkstra + per-viewpoint scoring) | ratio | "
-               "observation p50 / p99 ms | decisions | bundle .npy MiB | peak RSS MiB |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "observation p50 / p99 ms | plain-CSR observation p50 ms | "
+               "decoding's cost, share of a decision p50 | V + Vᵀ MiB: packed / plain CSR | "
+               "decisions | bundle .npy MiB | peak RSS MiB |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   try {
     for (int i = 1; i < argc; ++i) {
       const Bundle b = Bundle::load(argv[i]);
       SearchState s(b);
+      PlainState plain(b);
       std::mt19937 rng(1);
       const RobotOptions r;
-      std::vector<double> decide_ms, travel_ms, observe_ms, previous_ms, full_ms;
+      std::vector<double> decide_ms, travel_ms, observe_ms, previous_ms, full_ms, plain_ms;
       // A viewpoint_time search from a random start; every decision and update is timed.
       // Start in the largest free region (real maps have small disconnected free islands): of 20
       // random positions, the one from which the most cells are reachable.
@@ -160,23 +190,42 @@ int main(int argc, char** argv) {
           return 1;
         }
         const auto t2b = Clock::now();
-        s.observe(d.viewpoint);
+        const int64_t added = s.observe(d.viewpoint);
         const auto t3 = Clock::now();
+        const int64_t plain_added = plain.observe(d.viewpoint);
+        plain_ms.push_back(ms(t3, Clock::now()));
+        if (plain_added != added) {
+          std::cerr << "bench_runtime: the plain-CSR update adds " << plain_added << " cells, "
+                    << "the packed one " << added << "\n";
+          return 1;
+        }
         travel_ms.push_back(ms(t0, t1));
         decide_ms.push_back(ms(t1b, t2));
         observe_ms.push_back(ms(t2b, t3));
         const int64_t p = d.viewpoint / b.orientations;
         pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
       }
+      for (int64_t v = 0; v < b.viewpoints(); ++v)
+        if (plain.new_area[v] != s.newArea(v)) {
+          std::cerr << "bench_runtime: NewA of viewpoint " << v << " differs between layouts\n";
+          return 1;
+        }
+      const double packed_mib =
+          (b.visibility().byteSize() + b.visibilityT().byteSize()) / 1048576.0;
+      const double plain_mib =
+          (PlainState::bytes(plain.v) + PlainState::bytes(plain.vt)) / 1048576.0;
+      const double decoding = (pct(observe_ms, 0.5) - pct(plain_ms, 0.5)) / pct(decide_ms, 0.5);
       std::cout << std::fixed << std::setprecision(2) << "| "
                 << std::filesystem::path(argv[i]).filename().string() << " | "
                 << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells()
-                << " | " << b.v_indices.count() << " | " << pct(decide_ms, 0.5) << " / "
+                << " | " << plain.v.nnz() << " | " << pct(decide_ms, 0.5) << " / "
                 << pct(decide_ms, 0.99) << " | " << pct(full_ms, 0.5) << " (" << pct(travel_ms, 0.5)
                 << ") | " << pct(previous_ms, 0.5) << " | "
                 << pct(previous_ms, 0.5) / pct(decide_ms, 0.5) << "x | " << std::setprecision(3)
                 << pct(observe_ms, 0.5) << " / " << pct(observe_ms, 0.99) << " | "
-                << decide_ms.size() << " | " << std::setprecision(1)
+                << pct(plain_ms, 0.5) << " | " << std::setprecision(1) << 100 * decoding << "% | "
+                << packed_mib << " / " << plain_mib << " (" << 100 * packed_mib / plain_mib
+                << "%) | " << decide_ms.size() << " | " << std::setprecision(1)
                 << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB() << " |\n";
     }
   } catch (const Error& e) {

@@ -286,14 +286,13 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
   row.bake_pixel_rays_per_s = ps.rays / ps.ray_seconds;
 
   // Views: every k-th viewpoint whose row of V is not empty.
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  const int32_t* ix = b.v_indices.as<int32_t>();
+  const PackedRows vis = b.visibility();
   std::vector<int64_t> chosen;
   int64_t nonempty = 0;
-  for (int64_t v = 0; v < b.viewpoints(); ++v) nonempty += ip[v + 1] > ip[v];
+  for (int64_t v = 0; v < b.viewpoints(); ++v) nonempty += vis.count(v) > 0;
   const int64_t step = std::max<int64_t>(1, nonempty / views);
   for (int64_t v = 0, k = 0; v < b.viewpoints(); ++v)
-    if (ip[v + 1] > ip[v] && k++ % step == 0) chosen.push_back(v);
+    if (vis.count(v) > 0 && k++ % step == 0) chosen.push_back(v);
   row.views = static_cast<int64_t>(chosen.size());
   const DepthRenderer renderer(world);
   const CloudObserver obs(b);
@@ -326,7 +325,7 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
       via_pcl = pclObserve(f.cloud, T, obs, b.resolution_m);
       pcl_s.push_back(seconds(t0, Clock::now()));
     }
-    const std::vector<int32_t> baked(ix + ip[v], ix + ip[v + 1]);
+    const std::vector<int32_t> baked = vis.row(v);
     std::vector<int32_t> both, v_only, seen_only;
     std::set_intersection(baked.begin(), baked.end(), o.seen_cells.begin(), o.seen_cells.end(),
                           std::back_inserter(both));

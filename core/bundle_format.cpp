@@ -329,7 +329,7 @@ std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
   for (const char* name :
        {files::kPotentialYaml, files::kPotentialPgm, files::kLabels, files::kContainers,
         files::kViewpoints, files::kTargets, files::kStrength, files::kStrengthFused,
-        files::kVIndptr, files::kVIndices, files::kVtIndptr, files::kVtIndices})
+        files::kVOffsets, files::kVRows, files::kVtOffsets, files::kVtRows})
     if (!m.files_sha256.count(name))
       problems.push_back(std::string(name) + " has no hash in manifest.json");
   for (const auto& name : m.heatmaps)

@@ -2,6 +2,7 @@
 
 #include <suitesparse/cholmod.h>
 
+#include <climits>
 #include <memory>
 #include <string>
 
@@ -26,7 +27,103 @@ class Cholmod {
   cholmod_common c_;
 };
 
+int varintBytes(uint32_t v) {
+  int n = 1;
+  for (; v >= 0x80; v >>= 7) ++n;
+  return n;
+}
+
+uint8_t* writeVarint(uint8_t* p, uint32_t v) {
+  for (; v >= 0x80; v >>= 7) *p++ = static_cast<uint8_t>(v | 0x80);
+  *p++ = static_cast<uint8_t>(v);
+  return p;
+}
+
 }  // namespace
+
+PackedPattern packPattern(const CsrPattern& a) {
+  const std::string bad = "sparse matrix: cannot pack an invalid pattern (";
+  if (a.rows < 0 || a.cols < 0 || a.cols > INT32_MAX ||
+      static_cast<int64_t>(a.indptr.size()) != a.rows + 1 || a.indptr[0] != 0 ||
+      static_cast<int64_t>(a.indices.size()) != a.nnz())
+    throw Error(bad + "its row pointers do not match its " + std::to_string(a.rows) + " rows)");
+  PackedPattern out;
+  out.rows = a.rows;
+  out.cols = a.cols;
+  out.nnz = a.nnz();
+  out.offsets.resize(static_cast<size_t>(a.rows) + 1);
+  // First the bytes of every row (checking the pattern), then the rows written at their offsets.
+  int64_t total = 0;
+  for (int64_t r = 0; r < a.rows; ++r) {
+    out.offsets[r] = total;
+    const int64_t b = a.indptr[r], e = a.indptr[r + 1];
+    if (e < b || e > out.nnz) throw Error(bad + "row " + std::to_string(r) + "'s pointers)");
+    total += varintBytes(static_cast<uint32_t>(e - b));
+    for (int64_t k = b, prev = -1; k < e; prev = a.indices[k++]) {
+      if (a.indices[k] <= prev || a.indices[k] >= a.cols)
+        throw Error(bad + "row " + std::to_string(r) + " is unsorted or out of range)");
+      total += varintBytes(static_cast<uint32_t>(a.indices[k] - prev - 1));
+    }
+  }
+  out.offsets[a.rows] = total;
+  out.bytes.resize(static_cast<size_t>(total));
+  for (int64_t r = 0; r < a.rows; ++r) {
+    uint8_t* p = out.bytes.data() + out.offsets[r];
+    const int64_t b = a.indptr[r], e = a.indptr[r + 1];
+    p = writeVarint(p, static_cast<uint32_t>(e - b));
+    for (int64_t k = b, prev = -1; k < e; prev = a.indices[k++])
+      p = writeVarint(p, static_cast<uint32_t>(a.indices[k] - prev - 1));
+  }
+  return out;
+}
+
+CsrPattern unpackPattern(const PackedRows& p) {
+  CsrPattern out;
+  out.rows = p.rows();
+  out.cols = p.cols();
+  out.indptr.resize(static_cast<size_t>(out.rows) + 1, 0);
+  for (int64_t r = 0; r < out.rows; ++r) out.indptr[r + 1] = out.indptr[r] + p.count(r);
+  out.indices.reserve(static_cast<size_t>(out.indptr.back()));
+  for (int64_t r = 0; r < out.rows; ++r) p.forEach(r, [&](int32_t c) { out.indices.push_back(c); });
+  return out;
+}
+
+std::string checkPacked(int64_t rows, int64_t cols, const int64_t* offsets, int64_t n_offsets,
+                        const uint8_t* bytes, int64_t n_bytes, int64_t* nnz) {
+  if (rows < 0 || n_offsets != rows + 1)
+    return "holds " + std::to_string(n_offsets) + " row offsets, not " + std::to_string(rows + 1);
+  if (offsets[0] != 0 || offsets[rows] != n_bytes)
+    return "row offsets do not run from 0 to its " + std::to_string(n_bytes) + " bytes";
+  int64_t entries = 0;
+  for (int64_t r = 0; r < rows; ++r) {
+    const std::string row = "row " + std::to_string(r) + ": ";
+    if (offsets[r + 1] < offsets[r] || offsets[r + 1] > n_bytes)
+      return row + "its offset decreases or runs past the bytes";
+    const uint8_t* p = bytes + offsets[r];
+    const uint8_t* const end = bytes + offsets[r + 1];
+    // One varint of at most 5 bytes inside the row, below 2^31; false when there is none.
+    auto next = [&](int64_t* v) {
+      *v = 0;
+      for (int i = 0; i < 5 && p < end; ++i) {
+        const uint8_t b = *p++;
+        *v |= static_cast<int64_t>(b & 0x7f) << (7 * i);
+        if (b < 0x80) return *v <= INT32_MAX;
+      }
+      return false;
+    };
+    int64_t n = 0, c = -1, gap = 0;
+    if (!next(&n)) return row + "no well-formed entry count";
+    for (int64_t k = 0; k < n; ++k) {
+      if (!next(&gap)) return row + "entry " + std::to_string(k) + " is cut off or malformed";
+      c += gap + 1;
+      if (c >= cols) return row + "a column past the last (" + std::to_string(cols - 1) + ")";
+    }
+    if (p != end) return row + "bytes are left after its " + std::to_string(n) + " entries";
+    entries += n;
+  }
+  *nnz = entries;
+  return "";
+}
 
 CsrPattern transposePattern(const CsrPattern& a) {
   if (static_cast<int64_t>(a.indptr.size()) != a.rows + 1)

@@ -53,52 +53,54 @@ void validateTargets(const Bundle& b, const Fail& fail) {
   }
 }
 
-/// One CSR pattern: rows + 1 row pointers from 0 to nnz, never decreasing; column indices in
-/// [0, cols), strictly increasing within a row.
-void validateCsr(const MappedNpy& indptr, const MappedNpy& indices, int64_t rows, int64_t cols,
-                 const char* indptr_file, const char* indices_file, const Fail& fail) {
-  if (indptr.shape().size() != 1 || indptr.count() != rows + 1)
-    fail(indptr_file, "does not hold " + std::to_string(rows + 1) + " row pointers");
-  if (indices.shape().size() != 1) fail(indices_file, "is not one-dimensional");
-  const int64_t* ip = indptr.as<int64_t>();
-  const int32_t* ix = indices.as<int32_t>();
-  if (ip[0] != 0 || ip[rows] != indices.count())
-    fail(indptr_file, "does not run from 0 to the " + std::to_string(indices.count()) +
-                          " entries of " + indices_file);
-  for (int64_t r = 0; r < rows; ++r) {
-    if (ip[r + 1] < ip[r]) fail(indptr_file, "decreases at row " + std::to_string(r));
-    for (int64_t k = ip[r]; k < ip[r + 1]; ++k)
-      if (ix[k] < 0 || ix[k] >= cols || (k > ip[r] && ix[k] <= ix[k - 1]))
-        fail(indices_file, "row " + std::to_string(r) + " holds index " + std::to_string(ix[k]) +
-                               " (out of 0 to " + std::to_string(cols - 1) + " or out of order)");
-  }
+/// One packed pattern read from a file (sparse.h's checkPacked); its entry count.
+int64_t validatePacked(const MappedNpy& offsets, const MappedNpy& rows, int64_t n_rows,
+                       int64_t cols, const char* offsets_file, const char* rows_file,
+                       const Fail& fail) {
+  if (offsets.shape().size() != 1 || offsets.count() != n_rows + 1)
+    fail(offsets_file, "does not hold " + std::to_string(n_rows + 1) + " row offsets");
+  if (rows.shape().size() != 1) fail(rows_file, "is not one-dimensional");
+  int64_t nnz = 0;
+  const std::string problem = checkPacked(n_rows, cols, offsets.as<int64_t>(), offsets.count(),
+                                          rows.as<uint8_t>(), rows.count(), &nnz);
+  if (!problem.empty())
+    fail(rows_file, "is not packed rows of " + std::to_string(cols) + " columns (" + problem + ")");
+  return nnz;
 }
 
 /// V (viewpoints × cells) and Vᵀ (cells × viewpoints) well formed, of the manifest's size, and
-/// each the transpose of the other (one pass: V's rows in order meet each Vᵀ row in order).
+/// each the transpose of the other (one pass: V's rows in order meet each Vᵀ row in order, read
+/// through one cursor per Vᵀ row).
 void validateVisibility(const Bundle& b, const Fail& fail) {
   namespace f = bundle::files;
-  validateCsr(b.v_indptr, b.v_indices, b.viewpoints(), b.cells(), f::kVIndptr, f::kVIndices, fail);
-  validateCsr(b.vt_indptr, b.vt_indices, b.cells(), b.viewpoints(), f::kVtIndptr, f::kVtIndices,
-              fail);
-  if (b.v_indices.count() != b.manifest.sizes.visibility_nnz ||
-      b.vt_indices.count() != b.v_indices.count())
-    fail(f::kVIndices, "and " + std::string(f::kVtIndices) + " do not hold the manifest's " +
-                           std::to_string(b.manifest.sizes.visibility_nnz) + " pairs");
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  const int32_t* ix = b.v_indices.as<int32_t>();
-  const int64_t* tp = b.vt_indptr.as<int64_t>();
-  const int32_t* tx = b.vt_indices.as<int32_t>();
-  std::vector<int64_t> next(tp, tp + b.cells());
-  for (int64_t v = 0; v < b.viewpoints(); ++v)
-    for (int64_t k = ip[v]; k < ip[v + 1]; ++k) {
-      const int32_t c = ix[k];
-      if (next[c] >= tp[c + 1] || tx[next[c]] != v)
-        fail(f::kVtIndices, "is not the transpose of " + std::string(f::kVIndices) +
-                                " (viewpoint " + std::to_string(v) + ", cell " + std::to_string(c) +
-                                ")");
-      ++next[c];
-    }
+  const int64_t nnz = validatePacked(b.v_offsets, b.v_rows, b.viewpoints(), b.cells(), f::kVOffsets,
+                                     f::kVRows, fail);
+  const int64_t nnz_t = validatePacked(b.vt_offsets, b.vt_rows, b.cells(), b.viewpoints(),
+                                       f::kVtOffsets, f::kVtRows, fail);
+  if (nnz != b.manifest.sizes.visibility_nnz || nnz_t != nnz)
+    fail(f::kVRows, "and " + std::string(f::kVtRows) + " do not hold the manifest's " +
+                        std::to_string(b.manifest.sizes.visibility_nnz) + " pairs");
+  const PackedRows v = b.visibility();
+  struct Cursor {
+    const uint8_t* p;
+    int64_t left;  ///< entries of the row not yet read
+    int64_t last;  ///< the last viewpoint read
+  };
+  std::vector<Cursor> next(static_cast<size_t>(b.cells()));
+  const int64_t* tp = b.vt_offsets.as<int64_t>();
+  for (int64_t c = 0; c < b.cells(); ++c) {
+    next[c].p = b.vt_rows.as<uint8_t>() + tp[c];
+    next[c].left = PackedRows::readVarint(next[c].p);
+    next[c].last = -1;
+  }
+  for (int64_t vp = 0; vp < b.viewpoints(); ++vp)
+    v.forEach(vp, [&](int32_t c) {
+      Cursor& k = next[c];
+      if (k.left == 0 || (k.last += PackedRows::readVarint(k.p) + 1) != vp)
+        fail(f::kVtRows, "is not the transpose of " + std::string(f::kVRows) + " (viewpoint " +
+                             std::to_string(vp) + ", cell " + std::to_string(c) + ")");
+      --k.left;
+    });
 }
 
 }  // namespace
@@ -168,10 +170,10 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
     b.positions.push_back(p);
   }
   b.targets = MappedNpy(dir / f::kTargets, "<f4");
-  b.v_indptr = MappedNpy(dir / f::kVIndptr, "<i8");
-  b.v_indices = MappedNpy(dir / f::kVIndices, "<i4");
-  b.vt_indptr = MappedNpy(dir / f::kVtIndptr, "<i8");
-  b.vt_indices = MappedNpy(dir / f::kVtIndices, "<i4");
+  b.v_offsets = MappedNpy(dir / f::kVOffsets, "<i8");
+  b.v_rows = MappedNpy(dir / f::kVRows, "|u1");
+  b.vt_offsets = MappedNpy(dir / f::kVtOffsets, "<i8");
+  b.vt_rows = MappedNpy(dir / f::kVtRows, "|u1");
   if (b.targets.shape().size() != 2 || b.targets.shape()[1] != 4 || b.cells() != m.sizes.targets)
     fail(f::kTargets, "does not hold the manifest's " + std::to_string(m.sizes.targets) +
                           " container cells (float32, 4 columns)");
@@ -208,9 +210,9 @@ int32_t Bundle::cellAt(double x, double y) const {
 }
 
 size_t Bundle::mappedBytes() const {
-  return static_cast<size_t>(targets.count()) * 4 + static_cast<size_t>(v_indptr.count()) * 8 +
-         static_cast<size_t>(v_indices.count()) * 4 + static_cast<size_t>(vt_indptr.count()) * 8 +
-         static_cast<size_t>(vt_indices.count()) * 4;
+  return static_cast<size_t>(targets.count()) * 4 + static_cast<size_t>(v_offsets.count()) * 8 +
+         static_cast<size_t>(v_rows.count()) + static_cast<size_t>(vt_offsets.count()) * 8 +
+         static_cast<size_t>(vt_rows.count());
 }
 
 Eigen::Isometry3d Bundle::cameraPose(int64_t viewpoint) const {

@@ -160,35 +160,30 @@ double viewpointTime(const Bundle& b, const TravelTimes& tt, const Pose2& robot,
 SearchState::SearchState(const Bundle& b) : b_(&b) {
   explored_.assign(static_cast<size_t>(b.cells()), 0);
   new_area_.resize(static_cast<size_t>(b.viewpoints()));
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  for (int64_t v = 0; v < b.viewpoints(); ++v)
-    new_area_[v] = static_cast<int32_t>(ip[v + 1] - ip[v]);
+  const PackedRows v = b.visibility();
+  for (int64_t vp = 0; vp < b.viewpoints(); ++vp) new_area_[vp] = static_cast<int32_t>(v.count(vp));
 }
 
 bool SearchState::explore(int64_t cell) {
   if (explored_[cell]) return false;
   explored_[cell] = 1;
   ++explored_count_;
-  const int64_t* ip = b_->vt_indptr.as<int64_t>();
-  const int32_t* ix = b_->vt_indices.as<int32_t>();
-  for (int64_t n = ip[cell]; n < ip[cell + 1]; ++n) --new_area_[ix[n]];
+  b_->visibilityT().forEach(cell, [&](int32_t v) { --new_area_[v]; });
   return true;
 }
 
 int64_t SearchState::observe(int64_t viewpoint) {
-  const int64_t* ip = b_->v_indptr.as<int64_t>();
-  const int32_t* ix = b_->v_indices.as<int32_t>();
   int64_t added = 0;
-  for (int64_t n = ip[viewpoint]; n < ip[viewpoint + 1]; ++n) added += explore(ix[n]);
+  b_->visibility().forEach(viewpoint, [&](int32_t c) { added += explore(c); });
   return added;
 }
 
 std::vector<int32_t> SearchState::recomputeNewArea() const {
   std::vector<double> unexplored(explored_.size());
   for (size_t c = 0; c < explored_.size(); ++c) unexplored[c] = explored_[c] ? 0.0 : 1.0;
+  const CsrPattern v = unpackPattern(b_->visibility());
   const std::vector<double> y =
-      multiplyPattern(b_->viewpoints(), b_->cells(), b_->v_indptr.as<int64_t>(),
-                      b_->v_indices.as<int32_t>(), unexplored);
+      multiplyPattern(v.rows, v.cols, v.indptr.data(), v.indices.data(), unexplored);
   std::vector<int32_t> out(y.size());
   for (size_t v = 0; v < y.size(); ++v) out[v] = static_cast<int32_t>(std::lround(y[v]));
   return out;
@@ -318,19 +313,14 @@ Decision decideFrontierClusters(const Bundle& b, const SearchState& s, const Tra
                                 const Pose2& robot, const RobotOptions& r, double camera_tilt_rad,
                                 const FrontierOptions& fo, const std::vector<uint8_t>& eligible) {
   const CellIndex idx(b);
-  const int64_t* ip = b.vt_indptr.as<int64_t>();
-  const int32_t* ix = b.vt_indices.as<int32_t>();
+  const PackedRows vt = b.visibilityT();
   auto path_m = [&](int64_t v) { return tt.distance_m[b.cell_of_position[v / b.orientations]]; };
   std::vector<std::vector<int32_t>> clusters = clusterCells(frontierCells(b, s, idx), idx);
   // Safety net, not in explore_lite: an unexplored cell that a reachable view sees can be walled
   // in by cells that none sees, and so never become a frontier cell. When no frontier is left in
   // view, the unexplored cells in view are clustered instead, so that the search ends only when
   // nothing reachable adds area, as the other policies do.
-  auto in_view = [&](int32_t c) {
-    for (int64_t n = ip[c]; n < ip[c + 1]; ++n)
-      if (eligible[ix[n]]) return true;
-    return false;
-  };
+  auto in_view = [&](int32_t c) { return vt.any(c, [&](int32_t v) { return eligible[v] != 0; }); };
   const bool any_in_view = std::any_of(clusters.begin(), clusters.end(), [&](const auto& cl) {
     return std::any_of(cl.begin(), cl.end(), in_view);
   });
@@ -355,8 +345,9 @@ Decision decideFrontierClusters(const Bundle& b, const SearchState& s, const Tra
   for (size_t k = 0; k < clusters.size(); ++k) {
     double distance = std::numeric_limits<double>::infinity();
     for (int32_t c : clusters[k])
-      for (int64_t n = ip[c]; n < ip[c + 1]; ++n)
-        if (eligible[ix[n]]) distance = std::min(distance, path_m(ix[n]));
+      vt.forEach(c, [&](int32_t v) {
+        if (eligible[v]) distance = std::min(distance, path_m(v));
+      });
     // No eligible view of it: dropped, as explore_lite blacklists a frontier it cannot reach.
     if (!std::isfinite(distance)) continue;
     const double size_m = clusters[k].size() * b.resolution_m;
@@ -371,8 +362,9 @@ Decision decideFrontierClusters(const Bundle& b, const SearchState& s, const Tra
   // The goal: the eligible view that sees most of the cluster, then the quicker one.
   std::unordered_map<int64_t, int32_t> sees;
   for (int32_t c : clusters[pick.cluster])
-    for (int64_t n = ip[c]; n < ip[c + 1]; ++n)
-      if (eligible[ix[n]]) ++sees[ix[n]];
+    vt.forEach(c, [&](int32_t v) {
+      if (eligible[v]) ++sees[v];
+    });
   Decision best;
   int32_t most = 0;
   double quickest = std::numeric_limits<double>::infinity();
@@ -414,11 +406,9 @@ class Scorer {
     if (policy == Policy::kFrontier) {
       const std::vector<uint8_t> f = frontierCells(b, s, CellIndex(b));
       sees_frontier_.assign(banned_.size(), 0);
-      const int64_t* ip = b.vt_indptr.as<int64_t>();
-      const int32_t* ix = b.vt_indices.as<int32_t>();
+      const PackedRows vt = b.visibilityT();
       for (int64_t c = 0; c < b.cells(); ++c)
-        if (f[c])
-          for (int64_t n = ip[c]; n < ip[c + 1]; ++n) sees_frontier_[ix[n]] = 1;
+        if (f[c]) vt.forEach(c, [&](int32_t v) { sees_frontier_[v] = 1; });
     }
     // kFrontierClusters: reachable, not banned, inside the region.
     if (policy == Policy::kFrontierClusters) eligible_.assign(banned_.size(), 0);
@@ -575,17 +565,14 @@ std::vector<int32_t> giveUpMissed(const Bundle& b, SearchState* s, int64_t viewp
                                   std::vector<uint8_t>* misses, int give_up_after) {
   b.checkViewpoint(viewpoint);
   misses->resize(static_cast<size_t>(b.cells()), 0);
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  const int32_t* ix = b.v_indices.as<int32_t>();
   std::vector<int32_t> given_up;
-  for (int64_t n = ip[viewpoint]; n < ip[viewpoint + 1]; ++n) {
-    const int32_t c = ix[n];
+  b.visibility().forEach(viewpoint, [&](int32_t c) {
     uint8_t& m = (*misses)[static_cast<size_t>(c)];
     if (!s->explored(c) && m < 255 && ++m >= give_up_after) {
       s->explore(c);
       given_up.push_back(c);
     }
-  }
+  });
   return given_up;
 }
 

@@ -19,7 +19,7 @@ function(add_vantage_test name)
 endfunction()
 
 add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp test_visibility_kernels.cpp LIBS vantage::kernels Eigen3::Eigen)
-add_vantage_test(test_core SOURCES test_geometry.cpp test_occupancy_grid.cpp test_bundle_format.cpp
+add_vantage_test(test_core SOURCES test_geometry.cpp test_occupancy_grid.cpp test_bundle_format.cpp test_packed_rows.cpp
   LIBS vantage::core nlohmann_json::nlohmann_json)
 add_vantage_test(test_runtime SOURCES test_search.cpp test_hostile.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute

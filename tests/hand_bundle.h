@@ -71,11 +71,13 @@ struct HandBundle {
     const CsrPattern Vt = transposePattern(V);
     writeNpy(dir / "viewpoints.npy", {n, cols}, vp);
     writeNpy(dir / "targets.npy", {cells, 4}, tg);
-    writeNpy(dir / "visibility_indptr.npy", {n + 1}, V.indptr);
-    writeNpy(dir / "visibility_indices.npy", {static_cast<int64_t>(V.indices.size())}, V.indices);
-    writeNpy(dir / "visibility_t_indptr.npy", {cells + 1}, Vt.indptr);
-    writeNpy(dir / "visibility_t_indices.npy", {static_cast<int64_t>(Vt.indices.size())},
-             Vt.indices);
+    using Named = std::pair<const CsrPattern*, const char*>;
+    for (const auto& [a, name] : {Named{&V, "visibility"}, Named{&Vt, "visibility_t"}}) {
+      const PackedPattern p = packPattern(*a);
+      writeNpy(dir / (std::string(name) + "_offsets.npy"), {a->rows + 1}, p.offsets);
+      writeNpy(dir / (std::string(name) + "_rows.npy"), {static_cast<int64_t>(p.bytes.size())},
+               p.bytes);
+    }
     writeMapServerPair(dir / "potential.yaml", "potential.pgm", W, H,
                        std::vector<uint8_t>(W * H, 254), 1.0, 0, 0);
     // The manifest through the format module, as the bake writes it.

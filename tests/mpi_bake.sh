@@ -15,7 +15,7 @@ for backend in embree cpu-dda; do
   "$mpiexec" --oversubscribe -np 2 "$vantage" bake "$map" --semantics "$semantics" \
     --backend "$backend" -o "$d/two-$backend" -q --mpi > "$d/two-$backend.out"
   grep -q "sharded over 2 MPI ranks" "$d/two-$backend.out" || { cat "$d/two-$backend.out"; exit 1; }
-  for f in visibility_indptr visibility_indices visibility_t_indptr visibility_t_indices \
+  for f in visibility_offsets visibility_rows visibility_t_offsets visibility_t_rows \
            strength strength_fused viewpoints targets; do
     cmp "$d/one-$backend/$f.npy" "$d/two-$backend/$f.npy"
   done

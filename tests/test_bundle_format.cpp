@@ -145,7 +145,7 @@ TEST(BundleFormat, DamagedFilesAreNamed) {
   EXPECT_TRUE(named("c.npy is missing"));
   // A manifest that leaves out a file every bundle has covers less than the bundle: each such
   // file is named (issue 14: a manifest with an empty hash list read as "all 0 files match").
-  for (const char* f : {"viewpoints.npy", "targets.npy", "visibility_indices.npy", "strength.npy",
+  for (const char* f : {"viewpoints.npy", "targets.npy", "visibility_rows.npy", "strength.npy",
                         "containers.json", "potential.pgm"})
     EXPECT_TRUE(named(std::string(f) + " has no hash in manifest.json")) << f;
   m.files_sha256.clear();

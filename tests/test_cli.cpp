@@ -145,7 +145,7 @@ TEST(Cli, BakesABundleThatChecksItself) {
   EXPECT_NE(r.out.find("table"), std::string::npos) << r.out;
   for (const char* f : {"manifest.json", "potential.pgm", "potential.yaml", "labels.png",
                         "containers.json", "viewpoints.npy", "targets.npy", "strength.npy",
-                        "visibility_indptr.npy", "visibility_indices.npy", "heatmap_fused.png",
+                        "visibility_offsets.npy", "visibility_rows.npy", "heatmap_fused.png",
                         "heatmap_o00_yaw000.png", "heatmap_o07_yaw315.png"})
     EXPECT_TRUE(fs::exists(dir / "bundle" / f)) << f;
   std::ifstream mf(dir / "bundle/manifest.json");
@@ -174,10 +174,11 @@ TEST(Cli, ExportsTheDenseProblemForTheGpuCheck) {
   // The shipped V is what the CPU computes from the exported problem, and the bundle's V up to
   // the backends' disagreement (the bundle was baked with embree).
   EXPECT_TRUE(densebake::computeVisibility(p, densebake::RunOptions{}) == expected);
-  const NpyArray indptr = readNpy(dir / "b/visibility_indptr.npy");
-  EXPECT_EQ(expected.rows + 1, indptr.count());
-  EXPECT_NEAR(static_cast<double>(expected.nnz()),
-              static_cast<double>(indptr.as<int64_t>()[indptr.count() - 1]), 0.01 * expected.nnz());
+  std::ifstream mf(dir / "b/manifest.json");
+  const auto sizes = nlohmann::json::parse(mf)["sizes"];
+  EXPECT_EQ(expected.rows, sizes["viewpoints"].get<int64_t>());
+  EXPECT_NEAR(static_cast<double>(expected.nnz()), sizes["visibility_nnz"].get<double>(),
+              0.01 * expected.nnz());
   std::ifstream txt(dir / "g/problem.txt");
   const std::string text((std::istreambuf_iterator<char>(txt)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(sha256File(dir / "room.bt")), std::string::npos);
@@ -198,10 +199,18 @@ TEST(Cli, BundleArraysLoadWithNumpyAndScipy) {
   test::writeText(dir / "check.py", R"(import json, numpy as np, scipy.sparse as sp
 m = json.load(open("b/manifest.json"))
 vp = np.load("b/viewpoints.npy"); tg = np.load("b/targets.npy"); st = np.load("b/strength.npy")
-V = sp.csr_matrix((np.ones(np.load("b/visibility_indices.npy").size, bool), np.load("b/visibility_indices.npy"),
-                   np.load("b/visibility_indptr.npy")), shape=(vp.shape[0], tg.shape[0]))
-Vt = sp.csr_matrix((np.ones(np.load("b/visibility_t_indices.npy").size, bool), np.load("b/visibility_t_indices.npy"),
-                    np.load("b/visibility_t_indptr.npy")), shape=(tg.shape[0], vp.shape[0]))
+def unpack(name, n_cols):  # the packed rows of README "The bake bundle", with numpy alone
+    offsets = np.load("b/%s_offsets.npy" % name); b = np.load("b/%s_rows.npy" % name).astype(np.int64)
+    last = b < 0x80; vid = np.cumsum(last) - last; first = np.flatnonzero(np.r_[True, last[:-1]])
+    vals = np.bincount(vid, weights=(b & 0x7F) << (7 * (np.arange(b.size) - first[vid])),
+                       minlength=first.size).astype(np.int64)
+    heads = vid[offsets[:-1]]; counts = vals[heads]
+    keep = np.ones(vals.size, bool); keep[heads] = False; run = np.cumsum(vals[keep] + 1)
+    indptr = np.r_[0, np.cumsum(counts)]
+    cols = run - np.repeat(np.r_[0, run][indptr[:-1]], counts) - 1
+    return sp.csr_matrix((np.ones(cols.size, bool), cols, indptr), shape=(offsets.size - 1, n_cols))
+V = unpack("visibility", tg.shape[0])
+Vt = unpack("visibility_t", vp.shape[0])
 assert vp.dtype == np.float32 and vp.shape[1] == 3 and tg.shape[1] == 4
 assert st.shape[0] == m["sizes"]["orientations"] and V.nnz == m["sizes"]["visibility_nnz"]
 assert (V.T != Vt).nnz == 0

@@ -152,29 +152,42 @@ TEST(BundleReader, RefusesEditedArraysWhoseHashesWereUpdated) {
     const char* expected;
   };
   const std::vector<Case> cases = {
+      // V's packed rows (hand_bundle.h packs smallBundle's v): row 0 {0, 1} is bytes 0-2
+      // (count 2, then 0, 0), row 1 {2} bytes 3-4 (1, 2), row 2 {1, 3, 4} bytes 5-8.
       {"a column index past the cells",
        [](const fs::path& d) {
-         editArray<int32_t>(d, "visibility_indices.npy", [](int32_t* v) { v[2] = 6; });
+         editArray<uint8_t>(d, "visibility_rows.npy", [](uint8_t* v) { v[4] = 6; });
        },
-       "visibility_indices.npy row 1 holds index 6"},
-      {"a negative column index",
+       "visibility_rows.npy is not packed rows of 6 columns (row 1: a column past the last (5))"},
+      {"a varint cut off by the row's end",
        [](const fs::path& d) {
-         editArray<int32_t>(d, "visibility_t_indices.npy", [](int32_t* v) { v[0] = -1; });
+         editArray<uint8_t>(d, "visibility_rows.npy", [](uint8_t* v) { v[4] = 0x82; });
        },
-       "visibility_t_indices.npy row 0 holds index -1"},
-      {"row pointers that decrease",
+       "row 1: entry 0 is cut off or malformed"},
+      {"an entry count past the row's bytes",
        [](const fs::path& d) {
-         editArray<int64_t>(d, "visibility_indptr.npy", [](int64_t* p) { p[2] = 0; });
+         editArray<uint8_t>(d, "visibility_rows.npy", [](uint8_t* v) { v[3] = 5; });
        },
-       "visibility_indptr.npy decreases at row 1"},
-      {"row pointers past the indices",
+       "row 1: entry 1 is cut off or malformed"},
+      {"bytes left after a row's entries",
        [](const fs::path& d) {
-         editArray<int64_t>(d, "visibility_t_indptr.npy", [](int64_t* p) { p[6] = 1 << 30; });
+         editArray<uint8_t>(d, "visibility_rows.npy", [](uint8_t* v) { v[3] = 0; });
        },
-       "does not run from 0 to the"},
+       "row 1: bytes are left after its 0 entries"},
+      {"row offsets that decrease",
+       [](const fs::path& d) {
+         editArray<int64_t>(d, "visibility_offsets.npy", [](int64_t* p) { p[2] = 0; });
+       },
+       "row 1: its offset decreases or runs past the bytes"},
+      {"row offsets past the bytes",
+       [](const fs::path& d) {
+         editArray<int64_t>(d, "visibility_t_offsets.npy", [](int64_t* p) { p[6] = 1 << 30; });
+       },
+       "row offsets do not run from 0 to its"},
       {"a Vt that is not V's transpose",
        [](const fs::path& d) {
-         editArray<int32_t>(d, "visibility_t_indices.npy", [](int32_t* v) { v[0] = 3; });
+         // Vᵀ's row 0 (the viewpoints seeing cell 0) {0, 5} becomes {3, 8}.
+         editArray<uint8_t>(d, "visibility_t_rows.npy", [](uint8_t* v) { v[1] = 3; });
        },
        "is not the transpose of"},
       {"a container id past the manifest's",

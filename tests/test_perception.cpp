@@ -422,11 +422,9 @@ TEST(Observe, NoiseFreeFramesAgreeWithTheBakesV) {
   const Bundle& b = *room.bundle;
   const DepthRenderer r(room.world);
   const CloudObserver obs(b);
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  const int32_t* ix = b.v_indices.as<int32_t>();
   size_t inter = 0, uni = 0, rows = 0;
   for (int64_t v = 0; v < b.viewpoints(); v += 37) {
-    std::vector<int32_t> baked(ix + ip[v], ix + ip[v + 1]);
+    const std::vector<int32_t> baked = b.visibility().row(v);
     if (baked.empty()) continue;
     ++rows;
     const Eigen::Isometry3d T = b.cameraPose(v);
@@ -450,8 +448,7 @@ TEST(Observe, AnUnorganizedCopyObservesTheSame) {
   const BakedRoom& room = BakedRoom::get();
   const Bundle& b = *room.bundle;
   int64_t v = 0;
-  const int64_t* ip = b.v_indptr.as<int64_t>();
-  while (ip[v + 1] - ip[v] < 50) ++v;
+  while (b.visibility().count(v) < 50) ++v;
   const Eigen::Isometry3d T = b.cameraPose(v);
   RenderOptions o;
   o.noise.model = NoiseModel::kNguyen2012;

@@ -551,7 +551,7 @@ TEST(Bundle, ForeignStaleAndDamagedBundlesAreRefused) {
   }
   std::ifstream in(dir / "manifest.json");
   nlohmann::json m = nlohmann::json::parse(in);
-  m["format_version"] = 2;
+  m["format_version"] = 1;  // a bundle of the previous format (plain CSR V)
   std::ofstream(dir / "manifest.json") << m.dump();
   EXPECT_THROW(Bundle::load(dir), Error);
 }

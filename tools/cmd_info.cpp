@@ -160,7 +160,7 @@ int bundleInfo(const InfoArgs& a) {
   // What plan and sim check before they use it: shapes, index ranges, V against Vᵀ.
   BundleLoadOptions validate;
   validate.verify_hashes = false;  // just done, with the full list
-  Bundle::load(dir, validate);
+  const Bundle b = Bundle::load(dir, validate);
   if (a.json) {
     std::ifstream in(dir / bundle::files::kManifest);
     std::cout << in.rdbuf();
@@ -180,8 +180,12 @@ int bundleInfo(const InfoArgs& a) {
             << "  viewpoints " << sz.positions << " positions x " << sz.orientations
             << " orientations = " << sz.viewpoints << "\n"
             << "  V          " << sz.visibility_nnz << " non-zeros (backend "
-            << m.visibility.backend << ")\n"
-            << "  timings    ";
+            << m.visibility.backend << "); V and Vᵀ packed in " << std::setprecision(1)
+            << (b.visibility().byteSize() + b.visibilityT().byteSize()) / 1048576.0
+            << " MiB, plain CSR would take "
+            << (8.0 * (sz.viewpoints + sz.targets + 2) + 8.0 * sz.visibility_nnz) / 1048576.0
+            << " MiB\n"
+            << std::setprecision(2) << "  timings    ";
   for (const auto& [phase, s] : m.timings_s) std::cout << phase << " " << s << " s  ";
   std::cout << "\n  heatmaps   " << (dir / bundle::files::kHeatmapFused).string() << " (+"
             << (m.heatmaps.empty() ? 0 : m.heatmaps.size() - 1) << " per orientation)\n";

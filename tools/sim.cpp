@@ -10,11 +10,7 @@
 namespace vantage::sim {
 
 Sensor idealSensor(const Bundle& b) {
-  return [&b](int64_t v) {
-    const int64_t* ip = b.v_indptr.as<int64_t>();
-    const int32_t* ix = b.v_indices.as<int32_t>();
-    return std::vector<int32_t>(ix + ip[v], ix + ip[v + 1]);
-  };
+  return [&b](int64_t v) { return b.visibility().row(v); };
 }
 
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,

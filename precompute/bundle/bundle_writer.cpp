@@ -20,6 +20,7 @@
 #include "vantage/core/image.h"
 #include "vantage/core/map_server.h"
 #include "vantage/core/npy.h"
+#include "vantage/core/sparse.h"
 #include "vantage/densebake/problem.h"
 #include "vantage/precompute/octomap_io.h"
 
@@ -95,16 +96,14 @@ void writeArrays(const fs::path& dir, const BakeResult& r, bool tilted) {
   const auto size = [](const auto& v) {
     return std::vector<int64_t>{static_cast<int64_t>(v.size())};
   };
-  // The two big index arrays on their own threads, the rest on this one.
-  tbb::parallel_invoke(
-      [&] { writeNpy(dir / files::kVIndices, size(r.visibility.indices), r.visibility.indices); },
-      [&] {
-        writeNpy(dir / files::kVtIndices, size(r.visibility_t.indices), r.visibility_t.indices);
-      },
-      [&] {
-        writeNpy(dir / files::kVIndptr, size(r.visibility.indptr), r.visibility.indptr);
-        writeNpy(dir / files::kVtIndptr, size(r.visibility_t.indptr), r.visibility_t.indptr);
-      });
+  // V and Vᵀ packed (a quarter of their plain CSR bytes) and written, each on its own thread.
+  const auto packed = [&](const CsrPattern& a, const char* offsets_file, const char* rows_file) {
+    const PackedPattern p = packPattern(a);
+    writeNpy(dir / offsets_file, size(p.offsets), p.offsets);
+    writeNpy(dir / rows_file, size(p.bytes), p.bytes);
+  };
+  tbb::parallel_invoke([&] { packed(r.visibility, files::kVOffsets, files::kVRows); },
+                       [&] { packed(r.visibility_t, files::kVtOffsets, files::kVtRows); });
 }
 
 bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,

@@ -41,7 +41,7 @@ def main(bundle_path, out, pose="1.0,1.0,0.0"):
     ax.set_title("%s: fused viewpoint strength (white: no viewpoint sees a container), "
                  "%d viewpoints, V %d pairs"
                  % (os.path.basename(os.path.normpath(bundle_path)), b.n_viewpoints,
-                    b.v_indices.shape[0]), fontsize=9)
+                    b.visibility.nnz), fontsize=9)
     ax.legend(loc="upper right", fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=110)

@@ -253,17 +253,26 @@ NB_MODULE(_vantage, m) {
           "strength_fused", [](const PyBundle& b) { return view<float>(b.strength_fused); },
           nb::rv_policy::reference_internal)
       .def_prop_ro(
-          "v_indptr", [](const PyBundle& b) { return view<int64_t>(b.b.v_indptr); },
+          "v_offsets", [](const PyBundle& b) { return view<int64_t>(b.b.v_offsets); },
           nb::rv_policy::reference_internal)
       .def_prop_ro(
-          "v_indices", [](const PyBundle& b) { return view<int32_t>(b.b.v_indices); },
+          "v_rows", [](const PyBundle& b) { return view<uint8_t>(b.b.v_rows); },
           nb::rv_policy::reference_internal)
       .def_prop_ro(
-          "vt_indptr", [](const PyBundle& b) { return view<int64_t>(b.b.vt_indptr); },
+          "vt_offsets", [](const PyBundle& b) { return view<int64_t>(b.b.vt_offsets); },
           nb::rv_policy::reference_internal)
       .def_prop_ro(
-          "vt_indices", [](const PyBundle& b) { return view<int32_t>(b.b.vt_indices); },
+          "vt_rows", [](const PyBundle& b) { return view<uint8_t>(b.b.vt_rows); },
           nb::rv_policy::reference_internal)
+      .def(
+          "_unpack",
+          [](const PyBundle& b, bool transposed) {
+            CsrPattern a = unpackPattern(transposed ? b.b.visibilityT() : b.b.visibility());
+            const size_t rows = a.indptr.size(), nnz = a.indices.size();
+            return nb::make_tuple(owned(std::move(a.indptr), {rows}),
+                                  owned(std::move(a.indices), {nnz}));
+          },
+          "transposed"_a, "V's (or Vᵀ's) plain CSR arrays, indptr and indices, decoded")
       .def_prop_ro("n_viewpoints", [](const PyBundle& b) { return b.b.viewpoints(); })
       .def_prop_ro("n_cells", [](const PyBundle& b) { return b.b.cells(); })
       .def_prop_ro("orientations", [](const PyBundle& b) { return b.b.orientations; })

@@ -49,10 +49,10 @@ def mapping_of(address):
 @pytest.mark.parametrize("name,file,dtype", [
     ("viewpoints", "viewpoints.npy", np.float32), ("targets", "targets.npy", np.float32),
     ("strength", "strength.npy", np.float32), ("strength_fused", "strength_fused.npy", np.float32),
-    ("v_indptr", "visibility_indptr.npy", np.int64),
-    ("v_indices", "visibility_indices.npy", np.int32),
-    ("vt_indptr", "visibility_t_indptr.npy", np.int64),
-    ("vt_indices", "visibility_t_indices.npy", np.int32)])
+    ("v_offsets", "visibility_offsets.npy", np.int64),
+    ("v_rows", "visibility_rows.npy", np.uint8),
+    ("vt_offsets", "visibility_t_offsets.npy", np.int64),
+    ("vt_rows", "visibility_t_rows.npy", np.uint8)])
 def test_arrays_are_read_only_views_of_the_mapped_files(bundle, name, file, dtype):
     a = getattr(bundle, name)
     path = os.path.join(BUNDLE, file)
@@ -73,17 +73,46 @@ def test_arrays_keep_the_bundle_alive():
     np.testing.assert_array_equal(a, np.load(os.path.join(BUNDLE, "targets.npy")))
 
 
-def test_visibility_is_a_csr_matrix_over_the_mapped_indices(bundle):
+def unpack_with_numpy(offsets, rows, n_cols):
+    """Packed rows (bundle format 2, README "The bake bundle") decoded by numpy alone, the check
+    on the module's own decoder: LEB128 varints, each row its count and then the gaps - 1."""
+    b = rows.astype(np.int64)
+    last = b < 0x80  # a varint's last byte
+    vid = np.cumsum(last) - last  # the varint each byte belongs to
+    first = np.flatnonzero(np.r_[True, last[:-1]])  # each varint's first byte
+    vals = np.bincount(vid, weights=(b & 0x7F) << (7 * (np.arange(b.size) - first[vid])),
+                       minlength=first.size).astype(np.int64)
+    heads = vid[offsets[:-1]]  # each row's first varint: its entry count
+    counts = vals[heads]
+    keep = np.ones(vals.size, bool)
+    keep[heads] = False
+    run = np.cumsum(vals[keep] + 1)
+    indptr = np.r_[0, np.cumsum(counts)]
+    cols = run - np.repeat(np.r_[0, run][indptr[:-1]], counts) - 1
+    return scipy.sparse.csr_matrix((np.ones(cols.size, bool), cols, indptr),
+                                   shape=(offsets.size - 1, n_cols))
+
+
+def test_visibility_is_the_packed_rows_as_a_csr_matrix(bundle):
     V = bundle.visibility
     assert isinstance(V, scipy.sparse.csr_matrix)
     assert V.shape == (bundle.n_viewpoints, bundle.n_cells)
-    assert np.shares_memory(V.indices, bundle.v_indices)
-    np.testing.assert_array_equal(V.indptr, np.load(os.path.join(BUNDLE, "visibility_indptr.npy")))
+    assert V.nnz == bundle.manifest["sizes"]["visibility_nnz"] > 0
+    numpy_V = unpack_with_numpy(bundle.v_offsets, bundle.v_rows, bundle.n_cells)
+    assert (V != numpy_V).nnz == 0 and np.array_equal(V.indptr, numpy_V.indptr)
+    assert bundle.visibility is V  # decoded once
+    # About 1 byte an entry where plain CSR takes 4 (V's rows are patches of nearby cells).
+    assert bundle.v_rows.size < 0.5 * 4 * V.nnz
     # Vᵀ is the transpose of V, and a viewpoint's row counts the cells it sees (the strengths).
     Vt = bundle.visibility_t
     assert (Vt != V.T.tocsr()).nnz == 0
+    assert (Vt != unpack_with_numpy(bundle.vt_offsets, bundle.vt_rows, bundle.n_viewpoints)).nnz == 0
     seen = np.asarray(V.sum(axis=1)).ravel()
-    np.testing.assert_array_equal(seen, np.diff(bundle.v_indptr))
+    r2 = bundle.resolution_m ** 2 / bundle.total_area_m2
+    u = ((bundle.viewpoints[:, 0] - bundle.origin_m[0]) / bundle.stride_m).astype(int)
+    w = ((bundle.viewpoints[:, 1] - bundle.origin_m[1]) / bundle.stride_m).astype(int)
+    o = np.arange(bundle.n_viewpoints) % bundle.orientations
+    np.testing.assert_allclose(bundle.strength[o, w, u], seen * r2, atol=1e-6)
 
 
 @pytest.mark.parametrize("start", sorted(STARTS))
@@ -153,7 +182,7 @@ def test_bake_from_python_is_the_command_lines_bake(tmp_path):
     summary = vantage.bake(room_map, semantics, tmp_path / "py", yaws=4)
     assert summary["pairs"] > 0 and summary["containers"] >= 1
     cli("bake", room_map, "--semantics", semantics, "-o", tmp_path / "cli", "--yaws", 4, "-q")
-    for f in ["visibility_indptr.npy", "visibility_indices.npy", "targets.npy", "viewpoints.npy"]:
+    for f in ["visibility_offsets.npy", "visibility_rows.npy", "targets.npy", "viewpoints.npy"]:
         np.testing.assert_array_equal(np.load(tmp_path / "py" / f), np.load(tmp_path / "cli" / f))
     manifest = vantage.Bundle(tmp_path / "py").manifest
     assert manifest["command"][0] == "python: vantage.bake"

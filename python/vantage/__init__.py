@@ -10,6 +10,7 @@ the bake and the depth camera are the library's own calls, so ``Search.next_view
     >>> s.next_view((1.0, 1.0, 0.0))["viewpoint"]["index"]
 """
 
+import functools
 import json
 
 import numpy as np
@@ -40,8 +41,9 @@ class Bundle(_vantage.Bundle):
 
     Zero-copy, read-only numpy views: ``viewpoints`` (V×3 or V×4 float32: x, y, yaw[, tilt]),
     ``targets`` (M×4 float32: x, y, z, container id), ``strength`` (O×H×W float32),
-    ``strength_fused`` (H×W), and the CSR arrays ``v_indptr``, ``v_indices``, ``vt_indptr``,
-    ``vt_indices``.
+    ``strength_fused`` (H×W), and V's and Vᵀ's packed rows as the bundle stores them:
+    ``v_offsets``, ``v_rows``, ``vt_offsets``, ``vt_rows``. ``visibility`` and ``visibility_t``
+    decode them into scipy.sparse matrices.
     """
 
     def __init__(self, path, verify_hashes=True, expected_map=None):
@@ -52,17 +54,17 @@ class Bundle(_vantage.Bundle):
         """manifest.json as a dict."""
         return json.loads(self._manifest_json())
 
-    @property
+    @functools.cached_property
     def visibility(self):
-        """V (viewpoints × container cells) as a scipy.sparse.csr_matrix over the mapped index
-        array (its ``indices`` share memory with visibility_indices.npy; scipy keeps one index
-        dtype, so the row pointers, 8 bytes per viewpoint, are converted to int32 when they fit)."""
-        return _csr(self.v_indptr, self.v_indices, (self.n_viewpoints, self.n_cells))
+        """V (viewpoints × container cells) as a scipy.sparse.csr_matrix, decoded once from the
+        bundle's packed rows (a copy: 4 bytes an entry, where the bundle takes about 1; scipy keeps
+        one index dtype, so the row pointers are converted to int32 when they fit)."""
+        return _csr(*self._unpack(False), (self.n_viewpoints, self.n_cells))
 
-    @property
+    @functools.cached_property
     def visibility_t(self):
         """Vᵀ (container cells × viewpoints), as ``visibility``."""
-        return _csr(self.vt_indptr, self.vt_indices, (self.n_cells, self.n_viewpoints))
+        return _csr(*self._unpack(True), (self.n_cells, self.n_viewpoints))
 
 
 def _csr(indptr, indices, shape):

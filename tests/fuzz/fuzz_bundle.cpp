@@ -25,9 +25,9 @@ namespace fs = std::filesystem;
 namespace f = vantage::bundle::files;
 
 /// The files Bundle::load reads, in selector order (corpus file names start with the index).
-const char* const kFiles[] = {f::kManifest,  f::kViewpoints,    f::kTargets,
-                              f::kVIndptr,   f::kVIndices,      f::kVtIndptr,
-                              f::kVtIndices, f::kPotentialYaml, f::kPotentialPgm};
+const char* const kFiles[] = {f::kManifest, f::kViewpoints,    f::kTargets,
+                              f::kVOffsets, f::kVRows,         f::kVtOffsets,
+                              f::kVtRows,   f::kPotentialYaml, f::kPotentialPgm};
 constexpr size_t kFileCount = std::size(kFiles);
 
 struct Work {

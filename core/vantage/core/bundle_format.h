@@ -6,7 +6,7 @@
 ///
 /// A bundle is one folder: manifest.json, the potential location map (potential.pgm/.yaml, a ROS
 /// map_server pair), labels.png, containers.json, viewpoints.npy, targets.npy, strength.npy,
-/// strength_fused.npy, V and Vᵀ as CSR .npy arrays, and PNG heatmaps.
+/// strength_fused.npy, V and Vᵀ as packed rows in .npy arrays, and PNG heatmaps.
 
 #include <array>
 #include <cstdint>
@@ -21,7 +21,8 @@ namespace vantage::bundle {
 
 inline constexpr const char* kFormatName = "vantage-bundle";
 /// Bumped whenever a reader of the previous version would misread a new bundle.
-inline constexpr int kFormatVersion = 1;
+/// Version 2: V and Vᵀ packed (sparse.h's PackedPattern) instead of plain int32 CSR arrays.
+inline constexpr int kFormatVersion = 2;
 
 /// The file names inside a bundle folder.
 namespace files {
@@ -33,12 +34,14 @@ inline constexpr const char* kContainers = "containers.json";
 inline constexpr const char* kViewpoints =
     "viewpoints.npy";                                   ///< float32 [V, 3 or 4]: x, y, yaw[, tilt]
 inline constexpr const char* kTargets = "targets.npy";  ///< float32 [M, 4]: x, y, z, container id
-inline constexpr const char* kStrength = "strength.npy";               ///< float32 [O, H, W]
-inline constexpr const char* kStrengthFused = "strength_fused.npy";    ///< float32 [H, W]
-inline constexpr const char* kVIndptr = "visibility_indptr.npy";       ///< int64 [V + 1]
-inline constexpr const char* kVIndices = "visibility_indices.npy";     ///< int32 [nnz]
-inline constexpr const char* kVtIndptr = "visibility_t_indptr.npy";    ///< int64 [M + 1]
-inline constexpr const char* kVtIndices = "visibility_t_indices.npy";  ///< int32 [nnz]
+inline constexpr const char* kStrength = "strength.npy";             ///< float32 [O, H, W]
+inline constexpr const char* kStrengthFused = "strength_fused.npy";  ///< float32 [H, W]
+/// V (viewpoints × cells) and Vᵀ (cells × viewpoints) packed (sparse.h's PackedPattern): each row's
+/// byte offset, and the packed rows.
+inline constexpr const char* kVOffsets = "visibility_offsets.npy";     ///< int64 [V + 1]
+inline constexpr const char* kVRows = "visibility_rows.npy";           ///< uint8 [bytes]
+inline constexpr const char* kVtOffsets = "visibility_t_offsets.npy";  ///< int64 [M + 1]
+inline constexpr const char* kVtRows = "visibility_t_rows.npy";        ///< uint8 [bytes]
 inline constexpr const char* kHeatmapFused = "heatmap_fused.png";
 /// The heatmap of orientation o: heatmap_oNN_yawDDD[_tiltT].png.
 std::string heatmap(int orientation, int yaw_deg, bool tilted, int tilt_deg);

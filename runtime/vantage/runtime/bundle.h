@@ -12,6 +12,7 @@
 #include "vantage/core/bundle_format.h"
 #include "vantage/core/map_server.h"
 #include "vantage/core/npy.h"
+#include "vantage/core/sparse.h"
 
 namespace vantage {
 
@@ -38,15 +39,23 @@ class Bundle {
   std::vector<std::array<float, 2>> positions;  ///< per position (row p·orientations + o of V)
   std::vector<int32_t> position_of_cell;        ///< grid cell → position index, or -1
   std::vector<int32_t> cell_of_position;
-  MappedNpy targets;                ///< M×4 float32: x, y, z, container id
-  MappedNpy v_indptr, v_indices;    ///< V: viewpoints × cells (CSR)
-  MappedNpy vt_indptr, vt_indices;  ///< Vᵀ: cells × viewpoints (CSR)
-  OccupancyGrid2D potential;        ///< for plots
-  bundle::Manifest manifest;        ///< manifest.json, validated
+  MappedNpy targets;              ///< M×4 float32: x, y, z, container id
+  MappedNpy v_offsets, v_rows;    ///< V: viewpoints × cells, packed (sparse.h's PackedPattern)
+  MappedNpy vt_offsets, vt_rows;  ///< Vᵀ: cells × viewpoints, packed
+  OccupancyGrid2D potential;      ///< for plots
+  bundle::Manifest manifest;      ///< manifest.json, validated
   std::filesystem::path dir;
 
   int64_t viewpoints() const { return static_cast<int64_t>(positions.size()) * orientations; }
   int64_t cells() const { return targets.shape().empty() ? 0 : targets.shape()[0]; }
+  /// V's rows, decoded where they lie in the mapped files (checked by load()).
+  PackedRows visibility() const {
+    return {viewpoints(), cells(), v_offsets.as<int64_t>(), v_rows.as<uint8_t>()};
+  }
+  /// Vᵀ's rows: the viewpoints that see each container cell.
+  PackedRows visibilityT() const {
+    return {cells(), viewpoints(), vt_offsets.as<int64_t>(), vt_rows.as<uint8_t>()};
+  }
   double cellArea() const { return resolution_m * resolution_m; }
   /// The grid cell holding (x, y), or -1 outside the grid.
   int32_t cellAt(double x, double y) const;
