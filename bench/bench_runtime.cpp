@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <numeric>
 #include <queue>
 #include <random>
 
@@ -133,9 +134,10 @@ int main(int argc, char** argv) {
                "full grid: travelTimes + decide p50 ms (its travel part) | "
                "previous method p50 ms (heap Dijkstra + per-viewpoint scoring) | ratio | "
                "observation p50 / p99 ms | plain-CSR observation p50 ms | "
-               "decoding's cost, share of a decision p50 | V + Vᵀ MiB: packed / plain CSR | "
+               "decoding's cost: (Σ updates − Σ plain updates) / Σ decisions | "
+               "Vᵀ pass ns per entry: packed / plain | V + Vᵀ MiB: packed / plain CSR | "
                "decisions | bundle .npy MiB | peak RSS MiB |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   try {
     for (int i = 1; i < argc; ++i) {
       const Bundle b = Bundle::load(argv[i]);
@@ -189,11 +191,25 @@ int main(int argc, char** argv) {
                     << d.viewpoint << "\n";
           return 1;
         }
-        const auto t2b = Clock::now();
-        const int64_t added = s.observe(d.viewpoint);
-        const auto t3 = Clock::now();
-        const int64_t plain_added = plain.observe(d.viewpoint);
-        plain_ms.push_back(ms(t3, Clock::now()));
+        // The packed and the plain update, in turn first (the first one meets colder caches).
+        int64_t added = 0, plain_added = 0;
+        const auto packed = [&] {
+          const auto t = Clock::now();
+          added = s.observe(d.viewpoint);
+          observe_ms.push_back(ms(t, Clock::now()));
+        };
+        const auto plain_update = [&] {
+          const auto t = Clock::now();
+          plain_added = plain.observe(d.viewpoint);
+          plain_ms.push_back(ms(t, Clock::now()));
+        };
+        if (step % 2) {
+          plain_update();
+          packed();
+        } else {
+          packed();
+          plain_update();
+        }
         if (plain_added != added) {
           std::cerr << "bench_runtime: the plain-CSR update adds " << plain_added << " cells, "
                     << "the packed one " << added << "\n";
@@ -201,7 +217,6 @@ int main(int argc, char** argv) {
         }
         travel_ms.push_back(ms(t0, t1));
         decide_ms.push_back(ms(t1b, t2));
-        observe_ms.push_back(ms(t2b, t3));
         const int64_t p = d.viewpoint / b.orientations;
         pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
       }
@@ -214,7 +229,34 @@ int main(int argc, char** argv) {
           (b.visibility().byteSize() + b.visibilityT().byteSize()) / 1048576.0;
       const double plain_mib =
           (PlainState::bytes(plain.v) + PlainState::bytes(plain.vt)) / 1048576.0;
-      const double decoding = (pct(observe_ms, 0.5) - pct(plain_ms, 0.5)) / pct(decide_ms, 0.5);
+      // What decoding the packed rows costs a search: its updates' extra time over the plain
+      // ones', against the time of its decisions.
+      const auto sum = [](const std::vector<double>& v) {
+        return std::accumulate(v.begin(), v.end(), 0.0);
+      };
+      const double decoding = (sum(observe_ms) - sum(plain_ms)) / sum(decide_ms);
+      // The update's inner loop alone: every row of Vᵀ decoded and its viewpoints' counts
+      // decremented, packed and plain, the fastest of 7 passes each (ns per entry).
+      double pass_packed = INFINITY, pass_plain = INFINITY;
+      {
+        std::vector<int32_t> counts(static_cast<size_t>(b.viewpoints()), 0);
+        const PackedRows vt = b.visibilityT();
+        const double n = std::max<double>(1, static_cast<double>(plain.vt.nnz()));
+        for (int pass = 0; pass < 7; ++pass) {
+          auto t = Clock::now();
+          for (int64_t c = 0; c < vt.rows(); ++c) vt.forEach(c, [&](int32_t v) { --counts[v]; });
+          pass_packed = std::min(pass_packed, 1e6 * ms(t, Clock::now()) / n);
+          t = Clock::now();
+          for (int64_t c = 0; c < plain.vt.rows; ++c)
+            for (int64_t k = plain.vt.indptr[c]; k < plain.vt.indptr[c + 1]; ++k)
+              --counts[plain.vt.indices[k]];
+          pass_plain = std::min(pass_plain, 1e6 * ms(t, Clock::now()) / n);
+        }
+        if (counts[0] != -14 * static_cast<int32_t>(plain.v.indptr[1] - plain.v.indptr[0])) {
+          std::cerr << "bench_runtime: the two passes over Vᵀ disagree\n";
+          return 1;
+        }
+      }
       std::cout << std::fixed << std::setprecision(2) << "| "
                 << std::filesystem::path(argv[i]).filename().string() << " | "
                 << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells()
@@ -224,9 +266,11 @@ int main(int argc, char** argv) {
                 << pct(previous_ms, 0.5) / pct(decide_ms, 0.5) << "x | " << std::setprecision(3)
                 << pct(observe_ms, 0.5) << " / " << pct(observe_ms, 0.99) << " | "
                 << pct(plain_ms, 0.5) << " | " << std::setprecision(1) << 100 * decoding << "% | "
-                << packed_mib << " / " << plain_mib << " (" << 100 * packed_mib / plain_mib
-                << "%) | " << decide_ms.size() << " | " << std::setprecision(1)
-                << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB() << " |\n";
+                << std::setprecision(2) << pass_packed << " / " << pass_plain << " | "
+                << std::setprecision(1) << packed_mib << " / " << plain_mib << " ("
+                << 100 * packed_mib / plain_mib << "%) | " << decide_ms.size() << " | "
+                << std::setprecision(1) << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB()
+                << " |\n";
     }
   } catch (const Error& e) {
     std::cerr << "bench_runtime: " << e.what() << "\n";

@@ -69,17 +69,19 @@ def estimate(rows, side_m=200.0, nodes=8):
     big = max(x["area_m2"] for x in base)
     out = ["", f"Estimate: a {side_m:.0f} x {side_m:.0f} m building at r = 0.05 m, K = 8, on {nodes} nodes "
            f"(scaled from the {big:.0f} m² world measured above; rays and V grow with the floor area):", ""]
-    out.append("| backend | scale | rays | V nnz | V + Vᵀ GB | visibility, 1 node s | visibility, "
-               f"{nodes} nodes s | merge on rank 0 s (V over 10 Gb/s) |")
+    out.append("| backend | scale | rays | V nnz | V + Vᵀ GB: int32 CSR (the bake) / packed (the bundle) | "
+               f"visibility, 1 node s | visibility, {nodes} nodes s | merge on rank 0 s (V over 10 Gb/s) |")
     out.append("|---|---|---|---|---|---|---|---|")
     for x in sorted((x for x in base if x["area_m2"] == big), key=lambda x: x["backend"]):
         scale = side_m * side_m / x["area_m2"]
         rays, nnz = x["rays"] * scale, x["nnz"] * scale
         t1 = x["visibility_s"] * scale
         gb = nnz * 2 * 4 / 1e9
+        # The bundle's packed V and Vᵀ at the measured world's bytes per entry (older runs: none).
+        packed = f"{nnz * x['v_bytes'] / x['nnz'] / 1e9:.1f}" if x.get("v_bytes") else "-"
         merge = nnz * 4 * 8 / 10e9  # the rows of V sent to rank 0; Vᵀ is built there
         out.append(f"| {x['backend']} (this 2-core machine per node) | {scale:.1f}x | {rays:.3g} | {nnz:.3g} | "
-                   f"{gb:.1f} | {t1:.0f} | {t1 / nodes:.0f} | {merge:.1f} |")
+                   f"{gb:.1f} / {packed} | {t1:.0f} | {t1 / nodes:.0f} | {merge:.1f} |")
     out.append("")
     out.append("A GPU node's rate was not measured in this run (no GPU was lent): with R rays/s per GPU, the "
                f"visibility stage takes rays / ({nodes} R); V + Vᵀ must fit rank 0's memory as written.")
@@ -178,6 +180,9 @@ def main():
                                  "pairs": sz["viewpoints"] * sz["targets"], "rays": vs["rays"],
                                  "visibility_s": m["timings_s"]["visibility"], "bake_s": wall, "rss_mib": rss_mib,
                                  "nnz": sz["visibility_nnz"], "bundle_mib": du(bundle) / 2 ** 20,
+                                 "v_bytes": sum(os.path.getsize(os.path.join(bundle, f)) for f in (
+                                     "visibility_offsets.npy", "visibility_rows.npy",
+                                     "visibility_t_offsets.npy", "visibility_t_rows.npy")),
                                  "tiles": vs.get("tiles", 0)})
                     shutil.rmtree(bundle)
                     json.dump(rows, open(os.path.join(a.out, "scaling.json"), "w"), indent=1)

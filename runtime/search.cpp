@@ -157,24 +157,25 @@ double viewpointTime(const Bundle& b, const TravelTimes& tt, const Pose2& robot,
   return d / r.v_lin_mps + std::max(turn / r.omega_radps, tilt / r.tilt_radps) + r.t_dwell_s;
 }
 
-SearchState::SearchState(const Bundle& b) : b_(&b) {
+SearchState::SearchState(const Bundle& b) : b_(&b), v_(b.visibility()), vt_(b.visibilityT()) {
   explored_.assign(static_cast<size_t>(b.cells()), 0);
   new_area_.resize(static_cast<size_t>(b.viewpoints()));
-  const PackedRows v = b.visibility();
-  for (int64_t vp = 0; vp < b.viewpoints(); ++vp) new_area_[vp] = static_cast<int32_t>(v.count(vp));
+  for (int64_t vp = 0; vp < b.viewpoints(); ++vp)
+    new_area_[vp] = static_cast<int32_t>(v_.count(vp));
 }
 
 bool SearchState::explore(int64_t cell) {
   if (explored_[cell]) return false;
   explored_[cell] = 1;
   ++explored_count_;
-  b_->visibilityT().forEach(cell, [&](int32_t v) { --new_area_[v]; });
+  int32_t* new_area = new_area_.data();
+  vt_.forEach(cell, [new_area](int32_t v) { --new_area[v]; });
   return true;
 }
 
 int64_t SearchState::observe(int64_t viewpoint) {
   int64_t added = 0;
-  b_->visibility().forEach(viewpoint, [&](int32_t c) { added += explore(c); });
+  v_.forEach(viewpoint, [&](int32_t c) { added += explore(c); });
   return added;
 }
 

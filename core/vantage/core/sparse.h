@@ -5,6 +5,7 @@
 /// C++ (the dense bake and the standalone GPU check use it without CHOLMOD).
 
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct CsrPattern {
     return rows == o.rows && cols == o.cols && indptr == o.indptr && indices == o.indices;
   }
 };
+
+// PackedRows reads eight gap bytes as one little-endian word (as the bundle's .npy arrays are).
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "vantage reads little-endian data");
 
 /// A CsrPattern packed for the bundle and the robot: row r is bytes [offsets[r], offsets[r + 1])
 /// of `bytes`, holding its entry count and then each column as its gap − 1 from the one before (the
@@ -76,9 +80,26 @@ class PackedRows {
   bool any(int64_t r, F&& f) const {
     const uint8_t* p = bytes_ + offsets_[r];
     int32_t c = -1;
-    for (uint32_t n = readVarint(p); n > 0; --n) {
+    uint32_t n = readVarint(p);
+    while (n > 0) {
+      // Eight one-byte gaps at a time while they last (most are: neighbouring cells and views).
+      // Eight entries left means at least eight bytes left in the row.
+      if (n >= 8) {
+        uint64_t w;
+        std::memcpy(&w, p, 8);
+        if ((w & 0x8080808080808080ull) == 0) {
+          for (int i = 0; i < 8; ++i) {
+            c += static_cast<int32_t>((w >> (8 * i)) & 0xff) + 1;
+            if (f(c)) return true;
+          }
+          p += 8;
+          n -= 8;
+          continue;
+        }
+      }
       c += static_cast<int32_t>(readVarint(p)) + 1;
       if (f(c)) return true;
+      --n;
     }
     return false;
   }

@@ -68,6 +68,7 @@ class SearchState {
 
  private:
   const Bundle* b_;
+  PackedRows v_, vt_;  ///< the bundle's V and Vᵀ
   std::vector<uint8_t> explored_;
   std::vector<int32_t> new_area_;
   int64_t explored_count_ = 0;
