@@ -1,7 +1,8 @@
 #pragma once
 /// @file sparse.h
 /// Boolean sparse matrices in compressed-row form, with the algebra done by SuiteSparse (CHOLMOD):
-/// the visibility matrix V (viewpoints × container cells) and its transpose. The struct is plain
+/// the visibility matrix V (viewpoints × container cells) and its transpose, and their packed form
+/// (PackedPattern: what a bundle stores and the robot reads). The struct is plain
 /// C++ (the dense bake and the standalone GPU check use it without CHOLMOD).
 
 #include <cstdint>
@@ -40,8 +41,8 @@ struct PackedPattern {
   std::vector<uint8_t> bytes;
 };
 
-/// Packs `a` (rows split over the machine's cores). @throws Error when `a` is not a valid sorted
-/// pattern.
+/// Packs `a` (on one thread: the bundle writer packs V and Vᵀ side by side). @throws Error when
+/// `a` is not a valid sorted pattern.
 PackedPattern packPattern(const CsrPattern& a);
 
 /// Read access to packed rows wherever they lie (a PackedPattern, a bundle's mapped files). The
