@@ -96,9 +96,12 @@ std::string checkPacked(int64_t rows, int64_t cols, const int64_t* offsets, int6
     return "row offsets do not run from 0 to its " + std::to_string(n_bytes) + " bytes";
   int64_t entries = 0;
   for (int64_t r = 0; r < rows; ++r) {
-    const std::string row = "row " + std::to_string(r) + ": ";
+    // The message is built only for the row that fails (this loop runs over every row at load).
+    const auto at = [r](const std::string& what) {
+      return "row " + std::to_string(r) + ": " + what;
+    };
     if (offsets[r + 1] < offsets[r] || offsets[r + 1] > n_bytes)
-      return row + "its offset decreases or runs past the bytes";
+      return at("its offset decreases or runs past the bytes");
     const uint8_t* p = bytes + offsets[r];
     const uint8_t* const end = bytes + offsets[r + 1];
     // One varint of at most 5 bytes inside the row, below 2^31; false when there is none.
@@ -112,13 +115,13 @@ std::string checkPacked(int64_t rows, int64_t cols, const int64_t* offsets, int6
       return false;
     };
     int64_t n = 0, c = -1, gap = 0;
-    if (!next(&n)) return row + "no well-formed entry count";
+    if (!next(&n)) return at("no well-formed entry count");
     for (int64_t k = 0; k < n; ++k) {
-      if (!next(&gap)) return row + "entry " + std::to_string(k) + " is cut off or malformed";
+      if (!next(&gap)) return at("entry " + std::to_string(k) + " is cut off or malformed");
       c += gap + 1;
-      if (c >= cols) return row + "a column past the last (" + std::to_string(cols - 1) + ")";
+      if (c >= cols) return at("a column past the last (" + std::to_string(cols - 1) + ")");
     }
-    if (p != end) return row + "bytes are left after its " + std::to_string(n) + " entries";
+    if (p != end) return at("bytes are left after its " + std::to_string(n) + " entries");
     entries += n;
   }
   *nnz = entries;
