@@ -119,31 +119,30 @@ double perPixelCastRayRate(const octomap::OcTree& tree, const Viewpoints& vps,
   return castrays / since(t_px);
 }
 
-/// The occlusion walk alone (densebake::segmentsClear: `lockstep` in AVX-512 lanes, else
-/// kernels::segmentClear one at a time), one thread, `runs` times over `segs`.
-/// @return the median rays per CPU second; @param[out] blocked segments found blocked, summed over
-/// runs.
+/// The occlusion walk alone (densebake::segmentsClear in `lanes` lanes, 0: kernels::segmentClear
+/// one at a time), one thread, `runs` times over `segs`. @return the median rays per CPU second;
+/// @param[out] clear each segment's answer.
 double walkRate(const densebake::Problem& dp, const std::vector<densebake::WalkSegment>& segs,
-                int runs, bool lockstep, int64_t* blocked) {
+                int runs, int lanes, std::vector<uint8_t>* clear) {
   const kernels::OccupancyGridView view = dp.view();
   const densebake::BlockingBits bits = densebake::BlockingBits::of(view);
-  std::vector<uint8_t> clear(segs.size());
+  clear->assign(segs.size(), 0);
   std::vector<double> walk_s;
   for (int k = 0; k < runs; ++k) {
     const double c0 = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
     densebake::segmentsClear(view, bits, segs.data(), static_cast<int64_t>(segs.size()),
-                             clear.data(), lockstep);
+                             clear->data(), lanes);
     walk_s.push_back(cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0);
-    for (const uint8_t c : clear) *blocked += !c;
   }
   return segs.size() / median(walk_s);
 }
 
 /// The dense pipeline (tile set-up, count, fill, sort) on every core with the given count pass:
 /// rays per CPU second (per core), median of `runs`.
-double passRate(const densebake::Problem& dp, int runs, densebake::CpuPass pass) {
+double passRate(const densebake::Problem& dp, int runs, densebake::CpuPass pass, int lanes = -1) {
   densebake::RunOptions run;
   run.cpu_pass = pass;
+  run.walk_lanes = lanes;
   std::vector<double> s;
   int64_t rays = 0;
   for (int k = 0; k < runs; ++k) {
@@ -329,8 +328,10 @@ std::string tableHeader(unsigned cores) {
        "core / "
     << cores
     << " cores) | cpu-dda M rays/s per core: in the bake (wall) / dense pipeline per CPU "
-       "second, batched / one pair at a time (before) / DDA walk alone per CPU second, 1 "
-       "thread, lock-step / scalar | visibility "
+       "second, batched with the lock-step walk ("
+    << densebake::lockstepLanes()
+    << " lanes) / batched with the scalar walk (before) / one pair at a time / DDA walk alone "
+       "per CPU second, 1 thread, lock-step / scalar | visibility "
        "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
        "pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | "
        "target-centric speed-up |\n"
@@ -391,12 +392,16 @@ int main(int argc, char** argv) {
       // The occlusion walk alone, one thread, on the segments of every 7th work item.
       const densebake::Problem dp = denseProblem(map, targets, vps, dda);
       const std::vector<densebake::WalkSegment> segs = walkSegments(dp);
-      int64_t blocked = 0, blocked_scalar = 0;
-      const double walk_rate = walkRate(dp, segs, runs, true, &blocked);
-      const double walk_scalar = walkRate(dp, segs, runs, false, &blocked_scalar);
-      if (blocked != blocked_scalar) throw Error("the lock-step and scalar walks disagree");
-      // The dense passes alone on every core, the CPU pass before the batched one.
+      std::vector<uint8_t> clear, clear_scalar;
+      const int lanes = densebake::lockstepLanes();
+      const double walk_rate = walkRate(dp, segs, runs, lanes, &clear);
+      const double walk_scalar = walkRate(dp, segs, runs, 0, &clear_scalar);
+      if (clear != clear_scalar) throw Error("the lock-step and scalar walks disagree");
+      const int64_t blocked = std::count(clear.begin(), clear.end(), uint8_t{0});
+      // The dense passes alone on every core: batched with the lock-step walk and with the
+      // scalar one, and the CPU pass before the batched one.
       const double passes_batched = passRate(dp, runs, densebake::CpuPass::kBatched);
+      const double passes_scalar = passRate(dp, runs, densebake::CpuPass::kBatched, 0);
       const double passes_per_pair = passRate(dp, runs, densebake::CpuPass::kPerPair);
       // Pixel-centric at 80×60 on a few positions.
       std::vector<int64_t> few(sample.begin(),
@@ -421,9 +426,9 @@ int main(int argc, char** argv) {
             << median(whole) << " | " << rss << " | " << st.occluder_faces << " / "
             << std::setprecision(3) << st.seconds_setup << std::setprecision(2) << " | " << st.rays
             << " | " << rates.embree_rate / 1e6 << " / " << rates.embree_rate * cores / 1e6 << " | "
-            << rates.dda_rate / 1e6 << " / " << passes_batched / 1e6 << " / "
-            << passes_per_pair / 1e6 << " / " << walk_rate / 1e6 << " / " << walk_scalar / 1e6
-            << " | " << rates.with_rays_s << " / " << rates.no_rays_s << " ("
+            << rates.dda_rate / 1e6 << " / " << passes_batched / 1e6 << " / " << passes_scalar / 1e6
+            << " / " << passes_per_pair / 1e6 << " / " << walk_rate / 1e6 << " / "
+            << walk_scalar / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s << " ("
             << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6 << " | "
             << rates.emb_rate_sample / rates.ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6
             << " | " << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
@@ -437,7 +442,7 @@ int main(int argc, char** argv) {
             << median(vf.plain_s) << " s, " << vf.plain_bytes / 1048576.0 << " MiB ("
             << 100.0 * vf.packed_bytes / std::max<uintmax_t>(1, vf.plain_bytes)
             << "% of the bytes); DDA walk alone timed on " << segs.size() << " segments ("
-            << 100.0 * blocked / std::max<size_t>(1, segs.size() * runs)
+            << 100.0 * blocked / std::max<size_t>(1, segs.size())
             << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
             << " positions (" << sr.rays << " rays, " << std::setprecision(2) << sr.seconds
             << " s); per-pixel castRay timed on " << castrays

@@ -36,8 +36,9 @@ auto withMask(int orientations, F&& f) {
   return f(uint64_t{});
 }
 
+/// `lanes`: the batched pass's walk lanes (RunOptions::walk_lanes).
 CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget,
-                      CpuPass pass, RunStats* stats);
+                      CpuPass pass, int lanes, RunStats* stats);
 CsrPattern runTileCuda(const Problem& tile, const WorkList& work, size_t budget, RunStats* stats);
 /// Free device memory (bytes) and the device's name; throws Error when there is no device.
 size_t cudaFreeBytes(std::string* device_name);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "vantage/kernels/visibility.h"
 
@@ -311,34 +313,196 @@ __attribute__((target("avx512f,avx512dq"))) void walkLockstep(
   }
 }
 
+/// The AVX2 walk's lanes between register phases: four segments, each lane's state as the
+/// AVX-512 walk's but with steps left per axis (|end − cell|) in place of the cell, its end and
+/// its step, so that the state fits AVX2's sixteen registers with the constants.
+struct alignas(32) Lanes4 {
+  double t[3][4];        ///< parameter of the next voxel boundary per axis (DBL_MAX: done)
+  double delta[3][4];    ///< parameter change of one voxel per axis
+  int64_t left[3][4];    ///< steps left along each axis to the end voxel
+  int64_t stride[3][4];  ///< bit index change of one step per axis
+  int64_t bit[4];        ///< the current voxel's bit in BlockingBits::words
+  int64_t remaining[4];  ///< steps left to the end voxel (the sum of left)
+  int64_t segment[4];    ///< which segment the lane walks
+  bool leaves[4];        ///< the segment leaves the grid
+};
+
+/// Starts lane `l` on the next segment from *next on that needs a walk: kernels::ddaBegin
+/// itself (scalar), so each start is the scalar walk's bit for bit; segments starting outside
+/// the grid are answered here. @return false when no segment is left.
+bool startLane4(const kernels::OccupancyGridView& view, const BlockingBits& bits,
+                const WalkSegment* segs, int64_t n, int64_t* next, uint8_t* clear, Lanes4* L,
+                int l) {
+  const int64_t per_axis[3] = {1, bits.size[0], bits.size[0] * bits.size[1]};
+  for (; *next < n; ++*next) {
+    kernels::DdaWalk w;
+    if (!kernels::ddaBegin(view.grid, segs[*next].a, segs[*next].b, &w)) {
+      clear[*next] = clearAtEnd(view, true);
+      continue;
+    }
+    int64_t bit = 0;
+    for (int a = 2; a >= 0; --a) {
+      L->t[a][l] = w.t_max[a];
+      L->delta[a][l] = w.t_delta[a];
+      L->left[a][l] = static_cast<int64_t>(w.end[a] - w.cell[a]) * w.step[a];
+      L->stride[a][l] = w.step[a] * per_axis[a];
+      bit = bit * (a < 2 ? bits.size[a] : 1) + (w.cell[a] - bits.lo[a]);
+    }
+    L->bit[l] = bit;
+    L->remaining[l] = w.remaining;
+    L->segment[l] = *next;
+    L->leaves[l] = w.leaves;
+    ++*next;
+    return true;
+  }
+  return false;
+}
+
+/// The AVX2 lanes' state in registers.
+struct Registers4 {
+  __m256d t[3], delta[3];
+  __m256i left[3], stride[3], bit, remaining;
+
+  __attribute__((target("avx2"), always_inline)) void load(const Lanes4& L) {
+    for (int a = 0; a < 3; ++a) {
+      t[a] = _mm256_load_pd(L.t[a]);
+      delta[a] = _mm256_load_pd(L.delta[a]);
+      left[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(L.left[a]));
+      stride[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(L.stride[a]));
+    }
+    bit = _mm256_load_si256(reinterpret_cast<const __m256i*>(L.bit));
+    remaining = _mm256_load_si256(reinterpret_cast<const __m256i*>(L.remaining));
+  }
+  /// What a step changes (the rest is written only by startLane4).
+  __attribute__((target("avx2"), always_inline)) void store(Lanes4* L) const {
+    for (int a = 0; a < 3; ++a) {
+      _mm256_store_pd(L->t[a], t[a]);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(L->left[a]), left[a]);
+    }
+    _mm256_store_si256(reinterpret_cast<__m256i*>(L->bit), bit);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(L->remaining), remaining);
+  }
+};
+
+/// All-ones in the 64-bit lanes whose bit is set in m (m < 16).
+__attribute__((target("avx2"), always_inline)) inline __m256i laneMask4(unsigned m) {
+  return _mm256_sub_epi64(
+      _mm256_setzero_si256(),
+      _mm256_and_si256(_mm256_srlv_epi64(_mm256_set1_epi64x(m), _mm256_set_epi64x(3, 2, 1, 0)),
+                       _mm256_set1_epi64x(1)));
+}
+
+/// The lanes as sign bits: bit l set when lane l of x is all-ones.
+__attribute__((target("avx2"), always_inline)) inline unsigned signs4(__m256i x) {
+  return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(x)));
+}
+
+/// The AVX2 walk: four lanes, otherwise the AVX-512 walk's loop (each lane's voxel tested per
+/// iteration, ended lanes report and restart, the others take one Amanatides–Woo step as
+/// firstBlockingVoxel does). The masks are vectors of all-ones lanes, so a masked step is an
+/// addition of the masked stride and a blend: t + delta is computed in every lane and kept only
+/// where the lane steps, the scalar walk's one addition.
+__attribute__((target("avx2"))) void walkLockstep4(const kernels::OccupancyGridView& view,
+                                                   const BlockingBits& bits,
+                                                   const WalkSegment* segs, int64_t n,
+                                                   uint8_t* clear) {
+  Lanes4 L;
+  std::memset(&L, 0, sizeof L);
+  int64_t next = 0;
+  unsigned active = 0;
+  for (int l = 0; l < 4; ++l)
+    if (startLane4(view, bits, segs, n, &next, clear, &L, l)) active |= 1u << l;
+  const long long* words = reinterpret_cast<const long long*>(bits.words.data());
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256d never = _mm256_set1_pd(DBL_MAX);
+  Registers4 r;
+  r.load(L);
+  __m256i on = laneMask4(active);
+  while (active) {
+    // The current voxels' bits, tested by four scalar loads: faster here than AVX2's gather
+    // (walk alone 1.4x the scalar walk, against 1.1x with the gather, on the small house). A
+    // lane that has run dry keeps its last voxel, still inside the words.
+    alignas(32) int64_t at[4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(at), r.bit);
+    unsigned blocked = 0;
+    for (int l = 0; l < 4; ++l)
+      blocked |= static_cast<unsigned>((words[at[l] >> 6] >> (at[l] & 63)) & 1) << l;
+    blocked &= active;
+    const unsigned at_end = signs4(_mm256_cmpeq_epi64(r.remaining, zero)) & active;
+    // The lanes that step: active, not at their end voxel and not blocked.
+    __m256i go = on;
+    if (blocked | at_end) {
+      r.store(&L);
+      for (unsigned m = blocked | at_end; m; m &= m - 1) {
+        const int l = kernels::lowestBit(m);
+        clear[L.segment[l]] = ((blocked >> l) & 1u) ? 0 : clearAtEnd(view, L.leaves[l]);
+        if (!startLane4(view, bits, segs, n, &next, clear, &L, l)) active &= ~(1u << l);
+      }
+      r.load(L);
+      on = laneMask4(active);
+      go = laneMask4(active & ~(blocked | at_end));  // restarted lanes test their first voxel
+    }
+    // The stepping axis: x when tx <= ty and tx <= tz, else y when ty <= tz, else z.
+    const __m256i x_le_y = _mm256_castpd_si256(_mm256_cmp_pd(r.t[0], r.t[1], _CMP_LE_OQ));
+    const __m256i x_le_z = _mm256_castpd_si256(_mm256_cmp_pd(r.t[0], r.t[2], _CMP_LE_OQ));
+    const __m256i y_le_z = _mm256_castpd_si256(_mm256_cmp_pd(r.t[1], r.t[2], _CMP_LE_OQ));
+    const __m256i mx = _mm256_and_si256(go, _mm256_and_si256(x_le_y, x_le_z));
+    const __m256i rest = _mm256_andnot_si256(mx, go);
+    const __m256i ms[3] = {mx, _mm256_and_si256(rest, y_le_z), _mm256_andnot_si256(y_le_z, rest)};
+    for (int a = 0; a < 3; ++a) {
+      const __m256d m = _mm256_castsi256_pd(ms[a]);
+      r.bit = _mm256_add_epi64(r.bit, _mm256_and_si256(r.stride[a], ms[a]));
+      r.left[a] = _mm256_add_epi64(r.left[a], ms[a]);  // all-ones is −1
+      r.t[a] = _mm256_blendv_pd(r.t[a], _mm256_add_pd(r.t[a], r.delta[a]), m);
+      const __m256i done = _mm256_and_si256(ms[a], _mm256_cmpeq_epi64(r.left[a], zero));
+      r.t[a] = _mm256_blendv_pd(r.t[a], never, _mm256_castsi256_pd(done));
+    }
+    r.remaining = _mm256_add_epi64(r.remaining, go);
+  }
+}
+
 #endif  // VANTAGE_LOCKSTEP_X86
 
 }  // namespace
 
-bool lockstepAvailable() {
+int lockstepLanes() {
 #ifdef VANTAGE_LOCKSTEP_X86
-  static const bool available = [] {
-    const char* env = std::getenv("VANTAGE_DDA_LOCKSTEP");
-    if (env && std::strcmp(env, "0") == 0) return false;
+  static const int lanes = [] {
     __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+    const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+    const bool avx2 = __builtin_cpu_supports("avx2");
+    const char* env = std::getenv("VANTAGE_DDA_LOCKSTEP");
+    const std::string want = env ? env : "";
+    if (want == "0") return 0;
+    if (want == "4") return avx2 ? 4 : 0;
+    return avx512 ? 8 : (avx2 ? 4 : 0);
   }();
-  return available;
+  return lanes;
 #else
-  return false;
+  return 0;
 #endif
 }
 
-void segmentsClear(const kernels::OccupancyGridView& view, const BlockingBits& bits,
-                   const WalkSegment* segs, int64_t n, uint8_t* clear, bool lockstep) {
+bool lockstepRuns(int lanes) {
 #ifdef VANTAGE_LOCKSTEP_X86
-  if (lockstep && lockstepAvailable()) {
-    walkLockstep(view, bits, segs, n, clear);
-    return;
-  }
+  __builtin_cpu_init();
+  if (lanes == 8) return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  if (lanes == 4) return __builtin_cpu_supports("avx2");
+#endif
+  return lanes == 0;
+}
+
+void segmentsClear(const kernels::OccupancyGridView& view, const BlockingBits& bits,
+                   const WalkSegment* segs, int64_t n, uint8_t* clear, int lanes) {
+  if (lanes < 0) lanes = lockstepLanes();
+  if (!lockstepRuns(lanes))
+    throw std::invalid_argument("segmentsClear: this CPU cannot run the walk in " +
+                                std::to_string(lanes) + " lanes");
+#ifdef VANTAGE_LOCKSTEP_X86
+  if (lanes == 8) return walkLockstep(view, bits, segs, n, clear);
+  if (lanes == 4) return walkLockstep4(view, bits, segs, n, clear);
 #endif
   (void)bits;
-  (void)lockstep;
   walkScalar(view, segs, n, clear);
 }
 

@@ -294,11 +294,11 @@ namespace {
 /// The count pass over threads [b, e) on the CPU: each run of cells (targetRuns) culled as a
 /// whole for the pair's camera (kernels::runCandidates, as the embree backend does;
 /// conservative, so the masks are countPair's), the frustum test of the other pairs, then the
-/// segments of the pairs some frustum holds, walked together (segmentsClear, in lock-step when
-/// `lockstep`). `run_of` is each target's run. @return the walks cast.
+/// segments of the pairs some frustum holds, walked together (segmentsClear in `lanes` lanes,
+/// lockstepLanes()). `run_of` is each target's run. @return the walks cast.
 template <typename Mask>
 int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& runs,
-                   const std::vector<int32_t>& run_of, const BlockingBits& bits, bool lockstep,
+                   const std::vector<int32_t>& run_of, const BlockingBits& bits, int lanes,
                    int64_t b, int64_t e, Mask* masks, unsigned long long* row_counts) {
   std::vector<WalkSegment> segs;
   std::vector<int64_t> owner;
@@ -332,8 +332,7 @@ int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& run
     position.push_back(p);
   }
   std::vector<uint8_t> clear(segs.size());
-  segmentsClear(v.grid, bits, segs.data(), static_cast<int64_t>(segs.size()), clear.data(),
-                lockstep);
+  segmentsClear(v.grid, bits, segs.data(), static_cast<int64_t>(segs.size()), clear.data(), lanes);
   for (size_t i = 0; i < segs.size(); ++i) {
     if (!clear[i]) continue;
     masks[owner[i]] = static_cast<Mask>(frustum[i]);
@@ -345,7 +344,7 @@ int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& run
 }  // namespace
 
 CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget,
-                      CpuPass pass, RunStats* stats) {
+                      CpuPass pass, int walk_lanes, RunStats* stats) {
   const TileView v = hostView(tile, work);
   const int O = tile.orientations();
   const int64_t rows = static_cast<int64_t>(tile.cameras.size()) * O;
@@ -355,8 +354,9 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
     std::vector<Mask> masks(static_cast<size_t>(v.threads));
     std::vector<unsigned long long> counts(static_cast<size_t>(rows), 0);
     std::atomic<int64_t> rays{0};
-    const bool batched = pass == CpuPass::kBatched, lockstep = batched && lockstepAvailable();
-    const BlockingBits bits = lockstep ? BlockingBits::of(v.grid) : BlockingBits{};
+    const bool batched = pass == CpuPass::kBatched;
+    const int lanes = !batched ? 0 : (walk_lanes < 0 ? lockstepLanes() : walk_lanes);
+    const BlockingBits bits = lanes > 0 ? BlockingBits::of(v.grid) : BlockingBits{};
     std::vector<size_t> box_runs;
     std::vector<kernels::TargetRun> runs;
     std::vector<int32_t> run_of;  // per tile target
@@ -369,7 +369,7 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
     // A chunk of consecutive threads: one binary search for its first item, then step along.
     parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
       if (batched) {
-        rays += countChunk(v, runs, run_of, bits, lockstep, b, e, masks.data(), counts.data());
+        rays += countChunk(v, runs, run_of, bits, lanes, b, e, masks.data(), counts.data());
         return;
       }
       int64_t cast = 0;
@@ -454,7 +454,8 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
     try {
       csr = options.device == Device::kCuda
                 ? detail::runTileCuda(crop, work, budget, &st)
-                : detail::runTileCpu(crop, work, options.threads, budget, options.cpu_pass, &st);
+                : detail::runTileCpu(crop, work, options.threads, budget, options.cpu_pass,
+                                     options.walk_lanes, &st);
     } catch (const detail::TileTooLarge& big) {
       if (t.positions.size() < 2) {
         std::ostringstream m;

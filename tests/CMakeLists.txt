@@ -4,9 +4,10 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
-# add_vantage_test(NAME SOURCES... LIBS ...): one GoogleTest executable, its tests discovered.
+# add_vantage_test(NAME SOURCES... LIBS ... [PROPERTIES ...]): one GoogleTest executable, its tests
+# discovered (PROPERTIES: test properties for each of them).
 function(add_vantage_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main vantage_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${OCTOMAP_INCLUDE_DIRS})
@@ -15,7 +16,7 @@ function(add_vantage_test name)
     VANTAGE_SHARED_DATA="${VANTAGE_SHARED_DATA}"
     VANTAGE_BINARY="$<TARGET_FILE:vantage>"
     VANTAGE_SANITIZED=$<BOOL:${VANTAGE_SANITIZE}>)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ${T_PROPERTIES})
 endfunction()
 
 add_vantage_test(test_kernels SOURCES test_dda.cpp test_camera.cpp test_visibility_kernels.cpp LIBS vantage::kernels Eigen3::Eigen)
@@ -23,8 +24,29 @@ add_vantage_test(test_core SOURCES test_geometry.cpp test_occupancy_grid.cpp tes
   LIBS vantage::core nlohmann_json::nlohmann_json)
 add_vantage_test(test_runtime SOURCES test_search.cpp test_hostile.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute
-  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_sdf_conventions.cpp test_coverage.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_backends.cpp test_lockstep_walk.cpp
+  SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_sdf_conventions.cpp test_coverage.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_lockstep_walk.cpp
   LIBS vantage::precompute TBB::tbb)
+# The built-in worlds mapped once, by the command line with its default options, into
+# tests/built_in_maps/NAME.bt for test_worlds: its tests bake the worlds, and each used to map them
+# again in its own process (ctest runs every test in a process of its own), about 30 mappings of
+# 10-30 s in one run of the suite. MapBuilder.BuiltInWorlds checks each map's start poses and
+# support surfaces, MapBuilder.CommandLinesMapIsTheLibrarys the office's against the library's own
+# map of it, voxel for voxel. The sanitizer build bakes two worlds only
+# (meeting_rooms in bake_fixtures.h's agreementWorlds, the office in the sharded bake) and maps
+# just those.
+set(VANTAGE_TEST_MAPS "${CMAKE_CURRENT_BINARY_DIR}/built_in_maps")
+if(VANTAGE_SANITIZE)
+  set(test_map_worlds "meeting_rooms office")
+else()
+  set(test_map_worlds "office meeting_rooms apartment lab library cafeteria")
+endif()
+add_test(NAME built_in_maps
+  COMMAND sh -c "set -e; mkdir -p '${VANTAGE_TEST_MAPS}'; for w in ${test_map_worlds}; do '$<TARGET_FILE:vantage>' map '${PROJECT_SOURCE_DIR}/maps/'$w.yaml -o '${VANTAGE_TEST_MAPS}/'$w.bt -q --force; done")
+set_tests_properties(built_in_maps PROPERTIES FIXTURES_SETUP built_in_maps TIMEOUT 900)
+add_vantage_test(test_worlds SOURCES test_worlds.cpp test_backends.cpp
+  LIBS vantage::precompute TBB::tbb
+  PROPERTIES FIXTURES_REQUIRED built_in_maps ENVIRONMENT "VANTAGE_TEST_MAPS=${VANTAGE_TEST_MAPS}")
+add_dependencies(test_worlds vantage)
 if(VANTAGE_WITH_PCL)
   add_vantage_test(test_perception SOURCES test_perception.cpp
     LIBS vantage::perception vantage::precompute TBB::tbb)

@@ -3,17 +3,21 @@
 // agreement of two V matrices.
 #include <octomap/OcTree.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <iterator>
 #include <map>
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "test_support.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/map_builder.h"
+#include "vantage/precompute/octomap_io.h"
 
 namespace vantage {
 
@@ -110,6 +114,17 @@ inline std::vector<const char*> agreementWorlds() {
 #endif
 }
 
+/// The folder of the command line's maps of the built-in worlds (the ctest fixture built_in_maps
+/// sets VANTAGE_TEST_MAPS for test_worlds); empty when unset.
+inline std::filesystem::path testMapsDir() {
+  const char* dir = std::getenv("VANTAGE_TEST_MAPS");
+  return dir ? std::filesystem::path(dir) : std::filesystem::path();
+}
+
+inline std::filesystem::path builtInMapFile(const std::string& name) {
+  return testMapsDir() / (name + ".bt");
+}
+
 /// One built-in world, mapped and prepared for the visibility stage (built once per process).
 struct WorldCase {
   VoxelMap map;
@@ -132,8 +147,20 @@ inline const WorldCase& worldCase(const std::string& name) {
   auto& slot = cache[name];
   if (!slot) {
     slot = std::make_unique<WorldCase>();
-    const World w = loadWorld(test::sourceDir() / "maps" / (name + ".yaml"));
-    slot->map = VoxelMap::fromOcTree(*buildMap(w, MapOptions{}).tree);
+    if (testMapsDir().empty()) {
+      std::cout << "VANTAGE_TEST_MAPS is not set (run outside ctest): mapping " << name
+                << " in this process\n";
+      const World w = loadWorld(test::sourceDir() / "maps" / (name + ".yaml"));
+      slot->map = VoxelMap::fromOcTree(*buildMap(w, MapOptions{}).tree);
+    } else {
+      // The fixture's map (MapBuilder.BuiltInWorlds checks it is buildMap's, voxel for voxel).
+      const std::filesystem::path file = builtInMapFile(name);
+      if (!std::filesystem::exists(file))
+        throw std::runtime_error(file.string() +
+                                 " is missing: ctest's fixture built_in_maps makes it "
+                                 "(tests/CMakeLists.txt names the worlds it maps)");
+      slot->map = VoxelMap::fromOcTree(*readOctoMap(file));
+    }
     const BakeOptions opt;
     slot->c = extractContainers(slot->map, builtInSemantics(), opt);
     slot->vps = makeViewpoints(buildPotentialMap(slot->map, slot->c, opt), opt);

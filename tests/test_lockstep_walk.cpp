@@ -4,8 +4,11 @@
 // blocking or not, and a block of bricks cropped out of the grid as the tiles use.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "random_grid.h"
@@ -40,9 +43,15 @@ TEST(LockstepWalk, BlockingBitsHoldTheViewsBlockingVoxels) {
 }
 
 TEST(LockstepWalk, AnswersAsTheScalarWalkOnRandomSegments) {
-  if (!lockstepAvailable())
-    GTEST_SKIP() << "this CPU has no AVX-512 (or VANTAGE_DDA_LOCKSTEP=0): segmentsClear runs the "
-                    "scalar walk, which this test would compare with itself";
+  std::vector<int> lane_counts;  // each walk this CPU runs
+  for (const int lanes : {8, 4})
+    if (lockstepRuns(lanes)) lane_counts.push_back(lanes);
+  if (lane_counts.empty())
+    GTEST_SKIP() << "this CPU has neither AVX-512 nor AVX2: segmentsClear runs the scalar walk, "
+                    "which this test would compare with itself";
+  if (!lockstepRuns(8))
+    std::cout << "this CPU has no AVX-512: the 8-lane walk is not checked here, the 4-lane (AVX2) "
+                 "one is\n";
   struct Case {
     int lo[3], size[3];
   };
@@ -92,25 +101,43 @@ TEST(LockstepWalk, AnswersAsTheScalarWalkOnRandomSegments) {
         r.point(b[0], b[1], b[2], s.b);
         segs.push_back(s);
       }
-      std::vector<uint8_t> lockstep(segs.size(), 7), scalar(segs.size(), 7);
-      segmentsClear(r.view, bits, segs.data(), static_cast<int64_t>(segs.size()), lockstep.data());
-      segmentsClear(r.view, bits, segs.data(), static_cast<int64_t>(segs.size()), scalar.data(),
-                    false);
+      std::vector<uint8_t> scalar(segs.size(), 7);
+      segmentsClear(r.view, bits, segs.data(), static_cast<int64_t>(segs.size()), scalar.data(), 0);
       int64_t clear = 0;
       for (size_t n = 0; n < segs.size(); ++n) {
         const bool want = kernels::segmentClear(r.view, segs[n].a, segs[n].b);
         ASSERT_EQ(scalar[n], want) << "segment " << n;
-        ASSERT_EQ(lockstep[n], want) << "segment " << n << " (case " << n % 8 << ")";
         clear += want;
+      }
+      for (const int lanes : lane_counts) {
+        SCOPED_TRACE(std::to_string(lanes) + " lanes");
+        std::vector<uint8_t> lockstep(segs.size(), 7);
+        segmentsClear(r.view, bits, segs.data(), static_cast<int64_t>(segs.size()), lockstep.data(),
+                      lanes);
+        for (size_t n = 0; n < segs.size(); ++n)
+          ASSERT_EQ(lockstep[n], scalar[n]) << "segment " << n << " (case " << n % 8 << ")";
+        // Fewer segments than lanes, and none.
+        std::fill(lockstep.begin(), lockstep.end(), 7);
+        segmentsClear(r.view, bits, segs.data(), 3, lockstep.data(), lanes);
+        for (int n = 0; n < 3; ++n) EXPECT_EQ(lockstep[n], scalar[n]);
+        EXPECT_EQ(lockstep[3], 7);
+        segmentsClear(r.view, bits, segs.data(), 0, lockstep.data(), lanes);
       }
       // Both answers are exercised.
       EXPECT_GT(clear, 2000);
       EXPECT_GT(static_cast<int64_t>(segs.size()) - clear, 2000);
-      // Fewer segments than lanes, and none.
-      segmentsClear(r.view, bits, segs.data(), 3, lockstep.data());
-      for (int n = 0; n < 3; ++n) EXPECT_EQ(lockstep[n], scalar[n]);
-      segmentsClear(r.view, bits, segs.data(), 0, lockstep.data());
     }
+}
+
+TEST(LockstepWalk, RefusesLaneCountsThisCpuCannotRun) {
+  const int lo[3] = {0, 0, 0}, size[3] = {0, 0, 0};
+  RandomGrid r(0.1, 0.1, 2, lo, size);
+  const BlockingBits bits = BlockingBits::of(r.view);
+  uint8_t clear = 7;
+  EXPECT_THROW(segmentsClear(r.view, bits, nullptr, 0, &clear, 3), std::invalid_argument);
+  EXPECT_TRUE(lockstepRuns(0));
+  EXPECT_FALSE(lockstepRuns(16));
+  EXPECT_TRUE(lockstepLanes() == 0 || lockstepRuns(lockstepLanes()));
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // World → OctoMap on a hand-built room (expected voxels worked out by hand), against OctoMap's own
-// insertPointCloud, across thread counts, and on every built-in world.
+// insertPointCloud, and across thread counts (every built-in world: test_worlds.cpp).
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 #include <tbb/global_control.h>
@@ -136,50 +136,6 @@ TEST(MapBuilder, BadOptionsAndStartPosesAreRejected) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("start pose Z"), std::string::npos) << e.what();
   }
-}
-
-// Every built-in world maps, with its start poses in free space and every support surface's top
-// occupied at the height the world file gives.
-TEST(MapBuilder, BuiltInWorlds) {
-  int worlds = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(test::sourceDir() / "maps")) {
-    if (entry.path().extension() != ".yaml") continue;
-    std::ifstream text(entry.path());
-    const std::string body((std::istreambuf_iterator<char>(text)),
-                           std::istreambuf_iterator<char>());
-    if (body.find("vantage_world:") == std::string::npos) continue;  // semantics.yaml
-    ++worlds;
-    const World w = loadWorld(entry.path());
-    SCOPED_TRACE(w.name);
-    EXPECT_GE(w.start_poses.size(), 3u);
-    const MapResult r = buildMap(w, MapOptions{});
-    const MapStats s = computeMapStats(*r.tree);
-    const octomap::OcTree& t = *r.tree;
-    for (const auto& [name, p] : w.start_poses)
-      EXPECT_EQ(stateAt(t, p.x_m, p.y_m, 1.0), State::kFree) << "start " << name;
-    int surfaces = 0;
-    for (const auto& o : w.objects) {
-      if (o.cls != "table" && o.cls != "desk" && o.cls != "counter") continue;
-      ++surfaces;
-      const double cx = (o.bounds.min.x() + o.bounds.max.x()) / 2;
-      const double cy = (o.bounds.min.y() + o.bounds.max.y()) / 2;
-      EXPECT_NEAR(
-          test::surfaceTopNear(t, cx - 0.05, cy - 0.05, cx + 0.05, cy + 0.05, o.bounds.max.z()),
-          o.bounds.max.z(), 0.05 + 1e-6)
-          << o.name;
-    }
-    EXPECT_GE(surfaces, 2);
-    EXPECT_GT(s.free_voxels, 10 * s.occupied_voxels);
-    EXPECT_GT(s.unknown_voxels, 0);
-    const Aabb b = w.bounds();
-    std::cout << w.name << ": " << b.max.x() - b.min.x() << " x " << b.max.y() - b.min.y() << " m, "
-              << surfaces << " support surfaces, " << r.stats.scans << " scans, "
-              << s.occupied_voxels << " occupied / " << s.free_voxels << " free / "
-              << s.unknown_voxels << " unknown voxels, "
-              << 100.0 * r.stats.observed_surface_voxels / r.stats.surface_voxels
-              << "% of surface voxels seen\n";
-  }
-  EXPECT_GE(worlds, 6);
 }
 
 }  // namespace

@@ -33,15 +33,31 @@ def matrix(t):
     return T
 
 
+def camera_pose(buf, cloud, first_tf):
+    """The map -> camera transform at the cloud's stamp. A cloud stamped before the bag's first
+    /tf (the recorder's /tf subscription connected after its cloud one, seen once in a loaded
+    run: 0.05 s) takes the first transforms the bag holds: the robot stands still until the first
+    decision's goal, and a pose that differed would make the plans differ, not agree."""
+    try:
+        return buf.lookup_transform_core("map", cloud.header.frame_id, cloud.header.stamp).transform
+    except tf2_py.ExtrapolationException:
+        if not first_tf or cloud.header.stamp >= max(first_tf.values()):
+            raise
+        return buf.lookup_transform_core("map", cloud.header.frame_id,
+                                         max(first_tf.values())).transform
+
+
 def main(bag_path, bundle_path, binary, every="1"):
     every = int(every)
     buf = tf2_py.BufferCore(rospy.Duration(3600))
     clouds, decisions = {}, []
+    first_tf = {}  # child frame: the stamp of its first transform in the bag
     with rosbag.Bag(bag_path) as bag:
         for topic, msg, _ in bag.read_messages():
             if topic == "/tf":
                 for t in msg.transforms:
                     buf.set_transform(t, "bag")
+                    first_tf.setdefault(t.child_frame_id, t.header.stamp)
             elif topic == "/tf_static":
                 for t in msg.transforms:
                     buf.set_transform_static(t, "bag")
@@ -61,8 +77,7 @@ def main(bag_path, bundle_path, binary, every="1"):
                 if s not in clouds:
                     sys.exit("replay: decision %d names cloud %s, which is not in the bag" % (i, s))
                 m = clouds[s]
-                T = matrix(buf.lookup_transform_core("map", m.header.frame_id, m.header.stamp)
-                           .transform)
+                T = matrix(camera_pose(buf, m, first_tf))
                 pts = np.frombuffer(m.data, dtype=np.float32).reshape(
                     m.height, m.width, m.point_step // 4)[..., :3]
                 search.observe(pts, T)

@@ -84,6 +84,9 @@ enum class CpuPass {
 struct RunOptions {
   Device device = Device::kCpu;
   CpuPass cpu_pass = CpuPass::kBatched;
+  /// Lanes of the batched pass's lock-step walk (segmentsClear): −1 lockstepLanes() (what this
+  /// CPU and VANTAGE_DDA_LOCKSTEP allow), 0 the scalar walk, 4 (AVX2) or 8 (AVX-512).
+  int walk_lanes = -1;
   /// Memory one tile may use (bytes); 0: no limit on the CPU, 80% of the free device memory on a
   /// GPU. Maps that do not fit are split into tiles.
   size_t memory_budget_bytes = 0;
