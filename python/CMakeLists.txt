@@ -21,9 +21,10 @@ if(VANTAGE_BUILD_TESTS)
   set_tests_properties(python_bindings PROPERTIES FIXTURES_REQUIRED office TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};VANTAGE_BINARY=$<TARGET_FILE:vantage>;VANTAGE_TEST_OFFICE=${PROJECT_BINARY_DIR}/tests/office;VANTAGE_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
   # The packaging works: `pip wheel` of the repository (scikit-build-core, a build of its own, at
-  # -O0 in build/pip-test: it checks the packaging, not the speed, and -O0 compiles in half the time),
-  # installed into a fresh virtual environment, imported there and compared with the build's.
+  # -O0 in build/pip-test: it checks the packaging, not the speed, and -O0 compiles in half the time;
+  # as a unity build, which took 167 s against 220 s on 2 cores), installed into a fresh virtual
+  # environment, imported there and compared with the build's.
   add_test(NAME python_pip_install
-    COMMAND sh -c "set -e; d=$(mktemp -d); CMAKE_BUILD_PARALLEL_LEVEL=$(nproc) '${Python_EXECUTABLE}' -m pip wheel -q --no-build-isolation --no-deps --config-settings=build-dir='${PROJECT_BINARY_DIR}/pip-test' --config-settings=cmake.build-type=Debug --config-settings=cmake.define.CMAKE_CXX_FLAGS_DEBUG=-O0 -w $d/wheel '${PROJECT_SOURCE_DIR}' > $d/pip.log 2>&1 || { tail -40 $d/pip.log; exit 1; }; /usr/bin/python3 -m venv --system-site-packages $d/env; $d/env/bin/pip install -q --no-deps $d/wheel/*.whl; cd $d; $d/env/bin/python '${CMAKE_CURRENT_SOURCE_DIR}/tests/smoke.py' '${PROJECT_BINARY_DIR}/tests/office/office_bundle' '$<TARGET_FILE:vantage>'; rm -rf $d")
+    COMMAND sh -c "set -e; d=$(mktemp -d); CMAKE_BUILD_PARALLEL_LEVEL=$(nproc) '${Python_EXECUTABLE}' -m pip wheel -q --no-build-isolation --no-deps --config-settings=build-dir='${PROJECT_BINARY_DIR}/pip-test' --config-settings=cmake.build-type=Debug --config-settings=cmake.define.CMAKE_CXX_FLAGS_DEBUG=-O0 --config-settings=cmake.define.CMAKE_UNITY_BUILD=ON -w $d/wheel '${PROJECT_SOURCE_DIR}' > $d/pip.log 2>&1 || { tail -40 $d/pip.log; exit 1; }; /usr/bin/python3 -m venv --system-site-packages $d/env; $d/env/bin/pip install -q --no-deps $d/wheel/*.whl; cd $d; $d/env/bin/python '${CMAKE_CURRENT_SOURCE_DIR}/tests/smoke.py' '${PROJECT_BINARY_DIR}/tests/office/office_bundle' '$<TARGET_FILE:vantage>'; rm -rf $d")
   set_tests_properties(python_pip_install PROPERTIES FIXTURES_REQUIRED office TIMEOUT 1800)
 endif()

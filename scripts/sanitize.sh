@@ -2,7 +2,8 @@
 # The sanitizer build and its checks (tests/fuzz/README.md):
 #   1. configures build-sanitize with clang, -DVANTAGE_SANITIZE=ON (ASan + UBSan + libFuzzer's
 #      coverage on every target), RelWithDebInfo at -O1 -gline-tables-only (fast to build, stack
-#      traces with file:line), no benchmarks, ROS, Python, CUDA or MPI;
+#      traces with file:line), a unity build (each target's sources compiled as a few files, so
+#      the heavy headers are parsed fewer times), no benchmarks, ROS, Python, CUDA or MPI;
 #   2. builds it;
 #   3. runs every libFuzzer target fuzz_NAME for $FUZZ_SECONDS (default 60) seconds on a copy of
 #      tests/fuzz/corpus/NAME (the committed corpus never grows here), printing its executions
@@ -42,7 +43,7 @@ command -v ninja > /dev/null && generator=(-G Ninja)
 mkdir -p "$build"
 if ! cmake -S . -B "$build" "${generator[@]}" \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-    -DVANTAGE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DVANTAGE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON \
     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
     -DVANTAGE_BUILD_TESTS=ON -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_WITH_ROS=OFF \

@@ -180,14 +180,12 @@ INSTANTIATE_TEST_SUITE_P(Backends, Tiled, ::testing::Values("cpu-dda", "cuda"), 
 
 // cpu-dda's batched count pass (runs culled by the frustum planes, the walks in AVX-512 or AVX2
 // lanes) gives the per-pair pass's V (one pair at a time, as a GPU thread), byte for byte, on
-// built-in worlds, whole and in tiles (the tiles' crops of the grid): the office, the largest
-// (library) and the one with most tiles in 2 MiB (cafeteria). All six agreed when it was written;
-// CI's time goes to building the worlds.
+// every built-in world, whole and in tiles of 2 MiB (the tiles' crops of the grid).
 TEST(CpuPass, BatchedGivesThePerPairVOnBuiltInWorlds) {
   if (!densebake::lockstepAvailable())
     std::cout << "this CPU has neither AVX-512 nor AVX2 (or VANTAGE_DDA_LOCKSTEP=0): the batched "
                  "pass walks one segment at a time; the run cull is still checked\n";
-  for (const char* name : {"office", "library", "cafeteria"}) {
+  for (const char* name : kBuiltInWorlds) {
     SCOPED_TRACE(name);
     const WorldCase& w = worldCase(name);
     BakeOptions opt;
