@@ -153,7 +153,8 @@ inline const WorldCase& worldCase(const std::string& name) {
       const World w = loadWorld(test::sourceDir() / "maps" / (name + ".yaml"));
       slot->map = VoxelMap::fromOcTree(*buildMap(w, MapOptions{}).tree);
     } else {
-      // The fixture's map (MapBuilder.BuiltInWorlds checks it is buildMap's, voxel for voxel).
+      // The fixture's map: `vantage map` with its default options, which is buildMap's voxel
+      // for voxel (MapBuilder.CommandLinesMapIsTheLibrarys, on the office).
       const std::filesystem::path file = builtInMapFile(name);
       if (!std::filesystem::exists(file))
         throw std::runtime_error(file.string() +
