@@ -10,7 +10,6 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -147,20 +146,17 @@ inline const WorldCase& worldCase(const std::string& name) {
   auto& slot = cache[name];
   if (!slot) {
     slot = std::make_unique<WorldCase>();
-    if (testMapsDir().empty()) {
-      std::cout << "VANTAGE_TEST_MAPS is not set (run outside ctest): mapping " << name
-                << " in this process\n";
-      const World w = loadWorld(test::sourceDir() / "maps" / (name + ".yaml"));
-      slot->map = VoxelMap::fromOcTree(*buildMap(w, MapOptions{}).tree);
-    } else {
+    const std::filesystem::path file = builtInMapFile(name);
+    if (!testMapsDir().empty() && std::filesystem::exists(file)) {
       // The fixture's map: `vantage map` with its default options, which is buildMap's voxel
       // for voxel (MapBuilder.CommandLinesMapIsTheLibrarys, on the office).
-      const std::filesystem::path file = builtInMapFile(name);
-      if (!std::filesystem::exists(file))
-        throw std::runtime_error(file.string() +
-                                 " is missing: ctest's fixture built_in_maps makes it "
-                                 "(tests/CMakeLists.txt names the worlds it maps)");
       slot->map = VoxelMap::fromOcTree(*readOctoMap(file));
+    } else {
+      // Outside ctest, or a world the fixture does not map (the sanitizer build maps two).
+      std::cout << "no command-line map of " << name << " (VANTAGE_TEST_MAPS: '"
+                << testMapsDir().string() << "'): mapping it in this process\n";
+      const World w = loadWorld(test::sourceDir() / "maps" / (name + ".yaml"));
+      slot->map = VoxelMap::fromOcTree(*buildMap(w, MapOptions{}).tree);
     }
     const BakeOptions opt;
     slot->c = extractContainers(slot->map, builtInSemantics(), opt);
