@@ -420,8 +420,9 @@ __attribute__((target("avx2"))) void walkLockstep4(const kernels::OccupancyGridV
   __m256i on = laneMask4(active);
   while (active) {
     // The current voxels' bits, tested by four scalar loads: faster here than AVX2's gather
-    // (walk alone 1.4x the scalar walk, against 1.1x with the gather, on the small house). A
-    // lane that has run dry keeps its last voxel, still inside the words.
+    // (walk alone 1.18-1.44x the scalar walk, against 1.01-1.29x with the gather, in two
+    // alternating runs of each on the small house and the office). A lane that has run dry
+    // keeps its last voxel, still inside the words.
     alignas(32) int64_t at[4];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at), r.bit);
     unsigned blocked = 0;

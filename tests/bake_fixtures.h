@@ -124,6 +124,19 @@ inline std::filesystem::path builtInMapFile(const std::string& name) {
   return testMapsDir() / (name + ".bt");
 }
 
+/// The map of built-in world maps/NAME.yaml: the fixture's, `vantage map` with its default
+/// options, which is buildMap's voxel for voxel (MapBuilder.CommandLinesMapIsTheLibrarys, on the
+/// office); mapped here, saying so, outside ctest or for a world the fixture does not map (the
+/// sanitizer build maps two).
+inline std::unique_ptr<octomap::OcTree> builtInWorldTree(const std::string& name) {
+  const std::filesystem::path file = builtInMapFile(name);
+  if (!testMapsDir().empty() && std::filesystem::exists(file)) return readOctoMap(file);
+  std::cout << "no command-line map of " << name << " (VANTAGE_TEST_MAPS: '"
+            << testMapsDir().string() << "'): mapping it in this process\n";
+  return std::move(
+      buildMap(loadWorld(test::sourceDir() / "maps" / (name + ".yaml")), MapOptions{}).tree);
+}
+
 /// One built-in world, mapped and prepared for the visibility stage (built once per process).
 struct WorldCase {
   VoxelMap map;
@@ -146,18 +159,7 @@ inline const WorldCase& worldCase(const std::string& name) {
   auto& slot = cache[name];
   if (!slot) {
     slot = std::make_unique<WorldCase>();
-    const std::filesystem::path file = builtInMapFile(name);
-    if (!testMapsDir().empty() && std::filesystem::exists(file)) {
-      // The fixture's map: `vantage map` with its default options, which is buildMap's voxel
-      // for voxel (MapBuilder.CommandLinesMapIsTheLibrarys, on the office).
-      slot->map = VoxelMap::fromOcTree(*readOctoMap(file));
-    } else {
-      // Outside ctest, or a world the fixture does not map (the sanitizer build maps two).
-      std::cout << "no command-line map of " << name << " (VANTAGE_TEST_MAPS: '"
-                << testMapsDir().string() << "'): mapping it in this process\n";
-      const World w = loadWorld(test::sourceDir() / "maps" / (name + ".yaml"));
-      slot->map = VoxelMap::fromOcTree(*buildMap(w, MapOptions{}).tree);
-    }
+    slot->map = VoxelMap::fromOcTree(*builtInWorldTree(name));
     const BakeOptions opt;
     slot->c = extractContainers(slot->map, builtInSemantics(), opt);
     slot->vps = makeViewpoints(buildPotentialMap(slot->map, slot->c, opt), opt);

@@ -6,6 +6,15 @@
 
 namespace vantage::test {
 
+enum class State { kUnknown, kFree, kOccupied };
+
+/// The state of the tree's leaf at (x, y, z): unknown where it has none.
+inline State stateAt(const octomap::OcTree& t, double x, double y, double z) {
+  const octomap::OcTreeNode* n = t.search(x, y, z);
+  if (!n) return State::kUnknown;
+  return t.isNodeOccupied(n) ? State::kOccupied : State::kFree;
+}
+
 /// The top of the support surface nearest `expected_m` over the xy box: among occupied voxels
 /// with free space right above them (a surface seen from above), the top closest to expected_m.
 inline double surfaceTopNear(const octomap::OcTree& tree, double x0, double y0, double x1,

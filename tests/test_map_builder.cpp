@@ -16,13 +16,8 @@
 namespace vantage {
 namespace {
 
-enum class State { kUnknown, kFree, kOccupied };
-
-State stateAt(const octomap::OcTree& t, double x, double y, double z) {
-  const octomap::OcTreeNode* n = t.search(x, y, z);
-  if (!n) return State::kUnknown;
-  return t.isNodeOccupied(n) ? State::kOccupied : State::kFree;
-}
+using test::State;
+using test::stateAt;
 
 double occupiedTop(const octomap::OcTree& tree, double x0, double y0, double x1, double y1) {
   double top = -1e9;

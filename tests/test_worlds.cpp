@@ -23,11 +23,6 @@
 namespace vantage {
 namespace {
 
-bool freeAt(const octomap::OcTree& t, double x, double y, double z) {
-  const octomap::OcTreeNode* n = t.search(x, y, z);
-  return n && !t.isNodeOccupied(n);
-}
-
 /// Voxels whose state differs between two maps (all of them when the grids differ).
 int64_t voxelDifferences(const VoxelMap& a, const VoxelMap& b) {
   const kernels::GridGeometry &ga = a.grid(), &gb = b.grid();
@@ -56,19 +51,11 @@ TEST(MapBuilder, BuiltInWorlds) {
     const World w = loadWorld(entry.path());
     SCOPED_TRACE(w.name);
     EXPECT_GE(w.start_poses.size(), 3u);
-    const std::filesystem::path file = builtInMapFile(entry.path().stem().string());
-    std::unique_ptr<octomap::OcTree> tree;
-    if (!testMapsDir().empty() && std::filesystem::exists(file)) {
-      tree = readOctoMap(file);
-    } else {
-      std::cout << "no command-line map of " << w.name << " (VANTAGE_TEST_MAPS: '"
-                << testMapsDir().string() << "'): mapping it here\n";
-      tree = std::move(buildMap(w, MapOptions{}).tree);
-    }
+    const std::unique_ptr<octomap::OcTree> tree = builtInWorldTree(entry.path().stem().string());
     const octomap::OcTree& t = *tree;
     const MapStats s = computeMapStats(t);
     for (const auto& [name, p] : w.start_poses)
-      EXPECT_TRUE(freeAt(t, p.x_m, p.y_m, 1.0)) << "start " << name;
+      EXPECT_EQ(test::stateAt(t, p.x_m, p.y_m, 1.0), test::State::kFree) << "start " << name;
     int surfaces = 0;
     for (const auto& o : w.objects) {
       if (o.cls != "table" && o.cls != "desk" && o.cls != "counter") continue;

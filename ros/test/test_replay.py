@@ -41,10 +41,10 @@ def camera_pose(buf, cloud, first_tf):
     try:
         return buf.lookup_transform_core("map", cloud.header.frame_id, cloud.header.stamp).transform
     except tf2_py.ExtrapolationException:
-        if not first_tf or cloud.header.stamp >= max(first_tf.values()):
+        first = max(first_tf.values()) if first_tf else None
+        if first is None or cloud.header.stamp >= first:
             raise
-        return buf.lookup_transform_core("map", cloud.header.frame_id,
-                                         max(first_tf.values())).transform
+        return buf.lookup_transform_core("map", cloud.header.frame_id, first).transform
 
 
 def main(bag_path, bundle_path, binary, every="1"):
