@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -137,6 +138,159 @@ TEST(Bake, ParallelTransposeIsCholmodsTranspose) {
   bad.indptr = {0, 1};
   bad.indices = {2};
   EXPECT_THROW(transposeParallel(bad), Error);
+}
+
+TEST(Bake, RayScenePacketWidthsAnswerAlike) {
+  // The room with boxes: occlusion and closest hits of random rays in 4-, 8- and 16-ray packets
+  // (VANTAGE_EMBREE_PACKET) must be the same ray for ray; an odd count leaves a part packet.
+  HandMap h;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int b = 0; b < 200; ++b) {
+    const double x = 0.2 + 3.4 * u(rng), y = 0.2 + 2.4 * u(rng), z = 1.6 * u(rng);
+    h.box(x, x + 0.1, y, y + 0.15, z, z + 0.1);
+  }
+  const QuadMesh faces = exposedFaces(h.map, true);
+  std::vector<float> org, dir, tfar;
+  const int n = 4999;
+  for (int s = 0; s < n; ++s) {
+    const double a[3] = {0.1 + 3.8 * u(rng), 0.1 + 2.8 * u(rng), 0.1 + 1.8 * u(rng)};
+    double d[3] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int k = 0; k < 3; ++k) {
+      org.push_back(static_cast<float>(a[k]));
+      dir.push_back(static_cast<float>(d[k] / len));
+    }
+    tfar.push_back(static_cast<float>(3.0 * u(rng)));
+  }
+  std::vector<std::vector<uint8_t>> blocked;
+  std::vector<std::vector<RayScene::Hit>> hits;
+  for (const char* width : {"4", "8", "16"}) {
+    const test::ScopedEnv env("VANTAGE_EMBREE_PACKET", width);
+    const RayScene scene(faces);
+    EXPECT_EQ(scene.packetWidth(), std::atoi(width));
+    blocked.emplace_back(n);
+    scene.occluded(org.data(), dir.data(), tfar.data(), n, blocked.back().data());
+    hits.emplace_back(n);
+    scene.intersect(org.data(), dir.data(), n, 3.0f, hits.back().data());
+  }
+  const int64_t n_blocked = std::count(blocked[0].begin(), blocked[0].end(), 1);
+  EXPECT_GT(n_blocked, n / 10);
+  EXPECT_LT(n_blocked, n * 9 / 10);
+  for (size_t w = 1; w < blocked.size(); ++w) {
+    EXPECT_EQ(blocked[w], blocked[0]) << "width " << (4 << w);
+    for (int q = 0; q < n; ++q) {
+      ASSERT_EQ(hits[w][q].primitive, hits[0][q].primitive) << "ray " << q;
+      ASSERT_EQ(hits[w][q].t, hits[0][q].t) << "ray " << q;
+    }
+  }
+  {
+    const RayScene native(faces);
+    EXPECT_TRUE(native.packetWidth() == 4 || native.packetWidth() == 8 ||
+                native.packetWidth() == 16);
+  }
+  const test::ScopedEnv bad("VANTAGE_EMBREE_PACKET", "12");
+  try {
+    const RayScene scene(faces);
+    FAIL() << "VANTAGE_EMBREE_PACKET=12 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("set it to 4, 8 or 16"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Bake, ExposedFacesCoverEveryExposedVoxelFaceOnceFacingOutward) {
+  // A grid of random occupied, free and unknown voxels. Every unit face between a blocking voxel
+  // (inside the regions, when there are some) and a non-blocking one, found here voxel by voxel,
+  // must lie in exactly one merged quad, whose winding faces the non-blocking side; no quad may
+  // cover any other face.
+  kernels::GridGeometry g;
+  g.resolution_m = 0.05;
+  g.origin_m[0] = 1.0, g.origin_m[1] = -2.0, g.origin_m[2] = 0.0;
+  g.size[0] = 37, g.size[1] = 29, g.size[2] = 23;
+  VoxelMap map(g);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int64_t i = 0; i < g.size[0] * int64_t{g.size[1]} * g.size[2]; ++i) {
+    const double x = u(rng);
+    if (x < 0.15)
+      map.setOccupied(i);
+    else if (x < 0.85)
+      map.setFree(i);
+  }
+  VoxelBox a_box, b_box;  // two overlapping regions inside the grid
+  a_box.lo[0] = 3, a_box.lo[1] = 2, a_box.lo[2] = 4, a_box.hi[0] = 20, a_box.hi[1] = 25;
+  a_box.hi[2] = 15;
+  b_box.lo[0] = 15, b_box.lo[1] = 10, b_box.lo[2] = 1, b_box.hi[0] = 33, b_box.hi[1] = 27;
+  b_box.hi[2] = 21;
+  for (const bool unknown_occludes : {true, false})
+    for (const std::vector<VoxelBox>& regions :
+         {std::vector<VoxelBox>{}, std::vector<VoxelBox>{a_box, b_box}}) {
+      auto blocks = [&](int i, int j, int k) {
+        if (!g.contains(i, j, k)) return unknown_occludes;
+        const int64_t idx = g.index(i, j, k);
+        return map.occupied(idx) || (unknown_occludes && !map.free(idx));
+      };
+      auto kept = [&](int i, int j, int k) {
+        if (regions.empty()) return true;
+        for (const VoxelBox& b : regions)
+          if (i >= b.lo[0] && i < b.hi[0] && j >= b.lo[1] && j < b.hi[1] && k >= b.lo[2] &&
+              k < b.hi[2])
+            return true;
+        return false;
+      };
+      // (axis, plane, cell along the next axis, cell along the one after) -> +1 / -1 normal.
+      std::map<std::array<int, 4>, int> expected;
+      for (int k = -1; k <= g.size[2]; ++k)
+        for (int j = -1; j <= g.size[1]; ++j)
+          for (int i = -1; i <= g.size[0]; ++i)
+            for (int a = 0; a < 3; ++a) {
+              int n[3] = {i, j, k};
+              ++n[a];
+              if (n[a] > g.size[a]) continue;
+              const int v[3] = {i, j, k};
+              const bool here = blocks(i, j, k), there = blocks(n[0], n[1], n[2]);
+              const std::array<int, 4> face = {a, n[a], v[(a + 1) % 3], v[(a + 2) % 3]};
+              if (here && !there && kept(i, j, k)) expected[face] = +1;
+              if (there && !here && kept(n[0], n[1], n[2])) expected[face] = -1;
+            }
+      const QuadMesh mesh = exposedFaces(map, unknown_occludes, regions);
+      std::map<std::array<int, 4>, int> covered;
+      int64_t unit_faces = 0;
+      for (const auto& q : mesh.quads) {
+        double lo[3], hi[3];
+        for (int c = 0; c < 3; ++c) lo[c] = INFINITY, hi[c] = -INFINITY;
+        for (uint32_t vi : q)
+          for (int c = 0; c < 3; ++c) {
+            lo[c] = std::min(lo[c], double(mesh.vertices[vi][c]));
+            hi[c] = std::max(hi[c], double(mesh.vertices[vi][c]));
+          }
+        int a = -1;
+        for (int c = 0; c < 3; ++c)
+          if (hi[c] - lo[c] < 1e-6) a = c;
+        ASSERT_GE(a, 0) << "a quad that is not axis-aligned";
+        // The winding's normal: (v1 - v0) × (v2 - v0) along a.
+        const auto& v0 = mesh.vertices[q[0]];
+        const auto& v1 = mesh.vertices[q[1]];
+        const auto& v2 = mesh.vertices[q[2]];
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        const double cross = (v1[b] - v0[b]) * (v2[c] - v0[c]) - (v1[c] - v0[c]) * (v2[b] - v0[b]);
+        const int sign = cross > 0 ? +1 : -1;
+        auto cell = [&](int axis, double x) {
+          return static_cast<int>(std::lround((x - g.origin_m[axis]) / g.resolution_m));
+        };
+        const int plane = cell(a, lo[a]);
+        for (int cb = cell(b, lo[b]); cb < cell(b, hi[b]); ++cb)
+          for (int cc = cell(c, lo[c]); cc < cell(c, hi[c]); ++cc) {
+            ++unit_faces;
+            ASSERT_TRUE(covered.emplace(std::array<int, 4>{a, plane, cb, cc}, sign).second)
+                << "a face covered twice";
+          }
+      }
+      EXPECT_EQ(covered, expected)
+          << "unknown_occludes " << unknown_occludes << ", " << regions.size() << " regions";
+      EXPECT_GT(static_cast<int64_t>(expected.size()), 1000);
+      EXPECT_LT(static_cast<int64_t>(mesh.quads.size()), unit_faces);  // faces were merged
+    }
 }
 
 TEST(Bake, CroppedOccluderScenesAnswerSegmentsInsideTheirRegionsAsTheWholeMap) {

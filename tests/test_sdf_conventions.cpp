@@ -16,6 +16,7 @@ namespace vantage {
 namespace {
 
 namespace fs = std::filesystem;
+using test::ScopedEnv;
 
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -50,25 +51,6 @@ const WorldObject& object(const World& w, const std::string& name) {
 }
 
 Eigen::Vector3d centre(const WorldObject& o) { return (o.bounds.min + o.bounds.max) / 2; }
-
-/// Sets an environment variable for one scope.
-struct ScopedEnv {
-  std::string name;
-  std::string old;
-  bool had;
-  ScopedEnv(std::string n, const std::string& value) : name(std::move(n)) {
-    const char* o = std::getenv(name.c_str());
-    had = o != nullptr;
-    if (had) old = o;
-    setenv(name.c_str(), value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (had)
-      setenv(name.c_str(), old.c_str(), 1);
-    else
-      unsetenv(name.c_str());
-  }
-};
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;

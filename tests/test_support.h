@@ -3,10 +3,12 @@
 // visible message when it is absent), the vantage binary, and per-test scratch folders.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace vantage::test {
 
@@ -30,6 +32,27 @@ inline std::filesystem::path scratchDir() {
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+/// Sets an environment variable for one scope (restores or unsets it on the way out).
+struct ScopedEnv {
+  std::string name;
+  std::string old;
+  bool had;
+  ScopedEnv(std::string n, const std::string& value) : name(std::move(n)) {
+    const char* o = std::getenv(name.c_str());
+    had = o != nullptr;
+    if (had) old = o;
+    setenv(name.c_str(), value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (had)
+      setenv(name.c_str(), old.c_str(), 1);
+    else
+      unsetenv(name.c_str());
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+};
 
 inline void writeText(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -23,6 +24,7 @@ struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::string error;
+  int packet = 16;  ///< rays per packet: packetWidth()
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -33,6 +35,21 @@ struct RayScene::Impl {
 };
 
 namespace {
+/// The widest packet this CPU runs natively in Embree: 16 with AVX-512, 8 with AVX or AVX2, else
+/// 4. A packet wider than the CPU's vectors is split up inside Embree: 16-ray packets on an AVX2
+/// CPU cast about 20% fewer rays per second than 8-ray ones (the small house, bench_bake).
+/// VANTAGE_EMBREE_PACKET=4, 8 or 16 picks one instead (for benchmarks).
+int nativePacketWidth(RTCDevice device) {
+  if (const char* forced = std::getenv("VANTAGE_EMBREE_PACKET")) {
+    const std::string w = forced;
+    if (w == "4" || w == "8" || w == "16") return std::stoi(w);
+    throw Error("VANTAGE_EMBREE_PACKET is '" + w + "': set it to 4, 8 or 16, or unset it");
+  }
+  if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) return 16;
+  if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) return 8;
+  return 4;
+}
+
 template <typename Index, size_t N>
 void buildScene(RayScene::Impl* impl, const std::vector<std::array<float, 3>>& vertices,
                 const std::vector<std::array<Index, N>>& prims, RTCGeometryType type) {
@@ -40,6 +57,7 @@ void buildScene(RayScene::Impl* impl, const std::vector<std::array<float, 3>>& v
   impl->device = rtcNewDevice(nullptr);
   if (!impl->device) throw Error("Embree device could not be created");
   rtcSetDeviceErrorFunction(impl->device, onEmbreeError, &impl->error);
+  impl->packet = nativePacketWidth(impl->device);
   impl->scene = rtcNewScene(impl->device);
   rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_MEDIUM);
   RTCGeometry geom = rtcNewGeometry(impl->device, type);
@@ -105,12 +123,12 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
 }
 
 namespace {
-/// Fills a 16-ray packet (SoA) with rays start .. start + m − 1 (lanes past m repeat the last ray
+/// Fills an N-ray packet (SoA) with rays start .. start + m − 1 (lanes past m repeat the last ray
 /// and are masked off in `valid`); the far distance of ray q is t_far(q).
-template <typename TFar>
-void fillPacket(RTCRay16& packet, int* valid, const float* origins, const float* directions,
-                int start, int m, const TFar& t_far) {
-  for (int i = 0; i < 16; ++i) {
+template <int N, typename Ray, typename TFar>
+void fillPacket(Ray& packet, int* valid, const float* origins, const float* directions, int start,
+                int m, const TFar& t_far) {
+  for (int i = 0; i < N; ++i) {
     const int q = start + std::min(i, m - 1);
     valid[i] = i < m ? -1 : 0;
     packet.org_x[i] = origins[3 * q];
@@ -127,27 +145,64 @@ void fillPacket(RTCRay16& packet, int* valid, const float* origins, const float*
     packet.flags[i] = 0;
   }
 }
-}  // namespace
 
-void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
-                         Hit* hits) const {
+/// Embree's packet types and calls of each width.
+template <int N>
+struct Packets;
+template <>
+struct Packets<4> {
+  using Ray = RTCRay4;
+  using RayHit = RTCRayHit4;
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) {
+    rtcOccluded4(v, s, c, r);
+  }
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect4(v, s, c, r);
+  }
+};
+template <>
+struct Packets<8> {
+  using Ray = RTCRay8;
+  using RayHit = RTCRayHit8;
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) {
+    rtcOccluded8(v, s, c, r);
+  }
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect8(v, s, c, r);
+  }
+};
+template <>
+struct Packets<16> {
+  using Ray = RTCRay16;
+  using RayHit = RTCRayHit16;
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) {
+    rtcOccluded16(v, s, c, r);
+  }
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect16(v, s, c, r);
+  }
+};
+
+template <int N>
+void intersectPackets(RTCScene scene, const float* origins, const float* directions, int n,
+                      float t_max, RayScene::Hit* hits) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 packet;
-  alignas(64) int valid[16];
-  for (int start = 0; start < n; start += 16) {
-    const int m = std::min(16, n - start);
-    fillPacket(packet.ray, valid, origins, directions, start, m, [t_max](int) { return t_max; });
-    for (int i = 0; i < 16; ++i) {
+  alignas(64) typename Packets<N>::RayHit packet;
+  alignas(64) int valid[N];
+  for (int start = 0; start < n; start += N) {
+    const int m = std::min(N, n - start);
+    fillPacket<N>(packet.ray, valid, origins, directions, start, m, [t_max](int) { return t_max; });
+    for (int i = 0; i < N; ++i) {
       packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     }
-    rtcIntersect16(valid, impl_->scene, &ctx, &packet);
+    Packets<N>::intersect(valid, scene, &ctx, &packet);
     for (int i = 0; i < m; ++i) {
-      Hit& h = hits[start + i];
+      RayScene::Hit& h = hits[start + i];
       if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
-        h = Hit{};
+        h = RayScene::Hit{};
         continue;
       }
       const float nx = packet.hit.Ng_x[i], ny = packet.hit.Ng_y[i], nz = packet.hit.Ng_z[i];
@@ -162,20 +217,49 @@ void RayScene::intersect(const float* origins, const float* directions, int n, f
   }
 }
 
-void RayScene::occluded(const float* origins, const float* directions, const float* t_far, int n,
-                        uint8_t* blocked) const {
-  // 16-ray packets (SoA): rays of one camera position share their origin and are coherent.
+template <int N>
+void occludedPackets(RTCScene scene, const float* origins, const float* directions,
+                     const float* t_far, int n, uint8_t* blocked) {
+  // Rays of one camera position share their origin and are coherent.
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRay16 packet;
-  alignas(64) int valid[16];
-  for (int start = 0; start < n; start += 16) {
-    const int m = std::min(16, n - start);
-    fillPacket(packet, valid, origins, directions, start, m, [t_far](int q) { return t_far[q]; });
-    rtcOccluded16(valid, impl_->scene, &ctx, &packet);
+  alignas(64) typename Packets<N>::Ray packet;
+  alignas(64) int valid[N];
+  for (int start = 0; start < n; start += N) {
+    const int m = std::min(N, n - start);
+    fillPacket<N>(packet, valid, origins, directions, start, m,
+                  [t_far](int q) { return t_far[q]; });
+    Packets<N>::occluded(valid, scene, &ctx, &packet);
     // Embree sets tfar to -inf for occluded rays.
     for (int i = 0; i < m; ++i) blocked[start + i] = packet.tfar[i] < 0.0f ? 1 : 0;
+  }
+}
+}  // namespace
+
+int RayScene::packetWidth() const { return impl_->packet; }
+
+void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
+                         Hit* hits) const {
+  switch (impl_->packet) {
+    case 4:
+      return intersectPackets<4>(impl_->scene, origins, directions, n, t_max, hits);
+    case 8:
+      return intersectPackets<8>(impl_->scene, origins, directions, n, t_max, hits);
+    default:
+      return intersectPackets<16>(impl_->scene, origins, directions, n, t_max, hits);
+  }
+}
+
+void RayScene::occluded(const float* origins, const float* directions, const float* t_far, int n,
+                        uint8_t* blocked) const {
+  switch (impl_->packet) {
+    case 4:
+      return occludedPackets<4>(impl_->scene, origins, directions, t_far, n, blocked);
+    case 8:
+      return occludedPackets<8>(impl_->scene, origins, directions, t_far, n, blocked);
+    default:
+      return occludedPackets<16>(impl_->scene, origins, directions, t_far, n, blocked);
   }
 }
 

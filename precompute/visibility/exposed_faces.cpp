@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstring>
 #include <vector>
 
 #include "vantage/precompute/visibility.h"
@@ -48,33 +49,32 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
   auto at = [&](int i, int j, int k) -> size_t {  // grid indices, lo - 1 .. hi
     return (static_cast<size_t>(k - lo[2]) * py + (j - lo[1])) * px + (i - lo[0]);
   };
+  // Kept: every voxel without regions (the layer outside the grid too: rays that leave the map
+  // meet it); with regions, their voxels, outside the grid only where a region reaches out.
   tbb::parallel_for(lo[2], lo[2] + pz, [&](int k) {
-    for (int j = lo[1]; j < lo[1] + py; ++j)
+    for (int j = lo[1]; j < lo[1] + py; ++j) {
+      uint8_t* row = block.data() + at(lo[0], j, k);
+      const bool row_in_grid = j >= 0 && j < g.size[1] && k >= 0 && k < g.size[2];
       for (int i = lo[0]; i < lo[0] + px; ++i) {
         bool blocks = unknown_occludes;
-        if (g.contains(i, j, k)) {
+        if (row_in_grid && i >= 0 && i < g.size[0]) {
           const int64_t idx = g.index(i, j, k);
           blocks = map.occupied(idx) || (unknown_occludes && !map.free(idx));
         }
-        block[at(i, j, k)] = blocks ? kBlocks : 0;
+        row[i - lo[0]] =
+            blocks ? (regions.empty() ? kBlocks | kKept : kBlocks) : (regions.empty() ? kKept : 0);
       }
-  });
-  // Kept: every voxel without regions (the layer outside the grid too: rays that leave the map
-  // meet it); with regions, their voxels, outside the grid only where a region reaches out.
-  if (regions.empty()) {
-    for (uint8_t& b : block) b |= kKept;
-  } else {
-    for (const VoxelBox& b : regions) {
-      int m0[3], m1[3];
-      for (int a = 0; a < 3; ++a) {
-        m0[a] = std::max(b.lo[a], lo[a]);
-        m1[a] = std::min(b.hi[a], u.hi[a] + 1);
-      }
-      for (int k = m0[2]; k < m1[2]; ++k)
-        for (int j = m0[1]; j < m1[1]; ++j)
-          for (int i = m0[0]; i < m1[0]; ++i) block[at(i, j, k)] |= kKept;
     }
-  }
+    for (const VoxelBox& b : regions) {
+      if (k < std::max(b.lo[2], lo[2]) || k >= std::min(b.hi[2], u.hi[2] + 1)) continue;
+      const int i0 = std::max(b.lo[0], lo[0]), i1 = std::min(b.hi[0], u.hi[0] + 1);
+      const int j0 = std::max(b.lo[1], lo[1]), j1 = std::min(b.hi[1], u.hi[1] + 1);
+      for (int j = j0; j < j1; ++j) {
+        uint8_t* row = block.data() + at(lo[0], j, k);
+        for (int i = i0; i < i1; ++i) row[i - lo[0]] |= kKept;
+      }
+    }
+  });
   const size_t stride[3] = {1, static_cast<size_t>(px), static_cast<size_t>(px) * py};
   // Planes of every axis are independent: extract and merge each in parallel, then concatenate.
   struct Plane {
@@ -86,34 +86,57 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
   std::vector<QuadMesh> parts(planes.size());
   tbb::parallel_for(size_t{0}, planes.size(), [&](size_t n) {
     const int a = planes[n].a, p = planes[n].p;
-    const int ua = (a + 1) % 3, wa = (a + 2) % 3;
+    // The plane's in-plane axes: u along x where it can be (the block's rows run along x).
+    const int ua = a == 0 ? 1 : 0, wa = a == 2 ? 1 : 2;
+    const bool right_handed = wa == (ua + 1) % 3;  // û × ŵ = +â
     const int u0 = u.lo[ua], w0 = u.lo[wa];
     const int nu = u.hi[ua] - u0, nw = u.hi[wa] - w0;
-    std::vector<uint8_t> mask(static_cast<size_t>(nu) * nw);
+    // mask[side]: side 0 the +a faces of the voxels at p-1, side 1 the -a faces of those at p.
+    std::vector<uint8_t> masks[2];
+    bool any_face[2] = {false, false};
+    for (auto& m : masks) m.resize(static_cast<size_t>(nu) * nw);
+    const size_t su = stride[ua];
+    for (int cw = 0; cw < nw; ++cw) {
+      int vl[3];
+      vl[a] = p - 1;
+      vl[ua] = u0;
+      vl[wa] = w0 + cw;
+      const uint8_t* below = block.data() + at(vl[0], vl[1], vl[2]);
+      const uint8_t* above = below + stride[a];
+      uint8_t* m0 = masks[0].data() + static_cast<size_t>(cw) * nu;
+      uint8_t* m1 = masks[1].data() + static_cast<size_t>(cw) * nu;
+      uint8_t or0 = 0, or1 = 0;
+      for (int cu = 0; cu < nu; ++cu) {
+        const uint8_t lo_v = below[cu * su], hi_v = above[cu * su];
+        m0[cu] = (lo_v & (kBlocks | kKept)) == (kBlocks | kKept) && !(hi_v & kBlocks);
+        m1[cu] = (hi_v & (kBlocks | kKept)) == (kBlocks | kKept) && !(lo_v & kBlocks);
+        or0 |= m0[cu];
+        or1 |= m1[cu];
+      }
+      any_face[0] = any_face[0] || or0;
+      any_face[1] = any_face[1] || or1;
+    }
     QuadMesh& mesh = parts[n];
     const double plane = g.origin_m[a] + p * r;
     for (int side = 0; side < 2; ++side) {
-      // side 0: the +a face of voxel p-1; side 1: the -a face of voxel p.
-      for (int cw = 0; cw < nw; ++cw) {
-        int vl[3];
-        vl[a] = p - 1;
-        vl[ua] = u0;
-        vl[wa] = w0 + cw;
-        const uint8_t* lo_row = block.data() + at(vl[0], vl[1], vl[2]);
-        const uint8_t* from = side == 0 ? lo_row : lo_row + stride[a];
-        const uint8_t* to = side == 0 ? lo_row + stride[a] : lo_row;
-        uint8_t* m = mask.data() + static_cast<size_t>(cw) * nu;
-        const size_t su = stride[ua];
-        for (int cu = 0; cu < nu; ++cu)
-          m[cu] =
-              (from[cu * su] & (kBlocks | kKept)) == (kBlocks | kKept) && !(to[cu * su] & kBlocks);
-      }
+      if (!any_face[side]) continue;
+      uint8_t* mask = masks[side].data();
       // Greedy merge of coplanar faces into rectangles: fewer, larger quads for Embree.
-      for (int cw = 0; cw < nw; ++cw)
+      for (int cw = 0; cw < nw; ++cw) {
+        uint8_t* row = mask + static_cast<size_t>(cw) * nu;
         for (int cu = 0; cu < nu; ++cu) {
-          if (!mask[static_cast<size_t>(cw) * nu + cu]) continue;
+          // Eight empty cells at a time (most of a plane has no face).
+          if (cu + 8 <= nu) {
+            uint64_t eight;
+            std::memcpy(&eight, row + cu, 8);
+            if (!eight) {
+              cu += 7;
+              continue;
+            }
+          }
+          if (!row[cu]) continue;
           int du = 1;
-          while (cu + du < nu && mask[static_cast<size_t>(cw) * nu + cu + du]) ++du;
+          while (cu + du < nu && row[cu + du]) ++du;
           int dw = 1;
           for (bool full = true; cw + dw < nw && full; dw += full ? 1 : 0)
             for (int x = 0; x < du; ++x)
@@ -122,7 +145,7 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
                 break;
               }
           for (int y = 0; y < dw; ++y)
-            for (int x = 0; x < du; ++x) mask[static_cast<size_t>(cw + y) * nu + cu + x] = 0;
+            std::memset(mask + static_cast<size_t>(cw + y) * nu + cu, 0, du);
           const double qu0 = g.origin_m[ua] + (u0 + cu) * r, qu1 = qu0 + du * r;
           const double qw0 = g.origin_m[wa] + (w0 + cw) * r, qw1 = qw0 + dw * r;
           const auto base = static_cast<uint32_t>(mesh.vertices.size());
@@ -134,20 +157,35 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
             v[wa] = static_cast<float>(c[1]);
             mesh.vertices.push_back(v);
           }
-          if (side == 0)
+          // Counter-clockwise seen from outside: the face's normal is +a on side 0.
+          if ((side == 0) == right_handed)
             mesh.quads.push_back({base, base + 1, base + 2, base + 3});
           else
             mesh.quads.push_back({base, base + 3, base + 2, base + 1});
+          cu += du - 1;
         }
+      }
     }
   });
-  QuadMesh mesh;
-  for (const auto& part : parts) {
-    const auto base = static_cast<uint32_t>(mesh.vertices.size());
-    mesh.vertices.insert(mesh.vertices.end(), part.vertices.begin(), part.vertices.end());
-    for (const auto& q : part.quads)
-      mesh.quads.push_back({base + q[0], base + q[1], base + q[2], base + q[3]});
+  // Concatenated in plane order, in parallel: each part's first vertex and quad are prefix sums.
+  std::vector<size_t> first_vertex(parts.size() + 1, 0), first_quad(parts.size() + 1, 0);
+  for (size_t n = 0; n < parts.size(); ++n) {
+    first_vertex[n + 1] = first_vertex[n] + parts[n].vertices.size();
+    first_quad[n + 1] = first_quad[n] + parts[n].quads.size();
   }
+  QuadMesh mesh;
+  mesh.vertices.resize(first_vertex.back());
+  mesh.quads.resize(first_quad.back());
+  tbb::parallel_for(size_t{0}, parts.size(), [&](size_t n) {
+    const auto base = static_cast<uint32_t>(first_vertex[n]);
+    std::copy(parts[n].vertices.begin(), parts[n].vertices.end(),
+              mesh.vertices.begin() + first_vertex[n]);
+    for (size_t q = 0; q < parts[n].quads.size(); ++q) {
+      const auto& f = parts[n].quads[q];
+      mesh.quads[first_quad[n] + q] = {base + f[0], base + f[1], base + f[2], base + f[3]};
+    }
+    QuadMesh().vertices.swap(parts[n].vertices);
+  });
   return mesh;
 }
 

@@ -42,14 +42,19 @@ class RayScene {
     float normal[3] = {0, 0, 0};
     uint32_t primitive = UINT32_MAX;
   };
-  /// Closest hits of n rays in 16-ray packets: order the rays so that each run of 16 is coherent
-  /// (a 4×4 pixel tile of one camera), which is what makes packets fast. Thread-safe.
+  /// Closest hits of n rays in packets of packetWidth() rays: order the rays so that each run of
+  /// 16 is coherent (a 4×4 pixel tile of one camera), which is what makes packets fast.
+  /// Thread-safe.
   void intersect(const float* origins, const float* directions, int n, float t_max,
                  Hit* hits) const;
   /// Whether each segment origin + t·direction, t ∈ [0, t_far[i]], is blocked (1) or clear (0).
   /// Directions need not be unit length; t_far is in their units. Thread-safe.
   void occluded(const float* origins, const float* directions, const float* t_far, int n,
                 uint8_t* blocked) const;
+
+  /// Rays per packet in the packet queries: the widest Embree runs natively on this CPU (16 with
+  /// AVX-512, 8 with AVX2, else 4), or VANTAGE_EMBREE_PACKET's 4, 8 or 16.
+  int packetWidth() const;
 
   struct Impl;  ///< opaque: the Embree device and scene
 
