@@ -9,12 +9,15 @@ if(VANTAGE_WITH_CUDA)
 else()
   set(VANTAGE_DENSEBAKE_CUDA cuda_unavailable.cpp)
 endif()
-vantage_library(densebake problem.cpp problem_io.cpp lockstep_walk.cpp ${VANTAGE_DENSEBAKE_CUDA})
+vantage_library(densebake problem.cpp problem_io.cpp lockstep_walk.cpp pair_frusta.cpp
+                ${VANTAGE_DENSEBAKE_CUDA})
 target_link_libraries(vantage_densebake PUBLIC vantage::kernels vantage::core
                       PRIVATE Threads::Threads TBB::tbb $<BUILD_INTERFACE:vantage_warnings>)
-# The lock-step walk repeats the scalar walk's arithmetic lane by lane: no a · b + c fused into
-# one rounding (AVX-512 brings FMA with it), so that its V is the scalar walk's bit for bit.
-set_source_files_properties(lockstep_walk.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The lock-step walk and the batched frustum test repeat the scalar code's arithmetic lane by
+# lane: no a · b + c fused into one rounding (AVX-512 brings FMA with it), so that their V is the
+# scalar code's bit for bit. (Files with their own options stay out of unity batches.)
+set_source_files_properties(lockstep_walk.cpp pair_frusta.cpp PROPERTIES COMPILE_OPTIONS
+                                                                         -ffp-contract=off)
 # The CPU executor runs on TBB here (the standalone GPU check uses a plain thread pool instead).
 target_compile_definitions(vantage_densebake PRIVATE VANTAGE_DENSEBAKE_TBB=1)
 if(VANTAGE_WITH_CUDA)

@@ -22,6 +22,7 @@
 #include "vantage/core/error.h"
 #include "vantage/core/memory.h"
 #include "vantage/densebake/lockstep_walk.h"
+#include "vantage/densebake/pair_frusta.h"
 
 namespace vantage::densebake {
 
@@ -293,7 +294,8 @@ namespace {
 
 /// The count pass over threads [b, e) on the CPU: each run of cells (targetRuns) culled as a
 /// whole for the pair's camera (kernels::runCandidates, as the embree backend does;
-/// conservative, so the masks are countPair's), the frustum test of the other pairs, then the
+/// conservative, so the masks are countPair's), the frustum test of the other pairs (pairFrusta,
+/// a run's pairs of one item at a time: four at once on an AVX2 CPU), then the
 /// segments of the pairs some frustum holds, walked together (segmentsClear in `lanes` lanes,
 /// lockstepLanes()). `run_of` is each target's run. @return the walks cast.
 template <typename Mask>
@@ -305,31 +307,35 @@ int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& run
   std::vector<uint64_t> frustum;
   std::vector<int32_t> position;
   segs.reserve(static_cast<size_t>(e - b));
-  int64_t culled_item = -1;
-  int32_t culled_run = -1;
-  uint64_t candidates = 0;  // of culled_run from culled_item's camera
-  for (int64_t n = b, item = itemOf(v, b); n < e; ++n) {
+  uint64_t frustum_mask[kernels::kTargetRunCells];
+  kernels::PairRay frustum_ray[kernels::kTargetRunCells];
+  for (int64_t n = b, item = itemOf(v, b); n < e;) {
     while (v.item_offset[item + 1] <= n) ++item;
-    masks[n] = 0;
     int32_t p, t;
     pairOf(v, n, item, &p, &t);
+    const kernels::TargetRun& run = runs[run_of[t]];
+    // A span: the pairs from n on of this item whose targets lie in this run (consecutive; a
+    // run holds at most kTargetRunCells).
+    const int64_t span = std::min({e - n, v.item_offset[item + 1] - n,
+                                   run.first + run.count - int64_t{t}, kernels::kTargetRunCells});
+    std::fill_n(masks + n, span, Mask{0});
     WalkSegment s;
     double x[3];
     pairPoints(v, p, t, s.a, x);
-    if (item != culled_item || run_of[t] != culled_run) {
-      culled_item = item;
-      culled_run = run_of[t];
-      candidates = kernels::runCandidates(v.test, s.a, runs[culled_run]);
+    const uint64_t candidates = kernels::runCandidates(v.test, s.a, run);
+    if (candidates) {
+      pairFrusta(v.test, s.a, v.targets + 3 * int64_t{t}, span, candidates, frustum_mask,
+                 frustum_ray);
+      for (int64_t i = 0; i < span; ++i) {
+        if (!frustum_mask[i]) continue;
+        kernels::occlusionSegmentEnd(v.test, s.a, frustum_ray[i], s.b);
+        segs.push_back(s);
+        owner.push_back(n + i);
+        frustum.push_back(frustum_mask[i]);
+        position.push_back(p);
+      }
     }
-    if (!candidates) continue;
-    kernels::PairRay ray;
-    const uint64_t mask = kernels::pairFrustum(v.test, s.a, x, &ray, candidates);
-    if (!mask) continue;
-    kernels::occlusionSegmentEnd(v.test, s.a, ray, s.b);
-    segs.push_back(s);
-    owner.push_back(n);
-    frustum.push_back(mask);
-    position.push_back(p);
+    n += span;
   }
   std::vector<uint8_t> clear(segs.size());
   segmentsClear(v.grid, bits, segs.data(), static_cast<int64_t>(segs.size()), clear.data(), lanes);

@@ -9,6 +9,7 @@
 
 #include "backends.h"
 #include "vantage/core/error.h"
+#include "vantage/densebake/pair_frusta.h"
 #include "vantage/densebake/problem.h"
 
 namespace vantage {
@@ -82,18 +83,26 @@ std::vector<VoxelBox> segmentRegions(const Job& job) {
 
 namespace {
 
-/// Appends the targets [first, last) that some orientation of `candidates` sees from c.
+static_assert(sizeof(std::array<float, 3>) == 3 * sizeof(float),
+              "targets.points must be plain xyz floats for pairFrusta");
+
+/// Appends the targets [first, last) that some orientation of `candidates` sees from c:
+/// densebake::pairFrusta, four targets at a time on an AVX2 CPU.
 void targetsInFrustum(const Job& job, const double c[3], int64_t first, int64_t last,
                       uint64_t candidates, Candidates* out) {
-  for (int64_t t = first; t < last; ++t) {
-    const auto& tp = job.targets.points[t];
-    const double x[3] = {tp[0], tp[1], tp[2]};
-    kernels::PairRay ray;
-    const uint64_t mask = kernels::pairFrustum(job.test, c, x, &ray, candidates);
-    if (!mask) continue;
-    out->cell.push_back(static_cast<int32_t>(t));
-    out->mask.push_back(mask);
-    out->ray.push_back(ray);
+  constexpr int64_t kChunk = kernels::kTargetRunCells;  // a run's cells: one chunk
+  uint64_t masks[kChunk];
+  kernels::PairRay rays[kChunk];
+  for (int64_t start = first; start < last; start += kChunk) {
+    const int64_t n = std::min(kChunk, last - start);
+    densebake::pairFrusta(job.test, c, job.targets.points[start].data(), n, candidates, masks,
+                          rays);
+    for (int64_t i = 0; i < n; ++i) {
+      if (!masks[i]) continue;
+      out->cell.push_back(static_cast<int32_t>(start + i));
+      out->mask.push_back(masks[i]);
+      out->ray.push_back(rays[i]);
+    }
   }
 }
 
