@@ -130,8 +130,10 @@ void pngError(png_structp png, png_const_charp message) {
 }
 void pngWarning(png_structp, png_const_charp) {}
 
+/// `filter`: libpng's row filters to choose from (PNG_ALL_FILTERS: its default, adaptive).
 void writePngRows(const std::filesystem::path& path, int width, int height, int color_type,
-                  int bit_depth, const std::vector<std::vector<uint8_t>>& rows) {
+                  int bit_depth, const std::vector<std::vector<uint8_t>>& rows,
+                  int filter = PNG_ALL_FILTERS) {
   FILE* fp = std::fopen(path.c_str(), "wb");
   if (!fp) throw Error(path.string() + ": cannot be created");
   std::string why;
@@ -149,6 +151,7 @@ void writePngRows(const std::filesystem::path& path, int width, int height, int 
   // bundle's heatmaps took 0.22 s at the default level 6, a fifth of writing the small house's
   // bundle); the files come out somewhat larger, the pixels the same.
   png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, filter);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
                bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
@@ -169,7 +172,10 @@ void Image::writePng(const std::filesystem::path& path) const {
       rows[y][3 * x + 1] = c.g;
       rows[y][3 * x + 2] = c.b;
     }
-  writePngRows(path, w_, h_, PNG_COLOR_TYPE_RGB, 8, rows);
+  // The Up filter alone: pictures of flat areas (maps, heatmaps) compress about as well with it
+  // (a bundle's heatmaps 10% larger) and are written a third faster than with libpng's adaptive
+  // choice among all five filters, row by row.
+  writePngRows(path, w_, h_, PNG_COLOR_TYPE_RGB, 8, rows, PNG_FILTER_UP);
 }
 
 void writeGrayPng(const std::filesystem::path& path, int width, int height,

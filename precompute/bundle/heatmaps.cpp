@@ -48,13 +48,15 @@ std::string fixed(double v, int d) {
   return s.str();
 }
 
-/// One heatmap: strengths over the potential map, a colour bar (0 .. vmax) and a title.
-}  // namespace
+/// Pixels per potential map cell in a heatmap.
+int heatmapScale(const PotentialMap& p) {
+  return std::max(1, std::min(8, 900 / std::max(1, p.width)));
+}
 
-void writeHeatmap(const fs::path& path, const PotentialMap& p, const Viewpoints& vps,
-                  const float* values, float vmax, const std::string& title) {
-  const int scale = std::max(1, std::min(8, 900 / std::max(1, p.width)));
-  const Image base = potentialImage(p, scale);
+/// One heatmap over `base`, potentialImage(p, heatmapScale(p)).
+void drawHeatmap(const fs::path& path, const Image& base, const PotentialMap& p,
+                 const Viewpoints& vps, const float* values, float vmax, const std::string& title) {
+  const int scale = heatmapScale(p);
   const int bar_w = 120, top = 40;
   Image img(base.width() + bar_w, base.height() + top + 10);
   for (int y = 0; y < base.height(); ++y)
@@ -85,6 +87,13 @@ void writeHeatmap(const fs::path& path, const PotentialMap& p, const Viewpoints&
   img.writePng(path);
 }
 
+}  // namespace
+
+void writeHeatmap(const fs::path& path, const PotentialMap& p, const Viewpoints& vps,
+                  const float* values, float vmax, const std::string& title) {
+  drawHeatmap(path, potentialImage(p, heatmapScale(p)), p, vps, values, vmax, title);
+}
+
 std::vector<std::string> writeHeatmaps(const fs::path& dir, const PotentialMap& p,
                                        const Viewpoints& vps, const Strengths& s, bool tilted) {
   // One colour scale for all (the fused maximum), as in the paper's Fig. 4.
@@ -93,12 +102,13 @@ std::vector<std::string> writeHeatmaps(const fs::path& dir, const PotentialMap& 
     if (std::isfinite(v)) vmax = std::max(vmax, v);
   const size_t plane = static_cast<size_t>(s.width) * s.height;
   std::vector<std::string> pngs(static_cast<size_t>(s.orientations) + 1);
+  const Image base = potentialImage(p, heatmapScale(p));  // drawn once, under every heatmap
   // One PNG per orientation, and the fused one last; drawn and compressed in parallel.
   tbb::parallel_for(0, s.orientations + 1, [&](int o) {
     if (o == s.orientations) {
       pngs[o] = bundle::files::kHeatmapFused;
-      writeHeatmap(dir / pngs[o], p, vps, s.fused.data(), vmax,
-                   "best of " + std::to_string(s.orientations) + " orientations");
+      drawHeatmap(dir / pngs[o], base, p, vps, s.fused.data(), vmax,
+                  "best of " + std::to_string(s.orientations) + " orientations");
       return;
     }
     const int yaw_deg = static_cast<int>(std::lround(vps.yaw_rad[o] * 180 / M_PI));
@@ -106,7 +116,7 @@ std::vector<std::string> writeHeatmaps(const fs::path& dir, const PotentialMap& 
     std::string title = "yaw " + std::to_string(yaw_deg);
     if (tilted) title += " tilt " + std::to_string(tilt_deg);
     pngs[o] = bundle::files::heatmap(o, yaw_deg, tilted, tilt_deg);
-    writeHeatmap(dir / pngs[o], p, vps, s.s.data() + o * plane, vmax, title);
+    drawHeatmap(dir / pngs[o], base, p, vps, s.s.data() + o * plane, vmax, title);
   });
   return pngs;
 }
