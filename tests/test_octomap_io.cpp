@@ -2,7 +2,11 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iostream>
+#include <random>
+#include <vector>
 
 #include "test_support.h"
 #include "vantage/core/error.h"
@@ -47,6 +51,78 @@ TEST(OctoMapIo, ReadsTheRealFreiburgAndTumMaps) {
     EXPECT_GT(s.free_voxels, s.occupied_voxels) << m.file;
     EXPECT_GT(s.unknown_voxels, 0) << m.file;
   }
+}
+
+/// Every voxel of `m` against the leaves of `tree`, found by OctoMap's own leaf iterator: each
+/// leaf's voxels carry its state, the rest of the grid is unknown, and the grid is the leaves'
+/// key bounds plus the margin.
+void expectVoxelMapIsTheTree(const octomap::OcTree& tree, const VoxelMap& m, int margin) {
+  const unsigned depth = tree.getTreeDepth();
+  uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0};
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const uint32_t span = 1u << (depth - it.getDepth());
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min<uint32_t>(lo[a], it.getIndexKey()[a]);
+      hi[a] = std::max<uint32_t>(hi[a], it.getIndexKey()[a] + span - 1);
+    }
+  }
+  const auto& g = m.grid();
+  for (int a = 0; a < 3; ++a)
+    ASSERT_EQ(g.size[a], static_cast<int32_t>(hi[a] - lo[a] + 1 + 2 * margin));
+  std::vector<uint8_t> want(static_cast<size_t>(g.size[0]) * g.size[1] * g.size[2], 0);
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const uint32_t span = 1u << (depth - it.getDepth());
+    const octomap::OcTreeKey k = it.getIndexKey();
+    const uint8_t state = tree.isNodeOccupied(*it) ? 1 : 2;
+    for (uint32_t dz = 0; dz < span; ++dz)
+      for (uint32_t dy = 0; dy < span; ++dy)
+        for (uint32_t dx = 0; dx < span; ++dx)
+          want[static_cast<size_t>(g.index(k[0] - lo[0] + margin + dx, k[1] - lo[1] + margin + dy,
+                                           k[2] - lo[2] + margin + dz))] = state;
+  }
+  int64_t known = 0;
+  for (size_t i = 0; i < want.size(); ++i) {
+    ASSERT_EQ(static_cast<int>(m.state(static_cast<int64_t>(i))), static_cast<int>(want[i]))
+        << "voxel " << i;
+    known += want[i] != 0;
+  }
+  EXPECT_GT(known, 0);
+}
+
+TEST(OctoMapIo, DenseGridHoldsEveryLeafOfTheTree) {
+  // Leaves at many depths: random occupied and free voxels, a free block pruned into leaves
+  // coarser than the 16-voxel slabs fromOcTree walks in parallel, and a one-voxel-wide column
+  // (a grid too thin for the slabs to be filled in parallel).
+  octomap::OcTree tree(0.05);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  for (int i = 0; i < 20000; ++i)
+    tree.updateNode(octomap::point3d(u(rng), u(rng), 0.5f * u(rng)), i % 3 == 0);
+  for (int z = 0; z < 64; ++z)
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x)
+        tree.updateNode(octomap::point3d(3.2f + 0.05f * x + 0.025f, 3.2f + 0.05f * y + 0.025f,
+                                         3.2f + 0.05f * z + 0.025f),
+                        false);
+  tree.updateInnerOccupancy();
+  tree.prune();
+  unsigned coarsest = tree.getTreeDepth();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+    coarsest = std::min(coarsest, it.getDepth());
+  EXPECT_LT(coarsest, tree.getTreeDepth() - 4) << "no leaf wider than a slab";
+  for (const int margin : {0, 1, 3})
+    expectVoxelMapIsTheTree(tree, VoxelMap::fromOcTree(tree, margin), margin);
+  octomap::OcTree column(0.05);
+  for (int z = 0; z < 100; ++z)
+    column.updateNode(octomap::point3d(0.025f, 0.025f, 0.05f * z + 0.025f), z % 2 == 0);
+  expectVoxelMapIsTheTree(column, VoxelMap::fromOcTree(column, 0), 0);
+  if (test::haveSharedData())
+    for (const char* name : {"fr_079.bt", "freiburg1_360.bt"}) {
+      const auto real = readOctoMap(test::sharedData() / "octomap" / name);
+      expectVoxelMapIsTheTree(*real, VoxelMap::fromOcTree(*real), 1);
+    }
+  else
+    std::cout << "shared data not found: the real maps are not checked\n";
 }
 
 TEST(OctoMapIo, RoundTripKeepsEveryLeaf) {

@@ -1,9 +1,12 @@
 #include "vantage/precompute/voxel_map.h"
 
 #include <octomap/OcTree.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <functional>
+#include <map>
 #include <sstream>
 
 #include "vantage/core/error.h"
@@ -99,19 +102,98 @@ VoxelMap::VoxelMap(const kernels::GridGeometry& grid) : grid_(grid) {
   free_.assign(words, 0);
 }
 
+namespace {
+
+/// A node of the OcTree with its lowest key and its depth (the root: depth 0, key 0).
+struct Subtree {
+  const octomap::OcTreeNode* node;
+  octomap::OcTreeKey key;
+  unsigned depth;
+};
+
+/// Calls f(leaf) for every leaf at or below `s`, as the tree's leaf iterator visits them: nodes
+/// without children, and nodes at the tree's full depth.
+template <typename F>
+void forEachLeaf(const octomap::OcTree& tree, const Subtree& s, unsigned tree_depth, F& f) {
+  if (s.depth == tree_depth || !tree.nodeHasChildren(s.node)) {
+    f(s);
+    return;
+  }
+  const auto half = static_cast<octomap::key_type>(1u << (tree_depth - s.depth - 1));
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(s.node, i)) continue;
+    Subtree c{tree.getNodeChild(s.node, i), s.key, s.depth + 1};
+    // OctoMap's child order: bit 0 along x, bit 1 along y, bit 2 along z.
+    for (int a = 0; a < 3; ++a)
+      if (i & (1u << a)) c.key[a] = static_cast<octomap::key_type>(c.key[a] + half);
+    forEachLeaf(tree, c, tree_depth, f);
+  }
+}
+
+/// The nodes at `depth` below the root, and the leaves above it: every leaf of the tree lies in
+/// exactly one of them.
+void subtreesAt(const octomap::OcTree& tree, const Subtree& s, unsigned depth, unsigned tree_depth,
+                std::vector<Subtree>* out) {
+  if (s.depth == depth || !tree.nodeHasChildren(s.node)) {
+    out->push_back(s);
+    return;
+  }
+  const auto half = static_cast<octomap::key_type>(1u << (tree_depth - s.depth - 1));
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(s.node, i)) continue;
+    Subtree c{tree.getNodeChild(s.node, i), s.key, s.depth + 1};
+    for (int a = 0; a < 3; ++a)
+      if (i & (1u << a)) c.key[a] = static_cast<octomap::key_type>(c.key[a] + half);
+    subtreesAt(tree, c, depth, tree_depth, out);
+  }
+}
+
+/// Sets bits [first, first + count) of `bits` (plain, not atomic: one thread per word range).
+void setBitRange(std::vector<uint64_t>& bits, int64_t first, int64_t count) {
+  while (count > 0) {
+    const int64_t w = first >> 6, b = first & 63;
+    const int64_t n = std::min<int64_t>(count, 64 - b);
+    const uint64_t mask = (n == 64 ? ~uint64_t{0} : ((uint64_t{1} << n) - 1)) << b;
+    bits[static_cast<size_t>(w)] |= mask;
+    first += n;
+    count -= n;
+  }
+}
+
+}  // namespace
+
 VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
   const double res = tree.getResolution();
   const unsigned depth = tree.getTreeDepth();
+  // The tree cut into subtrees 16 voxels wide (and the coarser leaves above them), walked in
+  // parallel: the leaf iterator alone took most of this function's time on a real map.
+  constexpr unsigned kSlabLevels = 4;  // subtrees of 2^4 voxels per axis
+  const unsigned cut = depth > kSlabLevels ? depth - kSlabLevels : 0;
+  std::vector<Subtree> parts;
+  if (tree.getRoot()) subtreesAt(tree, Subtree{tree.getRoot(), {0, 0, 0}, 0}, cut, depth, &parts);
   // Key bounds of the known leaves.
+  struct Bounds {
+    uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0};
+  };
+  tbb::combinable<Bounds> part_bounds;
+  tbb::parallel_for(size_t{0}, parts.size(), [&](size_t n) {
+    Bounds& b = part_bounds.local();
+    auto grow = [&](const Subtree& leaf) {
+      const uint32_t span = 1u << (depth - leaf.depth);
+      for (int a = 0; a < 3; ++a) {
+        b.lo[a] = std::min<uint32_t>(b.lo[a], leaf.key[a]);
+        b.hi[a] = std::max<uint32_t>(b.hi[a], leaf.key[a] + span - 1);
+      }
+    };
+    forEachLeaf(tree, parts[n], depth, grow);
+  });
   uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0};
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    const uint32_t span = 1u << (depth - it.getDepth());
-    const octomap::OcTreeKey k = it.getIndexKey();  // the leaf's lowest key
+  part_bounds.combine_each([&](const Bounds& b) {
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min<uint32_t>(lo[a], k[a]);
-      hi[a] = std::max<uint32_t>(hi[a], k[a] + span - 1);
+      lo[a] = std::min(lo[a], b.lo[a]);
+      hi[a] = std::max(hi[a], b.hi[a]);
     }
-  }
+  });
   if (lo[0] > hi[0]) throw Error("the map has no known voxels");
   kernels::GridGeometry g;
   g.resolution_m = res;
@@ -139,22 +221,45 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
   const int64_t base[3] = {static_cast<int64_t>(lo[0]) - margin_voxels,
                            static_cast<int64_t>(lo[1]) - margin_voxels,
                            static_cast<int64_t>(lo[2]) - margin_voxels};
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    const uint32_t span = 1u << (depth - it.getDepth());
-    const octomap::OcTreeKey k = it.getIndexKey();
-    const bool occ = tree.isNodeOccupied(*it);
-    auto& bits = occ ? m.occ_ : m.free_;
-    const int32_t i0 = static_cast<int32_t>(k[0] - base[0]),
-                  j0 = static_cast<int32_t>(k[1] - base[1]),
-                  z0 = static_cast<int32_t>(k[2] - base[2]);
+  // Each leaf's voxels, a row of `span` bits at a time.
+  auto fill = [&](const Subtree& leaf) {
+    const uint32_t span = 1u << (depth - leaf.depth);
+    auto& bits = tree.isNodeOccupied(leaf.node) ? m.occ_ : m.free_;
+    const auto i0 = static_cast<int32_t>(leaf.key[0] - base[0]),
+               j0 = static_cast<int32_t>(leaf.key[1] - base[1]),
+               z0 = static_cast<int32_t>(leaf.key[2] - base[2]);
     for (uint32_t dz = 0; dz < span; ++dz)
       for (uint32_t dy = 0; dy < span; ++dy)
-        for (uint32_t dx = 0; dx < span; ++dx) {
-          const int64_t idx = g.index(i0 + static_cast<int32_t>(dx), j0 + static_cast<int32_t>(dy),
-                                      z0 + static_cast<int32_t>(dz));
-          bits[static_cast<size_t>(idx >> 6)] |= uint64_t{1} << (idx & 63);
-        }
+        setBitRange(bits, g.index(i0, j0 + static_cast<int32_t>(dy), z0 + static_cast<int32_t>(dz)),
+                    span);
+  };
+  // The subtrees by the 16 voxel layers they cover: layers of one slab lie in one stretch of
+  // the bit arrays, next to their neighbour slabs' only at its two ends. The even slabs run in
+  // parallel, then the odd ones, so no two threads write one word; the coarser leaves (wider
+  // than a slab) run last, alone.
+  std::map<int64_t, std::vector<size_t>> slabs;
+  std::vector<size_t> coarse;
+  for (size_t n = 0; n < parts.size(); ++n) {
+    if (parts[n].depth < cut)
+      coarse.push_back(n);
+    else
+      slabs[parts[n].key[2] >> kSlabLevels].push_back(n);
   }
+  std::vector<const std::vector<size_t>*> phase[2];
+  for (const auto& [slab, members] : slabs) phase[slab & 1].push_back(&members);
+  // Slabs two apart are a slab (16 layers of nx · ny bits) apart: no shared word once a layer
+  // holds 4 voxels. Thinner grids are filled by one thread.
+  const bool apart = static_cast<int64_t>(g.size[0]) * g.size[1] >= 4;
+  for (const auto& ph : phase) {
+    auto run = [&](size_t s) {
+      for (size_t n : *ph[s]) forEachLeaf(tree, parts[n], depth, fill);
+    };
+    if (apart)
+      tbb::parallel_for(size_t{0}, ph.size(), run);
+    else
+      for (size_t s = 0; s < ph.size(); ++s) run(s);
+  }
+  for (size_t n : coarse) forEachLeaf(tree, parts[n], depth, fill);
   return m;
 }
 
