@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -28,11 +29,13 @@
 #include "vantage/core/npy.h"
 #include "vantage/core/sparse.h"
 #include "vantage/densebake/lockstep_walk.h"
+#include "vantage/densebake/pair_frusta.h"
 #include "vantage/kernels/visibility.h"
 #include "vantage/precompute/bake.h"
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/precompute/ray_scene.h"
 
 using namespace vantage;
 namespace fs = std::filesystem;
@@ -135,6 +138,36 @@ double walkRate(const densebake::Problem& dp, const std::vector<densebake::WalkS
     walk_s.push_back(cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0);
   }
   return segs.size() / median(walk_s);
+}
+
+/// The frustum test alone (densebake::pairFrusta in `lanes` lanes, 0: kernels::pairFrustum pair
+/// by pair) on every work item's pairs, all orientations candidates, one thread, `runs` times.
+/// @return the median pairs per CPU second; @param[out] masks each pair's mask.
+double frustumRate(const densebake::Problem& dp, int runs, int lanes,
+                   std::vector<uint64_t>* masks) {
+  const densebake::WorkList wl = densebake::makeWorkList(dp);
+  kernels::PairTest test;
+  test.camera = dp.camera;
+  test.axes = dp.axes.data();
+  test.orientations = dp.orientations();
+  test.sin_incidence = dp.sin_incidence;
+  test.target_epsilon_m = dp.target_epsilon_m;
+  test.reach_m = dp.reach();
+  masks->assign(static_cast<size_t>(wl.threads()), 0);
+  std::vector<kernels::PairRay> rays(masks->size());
+  std::vector<double> s;
+  for (int k = 0; k < runs; ++k) {
+    const double c0 = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+    for (int64_t it = 0; it < wl.items(); ++it) {
+      const auto& cf = dp.cameras[wl.position[it]];
+      const double c[3] = {cf[0], cf[1], cf[2]};
+      densebake::pairFrusta(test, c, dp.targets[wl.first_target[it]].data(),
+                            wl.offset[it + 1] - wl.offset[it], ~uint64_t{0},
+                            masks->data() + wl.offset[it], rays.data() + wl.offset[it], lanes);
+    }
+    s.push_back(cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0);
+  }
+  return static_cast<double>(masks->size()) / median(s);
 }
 
 /// The dense pipeline (tile set-up, count, fill, sort) on every core with the given count pass:
@@ -265,6 +298,7 @@ struct StageRates {
   std::vector<int64_t> sample;            ///< the positions the reference was timed on
   double with_rays_s = 0, no_rays_s = 0;  ///< medians, without the scene build
   double embree_rate = 0, ref_rate = 0, emb_rate_sample = 0, dda_rate = 0;  ///< rays/s
+  double embree16_rate = 0;  ///< embree in packets of 16 rays (before packets of native width)
 };
 StageRates stageRates(const VoxelMap& map, const BakeResult& r, const BakeOptions& opt, int runs,
                       unsigned cores) {
@@ -288,6 +322,23 @@ StageRates stageRates(const VoxelMap& map, const BakeResult& r, const BakeOption
   out.with_rays_s = median(with_rays);
   out.no_rays_s = median(no_rays);
   out.embree_rate = st.rays / median(ray_s);  // per core: ray time summed over threads
+  {
+    // The same rays in packets of 16, what every CPU cast before the native width.
+    const char* old = std::getenv("VANTAGE_EMBREE_PACKET");
+    const std::string kept = old ? old : "";
+    setenv("VANTAGE_EMBREE_PACKET", "16", 1);
+    std::vector<double> ray16_s;
+    VisibilityStats s16;
+    for (int k = 0; k < runs; ++k) {
+      computeVisibility(map, targets, vps, opt, &s16);
+      ray16_s.push_back(s16.ray_seconds);
+    }
+    if (old)
+      setenv("VANTAGE_EMBREE_PACKET", kept.c_str(), 1);
+    else
+      unsetenv("VANTAGE_EMBREE_PACKET");
+    out.embree16_rate = s16.rays / median(ray16_s);
+  }
   // Reference vs Embree on the same subsample of positions.
   std::vector<int64_t>& sample = out.sample;
   const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(vps.positions.size()) / 150);
@@ -362,9 +413,15 @@ int main(int argc, char** argv) {
   }
   try {
     const Semantics sem = cli::readSemantics(semantics_path);  // exactly what vantage bake reads
-    std::ostringstream table, notes;
+    std::ostringstream table, notes, second;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     table << tableHeader(cores);
+    second << "| input | embree occlusion M rays/s per core: packets of "
+           << RayScene::defaultPacketWidth()
+           << " (native) / packets of 16 (before) | frustum test alone, M pairs per CPU second, "
+              "1 thread: "
+           << densebake::frustumLanes() << " lanes / pairFrustum pair by pair (before) |\n"
+           << "|---|---|---|\n";
     for (const std::string& in : inputs) {
       std::cerr << "bench_bake: " << in << "\n";
       const Input input = loadInput(in, keep);
@@ -398,6 +455,17 @@ int main(int argc, char** argv) {
       const double walk_scalar = walkRate(dp, segs, runs, 0, &clear_scalar);
       if (clear != clear_scalar) throw Error("the lock-step and scalar walks disagree");
       const int64_t blocked = std::count(clear.begin(), clear.end(), uint8_t{0});
+      // The frustum test alone, one thread: in lanes, and pair by pair.
+      std::vector<uint64_t> masks, masks_scalar;
+      const int frustum_lanes = densebake::frustumLanes();
+      const double frustum_rate = frustumRate(dp, runs, frustum_lanes, &masks);
+      const double frustum_scalar = frustumRate(dp, runs, 0, &masks_scalar);
+      if (masks != masks_scalar) throw Error("the frustum test in lanes and pair by pair disagree");
+      second << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string()
+             << " | " << rates.embree_rate / 1e6 << " / " << rates.embree16_rate / 1e6 << " ("
+             << rates.embree_rate / rates.embree16_rate << "x) | " << frustum_rate / 1e6 << " / "
+             << frustum_scalar / 1e6 << " (" << frustum_rate / frustum_scalar << "x) on "
+             << masks.size() << " pairs |\n";
       // The dense passes alone on every core: batched with the lock-step walk and with the
       // scalar one, and the CPU pass before the batched one.
       const double passes_batched = passRate(dp, runs, densebake::CpuPass::kBatched);
@@ -453,7 +521,8 @@ int main(int argc, char** argv) {
               << sysconf(_SC_NPROCESSORS_ONLN) << " cores; peak RSS " << std::fixed
               << std::setprecision(0) << peakMiB() << " MiB)\n\n"
               << table.str() << "\n"
-              << notes.str();
+              << notes.str() << "\n"
+              << second.str();
   } catch (const Error& e) {
     std::cerr << "bench_bake: " << e.what() << "\n";
     return 1;

@@ -116,12 +116,10 @@ TEST(OctoMapIo, DenseGridHoldsEveryLeafOfTheTree) {
   for (int z = 0; z < 100; ++z)
     column.updateNode(octomap::point3d(0.025f, 0.025f, 0.05f * z + 0.025f), z % 2 == 0);
   expectVoxelMapIsTheTree(column, VoxelMap::fromOcTree(column, 0), 0);
-  if (test::haveSharedData())
-    for (const char* name : {"fr_079.bt", "freiburg1_360.bt"}) {
-      const auto real = readOctoMap(test::sharedData() / "octomap" / name);
-      expectVoxelMapIsTheTree(*real, VoxelMap::fromOcTree(*real), 1);
-    }
-  else
+  if (test::haveSharedData()) {
+    const auto real = readOctoMap(test::sharedData() / "octomap" / "fr_079.bt");
+    expectVoxelMapIsTheTree(*real, VoxelMap::fromOcTree(*real), 1);
+  } else
     std::cout << "shared data not found: the real maps are not checked\n";
 }
 

@@ -239,6 +239,20 @@ void occludedPackets(RTCScene scene, const float* origins, const float* directio
 
 int RayScene::packetWidth() const { return impl_->packet; }
 
+int RayScene::defaultPacketWidth() {
+  RTCDevice device = rtcNewDevice(nullptr);
+  if (!device) throw Error("Embree device could not be created");
+  int width = 0;
+  try {
+    width = nativePacketWidth(device);
+  } catch (...) {
+    rtcReleaseDevice(device);
+    throw;
+  }
+  rtcReleaseDevice(device);
+  return width;
+}
+
 void RayScene::intersect(const float* origins, const float* directions, int n, float t_max,
                          Hit* hits) const {
   switch (impl_->packet) {

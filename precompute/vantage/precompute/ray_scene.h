@@ -55,6 +55,9 @@ class RayScene {
   /// Rays per packet in the packet queries: the widest Embree runs natively on this CPU (16 with
   /// AVX-512, 8 with AVX2, else 4), or VANTAGE_EMBREE_PACKET's 4, 8 or 16.
   int packetWidth() const;
+  /// The packet width a scene built now would take (packetWidth()'s choice, on a throwaway
+  /// Embree device): for benchmarks' labels.
+  static int defaultPacketWidth();
 
   struct Impl;  ///< opaque: the Embree device and scene
 
