@@ -86,9 +86,11 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
   std::vector<QuadMesh> parts(planes.size());
   tbb::parallel_for(size_t{0}, planes.size(), [&](size_t n) {
     const int a = planes[n].a, p = planes[n].p;
-    // The plane's in-plane axes: u along x where it can be (the block's rows run along x).
-    const int ua = a == 0 ? 1 : 0, wa = a == 2 ? 1 : 2;
-    const bool right_handed = wa == (ua + 1) % 3;  // û × ŵ = +â
+    // The plane's in-plane axes, cyclic (û × ŵ = +â); the greedy merge grows rectangles along u
+    // first. The y planes merged along x first instead (the block's rows, a faster read) gave
+    // Embree a scene whose rays ran 10-15% slower on fr_079 (bench_bake, two alternating rounds)
+    // for no faster extraction.
+    const int ua = (a + 1) % 3, wa = (a + 2) % 3;
     const int u0 = u.lo[ua], w0 = u.lo[wa];
     const int nu = u.hi[ua] - u0, nw = u.hi[wa] - w0;
     // mask[side]: side 0 the +a faces of the voxels at p-1, side 1 the -a faces of those at p.
@@ -158,7 +160,7 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
             mesh.vertices.push_back(v);
           }
           // Counter-clockwise seen from outside: the face's normal is +a on side 0.
-          if ((side == 0) == right_handed)
+          if (side == 0)
             mesh.quads.push_back({base, base + 1, base + 2, base + 3});
           else
             mesh.quads.push_back({base, base + 3, base + 2, base + 1});
