@@ -70,10 +70,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-/// The occlusion segments of every 7th work item of the dense problem: the pairs the pair test
-/// (kernels::pairFrustum, as every backend runs it) sends to the walk, ending as pairVisibility's.
-std::vector<densebake::WalkSegment> walkSegments(const densebake::Problem& dp) {
-  const densebake::WorkList wl = densebake::makeWorkList(dp);
+/// The dense problem's pair test (what its passes run).
+kernels::PairTest pairTestOf(const densebake::Problem& dp) {
   kernels::PairTest test;
   test.camera = dp.camera;
   test.axes = dp.axes.data();
@@ -81,6 +79,14 @@ std::vector<densebake::WalkSegment> walkSegments(const densebake::Problem& dp) {
   test.sin_incidence = dp.sin_incidence;
   test.target_epsilon_m = dp.target_epsilon_m;
   test.reach_m = dp.reach();
+  return test;
+}
+
+/// The occlusion segments of every 7th work item of the dense problem: the pairs the pair test
+/// (kernels::pairFrustum, as every backend runs it) sends to the walk, ending as pairVisibility's.
+std::vector<densebake::WalkSegment> walkSegments(const densebake::Problem& dp) {
+  const densebake::WorkList wl = densebake::makeWorkList(dp);
+  const kernels::PairTest test = pairTestOf(dp);
   std::vector<densebake::WalkSegment> segs;
   for (int64_t it = 0; it < wl.items(); it += 7) {
     const auto& cf = dp.cameras[wl.position[it]];
@@ -142,32 +148,34 @@ double walkRate(const densebake::Problem& dp, const std::vector<densebake::WalkS
 
 /// The frustum test alone (densebake::pairFrusta in `lanes` lanes, 0: kernels::pairFrustum pair
 /// by pair) on every work item's pairs, all orientations candidates, one thread, `runs` times.
-/// @return the median pairs per CPU second; @param[out] masks each pair's mask.
-double frustumRate(const densebake::Problem& dp, int runs, int lanes,
-                   std::vector<uint64_t>* masks) {
+/// @return the median pairs per CPU second; @param[out] digest a hash of every pair's mask, in
+/// order (what the two variants must agree on), pairs how many were tested.
+double frustumRate(const densebake::Problem& dp, int runs, int lanes, uint64_t* digest,
+                   int64_t* pairs) {
   const densebake::WorkList wl = densebake::makeWorkList(dp);
-  kernels::PairTest test;
-  test.camera = dp.camera;
-  test.axes = dp.axes.data();
-  test.orientations = dp.orientations();
-  test.sin_incidence = dp.sin_incidence;
-  test.target_epsilon_m = dp.target_epsilon_m;
-  test.reach_m = dp.reach();
-  masks->assign(static_cast<size_t>(wl.threads()), 0);
-  std::vector<kernels::PairRay> rays(masks->size());
+  const kernels::PairTest test = pairTestOf(dp);
+  int64_t longest = 0;
+  for (int64_t it = 0; it < wl.items(); ++it)
+    longest = std::max(longest, wl.offset[it + 1] - wl.offset[it]);
+  std::vector<uint64_t> masks(static_cast<size_t>(longest));
+  std::vector<kernels::PairRay> rays(masks.size());
   std::vector<double> s;
   for (int k = 0; k < runs; ++k) {
+    uint64_t h = 0;
     const double c0 = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
     for (int64_t it = 0; it < wl.items(); ++it) {
       const auto& cf = dp.cameras[wl.position[it]];
       const double c[3] = {cf[0], cf[1], cf[2]};
-      densebake::pairFrusta(test, c, dp.targets[wl.first_target[it]].data(),
-                            wl.offset[it + 1] - wl.offset[it], ~uint64_t{0},
-                            masks->data() + wl.offset[it], rays.data() + wl.offset[it], lanes);
+      const int64_t n = wl.offset[it + 1] - wl.offset[it];
+      densebake::pairFrusta(test, c, dp.targets[wl.first_target[it]].data(), n, ~uint64_t{0},
+                            masks.data(), rays.data(), lanes);
+      for (int64_t i = 0; i < n; ++i) h = (h ^ masks[i]) * 0x100000001b3ull + 0x9e3779b97f4a7c15ull;
     }
     s.push_back(cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0);
+    *digest = h;
   }
-  return static_cast<double>(masks->size()) / median(s);
+  *pairs = wl.threads();
+  return static_cast<double>(wl.threads()) / median(s);
 }
 
 /// The dense pipeline (tile set-up, count, fill, sort) on every core with the given count pass:
@@ -456,16 +464,18 @@ int main(int argc, char** argv) {
       if (clear != clear_scalar) throw Error("the lock-step and scalar walks disagree");
       const int64_t blocked = std::count(clear.begin(), clear.end(), uint8_t{0});
       // The frustum test alone, one thread: in lanes, and pair by pair.
-      std::vector<uint64_t> masks, masks_scalar;
+      uint64_t digest = 0, digest_scalar = 0;
+      int64_t pairs = 0;
       const int frustum_lanes = densebake::frustumLanes();
-      const double frustum_rate = frustumRate(dp, runs, frustum_lanes, &masks);
-      const double frustum_scalar = frustumRate(dp, runs, 0, &masks_scalar);
-      if (masks != masks_scalar) throw Error("the frustum test in lanes and pair by pair disagree");
+      const double frustum_rate = frustumRate(dp, runs, frustum_lanes, &digest, &pairs);
+      const double frustum_scalar = frustumRate(dp, runs, 0, &digest_scalar, &pairs);
+      if (digest != digest_scalar)
+        throw Error("the frustum test in lanes and pair by pair disagree");
       second << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string()
              << " | " << rates.embree_rate / 1e6 << " / " << rates.embree16_rate / 1e6 << " ("
              << rates.embree_rate / rates.embree16_rate << "x) | " << frustum_rate / 1e6 << " / "
-             << frustum_scalar / 1e6 << " (" << frustum_rate / frustum_scalar << "x) on "
-             << masks.size() << " pairs |\n";
+             << frustum_scalar / 1e6 << " (" << frustum_rate / frustum_scalar << "x) on " << pairs
+             << " pairs |\n";
       // The dense passes alone on every core: batched with the lock-step walk and with the
       // scalar one, and the CPU pass before the batched one.
       const double passes_batched = passRate(dp, runs, densebake::CpuPass::kBatched);

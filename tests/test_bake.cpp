@@ -140,16 +140,26 @@ TEST(Bake, ParallelTransposeIsCholmodsTranspose) {
   EXPECT_THROW(transposeParallel(bad), Error);
 }
 
+/// The hand-built room with `count` random boxes on voxel boundaries (seed `seed`).
+HandMap roomWithBoxes(int count, unsigned seed) {
+  HandMap h;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int b = 0; b < count; ++b) {
+    const double x = 0.2 + 3.4 * u(rng), y = 0.2 + 2.4 * u(rng), z = 1.6 * u(rng);
+    h.box(std::floor(x * 20) / 20, std::floor(x * 20) / 20 + 0.05 * (1 + b % 4),
+          std::floor(y * 20) / 20, std::floor(y * 20) / 20 + 0.05 * (1 + b % 3),
+          std::floor(z * 20) / 20, std::floor(z * 20) / 20 + 0.1);
+  }
+  return h;
+}
+
 TEST(Bake, RayScenePacketWidthsAnswerAlike) {
   // The room with boxes: occlusion and closest hits of random rays in 4-, 8- and 16-ray packets
   // (VANTAGE_EMBREE_PACKET) must be the same ray for ray; an odd count leaves a part packet.
-  HandMap h;
+  const HandMap h = roomWithBoxes(200, 5);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
-  for (int b = 0; b < 200; ++b) {
-    const double x = 0.2 + 3.4 * u(rng), y = 0.2 + 2.4 * u(rng), z = 1.6 * u(rng);
-    h.box(x, x + 0.1, y, y + 0.15, z, z + 0.1);
-  }
   const QuadMesh faces = exposedFaces(h.map, true);
   std::vector<float> org, dir, tfar;
   const int n = 4999;
@@ -296,15 +306,9 @@ TEST(Bake, ExposedFacesCoverEveryExposedVoxelFaceOnceFacingOutward) {
 TEST(Bake, CroppedOccluderScenesAnswerSegmentsInsideTheirRegionsAsTheWholeMap) {
   // The room with random boxes in it; a scene of the faces of one region's voxels against the
   // whole map's scene, on random segments that stay a voxel inside the region.
-  HandMap h;
+  const HandMap h = roomWithBoxes(400, 9);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(0, 1);
-  for (int b = 0; b < 400; ++b) {
-    const double x = 0.2 + 3.4 * u(rng), y = 0.2 + 2.4 * u(rng), z = 1.6 * u(rng);
-    h.box(std::floor(x * 20) / 20, std::floor(x * 20) / 20 + 0.05 * (1 + b % 4),
-          std::floor(y * 20) / 20, std::floor(y * 20) / 20 + 0.05 * (1 + b % 3),
-          std::floor(z * 20) / 20, std::floor(z * 20) / 20 + 0.1);
-  }
   const QuadMesh all = exposedFaces(h.map, true);
   VoxelBox region;
   region.lo[0] = 10, region.lo[1] = 8, region.lo[2] = 6;

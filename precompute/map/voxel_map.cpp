@@ -111,11 +111,13 @@ struct Subtree {
   unsigned depth;
 };
 
-/// Calls f(leaf) for every leaf at or below `s`, as the tree's leaf iterator visits them: nodes
-/// without children, and nodes at the tree's full depth.
+/// Calls f(node) for every node at or below `s` that is a leaf, at the tree's full depth, or at
+/// `stop` (stop = tree_depth: every leaf, as the tree's leaf iterator visits them; a smaller
+/// stop: the subtrees at that depth and the leaves above it, which hold every leaf once).
 template <typename F>
-void forEachLeaf(const octomap::OcTree& tree, const Subtree& s, unsigned tree_depth, F& f) {
-  if (s.depth == tree_depth || !tree.nodeHasChildren(s.node)) {
+void forEachLeaf(const octomap::OcTree& tree, const Subtree& s, unsigned stop, unsigned tree_depth,
+                 F& f) {
+  if (s.depth == stop || s.depth == tree_depth || !tree.nodeHasChildren(s.node)) {
     f(s);
     return;
   }
@@ -126,25 +128,7 @@ void forEachLeaf(const octomap::OcTree& tree, const Subtree& s, unsigned tree_de
     // OctoMap's child order: bit 0 along x, bit 1 along y, bit 2 along z.
     for (int a = 0; a < 3; ++a)
       if (i & (1u << a)) c.key[a] = static_cast<octomap::key_type>(c.key[a] + half);
-    forEachLeaf(tree, c, tree_depth, f);
-  }
-}
-
-/// The nodes at `depth` below the root, and the leaves above it: every leaf of the tree lies in
-/// exactly one of them.
-void subtreesAt(const octomap::OcTree& tree, const Subtree& s, unsigned depth, unsigned tree_depth,
-                std::vector<Subtree>* out) {
-  if (s.depth == depth || !tree.nodeHasChildren(s.node)) {
-    out->push_back(s);
-    return;
-  }
-  const auto half = static_cast<octomap::key_type>(1u << (tree_depth - s.depth - 1));
-  for (unsigned i = 0; i < 8; ++i) {
-    if (!tree.nodeChildExists(s.node, i)) continue;
-    Subtree c{tree.getNodeChild(s.node, i), s.key, s.depth + 1};
-    for (int a = 0; a < 3; ++a)
-      if (i & (1u << a)) c.key[a] = static_cast<octomap::key_type>(c.key[a] + half);
-    subtreesAt(tree, c, depth, tree_depth, out);
+    forEachLeaf(tree, c, stop, tree_depth, f);
   }
 }
 
@@ -170,7 +154,8 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
   constexpr unsigned kSlabLevels = 4;  // subtrees of 2^4 voxels per axis
   const unsigned cut = depth > kSlabLevels ? depth - kSlabLevels : 0;
   std::vector<Subtree> parts;
-  if (tree.getRoot()) subtreesAt(tree, Subtree{tree.getRoot(), {0, 0, 0}, 0}, cut, depth, &parts);
+  auto keep = [&](const Subtree& part) { parts.push_back(part); };
+  if (tree.getRoot()) forEachLeaf(tree, Subtree{tree.getRoot(), {0, 0, 0}, 0}, cut, depth, keep);
   // Key bounds of the known leaves.
   struct Bounds {
     uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0};
@@ -185,7 +170,7 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
         b.hi[a] = std::max<uint32_t>(b.hi[a], leaf.key[a] + span - 1);
       }
     };
-    forEachLeaf(tree, parts[n], depth, grow);
+    forEachLeaf(tree, parts[n], depth, depth, grow);
   });
   uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0};
   part_bounds.combine_each([&](const Bounds& b) {
@@ -252,14 +237,14 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
   const bool apart = static_cast<int64_t>(g.size[0]) * g.size[1] >= 4;
   for (const auto& ph : phase) {
     auto run = [&](size_t s) {
-      for (size_t n : *ph[s]) forEachLeaf(tree, parts[n], depth, fill);
+      for (size_t n : *ph[s]) forEachLeaf(tree, parts[n], depth, depth, fill);
     };
     if (apart)
       tbb::parallel_for(size_t{0}, ph.size(), run);
     else
       for (size_t s = 0; s < ph.size(); ++s) run(s);
   }
-  for (size_t n : coarse) forEachLeaf(tree, parts[n], depth, fill);
+  for (size_t n : coarse) forEachLeaf(tree, parts[n], depth, depth, fill);
   return m;
 }
 
