@@ -142,8 +142,11 @@ int frustumLanes() {
 
 void pairFrusta(const kernels::PairTest& test, const double c[3], const float* targets, int64_t n,
                 uint64_t candidates, uint64_t* masks, kernels::PairRay* rays, int lanes) {
-  if (lanes < 0) lanes = frustumLanes();
-  if (!lanesRun(lanes))
+  // frustumLanes() is known to run (and cached: this is called once per run of cells); a lane
+  // count asked for is checked.
+  if (lanes < 0)
+    lanes = frustumLanes();
+  else if (!lanesRun(lanes))
     throw std::invalid_argument("pairFrusta: this CPU cannot test " + std::to_string(lanes) +
                                 " targets at a time");
   if (n <= 0) return;
