@@ -320,8 +320,7 @@ int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& run
                                    run.first + run.count - int64_t{t}, kernels::kTargetRunCells});
     std::fill_n(masks + n, span, Mask{0});
     WalkSegment s;
-    double x[3];
-    pairPoints(v, p, t, s.a, x);
+    for (int a = 0; a < 3; ++a) s.a[a] = v.cameras[3 * p + a];  // pairFrusta reads the targets
     const uint64_t candidates = kernels::runCandidates(v.test, s.a, run);
     if (candidates) {
       pairFrusta(v.test, s.a, v.targets + 3 * int64_t{t}, span, candidates, frustum_mask,

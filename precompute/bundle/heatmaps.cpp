@@ -53,7 +53,8 @@ int heatmapScale(const PotentialMap& p) {
   return std::max(1, std::min(8, 900 / std::max(1, p.width)));
 }
 
-/// One heatmap over `base`, potentialImage(p, heatmapScale(p)).
+/// One heatmap: `values` (one per viewpoint grid cell) over `base` (potentialImage(p,
+/// heatmapScale(p))), a colour bar (0 .. vmax) and a title.
 void drawHeatmap(const fs::path& path, const Image& base, const PotentialMap& p,
                  const Viewpoints& vps, const float* values, float vmax, const std::string& title) {
   const int scale = heatmapScale(p);
@@ -88,11 +89,6 @@ void drawHeatmap(const fs::path& path, const Image& base, const PotentialMap& p,
 }
 
 }  // namespace
-
-void writeHeatmap(const fs::path& path, const PotentialMap& p, const Viewpoints& vps,
-                  const float* values, float vmax, const std::string& title) {
-  drawHeatmap(path, potentialImage(p, heatmapScale(p)), p, vps, values, vmax, title);
-}
 
 std::vector<std::string> writeHeatmaps(const fs::path& dir, const PotentialMap& p,
                                        const Viewpoints& vps, const Strengths& s, bool tilted) {

@@ -36,8 +36,9 @@ struct RayScene::Impl {
 
 namespace {
 /// The widest packet this CPU runs natively in Embree: 16 with AVX-512, 8 with AVX or AVX2, else
-/// 4. A packet wider than the CPU's vectors is split up inside Embree: 16-ray packets on an AVX2
-/// CPU cast about 20% fewer rays per second than 8-ray ones (the small house, bench_bake).
+/// 4. A packet wider than the CPU's vectors is split up inside Embree: on an AVX2 CPU, 8-ray
+/// packets cast 1.00-1.24x the rays per second of 16-ray ones (bench_bake's second table, the
+/// small house, fr_079, the office and the cafeteria).
 /// VANTAGE_EMBREE_PACKET=4, 8 or 16 picks one instead (for benchmarks).
 int nativePacketWidth(RTCDevice device) {
   if (const char* forced = std::getenv("VANTAGE_EMBREE_PACKET")) {

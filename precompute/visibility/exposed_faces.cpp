@@ -51,6 +51,7 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
   };
   // Kept: every voxel without regions (the layer outside the grid too: rays that leave the map
   // meet it); with regions, their voxels, outside the grid only where a region reaches out.
+  const uint8_t kept_everywhere = regions.empty() ? kKept : 0;
   tbb::parallel_for(lo[2], lo[2] + pz, [&](int k) {
     for (int j = lo[1]; j < lo[1] + py; ++j) {
       uint8_t* row = block.data() + at(lo[0], j, k);
@@ -61,8 +62,7 @@ QuadMesh exposedFaces(const VoxelMap& map, bool unknown_occludes,
           const int64_t idx = g.index(i, j, k);
           blocks = map.occupied(idx) || (unknown_occludes && !map.free(idx));
         }
-        row[i - lo[0]] =
-            blocks ? (regions.empty() ? kBlocks | kKept : kBlocks) : (regions.empty() ? kKept : 0);
+        row[i - lo[0]] = (blocks ? kBlocks : 0) | kept_everywhere;
       }
     }
     for (const VoxelBox& b : regions) {
