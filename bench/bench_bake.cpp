@@ -179,11 +179,14 @@ double frustumRate(const densebake::Problem& dp, int runs, int lanes, uint64_t* 
 }
 
 /// The dense pipeline (tile set-up, count, fill, sort) on every core with the given count pass:
-/// rays per CPU second (per core), median of `runs`.
-double passRate(const densebake::Problem& dp, int runs, densebake::CpuPass pass, int lanes = -1) {
+/// rays per CPU second (per core), median of `runs`. A ray is a segment answered: walked, or
+/// skipped as clear by the free-space table (RunOptions::skip_free_space).
+double passRate(const densebake::Problem& dp, int runs, densebake::CpuPass pass, int lanes = -1,
+                bool skip_free_space = true) {
   densebake::RunOptions run;
   run.cpu_pass = pass;
   run.walk_lanes = lanes;
+  run.skip_free_space = skip_free_space;
   std::vector<double> s;
   int64_t rays = 0;
   for (int k = 0; k < runs; ++k) {
@@ -191,9 +194,9 @@ double passRate(const densebake::Problem& dp, int runs, densebake::CpuPass pass,
     const double c0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
     densebake::computeVisibility(dp, run, &st);
     s.push_back(cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - c0);
-    rays = st.rays;
+    rays = st.rays + st.skipped;
   }
-  return rays / median(s);
+  return static_cast<double>(rays) / median(s);
 }
 
 /// A benchmark input: the map (read, or built from a world and written where --keep says).
@@ -375,7 +378,7 @@ StageRates stageRates(const VoxelMap& map, const BakeResult& r, const BakeOption
     dda_s.push_back(sd.ray_seconds);
   }
   // Per core: the passes ran on every core (wall time), frustum tests included.
-  out.dda_rate = sd.rays / (median(dda_s) * cores);
+  out.dda_rate = static_cast<double>(sd.rays + sd.rays_skipped) / (median(dda_s) * cores);
   return out;
 }
 
@@ -389,7 +392,8 @@ std::string tableHeader(unsigned cores) {
     << " cores) | cpu-dda M rays/s per core: in the bake (wall) / dense pipeline per CPU "
        "second, batched with the lock-step walk ("
     << densebake::lockstepLanes()
-    << " lanes) / batched with the scalar walk (before) / one pair at a time / DDA walk alone "
+    << " lanes) and free-space skipping / the same without skipping (before) / batched with the "
+       "scalar walk, skipping / one pair at a time / DDA walk alone "
        "per CPU second, 1 thread, lock-step / scalar | visibility "
        "s: rays / no rays | reference M rays/s (1 core) | embree / reference, same rays | "
        "pixel 80x60 M rays/s (1 core) | per-pixel castRay bake (extrapolated) | "
@@ -479,6 +483,7 @@ int main(int argc, char** argv) {
       // The dense passes alone on every core: batched with the lock-step walk and with the
       // scalar one, and the CPU pass before the batched one.
       const double passes_batched = passRate(dp, runs, densebake::CpuPass::kBatched);
+      const double passes_no_skip = passRate(dp, runs, densebake::CpuPass::kBatched, -1, false);
       const double passes_scalar = passRate(dp, runs, densebake::CpuPass::kBatched, 0);
       const double passes_per_pair = passRate(dp, runs, densebake::CpuPass::kPerPair);
       // Pixel-centric at 80×60 on a few positions.
@@ -504,14 +509,16 @@ int main(int argc, char** argv) {
             << median(whole) << " | " << rss << " | " << st.occluder_faces << " / "
             << std::setprecision(3) << st.seconds_setup << std::setprecision(2) << " | " << st.rays
             << " | " << rates.embree_rate / 1e6 << " / " << rates.embree_rate * cores / 1e6 << " | "
-            << rates.dda_rate / 1e6 << " / " << passes_batched / 1e6 << " / " << passes_scalar / 1e6
-            << " / " << passes_per_pair / 1e6 << " / " << walk_rate / 1e6 << " / "
-            << walk_scalar / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s << " ("
-            << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6 << " | "
-            << rates.emb_rate_sample / rates.ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6
-            << " | " << std::setprecision(0) << pixel_bake_s << " s at " << std::setprecision(2)
-            << castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
-            << pixel_bake_s / (rates.with_rays_s + st.seconds_setup) << "x |\n";
+            << rates.dda_rate / 1e6 << " / " << passes_batched / 1e6 << " / "
+            << passes_no_skip / 1e6 << " (" << passes_batched / passes_no_skip << "x) / "
+            << passes_scalar / 1e6 << " / " << passes_per_pair / 1e6 << " / " << walk_rate / 1e6
+            << " / " << walk_scalar / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s
+            << " (" << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6
+            << " | " << rates.emb_rate_sample / rates.ref_rate << "x | "
+            << sp.rays / sp.ray_seconds / 1e6 << " | " << std::setprecision(0) << pixel_bake_s
+            << " s at " << std::setprecision(2) << castray_rate / 1e6 << " M rays/s | "
+            << std::setprecision(0) << pixel_bake_s / (rates.with_rays_s + st.seconds_setup)
+            << "x |\n";
       notes << "- " << in << ": whole bake " << std::setprecision(3) << median(whole)
             << " s = tree to voxel grid " << median(wb.grid) << " s + bake() " << median(wb.bake)
             << " s + bundle written " << median(wb.write)

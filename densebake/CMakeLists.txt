@@ -9,7 +9,7 @@ if(VANTAGE_WITH_CUDA)
 else()
   set(VANTAGE_DENSEBAKE_CUDA cuda_unavailable.cpp)
 endif()
-vantage_library(densebake problem.cpp problem_io.cpp lockstep_walk.cpp pair_frusta.cpp
+vantage_library(densebake problem.cpp problem_io.cpp lockstep_walk.cpp pair_frusta.cpp free_space.cpp
                 ${VANTAGE_DENSEBAKE_CUDA})
 target_link_libraries(vantage_densebake PUBLIC vantage::kernels vantage::core
                       PRIVATE Threads::Threads TBB::tbb $<BUILD_INTERFACE:vantage_warnings>)

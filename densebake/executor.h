@@ -36,9 +36,10 @@ auto withMask(int orientations, F&& f) {
   return f(uint64_t{});
 }
 
-/// `lanes`: the batched pass's walk lanes (RunOptions::walk_lanes).
+/// `lanes`: the batched pass's walk lanes (RunOptions::walk_lanes); skip_free_space:
+/// RunOptions::skip_free_space.
 CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget,
-                      CpuPass pass, int lanes, RunStats* stats);
+                      CpuPass pass, int lanes, bool skip_free_space, RunStats* stats);
 CsrPattern runTileCuda(const Problem& tile, const WorkList& work, size_t budget, RunStats* stats);
 /// Free device memory (bytes) and the device's name; throws Error when there is no device.
 size_t cudaFreeBytes(std::string* device_name);

@@ -21,6 +21,7 @@
 #include "executor.h"
 #include "vantage/core/error.h"
 #include "vantage/core/memory.h"
+#include "vantage/densebake/free_space.h"
 #include "vantage/densebake/lockstep_walk.h"
 #include "vantage/densebake/pair_frusta.h"
 
@@ -292,16 +293,129 @@ TileView hostView(const Problem& tile, const WorkList& work) {
 
 namespace {
 
+/// The voxels [lo, hi) of a tile's free-space table: its block, from its lowest cell to its
+/// highest camera. @return the table's cells.
+int64_t tileTableBox(const Problem& tile, const kernels::OccupancyGridView& view, int lo[3],
+                     int hi[3]) {
+  if (tile.targets.empty() || tile.cameras.empty()) return 0;
+  float zlo = tile.targets[0][2], zhi = tile.cameras[0][2];
+  for (const auto& t : tile.targets) zlo = std::min(zlo, t[2]);
+  for (const auto& c : tile.cameras) zhi = std::max(zhi, c[2]);
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = tile.block_lo[a] * kernels::kBrickVoxels;
+    hi[a] = lo[a] + view.blockSize(a) * kernels::kBrickVoxels;
+  }
+  lo[2] = std::clamp(view.grid.cellOf(2, zlo) - 1, lo[2], hi[2]);
+  hi[2] = std::clamp(view.grid.cellOf(2, zhi) + 2, lo[2], hi[2]);
+  int64_t cells = 1;
+  for (int a = 0; a < 3; ++a) cells *= hi[a] - lo[a] + 1;
+  return cells;
+}
+
+FreeSpace tileFreeSpace(const kernels::OccupancyGridView& view, const int lo[3], const int hi[3]) {
+  return FreeSpace(view.grid, lo, hi, [&](int j, int k, int i0, int n, uint8_t* out) {
+    // A brick's word at a time: its row (j, k) is 4 bits of it.
+    const uint32_t row_bit = kernels::OccupancyGridView::bitOf(0, j, k);
+    for (int i = i0; i < i0 + n;) {
+      const uint64_t word = view.blockingWord(view.brickOf(i, j, k)) >> row_bit;
+      for (int end = std::min(i0 + n, (i | 3) + 1); i < end; ++i) *out++ = (word >> (i & 3)) & 1u;
+    }
+  });
+}
+
+/// Which of FreeSpace's tests the batched count pass runs on a tile. A test costs about as
+/// much as a short walk, so a test that rarely answers "clear" costs more than it saves (on a
+/// cluttered, half-unknown map such as fr_079.bt hardly any run's box is clear).
+struct SkipPlan {
+  bool runs = false;      ///< each run's box (FreeSpace::runBlocking) before its segments
+  bool segments = false;  ///< each segment's own box where its run's box holds blocking voxels
+};
+
+/// Decides the SkipPlan from a sample taken before the pass (the same every time, so the counts
+/// of walks are too), and builds the table in *free when it is to be used (on a tile with at
+/// least twice as many pairs as the table has cells): up to 256 work items
+/// spread over the list, their first 8 runs some frustum may hold, and the first 8 cells of each
+/// run that one does. When fewer than 3 in 10 of those segments are clear (walked, the DDA's
+/// own answer), no table is built: the tests could skip no more. Else runs are tested when at
+/// least 1 in 200 of their boxes is clear (a clear run saves up to 32 walks), and segments when
+/// at least 1 in 10 of the others' boxes is (a test costs a fraction of a walk).
+SkipPlan planSkipping(const Problem& tile, const TileView& v,
+                      const std::vector<kernels::TargetRun>& runs,
+                      const std::vector<int32_t>& run_of, FreeSpace* free) {
+  constexpr int64_t kItems = 256, kRuns = 8, kSegments = 8;
+  struct Sampled {
+    double c[3];
+    int32_t run;
+    std::vector<std::array<double, 3>> ends;  // its cells' segments some frustum holds
+  };
+  std::vector<Sampled> sample;
+  uint64_t mask[kSegments];
+  kernels::PairRay ray[kSegments];
+  int64_t segments = 0, walked_clear = 0;
+  const int64_t items = std::min(kItems, v.items);
+  for (int64_t s = 0; s < items; ++s) {
+    const int64_t item = v.items * s / items;
+    double c[3];
+    for (int a = 0; a < 3; ++a) c[a] = v.cameras[3 * v.item_position[item] + a];
+    const int64_t last = v.item_first_target[item] + v.item_offset[item + 1] - v.item_offset[item];
+    for (int64_t t = v.item_first_target[item], r = 0; r < kRuns && t < last;) {
+      const kernels::TargetRun& run = runs[run_of[t]];
+      t = run.first + run.count;
+      const uint64_t candidates = kernels::runCandidates(v.test, c, run);
+      if (!candidates) continue;
+      ++r;
+      Sampled& x = sample.emplace_back();
+      std::copy_n(c, 3, x.c);
+      x.run = run_of[run.first];
+      const int64_t n = std::min(run.count, kSegments);
+      pairFrusta(v.test, c, v.targets + 3 * run.first, n, candidates, mask, ray);
+      for (int64_t q = 0; q < n; ++q) {
+        if (!mask[q]) continue;
+        std::array<double, 3> end;
+        kernels::occlusionSegmentEnd(v.test, c, ray[q], end.data());
+        x.ends.push_back(end);
+        ++segments;
+        walked_clear += kernels::segmentClear(v.grid, c, end.data());
+      }
+    }
+  }
+  if (walked_clear * 10 < segments * 3 || walked_clear == 0) return {};
+  int lo[3], hi[3];
+  // Building the table costs about what walking as many segments as it has cells would
+  // (many small tiles, each with the grid around it: a finely tiled bake).
+  if (tileTableBox(tile, v.grid, lo, hi) * 2 > v.threads) return {};
+  *free = tileFreeSpace(v.grid, lo, hi);
+  if (free->empty()) return {};
+  int64_t runs_clear = 0, others = 0, others_clear = 0;
+  for (const Sampled& x : sample) {
+    if (free->runBlocking(v.test, x.c, runs[static_cast<size_t>(x.run)]) == 0) {
+      ++runs_clear;
+      continue;
+    }
+    for (const auto& end : x.ends) {
+      ++others;
+      others_clear += free->segmentClear(x.c, end.data());
+    }
+  }
+  SkipPlan plan;
+  plan.runs = runs_clear > 0 && runs_clear * 200 >= static_cast<int64_t>(sample.size());
+  plan.segments = others_clear > 0 && others_clear * 10 >= others;
+  return plan;
+}
+
 /// The count pass over threads [b, e) on the CPU: each run of cells (targetRuns) culled as a
 /// whole for the pair's camera (kernels::runCandidates, as the embree backend does;
 /// conservative, so the masks are countPair's), the frustum test of the other pairs (pairFrusta,
 /// a run's pairs of one item at a time: four at once on an AVX2 CPU), then the
 /// segments of the pairs some frustum holds, walked together (segmentsClear in `lanes` lanes,
-/// lockstepLanes()). `run_of` is each target's run. @return the walks cast.
+/// lockstepLanes()). The segments the `free` table finds clear, as `plan` says, are not walked:
+/// all of a run's when its box is clear (FreeSpace::runBlocking), else each one whose own box
+/// is. `run_of` is each target's run. @return the walks cast; *skipped counts the others.
 template <typename Mask>
 int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& runs,
                    const std::vector<int32_t>& run_of, const BlockingBits& bits, int lanes,
-                   int64_t b, int64_t e, Mask* masks, unsigned long long* row_counts) {
+                   const FreeSpace& free, SkipPlan plan, int64_t b, int64_t e, Mask* masks,
+                   unsigned long long* row_counts, int64_t* skipped) {
   std::vector<WalkSegment> segs;
   std::vector<int64_t> owner;
   std::vector<uint64_t> frustum;
@@ -325,9 +439,17 @@ int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& run
     if (candidates) {
       pairFrusta(v.test, s.a, v.targets + 3 * int64_t{t}, span, candidates, frustum_mask,
                  frustum_ray);
+      const int64_t run_blocking = plan.runs ? free.runBlocking(v.test, s.a, run) : -1;
+      const bool each = plan.segments && run_blocking != 0;
       for (int64_t i = 0; i < span; ++i) {
         if (!frustum_mask[i]) continue;
         kernels::occlusionSegmentEnd(v.test, s.a, frustum_ray[i], s.b);
+        if (run_blocking == 0 || (each && free.segmentClear(s.a, s.b))) {
+          masks[n + i] = static_cast<Mask>(frustum_mask[i]);
+          countRows(v, p, frustum_mask[i], row_counts);
+          ++*skipped;
+          continue;
+        }
         segs.push_back(s);
         owner.push_back(n + i);
         frustum.push_back(frustum_mask[i]);
@@ -349,7 +471,7 @@ int64_t countChunk(const TileView& v, const std::vector<kernels::TargetRun>& run
 }  // namespace
 
 CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, size_t budget,
-                      CpuPass pass, int walk_lanes, RunStats* stats) {
+                      CpuPass pass, int walk_lanes, bool skip_free_space, RunStats* stats) {
   const TileView v = hostView(tile, work);
   const int O = tile.orientations();
   const int64_t rows = static_cast<int64_t>(tile.cameras.size()) * O;
@@ -358,23 +480,29 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
     const auto t0 = Clock::now();
     std::vector<Mask> masks(static_cast<size_t>(v.threads));
     std::vector<unsigned long long> counts(static_cast<size_t>(rows), 0);
-    std::atomic<int64_t> rays{0};
+    std::atomic<int64_t> rays{0}, skipped{0};
     const bool batched = pass == CpuPass::kBatched;
     const int lanes = !batched ? 0 : (walk_lanes < 0 ? lockstepLanes() : walk_lanes);
     const BlockingBits bits = lanes > 0 ? BlockingBits::of(v.grid) : BlockingBits{};
     std::vector<size_t> box_runs;
     std::vector<kernels::TargetRun> runs;
     std::vector<int32_t> run_of;  // per tile target
+    FreeSpace free;
+    SkipPlan plan;
     if (batched) {
       runs = targetRuns(tile.targets, tile.boxes, &box_runs);
       run_of.resize(tile.targets.size());
       for (size_t r = 0; r < runs.size(); ++r)
         std::fill_n(run_of.begin() + runs[r].first, runs[r].count, static_cast<int32_t>(r));
+      if (skip_free_space) plan = planSkipping(tile, v, runs, run_of, &free);
     }
     // A chunk of consecutive threads: one binary search for its first item, then step along.
     parallelFor(v.threads, threads, 4096, [&](int64_t b, int64_t e) {
       if (batched) {
-        rays += countChunk(v, runs, run_of, bits, lanes, b, e, masks.data(), counts.data());
+        int64_t skip = 0;
+        rays += countChunk(v, runs, run_of, bits, lanes, free, plan, b, e, masks.data(),
+                           counts.data(), &skip);
+        skipped += skip;
         return;
       }
       int64_t cast = 0;
@@ -411,6 +539,7 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
     });
     if (stats) {
       stats->rays += rays;
+      stats->skipped += skipped;
       stats->pairs += v.threads;
       stats->kernel_seconds += since(t0);
       stats->peak_tile_bytes = std::max(stats->peak_tile_bytes, needed);
@@ -460,7 +589,7 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
       csr = options.device == Device::kCuda
                 ? detail::runTileCuda(crop, work, budget, &st)
                 : detail::runTileCpu(crop, work, options.threads, budget, options.cpu_pass,
-                                     options.walk_lanes, &st);
+                                     options.walk_lanes, options.skip_free_space, &st);
     } catch (const detail::TileTooLarge& big) {
       if (t.positions.size() < 2) {
         std::ostringstream m;

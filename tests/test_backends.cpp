@@ -164,7 +164,8 @@ TEST_P(Tiled, TilesGiveTheSameV) {
   EXPECT_GT(many.tiles, 4);
   EXPECT_EQ(tiled.indptr, whole.indptr);
   EXPECT_EQ(tiled.indices, whole.indices);
-  EXPECT_EQ(many.rays, one.rays);
+  // The walks plus the segments skipped as clear: the table and its sample differ per tile.
+  EXPECT_EQ(many.rays + many.rays_skipped, one.rays + one.rays_skipped);
   opt.device_memory_mb = 0.01;  // less than one position needs
   try {
     computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, {&every5th});
@@ -179,12 +180,16 @@ TEST_P(Tiled, TilesGiveTheSameV) {
 INSTANTIATE_TEST_SUITE_P(Backends, Tiled, ::testing::Values("cpu-dda", "cuda"), paramName);
 
 // cpu-dda's batched count pass (runs culled by the frustum planes, the walks in AVX-512 or AVX2
-// lanes) gives the per-pair pass's V (one pair at a time, as a GPU thread), byte for byte, on
-// every built-in world, whole and in tiles of 2 MiB (the tiles' crops of the grid).
+// lanes, the segments FreeSpace finds clear not walked) gives the per-pair pass's V (one pair at
+// a time, as a GPU thread), byte for byte, on every built-in world, whole and in tiles of 2 MiB
+// (the tiles' crops of the grid), with the skipping and without it; the skipped segments are
+// walks the per-pair pass casts. (On these samples of positions the tiles have too few pairs to
+// build a table for; the next test has enough.)
 TEST(CpuPass, BatchedGivesThePerPairVOnBuiltInWorlds) {
   if (!densebake::lockstepAvailable())
     std::cout << "this CPU has neither AVX-512 nor AVX2 (or VANTAGE_DDA_LOCKSTEP=0): the batched "
                  "pass walks one segment at a time; the run cull is still checked\n";
+  int64_t skipped = 0;
   for (const char* name : kBuiltInWorlds) {
     SCOPED_TRACE(name);
     const WorldCase& w = worldCase(name);
@@ -192,20 +197,59 @@ TEST(CpuPass, BatchedGivesThePerPairVOnBuiltInWorlds) {
     opt.backend = Backend::kCpuDda;
     const densebake::Problem p = denseProblem(w.map, w.c.targets, w.vps, opt, w.sample);
     for (const size_t budget : {size_t{0}, size_t{2} << 20}) {
-      densebake::RunOptions per_pair, batched;
+      densebake::RunOptions per_pair, batched, walk_all;
       per_pair.cpu_pass = densebake::CpuPass::kPerPair;
-      per_pair.memory_budget_bytes = batched.memory_budget_bytes = budget;
-      densebake::RunStats s1, s2;
+      walk_all.skip_free_space = false;
+      per_pair.memory_budget_bytes = batched.memory_budget_bytes = walk_all.memory_budget_bytes =
+          budget;
+      densebake::RunStats s1, s2, s3;
       const CsrPattern a = densebake::computeVisibility(p, per_pair, &s1);
       const CsrPattern b = densebake::computeVisibility(p, batched, &s2);
+      const CsrPattern c = densebake::computeVisibility(p, walk_all, &s3);
       EXPECT_EQ(a.indptr, b.indptr);
       EXPECT_EQ(a.indices, b.indices);
-      EXPECT_EQ(s1.rays, s2.rays);
+      EXPECT_EQ(a.indptr, c.indptr);
+      EXPECT_EQ(a.indices, c.indices);
+      EXPECT_EQ(s1.rays, s2.rays + s2.skipped);
+      EXPECT_EQ(s1.rays, s3.rays);
+      EXPECT_EQ(s3.skipped, 0);
+      EXPECT_EQ(s1.skipped, 0);
       EXPECT_GT(a.nnz(), 1000);
-      std::cout << name << ": " << s1.rays << " walks, " << a.nnz() << " pairs, " << s2.tiles
-                << " tile(s), per pair " << s1.kernel_seconds << " s, batched " << s2.kernel_seconds
-                << " s\n";
+      skipped += s2.skipped;
+      std::cout << name << ": " << s1.rays << " walks (" << s2.skipped << " skipped by the batched "
+                << "pass), " << a.nnz() << " pairs, " << s2.tiles << " tile(s), per pair "
+                << s1.kernel_seconds << " s, batched " << s2.kernel_seconds << " s, walking all "
+                << s3.kernel_seconds << " s\n";
     }
+  }
+  std::cout << skipped << " segments skipped over the samples\n";
+}
+
+// With every third position (enough pairs for the table to pay), the office and the apartment
+// have clear runs and segments: the batched pass skips their walks and gives the V of walking
+// every segment, byte for byte.
+TEST(CpuPass, SkippingFreeSpaceGivesTheVOfWalkingEverySegment) {
+  for (const char* name : {"office", "apartment"}) {
+    SCOPED_TRACE(name);
+    const WorldCase& w = worldCase(name);
+    BakeOptions opt;
+    opt.backend = Backend::kCpuDda;
+    std::vector<int64_t> positions;
+    for (int64_t q = 0; q < static_cast<int64_t>(w.vps.positions.size()); q += 3)
+      positions.push_back(q);
+    const densebake::Problem p = denseProblem(w.map, w.c.targets, w.vps, opt, positions);
+    densebake::RunOptions skip, walk_all;
+    walk_all.skip_free_space = false;
+    densebake::RunStats s1, s2;
+    const CsrPattern a = densebake::computeVisibility(p, walk_all, &s1);
+    const CsrPattern b = densebake::computeVisibility(p, skip, &s2);
+    EXPECT_EQ(a.indptr, b.indptr);
+    EXPECT_EQ(a.indices, b.indices);
+    EXPECT_EQ(s1.rays, s2.rays + s2.skipped);
+    EXPECT_GT(s2.skipped, s1.rays / 10);
+    std::cout << name << ": " << s1.rays << " walks, " << s2.skipped << " of them skipped; "
+              << a.nnz() << " pairs seen; walking all " << s1.kernel_seconds << " s, skipping "
+              << s2.kernel_seconds << " s\n";
   }
 }
 

@@ -141,7 +141,10 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
             << r.viewpoints.orientations() << " orientations; V: " << r.visibility.nnz()
             << " (viewpoint, cell) pairs seen; " << vs.rays / 1e6 << " M rays ("
             << backendName(o.backend) << ", " << (vs.seconds > 0 ? vs.rays / vs.seconds / 1e6 : 0.0)
-            << " M rays/s)\n";
+            << " M rays/s";
+  if (vs.rays_skipped > 0)
+    std::cout << "; " << vs.rays_skipped / 1e6 << " M more segments known clear, not walked";
+  std::cout << ")\n";
   if (mpi && mpi->ranks() > 1)
     std::cout << "sharded over " << mpi->ranks()
               << " MPI ranks (rank 0's share: " << std::setprecision(2) << r.seconds["visibility"]

@@ -16,7 +16,7 @@ find_package(CUDAToolkit REQUIRED)
 find_package(Threads REQUIRED)
 set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 add_executable(gpu_check gpu_check.cpp ${ROOT}/densebake/problem.cpp ${ROOT}/densebake/problem_io.cpp
-               ${ROOT}/densebake/lockstep_walk.cpp ${ROOT}/densebake/pair_frusta.cpp
+               ${ROOT}/densebake/lockstep_walk.cpp ${ROOT}/densebake/pair_frusta.cpp ${ROOT}/densebake/free_space.cpp
                ${ROOT}/densebake/cuda/executor.cu ${ROOT}/core/npy.cpp ${ROOT}/core/atomic_write.cpp)
 target_include_directories(gpu_check PRIVATE ${ROOT}/kernels ${ROOT}/core ${ROOT}/densebake)
 target_compile_definitions(gpu_check PRIVATE VANTAGE_HAVE_CUDA=1)
@@ -24,5 +24,5 @@ target_compile_options(gpu_check PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false
 target_link_libraries(gpu_check PRIVATE CUDA::cudart_static Threads::Threads)
 # As in densebake/CMakeLists.txt: the lock-step walk and the batched frustum test round as the
 # scalar code.
-set_source_files_properties(${ROOT}/densebake/lockstep_walk.cpp ${ROOT}/densebake/pair_frusta.cpp
+set_source_files_properties(${ROOT}/densebake/lockstep_walk.cpp ${ROOT}/densebake/pair_frusta.cpp ${ROOT}/densebake/free_space.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

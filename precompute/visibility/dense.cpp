@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "backends.h"
+#include "vantage/densebake/free_space.h"
 #include "vantage/kernels/occupancy_view.h"
 
 namespace vantage {
@@ -75,6 +76,7 @@ CsrPattern densePipeline(const Job& job, VisibilityStats* stats) {
   run.device =
       job.options.backend == Backend::kCuda ? densebake::Device::kCuda : densebake::Device::kCpu;
   run.memory_budget_bytes = static_cast<size_t>(job.options.device_memory_mb * 1024.0 * 1024.0);
+  run.skip_free_space = densebake::FreeSpace::enabled();
   if (job.progress) run.progress = [&](double f) { job.progress("visibility", f); };
   densebake::RunStats st;
   CsrPattern csr = densebake::computeVisibility(p, run, &st);
@@ -100,6 +102,7 @@ CsrPattern densePipeline(const Job& job, VisibilityStats* stats) {
   }
   if (stats) {
     stats->rays = st.rays;
+    stats->rays_skipped = st.skipped;
     stats->pairs_tested = st.pairs;
     stats->seconds_setup = setup_s;
     stats->ray_seconds = st.kernel_seconds;

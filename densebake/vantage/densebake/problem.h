@@ -87,6 +87,9 @@ struct RunOptions {
   /// Lanes of the batched pass's lock-step walk (segmentsClear): −1 lockstepLanes() (what this
   /// CPU and VANTAGE_DDA_LOCKSTEP allow), 0 the scalar walk, 4 (AVX2) or 8 (AVX-512).
   int walk_lanes = -1;
+  /// Empty-space skipping in the batched pass (free_space.h): the segments a summed-volume
+  /// table of the blocking voxels finds clear are not walked. The same V either way.
+  bool skip_free_space = true;
   /// Memory one tile may use (bytes); 0: no limit on the CPU, 80% of the free device memory on a
   /// GPU. Maps that do not fit are split into tiles.
   size_t memory_budget_bytes = 0;
@@ -98,6 +101,7 @@ struct RunOptions {
 struct RunStats {
   int64_t pairs = 0;           ///< (position, cell) pairs tested (cells of boxes within reach)
   int64_t rays = 0;            ///< occlusion walks (pairs inside some frustum)
+  int64_t skipped = 0;         ///< pairs inside some frustum not walked: FreeSpace found them clear
   int tiles = 0;               ///< tiles run (after any split)
   double seconds = 0;          ///< the whole call
   double kernel_seconds = 0;   ///< count + fill passes (device time on a GPU)

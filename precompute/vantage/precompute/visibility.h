@@ -21,6 +21,7 @@ namespace vantage {
 
 struct VisibilityStats {
   int64_t rays = 0;            ///< occlusion or pixel rays cast
+  int64_t rays_skipped = 0;    ///< cpu-dda: segments not walked, known clear (FreeSpace)
   int64_t pairs_tested = 0;    ///< (position, target) pairs within range
   double seconds = 0;          ///< the whole call, wall clock
   double seconds_setup = 0;    ///< building the Embree scene, the OcTree or the bit grid
