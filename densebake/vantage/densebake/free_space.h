@@ -3,10 +3,10 @@
 /// Empty-space skipping for occlusion segments: a summed-volume table of a grid's blocking
 /// voxels over a box of it. It tells in eight reads that a box of space holds no blocking voxel,
 /// and from that, that every occlusion segment from a camera centre to a run of container cells
-/// is clear, so that none of them is cast or walked. Exact: it answers "clear" only where no
-/// blocking voxel comes within a pad of the segments, so a backend that skips them gives the V
-/// it gives without skipping (a segment that meets no blocking voxel meets none of their faces,
-/// and the DDA walks none of them).
+/// is clear, so that none of them is walked. Exact: it answers "clear" only where no blocking
+/// voxel comes within a pad of the segments, and the DDA walks only voxels a segment meets, so
+/// cpu-dda's batched pass gives the same V with it and without it. (In front of Embree it did not
+/// pay: bench/results/bake_speed.md.)
 
 #include <cstddef>
 #include <cstdint>
@@ -56,8 +56,8 @@ class FreeSpace {
   /// Whether the segment a → b meets no blocking voxel: the box of its two ends is clear.
   bool segmentClear(const double a[3], const double b[3]) const;
 
-  /// The margin a clear box keeps from every blocking voxel: over the float rounding of the
-  /// Embree scene and of the targets on a map this large.
+  /// The margin a clear box keeps from every blocking voxel: a voxel touching the box's side
+  /// counts, and float-rounded coordinates on a map this large stay on their side.
   double pad_m() const { return pad_m_; }
   static constexpr double kMinDrop_m = 0.02;
 
