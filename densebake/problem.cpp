@@ -342,10 +342,14 @@ struct SkipPlan {
 SkipPlan planSkipping(const Problem& tile, const TileView& v,
                       const std::vector<kernels::TargetRun>& runs,
                       const std::vector<int32_t>& run_of, FreeSpace* free) {
+  int lo[3], hi[3];
+  // Building the table costs about what walking as many segments as it has cells would
+  // (many small tiles, each with the grid around it: a finely tiled bake).
+  if (tileTableBox(tile, v.grid, lo, hi) * 2 > v.threads) return {};
   constexpr int64_t kItems = 256, kRuns = 8, kSegments = 8;
   struct Sampled {
     double c[3];
-    int32_t run;
+    const kernels::TargetRun* run;
     std::vector<std::array<double, 3>> ends;  // its cells' segments some frustum holds
   };
   std::vector<Sampled> sample;
@@ -366,7 +370,7 @@ SkipPlan planSkipping(const Problem& tile, const TileView& v,
       ++r;
       Sampled& x = sample.emplace_back();
       std::copy_n(c, 3, x.c);
-      x.run = run_of[run.first];
+      x.run = &run;
       const int64_t n = std::min(run.count, kSegments);
       pairFrusta(v.test, c, v.targets + 3 * run.first, n, candidates, mask, ray);
       for (int64_t q = 0; q < n; ++q) {
@@ -380,15 +384,11 @@ SkipPlan planSkipping(const Problem& tile, const TileView& v,
     }
   }
   if (walked_clear * 10 < segments * 3 || walked_clear == 0) return {};
-  int lo[3], hi[3];
-  // Building the table costs about what walking as many segments as it has cells would
-  // (many small tiles, each with the grid around it: a finely tiled bake).
-  if (tileTableBox(tile, v.grid, lo, hi) * 2 > v.threads) return {};
   *free = tileFreeSpace(v.grid, lo, hi);
   if (free->empty()) return {};
   int64_t runs_clear = 0, others = 0, others_clear = 0;
   for (const Sampled& x : sample) {
-    if (free->runBlocking(v.test, x.c, runs[static_cast<size_t>(x.run)]) == 0) {
+    if (free->runBlocking(v.test, x.c, *x.run) == 0) {
       ++runs_clear;
       continue;
     }
