@@ -64,10 +64,31 @@ if(NOT VANTAGE_WITH_MPI STREQUAL "OFF")
 endif()
 set(VANTAGE_HAS_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
 
+# With PCL, the command line's perception loads its PCL half as a plugin on first use
+# (runtime/perception/pcl_plugin.h): the executable itself links no PCL.
+if(TARGET vantage_perception_client)
+  add_library(vantage_training_client STATIC $<TARGET_OBJECTS:vantage_training_objects>)
+  target_link_libraries(vantage_training_client PUBLIC vantage::precompute
+                        vantage_perception_client PRIVATE TBB::tbb)
+  set(vantage_cli_perception vantage_training_client vantage_perception_client)
+else()
+  set(vantage_cli_perception vantage_training vantage::perception)
+endif()
 add_executable(vantage $<TARGET_OBJECTS:vantage_cli_objects>)
-target_link_libraries(vantage PRIVATE vantage_cli_config vantage_training vantage::precompute
-                      vantage::runtime vantage::perception CLI11::CLI11 yaml-cpp
+target_link_libraries(vantage PRIVATE vantage_cli_config ${vantage_cli_perception}
+                      vantage::precompute vantage::runtime CLI11::CLI11 yaml-cpp
                       ${vantage_mpi_libs})
+if(TARGET vantage_pcl)
+  add_dependencies(vantage vantage_pcl)
+  # The baseline of bench/bench_startup.py: the same command line with PCL linked in, as it was
+  # before the plugin.
+  if(VANTAGE_BUILD_BENCH)
+    add_executable(vantage_pcl_linked $<TARGET_OBJECTS:vantage_cli_objects>)
+    target_link_libraries(vantage_pcl_linked PRIVATE vantage_cli_config vantage_training
+                          vantage::precompute vantage::runtime vantage::perception CLI11::CLI11
+                          yaml-cpp ${vantage_mpi_libs})
+  endif()
+endif()
 
 # The same objects with the perception of a build without PCL (runtime/perception), for the
 # test runtime_without_pcl: that the command line and the runtime need no PCL, and say so.
@@ -85,4 +106,8 @@ if(SKBUILD)
   # pip install .: only the Python module (which uses vantage_cli_config) is wanted.
   set_target_properties(vantage vantage_training vantage_training_objects vantage_cli_objects
                         PROPERTIES EXCLUDE_FROM_ALL ON)
+  if(TARGET vantage_pcl)
+    set_target_properties(vantage_pcl vantage_training_client vantage_perception_client
+                          PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
 endif()

@@ -98,14 +98,6 @@ Classification ModelStore::classify(const float* signature, int k, double unknow
                         unknown_distance >= 0 ? unknown_distance : impl_->info.unknown_distance);
 }
 
-bool ModelStore::isStore(const fs::path& dir) {
-  std::error_code ec;
-  const fs::path m = dir / "manifest.json";
-  if (!fs::is_regular_file(m, ec) || fs::file_size(m, ec) > (16u << 20)) return false;
-  const json j = json::parse(std::ifstream(m), nullptr, false);
-  return j.is_object() && j.contains("vantage_model_store");
-}
-
 void ModelStore::write(const fs::path& dir, const ModelStoreInfo& info, const ModelStoreData& data,
                        bool manifest_only) {
   const int64_t n = data.count();

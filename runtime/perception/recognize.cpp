@@ -11,25 +11,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <unordered_map>
 
 #include "vantage/core/error.h"
 
 namespace vantage {
-
-bool DescriptorOptions::isValid(std::string* error) const {
-  std::ostringstream e;
-  if (!(voxel_m > 0 && voxel_m <= 0.1))
-    e << "descriptor voxel " << voxel_m << " m must be in (0, 0.1]";
-  else if (!(normal_radius_m >= voxel_m && normal_radius_m <= 0.2))
-    e << "normal radius " << normal_radius_m << " m must be in [voxel, 0.2]";
-  else if (min_points < 3)
-    e << "descriptor min_points " << min_points << " must be at least 3";
-  if (e.str().empty()) return true;
-  if (error) *error = e.str();
-  return false;
-}
 
 namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;

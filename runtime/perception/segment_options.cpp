@@ -1,12 +1,27 @@
-// SegmentOptions' ranges (segment.h); built with or without PCL.
+// SegmentOptions' and DescriptorOptions' ranges (segment.h, recognize.h); built with or without
+// PCL.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "vantage/perception/recognize.h"
 #include "vantage/perception/segment.h"
 #include "vantage/runtime/bundle.h"
 
 namespace vantage {
+
+bool DescriptorOptions::isValid(std::string* error) const {
+  std::ostringstream e;
+  if (!(voxel_m > 0 && voxel_m <= 0.1))
+    e << "descriptor voxel " << voxel_m << " m must be in (0, 0.1]";
+  else if (!(normal_radius_m >= voxel_m && normal_radius_m <= 0.2))
+    e << "normal radius " << normal_radius_m << " m must be in [voxel, 0.2]";
+  else if (min_points < 3)
+    e << "descriptor min_points " << min_points << " must be at least 3";
+  if (e.str().empty()) return true;
+  if (error) *error = e.str();
+  return false;
+}
 
 bool SegmentOptions::isValid(std::string* error) const {
   std::ostringstream e;

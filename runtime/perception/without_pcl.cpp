@@ -28,8 +28,6 @@ TabletopSegmentation segmentTabletop(const PointCloud&, const SegmentOptions&) {
   needPcl("tabletop segmentation (recognition)");
 }
 
-bool DescriptorOptions::isValid(std::string*) const { return true; }
-
 std::vector<float> vfhSignature(const PointCloud&, const std::vector<int32_t>&,
                                 const DescriptorOptions&) {
   needPcl("VFH signatures (recognition)");
@@ -56,7 +54,6 @@ void ModelStore::write(const std::filesystem::path& dir, const ModelStoreInfo&,
                        const ModelStoreData&, bool) {
   needPcl(dir.string() + ": model stores (recognition)");
 }
-bool ModelStore::isStore(const std::filesystem::path&) { return false; }
 const ModelStoreInfo& ModelStore::info() const { return impl_->info; }
 const std::filesystem::path& ModelStore::dir() const { return impl_->dir; }
 int64_t ModelStore::size() const { return 0; }
