@@ -130,10 +130,11 @@ void pngError(png_structp png, png_const_charp message) {
 }
 void pngWarning(png_structp, png_const_charp) {}
 
-/// `filter`: libpng's row filters to choose from (PNG_ALL_FILTERS: its default, adaptive).
+/// row(y): the bytes of row y, as PNG lays them out. `filter`: libpng's row filters to choose
+/// from (PNG_ALL_FILTERS: its default, adaptive).
+template <typename Row>
 void writePngRows(const std::filesystem::path& path, int width, int height, int color_type,
-                  int bit_depth, const std::vector<std::vector<uint8_t>>& rows,
-                  int filter = PNG_ALL_FILTERS) {
+                  int bit_depth, const Row& row, int filter = PNG_ALL_FILTERS) {
   FILE* fp = std::fopen(path.c_str(), "wb");
   if (!fp) throw Error(path.string() + ": cannot be created");
   std::string why;
@@ -156,7 +157,7 @@ void writePngRows(const std::filesystem::path& path, int width, int height, int 
                bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (const auto& r : rows) png_write_row(png, r.data());
+  for (int y = 0; y < height; ++y) png_write_row(png, row(y));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fclose(fp) != 0) throw Error(path.string() + ": write failed");
@@ -164,18 +165,21 @@ void writePngRows(const std::filesystem::path& path, int width, int height, int 
 }  // namespace
 
 void Image::writePng(const std::filesystem::path& path) const {
-  std::vector<std::vector<uint8_t>> rows(h_, std::vector<uint8_t>(3 * static_cast<size_t>(w_)));
-  for (int y = 0; y < h_; ++y)
-    for (int x = 0; x < w_; ++x) {
-      const Rgb c = px_[static_cast<size_t>(y) * w_ + x];
-      rows[y][3 * x] = c.r;
-      rows[y][3 * x + 1] = c.g;
-      rows[y][3 * x + 2] = c.b;
-    }
+  static_assert(sizeof(Rgb) == 3, "PNG rows are the pixels as they lie");
   // The Up filter alone: pictures of flat areas (maps, heatmaps) compress about as well with it
   // (a bundle's heatmaps 10% larger) and are written a third faster than with libpng's adaptive
   // choice among all five filters, row by row.
-  writePngRows(path, w_, h_, PNG_COLOR_TYPE_RGB, 8, rows, PNG_FILTER_UP);
+  writePngRows(
+      path, w_, h_, PNG_COLOR_TYPE_RGB, 8,
+      [this](int y) { return &px_[static_cast<size_t>(y) * w_].r; }, PNG_FILTER_UP);
+}
+
+void Image::paste(const Image& src, int x0, int y0) {
+  const int xa = std::max(0, x0), xb = std::min(w_, x0 + src.w_);
+  if (xa >= xb) return;
+  for (int y = std::max(0, y0); y < std::min(h_, y0 + src.h_); ++y)
+    std::copy_n(&src.px_[static_cast<size_t>(y - y0) * src.w_ + (xa - x0)], xb - xa,
+                &px_[static_cast<size_t>(y) * w_ + xa]);
 }
 
 void writeGrayPng(const std::filesystem::path& path, int width, int height,
@@ -192,7 +196,8 @@ void writeGrayPng(const std::filesystem::path& path, int width, int height,
         rows[y][x] = static_cast<uint8_t>(std::min<uint16_t>(v, 255));
       }
     }
-  writePngRows(path, width, height, PNG_COLOR_TYPE_GRAY, sixteen_bit ? 16 : 8, rows);
+  writePngRows(path, width, height, PNG_COLOR_TYPE_GRAY, sixteen_bit ? 16 : 8,
+               [&rows](int y) { return rows[y].data(); });
 }
 
 }  // namespace vantage

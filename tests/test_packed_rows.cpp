@@ -143,5 +143,19 @@ TEST(PackedRows, DamagedBytesAreNamedAndNeverReadPastTheEnd) {
     }
 }
 
+TEST(PackedRows, VarintLengthsChangeAtEachPowerOf128) {
+  // A row {v} is its count (1 byte) and the gap v: 1 byte below 2^7, 2 below 2^14, 3 below 2^21,
+  // 4 below 2^28, then 5.
+  const std::vector<int32_t> values = {0,       127,     128,       16383,     16384,
+                                       2097151, 2097152, 268435455, 268435456, INT32_MAX - 1};
+  const std::vector<int64_t> sizes = {2, 2, 3, 3, 4, 4, 5, 5, 6, 6};
+  std::vector<std::vector<int32_t>> rows;
+  for (const int32_t v : values) rows.push_back({v});
+  const PackedPattern p = packPattern(patternOf(INT32_MAX, rows));
+  for (size_t r = 0; r < values.size(); ++r)
+    EXPECT_EQ(p.offsets[r + 1] - p.offsets[r], sizes[r]) << "value " << values[r];
+  EXPECT_TRUE(unpackPattern(PackedRows(p)) == patternOf(INT32_MAX, rows));
+}
+
 }  // namespace
 }  // namespace vantage

@@ -60,8 +60,7 @@ void drawHeatmap(const fs::path& path, const Image& base, const PotentialMap& p,
   const int scale = heatmapScale(p);
   const int bar_w = 120, top = 40;
   Image img(base.width() + bar_w, base.height() + top + 10);
-  for (int y = 0; y < base.height(); ++y)
-    for (int x = 0; x < base.width(); ++x) img.set(x, y + top, base.get(x, y));
+  img.paste(base, 0, top);
   const double px_per_m = scale / p.resolution_m;
   const int cell_px = std::max(1, static_cast<int>(std::lround(vps.stride_m * px_per_m)));
   for (size_t q = 0; q < vps.positions.size(); ++q) {

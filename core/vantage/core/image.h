@@ -24,6 +24,8 @@ class Image {
   void set(int x, int y, Rgb c);
   Rgb get(int x, int y) const { return px_[static_cast<size_t>(y) * w_ + x]; }
   void fillRect(int x0, int y0, int x1, int y1, Rgb c);  ///< [x0, x1) × [y0, y1)
+  /// Copies `src` with its top left corner at (x0, y0), clipped to this image.
+  void paste(const Image& src, int x0, int y0);
   void line(double x0, double y0, double x1, double y1, Rgb c, int thickness = 1);
   /// Draws text with a 5×7 font (digits, letters, . - : / % ( ) space), scale s per dot.
   void text(int x, int y, const std::string& s, Rgb c, int scale = 2);
