@@ -262,9 +262,12 @@ struct VisibilityFiles {
 VisibilityFiles visibilityFiles(const BakeResult& r, int runs) {
   const fs::path dir = fs::temp_directory_path() / ("bench_bake_v_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  const auto both = [](const std::function<void(const CsrPattern&, const std::string&)>& f,
-                       const BakeResult& r) {
-    std::thread t([&] { f(r.visibility_t, "visibility_t"); });
+  // Vᵀ plain, as format 1 wrote it and as the packed files are made from it here (the bake
+  // itself packs Vᵀ as it transposes).
+  const CsrPattern vt = unpackPattern(PackedRows(r.visibility_t));
+  const auto both = [&vt](const std::function<void(const CsrPattern&, const std::string&)>& f,
+                          const BakeResult& r) {
+    std::thread t([&] { f(vt, "visibility_t"); });
     f(r.visibility, "visibility");
     t.join();
   };

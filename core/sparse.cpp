@@ -27,21 +27,6 @@ class Cholmod {
   cholmod_common c_;
 };
 
-/// LEB128 length of v: 1 to 5 bytes.
-int varintBytes(uint32_t v) {
-  return 1 + (v >= (1u << 7)) + (v >= (1u << 14)) + (v >= (1u << 21)) + (v >= (1u << 28));
-}
-
-uint8_t* writeVarint(uint8_t* p, uint32_t v) {
-  if (v < 0x80) {  // most gaps: V's columns are a viewpoint's cells in container order
-    *p++ = static_cast<uint8_t>(v);
-    return p;
-  }
-  for (; v >= 0x80; v >>= 7) *p++ = static_cast<uint8_t>(v | 0x80);
-  *p++ = static_cast<uint8_t>(v);
-  return p;
-}
-
 }  // namespace
 
 PackedPattern packPattern(const CsrPattern& a) {

@@ -109,12 +109,17 @@ TEST(Bake, OptionsAreValidated) {
 namespace vantage {
 namespace {
 
-TEST(Bake, ParallelTransposeIsCholmodsTranspose) {
-  // Random patterns (empty rows and columns, several chunks' worth of entries) against
-  // transposePattern (CHOLMOD): the same matrix, entry for entry.
+TEST(Bake, PackedTransposeIsCholmodsTransposePacked) {
+  // Random patterns (empty rows and columns, several chunks' worth of entries, row gaps of every
+  // varint length) against transposePattern (CHOLMOD) packed by packPattern: the same bytes.
   std::mt19937 rng(3);
-  for (const auto& [rows, cols, density] : std::vector<std::tuple<int64_t, int64_t, double>>{
-           {1, 1, 1.0}, {7, 0, 0.0}, {0, 5, 0.0}, {300, 40, 0.2}, {20000, 1500, 0.03}}) {
+  for (const auto& [rows, cols, density] :
+       std::vector<std::tuple<int64_t, int64_t, double>>{{1, 1, 1.0},
+                                                         {7, 0, 0.0},
+                                                         {0, 5, 0.0},
+                                                         {300, 40, 0.2},
+                                                         {20000, 1500, 0.03},
+                                                         {2200000, 20, 0.0005}}) {
     CsrPattern a;
     a.rows = rows;
     a.cols = cols;
@@ -126,10 +131,28 @@ TEST(Bake, ParallelTransposeIsCholmodsTranspose) {
           if (c % 13 != 5 && keep(rng)) a.indices.push_back(static_cast<int32_t>(c));
       a.indptr.push_back(static_cast<int64_t>(a.indices.size()));
     }
-    const CsrPattern t = transposeParallel(a);
-    EXPECT_TRUE(t == transposePattern(a)) << rows << " x " << cols;
-    if (a.nnz() > 400000) {
-      EXPECT_TRUE(transposeParallel(t) == a);
+    // Column 18 (no random entry: 18 % 13 = 5) seen by rows far apart: gaps of 2, 3 and 4 bytes.
+    if (rows == 2200000)
+      for (const int64_t r : {int64_t{5}, int64_t{200}, int64_t{30000}, int64_t{2199999}}) {
+        const auto b = a.indices.begin() + a.indptr[r], e = a.indices.begin() + a.indptr[r + 1];
+        a.indices.insert(std::lower_bound(b, e, 18), 18);
+        for (int64_t q = r + 1; q <= rows; ++q) ++a.indptr[q];
+      }
+    const PackedPattern t = packTransposed(a);
+    const PackedPattern expected = packPattern(transposePattern(a));
+    EXPECT_EQ(t.rows, expected.rows);
+    EXPECT_EQ(t.cols, expected.cols);
+    EXPECT_EQ(t.nnz, expected.nnz);
+    EXPECT_EQ(t.offsets, expected.offsets) << rows << " x " << cols;
+    EXPECT_EQ(t.bytes, expected.bytes) << rows << " x " << cols;
+    int64_t nnz = -1;
+    EXPECT_EQ(checkPacked(t.rows, t.cols, t.offsets.data(), static_cast<int64_t>(t.offsets.size()),
+                          t.bytes.data(), static_cast<int64_t>(t.bytes.size()), &nnz),
+              "");
+    EXPECT_EQ(nnz, a.nnz());
+    // Column 18: its count, then gaps 5, 194, 29799 and 2169998: 1 + 1 + 2 + 3 + 4 bytes.
+    if (rows == 2200000) {
+      EXPECT_EQ(t.offsets[19] - t.offsets[18], 11);
     }
   }
   CsrPattern bad;
@@ -137,7 +160,10 @@ TEST(Bake, ParallelTransposeIsCholmodsTranspose) {
   bad.cols = 2;
   bad.indptr = {0, 1};
   bad.indices = {2};
-  EXPECT_THROW(transposeParallel(bad), Error);
+  EXPECT_THROW(packTransposed(bad), Error);  // a column out of range
+  bad.indptr = {0, 2};
+  bad.indices = {1, 1};
+  EXPECT_THROW(packTransposed(bad), Error);  // a column twice in a row
 }
 
 /// The hand-built room with `count` random boxes on voxel boundaries (seed `seed`).

@@ -85,71 +85,114 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
                                      &r.visibility_stats, request);
     lap("visibility");
   }
-  r.visibility_t = transposeParallel(r.visibility);
+  r.visibility_t = packTransposed(r.visibility);
   lap("transpose");
   const double cell = map.grid().resolution_m * map.grid().resolution_m;
   r.strengths = computeStrengths(r.visibility, r.viewpoints, cell, r.containers.total_area_m2);
   lap("strengths");
   report("coverage", 0);
-  r.coverage =
-      coverageCeiling(r.containers, r.viewpoints, r.visibility_t, opt, opt.start_positions_m);
+  r.coverage = coverageCeiling(r.containers, r.viewpoints, PackedRows(r.visibility_t), opt,
+                               opt.start_positions_m);
   lap("coverage");
   return r;
 }
 
-CsrPattern transposeParallel(const CsrPattern& a) {
-  if (static_cast<int64_t>(a.indptr.size()) != a.rows + 1)
-    throw Error("sparse matrix: indptr has " + std::to_string(a.indptr.size()) + " entries for " +
-                std::to_string(a.rows) + " rows");
-  // Chunks of about equal nnz; each counts its entries per column, then writes them at its own
-  // offset in every column (chunk order = row order, so the result's rows are sorted).
-  const int64_t nnz = a.nnz();
-  const int chunks = static_cast<int>(std::clamp<int64_t>(nnz / 200000, 1, 32));
-  std::vector<int64_t> first(chunks + 1, a.rows);
-  first[0] = 0;
+PackedPattern packTransposed(const CsrPattern& a) {
+  if (a.rows < 0 || a.cols < 0 || static_cast<int64_t>(a.indptr.size()) != a.rows + 1 ||
+      a.indptr[0] != 0 || static_cast<int64_t>(a.indices.size()) != a.nnz())
+    throw Error("sparse matrix: its row pointers do not match its " + std::to_string(a.rows) +
+                " rows");
   if (a.rows > std::numeric_limits<int32_t>::max())
     throw Error("sparse matrix: " + std::to_string(a.rows) +
                 " rows do not fit the transpose's 32-bit column indices");
-  int64_t r = 0;
-  for (int c = 1; c < chunks; ++c) {
+  // Chunks of rows with about equal nnz, one task each. Pass 1: per chunk and column, its
+  // entries, the bytes of their gaps after the chunk's first one, and its first and last row.
+  // Then per column, where each chunk's bytes start and the row before its first. Pass 2: each
+  // chunk writes its gaps there (chunk order = row order, so every row comes out sorted).
+  const int64_t nnz = a.nnz();
+  const int chunks = static_cast<int>(std::clamp<int64_t>(nnz / 200000, 1, 16));
+  std::vector<int64_t> first(chunks + 1, a.rows);
+  first[0] = 0;
+  for (int64_t r = 0, c = 1; c < chunks; ++c) {
     while (r < a.rows && a.indptr[r] < nnz * c / chunks) ++r;
     first[c] = r;
   }
   const auto cols = static_cast<size_t>(a.cols);
-  std::vector<int64_t> at(static_cast<size_t>(chunks) * cols, 0);  // counts, then cursors
-  std::atomic<bool> bad{false};
-  tbb::parallel_for(0, chunks, [&](int c) {
-    int64_t* count = at.data() + static_cast<size_t>(c) * cols;
-    for (int64_t n = a.indptr[first[c]]; n < a.indptr[first[c + 1]]; ++n) {
-      const int32_t j = a.indices[n];
-      if (j < 0 || j >= a.cols) {
-        bad = true;
-        return;
+  // One chunk's state of one column, together in memory: an entry touches one cache line.
+  struct Slot {
+    int64_t count = 0;
+    int64_t bytes = 0;  ///< pass 1: the gaps' bytes after the first entry; pass 2: the cursor
+    int32_t first = -1;
+    int32_t last = -1;  ///< pass 1: the last row; pass 2: the row before the next entry
+  };
+  std::vector<Slot> slots(static_cast<size_t>(chunks) * cols);
+  std::atomic<int> bad{0};  // 1: a column out of range, 2: a repeated entry
+  tbb::parallel_for(0, chunks, [&](int k) {
+    Slot* const slot = slots.data() + static_cast<size_t>(k) * cols;
+    for (int64_t r = first[k]; r < first[k + 1]; ++r)
+      for (int64_t n = a.indptr[r]; n < a.indptr[r + 1]; ++n) {
+        const int32_t j = a.indices[n];
+        if (j < 0 || j >= a.cols) {
+          bad = 1;
+          return;
+        }
+        Slot& s = slot[j];
+        if (s.last < 0) {
+          s.first = static_cast<int32_t>(r);
+        } else if (s.last == r) {
+          bad = 2;
+          return;
+        } else {
+          s.bytes += varintBytes(static_cast<uint32_t>(r - s.last - 1));
+        }
+        s.last = static_cast<int32_t>(r);
+        ++s.count;
       }
-      ++count[j];
-    }
   });
-  if (bad) throw Error("sparse matrix: a column index is out of range");
-  CsrPattern t;
+  if (bad == 1) throw Error("sparse matrix: a column index is out of range");
+  if (bad == 2) throw Error("sparse matrix: a row holds the same column twice");
+  PackedPattern t;
   t.rows = a.cols;
   t.cols = a.rows;
-  t.indptr.assign(cols + 1, 0);
-  for (size_t j = 0; j < cols; ++j) {
-    int64_t next = t.indptr[j];
-    for (int c = 0; c < chunks; ++c) {
-      int64_t& slot = at[static_cast<size_t>(c) * cols + j];
-      const int64_t count = slot;
-      slot = next;
-      next += count;
+  t.nnz = nnz;
+  t.offsets.assign(cols + 1, 0);
+  std::vector<int64_t> entries(cols, 0);
+  tbb::parallel_for(size_t{0}, cols, [&](size_t j) {
+    int64_t n = 0, b = 0;
+    for (int k = 0, prev = -1; k < chunks; ++k) {
+      const Slot& s = slots[static_cast<size_t>(k) * cols + j];
+      if (!s.count) continue;
+      n += s.count;
+      b += varintBytes(static_cast<uint32_t>(s.first - prev - 1)) + s.bytes;
+      prev = s.last;
     }
-    t.indptr[j + 1] = next;
-  }
-  t.indices.resize(static_cast<size_t>(nnz));
-  tbb::parallel_for(0, chunks, [&](int c) {
-    int64_t* cursor = at.data() + static_cast<size_t>(c) * cols;
-    for (int64_t r = first[c]; r < first[c + 1]; ++r)
-      for (int64_t n = a.indptr[r]; n < a.indptr[r + 1]; ++n)
-        t.indices[static_cast<size_t>(cursor[a.indices[n]]++)] = static_cast<int32_t>(r);
+    entries[j] = n;
+    t.offsets[j + 1] = varintBytes(static_cast<uint32_t>(n)) + b;
+  });
+  for (size_t j = 0; j < cols; ++j) t.offsets[j + 1] += t.offsets[j];
+  t.bytes.resize(static_cast<size_t>(t.offsets[cols]));
+  uint8_t* const out = t.bytes.data();
+  tbb::parallel_for(size_t{0}, cols, [&](size_t j) {
+    int64_t p = writeVarint(out + t.offsets[j], static_cast<uint32_t>(entries[j])) - out;
+    for (int k = 0, prev = -1; k < chunks; ++k) {
+      Slot& s = slots[static_cast<size_t>(k) * cols + j];
+      if (!s.count) continue;
+      const int64_t chunk_bytes = varintBytes(static_cast<uint32_t>(s.first - prev - 1)) + s.bytes;
+      const int32_t last = s.last;
+      s.bytes = p;  // this chunk's cursor in row j
+      s.last = prev;
+      p += chunk_bytes;
+      prev = last;
+    }
+  });
+  tbb::parallel_for(0, chunks, [&](int k) {
+    Slot* const slot = slots.data() + static_cast<size_t>(k) * cols;
+    for (int64_t r = first[k]; r < first[k + 1]; ++r)
+      for (int64_t n = a.indptr[r]; n < a.indptr[r + 1]; ++n) {
+        Slot& s = slot[a.indices[n]];
+        s.bytes = writeVarint(out + s.bytes, static_cast<uint32_t>(r - s.last - 1)) - out;
+        s.last = static_cast<int32_t>(r);
+      }
   });
   return t;
 }

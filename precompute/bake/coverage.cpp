@@ -114,7 +114,7 @@ std::string metres(double m, int digits = 2) {
 }  // namespace
 
 CoverageReport coverageCeiling(const ContainerResult& cr, const Viewpoints& vps,
-                               const CsrPattern& vt, const BakeOptions& opt,
+                               const PackedRows& vt, const BakeOptions& opt,
                                const std::vector<std::array<double, 2>>& starts) {
   CoverageReport r;
   const Targets& t = cr.targets;
@@ -139,12 +139,10 @@ CoverageReport coverageCeiling(const ContainerResult& cr, const Viewpoints& vps,
   std::vector<int8_t> cause(static_cast<size_t>(n), -1);
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 64), [&](const auto& range) {
     for (int64_t c = range.begin(); c != range.end(); ++c) {
-      bool any_view = false, reachable_view = false;
-      for (int64_t k = vt.indptr[c]; k < vt.indptr[c + 1] && !reachable_view; ++k) {
-        any_view = true;
-        reachable_view = reachable[static_cast<size_t>(vt.indices[k] / O)] != 0;
-      }
-      if (reachable_view) continue;
+      const bool any_view = vt.count(c) > 0;
+      if (any_view &&
+          vt.any(c, [&](int32_t v) { return reachable[static_cast<size_t>(v / O)] != 0; }))
+        continue;
       if (any_view) {
         cause[c] = static_cast<int8_t>(Unseen::kCutOff);
         continue;

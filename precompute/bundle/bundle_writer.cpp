@@ -96,14 +96,13 @@ void writeArrays(const fs::path& dir, const BakeResult& r, bool tilted) {
   const auto size = [](const auto& v) {
     return std::vector<int64_t>{static_cast<int64_t>(v.size())};
   };
-  // V and Vᵀ packed (a quarter of their plain CSR bytes) and written, each on its own thread.
-  const auto packed = [&](const CsrPattern& a, const char* offsets_file, const char* rows_file) {
-    const PackedPattern p = packPattern(a);
+  // V packed (a quarter of its plain CSR bytes) and written while Vᵀ, packed by the bake, is.
+  const auto write = [&](const PackedPattern& p, const char* offsets_file, const char* rows_file) {
     writeNpy(dir / offsets_file, size(p.offsets), p.offsets);
     writeNpy(dir / rows_file, size(p.bytes), p.bytes);
   };
-  tbb::parallel_invoke([&] { packed(r.visibility, files::kVOffsets, files::kVRows); },
-                       [&] { packed(r.visibility_t, files::kVtOffsets, files::kVtRows); });
+  tbb::parallel_invoke([&] { write(packPattern(r.visibility), files::kVOffsets, files::kVRows); },
+                       [&] { write(r.visibility_t, files::kVtOffsets, files::kVtRows); });
 }
 
 bundle::Manifest manifestOf(const BakeResult& r, const BakeOptions& opt,

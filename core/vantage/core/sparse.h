@@ -41,9 +41,24 @@ struct PackedPattern {
   std::vector<uint8_t> bytes;
 };
 
-/// Packs `a` (on one thread: the bundle writer packs V and Vᵀ side by side). @throws Error when
-/// `a` is not a valid sorted pattern.
+/// Packs `a` on one thread (the bake packs Vᵀ as it transposes V: packTransposed in
+/// precompute/bake.h). @throws Error when `a` is not a valid sorted pattern.
 PackedPattern packPattern(const CsrPattern& a);
+
+/// The LEB128 length of v: 1 to 5 bytes.
+inline int varintBytes(uint32_t v) {
+  return 1 + (v >= (1u << 7)) + (v >= (1u << 14)) + (v >= (1u << 21)) + (v >= (1u << 28));
+}
+/// Writes v as LEB128 at p; @return the byte after it.
+inline uint8_t* writeVarint(uint8_t* p, uint32_t v) {
+  if (v < 0x80) {  // most gaps: a row's columns are patches of neighbouring cells or viewpoints
+    *p++ = static_cast<uint8_t>(v);
+    return p;
+  }
+  for (; v >= 0x80; v >>= 7) *p++ = static_cast<uint8_t>(v | 0x80);
+  *p++ = static_cast<uint8_t>(v);
+  return p;
+}
 
 /// Read access to packed rows wherever they lie (a PackedPattern, a bundle's mapped files). The
 /// rows must have passed checkPacked: decoding trusts them.

@@ -29,8 +29,10 @@ struct BakeResult {
   ContainerResult containers;
   PotentialMap potential;
   Viewpoints viewpoints;
-  CsrPattern visibility;    ///< V: viewpoints × container cells
-  CsrPattern visibility_t;  ///< Vᵀ: per container cell, the viewpoints that see it (CHOLMOD)
+  CsrPattern visibility;  ///< V: viewpoints × container cells
+  /// Vᵀ packed as the bundle stores it: per container cell, the viewpoints that see it
+  /// (packTransposed; the plain transpose is never held: 620 MB on the tiled 60 × 64 m world).
+  PackedPattern visibility_t;
   Strengths strengths;
   CoverageReport coverage;  ///< the share of the container area a search can ever see, and why
   VisibilityStats visibility_stats;
@@ -41,10 +43,11 @@ struct BakeResult {
   bool complete = true;
 };
 
-/// The transpose of a sorted CSR pattern, counted and filled in row chunks on every core (rows
-/// of the result come out sorted): the matrix transposePattern (CHOLMOD, one thread) gives, as
-/// the tests check. @throws Error when a column index is out of range.
-CsrPattern transposeParallel(const CsrPattern& a);
+/// The transpose of a CSR pattern, packed (PackedPattern) as it is made, in row chunks on every
+/// core: byte for byte packPattern of the matrix transposePattern (CHOLMOD, one thread) gives,
+/// as the tests check, without the plain transpose in memory. @throws Error when a column index
+/// is out of range or a row repeats one.
+PackedPattern packTransposed(const CsrPattern& a);
 
 /// Runs the stages in order. The floor is detected when options.floor_height_m is NaN.
 /// With a `shard` of more than one rank, V's rows are computed for this rank's positions only

@@ -59,9 +59,10 @@ struct CoverageReport {
 
 /// The coverage ceiling of a bake. `starts` (x, y in metres) choose the reachable region: the
 /// navigable positions 4-connected (the travel grid's moves) to the position nearest each start;
-/// without starts, the largest connected region.
+/// without starts, the largest connected region. `visibility_t`: Vᵀ's rows (BakeResult's packed
+/// Vᵀ, or a bundle's).
 CoverageReport coverageCeiling(const ContainerResult& containers, const Viewpoints& vps,
-                               const CsrPattern& visibility_t, const BakeOptions& options,
+                               const PackedRows& visibility_t, const BakeOptions& options,
                                const std::vector<std::array<double, 2>>& starts);
 
 }  // namespace vantage
