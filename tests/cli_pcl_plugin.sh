@@ -14,9 +14,10 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 if ldd "$v" | grep -i 'libpcl\|libvtk'; then fail "the command line links PCL at start-up"; fi
 ldd "$plugin" | grep -q 'libpcl_io' || fail "the plugin does not link PCL's I/O"
-# Only the entry is exported.
-[ "$(nm -D --defined-only "$plugin" | awk '{print $3}')" = vantage_pcl_plugin_api ] ||
-  fail "the plugin exports more than its entry"
+# Only the entry is exported (global symbols: upper-case types; clang's sanitizer builds leave
+# a local one in the table too).
+[ "$(nm -D --defined-only "$plugin" | awk '$2 ~ /^[A-Z]$/ {print $3}')" = vantage_pcl_plugin_api ] ||
+  fail "the plugin exports more than its entry: $(nm -D --defined-only "$plugin" | head -5)"
 
 # Through the plugin: a rendered frame written as PCD, read back and segmented.
 "$v" render "$world" --pose 2.5,1.5,0 -o "$d/frame.pcd" > /dev/null
