@@ -18,6 +18,25 @@ namespace {
 using pcl_plugin::Api;
 using pcl_plugin::Failure;
 
+// RTLD_DEEPBIND: the plugin's libraries look a symbol up among themselves before the
+// executable's 37 libraries, for each of their ~190 000 relocations (`recognize` took 0.32 s
+// with RTLD_LOCAL alone, 0.24 s with it: as long as with PCL linked in). The executable defines
+// nothing they would miss: the libraries both sides use (libc, libstdc++, TBB) are one copy, found
+// either way. The sanitizers' runtimes refuse it (they intercept malloc and friends in the
+// executable), so sanitized builds go without.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kDeepBind = 0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+constexpr int kDeepBind = 0;
+#else
+constexpr int kDeepBind = RTLD_DEEPBIND;
+#endif
+#else
+constexpr int kDeepBind = RTLD_DEEPBIND;
+#endif
+
 /// Where the plugin may be: beside the executable (a build tree), then where `cmake --install`
 /// puts it relative to the installed executable.
 std::vector<fs::path> pluginCandidates() {
@@ -36,7 +55,7 @@ const Api* loadPlugin(const std::string& what) {
     if (!fs::is_regular_file(path, ec)) continue;
     // Its own symbols stay its own (RTLD_LOCAL); never unloaded (its code backs every cloud it
     // returned).
-    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | kDeepBind);
     if (!handle) {
       const char* why = dlerror();
       throw Error(what + " needs vantage's PCL plugin " + path.string() +
