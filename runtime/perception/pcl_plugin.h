@@ -2,14 +2,14 @@
 // The PCL half of vantage::perception (PCD files, segmentation, VFH, the FLANN model store) as a
 // plugin that the command line loads the first time a command needs it (dlopen). Linking PCL
 // into the command line itself makes every command, PCL or not, spend ~0.14 s at start-up in
-// the dynamic loader resolving the 80 libraries PCL's I/O and surface libraries bring (VTK among
-// them); with the plugin only the commands that read clouds or recognise objects pay it.
+// the dynamic loader resolving the 68 libraries PCL's I/O and surface libraries bring (29 of VTK's
+// among them); with the plugin only the commands that read clouds or recognise objects pay it.
 //
 // Both sides are compiled from the same headers by the same compiler in one build, so the table
 // holds C++ function pointers and passes C++ values. Exceptions do not cross it: the plugin
 // catches them and the table returns the failure, which the command line throws again as its
 // own vantage::Error (or std::bad_alloc), so no object with a virtual table made in one image is
-// used in the other. Private to perception/ and tools/; never installed.
+// used in the other. Private to perception/; never installed.
 #include <cstdint>
 #include <filesystem>
 #include <string>
