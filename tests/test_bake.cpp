@@ -140,6 +140,9 @@ TEST(Bake, PackedTransposeIsCholmodsTransposePacked) {
       }
     const PackedPattern t = packTransposed(a);
     const PackedPattern expected = packPattern(transposePattern(a));
+    const PackedPattern wide = packTransposed(a, true);  // 64-bit counts and cursors
+    EXPECT_EQ(wide.offsets, expected.offsets) << rows << " x " << cols;
+    EXPECT_EQ(wide.bytes, expected.bytes) << rows << " x " << cols;
     EXPECT_EQ(t.rows, expected.rows);
     EXPECT_EQ(t.cols, expected.cols);
     EXPECT_EQ(t.nnz, expected.nnz);

@@ -97,31 +97,19 @@ BakeResult bake(const VoxelMap& map, const Semantics& sem, const BakeOptions& op
   return r;
 }
 
-PackedPattern packTransposed(const CsrPattern& a) {
-  if (a.rows < 0 || a.cols < 0 || static_cast<int64_t>(a.indptr.size()) != a.rows + 1 ||
-      a.indptr[0] != 0 || static_cast<int64_t>(a.indices.size()) != a.nnz())
-    throw Error("sparse matrix: its row pointers do not match its " + std::to_string(a.rows) +
-                " rows");
-  if (a.rows > std::numeric_limits<int32_t>::max())
-    throw Error("sparse matrix: " + std::to_string(a.rows) +
-                " rows do not fit the transpose's 32-bit column indices");
-  // Chunks of rows with about equal nnz, one task each. Pass 1: per chunk and column, its
-  // entries, the bytes of their gaps after the chunk's first one, and its first and last row.
-  // Then per column, where each chunk's bytes start and the row before its first. Pass 2: each
-  // chunk writes its gaps there (chunk order = row order, so every row comes out sorted).
+namespace {
+
+/// packTransposed's passes with per-chunk counts and cursors of type Int: 32-bit ones (16-byte
+/// slots, 0.073 s against 0.084 s with 64-bit ones on the small house's V) when every byte
+/// offset fits.
+template <typename Int>
+PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<int64_t>& first) {
   const int64_t nnz = a.nnz();
-  const int chunks = static_cast<int>(std::clamp<int64_t>(nnz / 200000, 1, 16));
-  std::vector<int64_t> first(chunks + 1, a.rows);
-  first[0] = 0;
-  for (int64_t r = 0, c = 1; c < chunks; ++c) {
-    while (r < a.rows && a.indptr[r] < nnz * c / chunks) ++r;
-    first[c] = r;
-  }
   const auto cols = static_cast<size_t>(a.cols);
   // One chunk's state of one column, together in memory: an entry touches one cache line.
   struct Slot {
-    int64_t count = 0;
-    int64_t bytes = 0;  ///< pass 1: the gaps' bytes after the first entry; pass 2: the cursor
+    Int count = 0;
+    Int bytes = 0;  ///< pass 1: the gaps' bytes after the first entry; pass 2: the cursor
     int32_t first = -1;
     int32_t last = -1;  ///< pass 1: the last row; pass 2: the row before the next entry
   };
@@ -179,7 +167,7 @@ PackedPattern packTransposed(const CsrPattern& a) {
       if (!s.count) continue;
       const int64_t chunk_bytes = varintBytes(static_cast<uint32_t>(s.first - prev - 1)) + s.bytes;
       const int32_t last = s.last;
-      s.bytes = p;  // this chunk's cursor in row j
+      s.bytes = static_cast<Int>(p);  // this chunk's cursor in row j
       s.last = prev;
       p += chunk_bytes;
       prev = last;
@@ -190,11 +178,41 @@ PackedPattern packTransposed(const CsrPattern& a) {
     for (int64_t r = first[k]; r < first[k + 1]; ++r)
       for (int64_t n = a.indptr[r]; n < a.indptr[r + 1]; ++n) {
         Slot& s = slot[a.indices[n]];
-        s.bytes = writeVarint(out + s.bytes, static_cast<uint32_t>(r - s.last - 1)) - out;
+        s.bytes = static_cast<Int>(
+            writeVarint(out + s.bytes, static_cast<uint32_t>(r - s.last - 1)) - out);
         s.last = static_cast<int32_t>(r);
       }
   });
   return t;
+}
+
+}  // namespace
+
+PackedPattern packTransposed(const CsrPattern& a, bool wide_offsets) {
+  if (a.rows < 0 || a.cols < 0 || static_cast<int64_t>(a.indptr.size()) != a.rows + 1 ||
+      a.indptr[0] != 0 || static_cast<int64_t>(a.indices.size()) != a.nnz())
+    throw Error("sparse matrix: its row pointers do not match its " + std::to_string(a.rows) +
+                " rows");
+  if (a.rows > std::numeric_limits<int32_t>::max())
+    throw Error("sparse matrix: " + std::to_string(a.rows) +
+                " rows do not fit the transpose's 32-bit column indices");
+  // Chunks of rows with about equal nnz, one task each. Pass 1: per chunk and column, its
+  // entries, the bytes of their gaps after the chunk's first one, and its first and last row.
+  // Then per column, where each chunk's bytes start and the row before its first. Pass 2: each
+  // chunk writes its gaps there (chunk order = row order, so every row comes out sorted).
+  const int64_t nnz = a.nnz();
+  const int chunks = static_cast<int>(std::clamp<int64_t>(nnz / 200000, 1, 16));
+  std::vector<int64_t> first(chunks + 1, a.rows);
+  first[0] = 0;
+  for (int64_t r = 0, c = 1; c < chunks; ++c) {
+    while (r < a.rows && a.indptr[r] < nnz * c / chunks) ++r;
+    first[c] = r;
+  }
+  // At most 5 bytes a varint: the entries' gaps and each row's count.
+  const bool fits32 =
+      !wide_offsets && 5 * (nnz + a.cols) < int64_t{std::numeric_limits<uint32_t>::max()};
+  return fits32 ? packInChunks<uint32_t>(a, chunks, first)
+                : packInChunks<int64_t>(a, chunks, first);
 }
 
 Strengths computeStrengths(const CsrPattern& vis, const Viewpoints& vps, double cell_area_m2,

@@ -46,8 +46,9 @@ struct BakeResult {
 /// The transpose of a CSR pattern, packed (PackedPattern) as it is made, in row chunks on every
 /// core: byte for byte packPattern of the matrix transposePattern (CHOLMOD, one thread) gives,
 /// as the tests check, without the plain transpose in memory. @throws Error when a column index
-/// is out of range or a row repeats one.
-PackedPattern packTransposed(const CsrPattern& a);
+/// is out of range or a row repeats one. wide_offsets: 64-bit counts and cursors even where
+/// 32-bit ones fit (for the tests; otherwise only a V of over 850 M entries takes that path).
+PackedPattern packTransposed(const CsrPattern& a, bool wide_offsets = false);
 
 /// Runs the stages in order. The floor is detected when options.floor_height_m is NaN.
 /// With a `shard` of more than one rank, V's rows are computed for this rank's positions only
