@@ -252,9 +252,9 @@ WholeBakes wholeBakes(const octomap::OcTree& tree, const Semantics& sem,
   return w;
 }
 
-/// V and Vᵀ's files as the bundle writer makes them (format 2: packed) and as format 1 did (plain
-/// int32 CSR, the baseline), each written and then hashed as the manifest takes it, V and Vᵀ on
-/// two threads; seconds per run and bytes.
+/// V and Vᵀ's files as the bundle writer makes them (format 2: V packed, Vᵀ as the bake packed it)
+/// and as format 1 did (plain int32 CSR, the baseline), each written and then hashed as the
+/// manifest takes it, V and Vᵀ on two threads; seconds per run and bytes.
 struct VisibilityFiles {
   std::vector<double> packed_s, plain_s;
   uintmax_t packed_bytes = 0, plain_bytes = 0;
@@ -262,37 +262,33 @@ struct VisibilityFiles {
 VisibilityFiles visibilityFiles(const BakeResult& r, int runs) {
   const fs::path dir = fs::temp_directory_path() / ("bench_bake_v_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  // Vᵀ plain, as format 1 wrote it and as the packed files are made from it here (the bake
-  // itself packs Vᵀ as it transposes).
-  const CsrPattern vt = unpackPattern(PackedRows(r.visibility_t));
-  const auto both = [&vt](const std::function<void(const CsrPattern&, const std::string&)>& f,
-                          const BakeResult& r) {
-    std::thread t([&] { f(vt, "visibility_t"); });
-    f(r.visibility, "visibility");
+  const CsrPattern vt = unpackPattern(PackedRows(r.visibility_t));  // format 1's Vᵀ
+  const auto both = [](const std::function<void()>& vt_files,
+                       const std::function<void()>& v_files) {
+    std::thread t(vt_files);
+    v_files();
     t.join();
   };
   const auto write = [&](const fs::path& file, const auto& values) {
     writeNpy(file, {static_cast<int64_t>(values.size())}, values);
     sha256File(file);
   };
+  const auto packed = [&](const PackedPattern& p, const std::string& name) {
+    write(dir / (name + "_offsets.npy"), p.offsets);
+    write(dir / (name + "_rows.npy"), p.bytes);
+  };
+  const auto plain = [&](const CsrPattern& a, const std::string& name) {
+    write(dir / (name + "_indptr.npy"), a.indptr);
+    write(dir / (name + "_indices.npy"), a.indices);
+  };
   VisibilityFiles out;
   for (int k = 0; k < runs; ++k) {
     auto t0 = Clock::now();
-    both(
-        [&](const CsrPattern& a, const std::string& name) {
-          const PackedPattern p = packPattern(a);
-          write(dir / (name + "_offsets.npy"), p.offsets);
-          write(dir / (name + "_rows.npy"), p.bytes);
-        },
-        r);
+    both([&] { packed(r.visibility_t, "visibility_t"); },
+         [&] { packed(packPattern(r.visibility), "visibility"); });
     out.packed_s.push_back(since(t0));
     t0 = Clock::now();
-    both(
-        [&](const CsrPattern& a, const std::string& name) {
-          write(dir / (name + "_indptr.npy"), a.indptr);
-          write(dir / (name + "_indices.npy"), a.indices);
-        },
-        r);
+    both([&] { plain(vt, "visibility_t"); }, [&] { plain(r.visibility, "visibility"); });
     out.plain_s.push_back(since(t0));
   }
   for (const auto& e : fs::directory_iterator(dir)) {

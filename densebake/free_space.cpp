@@ -5,30 +5,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <thread>
+
+#include "parallel_for.h"
 
 namespace vantage::densebake {
 
-namespace {
-
-/// body(b, e) over [0, n) in one contiguous share per hardware thread.
-template <typename Body>
-void forShares(int64_t n, Body&& body) {
-  const int64_t threads =
-      std::clamp<int64_t>(std::thread::hardware_concurrency(), 1, std::max<int64_t>(n, 1));
-  std::vector<std::thread> pool;
-  for (int64_t s = 1; s < threads; ++s)
-    pool.emplace_back([&, s] { body(n * s / threads, n * (s + 1) / threads); });
-  body(0, n / threads);
-  for (std::thread& t : pool) t.join();
-}
-
-}  // namespace
-
 FreeSpace::FreeSpace(const kernels::GridGeometry& grid, const int lo[3], const int hi[3],
                      const std::function<void(int j, int k, int i0, int n, uint8_t* out)>& row,
-                     size_t max_bytes)
-    : grid_(grid) {
+                     size_t max_bytes) {
   double extent = 1.0;
   for (int a = 0; a < 3; ++a) {
     lo_[a] = std::clamp(lo[a], 0, grid.size[a]);
@@ -49,7 +33,7 @@ FreeSpace::FreeSpace(const kernels::GridGeometry& grid, const int lo[3], const i
   if (cells > max_bytes / sizeof(int32_t)) return;
   sum_.assign(cells, 0);
   // Layer k + 1 of the table first holds layer k's own 2D prefix sums...
-  forShares(n_[2], [&](int64_t kb, int64_t ke) {
+  detail::parallelFor(n_[2], 0, 1, [&](int64_t kb, int64_t ke) {
     std::vector<uint8_t> blocks(static_cast<size_t>(n_[0]));
     for (auto k = static_cast<int>(kb); k < ke; ++k)
       for (int j = 0; j < n_[1]; ++j) {
@@ -63,9 +47,9 @@ FreeSpace::FreeSpace(const kernels::GridGeometry& grid, const int lo[3], const i
         }
       }
   });
-  // ...then each layer adds the one below it, a share of the plane per thread.
+  // ...then each layer adds the one below it, a stretch of the plane per task.
   const int64_t plane = static_cast<int64_t>(n_[0] + 1) * (n_[1] + 1);
-  forShares(plane, [&](int64_t b, int64_t e) {
+  detail::parallelFor(plane, 0, 4096, [&](int64_t b, int64_t e) {
     for (int k = 2; k <= n_[2]; ++k) {
       int32_t* layer = sum_.data() + k * plane;
       const int32_t* below = layer - plane;

@@ -45,6 +45,14 @@ Png readPng(const std::filesystem::path& path) {
   return out;
 }
 
+/// p's size, colour type and bit depth are these.
+void expectHeader(const Png& p, int width, int height, int color_type, int bit_depth) {
+  ASSERT_EQ(p.width, width);
+  ASSERT_EQ(p.height, height);
+  EXPECT_EQ(p.color_type, color_type);
+  EXPECT_EQ(p.bit_depth, bit_depth);
+}
+
 Image pattern(int w, int h) {
   Image img(w, h);
   for (int y = 0; y < h; ++y)
@@ -77,10 +85,8 @@ TEST(Image, PngHoldsEveryPixel) {
   const Image img = pattern(13, 9);
   img.writePng(dir / "rgb.png");
   const Png p = readPng(dir / "rgb.png");
-  ASSERT_EQ(p.width, 13);
-  ASSERT_EQ(p.height, 9);
-  EXPECT_EQ(p.color_type, PNG_COLOR_TYPE_RGB);
-  EXPECT_EQ(p.bit_depth, 8);
+  expectHeader(p, 13, 9, PNG_COLOR_TYPE_RGB, 8);
+  ASSERT_FALSE(HasFatalFailure());
   for (int y = 0; y < 9; ++y)
     for (int x = 0; x < 13; ++x) {
       const Rgb c = img.get(x, y);
@@ -93,10 +99,8 @@ TEST(Image, PngHoldsEveryPixel) {
   for (size_t i = 0; i < values.size(); ++i) values[i] = static_cast<uint16_t>(i * 2731);
   writeGrayPng(dir / "grey.png", 6, 4, values, true);
   const Png g = readPng(dir / "grey.png");
-  ASSERT_EQ(g.width, 6);
-  ASSERT_EQ(g.height, 4);
-  EXPECT_EQ(g.color_type, PNG_COLOR_TYPE_GRAY);
-  EXPECT_EQ(g.bit_depth, 16);
+  expectHeader(g, 6, 4, PNG_COLOR_TYPE_GRAY, 16);
+  ASSERT_FALSE(HasFatalFailure());
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 6; ++x)
       EXPECT_EQ(g.rows[y][2 * x] << 8 | g.rows[y][2 * x + 1], values[y * 6 + x]);

@@ -2,7 +2,7 @@
 // The PCL half of vantage::perception (PCD files, segmentation, VFH, the FLANN model store) as a
 // plugin that the command line loads the first time a command needs it (dlopen). Linking PCL
 // into the command line itself makes every command, PCL or not, spend ~0.14 s at start-up in
-// the dynamic loader resolving the 68 libraries PCL's I/O and surface libraries bring (29 of VTK's
+// the dynamic loader resolving the 68 libraries PCL's I/O and surface libraries bring (30 of VTK's
 // among them); with the plugin only the commands that read clouds or recognise objects pay it.
 //
 // Both sides are compiled from the same headers by the same compiler in one build, so the table

@@ -33,7 +33,6 @@ class FreeSpace {
             size_t max_bytes = kMaxBytes);
 
   bool empty() const { return sum_.empty(); }
-  size_t bytes() const { return sum_.size() * sizeof(int32_t); }
 
   /// Whether the box [lo, hi] (m), padded by pad_m() on every side, lies inside the table and
   /// meets no blocking voxel's closed cube.
@@ -69,7 +68,6 @@ class FreeSpace {
   int64_t at(int i, int j, int k) const {
     return (static_cast<int64_t>(k) * (n_[1] + 1) + j) * (n_[0] + 1) + i;
   }
-  kernels::GridGeometry grid_;
   int lo_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
   double pad_m_ = 0;
   double inv_r_ = 0;
