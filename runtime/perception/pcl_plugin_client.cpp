@@ -20,10 +20,10 @@ using pcl_plugin::Failure;
 
 // RTLD_DEEPBIND: the plugin's libraries look a symbol up among themselves before the
 // executable's 37 libraries, for each of their ~190 000 relocations (`recognize` took 0.34 s
-// with RTLD_LOCAL alone, 0.26 s with it: as long as with PCL linked in; bake_speed.md). The executable defines
-// nothing they would miss: the libraries both sides use (libc, libstdc++, TBB) are one copy, found
-// either way. The sanitizers' runtimes refuse it (they intercept malloc and friends in the
-// executable), so sanitized builds go without.
+// with RTLD_LOCAL alone, 0.26 s with it: as long as with PCL linked in; bake_speed.md). The
+// executable defines nothing they would miss: the libraries both sides use (libc, libstdc++, TBB)
+// are one copy, found either way. The sanitizers' runtimes refuse it (they intercept malloc and
+// friends in the executable), so sanitized builds go without.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr int kDeepBind = 0;
 #elif defined(__has_feature)
