@@ -5,8 +5,8 @@ vantage_library(runtime
   bundle.cpp
   plan.cpp
   search.cpp
+  session.cpp
 )
 find_package(nlohmann_json REQUIRED)
-target_link_libraries(vantage_runtime PUBLIC vantage::core
-                      PRIVATE $<BUILD_INTERFACE:vantage_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(vantage_runtime PUBLIC vantage::core nlohmann_json::nlohmann_json PRIVATE $<BUILD_INTERFACE:vantage_warnings>)
 add_subdirectory(perception)

@@ -480,11 +480,9 @@ class Scorer {
   Decision result(const TravelTimes& tt) const {
     Decision best;
     if (best_ < 0) {
-      best.why_none =
-          !any_reachable_
-              ? "no viewpoint is reachable from the robot (outside the region or blacklisted)"
-          : !any_new_ ? "no reachable viewpoint sees unexplored container area"
-                      : "no reachable viewpoint sees a frontier of unexplored area";
+      best.why_none = !any_reachable_ ? NoneReason::kNoViewpointReachable
+                      : !any_new_     ? NoneReason::kNoNewArea
+                                      : NoneReason::kNoFrontier;
       return best;
     }
     best.viewpoint = best_;
@@ -519,7 +517,7 @@ Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, co
                 Policy policy, const RobotOptions& r, const DecideOptions& d) {
   if (b.cells() - s.exploredCount() == 0) {
     Decision none;
-    none.why_none = "all container area has been explored";
+    none.why_none = NoneReason::kAllExplored;
     return none;
   }
   if (policy == Policy::kFrontierClusters) {
@@ -547,7 +545,7 @@ Decision decideNearestFirst(const Bundle& b, const SearchState& s, const Pose2& 
   if (b.cells() - s.exploredCount() == 0) {
     shortestPaths(b, start, tt, [](int32_t, double) { return true; });
     Decision none;
-    none.why_none = "all container area has been explored";
+    none.why_none = NoneReason::kAllExplored;
     return none;
   }
   Scorer scorer(b, s, robot, Policy::kViewpointTime, r, d);
@@ -560,6 +558,22 @@ Decision decideNearestFirst(const Bundle& b, const SearchState& s, const Pose2& 
     return true;
   });
   return scorer.result(*tt);
+}
+
+const char* noneReasonText(NoneReason r) {
+  switch (r) {
+    case NoneReason::kNone:
+      return "";
+    case NoneReason::kAllExplored:
+      return "all container area has been explored";
+    case NoneReason::kNoViewpointReachable:
+      return "no viewpoint is reachable from the robot (outside the region or blacklisted)";
+    case NoneReason::kNoNewArea:
+      return "no reachable viewpoint sees unexplored container area";
+    case NoneReason::kNoFrontier:
+      return "no reachable viewpoint sees a frontier of unexplored area";
+  }
+  return "";
 }
 
 std::vector<int32_t> giveUpMissed(const Bundle& b, SearchState* s, int64_t viewpoint,

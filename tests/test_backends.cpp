@@ -108,9 +108,9 @@ INSTANTIATE_TEST_SUITE_P(Backends, OnBackend,
                          paramName);
 
 // The occlusion backends against the reference on a sample of positions of every built-in world.
-// Classes of disagreement (see the README): rays grazing a voxel edge or corner, where Embree's
-// single-precision faces, OctoMap's key walk and the DDA's double-precision boundaries can pick
-// either side, a few hundred of 10⁵–10⁶ pairs.
+// Classes of disagreement (docs/bake.md, "Where the backends disagree"): rays grazing a voxel edge
+// or corner, where Embree's single-precision faces, OctoMap's key walk and the DDA's
+// double-precision boundaries can pick either side, a few hundred of 10⁵–10⁶ pairs.
 class VersusReference : public OnBackend {};
 
 TEST_P(VersusReference, AgreesOnBuiltInWorlds) {

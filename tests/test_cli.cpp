@@ -15,6 +15,7 @@
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
 #include "vantage/densebake/problem_io.h"
+#include "vantage/runtime/session.h"
 
 namespace vantage {
 namespace {
@@ -199,7 +200,7 @@ TEST(Cli, BundleArraysLoadWithNumpyAndScipy) {
   test::writeText(dir / "check.py", R"(import json, numpy as np, scipy.sparse as sp
 m = json.load(open("b/manifest.json"))
 vp = np.load("b/viewpoints.npy"); tg = np.load("b/targets.npy"); st = np.load("b/strength.npy")
-def unpack(name, n_cols):  # the packed rows of README "The bake bundle", with numpy alone
+def unpack(name, n_cols):  # the packed rows of docs/bundle.md, with numpy alone
     offsets = np.load("b/%s_offsets.npy" % name); b = np.load("b/%s_rows.npy" % name).astype(np.int64)
     last = b < 0x80; vid = np.cumsum(last) - last; first = np.flatnonzero(np.r_[True, last[:-1]])
     vals = np.bincount(vid, weights=(b & 0x7F) << (7 * (np.arange(b.size) - first[vid])),
@@ -260,7 +261,7 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '20,20;21,20;21,21'", dir),
                      "no viewpoint is reachable");
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --region '1,1;2,2'", dir),
-                     "at least 3 corners");
+                     "at least 3 are needed");
   expectOneLineError(vantage("plan b --pose 9,9,0", dir), "off the map");
   expectOneLineError(vantage("plan b --pose 3.0,0.5,0", dir), "not navigable");
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --policy greedy", dir),
@@ -766,6 +767,53 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
   EXPECT_NE(map_full.err.find("vantage: error: full.bt"), std::string::npos) << map_full.err;
   expectOneLineError(on_full_disk("sim b --start 2.5,1.5,0 --plot full.png"), "full.png");
   EXPECT_EQ(filesIn(dir), files);
+}
+
+// vantage sim runs one SearchSession: its views are the session's, driven here view by view
+// with the ideal sensor, for each policy.
+TEST(Cli, SimIsOneSearchSession) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
+  const Bundle b = Bundle::load(dir / "b");
+  for (const char* policy : {"viewpoint_time", "viewpoint_only", "frontier", "frontier_clusters"}) {
+    const CliRun r = vantage(std::string("sim b --start 2.5,1.5,0 --json --policy ") + policy, dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    SessionOptions o;
+    o.policy = parsePolicy(policy);
+    SearchSession session(b, o);
+    Pose2 pose{2.5, 1.5, 0};
+    double t = 0;
+    std::vector<int64_t> views;
+    for (Plan p = session.next(pose); !p.done(); p = session.next(pose)) {
+      views.push_back(p.decision.viewpoint);
+      t += p.decision.time_s;
+      pose = p.view;
+      session.taken(p.decision.viewpoint);
+    }
+    std::vector<int64_t> theirs;
+    for (const auto& step : j["steps"]) theirs.push_back(step["viewpoint"].get<int64_t>());
+    EXPECT_EQ(theirs, views) << policy;
+    EXPECT_GE(views.size(), 1u);
+    EXPECT_EQ(j["time_s"].get<double>(), t);
+    EXPECT_NEAR(j["coverage"].get<double>(), session.coverage(), 1e-12);
+    EXPECT_EQ(j["end_reason"], noneReasonText(session.next(pose).decision.why_none)) << r.out;
+  }
+}
+
+// The refusals the library makes (blacklist, region, tilt, robot profile) in the command line's
+// spelling; Python and the ROS node give the same words in theirs (their own tests).
+TEST(Cli, RefusesABadBlacklistRegionTiltOrRobotAsTheLibraryDoes) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
+  const std::string plan = "plan b --pose 2.5,1.5,0 ";
+  expectOneLineError(vantage(plan + "--blacklist 99999", dir),
+                     "--blacklist 99999: not a viewpoint of b (0 to ");
+  expectOneLineError(vantage(plan + "--region '1,1;2,2'", dir),
+                     "--region: 2 corners; at least 3 are needed");
+  expectOneLineError(vantage(plan + "--camera-tilt 95", dir),
+                     "--camera-tilt 95.000000: must be in [-90, 90] degrees");
+  expectOneLineError(vantage(plan + "--robot no_such_robot", dir), "no_such_robot");
 }
 
 // Issue 14, classes 4, 8 and 9: numbers outside what they can mean, malformed lists, control

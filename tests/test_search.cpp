@@ -158,7 +158,7 @@ TEST(Decide, NearestFirstIsTheFullDecision) {
       EXPECT_EQ(fast.time_s, full.time_s);
       EXPECT_EQ(fast.path_m, full.path_m);
       EXPECT_EQ(fast.new_area_m2, full.new_area_m2);
-      EXPECT_EQ(fast.why_none, full.why_none);
+      EXPECT_EQ(fast.why_none, full.why_none) << noneReasonText(fast.why_none);
       if (full.viewpoint >= 0) {
         const int32_t cell = b.cell_of_position[full.viewpoint / O];
         EXPECT_EQ(part.path(cell), full_tt.path(cell));
@@ -268,7 +268,7 @@ TEST(Policies, UnreachableViewsAreNeverChosen) {
   for (Policy p : kAllPolicies) {
     const Decision d = decide(b, s, tt, robot, p, RobotOptions{});
     EXPECT_EQ(d.viewpoint, -1) << policyName(p);
-    EXPECT_NE(d.why_none.find("no reachable viewpoint"), std::string::npos) << d.why_none;
+    EXPECT_EQ(d.why_none, NoneReason::kNoNewArea) << noneReasonText(d.why_none);
   }
 }
 
@@ -415,7 +415,7 @@ TEST(FrontierClusters, ClustersWithoutAnEligibleViewAreDropped) {
   o.blacklist = {0, 1};
   const Decision none = decide(b, s, tt, robot, Policy::kFrontierClusters, r, o);
   EXPECT_EQ(none.viewpoint, -1);
-  EXPECT_NE(none.why_none.find("no viewpoint is reachable"), std::string::npos) << none.why_none;
+  EXPECT_EQ(none.why_none, NoneReason::kNoViewpointReachable) << noneReasonText(none.why_none);
 }
 
 TEST(FrontierClusters, ShortClustersWaitUntilNothingLongerIsLeft) {
@@ -453,7 +453,7 @@ TEST(FrontierClusters, ACellWalledInByCellsNoViewSeesIsStillExplored) {
   const TravelTimes tt = travelTimes(b, robot);
   const Decision f = decide(b, s, tt, robot, Policy::kFrontier, RobotOptions{});
   EXPECT_EQ(f.viewpoint, -1);
-  EXPECT_NE(f.why_none.find("frontier"), std::string::npos) << f.why_none;
+  EXPECT_EQ(f.why_none, NoneReason::kNoFrontier) << noneReasonText(f.why_none);
   const Decision d = decide(b, s, tt, robot, Policy::kFrontierClusters, RobotOptions{});
   EXPECT_EQ(d.viewpoint, 1);
   EXPECT_NEAR(d.score, -(3.0 * 1 - 0.05), 1e-9);

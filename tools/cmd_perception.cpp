@@ -19,6 +19,7 @@
 #include "vantage/perception/observe.h"
 #include "vantage/perception/pcd.h"
 #include "vantage/perception/recognize.h"
+#include "vantage/perception/recognize_in_map.h"
 #include "vantage/perception/segment.h"
 #include "vantage/precompute/depth_camera.h"
 #include "vantage/precompute/octomap_io.h"
@@ -421,8 +422,6 @@ int runRecognize(const RecognizeArgs& a) {
   if (pose) {
     bundle.emplace(Bundle::load(a.bundle));
     T = bundle->manifest.camera.cameraInMap(*pose, a.tilt_deg);
-    // Known pose: the support is horizontal, at a container's height below the camera.
-    if (const auto tops = containerTopRange(*bundle)) so = supportAt(so, T, (*tops)[0], (*tops)[1]);
   }
   std::vector<PointCloud> frames;
   for (const auto& path : a.clouds) {
@@ -446,25 +445,29 @@ int runRecognize(const RecognizeArgs& a) {
                 a.accumulate_voxel_m);
   const std::string& name = a.clouds.front();
   const auto t0 = std::chrono::steady_clock::now();
-  const TabletopSegmentation s = segmentTabletop(cloud, so);
+  MapRecognitionOptions mo;
+  mo.segment = so;  // with a known pose the support is horizontal, at a container's height
+  mo.k = store ? (a.k > 0 ? a.k : store->info().k) : 0;
+  mo.unknown_distance = a.unknown_distance;
+  MapRecognition r =
+      recognizeInMap(cloud, T, bundle ? &*bundle : nullptr, store ? &*store : nullptr, mo);
+  const TabletopSegmentation& s = r.segmentation;
   if (!s.plane_found)
     throw Error(name + ": " + s.problem + "; recognition needs the support (a table top) in view");
-  const int k = store ? (a.k > 0 ? a.k : store->info().k) : 0;
+  const int k = mo.k;
   json clusters = json::array();
-  std::map<std::string, double> times{{"describe", 0.0}, {"match", 0.0}};
-  std::vector<RecognizedCluster> recognized;
-  if (store) recognized = classifyClusters(cloud, s, *store, k, a.unknown_distance, &times);
+  std::map<std::string, double>& times = r.seconds;
+  const std::vector<RecognizedCluster>& recognized = r.clusters;
   bool found = false;
   for (size_t i = 0; i < s.clusters.size(); ++i) {
-    const Eigen::Vector3d c =
-        recognized.empty() ? centroidOf(cloud, s.clusters[i]) : recognized[i].centroid;
+    const Eigen::Vector3d& c = r.centroids[i];
     json j = {{"id", i + 1},
               {"points", s.clusters[i].size()},
               {"support", s.cluster_support.empty() ? 0 : s.cluster_support[i]},
               {"class", nullptr},
               {"centroid_camera_m", {c.x(), c.y(), c.z()}}};
     if (pose) {
-      const Eigen::Vector3d m = T * c;
+      const Eigen::Vector3d& m = r.centroids_map[i];
       j["centroid_map_m"] = {m.x(), m.y(), m.z()};
     }
     if (store) {

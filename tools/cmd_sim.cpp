@@ -25,7 +25,7 @@
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/runtime/plan.h"
-#include "vantage/runtime/search.h"
+#include "vantage/runtime/session.h"
 
 namespace vantage::cli {
 
@@ -57,43 +57,32 @@ RobotOptions robotFor(const std::string& robot, const Bundle& b,
 }
 
 int runPlan(const PlanArgs& a) {
-  const Policy policy = parsePolicy(a.policy);
   const Pose2 pose = parsePoseArg(a.pose, "--pose", false);
   BundleLoadOptions lo;
   lo.expected_map = a.map;
   const Bundle b = Bundle::load(a.bundle, lo);
   checkMaskOutput(a.write_explored, b.cells(), a.force);
-  SearchState s(b);
-  if (!a.explored.empty()) s.setExploredMask(readExploredMask(a.explored, b.cells()));
-  DecideOptions d;
-  for (const int64_t v : a.blacklist) {
-    if (v < 0 || v >= b.viewpoints())
-      throw Error("--blacklist " + std::to_string(v) + ": not a viewpoint of " + a.bundle +
-                  " (0 to " + std::to_string(b.viewpoints() - 1) + ")");
-  }
-  d.blacklist = a.blacklist;
-  if (!std::isfinite(a.camera_tilt_deg) || std::abs(a.camera_tilt_deg) > 90)
-    throw Error("--camera-tilt must be in [-90, 90] degrees");
-  d.camera_tilt_rad = a.camera_tilt_deg * M_PI / 180.0;
-  if (!a.region.empty()) d.region = parsePolygonArg(a.region, "--region");
   std::optional<RobotProfile> profile;
-  const RobotOptions robot = robotFor(a.robot, b, &profile);
-  const Plan plan = planNextView(b, s, pose, policy, robot, d);
-  std::string text = planJson(plan);
-  if (profile || (!plan.done() && !a.write_explored.empty())) {
-    nlohmann::json j = nlohmann::json::parse(text);
-    if (profile) j["robot"] = profile->record();
-    if (!plan.done() && !a.write_explored.empty()) {
-      s.observe(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
-      writeAtomically(
-          a.write_explored,
-          [&](const std::filesystem::path& tmp) { writeNpy(tmp, {b.cells()}, s.exploredMask()); },
-          true, file_kind::kNpy);
-      j["wrote_explored"] = a.write_explored;
-    }
-    text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  SessionOptions so;
+  so.policy = parsePolicy(a.policy);
+  so.robot = robotFor(a.robot, b, &profile);
+  SearchSession session(b, so);
+  if (!a.explored.empty()) session.setExploredMask(readExploredMask(a.explored, b.cells()));
+  for (const int64_t v : a.blacklist) session.blacklist(v);
+  session.setCameraTilt(a.camera_tilt_deg * M_PI / 180.0);
+  if (!a.region.empty()) session.setRegion(parsePolygonArg(a.region, "--region"));
+  const Plan plan = session.plan(pose);
+  nlohmann::json j = planToJson(plan);
+  if (profile) j["robot"] = profile->record();
+  if (!plan.done() && !a.write_explored.empty()) {
+    session.taken(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
+    writeAtomically(
+        a.write_explored,
+        [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, session.search().exploredMask()); },
+        true, file_kind::kNpy);
+    j["wrote_explored"] = a.write_explored;
   }
-  std::cout << text << "\n";
+  std::cout << dumpJson(j) << "\n";
   return 0;
 }
 
@@ -446,8 +435,30 @@ struct SimArgs {
   std::vector<std::string> model_path;
   uint64_t seed = 1;
   FindArgs f;
-  bool force = false;
+  bool force = false, json = false;
 };
+
+/// An episode as `vantage sim --json` prints it: its totals and every view, in order.
+nlohmann::json episodeJson(const sim::Episode& e, const std::optional<RobotProfile>& profile) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const sim::Step& s : e.steps)
+    steps.push_back({{"viewpoint", s.viewpoint},
+                     {"x_m", static_cast<float>(s.x_m)},
+                     {"y_m", static_cast<float>(s.y_m)},
+                     {"yaw_rad", s.yaw_rad},
+                     {"t_s", s.t_s},
+                     {"coverage", s.coverage}});
+  return {{"policy", e.policy},
+          {"robot", profile ? profile->record() : nlohmann::json(nullptr)},
+          {"start", {e.start.x_m, e.start.y_m, e.start.yaw_rad}},
+          {"views", e.steps.size()},
+          {"time_s", e.time_s},
+          {"path_m", e.path_m},
+          {"coverage", e.coverage},
+          {"given_up", e.given_up},
+          {"end_reason", e.end_reason},
+          {"steps", steps}};
+}
 
 /// sim --find: one search that ends when the target is recognised.
 int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOptions& ro,
@@ -506,6 +517,13 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
   return 0;
 }
 
+void writePathPlot(const Bundle& b, const sim::Episode& e, const SimArgs& a) {
+  writeAtomically(
+      a.plot,
+      [&](const std::filesystem::path& tmp) { sim::plotPaths(b, {&e}, e.policy, tmp.string()); },
+      a.force, file_kind::kPng);
+}
+
 int runSim(const SimArgs& a) {
   if (a.sensor != "ideal" && a.sensor != "rendered")
     throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
@@ -537,6 +555,11 @@ int runSim(const SimArgs& a) {
   const sim::Episode e =
       sim::runEpisode(b, start, policy, robot, 5000, rendered ? rendered->sensor() : sim::Sensor{});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (a.json) {
+    if (!a.plot.empty()) writePathPlot(b, e, a);
+    std::cout << dumpJson(episodeJson(e, profile)) << "\n";
+    return 0;
+  }
   std::cout << std::fixed << std::setprecision(1) << e.policy << " (" << a.sensor << " sensor"
             << (profile ? ", robot " + profile->name : std::string())
             << (rendered ? std::string(", noise ") + noiseModelName(ro.noise.model) : "")
@@ -562,10 +585,7 @@ int runSim(const SimArgs& a) {
               << 1000 * rendered->observeSeconds() / std::max<int64_t>(1, rendered->frames())
               << " ms observe per frame; " << wall << " s in all\n";
   if (!a.plot.empty()) {
-    writeAtomically(
-        a.plot,
-        [&](const std::filesystem::path& tmp) { sim::plotPaths(b, {&e}, e.policy, tmp.string()); },
-        a.force, file_kind::kPng);
+    writePathPlot(b, e, a);
     std::cout << "wrote " << a.plot << "\n";
   }
   return 0;
@@ -608,6 +628,9 @@ Run addSimCommand(CLI::App& app) {
                 "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
   c->add_option("--plot", a->plot, "write the path over the potential location map (PNG)");
   c->add_flag("--force", a->force, "replace an existing --plot file");
+  c->add_flag("--json", a->json,
+              "print the episode as JSON: totals and each view (viewpoint index, pose, time, "
+              "coverage); the ideal or rendered sensor, not --find");
   c->add_option("--robot", a->robot,
                 "robot profile (maps/robots NAME or a file): its speeds, tilt speed and dwell");
   c->add_option("--sensor", a->sensor,

@@ -90,8 +90,7 @@ std::vector<std::array<double, 2>> parsePolygonArg(const std::string& text,
     if (!parseNumberList(corner, &v) || v.size() != 2) throw Error(expected);
     poly.push_back({v[0], v[1]});
   }
-  if (poly.size() < 3) throw Error(expected);
-  return poly;
+  return poly;  // how many corners a region needs: SearchSession::setRegion says
 }
 
 Aabb parseBounds(const std::string& text) {
@@ -476,6 +475,9 @@ constexpr FlagOf kFlags[] = {
     {"expected_resolution_m", "bake.resolution_m (in --config)", false},
     {"height_tolerance_m", "--tolerance", false},
     {"min_points_per_cell", "--min-points", false},
+    {"blacklist", "--blacklist", false},
+    {"camera_tilt_deg", "--camera-tilt", false},
+    {"region", "--region", false},
 };
 
 /// Replaces `from` where it stands as a whole word.

@@ -19,38 +19,33 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
   e.policy = policyName(policy);
   e.start = start;
   e.first_seen_s.assign(static_cast<size_t>(b.cells()), std::numeric_limits<double>::infinity());
-  SearchState s(b);
+  SessionOptions so;
+  so.policy = policy;
+  so.robot = r;
+  so.give_up_after = give_up_after;
+  SearchSession session(b, so);
   Pose2 pose = start;
   const Sensor see = sensor ? sensor : idealSensor(b);
-  DecideOptions visited;
-  std::vector<uint8_t> misses(static_cast<size_t>(b.cells()), 0);
   int64_t seen = 0;
   for (int step = 0; step < max_steps; ++step) {
-    TravelTimes tt;
-    const Decision d = policy == Policy::kViewpointTime
-                           ? decideNearestFirst(b, s, pose, r, visited, &tt)
-                           : decide(b, s, (tt = travelTimes(b, pose)), pose, policy, r, visited);
-    if (d.viewpoint < 0) {
-      e.end_reason = d.why_none;
+    const Plan plan = session.next(pose);
+    if (plan.done()) {
+      e.end_reason = noneReasonText(plan.decision.why_none);
       break;
     }
-    visited.blacklist.push_back(d.viewpoint);
+    const Decision& d = plan.decision;
     e.time_s += d.time_s;
     e.path_m += d.path_m;
-    const int64_t p = d.viewpoint / b.orientations;
-    pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
-    visited.camera_tilt_rad = b.tilt_rad[d.viewpoint % b.orientations];
-    for (const int32_t c : see(d.viewpoint))
+    pose = plan.view;
+    const std::vector<int32_t> cells = see(d.viewpoint);
+    for (const int32_t c : cells)
       if (std::isinf(e.first_seen_s[c])) {
         e.first_seen_s[c] = e.time_s;
         ++seen;
-        s.explore(c);
       }
-    // What V promised from here and the sensor did not deliver.
-    e.given_up +=
-        static_cast<int64_t>(giveUpMissed(b, &s, d.viewpoint, &misses, give_up_after).size());
+    e.given_up += static_cast<int64_t>(session.taken(d.viewpoint, cells).given_up.size());
     e.steps.push_back({pose.x_m, pose.y_m, pose.yaw_rad, e.time_s,
-                       static_cast<double>(seen) / b.cells(), tt.path(b.cell_of_position[p])});
+                       static_cast<double>(seen) / b.cells(), plan.path_cells, d.viewpoint});
     if (stop) {
       e.end_reason = stop(d.viewpoint);
       if (!e.end_reason.empty()) break;

@@ -5,13 +5,14 @@
 #include <string>
 #include <vector>
 
-#include "vantage/runtime/search.h"
+#include "vantage/runtime/session.h"
 
 namespace vantage::sim {
 
 struct Step {
   double x_m, y_m, yaw_rad, t_s, coverage;  ///< pose reached, time, explored fraction after it
   std::vector<int32_t> path;                ///< grid cells driven to reach it
+  int64_t viewpoint = -1;                   ///< the view taken there
 };
 
 struct Episode {

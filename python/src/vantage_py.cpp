@@ -28,6 +28,7 @@
 #include "vantage/runtime/bundle.h"
 #include "vantage/runtime/plan.h"
 #include "vantage/runtime/search.h"
+#include "vantage/runtime/session.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -94,29 +95,43 @@ struct PyBundle {
   }
 };
 
-/// One search over a bundle: the explored mask, NewA through Vᵀ, the observer of clouds.
+/// One search over a bundle (a SearchSession: the explored mask, NewA through Vᵀ, the views
+/// taken, the blacklist) and the observer of its clouds.
 struct PySearch {
   const PyBundle* bundle;
-  SearchState state;
+  SearchSession session;
   CloudObserver observer;
-  RobotOptions robot;
-  Policy policy;
 
-  PySearch(const PyBundle& pb, const RobotOptions& r, const std::string& policy_name)
-      : bundle(&pb), state(pb.b), observer(pb.b), robot(r), policy(parsePolicy(policy_name)) {
-    std::string why;
-    if (!robot.isValid(&why)) throw Error("robot: " + why);
+  PySearch(const PyBundle& pb, const RobotOptions& r, const std::string& policy_name,
+           int give_up_after)
+      : bundle(&pb), session(pb.b, options(r, policy_name, give_up_after)), observer(pb.b) {}
+
+  static SessionOptions options(const RobotOptions& r, const std::string& policy_name,
+                                int give_up_after) {
+    SessionOptions o;
+    o.policy = parsePolicy(policy_name);
+    o.robot = r;
+    o.give_up_after = give_up_after;
+    return o;
   }
 
   std::string nextView(const std::array<double, 3>& pose,
                        const std::optional<std::string>& policy_name,
                        const std::vector<int64_t>& blacklist,
-                       const std::vector<std::array<double, 2>>& region) const {
-    DecideOptions d;
-    d.blacklist = blacklist;
-    d.region = region;
-    const Policy p = policy_name ? parsePolicy(*policy_name) : policy;
-    return planJson(planNextView(bundle->b, state, {pose[0], pose[1], pose[2]}, p, robot, d));
+                       const std::optional<std::vector<std::array<double, 2>>>& region) {
+    for (const int64_t v : blacklist) session.blacklist(v);
+    if (region) session.setRegion(*region);
+    const Pose2 p{pose[0], pose[1], pose[2]};
+    return planJson(policy_name ? session.plan(p, parsePolicy(*policy_name)) : session.plan(p));
+  }
+
+  nb::dict take(int64_t viewpoint, const std::optional<std::vector<int32_t>>& cells) {
+    const ViewTaken t = cells ? session.taken(viewpoint, *cells) : session.taken(viewpoint);
+    nb::dict d;
+    d["viewpoint"] = t.viewpoint;
+    d["new_cells"] = owned(std::vector<int32_t>(t.new_cells), {t.new_cells.size()});
+    d["given_up"] = owned(std::vector<int32_t>(t.given_up), {t.given_up.size()});
+    return d;
   }
 
   nb::dict observe(const nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig>& points,
@@ -129,10 +144,11 @@ struct PySearch {
     const float* p = points.data();
     for (size_t i = 0; i < cloud.points.size(); ++i)
       cloud.points[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
-    const Observation o = observer.observe(cloud, isometry(T_map_camera), state.exploredMask());
+    const Observation o =
+        observer.observe(cloud, isometry(T_map_camera), session.search().exploredMask());
     if (!o.problem.empty()) throw Error("observe: " + o.problem);
     int64_t applied = 0;
-    if (apply) applied = applyObservation(o, &state);
+    if (apply) applied = session.explore(o.new_cells);
     nb::dict d;
     d["points"] = o.points;
     d["non_finite"] = o.non_finite;
@@ -311,42 +327,61 @@ NB_MODULE(_vantage, m) {
           "the speeds, tilt speed and dwell of a robot profile (maps/robots NAME or a file)");
 
   nb::class_<PySearch>(m, "Search")
-      .def(nb::init<const PyBundle&, const RobotOptions&, const std::string&>(), "bundle"_a,
-           "robot"_a, "policy"_a = "viewpoint_time", nb::keep_alive<1, 2>())
+      .def(nb::init<const PyBundle&, const RobotOptions&, const std::string&, int>(), "bundle"_a,
+           "robot"_a, "policy"_a = "viewpoint_time", "give_up_after"_a = 3, nb::keep_alive<1, 2>())
       .def("_next_view", &PySearch::nextView, "pose"_a, "policy"_a = nb::none(),
-           "blacklist"_a = std::vector<int64_t>{},
-           "region"_a = std::vector<std::array<double, 2>>{})
+           "blacklist"_a = std::vector<int64_t>{}, "region"_a = nb::none())
+      .def("_take", &PySearch::take, "viewpoint"_a, "cells"_a = nb::none())
       .def("_observe", &PySearch::observe, "points"_a, "T_map_camera"_a, "apply"_a = true)
       .def(
           "observe_viewpoint",
           [](PySearch& s, int64_t v) {
             s.bundle->b.checkViewpoint(v);
-            return s.state.observe(v);
+            const std::vector<int32_t> row = s.bundle->b.visibility().row(v);
+            return s.session.explore(row);
           },
           "viewpoint"_a,
-          "The ideal sensor: explores every cell viewpoint v sees; returns how many were new.")
+          "The ideal sensor: explores every cell viewpoint v sees; returns how many were new (the "
+          "view is not recorded as taken: take() does that).")
       .def("new_area",
            [](const PySearch& s, int64_t v) {
              s.bundle->b.checkViewpoint(v);
-             return s.state.newArea(v) * s.bundle->b.cellArea();
+             return s.session.search().newArea(v) * s.bundle->b.cellArea();
+           })
+      .def(
+          "blacklist", [](PySearch& s, int64_t v) { s.session.blacklist(v); }, "viewpoint"_a,
+          "A viewpoint never to choose (a goal that failed).")
+      .def(
+          "set_camera_tilt",
+          [](PySearch& s, double deg) { s.session.setCameraTilt(deg * M_PI / 180); }, "tilt_deg"_a,
+          "The camera's tilt now, degrees beyond the mount's pitch.")
+      .def_prop_ro("views", [](const PySearch& s) { return s.session.views(); })
+      .def_prop_ro("failed", [](const PySearch& s) { return s.session.failed(); })
+      .def_prop_ro("given_up", [](const PySearch& s) { return s.session.givenUp(); })
+      .def_prop_ro("region", [](const PySearch& s) { return s.session.region(); })
+      .def_prop_ro("camera_tilt_deg",
+                   [](const PySearch& s) { return s.session.cameraTilt() * 180 / M_PI; })
+      .def("state", [](const PySearch& s) { return s.session.state().toJson(); })
+      .def("restore",
+           [](PySearch& s, const std::string& text) {
+             s.session.restore(SessionState::fromJson(text));
            })
       .def_prop_ro(
           "_explored",
           [](const PySearch& s) {
-            const auto& m = s.state.exploredMask();
+            const auto& m = s.session.search().exploredMask();
             return owned(std::vector<uint8_t>(m), {m.size()});
           },
           nb::rv_policy::move)  // a copy that owns itself
-      .def("_set_explored",
-           [](PySearch& s, const nb::ndarray<const uint8_t, nb::ndim<1>, nb::c_contig>& mask) {
-             s.state.setExploredMask(std::vector<uint8_t>(mask.data(), mask.data() + mask.size()));
-           })
-      .def("reset", [](PySearch& s) { s.state = SearchState(s.bundle->b); })
-      .def_prop_ro("explored_m2", [](const PySearch& s) { return s.state.prevAreaM2(); })
-      .def_prop_ro("total_m2", [](const PySearch& s) { return s.state.totalAreaM2(); })
-      .def_prop_ro("coverage", [](const PySearch& s) {
-        return s.state.totalAreaM2() > 0 ? s.state.prevAreaM2() / s.state.totalAreaM2() : 0.0;
-      });
+      .def(
+          "_set_explored",
+          [](PySearch& s, const nb::ndarray<const uint8_t, nb::ndim<1>, nb::c_contig>& mask) {
+            s.session.setExploredMask(std::vector<uint8_t>(mask.data(), mask.data() + mask.size()));
+          })
+      .def("reset", [](PySearch& s) { s.session.reset(); })
+      .def_prop_ro("explored_m2", [](const PySearch& s) { return s.session.search().prevAreaM2(); })
+      .def_prop_ro("total_m2", [](const PySearch& s) { return s.session.search().totalAreaM2(); })
+      .def_prop_ro("coverage", [](const PySearch& s) { return s.session.coverage(); });
 
   m.def(
       "_bake",

@@ -74,7 +74,7 @@ def test_arrays_keep_the_bundle_alive():
 
 
 def unpack_with_numpy(offsets, rows, n_cols):
-    """Packed rows (bundle format 2, README "The bake bundle") decoded by numpy alone, the check
+    """Packed rows (bundle format 2, docs/bundle.md, "Packed V and its transpose") decoded by numpy alone, the check
     on the module's own decoder: LEB128 varints, each row its count and then the gaps - 1."""
     b = rows.astype(np.int64)
     last = b < 0x80  # a varint's last byte
@@ -263,3 +263,71 @@ def test_the_coverage_ceiling_is_the_manifests(bundle):
     assert 0.0 < bundle.coverage_ceiling <= 1.0
     assert bundle.coverage_ceiling == manifest["coverage"]["ceiling"]
     assert json.loads(bundle.coverage)["cells"] == bundle.targets.shape[0]
+
+
+@pytest.mark.parametrize("policy", ["viewpoint_time", "viewpoint_only", "frontier",
+                                    "frontier_clusters"])
+def test_a_whole_search_is_what_vantage_sim_runs(bundle, policy):
+    """One Search driven view by view with the ideal sensor takes the views `vantage sim` takes:
+    both are one SearchSession."""
+    search = vantage.Search(bundle, policy=policy)
+    pose = STARTS["B"]
+    views, t = [], 0.0
+    while True:
+        plan = search.next_view(pose)
+        if plan["viewpoint"] is None:
+            break
+        v = plan["viewpoint"]
+        views.append(v["index"])
+        t += plan["time_s"]
+        search.take(v["index"])
+        pose = (v["x_m"], v["y_m"], v["yaw_rad"])
+    sim = json.loads(cli("sim", BUNDLE, "--start", pose_arg(STARTS["B"]), "--policy", policy,
+                         "--json"))
+    assert [s["viewpoint"] for s in sim["steps"]] == views
+    assert search.views == views and len(views) > 3
+    assert sim["time_s"] == t
+    assert sim["coverage"] == pytest.approx(search.coverage, abs=1e-12)
+    assert sim["end_reason"] == plan["reason"]
+
+
+def test_a_saved_search_resumes_where_it_stopped(bundle):
+    first = vantage.Search(bundle)
+    pose = STARTS["A"]
+    for _ in range(3):
+        v = first.next_view(pose)["viewpoint"]
+        first.take(v["index"], cells=first.bundle.visibility[v["index"]].indices[::2])
+        pose = (v["x_m"], v["y_m"], v["yaw_rad"])
+    first.blacklist(5)
+    saved = first.state()
+    resumed = vantage.Search(bundle)
+    resumed.restore(saved)
+    assert resumed.views == first.views and resumed.failed == [5]
+    np.testing.assert_array_equal(resumed.explored, first.explored)
+    assert resumed.next_view(pose) == first.next_view(pose)
+    with pytest.raises(vantage.Error, match="session state"):
+        resumed.restore('{"format": "something else"}')
+
+
+def test_refusals_are_the_librarys_as_the_command_line_gives_them(bundle):
+    """The same bad blacklist, region, tilt and robot profile as the command line's test
+    (tests/test_cli.cpp, RefusesABadBlacklistRegionTiltOrRobotAsTheLibraryDoes), in the
+    library's words: the field names where the command line shows its flags."""
+    s = vantage.Search(bundle)
+    pose = STARTS["A"]
+    with pytest.raises(vantage.Error, match=r"^blacklist 99999: not a viewpoint of .* \(0 to "):
+        s.next_view(pose, blacklist=[99999])
+    with pytest.raises(vantage.Error,
+                       match=r"^region: 2 corners; at least 3 are needed"):
+        s.next_view(pose, region=[(1, 1), (2, 2)])
+    with pytest.raises(vantage.Error,
+                       match=r"^camera_tilt_deg 95.000000: must be in \[-90, 90\] degrees"):
+        s.set_camera_tilt(95)
+    r = subprocess.run([BINARY, "plan", BUNDLE, "--pose", "1,1,0", "--robot", "no_such_robot"],
+                       capture_output=True, text=True)
+    assert r.returncode != 0
+    with pytest.raises(vantage.Error) as e:
+        vantage.Robot.profile("no_such_robot")
+    assert str(e.value) in r.stderr
+    # Nothing refused stayed in the search.
+    assert s.failed == [] and s.region == [] and s.camera_tilt_deg == 0

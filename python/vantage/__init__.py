@@ -75,14 +75,17 @@ def _csr(indptr, indices, shape):
 
 
 class Search(_vantage.Search):
-    """One object search over a bundle: the explored mask, NewA per viewpoint, the policies.
+    """One object search over a bundle (the library's SearchSession, as ``vantage plan``,
+    ``vantage sim`` and the ROS node run it): the explored mask, NewA per viewpoint, the views
+    taken, the blacklist, the camera's tilt, the policies.
 
-    robot: a ``vantage.Robot`` or a dict with v_lin_mps, omega_radps, t_dwell_s (default: the
-    command line's). policy: viewpoint_time (the paper's), viewpoint_only, frontier,
-    frontier_clusters.
+    robot: a ``vantage.Robot`` (``Robot.profile(name)`` for a robot profile) or a dict with
+    v_lin_mps, omega_radps, t_dwell_s, tilt_radps (default: the command line's). policy:
+    viewpoint_time (the paper's), viewpoint_only, frontier, frontier_clusters. give_up_after:
+    views of a cell V promised but the sensor never showed before it is given up (1 to 255).
     """
 
-    def __init__(self, bundle, robot=None, policy="viewpoint_time"):
+    def __init__(self, bundle, robot=None, policy="viewpoint_time", give_up_after=3):
         if not isinstance(bundle, _vantage.Bundle):
             raise TypeError(f"bundle: expected a vantage.Bundle, got {type(bundle).__name__}")
         r = Robot()
@@ -93,18 +96,30 @@ class Search(_vantage.Search):
                 if not hasattr(r, key):
                     raise ValueError(f"robot: unknown field '{key}' (v_lin_mps, omega_radps, t_dwell_s, tilt_radps)")
                 setattr(r, key, float(value))
-        super().__init__(bundle, r, policy)
+        super().__init__(bundle, r, policy, int(give_up_after))
         self.bundle = bundle
 
     def next_view(self, pose, policy=None, blacklist=(), region=None):
         """The next best view from pose (x, y, yaw): what ``vantage plan`` prints, as a dict —
         viewpoint {index, x_m, y_m, yaw_rad}, score, new_area_m2, time_s, path_length_m, path_m;
-        viewpoint None and a reason when nothing reachable adds area."""
+        viewpoint None and a reason when nothing reachable adds area. Views taken (``take``) and
+        blacklisted viewpoints are never chosen; ``blacklist`` adds to that list for the rest of
+        the search, ``region`` (≥ 3 corners (x, y); [] for everywhere) bounds it from now on."""
         pose = tuple(float(v) for v in pose)
         if len(pose) != 3:
             raise ValueError(f"pose: expected (x, y, yaw), got {len(pose)} values")
-        region = [] if region is None else [(float(x), float(y)) for x, y in region]
+        if region is not None:
+            region = [(float(x), float(y)) for x, y in region]
         return json.loads(self._next_view(pose, policy, [int(i) for i in blacklist], region))
+
+    def take(self, viewpoint, cells=None):
+        """Records the view taken at ``viewpoint``: the container cells it showed (``cells``;
+        None: the ideal sensor, the bake's row of V) become explored, the view is not chosen
+        again, the camera keeps its tilt, and cells V promised from there but not shown count a
+        miss. Returns {viewpoint, new_cells, given_up}."""
+        if cells is not None:
+            cells = [int(c) for c in np.asarray(cells).ravel()]
+        return self._take(int(viewpoint), cells)
 
     def observe(self, points, T_map_camera, apply=True):
         """Marks the container cells a point cloud shows explored (paper §4.3).

@@ -28,9 +28,11 @@
 #include "vantage/core/npy.h"
 #include "vantage/perception/observe.h"
 #include "vantage/perception/recognize.h"
+#include "vantage/perception/recognize_in_map.h"
 #include "vantage/perception/segment.h"
 #include "vantage/runtime/bundle.h"
 #include "vantage/runtime/plan.h"
+#include "vantage/runtime/session.h"
 #include "vantage_ros/Blacklist.h"
 #include "vantage_ros/DetectionArray.h"
 #include "vantage_ros/PlanOnce.h"
@@ -102,6 +104,16 @@ size_t rosoutListeners() {
   return 0;
 }
 
+/// A library error in the node's spelling: the option fields it names become its parameters
+/// ("region" → "~region"), as the command line shows its flags.
+std::string forNode(const std::exception& e) {
+  std::string m = e.what();
+  if (const auto* v = dynamic_cast<const Error*>(&e))
+    for (const std::string& field : v->options())
+      if (const size_t at = m.find(field); at != std::string::npos) m.insert(at, "~");
+  return printable(m, 4000);
+}
+
 class Node {
  public:
   Node() : pnh_("~"), listener_(tf_) {}
@@ -122,31 +134,30 @@ class Node {
     xy_tolerance_m_ = pnh_.param("xy_goal_tolerance", 0.25);
     yaw_tolerance_rad_ = pnh_.param("yaw_goal_tolerance", 0.2);
     k_ = pnh_.param("k", 0);
-    give_up_after_ = pnh_.param("give_up_after", 3);
-    robot_.v_lin_mps = pnh_.param("v_lin_mps", robot_.v_lin_mps);
-    robot_.omega_radps = pnh_.param("omega_radps", robot_.omega_radps);
-    robot_.t_dwell_s = pnh_.param("t_dwell_s", robot_.t_dwell_s);
+    SessionOptions so;
+    so.give_up_after = pnh_.param("give_up_after", 3);
+    RobotOptions& robot = so.robot;
+    robot.v_lin_mps = pnh_.param("v_lin_mps", robot.v_lin_mps);
+    robot.omega_radps = pnh_.param("omega_radps", robot.omega_radps);
+    robot.t_dwell_s = pnh_.param("t_dwell_s", robot.t_dwell_s);
+    robot.tilt_radps = pnh_.param("tilt_radps", robot.tilt_radps);
     try {
       if (bundle_path.empty())
         throw Error("~bundle is not set: give the bake bundle folder (vantage bake ... -o DIR)");
       if (mode_ != "move_base" && mode_ != "publish_only")
         throw Error("~mode '" + mode_ + "': expected move_base or publish_only");
-      if (give_up_after_ < 1 || give_up_after_ > 255)
-        throw Error("~give_up_after " + std::to_string(give_up_after_) +
-                    ": expected 1 to 255 views");
-      std::string why;
-      if (!robot_.isValid(&why)) throw Error("robot: " + why);
-      policy_ = parsePolicy(policy_name_);
+      so.policy = parsePolicy(policy_name_);
       bundle_ = std::make_unique<Bundle>(Bundle::load(bundle_path));
       observer_ = std::make_unique<CloudObserver>(*bundle_);
-      state_ = std::make_unique<SearchState>(*bundle_);
+      session_ = std::make_unique<SearchSession>(*bundle_, so);
+      session_->setRegion(regionParam());
+      session_->setCameraTilt(pnh_.param("camera_tilt_deg", 0.0) * M_PI / 180.0);
       if (!object_.empty()) {
         if (models.empty())
           throw Error("~object " + object_ + " needs ~models (a model store: vantage train)");
         store_ = std::make_unique<ModelStore>(ModelStore::load(models));
         if (store_->classIndex(object_) < 0)
           throw Error("~object " + object_ + " is not a class of the model store " + models);
-        tops_ = containerTopRange(*bundle_);
       }
     } catch (const std::exception& e) {
       // What is logged before a listener has connected to this node's /rosout is lost: wait (up
@@ -156,7 +167,7 @@ class Node {
       for (int i = 0; i < 50 && rosout.getNumSubscribers() < std::max<size_t>(1, rosoutListeners());
            ++i)
         ros::WallDuration(0.1).sleep();
-      ROS_FATAL("vantage_node: %s", e.what());
+      ROS_FATAL("vantage_node: %s", forNode(e).c_str());
       ros::WallDuration(0.5).sleep();
       return false;
     }
@@ -189,12 +200,33 @@ class Node {
         "vantage_node: bundle %s (%lld viewpoints, %lld container cells, %.2f m2), policy %s,"
         " mode %s%s",
         bundle_path.c_str(), static_cast<long long>(bundle_->viewpoints()),
-        static_cast<long long>(bundle_->cells()), state_->totalAreaM2(), policy_name_.c_str(),
-        mode_.c_str(), object_.empty() ? "" : (", looking for " + object_).c_str());
+        static_cast<long long>(bundle_->cells()), session_->search().totalAreaM2(),
+        policy_name_.c_str(), mode_.c_str(),
+        object_.empty() ? "" : (", looking for " + object_).c_str());
     return true;
   }
 
  private:
+  /// ~region: [[x, y], ...] (metres, at least 3 corners), or none; a malformed one is an error.
+  std::vector<std::array<double, 2>> regionParam() const {
+    XmlRpc::XmlRpcValue v;
+    if (!pnh_.getParam("region", v)) return {};
+    const std::string expected = "~region: expected a list of [x, y] corners in metres";
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeArray) throw Error(expected);
+    std::vector<std::array<double, 2>> region;
+    auto number = [&](XmlRpc::XmlRpcValue& x) {
+      if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(x);
+      if (x.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<double>(int(x));
+      throw Error(expected);
+    };
+    for (int i = 0; i < v.size(); ++i) {
+      if (v[i].getType() != XmlRpc::XmlRpcValue::TypeArray || v[i].size() != 2)
+        throw Error(expected);
+      region.push_back({number(v[i][0]), number(v[i][1])});
+    }
+    return region;
+  }
+
   enum class State { kWaitingForPose, kMoving, kAwaitingCloud, kPublished, kReturningHome, kEnded };
   static const char* stateName(State s) {
     switch (s) {
@@ -297,31 +329,28 @@ class Node {
     }
     checkCameraHeight(T);
     const ros::WallTime t_observe = ros::WallTime::now();
-    const Observation o = observer_->observe(cloud, T, state_->exploredMask());
+    const Observation o = observer_->observe(cloud, T, session_->search().exploredMask());
     if (!o.problem.empty()) {
       ++clouds_dropped_;
       ROS_WARN_THROTTLE(2, "vantage_node: cloud dropped: %s", o.problem.c_str());
       return;
     }
-    applyObservation(o, state_.get());
     applied_.push_back(msg->header.stamp);
     // The view's cloud: at the goal move_base reached, or (publish_only, where whoever drives the
     // robot does not tell) taken within the tolerances of the published view.
     const bool published = mode_ == "publish_only" && state_name_ == State::kPublished;
-    const bool at_view =
-        (state_name_ == State::kAwaitingCloud &&
-         (msg->header.stamp >= arrived_ || atGoal(msg->header.stamp))) ||
-        (published && goal_viewpoint_ >= 0 &&
-         std::find(visited_.begin(), visited_.end(), goal_viewpoint_) == visited_.end() &&
-         atGoal(msg->header.stamp));
-    if (at_view && goal_viewpoint_ >= 0) {
-      // As the simulator does: a view taken is not taken again, and cells it should have shown
-      // but did not, give_up_after views running, are given up.
-      visited_.push_back(goal_viewpoint_);
-      for (int32_t c :
-           giveUpMissed(*bundle_, state_.get(), goal_viewpoint_, &misses_, give_up_after_))
-        given_up_.push_back(c);
-    }
+    const bool at_view = (state_name_ == State::kAwaitingCloud &&
+                          (msg->header.stamp >= arrived_ || atGoal(msg->header.stamp))) ||
+                         (published && goal_viewpoint_ >= 0 &&
+                          std::find(session_->views().begin(), session_->views().end(),
+                                    goal_viewpoint_) == session_->views().end() &&
+                          atGoal(msg->header.stamp));
+    // As the simulator does: a view taken is not taken again, and cells it should have shown but
+    // did not, give_up_after views running, are given up. A frame away from a view only explores.
+    if (at_view && goal_viewpoint_ >= 0)
+      session_->taken(goal_viewpoint_, o.seen_cells);
+    else
+      session_->explore(o.new_cells);
     observe_ms_ = (ros::WallTime::now() - t_observe).toSec() * 1000;
     publishExplored();
     views_ += at_view;
@@ -364,32 +393,32 @@ class Node {
 
   void recognise(const PointCloud& cloud, const Eigen::Isometry3d& T, const ros::Time& stamp) {
     try {
-      SegmentOptions so;
-      so.organized = cloud.organized();
-      if (tops_) so = supportAt(so, T, (*tops_)[0], (*tops_)[1]);
-      const TabletopSegmentation s = segmentTabletop(cloud, so);
+      MapRecognitionOptions mo;
+      mo.segment.organized = cloud.organized();
+      mo.k = k_;
+      const MapRecognition r = recognizeInMap(cloud, T, bundle_.get(), store_.get(), mo);
       vantage_ros::DetectionArray out;
       out.header.stamp = stamp;
       out.header.frame_id = map_frame_;
       std::optional<Eigen::Vector3d> target;
-      if (s.plane_found)
-        for (const RecognizedCluster& rc : classifyClusters(cloud, s, *store_, k_)) {
-          vantage_ros::Detection d;
-          d.class_name = rc.classification.cls;
-          const Eigen::Vector3d p = T * rc.centroid;
-          d.pose.header = out.header;
-          d.pose.pose.position.x = p.x();
-          d.pose.pose.position.y = p.y();
-          d.pose.pose.position.z = p.z();
-          d.pose.pose.orientation.w = 1;
-          d.votes = rc.classification.votes;
-          d.k = rc.classification.k;
-          d.nearest_distance = static_cast<float>(rc.classification.nearest_distance);
-          d.points = static_cast<int32_t>(rc.points);
-          d.is_target = !rc.classification.unknown && rc.classification.cls == object_;
-          if (d.is_target && !target) target = p;
-          out.detections.push_back(d);
-        }
+      for (size_t i = 0; i < r.clusters.size(); ++i) {
+        const RecognizedCluster& rc = r.clusters[i];
+        vantage_ros::Detection d;
+        d.class_name = rc.classification.cls;
+        const Eigen::Vector3d& p = r.centroids_map[i];
+        d.pose.header = out.header;
+        d.pose.pose.position.x = p.x();
+        d.pose.pose.position.y = p.y();
+        d.pose.pose.position.z = p.z();
+        d.pose.pose.orientation.w = 1;
+        d.votes = rc.classification.votes;
+        d.k = rc.classification.k;
+        d.nearest_distance = static_cast<float>(rc.classification.nearest_distance);
+        d.points = static_cast<int32_t>(rc.points);
+        d.is_target = !rc.classification.unknown && rc.classification.cls == object_;
+        if (d.is_target && !target) target = p;
+        out.detections.push_back(d);
+      }
       detections_pub_.publish(out);
       if (target && !found_) {
         found_ = true;
@@ -419,11 +448,10 @@ class Node {
       setState(State::kWaitingForPose, "no robot pose");
       return;
     }
-    DecideOptions d = decideOptions();
     Plan plan;
     const ros::WallTime t_plan = ros::WallTime::now();
     try {
-      plan = planNextView(*bundle_, *state_, *pose, policy_, robot_, d);
+      plan = session_->plan(*pose);
     } catch (const Error& e) {
       ROS_WARN("vantage_node: %s", e.what());
       finish(e.what());
@@ -432,7 +460,7 @@ class Node {
     const double plan_ms = (ros::WallTime::now() - t_plan).toSec() * 1000;
     ++decisions_;
     if (plan.done()) {
-      finish(plan.decision.why_none);
+      finish(noneReasonText(plan.decision.why_none));
       return;
     }
     goal_viewpoint_ = plan.decision.viewpoint;
@@ -440,7 +468,7 @@ class Node {
     const geometry_msgs::PoseStamped view = poseInMap(plan.view);
     next_view_pub_.publish(view);
     std_msgs::Float64 tilt;
-    tilt.data = bundle_->tilt_rad[static_cast<size_t>(goal_viewpoint_ % bundle_->orientations)];
+    tilt.data = bundle_->viewTilt(goal_viewpoint_);
     next_tilt_pub_.publish(tilt);
     double latency_ms = -1;
     if (received) {
@@ -454,14 +482,14 @@ class Node {
     rec.data = json{{"trigger", trigger},
                     {"robot_pose", {pose->x_m, pose->y_m, pose->yaw_rad}},
                     {"policy", policy_name_},
-                    {"blacklist", d.blacklist},  // failed goals and views taken
-                    {"failed_goals", blacklist_},
-                    {"given_up_cells", given_up_},
+                    {"blacklist", session_->excluded()},  // failed goals and views taken
+                    {"failed_goals", session_->failed()},
+                    {"given_up_cells", session_->givenUp()},
                     {"applied_clouds", applied},
                     {"latency_ms", latency_ms},
                     {"observe_ms", received ? observe_ms_ : -1.0},
                     {"plan_ms", plan_ms},
-                    {"plan", json::parse(planJson(plan))}}
+                    {"plan", planToJson(plan)}}
                    .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     decision_pub_.publish(rec);
     publishViewpoints(plan);
@@ -533,7 +561,7 @@ class Node {
 
   void goalFailed(const std::string& why) {
     ++goals_failed_;
-    blacklist_.push_back(goal_viewpoint_);
+    if (goal_viewpoint_ >= 0) session_->blacklist(goal_viewpoint_);
     ++goal_seq_;  // whatever the cancelled goal reports later is stale
     decide("goal_" + why, std::nullopt);
   }
@@ -541,7 +569,7 @@ class Node {
   void finish(const std::string& reason) {
     end_reason_ = reason;
     ROS_INFO("vantage_node: search over: %s (%.1f%% of %.2f m2 seen in %d views)", reason.c_str(),
-             100 * coverage(), state_->totalAreaM2(), views_);
+             100 * session_->coverage(), session_->search().totalAreaM2(), views_);
     if (return_home_ && move_base_ && home_) {
       sendGoal(poseInMap(*home_), State::kReturningHome);
       status_reason_ = reason;
@@ -557,10 +585,6 @@ class Node {
     publishStatus();
   }
 
-  double coverage() const {
-    return state_->totalAreaM2() > 0 ? state_->prevAreaM2() / state_->totalAreaM2() : 0;
-  }
-
   void publishStatus() {
     last_status_ = ros::Time::now();
     vantage_ros::Status st;
@@ -571,13 +595,13 @@ class Node {
     st.policy = policy_name_;
     st.object = object_;
     st.found = found_;
-    st.coverage = coverage();
-    st.explored_m2 = state_->prevAreaM2();
-    st.total_m2 = state_->totalAreaM2();
+    st.coverage = session_->coverage();
+    st.explored_m2 = session_->search().prevAreaM2();
+    st.total_m2 = session_->search().totalAreaM2();
     st.views = views_;
     st.goals_sent = goals_sent_;
     st.goals_failed = goals_failed_;
-    st.blacklist = blacklist_;
+    st.blacklist = session_->failed();
     st.clouds_received = clouds_received_;
     st.clouds_dropped = clouds_dropped_;
     st.elapsed_s = started_.isZero() ? 0 : (last_status_ - started_).toSec();
@@ -663,7 +687,7 @@ class Node {
       m.color.r = seen ? 0.1f : 0.6f;
       m.color.b = seen ? 0.1f : 0.6f;
       for (int64_t c = 0; c < b.cells(); ++c)
-        if (state_->explored(c) == (seen != 0)) {
+        if (session_->search().explored(c) == (seen != 0)) {
           geometry_msgs::Point p;
           p.x = t[4 * c];
           p.y = t[4 * c + 1];
@@ -707,12 +731,11 @@ class Node {
       m.ns = id == 0 ? "next_view" : "blacklisted";
       m.id = id;
       m.type = visualization_msgs::Marker::ARROW;
-      const auto& xy = b.positions[static_cast<size_t>(v / b.orientations)];
-      const double yaw = b.yaw_rad[static_cast<size_t>(v % b.orientations)];
-      m.pose.position.x = xy[0];
-      m.pose.position.y = xy[1];
+      const Pose2 view = b.viewPose(v);
+      m.pose.position.x = view.x_m;
+      m.pose.position.y = view.y_m;
       m.pose.position.z = b.manifest.camera.floor_height_m + b.manifest.camera.height_m;
-      m.pose.orientation = yawQuaternion(yaw);
+      m.pose.orientation = yawQuaternion(view.yaw_rad);
       m.scale.x = 0.4;
       m.scale.y = m.scale.z = 0.06;
       m.color.r = r;
@@ -720,34 +743,18 @@ class Node {
       a.markers.push_back(m);
     };
     arrow(0, plan.decision.viewpoint, 0.1f, 0.9f);
-    for (size_t i = 0; i < blacklist_.size(); ++i)
-      if (blacklist_[i] >= 0 && blacklist_[i] < b.viewpoints())
-        arrow(static_cast<int>(i) + 1, blacklist_[i], 0.9f, 0.1f);
+    const std::vector<int64_t>& failed = session_->failed();
+    for (size_t i = 0; i < failed.size(); ++i)
+      arrow(static_cast<int>(i) + 1, failed[i], 0.9f, 0.1f);
     viewpoints_pub_.publish(a);
-  }
-
-  /// The viewpoints never to choose: failed goals and views already taken.
-  DecideOptions decideOptions() const {
-    DecideOptions d;
-    d.blacklist = blacklist_;
-    d.blacklist.insert(d.blacklist.end(), visited_.begin(), visited_.end());
-    // The camera is tilted as the last view taken had it.
-    if (!visited_.empty())
-      d.camera_tilt_rad =
-          bundle_->tilt_rad[static_cast<size_t>(visited_.back() % bundle_->orientations)];
-    return d;
   }
 
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     if (move_base_ && (state_name_ == State::kMoving || state_name_ == State::kReturningHome))
       move_base_->cancelGoal();
     ++goal_seq_;
-    *state_ = SearchState(*bundle_);
+    session_->reset();
     home_.reset();
-    blacklist_.clear();
-    visited_.clear();
-    given_up_.clear();
-    misses_.clear();
     applied_.clear();
     latencies_ms_.clear();
     recognize_ms_.clear();
@@ -770,13 +777,11 @@ class Node {
       return true;
     }
     try {
-      const DecideOptions d = decideOptions();
-      const Plan plan =
-          planNextView(*bundle_, *state_, *pose,
-                       req.policy.empty() ? policy_ : parsePolicy(req.policy), robot_, d);
+      const Plan plan = req.policy.empty() ? session_->plan(*pose)
+                                           : session_->plan(*pose, parsePolicy(req.policy));
       res.ok = true;
       res.done = plan.done();
-      res.message = plan.decision.why_none;
+      res.message = noneReasonText(plan.decision.why_none);
       res.viewpoint = plan.decision.viewpoint;
       res.view = poseInMap(plan.view);
       res.score = plan.decision.score;
@@ -800,14 +805,12 @@ class Node {
       return true;
     }
     try {
-      bundle_->checkViewpoint(v);
+      session_->blacklist(v);
     } catch (const Error& e) {
       res.ok = false;
-      res.message = e.what();
+      res.message = forNode(e);
       return true;
     }
-    if (std::find(blacklist_.begin(), blacklist_.end(), v) == blacklist_.end())
-      blacklist_.push_back(v);
     res.ok = true;
     res.message = "viewpoint " + std::to_string(v) + " blacklisted";
     if (v == goal_viewpoint_ && state_name_ == State::kMoving) {
@@ -830,8 +833,6 @@ class Node {
   ros::Timer timer_;
 
   std::string policy_name_, object_, map_frame_, robot_frame_, mode_;
-  Policy policy_ = Policy::kViewpointTime;
-  RobotOptions robot_;
   bool return_home_ = false;
   double goal_timeout_s_ = 120, cloud_timeout_s_ = 5, tf_timeout_s_ = 0.2;
   double xy_tolerance_m_ = 0.25, yaw_tolerance_rad_ = 0.2;
@@ -839,9 +840,8 @@ class Node {
 
   std::unique_ptr<Bundle> bundle_;
   std::unique_ptr<CloudObserver> observer_;
-  std::unique_ptr<SearchState> state_;
+  std::unique_ptr<SearchSession> session_;
   std::unique_ptr<ModelStore> store_;
-  std::optional<std::array<double, 2>> tops_;
 
   State state_name_ = State::kWaitingForPose;
   std::string status_reason_, end_reason_;
@@ -849,11 +849,6 @@ class Node {
   std::optional<Pose2> home_, goal_pose_;
   ros::Time started_, goal_sent_, arrived_, last_status_;
   int64_t goal_viewpoint_ = -1, goal_seq_ = 0;
-  std::vector<int64_t> blacklist_;  ///< failed goals
-  std::vector<int64_t> visited_;    ///< views taken
-  std::vector<int32_t> given_up_;   ///< cells promised by V and never seen (giveUpMissed)
-  std::vector<uint8_t> misses_;
-  int give_up_after_ = 3;
   double observe_ms_ = 0;
   std::vector<double> recognize_ms_;  ///< per recognised cloud, after its decision
   std::vector<ros::Time> applied_;

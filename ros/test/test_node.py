@@ -145,22 +145,28 @@ class TestSearch(unittest.TestCase):
             self.assertEqual(j["viewpoint"]["index"], p.viewpoint)
         b = rospy.ServiceProxy("/vantage/blacklist", Blacklist)(10 ** 12)
         self.assertFalse(b.ok)
-        self.assertIn("not in the bundle", b.message)
+        self.assertIn("~blacklist %d: not a viewpoint of " % 10 ** 12, b.message)
 
-        # The node given a bundle that does not exist said so in one FATAL line.
-        # It starts 4 s after the others and a short search may be over before then: wait for it.
-        def fatal_lines():
-            return [m for m in list(self.rosout)
-                    if m.name == "/vantage_bad" and m.level == Log.FATAL]
-        try:
-            wait_for(fatal_lines, 30, "vantage_bad's FATAL line")
-        except AssertionError:
-            pass
-        fatal = fatal_lines()
-        self.assertTrue(fatal, "vantage_bad logged no FATAL line (rosout had: %s)"
-                        % sorted({(m.name, m.level) for m in self.rosout}))
-        self.assertIn("/nonexistent/bundle", fatal[0].msg)
-        self.assertEqual(len(fatal[0].msg.splitlines()), 1)
+        # The nodes given a bundle that does not exist, a region of two corners and a camera
+        # tilted past straight down said so in one FATAL line each, the region and the tilt in
+        # the library's words (as the command line and Python refuse them).
+        # They start 4 s after the others and a short search may be over before then: wait.
+        def fatal_lines(name):
+            return [m for m in list(self.rosout) if m.name == name and m.level == Log.FATAL]
+        expected = {"/vantage_bad": "/nonexistent/bundle",
+                    "/vantage_bad_region": "~region: 2 corners; at least 3 are needed",
+                    "/vantage_bad_tilt": "~camera_tilt_deg 95.000000: must be in [-90, 90] degrees"}
+        for name, words in expected.items():
+            try:
+                wait_for(lambda: fatal_lines(name), 30, name + "'s FATAL line")
+            except AssertionError:
+                pass
+            lines = fatal_lines(name)
+            self.assertTrue(lines, "%s logged no FATAL line (rosout had: %s)"
+                            % (name, sorted({(m.name, m.level) for m in self.rosout})))
+            self.assertIn(words, lines[0].msg)
+            self.assertEqual(len(lines[0].msg.splitlines()), 1)
+        fatal = fatal_lines("/vantage_bad")
 
         with self.lock:
             self.bag.close()

@@ -10,7 +10,7 @@ else()
 endif()
 find_package(nlohmann_json REQUIRED)
 # Built in every variant below: none of them needs PCL.
-set(perception_common_sources observe.cpp segment_options.cpp knn_vote.cpp
+set(perception_common_sources observe.cpp segment_options.cpp knn_vote.cpp recognize_in_map.cpp
     model_store_manifest.cpp)
 vantage_library(perception ${perception_common_sources} ${perception_pcl_sources})
 target_link_libraries(vantage_perception PUBLIC vantage::runtime

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vantage/core/bundle_format.h"
+#include "vantage/core/geometry.h"
 #include "vantage/core/map_server.h"
 #include "vantage/core/npy.h"
 #include "vantage/core/sparse.h"
@@ -59,6 +60,26 @@ class Bundle {
   double cellArea() const { return resolution_m * resolution_m; }
   /// The grid cell holding (x, y), or -1 outside the grid.
   int32_t cellAt(double x, double y) const;
+  // Viewpoints: row v of V is position v / orientations seen at orientation v % orientations.
+  int64_t positionOf(int64_t viewpoint) const { return viewpoint / orientations; }
+  int orientationOf(int64_t viewpoint) const { return static_cast<int>(viewpoint % orientations); }
+  int64_t viewIndex(int64_t position, int orientation) const {
+    return position * orientations + orientation;
+  }
+  /// Where viewpoint v puts the robot: its position (float32 in the bundle) and yaw.
+  Pose2 viewPose(int64_t viewpoint) const {
+    const auto& xy = positions[static_cast<size_t>(positionOf(viewpoint))];
+    return {xy[0], xy[1], yaw_rad[static_cast<size_t>(orientationOf(viewpoint))]};
+  }
+  /// The camera's tilt at viewpoint v, beyond the mount's pitch (0 for bundles without tilts).
+  double viewTilt(int64_t viewpoint) const {
+    return tilt_rad[static_cast<size_t>(orientationOf(viewpoint))];
+  }
+  /// The centre of viewpoint-grid cell `cell` (x, y in metres).
+  std::array<double, 2> gridCellCentre(int32_t cell) const {
+    return {origin_x_m + (cell % grid_width + 0.5) * stride_m,
+            origin_y_m + (cell / grid_width + 0.5) * stride_m};
+  }
   /// @throws Error naming the range when `viewpoint` is not a row of V.
   void checkViewpoint(int64_t viewpoint) const;
   /// Where viewpoint v puts the camera: T_map_camera (optical frame) from the bake's mount.

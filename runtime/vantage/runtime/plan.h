@@ -2,8 +2,9 @@
 /// @file plan.h
 /// One next-best-view decision as every front end reports it: the command line (`vantage plan`),
 /// the Python module and the ROS node all call planNextView() and describe it with planJson(),
-/// so that they agree to the byte.
+/// so that they agree to the byte. A search over many decisions is a SearchSession (session.h).
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -15,20 +16,30 @@ struct Plan {
   Policy policy = Policy::kViewpointTime;
   Decision decision;                          ///< viewpoint −1: the search is over (why_none)
   Pose2 view;                                 ///< where the chosen view puts the robot
-  std::vector<std::array<double, 2>> path_m;  ///< grid-cell centres from the robot to the view
+  std::vector<int32_t> path_cells;            ///< viewpoint-grid cells from the robot to the view
+  std::vector<std::array<double, 2>> path_m;  ///< their centres
   double explored_m2 = 0, total_m2 = 0;       ///< before the view is taken
   bool done() const { return decision.viewpoint < 0; }
 };
 
-/// Travel times from `robot`, then decide().
-/// @throws Error when the pose is off the grid or not navigable, or when unexplored cells remain
-///         but no viewpoint is reachable from it (a robot boxed in: the message says so).
+/// Travel times from `robot`, then decide() (viewpoint_time: decideNearestFirst, the same
+/// decision), with the view's pose and path. A plan with no view says why (decision.why_none).
+/// @throws Error when the pose is off the grid or not navigable.
+Plan nextView(const Bundle& b, const SearchState& s, const Pose2& robot, Policy policy,
+              const RobotOptions& r = {}, const DecideOptions& d = {});
+/// nextView(), and a robot boxed in is an error.
+/// @throws Error as nextView(), or when unexplored cells remain but no viewpoint is reachable
+///         from the pose (the message says so, with the pose).
 Plan planNextView(const Bundle& b, const SearchState& s, const Pose2& robot, Policy policy,
                   const RobotOptions& r = {}, const DecideOptions& d = {});
 
-/// The decision as JSON text (2-space indent), what `vantage plan` prints: policy, explored_m2,
-/// total_m2, and viewpoint {index, x_m, y_m, yaw_rad}, score, new_area_m2, time_s,
-/// path_length_m, path_m — or viewpoint null and reason when the search is over.
+/// The decision as JSON, what `vantage plan` prints: policy, explored_m2, total_m2, and
+/// viewpoint {index, x_m, y_m, yaw_rad}, score, new_area_m2, time_s, path_length_m, path_m — or
+/// viewpoint null and reason when the search is over. Front ends add their keys to it.
+nlohmann::json planToJson(const Plan& p);
+/// JSON text as vantage prints it (2-space indent, invalid UTF-8 replaced).
+std::string dumpJson(const nlohmann::json& j);
+/// dumpJson(planToJson(p)).
 std::string planJson(const Plan& p);
 
 }  // namespace vantage

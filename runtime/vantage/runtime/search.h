@@ -102,11 +102,22 @@ Policy parsePolicy(const std::string& name);
 /// The name parsePolicy() reads.
 const char* policyName(Policy p);
 
+/// Why a decision has no view (Decision::why_none); noneReasonText() says it in words.
+enum class NoneReason {
+  kNone,                  ///< there is a view
+  kAllExplored,           ///< every container cell is explored
+  kNoViewpointReachable,  ///< every reachable viewpoint is outside the region or blacklisted
+  kNoNewArea,             ///< no reachable viewpoint sees unexplored container area
+  kNoFrontier,            ///< no reachable viewpoint sees a frontier of unexplored area
+};
+/// The reason as `vantage plan` prints it ("reason"), e.g. "all container area has been explored".
+const char* noneReasonText(NoneReason r);
+
 struct Decision {
-  int64_t viewpoint = -1;  ///< -1: nothing reachable adds area
+  int64_t viewpoint = -1;  ///< -1: nothing reachable adds area (why_none says why)
   double score = 0;        ///< the policy's score (viewpoint_time: NewA/(TotalA−PrevA)/t)
   double new_area_m2 = 0, time_s = 0, path_m = 0;
-  std::string why_none;  ///< when viewpoint == -1
+  NoneReason why_none = NoneReason::kNone;  ///< when viewpoint == -1
 };
 
 /// explore_lite's frontier weighting (its explore.launch defaults), for
