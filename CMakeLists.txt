@@ -83,9 +83,10 @@ endif()
 include(cmake/VantageFrontEnds.cmake)
 
 # The installed package: find_package(vantage) gives vantage::core, vantage::runtime,
-# vantage::precompute (and vantage::kernels, vantage::densebake beneath them).
+# vantage::perception, vantage::precompute (and vantage::kernels, vantage::densebake beneath them).
 include(CMakePackageConfigHelpers)
-install(TARGETS vantage_kernels vantage_core vantage_densebake vantage_runtime vantage_precompute
+install(TARGETS vantage_kernels vantage_core vantage_densebake vantage_runtime vantage_perception
+                vantage_precompute
         EXPORT vantageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

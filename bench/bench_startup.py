@@ -1,12 +1,11 @@
 #!/usr/bin/python3
-"""Command-line start-up with PCL loaded on demand (the plugin libvantage_pcl.so) against the same
-command line with PCL linked in (build/tools/vantage_pcl_linked, the baseline), in one run: each
-command run --runs times by each binary in turn, wall time of the whole process (start-up, work,
-exit), medians.
+"""Command-line start-up: the one vantage binary (PCL linked in) on commands that do little work,
+against the floor of starting any process (/bin/true) and, with --baseline, another vantage
+binary (an older build kept aside), in one run: each command run --runs times by each binary in
+turn, wall time of the whole process (start-up, work, exit), medians.
 
   bench/bench_startup.py [--runs 15] [--vantage V] [--baseline B] [--bake-map MAP.bt]
-Needs a build with -DVANTAGE_BUILD_BENCH=ON (the baseline target). Writes
-bench/results/startup.md."""
+Writes bench/results/startup.md."""
 import argparse
 import hashlib
 import os
@@ -38,18 +37,24 @@ def wall(cmd):
     return dt
 
 
+def loaded_libraries(binary):
+    r = subprocess.run(["ldd", binary], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    return len([l for l in r.stdout.decode().splitlines() if "=>" in l])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--vantage", default=os.path.join(TOOLS, "vantage"))
-    ap.add_argument("--baseline", default=os.path.join(TOOLS, "vantage_pcl_linked"))
+    ap.add_argument("--baseline", help="another vantage binary to time on the same commands")
+    ap.add_argument("--baseline-label", default="", help="what the baseline is, for the results")
     ap.add_argument("--runs", type=int, default=15)
     ap.add_argument("--bake-map", help="also time `bake` of this map (e.g. the small house's .bt)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "startup.md"))
     a = ap.parse_args()
-    for b in (a.vantage, a.baseline):
+    binaries = [a.vantage] + ([a.baseline] if a.baseline else [])
+    for b in binaries:
         if not os.access(b, os.X_OK):
-            sys.exit("bench_startup: %s is not built (configure with -DVANTAGE_BUILD_BENCH=ON and "
-                     "build vantage and vantage_pcl_linked)" % b)
+            sys.exit("bench_startup: %s is not built" % b)
     world = os.path.join(ROOT, "tests", "data", "room.yaml")
     sem = os.path.join(ROOT, "maps", "semantics.yaml")
     d = tempfile.mkdtemp(prefix="vantage-startup.")
@@ -63,27 +68,29 @@ def main():
                        check=True, stdout=subprocess.DEVNULL)
         commands = [
             ("--version", ["--version"]),
+            ("--help", ["--help"]),
+            ("info MAP (room.bt)", ["info", d + "/room.bt"]),
             ("info BUNDLE (room)", ["info", d + "/b"]),
             ("plan BUNDLE --pose (room)", ["plan", d + "/b", "--pose", "2.5,1.5,0"]),
             ("bake room.bt", ["bake", d + "/room.bt", "--semantics", sem, "-o", d + "/b2", "-q",
                               "--force"]),
-            ("recognize f.pcd (loads PCL)", ["recognize", d + "/f.pcd"]),
+            ("recognize f.pcd", ["recognize", d + "/f.pcd"]),
         ]
         if a.bake_map:
             commands.append(("bake " + os.path.basename(a.bake_map),
                              ["bake", a.bake_map, "--semantics", sem, "-o", d + "/b3", "-q",
                               "--force"]))
+        floor = statistics.median(wall(["/bin/true"]) for _ in range(a.runs))
+        print("%-32s %.3f s" % ("/bin/true (process floor)", floor), file=sys.stderr)
         rows = []
         for name, args in commands:
-            times = {a.vantage: [], a.baseline: []}
+            times = {b: [] for b in binaries}
             for r in range(a.runs):
                 # Alternating, each binary first half the time.
-                order = (a.vantage, a.baseline) if r % 2 == 0 else (a.baseline, a.vantage)
-                for b in order:
+                for b in binaries if r % 2 == 0 else binaries[::-1]:
                     times[b].append(wall([b] + args))
-            new, old = statistics.median(times[a.vantage]), statistics.median(times[a.baseline])
-            rows.append((name, new, old))
-            print("%-32s plugin %.3f s  PCL linked %.3f s  (%.2fx)" % (name, new, old, old / new),
+            rows.append((name, [statistics.median(times[b]) for b in binaries]))
+            print("%-32s %s" % (name, "  ".join("%.3f s" % t for t in rows[-1][1])),
                   file=sys.stderr)
     finally:
         shutil.rmtree(d)
@@ -93,21 +100,34 @@ def main():
             cpu = next(l.split(":", 1)[1].strip() for l in f if l.startswith("model name"))
     except (OSError, StopIteration):
         pass
+    def name(b):
+        rel = os.path.relpath(b, ROOT)
+        return b if rel.startswith("..") else rel
+
+    described = ", ".join("%s (sha256 %s…, %d shared libraries)" % (
+        name(b), sha256(b)[:12], loaded_libraries(b)) for b in binaries)
+    if a.baseline_label:
+        described += "; the baseline is " + a.baseline_label
     lines = [
-        "# vantage start-up: PCL as a plugin loaded on demand, against PCL linked in",
+        "# vantage start-up: the command line with PCL linked in",
         "",
-        "`bench/bench_startup.py --runs %d%s` on %s (%d cores), %s. Wall time of the whole "
-        "process, median of %d runs per binary, the two binaries alternating. Binaries: %s "
-        "(sha256 %s…) and the baseline %s (sha256 %s…)." % (
-            a.runs, " --bake-map " + a.bake_map if a.bake_map else "", cpu or "this machine",
-            os.cpu_count(), time.strftime("%Y-%m-%d"), a.runs, os.path.relpath(a.vantage, ROOT),
-            sha256(a.vantage)[:12], os.path.relpath(a.baseline, ROOT), sha256(a.baseline)[:12]),
+        "`bench/bench_startup.py --runs %d%s%s` on %s (%d cores), %s. Wall time of the whole "
+        "process, median of %d runs per binary%s. Binaries: %s. Starting any process "
+        "(`/bin/true`) takes %.3f s here." % (
+            a.runs, " --baseline " + name(a.baseline) if a.baseline else "",
+            " --bake-map " + a.bake_map if a.bake_map else "", cpu or "this machine",
+            os.cpu_count(), time.strftime("%Y-%m-%d"), a.runs,
+            ", the two binaries alternating" if a.baseline else "", described, floor),
         "",
-        "| command | plugin s | PCL linked s (before) | before / plugin |",
-        "|---|---|---|---|",
     ]
-    for name, new, old in rows:
-        lines.append("| %s | %.3f | %.3f | %.2fx |" % (name, new, old, old / new))
+    if a.baseline:
+        lines += ["| command | vantage s | baseline s | vantage − baseline s |", "|---|---|---|---|"]
+        for name, (new, old) in rows:
+            lines.append("| %s | %.3f | %.3f | %+.3f |" % (name, new, old, new - old))
+    else:
+        lines += ["| command | vantage s | above the process floor s |", "|---|---|---|"]
+        for name, (new,) in rows:
+            lines.append("| %s | %.3f | %.3f |" % (name, new, new - floor))
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -54,19 +54,13 @@ if(VANTAGE_WITH_PCL)
     LIBS vantage::perception vantage::precompute TBB::tbb)
   add_vantage_test(test_recognition SOURCES test_recognition.cpp
     LIBS vantage_training nlohmann_json::nlohmann_json)
-  # A runtime without PCL still builds and runs, and says what is missing. The project configures
-  # with -DVANTAGE_WITH_PCL=OFF (configure only: what it builds is what follows), and
-  # vantage_without_pcl, the command line's own objects linked with the perception such a build
-  # has (tools/CMakeLists.txt), loads no PCL library, runs the commands that need none, and
-  # refuses the two that do with the fix. (Building the project a second time took 12 minutes
-  # of CI's 2 cores.)
+  # A build without PCL (-DVANTAGE_WITH_PCL=OFF, one definition of perception per build:
+  # runtime/perception/without_pcl.cpp) still configures, its command line links no PCL, and the
+  # one source only that build compiles compiles. Cheap (configure, and one object: ~4 s on 2
+  # cores); building that configuration whole took 12 minutes of CI's 2 cores.
   add_test(NAME runtime_without_pcl
-    COMMAND sh -c "set -e; d=$(mktemp -d); \"${CMAKE_COMMAND}\" -S \"${PROJECT_SOURCE_DIR}\" -B $d/build -DVANTAGE_WITH_PCL=OFF -DVANTAGE_WITH_CUDA=OFF -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_WITH_ROS=OFF -DVANTAGE_WITH_PYTHON=OFF > $d/configure.log || { cat $d/configure.log; exit 1; }; grep -q 'VANTAGE_WITH_PCL:BOOL=OFF' $d/build/CMakeCache.txt; v=\"$<TARGET_FILE:vantage_without_pcl>\"; if ldd $v | grep -i 'libpcl'; then echo 'vantage_without_pcl loads PCL'; exit 1; fi; $v map \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" -o $d/room.bt -q; $v bake $d/room.bt --semantics \"${PROJECT_SOURCE_DIR}/maps/semantics.yaml\" -o $d/b -q > /dev/null; $v plan $d/b --pose 2.5,1.5,0 > /dev/null; echo x > $d/f.pcd; if $v recognize $d/f.pcd 2> $d/err.txt; then exit 1; fi; grep -q 'built without it (VANTAGE_WITH_PCL=OFF)' $d/err.txt; if $v observe $d/b --cloud $d/f.pcd --pose 2.5,1.5,0 2> $d/err.txt; then exit 1; fi; grep -q 'install libpcl-dev' $d/err.txt; rm -rf $d")
-  set_tests_properties(runtime_without_pcl PROPERTIES TIMEOUT 600)
-  # The command line links no PCL and loads the plugin libvantage_pcl.so when a command needs it.
-  add_test(NAME cli_pcl_plugin
-    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli_pcl_plugin.sh" "$<TARGET_FILE:vantage>"
-            "$<TARGET_FILE:vantage_pcl>" "${PROJECT_SOURCE_DIR}/tests/data/room.yaml")
+    COMMAND sh -c "set -e; d=$(mktemp -d); \"${CMAKE_COMMAND}\" -S \"${PROJECT_SOURCE_DIR}\" -B $d/build -G 'Unix Makefiles' -DCMAKE_UNITY_BUILD=OFF -DVANTAGE_WITH_PCL=OFF -DVANTAGE_WITH_CUDA=OFF -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_WITH_ROS=OFF -DVANTAGE_WITH_PYTHON=OFF > $d/configure.log || { cat $d/configure.log; exit 1; }; grep -q 'VANTAGE_WITH_PCL:BOOL=OFF' $d/build/CMakeCache.txt; if grep -i 'pcl\\|vtk' $d/build/tools/CMakeFiles/vantage.dir/link.txt; then echo 'the command line of a build without PCL links PCL'; exit 1; fi; make -C $d/build/runtime/perception without_pcl.o > $d/build.log 2>&1 || { cat $d/build.log; exit 1; }; rm -rf $d")
+  set_tests_properties(runtime_without_pcl PROPERTIES TIMEOUT 300)
 endif()
 add_vantage_test(test_cli SOURCES test_cli.cpp LIBS vantage::precompute nlohmann_json::nlohmann_json)
 add_dependencies(test_cli vantage)
@@ -78,10 +72,10 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
 
 # The installed package works for a consumer: install into a temporary prefix, then configure,
 # build and run tests/consumer (find_package(vantage), one program per library).
-# With PCL, the installed command line finds its installed plugin (LIBDIR/vantage).
+# With PCL, the installed command line renders and recognises (PCL linked in).
 set(installed_pcl_check "")
 if(VANTAGE_WITH_PCL)
-  set(installed_pcl_check "$d/prefix/bin/vantage render \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" --pose 2.5,1.5,0 -o $d/frame.pcd > /dev/null; $d/prefix/bin/vantage recognize $d/frame.pcd > /dev/null; ")
+  set(installed_pcl_check "$d/build/tabletop; $d/prefix/bin/vantage render \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\" --pose 2.5,1.5,0 -o $d/frame.pcd > /dev/null; $d/prefix/bin/vantage recognize $d/frame.pcd > /dev/null; ")
 endif()
 add_test(NAME install_consumer
   COMMAND sh -c "set -e; d=$(mktemp -d); \"${CMAKE_COMMAND}\" --install \"${PROJECT_BINARY_DIR}\" --prefix $d/prefix > $d/install.log; \"${CMAKE_COMMAND}\" -S \"${CMAKE_CURRENT_SOURCE_DIR}/consumer\" -B $d/build -DCMAKE_PREFIX_PATH=$d/prefix -DCMAKE_BUILD_TYPE=Release > $d/configure.log || { cat $d/configure.log; exit 1; }; \"${CMAKE_COMMAND}\" --build $d/build -j2 > $d/build.log || { tail -40 $d/build.log; exit 1; }; $d/build/consumer \"${PROJECT_SOURCE_DIR}/tests/data/room.yaml\"; $d/build/next_view \"${PROJECT_BINARY_DIR}/tests/office/office_bundle\" 1.0 1.0 0.0 > $d/next_view.txt; \"$<TARGET_FILE:vantage>\" plan \"${PROJECT_BINARY_DIR}/tests/office/office_bundle\" --pose 1.0,1.0,0.0 > $d/plan.txt; head -n \"$(wc -l < $d/plan.txt)\" $d/next_view.txt | cmp - $d/plan.txt; ${installed_pcl_check}rm -rf $d")
