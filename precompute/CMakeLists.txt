@@ -25,6 +25,7 @@ vantage_library(precompute
   raycast/ray_scene.cpp
   sensor/depth_render.cpp
   sensor/noise.cpp
+  sensor/render_view.cpp
   sensor/scene_objects.cpp
   surfaces/containers.cpp
   surfaces/potential_map.cpp

@@ -28,9 +28,7 @@ bool SessionOptions::isValid(std::string* error) const {
   return true;
 }
 
-std::string bundleIdentity(const Bundle& b) {
-  return sha256File(b.dir / bundle::files::kManifest);
-}
+std::string bundleIdentity(const Bundle& b) { return sha256File(b.dir / bundle::files::kManifest); }
 
 SearchSession::SearchSession(const Bundle& b, SessionOptions options)
     : b_(&b), options_(std::move(options)), state_(b) {
@@ -63,8 +61,8 @@ Plan SearchSession::plan(const Pose2& robot, Policy policy) const {
 
 void SearchSession::checkCell(int32_t cell) const {
   if (cell < 0 || cell >= b_->cells())
-    throw Error("container cell " + std::to_string(cell) + " is not a cell of " +
-                b_->dir.string() + " (0 to " + std::to_string(b_->cells() - 1) + ")");
+    throw Error("container cell " + std::to_string(cell) + " is not a cell of " + b_->dir.string() +
+                " (0 to " + std::to_string(b_->cells() - 1) + ")");
 }
 
 int64_t SearchSession::explore(const std::vector<int32_t>& cells) {
@@ -236,8 +234,9 @@ SessionState SessionState::fromJson(const std::string& text) {
     st.region = j.at("region").get<std::vector<std::array<double, 2>>>();
   } catch (const nlohmann::json::exception&) {
     // The library's text (json.exception...) is not for the user.
-    throw Error("session state: not valid JSON with the keys a session writes (start a new "
-                "search, or restore a file SearchSession::state() wrote)");
+    throw Error(
+        "session state: not valid JSON with the keys a session writes (start a new "
+        "search, or restore a file SearchSession::state() wrote)");
   }
   return st;
 }

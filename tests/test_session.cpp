@@ -129,7 +129,7 @@ TEST(Session, TakenRecordsTheViewTheTiltAndTheMisses) {
   EXPECT_NEAR(s.cameraTilt(), -20 * M_PI / 180, 1e-6);
   EXPECT_EQ(s.views(), std::vector<int64_t>{1});
   EXPECT_EQ(s.givenUp(), std::vector<int32_t>{1});
-  const ViewTaken u = s.taken(0);  // the ideal sensor
+  const ViewTaken u = s.taken(0);                   // the ideal sensor
   EXPECT_EQ(u.new_cells, std::vector<int32_t>{0});  // cell 1 was explored (given up) already
   EXPECT_EQ(s.excluded(), (std::vector<int64_t>{1, 0}));
   EXPECT_EQ(s.explore(std::vector<int32_t>{2, 2}), 1);
@@ -160,9 +160,13 @@ TEST(Session, RefusesWhatIsNotTheBundlesOrOutOfRange) {
   EXPECT_NE(sessionRefusal([&] { s.setCameraTilt(M_PI); }).find("camera_tilt_deg 180"),
             std::string::npos);
   EXPECT_NE(sessionRefusal([&] { s.setCameraTilt(NAN); }).find("[-90, 90]"), std::string::npos);
-  EXPECT_NE(sessionRefusal([&] { s.setRegion({{0, 0}, {1, 1}}); }).find("2 corners; at least 3 are needed"),
+  EXPECT_NE(sessionRefusal([&] {
+              s.setRegion({{0, 0}, {1, 1}});
+            }).find("2 corners; at least 3 are needed"),
             std::string::npos);
-  EXPECT_NE(sessionRefusal([&] { s.setRegion({{0, 0}, {1, 1}, {NAN, 0}}); }).find("not finite"),
+  EXPECT_NE(sessionRefusal([&] {
+              s.setRegion({{0, 0}, {1, 1}, {NAN, 0}});
+            }).find("not finite"),
             std::string::npos);
   EXPECT_NE(sessionRefusal([&] { s.taken(7); }).find("viewpoint"), std::string::npos);
   EXPECT_NE(sessionRefusal([&] { s.taken(0, std::vector<int32_t>{5}); }).find("container cell 5"),
@@ -171,7 +175,8 @@ TEST(Session, RefusesWhatIsNotTheBundlesOrOutOfRange) {
             std::string::npos);
   SessionOptions bad;
   bad.give_up_after = 0;
-  EXPECT_NE(sessionRefusal([&] { SearchSession x(b, bad); }).find("give_up_after 0"), std::string::npos);
+  EXPECT_NE(sessionRefusal([&] { SearchSession x(b, bad); }).find("give_up_after 0"),
+            std::string::npos);
   bad = {};
   bad.robot.v_lin_mps = -1;
   EXPECT_NE(sessionRefusal([&] { SearchSession x(b, bad); }).find("robot:"), std::string::npos);
@@ -183,7 +188,9 @@ TEST(Session, RefusesWhatIsNotTheBundlesOrOutOfRange) {
   // A region without a viewpoint inside: next() says so; plan() calls the robot boxed in.
   s.setRegion({{10, 10}, {11, 10}, {11, 11}});
   EXPECT_EQ(s.next({0.5, 0.5, 0}).decision.why_none, NoneReason::kNoViewpointReachable);
-  EXPECT_NE(sessionRefusal([&] { s.plan({0.5, 0.5, 0}); }).find("no viewpoint is reachable"),
+  EXPECT_NE(sessionRefusal([&] {
+              s.plan({0.5, 0.5, 0});
+            }).find("no viewpoint is reachable"),
             std::string::npos);
 }
 
@@ -237,8 +244,9 @@ TEST(Session, AStateRestoredGoesOnAsTheSearchWouldHave) {
   const std::string why = sessionRefusal([&] { d.restore(damaged); });
   EXPECT_NE(why.find("out of range"), std::string::npos) << why;
   EXPECT_TRUE(d.views().empty());
-  EXPECT_NE(sessionRefusal([&] { SessionState::fromJson("{\"format\": 3}"); }).find("session state"),
-            std::string::npos);
+  EXPECT_NE(
+      sessionRefusal([&] { SessionState::fromJson("{\"format\": 3}"); }).find("session state"),
+      std::string::npos);
   EXPECT_NE(sessionRefusal([&] { SessionState::fromJson("[1,"); }).find("not valid JSON"),
             std::string::npos);
 }

@@ -23,6 +23,7 @@
 #include "vantage/perception/segment.h"
 #include "vantage/precompute/depth_camera.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/precompute/render_view.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/runtime/bundle.h"
 
@@ -130,9 +131,9 @@ int runRender(const RenderArgs& a) {
     throw Error("--quantize must be auto, on or off", {});
   ro.noise.quantization.enabled =
       a.quantize == "on" || (a.quantize == "auto" && ro.noise.model != NoiseModel::kNone);
-  if (!(a.max_incidence_deg > 0 && a.max_incidence_deg <= 90))
-    throw Error("--max-incidence must be in (0, 90] degrees");
   ro.max_incidence_deg = a.max_incidence_deg;
+  std::string why;
+  if (!isValid(ro, &why)) throw Error(why, {"max_incidence_deg"});
   if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   if (a.frame != "camera" && a.frame != "map")
     throw Error("--frame must be camera (the optical frame, as a Kinect driver) or map");
@@ -147,14 +148,13 @@ int runRender(const RenderArgs& a) {
   SdfOptions sdf;
   for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
   World world = loadWorld(a.world, sdf);
-  const Aabb wb = world.bounds();
-  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || pose.x_m < wb.min.x() ||
-      pose.x_m > wb.max.x() || pose.y_m < wb.min.y() || pose.y_m > wb.max.y()) {
-    std::ostringstream e;
-    e << "--pose " << a.pose << " is off the world " << a.world << " (x " << wb.min.x() << " to "
-      << wb.max.x() << ", y " << wb.min.y() << " to " << wb.max.y() << " m)";
-    throw Error(e.str());
-  }
+  ViewRequest view;
+  view.pose = pose;
+  view.tilt_deg = a.tilt_deg;
+  view.render = ro;
+  CameraMount level;  // the pose checked before the objects are placed, the tilt on its mount
+  level.pitch_down_deg = 0;
+  checkViewRequest(world, level, view);
   // The camera: the bundle's (what it was baked with), else the config's bake section.
   CameraMount mount;
   std::optional<Bundle> bundle;
@@ -166,7 +166,7 @@ int runRender(const RenderArgs& a) {
     BakeOptions bo;
     if (!a.config.empty()) applyBakeConfig(a.config, &bo);
     mount = bo.mount();
-    mount.floor_height_m = worldFloorHeight(world, pose.x_m, pose.y_m);
+    mount.floor_height_m = worldFloorHeight(world, pose.x_m, pose.y_m);  // before the objects
   }
   json placed = json::array();
   if (!requests.empty()) {
@@ -217,11 +217,10 @@ int runRender(const RenderArgs& a) {
                         {"sha256", obj.file.empty() ? "" : sha256File(obj.file)}});
     }
   }
-  if (!(std::abs(mount.pitch_down_deg + a.tilt_deg) < 90))
-    throw Error("--tilt " + std::to_string(a.tilt_deg) + " turns the camera past straight down");
-  const Eigen::Isometry3d T = mount.cameraInMap(pose, a.tilt_deg);
   const DepthRenderer renderer(world);
-  const RenderedFrame f = renderer.render(mount.camera, T, ro);
+  const RenderedView rv = renderView(renderer, world, mount, view);
+  const Eigen::Isometry3d& T = rv.T_map_camera;
+  const RenderedFrame& f = rv.frame;
   const PointCloud cloud = a.frame == "map" ? toMapFrame(f.cloud, T) : f.cloud;
 
   const json record = {{"vantage_version", VANTAGE_VERSION},

@@ -478,6 +478,9 @@ constexpr FlagOf kFlags[] = {
     {"blacklist", "--blacklist", false},
     {"camera_tilt_deg", "--camera-tilt", false},
     {"region", "--region", false},
+    {"pose", "--pose", false},
+    {"max_incidence_deg", "--max-incidence", false},
+    {"tilt_deg", "--tilt", false},
 };
 
 /// Replaces `from` where it stands as a whole word.

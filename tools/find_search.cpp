@@ -9,6 +9,7 @@
 
 #include "train.h"
 #include "vantage/core/error.h"
+#include "vantage/perception/recognize_in_map.h"
 #include "vantage/perception/segment.h"
 
 namespace vantage::sim {
@@ -126,17 +127,20 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
   const std::vector<int32_t> truth =
       visible ? train::standingPixels(f.cloud, f.object_of_pixel, T, target.z_m, so)
               : std::vector<int32_t>{};
+  MapRecognitionOptions mo;  // recognizeInMap puts the support at the container tops (so's)
+  mo.segment.max_supports = o_.max_supports;
+  mo.k = o_.k;
   auto detect = [&](const PointCloud& cloud, std::string* target_class) {
     std::vector<Eigen::Vector3d> hits;
-    const TabletopSegmentation s = segmentTabletop(cloud, so);
+    const MapRecognition r = recognizeInMap(cloud, T, b_, store_, mo);
     std::vector<train::ClusterMatch> m;
-    if (target_class && visible) m = train::matchClusters(s, truth, {target.world_object}, 0.5);
-    const std::vector<RecognizedCluster> rc = classifyClusters(cloud, s, *store_, o_.k);
-    for (size_t k = 0; k < rc.size(); ++k) {
-      const Classification& c = rc[k].classification;
+    if (target_class && visible)
+      m = train::matchClusters(r.segmentation, truth, {target.world_object}, 0.5);
+    for (size_t k = 0; k < r.clusters.size(); ++k) {
+      const Classification& c = r.clusters[k].classification;
       if (k < m.size() && m[k].object >= 0) *target_class = c.cls;
       if (c.unknown || c.label != target_label_) continue;
-      hits.push_back(T * rc[k].centroid);  // largest first
+      hits.push_back(r.centroids_map[k]);  // largest first
     }
     return hits;
   };

@@ -23,6 +23,7 @@
 #include "vantage/precompute/bake_options.h"
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/depth_camera.h"
+#include "vantage/precompute/render_view.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/precompute/world.h"
 #include "vantage/runtime/bundle.h"
@@ -192,29 +193,21 @@ struct PyRenderer {
     ro.noise.model = parseNoiseModel(noise);
     ro.noise.seed = seed;
     ro.noise.quantization.enabled = ro.noise.model != NoiseModel::kNone;
-    if (!(max_incidence_deg > 0 && max_incidence_deg <= 90))
-      throw Error("max_incidence_deg must be in (0, 90] degrees");
     ro.max_incidence_deg = max_incidence_deg;
     if (frame != "camera" && frame != "map")
       throw Error("frame must be 'camera' (the optical frame, as a Kinect driver) or 'map'");
-    const Aabb wb = world.bounds();
-    if (!std::isfinite(pose[0]) || !std::isfinite(pose[1]) || !std::isfinite(pose[2]) ||
-        pose[0] < wb.min.x() || pose[0] > wb.max.x() || pose[1] < wb.min.y() ||
-        pose[1] > wb.max.y())
-      throw Error("pose (" + std::to_string(pose[0]) + ", " + std::to_string(pose[1]) +
-                  ") is off the world (x " + std::to_string(wb.min.x()) + " to " +
-                  std::to_string(wb.max.x()) + ", y " + std::to_string(wb.min.y()) + " to " +
-                  std::to_string(wb.max.y()) + " m)");
-    CameraMount m = mount;
-    if (!mount_from_bundle) m.floor_height_m = worldFloorHeight(world, pose[0], pose[1]);
-    if (!(std::abs(m.pitch_down_deg + tilt_deg) < 90))
-      throw Error("tilt_deg " + std::to_string(tilt_deg) + " turns the camera past straight down");
-    const Eigen::Isometry3d T = m.cameraInMap({pose[0], pose[1], pose[2]}, tilt_deg);
-    RenderedFrame f;
+    ViewRequest v;
+    v.pose = {pose[0], pose[1], pose[2]};
+    v.tilt_deg = tilt_deg;
+    v.render = ro;
+    v.floor_from_world = !mount_from_bundle;
+    RenderedView rv;
     {
       nb::gil_scoped_release release;
-      f = renderer->render(m.camera, T, ro);
+      rv = renderView(*renderer, world, mount, v);
     }
+    const RenderedFrame& f = rv.frame;
+    const Eigen::Isometry3d& T = rv.T_map_camera;
     std::vector<float> xyz;
     xyz.reserve(f.cloud.points.size() * 3);
     for (const auto& p : f.cloud.points) {

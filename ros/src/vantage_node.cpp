@@ -134,13 +134,7 @@ class Node {
     xy_tolerance_m_ = pnh_.param("xy_goal_tolerance", 0.25);
     yaw_tolerance_rad_ = pnh_.param("yaw_goal_tolerance", 0.2);
     k_ = pnh_.param("k", 0);
-    SessionOptions so;
-    so.give_up_after = pnh_.param("give_up_after", 3);
-    RobotOptions& robot = so.robot;
-    robot.v_lin_mps = pnh_.param("v_lin_mps", robot.v_lin_mps);
-    robot.omega_radps = pnh_.param("omega_radps", robot.omega_radps);
-    robot.t_dwell_s = pnh_.param("t_dwell_s", robot.t_dwell_s);
-    robot.tilt_radps = pnh_.param("tilt_radps", robot.tilt_radps);
+    SessionOptions so = sessionParams();
     try {
       if (bundle_path.empty())
         throw Error("~bundle is not set: give the bake bundle folder (vantage bake ... -o DIR)");
@@ -207,6 +201,18 @@ class Node {
   }
 
  private:
+  /// The search's parameters (the library validates them: SessionOptions::isValid).
+  SessionOptions sessionParams() const {
+    SessionOptions so;
+    so.give_up_after = pnh_.param("give_up_after", 3);
+    RobotOptions& robot = so.robot;
+    robot.v_lin_mps = pnh_.param("v_lin_mps", robot.v_lin_mps);
+    robot.omega_radps = pnh_.param("omega_radps", robot.omega_radps);
+    robot.t_dwell_s = pnh_.param("t_dwell_s", robot.t_dwell_s);
+    robot.tilt_radps = pnh_.param("tilt_radps", robot.tilt_radps);
+    return so;
+  }
+
   /// ~region: [[x, y], ...] (metres, at least 3 corners), or none; a malformed one is an error.
   std::vector<std::array<double, 2>> regionParam() const {
     XmlRpc::XmlRpcValue v;

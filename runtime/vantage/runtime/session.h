@@ -39,9 +39,9 @@ struct ViewTaken {
 /// A session's state as a robot saves it between runs (state() / restore()): what was done, and
 /// the bundle it was done on. toJson()/fromJson() give it as a file.
 struct SessionState {
-  std::string bundle_manifest_sha256;  ///< of the bundle's manifest.json
-  int64_t cells = 0, viewpoints = 0;   ///< the bundle's sizes, checked on restore
-  std::vector<int32_t> explored;       ///< explored container cells, ascending
+  std::string bundle_manifest_sha256;          ///< of the bundle's manifest.json
+  int64_t cells = 0, viewpoints = 0;           ///< the bundle's sizes, checked on restore
+  std::vector<int32_t> explored;               ///< explored container cells, ascending
   std::vector<std::array<int32_t, 2>> misses;  ///< (cell, views that missed it), cell ascending
   std::vector<int64_t> views, failed;          ///< views taken; viewpoints that failed (goals)
   std::vector<int32_t> given_up;

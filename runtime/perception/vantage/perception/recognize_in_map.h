@@ -29,7 +29,7 @@ struct MapRecognitionOptions {
 /// store was given) and its centroid in the map frame.
 struct MapRecognition {
   TabletopSegmentation segmentation;
-  std::vector<RecognizedCluster> clusters;    ///< empty without a store, or without a support
+  std::vector<RecognizedCluster> clusters;     ///< empty without a store, or without a support
   std::vector<Eigen::Vector3d> centroids;      ///< per cluster of the segmentation, cloud frame
   std::vector<Eigen::Vector3d> centroids_map;  ///< the same in the map frame
   std::map<std::string, double> seconds;       ///< "describe", "match" (classifyClusters)
