@@ -33,7 +33,9 @@ std::string bundleIdentity(const Bundle& b) { return sha256File(b.dir / bundle::
 SearchSession::SearchSession(const Bundle& b, SessionOptions options)
     : b_(&b), options_(std::move(options)), state_(b) {
   std::string why;
-  if (!options_.isValid(&why)) throw Error(why);
+  if (!options_.isValid(&why))
+    throw Error(why, why.rfind("give_up_after", 0) == 0 ? std::vector<std::string>{"give_up_after"}
+                                                        : std::vector<std::string>{});
 }
 
 DecideOptions SearchSession::decideOptions() const {

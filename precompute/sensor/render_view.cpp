@@ -34,12 +34,13 @@ void checkViewRequest(const World& world, const CameraMount& mount, const ViewRe
                 {"tilt_deg"});
 }
 
-RenderedView renderView(const DepthRenderer& renderer, const World& world,
-                        const CameraMount& mount, const ViewRequest& v) {
+RenderedView renderView(const DepthRenderer& renderer, const World& world, const CameraMount& mount,
+                        const ViewRequest& v) {
   checkViewRequest(world, mount, v);
   RenderedView out;
   out.mount = mount;
-  if (v.floor_from_world) out.mount.floor_height_m = worldFloorHeight(world, v.pose.x_m, v.pose.y_m);
+  if (v.floor_from_world)
+    out.mount.floor_height_m = worldFloorHeight(world, v.pose.x_m, v.pose.y_m);
   out.T_map_camera = out.mount.cameraInMap(v.pose, v.tilt_deg);
   out.frame = renderer.render(out.mount.camera, out.T_map_camera, v.render);
   return out;

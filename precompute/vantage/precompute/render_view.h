@@ -37,7 +37,7 @@ struct RenderedView {
 void checkViewRequest(const World& world, const CameraMount& mount, const ViewRequest& v);
 
 /// checkViewRequest, then the frame (renderer: a DepthRenderer of `world`).
-RenderedView renderView(const DepthRenderer& renderer, const World& world,
-                        const CameraMount& mount, const ViewRequest& v);
+RenderedView renderView(const DepthRenderer& renderer, const World& world, const CameraMount& mount,
+                        const ViewRequest& v);
 
 }  // namespace vantage
