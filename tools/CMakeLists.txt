@@ -2,8 +2,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
-# Config and semantics parsing (YAML lives in tools/), shared by the CLI and the benchmarks.
-add_library(vantage_cli_config STATIC config.cpp)
+# Config and semantics parsing, shared by the CLI and the benchmarks (config/config.cpp: on its
+# way to a library of its own, vantage::config).
+add_library(vantage_cli_config STATIC ${PROJECT_SOURCE_DIR}/config/config.cpp)
 target_include_directories(vantage_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vantage_cli_config PUBLIC vantage::precompute vantage::runtime CLI11::CLI11
                       nlohmann_json::nlohmann_json PRIVATE yaml-cpp vantage_warnings)
