@@ -1,7 +1,7 @@
 # Benchmarks: bench_map.py drives the vantage binary; bench_bake is a binary so that every backend
 # and its baselines run in one process on the same rays.
 add_executable(bench_bake bench_bake.cpp)
-target_link_libraries(bench_bake PRIVATE vantage_cli_config vantage::precompute vantage_warnings)
+target_link_libraries(bench_bake PRIVATE vantage::config vantage::precompute vantage_warnings)
 target_include_directories(bench_bake PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(bench_bake PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -38,7 +38,7 @@ if(VANTAGE_WITH_PCL)
 find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
 find_package(TBB REQUIRED)
 add_executable(bench_sensor bench_sensor.cpp)
-target_link_libraries(bench_sensor PRIVATE vantage_cli_config vantage::perception vantage::precompute
+target_link_libraries(bench_sensor PRIVATE vantage::config vantage::perception vantage::precompute
                       TBB::tbb ${PCL_LIBRARIES} vantage_warnings)
 target_include_directories(bench_sensor PRIVATE ${PROJECT_SOURCE_DIR}/tests ${OCTOMAP_INCLUDE_DIRS})
 target_include_directories(bench_sensor SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -23,7 +23,7 @@
 #include <sstream>
 #include <thread>
 
-#include "commands.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
@@ -423,7 +423,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const Semantics sem = cli::readSemantics(semantics_path);  // exactly what vantage bake reads
+    const Semantics sem = config::readSemantics(semantics_path);  // exactly what vantage bake reads
     std::ostringstream table, notes, second;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     table << tableHeader(cores);

@@ -23,8 +23,8 @@
 #include <map>
 #include <sstream>
 
-#include "commands.h"
 #include "noise_check.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/error.h"
 #include "vantage/core/image.h"
 #include "vantage/perception/observe.h"
@@ -263,7 +263,7 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
   writeOctoMap(*m.tree, dir / "map.bt", true);
   const VoxelMap vm = VoxelMap::fromOcTree(*m.tree);
   const fs::path sem_path = fs::path(VANTAGE_SOURCE_DIR) / "maps/semantics.yaml";
-  const Semantics sem = cli::readSemantics(sem_path.string());
+  const Semantics sem = config::readSemantics(sem_path.string());
   BakeOptions bo;
   const BakeResult br = bake(vm, sem, bo);
   writeBundle(dir / "bundle", br, bo,

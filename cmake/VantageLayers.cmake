@@ -5,6 +5,10 @@
 #   runtime     core (+ kernels); never Embree, OctoMap, CUDA or precompute
 #   perception  runtime, core (+ kernels), PCL; never Embree, OctoMap, CUDA or precompute
 #   precompute  core, kernels, densebake, OctoMap, Embree, TBB, assimp
+#   config      precompute, runtime (+ core, kernels, densebake), yaml-cpp; never perception, PCL,
+#               CLI11 or tools/ (the command line)
+#   python      the libraries (config, precompute, runtime, perception); never tools/ or CLI11
+#               (checked in python/CMakeLists.txt, where the module is defined)
 # Includes are checked by the `layering` test (cmake/check_includes.cmake).
 
 # vantage_library(NAME [INTERFACE] SOURCES...): the library vantage_NAME, exported as
@@ -77,11 +81,14 @@ endfunction()
 
 function(vantage_check_layers)
   set(heavy "^embree" "^octo" "^CUDA::" "cudart" "^assimp" "[Pp][Cc][Ll]")
-  _vantage_forbid(vantage_kernels ${heavy} "^vantage_(core|densebake|runtime|precompute)$")
-  _vantage_forbid(vantage_core ${heavy} "^vantage_(densebake|runtime|precompute)$" "^TBB")
-  _vantage_forbid(vantage_runtime ${heavy} "^vantage_(densebake|precompute)$" "^TBB")
-  _vantage_forbid(vantage_densebake "^embree" "^octo" "^assimp" "^vantage_(runtime|precompute)$")
+  _vantage_forbid(vantage_kernels ${heavy} "^vantage_(core|densebake|runtime|precompute|config)$")
+  _vantage_forbid(vantage_core ${heavy} "^vantage_(densebake|runtime|precompute|config)$" "^TBB")
+  _vantage_forbid(vantage_runtime ${heavy} "^vantage_(densebake|precompute|config)$" "^TBB")
+  _vantage_forbid(vantage_densebake "^embree" "^octo" "^assimp"
+                  "^vantage_(runtime|precompute|config)$")
   _vantage_forbid(vantage_perception "^embree" "^octo" "^CUDA::" "cudart" "^assimp"
-                  "^vantage_(densebake|precompute)$")
-  _vantage_forbid(vantage_precompute "^vantage_(runtime|perception)$")
+                  "^vantage_(densebake|precompute|config)$")
+  _vantage_forbid(vantage_precompute "^vantage_(runtime|perception|config)$")
+  _vantage_forbid(vantage_config "[Pp][Cc][Ll]" "^CLI11" "^vantage$" "^vantage_cli"
+                  "^vantage_(perception|training)$")
 endfunction()

@@ -1,4 +1,5 @@
-# vantage::core — what every stage shares: errors, .npy and map_server PGM/YAML I/O, PNG images,
+# vantage::core — what every stage shares: errors, .npy and map_server PGM/YAML I/O, strict YAML
+# sections (yaml_section.h: configs, semantics, robot profiles), PNG images,
 # hashes, atomic writes, the one sparse CSR type (SuiteSparse), 2D grids, poses and boxes, and the
 # bake bundle's format, the camera mount and point clouds. No Embree, OctoMap, PCL or CUDA; of the
 # project only the header-only kernels (the camera model) below it.
@@ -27,6 +28,7 @@ vantage_library(core
   point_cloud.cpp
   sensor_mount.cpp
   sparse.cpp
+  yaml_section.cpp
 )
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen vantage::kernels

@@ -3,9 +3,11 @@
 # `pip install .` (scikit-build-core, pyproject.toml at the repository root).
 find_package(nanobind CONFIG REQUIRED)
 nanobind_add_module(_vantage NB_STATIC src/vantage_py.cpp)
-# vantage_cli_config: the semantics and config YAML readers, which live with the command line.
+# Never tools/ (the command line): the semantics and config readers are vantage::config's, the
+# robot profiles the runtime's (checked below and by the layering test).
 target_link_libraries(_vantage PRIVATE vantage::runtime vantage::perception vantage::precompute
-                      vantage_cli_config)
+                      vantage::config)
+_vantage_forbid(_vantage "^vantage$" "^vantage_training$" "^vantage_cli" "^CLI11")
 # In the build tree the package is build/python/vantage: the pure files are copied beside the
 # module, so PYTHONPATH=build/python imports what was just built.
 set(pkg "${CMAKE_CURRENT_BINARY_DIR}/vantage")

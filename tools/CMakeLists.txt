@@ -1,15 +1,7 @@
+# The vantage command line: option registration and printing over the libraries (config,
+# training, precompute, runtime, perception), the simulator and the experiment runner.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(yaml-cpp REQUIRED)
-
-# Config and semantics parsing, shared by the CLI and the benchmarks (config/config.cpp: on its
-# way to a library of its own, vantage::config).
-add_library(vantage_cli_config STATIC ${PROJECT_SOURCE_DIR}/config/config.cpp)
-target_include_directories(vantage_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vantage_cli_config PUBLIC vantage::precompute vantage::runtime CLI11::CLI11
-                      nlohmann_json::nlohmann_json PRIVATE yaml-cpp vantage_warnings)
-# Built-in robot profiles are read from maps/robots.
-target_compile_definitions(vantage_cli_config PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Training and testing of the recognition (renderer + perception), shared by the CLI and bench/.
 find_package(TBB REQUIRED)
@@ -22,6 +14,7 @@ target_link_libraries(vantage_training PUBLIC vantage::precompute vantage::perce
 # vantage::perception, and with it PCL).
 add_executable(vantage
   main.cpp
+  cli_support.cpp
   mpi_shard.cpp
   cmd_train.cpp
   find_search.cpp
@@ -33,9 +26,9 @@ add_executable(vantage
   rendered_sensor.cpp
   sim.cpp
 )
-target_link_libraries(vantage PRIVATE vantage_cli_config vantage_training vantage::precompute
+target_link_libraries(vantage PRIVATE vantage::config vantage_training vantage::precompute
                       vantage::runtime vantage::perception CLI11::CLI11
-                      nlohmann_json::nlohmann_json yaml-cpp TBB::tbb vantage_warnings)
+                      nlohmann_json::nlohmann_json TBB::tbb vantage_warnings)
 target_include_directories(vantage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                            ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}"
@@ -60,6 +53,6 @@ endif()
 set(VANTAGE_HAS_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
 
 if(SKBUILD)
-  # pip install .: only the Python module (which uses vantage_cli_config) is wanted.
+  # pip install .: only the Python module (which uses the libraries, never tools/) is wanted.
   set_target_properties(vantage vantage_training PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()

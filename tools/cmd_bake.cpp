@@ -10,6 +10,8 @@
 
 #include "commands.h"
 #include "mpi_shard.h"
+#include "vantage/config/config.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -36,8 +38,8 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
   const int rank = mpi ? mpi->rank() : 0;
   BakeOptions o;
   // A robot profile first; a config file and the flags override it.
-  if (!a.robot.empty()) loadRobotProfile(a.robot).applyTo(&o);
-  if (!a.config.empty()) applyBakeConfig(a.config, &o);
+  if (!a.robot.empty()) config::applyRobotProfile(loadRobotProfile(a.robot), &o);
+  if (!a.config.empty()) config::applyBakeConfig(a.config, &o);
   if (a.backend) o.backend = parseBackend(*a.backend);
   if (a.yaws) o.yaws = *a.yaws;
   if (a.pixel_step) o.pixel_step = *a.pixel_step;
@@ -78,7 +80,7 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
                 << std::setprecision(2) << load_s << " s)\n";
     };
   const fs::path out(a.output);
-  BakeResult r = bakeFiles(files, readSemantics(a.semantics), o, progressPrinter(quiet));
+  BakeResult r = bakeFiles(files, config::readSemantics(a.semantics), o, progressPrinter(quiet));
   if (!r.complete) return 0;  // a rank > 0: its rows went to rank 0
   if (!a.export_grid.empty()) {
     // The dense problem as the cpu-dda and cuda backends see it, with V from the CPU (the map is

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "commands.h"
+#include "vantage/config/config.h"
 #include "vantage/core/bundle_format.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -114,7 +115,7 @@ int mapInfo(const InfoArgs& a) {
   if (!record.json.empty()) prov = nlohmann::json::parse(record.json, nullptr, false);
   const int64_t known = s.occupied_voxels + s.free_voxels;
   const int64_t total = known + s.unknown_voxels;
-  nlohmann::json j = toJson(s);
+  nlohmann::json j = config::toJson(s);
   j["kind"] = "map";
   j["file"] = a.file;
   j["tree_type"] = s.tree_type;

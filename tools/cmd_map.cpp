@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "vantage/config/config.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/file_check.h"
@@ -75,8 +76,8 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
                           {"warnings", world.warnings}}},
                         {"inputs_sha256", sha256Hex(all_hashes)},
                         {"inputs", inputs},
-                        {"options", toJson(a.options)},
-                        {"robot", a.profile ? a.profile->record() : nlohmann::json(nullptr)},
+                        {"options", config::toJson(a.options)},
+                        {"robot", a.profile ? config::toJson(*a.profile) : nlohmann::json(nullptr)},
                         {"build",
                          {{"navigable_cells", s.navigable_cells},
                           {"scan_positions", s.scan_positions},
@@ -92,16 +93,16 @@ nlohmann::json provenanceRecord(const MapArgs& a, const World& world, const MapB
                             {"navigable", s.seconds_navigable},
                             {"scan", s.seconds_scan},
                             {"octree", s.seconds_octree}}}}},
-                        {"map", toJson(ms)}};
+                        {"map", config::toJson(ms)}};
 }
 
 int runMap(MapArgs& a) {
   MapOptions& o = a.options;
   if (!a.robot.empty()) {
     a.profile = loadRobotProfile(a.robot);
-    a.profile->applyTo(&o);
+    config::applyRobotProfile(*a.profile, &o);
   }
-  if (!a.config.empty()) applyMapConfig(a.config, &o);
+  if (!a.config.empty()) config::applyMapConfig(a.config, &o);
   if (a.resolution) o.resolution_m = *a.resolution;
   if (a.stride) o.scan_stride_m = *a.stride;
   if (a.angular) o.angular_step_deg = *a.angular;

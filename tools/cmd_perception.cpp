@@ -12,6 +12,11 @@
 #include "commands.h"
 #include "sim.h"
 #include "train.h"
+#include "vantage/config/catalog.h"
+#include "vantage/config/config.h"
+#include "vantage/config/explored_mask.h"
+#include "vantage/config/provenance.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/image.h"
@@ -80,32 +85,9 @@ Image depthPreview(const PointCloud& cloud, double min_m, double max_m) {
 
 }  // namespace
 
-ObjectCatalog loadCatalog(const std::string& catalog, const std::string& objects_dir) {
-  fs::path dir = objects_dir;
-  if (dir.empty()) {
-    const char* env = std::getenv("VANTAGE_OBJECTS_DIR");
-    dir = env ? fs::path(env) : fs::path(VANTAGE_SOURCE_DIR) / ".." / "shared" / "data" / "objects";
-  }
-  return loadObjectCatalog(
-      catalog.empty() ? fs::path(VANTAGE_SOURCE_DIR) / "maps" / "objects.yaml" : fs::path(catalog),
-      dir);
-}
-
 void warnIfOtherWorld(const Bundle& b, const std::string& world) {
-  // The bundle names its map; `vantage map` wrote the map's record beside it, with the world's
-  // hash first among its inputs. Where either is gone, there is nothing to compare.
-  std::error_code ec;
-  if (!fs::is_regular_file(b.manifest.provenance.map.path, ec)) return;
-  const json r = json::parse(readMapRecord(b.manifest.provenance.map.path).json, nullptr, false);
-  if (r.is_discarded() || !r.contains("inputs") || !r["inputs"].is_array() || r["inputs"].empty() ||
-      !r["inputs"][0].is_object() || !r["inputs"][0].contains("sha256") ||
-      !r["inputs"][0]["sha256"].is_string())
-    return;
-  if (r["inputs"][0]["sha256"].get<std::string>() != sha256File(world))
-    std::cerr << "vantage: warning: " << b.dir.string() << " was baked from "
-              << b.manifest.provenance.map.path << ", whose record says it was mapped from "
-              << "another world than " << world
-              << "; frames of this world need not match the bundle's cells\n";
+  const std::string warning = config::otherWorldWarning(b, world);
+  if (!warning.empty()) std::cerr << "vantage: warning: " << warning << "\n";
 }
 
 namespace {
@@ -163,16 +145,16 @@ int runRender(const RenderArgs& a) {
     warnIfOtherWorld(*bundle, a.world);
   } else {
     BakeOptions bo;
-    if (!a.config.empty()) applyBakeConfig(a.config, &bo);
+    if (!a.config.empty()) config::applyBakeConfig(a.config, &bo);
     mount = bo.mount();
     mount.floor_height_m = worldFloorHeight(world, pose.x_m, pose.y_m);
   }
   json placed = json::array();
   if (!requests.empty()) {
     const fs::path maps = fs::path(VANTAGE_SOURCE_DIR) / "maps";
-    const ObjectCatalog catalog = loadCatalog(a.catalog, a.objects_dir);
-    const Semantics sem =
-        readSemantics(a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
+    const ObjectCatalog catalog = config::loadCatalog(a.catalog, a.objects_dir);
+    const Semantics sem = config::readSemantics(
+        a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
     // The placer's scene holds the world as it is now, so placements do not stack; the objects
     // added below only append to `world`.
     const ObjectPlacer placer(world, sem, mount.floor_height_m);
@@ -310,8 +292,8 @@ int runObserve(const ObserveArgs& a) {
   oo.clip_to_depth_range = !a.all_depths;
   const CloudObserver observer(b, oo);
   std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
-  if (!a.explored.empty()) explored = readExploredMask(a.explored, b.cells());
-  checkMaskOutput(a.write_explored, b.cells(), a.force);
+  if (!a.explored.empty()) explored = config::readExploredMask(a.explored, b.cells());
+  config::checkMaskOutput(a.write_explored, b.cells(), a.force);
   if (!a.plot.empty()) checkFileOutput(a.plot, a.force, file_kind::kPng);
   PointCloud cloud = readPcd(a.cloud);
   const bool registered = !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity());

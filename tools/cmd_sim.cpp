@@ -18,6 +18,10 @@
 #include "find_search.h"
 #include "rendered_sensor.h"
 #include "sim.h"
+#include "vantage/config/catalog.h"
+#include "vantage/config/config.h"
+#include "vantage/config/explored_mask.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -62,9 +66,9 @@ int runPlan(const PlanArgs& a) {
   BundleLoadOptions lo;
   lo.expected_map = a.map;
   const Bundle b = Bundle::load(a.bundle, lo);
-  checkMaskOutput(a.write_explored, b.cells(), a.force);
+  config::checkMaskOutput(a.write_explored, b.cells(), a.force);
   SearchState s(b);
-  if (!a.explored.empty()) s.setExploredMask(readExploredMask(a.explored, b.cells()));
+  if (!a.explored.empty()) s.setExploredMask(config::readExploredMask(a.explored, b.cells()));
   DecideOptions d;
   for (const int64_t v : a.blacklist) {
     if (v < 0 || v >= b.viewpoints())
@@ -82,7 +86,7 @@ int runPlan(const PlanArgs& a) {
   std::string text = planJson(plan);
   if (profile || (!plan.done() && !a.write_explored.empty())) {
     nlohmann::json j = nlohmann::json::parse(text);
-    if (profile) j["robot"] = profile->record();
+    if (profile) j["robot"] = config::toJson(*profile);
     if (!plan.done() && !a.write_explored.empty()) {
       s.observe(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
       writeAtomically(
@@ -291,7 +295,7 @@ int runExperiment(const ExperimentArgs& a) {
   if (finding) {
     store.emplace(ModelStore::load(a.f.models));
     store->classIndex(a.f.find);  // an unknown class fails before any bake
-    catalog.emplace(loadCatalog(a.f.catalog, a.f.objects_dir));
+    catalog.emplace(config::loadCatalog(a.f.catalog, a.f.objects_dir));
   }
   std::ostringstream find_md;
   find_md << "| world | policy | found | false stops | not found | time to find s (recognition) "
@@ -305,7 +309,7 @@ int runExperiment(const ExperimentArgs& a) {
   fs::create_directories(out / "plots");
   const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
   const auto worlds = experimentWorlds(a, maps_dir);
-  const Semantics sem = readSemantics((maps_dir / "semantics.yaml").string());
+  const Semantics sem = config::readSemantics((maps_dir / "semantics.yaml").string());
   std::optional<RobotProfile> profile;
   if (!a.robot.empty()) profile = loadRobotProfile(a.robot);
   const RobotOptions robot = profile ? profile->motion : RobotOptions{};
@@ -331,13 +335,13 @@ int runExperiment(const ExperimentArgs& a) {
     // Map and bake as the user would (the same library calls as vantage map / bake).
     const World w = loadWorld(path);
     MapOptions mo;
-    if (profile) profile->applyTo(&mo);
+    if (profile) config::applyRobotProfile(*profile, &mo);
     const MapResult m = buildMap(w, mo);
     const fs::path bt = out / "maps" / (name + ".bt");
     writeOctoMap(*m.tree, bt, true);
     const VoxelMap vm = VoxelMap::fromOcTree(*m.tree);
     BakeOptions bo;
-    if (profile) profile->applyTo(&bo);
+    if (profile) config::applyRobotProfile(*profile, &bo);
     for (const auto& [sn, p] : w.start_poses) bo.start_positions_m.push_back({p.x_m, p.y_m});
     const BakeResult br = bake(vm, sem, bo);
     const fs::path bdir = out / "bundles" / name;
@@ -456,9 +460,9 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
   const sim::FindOptions fo = findOptions(a.f.find, a.f.distractors, a.f.frames_per_view);
   const ModelStore store = ModelStore::load(a.f.models);
   store.classIndex(a.f.find);
-  const ObjectCatalog catalog = loadCatalog(a.f.catalog, a.f.objects_dir);
+  const ObjectCatalog catalog = config::loadCatalog(a.f.catalog, a.f.objects_dir);
   const Semantics sem =
-      readSemantics((fs::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string());
+      config::readSemantics((fs::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string());
   const sim::FindScene scene = sim::placeFindScene(b, w, catalog, sem, fo, a.seed);
   const sim::Episode ideal = sim::runEpisode(b, start, policy, robot);
   const sim::FindTrial t = sim::runFindTrial(b, scene, store, start, policy, robot, ro, fo, ideal);
@@ -473,7 +477,7 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
                        {"z_m", o.z_m}});
   const nlohmann::json j = {
       {"policy", t.episode.policy},
-      {"robot", profile ? profile->record() : nlohmann::json(nullptr)},
+      {"robot", profile ? config::toJson(*profile) : nlohmann::json(nullptr)},
       {"find", a.f.find},
       {"objects", objects},
       {"outcome", t.result.stopped ? (t.result.correct ? "found" : "false_stop") : "not_found"},

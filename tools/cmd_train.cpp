@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "train.h"
+#include "vantage/config/catalog.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/file_check.h"
 #include "vantage/core/hash.h"
@@ -58,7 +59,7 @@ int runTrain(const TrainArgs& a) {
   const fs::path out(a.out);
   checkOutput(out, a.force, ModelStore::isStore);
 
-  const ObjectCatalog catalog = loadCatalog(a.catalog, a.objects_dir);
+  const ObjectCatalog catalog = config::loadCatalog(a.catalog, a.objects_dir);
   std::vector<CatalogObject> objects;
   if (a.only.empty()) {
     objects = catalog.objects;

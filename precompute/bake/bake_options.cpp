@@ -1,7 +1,6 @@
 // The bake's options: validation, the backends' names, and the record a bundle keeps.
 #include "vantage/precompute/bake_options.h"
 
-#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -32,33 +31,18 @@ const char* backendName(Backend b) {
 
 bool BakeOptions::isValid(std::string* error) const {
   std::ostringstream e;
-  const auto& c = camera;
-  // The bounds are those a bundle's reader accepts (bundle_format.cpp).
-  if (!(c.width_px > 0 && c.height_px > 0 && c.width_px <= 16384 && c.height_px <= 16384))
-    e << "camera width_px and height_px must be 1 to 16384 (a zero field of view sees nothing)";
-  else if (!(c.fx_px > 0 && c.fy_px > 0 && c.fx_px < 1e6 && c.fy_px < 1e6))
-    e << "camera fx_px and fy_px must be in (0, 1e6) px";
-  else if (!(std::isfinite(c.cx_px) && std::isfinite(c.cy_px)))
-    e << "camera cx_px and cy_px must be finite";
-  else if (!(c.min_range_m >= 0 && c.min_range_m < c.max_range_m && c.max_range_m < 1000))
-    e << "camera min_range_m (" << c.min_range_m << ") must be >= 0 and below max_range_m ("
-      << c.max_range_m << "), which must be below 1000 m";
+  // The camera, the tilts and the mount are checked as a robot profile's are (sensor_mount.h).
+  std::string p;
+  if (!(p = cameraProblem(camera)).empty())
+    e << p;
   else if (!(yaws >= 1 && orientations() <= 64))
     e << "yaws must be >= 1 (and yaws × tilts <= 64), got " << yaws;
-  else if (tilts_deg.empty())
-    e << "tilts_deg needs at least one value (0 for none)";
-  else if (std::any_of(tilts_deg.begin(), tilts_deg.end(),
-                       [&](double t) { return !(std::abs(camera_pitch_down_deg + t) < 90); }))
-    e << "every tilt must be a number that keeps the pitch (camera_pitch_down_deg + tilt) "
-         "within (-90, 90) degrees";
+  else if (!(p = tiltsProblem(tilts_deg, camera_pitch_down_deg)).empty())
+    e << p;
   else if (!(viewpoint_stride_m > 0 && viewpoint_stride_m <= 100))
     e << "viewpoint_stride_m must be in (0, 100] m";
-  else if (!(robot_radius_m >= 0 && robot_radius_m < 2))
-    e << "robot_radius_m must be in [0, 2) m";
-  else if (!(camera_height_m > 0 && camera_height_m < 3))
-    e << "camera_height_m must be in (0, 3) m";
-  else if (!(std::abs(camera_pitch_down_deg) < 90))
-    e << "camera_pitch_down_deg must be in (-90, 90)";
+  else if (!(p = mountProblem(robot_radius_m, camera_height_m, camera_pitch_down_deg)).empty())
+    e << p;
   else if (!(obstacle_min_height_m < obstacle_max_height_m))
     e << "obstacle_min_height_m must be below obstacle_max_height_m";
   else if (!(device_memory_mb >= 0))

@@ -15,7 +15,8 @@
 #include <optional>
 #include <sstream>
 
-#include "commands.h"
+#include "vantage/config/config.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/error.h"
 #include "vantage/core/npy.h"
 #include "vantage/perception/observe.h"
@@ -27,6 +28,7 @@
 #include "vantage/precompute/world.h"
 #include "vantage/runtime/bundle.h"
 #include "vantage/runtime/plan.h"
+#include "vantage/runtime/robot_profile.h"
 #include "vantage/runtime/search.h"
 
 namespace nb = nanobind;
@@ -306,7 +308,7 @@ NB_MODULE(_vantage, m) {
       .def_rw("t_dwell_s", &RobotOptions::t_dwell_s)
       .def_rw("tilt_radps", &RobotOptions::tilt_radps)
       .def_static(
-          "profile", [](const std::string& name) { return cli::loadRobotProfile(name).motion; },
+          "profile", [](const std::string& name) { return loadRobotProfile(name).motion; },
           "name"_a,
           "the speeds, tilt speed and dwell of a robot profile (maps/robots NAME or a file)");
 
@@ -355,8 +357,8 @@ NB_MODULE(_vantage, m) {
          std::optional<int> pixel_step, bool unknown_free, bool force, const std::string& config,
          const std::string& robot) {
         BakeOptions o;
-        if (!robot.empty()) cli::loadRobotProfile(robot).applyTo(&o);
-        if (!config.empty()) cli::applyBakeConfig(config, &o);
+        if (!robot.empty()) config::applyRobotProfile(loadRobotProfile(robot), &o);
+        if (!config.empty()) config::applyBakeConfig(config, &o);
         o.backend = parseBackend(backend);
         if (yaws) o.yaws = *yaws;
         if (stride) o.viewpoint_stride_m = *stride;
@@ -367,7 +369,7 @@ NB_MODULE(_vantage, m) {
         BakeResult r;
         {
           nb::gil_scoped_release release;
-          r = bakeFiles(files, cli::readSemantics(semantics), o);
+          r = bakeFiles(files, config::readSemantics(semantics), o);
         }
         nb::dict d;
         d["path"] = out;

@@ -5,6 +5,7 @@
 /// pan/tilt unit). One definition of the camera pose for the bake, the renderer and the runtime:
 /// they must agree on it, or the observed cells would not be the baked ones.
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "vantage/core/geometry.h"
@@ -23,5 +24,16 @@ struct CameraMount {
   /// `robot`, tilted by `tilt_deg` more than the pitch. Its columns are kernels::cameraAxes.
   Eigen::Isometry3d cameraInMap(const Pose2& robot, double tilt_deg = 0.0) const;
 };
+
+/// The checks of a camera and its mount that a bake's options (BakeOptions::isValid) and a robot
+/// profile (RobotProfile::isValid) share, in that order. Each returns "" when the values can be
+/// used, else why not, naming the fields as BakeOptions spells them.
+/// The intrinsics and range: the bounds a bundle's reader accepts (bundle_format.cpp).
+std::string cameraProblem(const kernels::PinholeCamera& camera);
+/// At least one tilt, and each keeps the pitch (camera_pitch_down_deg + tilt) within ±90°.
+std::string tiltsProblem(const std::vector<double>& tilts_deg, double camera_pitch_down_deg);
+/// The robot's radius, the camera's height above the floor and its pitch.
+std::string mountProblem(double robot_radius_m, double camera_height_m,
+                         double camera_pitch_down_deg);
 
 }  // namespace vantage

@@ -1,0 +1,30 @@
+// The records beside maps and bundles (provenance.h).
+#include "vantage/config/provenance.h"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "vantage/core/hash.h"
+#include "vantage/precompute/octomap_io.h"
+#include "vantage/runtime/bundle.h"
+
+namespace vantage::config {
+
+std::string otherWorldWarning(const Bundle& b, const std::string& world) {
+  using nlohmann::json;
+  // The bundle names its map; `vantage map` wrote the map's record beside it, with the world's
+  // hash first among its inputs. Where either is gone, there is nothing to compare.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(b.manifest.provenance.map.path, ec)) return "";
+  const json r = json::parse(readMapRecord(b.manifest.provenance.map.path).json, nullptr, false);
+  if (r.is_discarded() || !r.contains("inputs") || !r["inputs"].is_array() || r["inputs"].empty() ||
+      !r["inputs"][0].is_object() || !r["inputs"][0].contains("sha256") ||
+      !r["inputs"][0]["sha256"].is_string())
+    return "";
+  if (r["inputs"][0]["sha256"].get<std::string>() == sha256File(world)) return "";
+  return b.dir.string() + " was baked from " + b.manifest.provenance.map.path +
+         ", whose record says it was mapped from another world than " + world +
+         "; frames of this world need not match the bundle's cells";
+}
+
+}  // namespace vantage::config

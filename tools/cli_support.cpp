@@ -1,0 +1,153 @@
+// The command line's own helpers (commands.h): arguments parsed from text, progress lines, and
+// library errors in this command line's words.
+#include <cctype>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "vantage/core/error.h"
+
+namespace vantage::cli {
+
+namespace {
+std::vector<std::string> g_command_line;
+
+/// Comma-separated finite numbers ("1,2.5,-3"); false on anything else (a trailing comma too).
+bool parseNumberList(const std::string& text, std::vector<double>* v) {
+  std::stringstream ss(text);
+  std::string item;
+  if (text.empty() || text.back() == ',') return false;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v->push_back(std::stod(item, &used));
+      if (used != item.size() || !std::isfinite(v->back())) return false;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+const std::vector<std::string>& commandLine() { return g_command_line; }
+
+Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional) {
+  std::vector<double> v;
+  const bool ok = parseNumberList(text, &v);
+  if (!ok || v.size() > 3 || v.size() < (yaw_optional ? 2u : 3u))
+    throw Error(flag + " '" + text + "': expected " + (yaw_optional ? "X,Y or " : "") +
+                "X,Y,YAW (metres, metres, radians)");
+  // Any yaw is an angle, but one beyond a few turns is a mistake (and loses its precision).
+  if (v.size() == 3 && !(std::abs(v[2]) <= 100))
+    throw Error(flag + " '" + text + "': YAW must be in radians, within ±100");
+  return Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+}
+
+std::vector<std::array<double, 2>> parsePolygonArg(const std::string& text,
+                                                   const std::string& flag) {
+  const std::string expected =
+      flag + " '" + text + "': expected X,Y;X,Y;X,Y (at least 3 corners, metres)";
+  std::vector<std::array<double, 2>> poly;
+  if (text.empty() || text.back() == ';') throw Error(expected);
+  std::stringstream ss(text);
+  std::string corner;
+  while (std::getline(ss, corner, ';')) {
+    std::vector<double> v;
+    if (!parseNumberList(corner, &v) || v.size() != 2) throw Error(expected);
+    poly.push_back({v[0], v[1]});
+  }
+  if (poly.size() < 3) throw Error(expected);
+  return poly;
+}
+
+Aabb parseBounds(const std::string& text) {
+  std::vector<double> v;
+  const bool ok = parseNumberList(text, &v);
+  if (!ok || v.size() != 6 || !(v[0] < v[3] && v[1] < v[4] && v[2] < v[5]))
+    throw Error("--bounds '" + text +
+                "': expected XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX in metres, each minimum below its "
+                "maximum");
+  Aabb b;
+  b.min = Eigen::Vector3d(v[0], v[1], v[2]);
+  b.max = Eigen::Vector3d(v[3], v[4], v[5]);
+  return b;
+}
+
+void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
+
+ProgressFn progressPrinter(bool quiet) {
+  if (quiet) return {};
+  return [last_phase = std::string(), last_decile = -1](std::string_view phase, double f) mutable {
+    const int decile = static_cast<int>(f * 10);
+    if (phase == last_phase && decile == last_decile) return;
+    if (phase != last_phase || decile != last_decile) {
+      std::cerr << "[vantage] " << phase << " " << static_cast<int>(f * 100) << "%\n";
+    }
+    last_phase = std::string(phase);
+    last_decile = decile;
+  };
+}
+
+namespace {
+
+/// The flag of each option field the library's messages may name (vantage/core/error.h).
+struct FlagOf {
+  const char* field;
+  const char* flag;
+  bool boolean;  ///< a switch ("set overwrite" → "pass --force")
+};
+constexpr FlagOf kFlags[] = {
+    {"overwrite", "--force", true},
+    {"device_memory_mb", "--device-memory-mb", false},
+    {"viewpoint_stride_m", "--viewpoint-stride", false},
+    {"backend", "--backend", false},
+    {"model_path", "--model-path", false},
+    {"strict", "--strict", true},
+    {"bounds", "--bounds", false},
+    {"resolution_m", "--resolution", false},
+    {"expected_resolution_m", "bake.resolution_m (in --config)", false},
+    {"height_tolerance_m", "--tolerance", false},
+    {"min_points_per_cell", "--min-points", false},
+    {"robot_profile", "--robot", false},
+};
+
+/// Replaces `from` where it stands as a whole word.
+void replaceAll(std::string* s, const std::string& from, const std::string& to) {
+  auto word = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
+  for (size_t at = s->find(from); at != std::string::npos;) {
+    const size_t end = at + from.size();
+    if ((at > 0 && word((*s)[at - 1])) ||
+        (end < s->size() && word(from.back()) && word((*s)[end]))) {
+      at = s->find(from, end);
+      continue;
+    }
+    s->replace(at, from.size(), to);
+    at = s->find(from, at + to.size());
+  }
+}
+
+}  // namespace
+
+std::string forCommandLine(const Error& e) {
+  // One line, and nothing a file put into the message (an escape sequence, a bell, a stray
+  // byte) reaches the terminal as it is.
+  std::string m = printable(e.what(), 4000);
+  for (const std::string& field : e.options())
+    for (const auto& f : kFlags) {
+      if (field != f.field) continue;
+      if (f.boolean) {
+        replaceAll(&m, "set " + field, std::string("pass ") + f.flag);
+      } else {
+        replaceAll(&m, "set " + field + " to ", std::string("use ") + f.flag + " ");
+      }
+      replaceAll(&m, field, f.flag);
+    }
+  return m;
+}
+
+}  // namespace vantage::cli
