@@ -73,6 +73,7 @@ add_subdirectory(densebake)
 add_subdirectory(runtime)
 add_subdirectory(precompute)
 add_subdirectory(config)
+add_subdirectory(training)
 add_subdirectory(tools)
 vantage_check_layers()
 
@@ -84,11 +85,11 @@ endif()
 include(cmake/VantageFrontEnds.cmake)
 
 # The installed package: find_package(vantage) gives vantage::core, vantage::runtime,
-# vantage::perception, vantage::precompute, vantage::config (and vantage::kernels,
-# vantage::densebake beneath them).
+# vantage::perception, vantage::precompute, vantage::config, vantage::training (and
+# vantage::kernels, vantage::densebake beneath them).
 include(CMakePackageConfigHelpers)
 install(TARGETS vantage_kernels vantage_core vantage_densebake vantage_runtime vantage_perception
-                vantage_precompute vantage_config
+                vantage_precompute vantage_config vantage_training
         EXPORT vantageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

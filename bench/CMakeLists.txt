@@ -61,7 +61,7 @@ if(VANTAGE_WITH_PCL)
 # force (bench_recognition.cpp says what it prints).
 find_package(PCL 1.10 REQUIRED COMPONENTS common features search kdtree)
 add_executable(bench_recognition bench_recognition.cpp)
-target_link_libraries(bench_recognition PRIVATE vantage_training TBB::tbb ${PCL_LIBRARIES}
+target_link_libraries(bench_recognition PRIVATE vantage::training TBB::tbb ${PCL_LIBRARIES}
                       vantage_warnings)
 target_include_directories(bench_recognition SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(bench_recognition PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

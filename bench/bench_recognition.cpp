@@ -26,11 +26,11 @@
 #include <random>
 #include <sstream>
 
-#include "train.h"
 #include "vantage/core/error.h"
 #include "vantage/perception/pcd.h"
 #include "vantage/perception/recognize.h"
 #include "vantage/perception/segment.h"
+#include "vantage/training/train.h"
 
 namespace fs = std::filesystem;
 using namespace vantage;
@@ -117,9 +117,9 @@ int main(int argc, char** argv) {
       const ObjectCatalog cat =
           loadObjectCatalog(fs::path(VANTAGE_SOURCE_DIR) / "maps/objects.yaml",
                             fs::path(VANTAGE_SOURCE_DIR) / "../shared/data/objects");
-      train::TrainOptions o = train::trainDefaults();
+      training::TrainOptions o = training::trainDefaults();
       for (int s = 0; s < 4; ++s) {
-        World w = train::tableWorld(o);
+        World w = training::tableWorld(o);
         for (int j = 0; j < 3; ++j) {
           Eigen::Affine3d P = Eigen::Affine3d::Identity();
           P.translate(Eigen::Vector3d(-0.2 + 0.2 * j, 0.05 * (j - 1), o.table_height_m));
@@ -127,8 +127,8 @@ int main(int argc, char** argv) {
           w.addObject(names[s][j], "object", objectMesh(cat.find(names[s][j])), P);
         }
         const double az = 0.4 + 1.3 * s, d = 1.2 + 0.13 * s;
-        const Eigen::Isometry3d T = train::lookAt({d * std::cos(az), d * std::sin(az), 1.2},
-                                                  {0, 0, o.table_height_m + 0.08});
+        const Eigen::Isometry3d T = training::lookAt({d * std::cos(az), d * std::sin(az), 1.2},
+                                                     {0, 0, o.table_height_m + 0.08});
         o.render.noise.seed = 100 + s;
         Frame f{"rendered_" + std::to_string(s),
                 DepthRenderer(w).render(o.camera, T, o.render).cloud,

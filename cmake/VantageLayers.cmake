@@ -7,6 +7,8 @@
 #   precompute  core, kernels, densebake, OctoMap, Embree, TBB, assimp
 #   config      precompute, runtime (+ core, kernels, densebake), yaml-cpp; never perception, PCL,
 #               CLI11 or tools/ (the command line)
+#   training    precompute, perception (+ runtime, core, kernels, densebake), TBB; never config,
+#               CLI11 or tools/
 #   python      the libraries (config, precompute, runtime, perception); never tools/ or CLI11
 #               (checked in python/CMakeLists.txt, where the module is defined)
 # Includes are checked by the `layering` test (cmake/check_includes.cmake).
@@ -83,12 +85,14 @@ function(vantage_check_layers)
   set(heavy "^embree" "^octo" "^CUDA::" "cudart" "^assimp" "[Pp][Cc][Ll]")
   _vantage_forbid(vantage_kernels ${heavy} "^vantage_(core|densebake|runtime|precompute|config)$")
   _vantage_forbid(vantage_core ${heavy} "^vantage_(densebake|runtime|precompute|config)$" "^TBB")
-  _vantage_forbid(vantage_runtime ${heavy} "^vantage_(densebake|precompute|config)$" "^TBB")
+  _vantage_forbid(vantage_runtime ${heavy} "^vantage_(densebake|precompute|config|training)$"
+                  "^TBB")
   _vantage_forbid(vantage_densebake "^embree" "^octo" "^assimp"
                   "^vantage_(runtime|precompute|config)$")
   _vantage_forbid(vantage_perception "^embree" "^octo" "^CUDA::" "cudart" "^assimp"
-                  "^vantage_(densebake|precompute|config)$")
-  _vantage_forbid(vantage_precompute "^vantage_(runtime|perception|config)$")
+                  "^vantage_(densebake|precompute|config|training)$")
+  _vantage_forbid(vantage_precompute "^vantage_(runtime|perception|config|training)$")
   _vantage_forbid(vantage_config "[Pp][Cc][Ll]" "^CLI11" "^vantage$" "^vantage_cli"
                   "^vantage_(perception|training)$")
+  _vantage_forbid(vantage_training "^CLI11" "^vantage$" "^vantage_cli" "^vantage_config$")
 endfunction()

@@ -7,7 +7,7 @@ nanobind_add_module(_vantage NB_STATIC src/vantage_py.cpp)
 # robot profiles the runtime's (checked below and by the layering test).
 target_link_libraries(_vantage PRIVATE vantage::runtime vantage::perception vantage::precompute
                       vantage::config)
-_vantage_forbid(_vantage "^vantage$" "^vantage_training$" "^vantage_cli" "^CLI11")
+_vantage_forbid(_vantage "^vantage$" "^vantage_cli" "^CLI11")
 # In the build tree the package is build/python/vantage: the pure files are copied beside the
 # module, so PYTHONPATH=build/python imports what was just built.
 set(pkg "${CMAKE_CURRENT_BINARY_DIR}/vantage")

@@ -53,7 +53,7 @@ if(VANTAGE_WITH_PCL)
   add_vantage_test(test_perception SOURCES test_perception.cpp
     LIBS vantage::perception vantage::precompute TBB::tbb)
   add_vantage_test(test_recognition SOURCES test_recognition.cpp
-    LIBS vantage_training nlohmann_json::nlohmann_json)
+    LIBS vantage::training nlohmann_json::nlohmann_json)
   # A build without PCL (-DVANTAGE_WITH_PCL=OFF, one definition of perception per build:
   # runtime/perception/without_pcl.cpp) still configures, its command line links no PCL, and the
   # one source only that build compiles compiles. Cheap (configure, and one object: ~4 s on 2

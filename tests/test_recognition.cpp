@@ -13,12 +13,13 @@
 #include <random>
 
 #include "test_support.h"
-#include "train.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
 #include "vantage/perception/recognize.h"
 #include "vantage/perception/segment.h"
+#include "vantage/training/store.h"
+#include "vantage/training/train.h"
 
 namespace vantage {
 namespace {
@@ -33,9 +34,9 @@ struct View {
 };
 View renderView(const std::string& object, double d, double az, double h, uint64_t seed = 1,
                 double yaw = 0) {
-  train::TrainOptions o = train::trainDefaults();
+  training::TrainOptions o = training::trainDefaults();
   o.render.noise.seed = seed;
-  World w = train::tableWorld(o);
+  World w = training::tableWorld(o);
   ObjectCatalog cat;
   const TriangleMesh mesh = objectMesh(cat.find(object));
   Eigen::Affine3d P = Eigen::Affine3d::Identity();
@@ -44,7 +45,8 @@ View renderView(const std::string& object, double d, double az, double h, uint64
   View v;
   v.object = w.addObject("obj", "object:obj", mesh, P);
   const double top = mesh.triangleBounds().max.z();
-  v.T = train::lookAt({d * std::cos(az), d * std::sin(az), h}, {0, 0, o.table_height_m + top / 2});
+  v.T =
+      training::lookAt({d * std::cos(az), d * std::sin(az), h}, {0, 0, o.table_height_m + top / 2});
   v.frame = DepthRenderer(w).render(o.camera, v.T, o.render);
   return v;
 }
@@ -60,7 +62,7 @@ std::vector<int32_t> objectPixels(const View& v) {
 
 TEST(LookAt, TheOpticalAxisMeetsTheTargetAndImageDownIsDown) {
   const Eigen::Vector3d eye(1.0, 2.0, 1.5), target(0.2, 0.5, 0.8);
-  const Eigen::Isometry3d T = train::lookAt(eye, target);
+  const Eigen::Isometry3d T = training::lookAt(eye, target);
   const Eigen::Vector3d z = T.linear().col(2), y = T.linear().col(1);
   EXPECT_NEAR((z - (target - eye).normalized()).norm(), 0, 1e-12);
   EXPECT_LT(y.z(), 0);                           // image rows grow towards the floor
@@ -126,8 +128,8 @@ TEST(Vfh, TheSizeComponentTellsACubeFromABiggerOne) {
 
 TEST(Segment, ASecondTableInViewIsASecondSupport) {
   // The training table (top 0.75 m) and a low side table (top 0.45 m) beside it, a box on each.
-  train::TrainOptions o = train::trainDefaults();
-  World w = train::tableWorld(o);
+  training::TrainOptions o = training::trainDefaults();
+  World w = training::tableWorld(o);
   Eigen::Affine3d P = Eigen::Affine3d::Identity();
   P.translate(Eigen::Vector3d(0, 0.85, 0.225));
   w.addObject("side_table", "table", makeBox({0.6, 0.6, 0.45}), P);
@@ -138,7 +140,7 @@ TEST(Segment, ASecondTableInViewIsASecondSupport) {
   B.translate(Eigen::Vector3d(0.0, 0.85, 0.45));
   w.addObject("a", "object:a", box, A);
   w.addObject("b", "object:b", box, B);
-  const Eigen::Isometry3d T = train::lookAt({1.6, 0.4, 1.3}, {0, 0.4, 0.5});
+  const Eigen::Isometry3d T = training::lookAt({1.6, 0.4, 1.3}, {0, 0.4, 0.5});
   const RenderedFrame f = DepthRenderer(w).render(o.camera, T, o.render);
   SegmentOptions so = supportAt(o.segment, T, 0.4, 0.8);
   const TabletopSegmentation one = segmentTabletop(f.cloud, so);
@@ -332,10 +334,10 @@ TEST(Accumulate, ThePixelMeanOfNFramesHasNoiseOverRootN) {
   ASSERT_TRUE(mean.organized());
   ASSERT_EQ(mean.size(), frames[0].size());
   // Against the noise-free frame, over the table top's pixels.
-  train::TrainOptions o = train::trainDefaults();
+  training::TrainOptions o = training::trainDefaults();
   o.render.noise.model = NoiseModel::kNone;
   o.render.noise.quantization.enabled = false;
-  World w = train::tableWorld(o);
+  World w = training::tableWorld(o);
   const RenderedFrame exact = DepthRenderer(w).render(o.camera, a.T, o.render);
   double e1 = 0, e4 = 0;
   int n = 0;
@@ -366,9 +368,9 @@ TEST(Accumulate, ThePixelMeanOfNFramesHasNoiseOverRootN) {
 
 TEST(PrCurves, PrecisionAndRecallByHand) {
   const std::vector<std::string> classes = {"a", "b"};
-  train::TestSet t;
+  training::TestSet t;
   auto sample = [&](int truth, std::vector<int> labels) {
-    train::TestSample s;
+    training::TestSample s;
     s.truth = truth;
     float d = 1;
     for (int l : labels) s.neighbours.push_back({0, l, d++});
@@ -380,7 +382,7 @@ TEST(PrCurves, PrecisionAndRecallByHand) {
   sample(0, {0, 1, 1});
   sample(1, {1, 1, 1});
   sample(1, {0, 1, 1});
-  const train::PrCurves pr = train::prCurves(t, classes, 0, 0, 0.75);
+  const training::PrCurves pr = training::prCurves(t, classes, 0, 0, 0.75);
   EXPECT_DOUBLE_EQ(pr.precision[0][0], 2.0 / 3);
   EXPECT_DOUBLE_EQ(pr.precision[1][0], 1.0);
   EXPECT_DOUBLE_EQ(pr.recall[1][0], 0.5);
@@ -391,9 +393,40 @@ TEST(PrCurves, PrecisionAndRecallByHand) {
   // has b at 2/3: the rule falls back to the best lowest precision (2/3 at K = 1).
   EXPECT_EQ(pr.chosen_k, 1);
   EXPECT_NE(pr.k_rule.find("no K keeps precision"), std::string::npos);
-  const train::PrCurves lax = train::prCurves(t, classes, 0, 0, 0.6);
-  EXPECT_EQ(lax.chosen_k, train::kMaxK);  // every K has both ≥ 2/3 > 0.6
+  const training::PrCurves lax = training::prCurves(t, classes, 0, 0, 0.6);
+  EXPECT_EQ(lax.chosen_k, training::kMaxK);  // every K has both ≥ 2/3 > 0.6
   EXPECT_EQ(lax.confusion[1][0] + lax.confusion[1][1], 2);
+}
+
+TEST(Store, TheRulesByHand) {
+  // The objects by name, each an error when the catalogue does not know it.
+  const ObjectCatalog catalog =
+      loadObjectCatalog(test::sourceDir() / "maps/objects.yaml", test::scratchDir());
+  const auto two = training::selectObjects(catalog, {"beer", "wood_cube_7_5cm"});
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].name, "wood_cube_7_5cm");  // in the catalogue's order
+  EXPECT_EQ(two[1].name, "beer");
+  EXPECT_THROW(training::selectObjects(catalog, {"teapot"}), Error);
+  // A training set without signatures, or with an object none of whose views gave one.
+  training::TrainingSet ts;
+  EXPECT_THROW(training::checkTrainingSet(ts), Error);
+  ts.data.signatures.assign(308, 0.0f);
+  ts.data.labels = {0};
+  ts.objects = {{"beer", "water_bottle", "cylinder", "", 1}, {"can", "can", "cylinder", "", 0}};
+  try {
+    training::checkTrainingSet(ts);
+    ADD_FAILURE() << "an object without signatures passed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("object can: none of its views"), std::string::npos);
+  }
+  // K is the curves' choice, with its rule and the test it came from.
+  training::PrCurves pr;
+  pr.chosen_k = 7;
+  pr.k_rule = "the rule";
+  ModelStoreInfo info;
+  training::chooseK(pr, 5, &info);
+  EXPECT_EQ(info.k, 7);
+  EXPECT_EQ(info.k_source, "the rule, on 5 rendered test scenes disjoint from training");
 }
 
 TEST(Train, RenderedViewsOfUnseenPosesAreRecognised) {
@@ -402,11 +435,11 @@ TEST(Train, RenderedViewsOfUnseenPosesAreRecognised) {
       loadObjectCatalog(test::sourceDir() / "maps/objects.yaml", test::sharedData() / "objects");
   std::vector<CatalogObject> objects;
   for (const char* n : {"mug", "coke_can", "cracker_box", "bowl"}) objects.push_back(cat.find(n));
-  train::TrainOptions o = train::trainDefaults();
+  training::TrainOptions o = training::trainDefaults();
   o.azimuths = 12;
   o.distances_m = {1.0, 1.5};
   o.camera_heights_m = {1.2};
-  const train::TrainingSet ts = train::renderTrainingSet(objects, o);
+  const training::TrainingSet ts = training::renderTrainingSet(objects, o);
   EXPECT_EQ(ts.views, 4 * 12 * 2);
   EXPECT_LT(ts.failed, ts.views / 10) << (ts.failures.empty() ? "" : ts.failures[0]);
   const fs::path dir = test::scratchDir();
@@ -421,9 +454,9 @@ TEST(Train, RenderedViewsOfUnseenPosesAreRecognised) {
   for (size_t i = 0; i < objects.size(); ++i)
     for (int j = 0; j < 3; ++j) {
       const double az = 0.37 + 2.1 * j, d = 1.25;
-      train::TrainOptions t = o;
+      training::TrainOptions t = o;
       t.render.noise.seed = 1000 + 10 * i + j;
-      World w = train::tableWorld(t);
+      World w = training::tableWorld(t);
       const TriangleMesh mesh = objectMesh(objects[i]);
       Eigen::Affine3d P = Eigen::Affine3d::Identity();
       P.translate(Eigen::Vector3d(0.05, -0.03, t.table_height_m));
@@ -432,13 +465,13 @@ TEST(Train, RenderedViewsOfUnseenPosesAreRecognised) {
       const Eigen::Vector3d target(0.05, -0.03,
                                    t.table_height_m + mesh.triangleBounds().max.z() / 2);
       const Eigen::Isometry3d T =
-          train::lookAt(target + Eigen::Vector3d(d * std::cos(az), d * std::sin(az), 0) +
-                            Eigen::Vector3d(0, 0, 1.3 - target.z()),
-                        target);
+          training::lookAt(target + Eigen::Vector3d(d * std::cos(az), d * std::sin(az), 0) +
+                               Eigen::Vector3d(0, 0, 1.3 - target.z()),
+                           target);
       const RenderedFrame f = DepthRenderer(w).render(t.camera, T, t.render);
       const TabletopSegmentation s =
           segmentTabletop(f.cloud, supportAt(t.segment, T, t.table_height_m, t.table_height_m));
-      const auto m = train::matchClusters(s, f.object_of_pixel, {obj}, 0.5);
+      const auto m = training::matchClusters(s, f.object_of_pixel, {obj}, 0.5);
       for (size_t k = 0; k < m.size(); ++k) {
         if (m[k].object < 0) continue;
         const auto sig = vfhSignature(f.cloud, s.clusters[k]);

@@ -3,13 +3,7 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-# Training and testing of the recognition (renderer + perception), shared by the CLI and bench/.
 find_package(TBB REQUIRED)
-add_library(vantage_training STATIC train.cpp)
-target_include_directories(vantage_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vantage_training PUBLIC vantage::precompute vantage::perception
-                      PRIVATE TBB::tbb vantage_warnings)
-
 # The command line (none of its files includes PCL: perception's headers are PCL-free; it links
 # vantage::perception, and with it PCL).
 add_executable(vantage
@@ -26,7 +20,7 @@ add_executable(vantage
   rendered_sensor.cpp
   sim.cpp
 )
-target_link_libraries(vantage PRIVATE vantage::config vantage_training vantage::precompute
+target_link_libraries(vantage PRIVATE vantage::config vantage::training vantage::precompute
                       vantage::runtime vantage::perception CLI11::CLI11
                       nlohmann_json::nlohmann_json TBB::tbb vantage_warnings)
 target_include_directories(vantage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
@@ -54,5 +48,5 @@ set(VANTAGE_HAS_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
 
 if(SKBUILD)
   # pip install .: only the Python module (which uses the libraries, never tools/) is wanted.
-  set_target_properties(vantage vantage_training PROPERTIES EXCLUDE_FROM_ALL ON)
+  set_target_properties(vantage PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()

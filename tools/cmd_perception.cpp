@@ -11,7 +11,6 @@
 
 #include "commands.h"
 #include "sim.h"
-#include "train.h"
 #include "vantage/config/catalog.h"
 #include "vantage/config/config.h"
 #include "vantage/config/explored_mask.h"
@@ -29,6 +28,7 @@
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/runtime/bundle.h"
+#include "vantage/training/train.h"
 
 namespace vantage::cli {
 

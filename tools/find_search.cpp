@@ -7,9 +7,9 @@
 #include <optional>
 #include <random>
 
-#include "train.h"
 #include "vantage/core/error.h"
 #include "vantage/perception/segment.h"
+#include "vantage/training/train.h"
 
 namespace vantage::sim {
 
@@ -124,13 +124,13 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
   // Clusters of the target class in a cloud, as map-frame centroids; `target_class` gets what
   // the cluster that is the target (IoU ≥ 0.5 with its pixels) was taken for ("" none is).
   const std::vector<int32_t> truth =
-      visible ? train::standingPixels(f.cloud, f.object_of_pixel, T, target.z_m, so)
+      visible ? training::standingPixels(f.cloud, f.object_of_pixel, T, target.z_m, so)
               : std::vector<int32_t>{};
   auto detect = [&](const PointCloud& cloud, std::string* target_class) {
     std::vector<Eigen::Vector3d> hits;
     const TabletopSegmentation s = segmentTabletop(cloud, so);
-    std::vector<train::ClusterMatch> m;
-    if (target_class && visible) m = train::matchClusters(s, truth, {target.world_object}, 0.5);
+    std::vector<training::ClusterMatch> m;
+    if (target_class && visible) m = training::matchClusters(s, truth, {target.world_object}, 0.5);
     const std::vector<RecognizedCluster> rc = classifyClusters(cloud, s, *store_, o_.k);
     for (size_t k = 0; k < rc.size(); ++k) {
       const Classification& c = rc[k].classification;

@@ -13,7 +13,7 @@
 #include "vantage/precompute/depth_camera.h"
 #include "vantage/precompute/scene_objects.h"
 
-namespace vantage::train {
+namespace vantage::training {
 
 struct TrainOptions {
   /// Camera distances from the object (m, horizontal): the paper trains beyond 0.6 m; out to
@@ -123,4 +123,4 @@ void plotPrCurves(const PrCurves& pr, const std::string& title, const std::strin
 void plotConfusion(const PrCurves& pr, const std::string& title, const std::string& png);
 std::string confusionMarkdown(const PrCurves& pr);
 
-}  // namespace vantage::train
+}  // namespace vantage::training
