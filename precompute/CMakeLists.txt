@@ -2,8 +2,9 @@
 # (map/), ray casting with Embree (raycast/), containers and the potential location map
 # (surfaces/), viewpoints (viewpoints/), visibility with one file per backend (visibility/), the
 # bake driver and strengths (bake/), the bundle writer (bundle/) and the depth camera
-# simulation with tabletop objects (sensor/). The only library that links
-# OctoMap, Embree and assimp; it never includes runtime headers.
+# simulation with tabletop objects (sensor/); at the base, beneath the stages, the bake's
+# options that every stage reads (bake_options.cpp: validation, backend names, the record). The
+# only library that links OctoMap, Embree and assimp; it never includes runtime headers.
 find_package(embree 3 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(TBB REQUIRED)
@@ -13,6 +14,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 vantage_library(precompute
+  bake_options.cpp
   world/mesh.cpp
   world/mesh_loader.cpp
   world/scene_yaml.cpp
@@ -38,7 +40,6 @@ vantage_library(precompute
   visibility/reference.cpp
   bake/bake.cpp
   bake/shard.cpp
-  bake/bake_options.cpp
   bake/coverage.cpp
   bundle/bundle_writer.cpp
   bundle/heatmaps.cpp
