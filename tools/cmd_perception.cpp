@@ -2,7 +2,6 @@
 // vantage observe (the explored mask from a point cloud, paper §4.3).
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -28,7 +27,6 @@
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/runtime/bundle.h"
-#include "vantage/training/train.h"
 
 namespace vantage::cli {
 

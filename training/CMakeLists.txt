@@ -13,3 +13,7 @@ vantage_library(training
 target_link_libraries(vantage_training PUBLIC vantage::precompute vantage::perception
                       nlohmann_json::nlohmann_json
                       PRIVATE TBB::tbb $<BUILD_INTERFACE:vantage_warnings>)
+if(SKBUILD)
+  # pip install .: only the Python module is wanted, and it does not train.
+  set_target_properties(vantage_training PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
