@@ -18,6 +18,10 @@
 #include "find_search.h"
 #include "rendered_sensor.h"
 #include "sim.h"
+#include "vantage/config/catalog.h"
+#include "vantage/config/config.h"
+#include "vantage/config/explored_mask.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/atomic_write.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -61,19 +65,19 @@ int runPlan(const PlanArgs& a) {
   BundleLoadOptions lo;
   lo.expected_map = a.map;
   const Bundle b = Bundle::load(a.bundle, lo);
-  checkMaskOutput(a.write_explored, b.cells(), a.force);
+  config::checkMaskOutput(a.write_explored, b.cells(), a.force);
   std::optional<RobotProfile> profile;
   SessionOptions so;
   so.policy = parsePolicy(a.policy);
   so.robot = robotFor(a.robot, b, &profile);
   SearchSession session(b, so);
-  if (!a.explored.empty()) session.setExploredMask(readExploredMask(a.explored, b.cells()));
+  if (!a.explored.empty()) session.setExploredMask(config::readExploredMask(a.explored, b.cells()));
   for (const int64_t v : a.blacklist) session.blacklist(v);
   session.setCameraTilt(a.camera_tilt_deg * M_PI / 180.0);
   if (!a.region.empty()) session.setRegion(parsePolygonArg(a.region, "--region"));
   const Plan plan = session.plan(pose);
   nlohmann::json j = planToJson(plan);
-  if (profile) j["robot"] = profile->record();
+  if (profile) j["robot"] = config::toJson(*profile);
   if (!plan.done() && !a.write_explored.empty()) {
     session.taken(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
     writeAtomically(
@@ -280,7 +284,7 @@ int runExperiment(const ExperimentArgs& a) {
   if (finding) {
     store.emplace(ModelStore::load(a.f.models));
     store->classIndex(a.f.find);  // an unknown class fails before any bake
-    catalog.emplace(loadCatalog(a.f.catalog, a.f.objects_dir));
+    catalog.emplace(config::loadCatalog(a.f.catalog, a.f.objects_dir));
   }
   std::ostringstream find_md;
   find_md << "| world | policy | found | false stops | not found | time to find s (recognition) "
@@ -294,7 +298,7 @@ int runExperiment(const ExperimentArgs& a) {
   fs::create_directories(out / "plots");
   const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
   const auto worlds = experimentWorlds(a, maps_dir);
-  const Semantics sem = readSemantics((maps_dir / "semantics.yaml").string());
+  const Semantics sem = config::readSemantics((maps_dir / "semantics.yaml").string());
   std::optional<RobotProfile> profile;
   if (!a.robot.empty()) profile = loadRobotProfile(a.robot);
   const RobotOptions robot = profile ? profile->motion : RobotOptions{};
@@ -320,13 +324,13 @@ int runExperiment(const ExperimentArgs& a) {
     // Map and bake as the user would (the same library calls as vantage map / bake).
     const World w = loadWorld(path);
     MapOptions mo;
-    if (profile) profile->applyTo(&mo);
+    if (profile) config::applyRobotProfile(*profile, &mo);
     const MapResult m = buildMap(w, mo);
     const fs::path bt = out / "maps" / (name + ".bt");
     writeOctoMap(*m.tree, bt, true);
     const VoxelMap vm = VoxelMap::fromOcTree(*m.tree);
     BakeOptions bo;
-    if (profile) profile->applyTo(&bo);
+    if (profile) config::applyRobotProfile(*profile, &bo);
     for (const auto& [sn, p] : w.start_poses) bo.start_positions_m.push_back({p.x_m, p.y_m});
     const BakeResult br = bake(vm, sem, bo);
     const fs::path bdir = out / "bundles" / name;
@@ -449,7 +453,7 @@ nlohmann::json episodeJson(const sim::Episode& e, const std::optional<RobotProfi
                      {"t_s", s.t_s},
                      {"coverage", s.coverage}});
   return {{"policy", e.policy},
-          {"robot", profile ? profile->record() : nlohmann::json(nullptr)},
+          {"robot", profile ? config::toJson(*profile) : nlohmann::json(nullptr)},
           {"start", {e.start.x_m, e.start.y_m, e.start.yaw_rad}},
           {"views", e.steps.size()},
           {"time_s", e.time_s},
@@ -467,9 +471,9 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
   const sim::FindOptions fo = findOptions(a.f.find, a.f.distractors, a.f.frames_per_view);
   const ModelStore store = ModelStore::load(a.f.models);
   store.classIndex(a.f.find);
-  const ObjectCatalog catalog = loadCatalog(a.f.catalog, a.f.objects_dir);
+  const ObjectCatalog catalog = config::loadCatalog(a.f.catalog, a.f.objects_dir);
   const Semantics sem =
-      readSemantics((fs::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string());
+      config::readSemantics((fs::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string());
   const sim::FindScene scene = sim::placeFindScene(b, w, catalog, sem, fo, a.seed);
   const sim::Episode ideal = sim::runEpisode(b, start, policy, robot);
   const sim::FindTrial t = sim::runFindTrial(b, scene, store, start, policy, robot, ro, fo, ideal);
@@ -484,7 +488,7 @@ int runFindSim(const SimArgs& a, const Bundle& b, const World& w, const RenderOp
                        {"z_m", o.z_m}});
   const nlohmann::json j = {
       {"policy", t.episode.policy},
-      {"robot", profile ? profile->record() : nlohmann::json(nullptr)},
+      {"robot", profile ? config::toJson(*profile) : nlohmann::json(nullptr)},
       {"find", a.f.find},
       {"objects", objects},
       {"outcome", t.result.stopped ? (t.result.correct ? "found" : "false_stop") : "not_found"},

@@ -7,10 +7,10 @@
 #include <optional>
 #include <random>
 
-#include "train.h"
 #include "vantage/core/error.h"
 #include "vantage/perception/recognize_in_map.h"
 #include "vantage/perception/segment.h"
+#include "vantage/training/train.h"
 
 namespace vantage::sim {
 
@@ -125,7 +125,7 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
   // Clusters of the target class in a cloud, as map-frame centroids; `target_class` gets what
   // the cluster that is the target (IoU ≥ 0.5 with its pixels) was taken for ("" none is).
   const std::vector<int32_t> truth =
-      visible ? train::standingPixels(f.cloud, f.object_of_pixel, T, target.z_m, so)
+      visible ? training::standingPixels(f.cloud, f.object_of_pixel, T, target.z_m, so)
               : std::vector<int32_t>{};
   MapRecognitionOptions mo;  // recognizeInMap puts the support at the container tops (so's)
   mo.segment.max_supports = o_.max_supports;
@@ -133,9 +133,9 @@ std::vector<int32_t> RecognitionSensor::see(int64_t viewpoint) {
   auto detect = [&](const PointCloud& cloud, std::string* target_class) {
     std::vector<Eigen::Vector3d> hits;
     const MapRecognition r = recognizeInMap(cloud, T, b_, store_, mo);
-    std::vector<train::ClusterMatch> m;
+    std::vector<training::ClusterMatch> m;
     if (target_class && visible)
-      m = train::matchClusters(r.segmentation, truth, {target.world_object}, 0.5);
+      m = training::matchClusters(r.segmentation, truth, {target.world_object}, 0.5);
     for (size_t k = 0; k < r.clusters.size(); ++k) {
       const Classification& c = r.clusters[k].classification;
       if (k < m.size() && m[k].object >= 0) *target_class = c.cls;
