@@ -326,8 +326,9 @@ def test_refusals_are_the_librarys_as_the_command_line_gives_them(bundle):
     r = subprocess.run([BINARY, "plan", BUNDLE, "--pose", "1,1,0", "--robot", "no_such_robot"],
                        capture_output=True, text=True)
     assert r.returncode != 0
-    with pytest.raises(vantage.Error) as e:
+    with pytest.raises(vantage.Error, match=r"^robot_profile no_such_robot: no such built-in") as e:
         vantage.Robot.profile("no_such_robot")
-    assert str(e.value) in r.stderr
+    # The field name where the command line shows its flag, the words the same.
+    assert str(e.value).replace("robot_profile", "--robot", 1) in r.stderr
     # Nothing refused stayed in the search.
     assert s.failed == [] and s.region == [] and s.camera_tilt_deg == 0

@@ -32,6 +32,7 @@
 #include "vantage/perception/segment.h"
 #include "vantage/runtime/bundle.h"
 #include "vantage/runtime/plan.h"
+#include "vantage/runtime/robot_profile.h"
 #include "vantage/runtime/session.h"
 #include "vantage_ros/Blacklist.h"
 #include "vantage_ros/DetectionArray.h"
@@ -109,8 +110,11 @@ size_t rosoutListeners() {
 std::string forNode(const std::exception& e) {
   std::string m = e.what();
   if (const auto* v = dynamic_cast<const Error*>(&e))
-    for (const std::string& field : v->options())
-      if (const size_t at = m.find(field); at != std::string::npos) m.insert(at, "~");
+    for (const std::string& field : v->options()) {
+      const std::string param = field == "robot_profile" ? "robot" : field;
+      if (const size_t at = m.find(field); at != std::string::npos)
+        m.replace(at, field.size(), "~" + param);
+    }
   return printable(m, 4000);
 }
 
@@ -134,14 +138,23 @@ class Node {
     xy_tolerance_m_ = pnh_.param("xy_goal_tolerance", 0.25);
     yaw_tolerance_rad_ = pnh_.param("yaw_goal_tolerance", 0.2);
     k_ = pnh_.param("k", 0);
-    SessionOptions so = sessionParams();
     try {
+      SessionOptions so = sessionParams();
       if (bundle_path.empty())
         throw Error("~bundle is not set: give the bake bundle folder (vantage bake ... -o DIR)");
       if (mode_ != "move_base" && mode_ != "publish_only")
         throw Error("~mode '" + mode_ + "': expected move_base or publish_only");
       so.policy = parsePolicy(policy_name_);
       bundle_ = std::make_unique<Bundle>(Bundle::load(bundle_path));
+      if (!robot_name_.empty() && bundle_->manifest.robot != robot_name_)
+        ROS_WARN(
+            "vantage_node: %s was baked %s; ~robot %s sets only the speeds and dwell here (bake "
+            "with --robot for its camera)",
+            bundle_path.c_str(),
+            bundle_->manifest.robot.empty()
+                ? "without a robot profile"
+                : ("for robot '" + bundle_->manifest.robot + "'").c_str(),
+            robot_name_.c_str());
       observer_ = std::make_unique<CloudObserver>(*bundle_);
       session_ = std::make_unique<SearchSession>(*bundle_, so);
       session_->setRegion(regionParam());
@@ -201,11 +214,19 @@ class Node {
   }
 
  private:
-  /// The search's parameters (the library validates them: SessionOptions::isValid).
-  SessionOptions sessionParams() const {
+  /// The search's parameters (the library validates them: SessionOptions::isValid). ~robot, a
+  /// robot profile (maps/robots NAME or a file), gives the speeds, tilt speed and dwell; each of
+  /// ~v_lin_mps, ~omega_radps, ~t_dwell_s, ~tilt_radps set overrides its value.
+  /// @throws Error for a profile that cannot be read.
+  SessionOptions sessionParams() {
     SessionOptions so;
     so.give_up_after = pnh_.param("give_up_after", 3);
     RobotOptions& robot = so.robot;
+    if (const std::string name = pnh_.param<std::string>("robot", ""); !name.empty()) {
+      const RobotProfile profile = loadRobotProfile(name);
+      robot = profile.motion;
+      robot_name_ = profile.name;
+    }
     robot.v_lin_mps = pnh_.param("v_lin_mps", robot.v_lin_mps);
     robot.omega_radps = pnh_.param("omega_radps", robot.omega_radps);
     robot.t_dwell_s = pnh_.param("t_dwell_s", robot.t_dwell_s);
@@ -838,7 +859,7 @@ class Node {
   ros::ServiceServer reset_srv_, plan_srv_, blacklist_srv_;
   ros::Timer timer_;
 
-  std::string policy_name_, object_, map_frame_, robot_frame_, mode_;
+  std::string policy_name_, object_, map_frame_, robot_frame_, mode_, robot_name_;
   bool return_home_ = false;
   double goal_timeout_s_ = 120, cloud_timeout_s_ = 5, tf_timeout_s_ = 0.2;
   double xy_tolerance_m_ = 0.25, yaw_tolerance_rad_ = 0.2;

@@ -147,15 +147,16 @@ class TestSearch(unittest.TestCase):
         self.assertFalse(b.ok)
         self.assertIn("~blacklist %d: not a viewpoint of " % 10 ** 12, b.message)
 
-        # The nodes given a bundle that does not exist, a region of two corners and a camera
-        # tilted past straight down said so in one FATAL line each, the region and the tilt in
-        # the library's words (as the command line and Python refuse them).
+        # The nodes given a bundle that does not exist, a region of two corners, a camera tilted
+        # past straight down and an unknown robot profile said so in one FATAL line each, the
+        # last three in the library's words (as the command line and Python refuse them).
         # They start 4 s after the others and a short search may be over before then: wait.
         def fatal_lines(name):
             return [m for m in list(self.rosout) if m.name == name and m.level == Log.FATAL]
         expected = {"/vantage_bad": "/nonexistent/bundle",
                     "/vantage_bad_region": "~region: 2 corners; at least 3 are needed",
-                    "/vantage_bad_tilt": "~camera_tilt_deg 95.000000: must be in [-90, 90] degrees"}
+                    "/vantage_bad_tilt": "~camera_tilt_deg 95.000000: must be in [-90, 90] degrees",
+                    "/vantage_bad_robot": "~robot no_such_robot: no such built-in robot profile"}
         for name, words in expected.items():
             try:
                 wait_for(lambda: fatal_lines(name), 30, name + "'s FATAL line")
