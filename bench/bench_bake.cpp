@@ -401,139 +401,229 @@ std::string tableHeader(unsigned cores) {
   return t.str();
 }
 
+/// The second table's header row.
+std::string secondHeader() {
+  std::ostringstream t;
+  t << "| input | embree occlusion M rays/s per core: packets of " << RayScene::defaultPacketWidth()
+    << " (native) / packets of 16 (before) | frustum test alone, M pairs per CPU second, "
+       "1 thread: "
+    << densebake::frustumLanes() << " lanes / pairFrustum pair by pair (before) |\n"
+    << "|---|---|---|\n";
+  return t.str();
+}
+
+/// Command-line options.
+struct Options {
+  int runs = 3;
+  std::string semantics_path = std::string(VANTAGE_SOURCE_DIR) + "/maps/semantics.yaml";
+  fs::path keep;  ///< --keep DIR: leave each input's map and bundle there (a bundle vantage reads)
+  std::vector<std::string> inputs;
+  std::vector<std::string> args;  ///< the whole command line, for the bundles' provenance
+};
+
+/// Reads the command line into *opt; returns false (after printing usage) when no input is given.
+bool parseOptions(int argc, char** argv, Options* opt) {
+  opt->args.assign(argv, argv + argc);
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
+      opt->runs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--semantics") && i + 1 < argc)
+      opt->semantics_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--keep") && i + 1 < argc)
+      opt->keep = argv[++i];
+    else
+      opt->inputs.push_back(argv[i]);
+  }
+  if (opt->inputs.empty()) {
+    std::cerr << "usage: bench_bake [--runs N] [--semantics S.yaml] [--keep DIR] WORLD_OR_MAP...\n";
+    return false;
+  }
+  return true;
+}
+
+/// The dense pipeline's pieces timed alone on one map: the occlusion walk and the frustum test
+/// (one thread, in lanes and one at a time), and the dense passes on every core.
+struct DenseRates {
+  double walk_rate = 0, walk_scalar = 0;        ///< rays per CPU second: lock-step / scalar
+  int64_t blocked = 0;                          ///< walked segments found blocked
+  size_t segments = 0;                          ///< segments the walk was timed on
+  double frustum_rate = 0, frustum_scalar = 0;  ///< pairs per CPU second: lanes / pair by pair
+  int64_t pairs = 0;                            ///< pairs the frustum test was timed on
+  double passes_batched = 0, passes_no_skip = 0, passes_scalar = 0, passes_per_pair = 0;
+};
+/// @param[in] segs the walk's segments (walkSegments(dp)).
+DenseRates denseRates(const densebake::Problem& dp, const std::vector<densebake::WalkSegment>& segs,
+                      int runs) {
+  DenseRates d;
+  std::vector<uint8_t> clear, clear_scalar;
+  const int lanes = densebake::lockstepLanes();
+  d.walk_rate = walkRate(dp, segs, runs, lanes, &clear);
+  d.walk_scalar = walkRate(dp, segs, runs, 0, &clear_scalar);
+  if (clear != clear_scalar) throw Error("the lock-step and scalar walks disagree");
+  d.blocked = std::count(clear.begin(), clear.end(), uint8_t{0});
+  d.segments = segs.size();
+  // The frustum test alone, one thread: in lanes, and pair by pair.
+  uint64_t digest = 0, digest_scalar = 0;
+  const int frustum_lanes = densebake::frustumLanes();
+  d.frustum_rate = frustumRate(dp, runs, frustum_lanes, &digest, &d.pairs);
+  d.frustum_scalar = frustumRate(dp, runs, 0, &digest_scalar, &d.pairs);
+  if (digest != digest_scalar) throw Error("the frustum test in lanes and pair by pair disagree");
+  // The dense passes alone on every core: batched with the lock-step walk and with the
+  // scalar one, and the CPU pass before the batched one.
+  d.passes_batched = passRate(dp, runs, densebake::CpuPass::kBatched);
+  d.passes_no_skip = passRate(dp, runs, densebake::CpuPass::kBatched, -1, false);
+  d.passes_scalar = passRate(dp, runs, densebake::CpuPass::kBatched, 0);
+  d.passes_per_pair = passRate(dp, runs, densebake::CpuPass::kPerPair);
+  return d;
+}
+
+/// The pixel-centric baselines on a few of the reference's positions: Embree at 80×60, and
+/// per-pixel OctoMap castRay at full resolution, extrapolated to every view.
+struct PixelRates {
+  VisibilityStats embree;   ///< pixel-centric Embree at 80×60
+  double castray_rate = 0;  ///< castRay rays/s, one core
+  int64_t castrays = 0;     ///< rays castRay was timed on
+  double pixel_bake_s = 0;  ///< the per-pixel castRay bake, extrapolated
+};
+PixelRates pixelRates(const octomap::OcTree& tree, const VoxelMap& map, const BakeResult& r,
+                      const BakeOptions& opt, const std::vector<int64_t>& sample) {
+  PixelRates out;
+  const auto& vps = r.viewpoints;
+  // Pixel-centric at 80×60 on a few positions.
+  std::vector<int64_t> few(sample.begin(), sample.begin() + std::min<size_t>(sample.size(), 20));
+  BakeOptions px = opt;
+  px.backend = Backend::kEmbreePixel;
+  px.pixel_step = 8;
+  computeVisibility(map, r.containers.targets, vps, px, &out.embree, {&few});
+  // Per-pixel OctoMap castRay: full-resolution pixel rays of two views, extrapolated.
+  const kernels::PinholeCamera& cam = opt.camera;
+  out.castray_rate = perPixelCastRayRate(tree, vps, few, opt, &out.castrays);
+  out.pixel_bake_s =
+      static_cast<double>(vps.count()) * cam.width_px * cam.height_px / out.castray_rate;
+  return out;
+}
+
+/// Everything measured on one input.
+struct InputResult {
+  BakeResult r;
+  WholeBakes wb;
+  VisibilityFiles vf;
+  double rss = 0;  ///< MiB after the whole bakes
+  StageRates rates;
+  DenseRates dense;
+  PixelRates px;
+  int width_px = 0, height_px = 0;  ///< the camera's
+};
+
+/// Runs every measurement on input `in` (a world or a map), in the order they always ran.
+InputResult measureInput(const std::string& in, const Options& o, const Semantics& sem,
+                         unsigned cores) {
+  InputResult m;
+  const Input input = loadInput(in, o.keep);
+  const octomap::OcTree* tree = input.tree.get();
+  // A bundle that vantage info and vantage plan accept: its provenance names the map baked.
+  const bundle::Provenance provenance =
+      bundle::provenanceFor(input.map_file, o.semantics_path, o.args, "bench_bake");
+  VoxelMap map;
+  BakeOptions opt;
+  m.wb = wholeBakes(*tree, sem, provenance, in, o.keep, o.runs, &map, &m.r, &opt);
+  m.vf = visibilityFiles(m.r, o.runs);
+  if (o.keep.empty() && input.map_file != in) fs::remove(input.map_file);
+  m.rss = rssMiB();
+  m.rates = stageRates(map, m.r, opt, o.runs, cores);
+  BakeOptions dda = opt;
+  dda.backend = Backend::kCpuDda;
+  // The occlusion walk alone, one thread, on the segments of every 7th work item.
+  const densebake::Problem dp = denseProblem(map, m.r.containers.targets, m.r.viewpoints, dda);
+  const std::vector<densebake::WalkSegment> segs = walkSegments(dp);
+  m.dense = denseRates(dp, segs, o.runs);
+  m.px = pixelRates(*tree, map, m.r, opt, m.rates.sample);
+  m.width_px = opt.camera.width_px;
+  m.height_px = opt.camera.height_px;
+  return m;
+}
+
+/// Appends input `in`'s row of the second table (embree packets, frustum test) to *second.
+void writeSecondRow(const std::string& in, const InputResult& m, std::ostringstream* second) {
+  const StageRates& rates = m.rates;
+  const DenseRates& d = m.dense;
+  *second << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string() << " | "
+          << rates.embree_rate / 1e6 << " / " << rates.embree16_rate / 1e6 << " ("
+          << rates.embree_rate / rates.embree16_rate << "x) | " << d.frustum_rate / 1e6 << " / "
+          << d.frustum_scalar / 1e6 << " (" << d.frustum_rate / d.frustum_scalar << "x) on "
+          << d.pairs << " pairs |\n";
+}
+
+/// Appends input `in`'s row of the results table to *table.
+void writeTableRow(const std::string& in, const InputResult& m, unsigned cores,
+                   std::ostringstream* table) {
+  const BakeResult& r = m.r;
+  const StageRates& rates = m.rates;
+  const VisibilityStats& st = rates.embree;
+  const DenseRates& d = m.dense;
+  const VisibilityStats& sp = m.px.embree;
+  std::ostringstream phases;
+  phases << std::fixed << std::setprecision(3);
+  for (const auto& [name, s] : r.seconds) phases << name << " " << s << "; ";
+  *table << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string() << " | "
+         << r.containers.containers.size() << " / " << r.containers.targets.points.size() << " | "
+         << r.viewpoints.count() << " | " << r.visibility.nnz() << " | " << phases.str() << " | "
+         << median(m.wb.whole) << " | " << m.rss << " | " << st.occluder_faces << " / "
+         << std::setprecision(3) << st.seconds_setup << std::setprecision(2) << " | " << st.rays
+         << " | " << rates.embree_rate / 1e6 << " / " << rates.embree_rate * cores / 1e6 << " | "
+         << rates.dda_rate / 1e6 << " / " << d.passes_batched / 1e6 << " / "
+         << d.passes_no_skip / 1e6 << " (" << d.passes_batched / d.passes_no_skip << "x) / "
+         << d.passes_scalar / 1e6 << " / " << d.passes_per_pair / 1e6 << " / " << d.walk_rate / 1e6
+         << " / " << d.walk_scalar / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s
+         << " (" << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6 << " | "
+         << rates.emb_rate_sample / rates.ref_rate << "x | " << sp.rays / sp.ray_seconds / 1e6
+         << " | " << std::setprecision(0) << m.px.pixel_bake_s << " s at " << std::setprecision(2)
+         << m.px.castray_rate / 1e6 << " M rays/s | " << std::setprecision(0)
+         << m.px.pixel_bake_s / (rates.with_rays_s + st.seconds_setup) << "x |\n";
+}
+
+/// Appends input `in`'s note (the whole bake's parts, the bundle's files, sample sizes) to *notes.
+void writeNotes(const std::string& in, const InputResult& m, std::ostringstream* notes) {
+  const WholeBakes& wb = m.wb;
+  const VisibilityFiles& vf = m.vf;
+  const VisibilityStats& sr = m.rates.reference;
+  const auto& vps = m.r.viewpoints;
+  *notes << "- " << in << ": whole bake " << std::setprecision(3) << median(wb.whole)
+         << " s = tree to voxel grid " << median(wb.grid) << " s + bake() " << median(wb.bake)
+         << " s + bundle written " << median(wb.write)
+         << " s (medians); V and Vᵀ packed, written and hashed in " << median(vf.packed_s) << " s, "
+         << vf.packed_bytes / 1048576.0 << " MiB, against plain CSR (bundle format 1) "
+         << median(vf.plain_s) << " s, " << vf.plain_bytes / 1048576.0 << " MiB ("
+         << 100.0 * vf.packed_bytes / std::max<uintmax_t>(1, vf.plain_bytes)
+         << "% of the bytes); DDA walk alone timed on " << m.dense.segments << " segments ("
+         << 100.0 * m.dense.blocked / std::max<size_t>(1, m.dense.segments)
+         << "% blocked); reference timed on " << m.rates.sample.size() << " of "
+         << vps.positions.size() << " positions (" << sr.rays << " rays, " << std::setprecision(2)
+         << sr.seconds << " s); per-pixel castRay timed on " << m.px.castrays
+         << " rays of 2 views and extrapolated to " << vps.count() << " views x "
+         << m.width_px * m.height_px << " rays.\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int runs = 3;
-  std::string semantics_path = std::string(VANTAGE_SOURCE_DIR) + "/maps/semantics.yaml";
-  fs::path keep;  // --keep DIR: leave each input's map and bundle there (a bundle vantage reads)
-  std::vector<std::string> inputs;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
-      runs = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--semantics") && i + 1 < argc)
-      semantics_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--keep") && i + 1 < argc)
-      keep = argv[++i];
-    else
-      inputs.push_back(argv[i]);
-  }
-  if (inputs.empty()) {
-    std::cerr << "usage: bench_bake [--runs N] [--semantics S.yaml] [--keep DIR] WORLD_OR_MAP...\n";
-    return 2;
-  }
+  Options o;
+  if (!parseOptions(argc, argv, &o)) return 2;
   try {
-    const Semantics sem = config::readSemantics(semantics_path);  // exactly what vantage bake reads
+    const Semantics sem =
+        config::readSemantics(o.semantics_path);  // exactly what vantage bake reads
     std::ostringstream table, notes, second;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     table << tableHeader(cores);
-    second << "| input | embree occlusion M rays/s per core: packets of "
-           << RayScene::defaultPacketWidth()
-           << " (native) / packets of 16 (before) | frustum test alone, M pairs per CPU second, "
-              "1 thread: "
-           << densebake::frustumLanes() << " lanes / pairFrustum pair by pair (before) |\n"
-           << "|---|---|---|\n";
-    for (const std::string& in : inputs) {
+    second << secondHeader();
+    for (const std::string& in : o.inputs) {
       std::cerr << "bench_bake: " << in << "\n";
-      const Input input = loadInput(in, keep);
-      const octomap::OcTree* tree = input.tree.get();
-      // A bundle that vantage info and vantage plan accept: its provenance names the map baked.
-      const bundle::Provenance provenance =
-          bundle::provenanceFor(input.map_file, semantics_path,
-                                std::vector<std::string>(argv, argv + argc), "bench_bake");
-      BakeResult r;
-      VoxelMap map;
-      BakeOptions opt;
-      const WholeBakes wb = wholeBakes(*tree, sem, provenance, in, keep, runs, &map, &r, &opt);
-      const std::vector<double>& whole = wb.whole;
-      const VisibilityFiles vf = visibilityFiles(r, runs);
-      if (keep.empty() && input.map_file != in) fs::remove(input.map_file);
-      const double rss = rssMiB();
-      const auto& vps = r.viewpoints;
-      const auto& targets = r.containers.targets;
-      const StageRates rates = stageRates(map, r, opt, runs, cores);
-      const auto& sample = rates.sample;
-      const VisibilityStats& st = rates.embree;
-      const VisibilityStats& sr = rates.reference;
-      BakeOptions dda = opt;
-      dda.backend = Backend::kCpuDda;
-      // The occlusion walk alone, one thread, on the segments of every 7th work item.
-      const densebake::Problem dp = denseProblem(map, targets, vps, dda);
-      const std::vector<densebake::WalkSegment> segs = walkSegments(dp);
-      std::vector<uint8_t> clear, clear_scalar;
-      const int lanes = densebake::lockstepLanes();
-      const double walk_rate = walkRate(dp, segs, runs, lanes, &clear);
-      const double walk_scalar = walkRate(dp, segs, runs, 0, &clear_scalar);
-      if (clear != clear_scalar) throw Error("the lock-step and scalar walks disagree");
-      const int64_t blocked = std::count(clear.begin(), clear.end(), uint8_t{0});
-      // The frustum test alone, one thread: in lanes, and pair by pair.
-      uint64_t digest = 0, digest_scalar = 0;
-      int64_t pairs = 0;
-      const int frustum_lanes = densebake::frustumLanes();
-      const double frustum_rate = frustumRate(dp, runs, frustum_lanes, &digest, &pairs);
-      const double frustum_scalar = frustumRate(dp, runs, 0, &digest_scalar, &pairs);
-      if (digest != digest_scalar)
-        throw Error("the frustum test in lanes and pair by pair disagree");
-      second << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string()
-             << " | " << rates.embree_rate / 1e6 << " / " << rates.embree16_rate / 1e6 << " ("
-             << rates.embree_rate / rates.embree16_rate << "x) | " << frustum_rate / 1e6 << " / "
-             << frustum_scalar / 1e6 << " (" << frustum_rate / frustum_scalar << "x) on " << pairs
-             << " pairs |\n";
-      // The dense passes alone on every core: batched with the lock-step walk and with the
-      // scalar one, and the CPU pass before the batched one.
-      const double passes_batched = passRate(dp, runs, densebake::CpuPass::kBatched);
-      const double passes_no_skip = passRate(dp, runs, densebake::CpuPass::kBatched, -1, false);
-      const double passes_scalar = passRate(dp, runs, densebake::CpuPass::kBatched, 0);
-      const double passes_per_pair = passRate(dp, runs, densebake::CpuPass::kPerPair);
-      // Pixel-centric at 80×60 on a few positions.
-      std::vector<int64_t> few(sample.begin(),
-                               sample.begin() + std::min<size_t>(sample.size(), 20));
-      BakeOptions px = opt;
-      px.backend = Backend::kEmbreePixel;
-      px.pixel_step = 8;
-      VisibilityStats sp;
-      computeVisibility(map, targets, vps, px, &sp, {&few});
-      // Per-pixel OctoMap castRay: full-resolution pixel rays of two views, extrapolated.
-      const kernels::PinholeCamera& cam = opt.camera;
-      int64_t castrays = 0;
-      const double castray_rate = perPixelCastRayRate(*tree, vps, few, opt, &castrays);
-      const double pixel_bake_s =
-          static_cast<double>(vps.count()) * cam.width_px * cam.height_px / castray_rate;
-      std::ostringstream phases;
-      phases << std::fixed << std::setprecision(3);
-      for (const auto& [name, s] : r.seconds) phases << name << " " << s << "; ";
-      table << std::fixed << std::setprecision(2) << "| " << fs::path(in).filename().string()
-            << " | " << r.containers.containers.size() << " / " << targets.points.size() << " | "
-            << vps.count() << " | " << r.visibility.nnz() << " | " << phases.str() << " | "
-            << median(whole) << " | " << rss << " | " << st.occluder_faces << " / "
-            << std::setprecision(3) << st.seconds_setup << std::setprecision(2) << " | " << st.rays
-            << " | " << rates.embree_rate / 1e6 << " / " << rates.embree_rate * cores / 1e6 << " | "
-            << rates.dda_rate / 1e6 << " / " << passes_batched / 1e6 << " / "
-            << passes_no_skip / 1e6 << " (" << passes_batched / passes_no_skip << "x) / "
-            << passes_scalar / 1e6 << " / " << passes_per_pair / 1e6 << " / " << walk_rate / 1e6
-            << " / " << walk_scalar / 1e6 << " | " << rates.with_rays_s << " / " << rates.no_rays_s
-            << " (" << rates.with_rays_s / rates.no_rays_s << "x) | " << rates.ref_rate / 1e6
-            << " | " << rates.emb_rate_sample / rates.ref_rate << "x | "
-            << sp.rays / sp.ray_seconds / 1e6 << " | " << std::setprecision(0) << pixel_bake_s
-            << " s at " << std::setprecision(2) << castray_rate / 1e6 << " M rays/s | "
-            << std::setprecision(0) << pixel_bake_s / (rates.with_rays_s + st.seconds_setup)
-            << "x |\n";
-      notes << "- " << in << ": whole bake " << std::setprecision(3) << median(whole)
-            << " s = tree to voxel grid " << median(wb.grid) << " s + bake() " << median(wb.bake)
-            << " s + bundle written " << median(wb.write)
-            << " s (medians); V and Vᵀ packed, written and hashed in " << median(vf.packed_s)
-            << " s, " << vf.packed_bytes / 1048576.0 << " MiB, against plain CSR (bundle format 1) "
-            << median(vf.plain_s) << " s, " << vf.plain_bytes / 1048576.0 << " MiB ("
-            << 100.0 * vf.packed_bytes / std::max<uintmax_t>(1, vf.plain_bytes)
-            << "% of the bytes); DDA walk alone timed on " << segs.size() << " segments ("
-            << 100.0 * blocked / std::max<size_t>(1, segs.size())
-            << "% blocked); reference timed on " << sample.size() << " of " << vps.positions.size()
-            << " positions (" << sr.rays << " rays, " << std::setprecision(2) << sr.seconds
-            << " s); per-pixel castRay timed on " << castrays
-            << " rays of 2 views and extrapolated to " << vps.count() << " views x "
-            << cam.width_px * cam.height_px << " rays.\n";
+      const InputResult m = measureInput(in, o, sem, cores);
+      writeSecondRow(in, m, &second);
+      writeTableRow(in, m, cores, &table);
+      writeNotes(in, m, &notes);
     }
-    std::cout << "# vantage bake benchmark (" << runs << " runs, medians; "
+    std::cout << "# vantage bake benchmark (" << o.runs << " runs, medians; "
               << sysconf(_SC_NPROCESSORS_ONLN) << " cores; peak RSS " << std::fixed
               << std::setprecision(0) << peakMiB() << " MiB)\n\n"
               << table.str() << "\n"

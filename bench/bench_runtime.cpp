@@ -123,6 +123,179 @@ int64_t previousBest(const Bundle& b, const SearchState& s, const TravelTimes& t
   }
   return best;
 }
+
+/// Where the simulated search starts: in the largest free region (real maps have small
+/// disconnected free islands): of 20 random positions (mt19937 seeded 1), the one from which the
+/// most cells are reachable.
+Pose2 startPose(const Bundle& b) {
+  std::mt19937 rng(1);
+  Pose2 pose;
+  size_t best_reach = 0;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const auto& p0 =
+        b.positions[std::uniform_int_distribution<size_t>(0, b.positions.size() - 1)(rng)];
+    const Pose2 cand{p0[0], p0[1], 0};
+    const TravelTimes tt = travelTimes(b, cand);
+    const size_t reach = static_cast<size_t>(std::count_if(
+        tt.distance_m.begin(), tt.distance_m.end(), [](double d) { return std::isfinite(d); }));
+    if (reach > best_reach) {
+      best_reach = reach;
+      pose = cand;
+    }
+  }
+  return pose;
+}
+
+/// Milliseconds of each step of the simulated search, one entry per decision.
+struct SearchTimes {
+  std::vector<double> decide_ms, travel_ms, observe_ms, previous_ms, full_ms, plain_ms;
+};
+
+/// Times the previous method (heap Dijkstra + per-viewpoint scoring) on the same state as
+/// decision `d`, into *previous_ms; returns false (after saying why) if it decides otherwise.
+bool timePreviousMethod(const Bundle& b, const SearchState& s, const TravelTimes& tt,
+                        const Pose2& pose, const RobotOptions& r, const Decision& d,
+                        std::vector<double>* previous_ms) {
+  const auto p0 = Clock::now();
+  TravelTimes heap;
+  heap.distance_m = heapDistances(b, tt.start_cell);
+  const int64_t before = previousBest(b, s, heap, pose, r);
+  previous_ms->push_back(ms(p0, Clock::now()));
+  if (before != d.viewpoint || heap.distance_m != tt.distance_m) {
+    std::cerr << "bench_runtime: the previous method decides " << before << ", this one "
+              << d.viewpoint << "\n";
+    return false;
+  }
+  return true;
+}
+
+/// Times the packed and the plain update of `viewpoint`, in turn first (the first one meets
+/// colder caches); returns false (after saying why) if they add different cells.
+bool timeUpdates(int step, int64_t viewpoint, SearchState* s, PlainState* plain,
+                 SearchTimes* times) {
+  int64_t added = 0, plain_added = 0;
+  const auto packed = [&] {
+    const auto t = Clock::now();
+    added = s->observe(viewpoint);
+    times->observe_ms.push_back(ms(t, Clock::now()));
+  };
+  const auto plain_update = [&] {
+    const auto t = Clock::now();
+    plain_added = plain->observe(viewpoint);
+    times->plain_ms.push_back(ms(t, Clock::now()));
+  };
+  if (step % 2) {
+    plain_update();
+    packed();
+  } else {
+    packed();
+    plain_update();
+  }
+  if (plain_added != added) {
+    std::cerr << "bench_runtime: the plain-CSR update adds " << plain_added << " cells, "
+              << "the packed one " << added << "\n";
+    return false;
+  }
+  return true;
+}
+
+/// A viewpoint_time search of up to 300 decisions from `pose`; every decision and update is
+/// timed into *times. Returns false (after saying why) when two methods disagree.
+bool simulateSearch(const Bundle& b, Pose2 pose, SearchState* s, PlainState* plain,
+                    SearchTimes* times) {
+  const RobotOptions r;
+  for (int step = 0; step < 300; ++step) {
+    const auto t0 = Clock::now();
+    const TravelTimes tt = travelTimes(b, pose);
+    const auto t1 = Clock::now();
+    const Decision full = decide(b, *s, tt, pose, Policy::kViewpointTime, r);
+    const auto t1b = Clock::now();
+    // The runtime's own (plan, sim, the ROS node): the search stopped once nothing farther
+    // can win.
+    TravelTimes part;
+    const Decision d = decideNearestFirst(b, *s, pose, r, {}, &part);
+    const auto t2 = Clock::now();
+    if (d.viewpoint != full.viewpoint || d.score != full.score || d.time_s != full.time_s) {
+      std::cerr << "bench_runtime: the nearest-first decision differs from the full one\n";
+      return false;
+    }
+    times->full_ms.push_back(ms(t0, t1b));
+    if (d.viewpoint < 0) break;
+    // The previous method on the same state, checked to decide the same.
+    if (!timePreviousMethod(b, *s, tt, pose, r, d, &times->previous_ms)) return false;
+    if (!timeUpdates(step, d.viewpoint, s, plain, times)) return false;
+    times->travel_ms.push_back(ms(t0, t1));
+    times->decide_ms.push_back(ms(t1b, t2));
+    const int64_t p = d.viewpoint / b.orientations;
+    pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
+  }
+  return true;
+}
+
+/// The update's inner loop alone: every row of Vᵀ decoded and its viewpoints' counts
+/// decremented, packed and plain, the fastest of 7 passes each (ns per entry, into *pass_packed
+/// and *pass_plain). Returns false (after saying so) if the two passes disagree.
+bool vtPassRates(const Bundle& b, const PlainState& plain, double* pass_packed,
+                 double* pass_plain) {
+  std::vector<int32_t> counts(static_cast<size_t>(b.viewpoints()), 0);
+  const PackedRows vt = b.visibilityT();
+  const double n = std::max<double>(1, static_cast<double>(plain.vt.nnz()));
+  for (int pass = 0; pass < 7; ++pass) {
+    auto t = Clock::now();
+    for (int64_t c = 0; c < vt.rows(); ++c) vt.forEach(c, [&](int32_t v) { --counts[v]; });
+    *pass_packed = std::min(*pass_packed, 1e6 * ms(t, Clock::now()) / n);
+    t = Clock::now();
+    for (int64_t c = 0; c < plain.vt.rows; ++c)
+      for (int64_t k = plain.vt.indptr[c]; k < plain.vt.indptr[c + 1]; ++k)
+        --counts[plain.vt.indices[k]];
+    *pass_plain = std::min(*pass_plain, 1e6 * ms(t, Clock::now()) / n);
+  }
+  if (counts[0] != -14 * static_cast<int32_t>(plain.v.indptr[1] - plain.v.indptr[0])) {
+    std::cerr << "bench_runtime: the two passes over Vᵀ disagree\n";
+    return false;
+  }
+  return true;
+}
+
+/// Benchmarks the bundle at `path` and prints its table row; returns false (after saying why)
+/// when a check fails.
+bool benchBundle(const char* path) {
+  const Bundle b = Bundle::load(path);
+  SearchState s(b);
+  PlainState plain(b);
+  SearchTimes t;
+  if (!simulateSearch(b, startPose(b), &s, &plain, &t)) return false;
+  for (int64_t v = 0; v < b.viewpoints(); ++v)
+    if (plain.new_area[v] != s.newArea(v)) {
+      std::cerr << "bench_runtime: NewA of viewpoint " << v << " differs between layouts\n";
+      return false;
+    }
+  const double packed_mib = (b.visibility().byteSize() + b.visibilityT().byteSize()) / 1048576.0;
+  const double plain_mib = (PlainState::bytes(plain.v) + PlainState::bytes(plain.vt)) / 1048576.0;
+  // What decoding the packed rows costs a search: its updates' extra time over the plain
+  // ones', against the time of its decisions.
+  const auto sum = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0);
+  };
+  const double decoding = (sum(t.observe_ms) - sum(t.plain_ms)) / sum(t.decide_ms);
+  double pass_packed = INFINITY, pass_plain = INFINITY;
+  if (!vtPassRates(b, plain, &pass_packed, &pass_plain)) return false;
+  std::cout << std::fixed << std::setprecision(2) << "| "
+            << std::filesystem::path(path).filename().string() << " | "
+            << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells()
+            << " | " << plain.v.nnz() << " | " << pct(t.decide_ms, 0.5) << " / "
+            << pct(t.decide_ms, 0.99) << " | " << pct(t.full_ms, 0.5) << " ("
+            << pct(t.travel_ms, 0.5) << ") | " << pct(t.previous_ms, 0.5) << " | "
+            << pct(t.previous_ms, 0.5) / pct(t.decide_ms, 0.5) << "x | " << std::setprecision(3)
+            << pct(t.observe_ms, 0.5) << " / " << pct(t.observe_ms, 0.99) << " | "
+            << pct(t.plain_ms, 0.5) << " | " << std::setprecision(1) << 100 * decoding << "% | "
+            << std::setprecision(2) << pass_packed << " / " << pass_plain << " | "
+            << std::setprecision(1) << packed_mib << " / " << plain_mib << " ("
+            << 100 * packed_mib / plain_mib << "%) | " << t.decide_ms.size() << " | "
+            << std::setprecision(1) << folderBytes(path) / 1048576.0 << " | " << peakMiB()
+            << " |\n";
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -139,139 +312,8 @@ int main(int argc, char** argv) {
                "decisions | bundle .npy MiB | peak RSS MiB |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   try {
-    for (int i = 1; i < argc; ++i) {
-      const Bundle b = Bundle::load(argv[i]);
-      SearchState s(b);
-      PlainState plain(b);
-      std::mt19937 rng(1);
-      const RobotOptions r;
-      std::vector<double> decide_ms, travel_ms, observe_ms, previous_ms, full_ms, plain_ms;
-      // A viewpoint_time search from a random start; every decision and update is timed.
-      // Start in the largest free region (real maps have small disconnected free islands): of 20
-      // random positions, the one from which the most cells are reachable.
-      Pose2 pose;
-      size_t best_reach = 0;
-      for (int attempt = 0; attempt < 20; ++attempt) {
-        const auto& p0 =
-            b.positions[std::uniform_int_distribution<size_t>(0, b.positions.size() - 1)(rng)];
-        const Pose2 cand{p0[0], p0[1], 0};
-        const TravelTimes tt = travelTimes(b, cand);
-        const size_t reach = static_cast<size_t>(std::count_if(
-            tt.distance_m.begin(), tt.distance_m.end(), [](double d) { return std::isfinite(d); }));
-        if (reach > best_reach) {
-          best_reach = reach;
-          pose = cand;
-        }
-      }
-      for (int step = 0; step < 300; ++step) {
-        const auto t0 = Clock::now();
-        const TravelTimes tt = travelTimes(b, pose);
-        const auto t1 = Clock::now();
-        const Decision full = decide(b, s, tt, pose, Policy::kViewpointTime, r);
-        const auto t1b = Clock::now();
-        // The runtime's own (plan, sim, the ROS node): the search stopped once nothing farther
-        // can win.
-        TravelTimes part;
-        const Decision d = decideNearestFirst(b, s, pose, r, {}, &part);
-        const auto t2 = Clock::now();
-        if (d.viewpoint != full.viewpoint || d.score != full.score || d.time_s != full.time_s) {
-          std::cerr << "bench_runtime: the nearest-first decision differs from the full one\n";
-          return 1;
-        }
-        full_ms.push_back(ms(t0, t1b));
-        if (d.viewpoint < 0) break;
-        // The previous method on the same state, checked to decide the same.
-        const auto p0 = Clock::now();
-        TravelTimes heap;
-        heap.distance_m = heapDistances(b, tt.start_cell);
-        const int64_t before = previousBest(b, s, heap, pose, r);
-        previous_ms.push_back(ms(p0, Clock::now()));
-        if (before != d.viewpoint || heap.distance_m != tt.distance_m) {
-          std::cerr << "bench_runtime: the previous method decides " << before << ", this one "
-                    << d.viewpoint << "\n";
-          return 1;
-        }
-        // The packed and the plain update, in turn first (the first one meets colder caches).
-        int64_t added = 0, plain_added = 0;
-        const auto packed = [&] {
-          const auto t = Clock::now();
-          added = s.observe(d.viewpoint);
-          observe_ms.push_back(ms(t, Clock::now()));
-        };
-        const auto plain_update = [&] {
-          const auto t = Clock::now();
-          plain_added = plain.observe(d.viewpoint);
-          plain_ms.push_back(ms(t, Clock::now()));
-        };
-        if (step % 2) {
-          plain_update();
-          packed();
-        } else {
-          packed();
-          plain_update();
-        }
-        if (plain_added != added) {
-          std::cerr << "bench_runtime: the plain-CSR update adds " << plain_added << " cells, "
-                    << "the packed one " << added << "\n";
-          return 1;
-        }
-        travel_ms.push_back(ms(t0, t1));
-        decide_ms.push_back(ms(t1b, t2));
-        const int64_t p = d.viewpoint / b.orientations;
-        pose = Pose2{b.positions[p][0], b.positions[p][1], b.yaw_rad[d.viewpoint % b.orientations]};
-      }
-      for (int64_t v = 0; v < b.viewpoints(); ++v)
-        if (plain.new_area[v] != s.newArea(v)) {
-          std::cerr << "bench_runtime: NewA of viewpoint " << v << " differs between layouts\n";
-          return 1;
-        }
-      const double packed_mib =
-          (b.visibility().byteSize() + b.visibilityT().byteSize()) / 1048576.0;
-      const double plain_mib =
-          (PlainState::bytes(plain.v) + PlainState::bytes(plain.vt)) / 1048576.0;
-      // What decoding the packed rows costs a search: its updates' extra time over the plain
-      // ones', against the time of its decisions.
-      const auto sum = [](const std::vector<double>& v) {
-        return std::accumulate(v.begin(), v.end(), 0.0);
-      };
-      const double decoding = (sum(observe_ms) - sum(plain_ms)) / sum(decide_ms);
-      // The update's inner loop alone: every row of Vᵀ decoded and its viewpoints' counts
-      // decremented, packed and plain, the fastest of 7 passes each (ns per entry).
-      double pass_packed = INFINITY, pass_plain = INFINITY;
-      {
-        std::vector<int32_t> counts(static_cast<size_t>(b.viewpoints()), 0);
-        const PackedRows vt = b.visibilityT();
-        const double n = std::max<double>(1, static_cast<double>(plain.vt.nnz()));
-        for (int pass = 0; pass < 7; ++pass) {
-          auto t = Clock::now();
-          for (int64_t c = 0; c < vt.rows(); ++c) vt.forEach(c, [&](int32_t v) { --counts[v]; });
-          pass_packed = std::min(pass_packed, 1e6 * ms(t, Clock::now()) / n);
-          t = Clock::now();
-          for (int64_t c = 0; c < plain.vt.rows; ++c)
-            for (int64_t k = plain.vt.indptr[c]; k < plain.vt.indptr[c + 1]; ++k)
-              --counts[plain.vt.indices[k]];
-          pass_plain = std::min(pass_plain, 1e6 * ms(t, Clock::now()) / n);
-        }
-        if (counts[0] != -14 * static_cast<int32_t>(plain.v.indptr[1] - plain.v.indptr[0])) {
-          std::cerr << "bench_runtime: the two passes over Vᵀ disagree\n";
-          return 1;
-        }
-      }
-      std::cout << std::fixed << std::setprecision(2) << "| "
-                << std::filesystem::path(argv[i]).filename().string() << " | "
-                << b.grid_width * b.grid_height << " | " << b.viewpoints() << " | " << b.cells()
-                << " | " << plain.v.nnz() << " | " << pct(decide_ms, 0.5) << " / "
-                << pct(decide_ms, 0.99) << " | " << pct(full_ms, 0.5) << " (" << pct(travel_ms, 0.5)
-                << ") | " << pct(previous_ms, 0.5) << " | "
-                << pct(previous_ms, 0.5) / pct(decide_ms, 0.5) << "x | " << std::setprecision(3)
-                << pct(observe_ms, 0.5) << " / " << pct(observe_ms, 0.99) << " | "
-                << pct(plain_ms, 0.5) << " | " << std::setprecision(1) << 100 * decoding << "% | "
-                << std::setprecision(2) << pass_packed << " / " << pass_plain << " | "
-                << std::setprecision(1) << packed_mib << " / " << plain_mib << " ("
-                << 100 * packed_mib / plain_mib << "%) | " << decide_ms.size() << " | "
-                << std::setprecision(1) << folderBytes(argv[i]) / 1048576.0 << " | " << peakMiB()
-                << " |\n";
-    }
+    for (int i = 1; i < argc; ++i)
+      if (!benchBundle(argv[i])) return 1;
   } catch (const Error& e) {
     std::cerr << "bench_runtime: " << e.what() << "\n";
     return 1;

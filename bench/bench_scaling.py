@@ -88,7 +88,8 @@ def estimate(rows, side_m=200.0, nodes=8):
     return out
 
 
-def main():
+def parse_args():
+    """The command line."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--vantage", default=os.path.join(ROOT, "build/tools/vantage"))
     ap.add_argument("--plot", default=os.path.join(ROOT, "build/bench/plot_scaling"))
@@ -103,11 +104,11 @@ def main():
     ap.add_argument("--ranks", default=None,
                     help="comma-separated MPI rank counts for the K = 8 embree and cpu-dda bakes "
                          "(default: 1,2 where mpirun exists, else 1)")
-    a = ap.parse_args()
-    ranks = [int(x) for x in a.ranks.split(",")] if a.ranks else ([1, 2] if shutil.which("mpirun") else [1])
-    mpi_env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    os.makedirs(a.out, exist_ok=True)
-    sem = os.path.join(ROOT, "maps", "semantics.yaml")
+    return ap.parse_args()
+
+
+def available_backends(a, sem):
+    """embree and cpu-dda, and cuda where this build's vantage accepts it (probed on a missing map)."""
     backends = ["embree", "cpu-dda"]
     probe = subprocess.run([a.vantage, "bake", "/nonexistent.bt", "--semantics", sem, "-o", os.path.join(a.out, "probe"),
                             "--backend", "cuda", "-q"], capture_output=True, text=True)
@@ -115,9 +116,11 @@ def main():
         backends.append("cuda")  # the map error came first: cuda is usable here
     else:
         print(f"bench_scaling: cuda not run: {probe.stderr.strip()}", file=sys.stderr)
-    only = set(a.backends.split(",")) if a.backends else None
-    if only:
-        backends = [b for b in backends if b in only]
+    return backends
+
+
+def choose_worlds(a):
+    """The (name, world or map file) pairs to bake, as --quick and --worlds select them."""
     worlds = [("office", os.path.join(ROOT, "maps", "office.yaml"))]
     house = os.path.join(a.shared_data, "env_small_house/worlds/small_house.world")
     fr079 = os.path.join(a.shared_data, "octomap/fr_079.bt")
@@ -133,69 +136,81 @@ def main():
             worlds.append(("office_tiled", tiled_office(os.path.join(a.out, "office_tiled.yaml"), 5, 8)))
     if a.worlds:
         worlds = [w for w in worlds if w[0] in a.worlds.split(",")]
-    resolutions = [float(x) for x in a.resolutions.split(",")]
-    yaws = [8] if a.quick else [8, 16]
-    rows = []
-    if a.keep_from:
-        rows = [x for x in json.load(open(a.keep_from)) if only is None or x["backend"] not in only]
-    for name, src in worlds:
-        for r in resolutions:
-            if src.endswith(".bt"):
-                if r != 0.05:
-                    continue  # a real map is baked at its own resolution
-                bt, map_s = src, None
-            else:
-                bt = os.path.join(a.out, f"{name}_{int(r * 100):02d}.bt")
-                map_s = None
-                if not (a.reuse_maps and os.path.exists(bt)):
-                    t0 = time.perf_counter()
-                    print(f"bench_scaling: mapping {name} at r = {r}", file=sys.stderr)
-                    sh([a.vantage, "map", src, "-o", bt, "--resolution", str(r), "--force", "-q"])
-                    map_s = time.perf_counter() - t0
-            for K in yaws:
-                ref = ["reference"] if name == "office" and K == 8 and (only is None or "reference" in only) else []
-                runs = [(b, 1) for b in backends + ref]
-                runs += [(b, n) for b in backends if K == 8 and b in ("embree", "cpu-dda")
-                         for n in ranks if n > 1]
-                for b, n in runs:
-                    bundle = os.path.join(a.out, "bundle")
-                    print(f"bench_scaling: {name} r={r} K={K} {b} ranks={n}", file=sys.stderr)
-                    bake = [a.vantage, "bake", bt, "--semantics", sem, "-o", bundle, "--yaws", str(K),
-                            "--backend", b, "--force", "-q"]
-                    if n > 1:
-                        bake = ["mpirun", "-np", str(n), "--oversubscribe", "/usr/bin/time", "-f", "%M"] + \
-                            bake + ["--mpi"]
-                    else:
-                        bake = ["/usr/bin/time", "-f", "%M"] + bake
-                    t0 = time.perf_counter()
-                    p = sh(bake, env=mpi_env)
-                    wall = time.perf_counter() - t0
-                    rss_mib = max(int(l) for l in p.stderr.strip().splitlines() if l.strip().isdigit()) / 1024
-                    m = json.load(open(os.path.join(bundle, "manifest.json")))
-                    sz, vs = m["sizes"], m["visibility_stats"]
-                    g = m["map"]["grid"]["size"]
-                    rows.append({"world": name, "r": r, "K": K, "backend": b, "ranks": n, "map_s": map_s,
-                                 "area_m2": g[0] * g[1] * m["map"]["resolution_m"] ** 2,
-                                 "positions": sz["positions"], "viewpoints": sz["viewpoints"], "targets": sz["targets"],
-                                 "pairs": sz["viewpoints"] * sz["targets"], "rays": vs["rays"],
-                                 "visibility_s": m["timings_s"]["visibility"], "bake_s": wall, "rss_mib": rss_mib,
-                                 "nnz": sz["visibility_nnz"], "bundle_mib": du(bundle) / 2 ** 20,
-                                 "v_bytes": sum(os.path.getsize(os.path.join(bundle, f)) for f in (
-                                     "visibility_offsets.npy", "visibility_rows.npy",
-                                     "visibility_t_offsets.npy", "visibility_t_rows.npy")),
-                                 "tiles": vs.get("tiles", 0)})
-                    shutil.rmtree(bundle)
-                    json.dump(rows, open(os.path.join(a.out, "scaling.json"), "w"), indent=1)
-    order = {n: i for i, (n, _) in enumerate(worlds)}
-    rank = {"embree": 0, "cpu-dda": 1, "cuda": 2, "reference": 3}
-    rows.sort(key=lambda x: (order.get(x["world"], 99), x["r"], x["K"], rank.get(x["backend"], 9),
-                             x.get("ranks", 1)))
+    return worlds
+
+
+def map_at(a, name, src, r):
+    """The map to bake for world `name` at resolution r and the seconds mapping took (None when not
+    mapped here); None for a real map at any r but its own 0.05 m."""
+    if src.endswith(".bt"):
+        if r != 0.05:
+            return None  # a real map is baked at its own resolution
+        return src, None
+    bt = os.path.join(a.out, f"{name}_{int(r * 100):02d}.bt")
+    map_s = None
+    if not (a.reuse_maps and os.path.exists(bt)):
+        t0 = time.perf_counter()
+        print(f"bench_scaling: mapping {name} at r = {r}", file=sys.stderr)
+        sh([a.vantage, "map", src, "-o", bt, "--resolution", str(r), "--force", "-q"])
+        map_s = time.perf_counter() - t0
+    return bt, map_s
+
+
+def bake_row(a, sem, mpi_env, name, r, K, b, n, bt, map_s):
+    """One timed `vantage bake` of map bt with backend b on n ranks (under mpirun when n > 1) and K
+    orientations; returns its row (the bundle is removed)."""
+    bundle = os.path.join(a.out, "bundle")
+    print(f"bench_scaling: {name} r={r} K={K} {b} ranks={n}", file=sys.stderr)
+    bake = [a.vantage, "bake", bt, "--semantics", sem, "-o", bundle, "--yaws", str(K),
+            "--backend", b, "--force", "-q"]
+    if n > 1:
+        bake = ["mpirun", "-np", str(n), "--oversubscribe", "/usr/bin/time", "-f", "%M"] + \
+            bake + ["--mpi"]
+    else:
+        bake = ["/usr/bin/time", "-f", "%M"] + bake
+    t0 = time.perf_counter()
+    p = sh(bake, env=mpi_env)
+    wall = time.perf_counter() - t0
+    rss_mib = max(int(l) for l in p.stderr.strip().splitlines() if l.strip().isdigit()) / 1024
+    m = json.load(open(os.path.join(bundle, "manifest.json")))
+    sz, vs = m["sizes"], m["visibility_stats"]
+    g = m["map"]["grid"]["size"]
+    row = {"world": name, "r": r, "K": K, "backend": b, "ranks": n, "map_s": map_s,
+           "area_m2": g[0] * g[1] * m["map"]["resolution_m"] ** 2,
+           "positions": sz["positions"], "viewpoints": sz["viewpoints"], "targets": sz["targets"],
+           "pairs": sz["viewpoints"] * sz["targets"], "rays": vs["rays"],
+           "visibility_s": m["timings_s"]["visibility"], "bake_s": wall, "rss_mib": rss_mib,
+           "nnz": sz["visibility_nnz"], "bundle_mib": du(bundle) / 2 ** 20,
+           "v_bytes": sum(os.path.getsize(os.path.join(bundle, f)) for f in (
+               "visibility_offsets.npy", "visibility_rows.npy",
+               "visibility_t_offsets.npy", "visibility_t_rows.npy")),
+           "tiles": vs.get("tiles", 0)}
+    shutil.rmtree(bundle)
+    return row
+
+
+def bake_runs(name, K, backends, only, ranks):
+    """The (backend, ranks) bakes of world `name` at K orientations: every backend on one process,
+    the reference on the office at K = 8, and embree and cpu-dda at K = 8 on each rank count > 1."""
+    ref = ["reference"] if name == "office" and K == 8 and (only is None or "reference" in only) else []
+    runs = [(b, 1) for b in backends + ref]
+    runs += [(b, n) for b in backends if K == 8 and b in ("embree", "cpu-dda")
+             for n in ranks if n > 1]
+    return runs
+
+
+def write_csv(a, rows):
+    """scaling.csv: the single-process bakes' visibility time against pairs, for plot_scaling."""
     with open(os.path.join(a.out, "scaling.csv"), "w") as f:
         f.write("backend,label,pairs,seconds\n")
         for x in rows:
             if x.get("ranks", 1) == 1:  # the fit is of single-process bakes
                 f.write(f"{x['backend']},{x['world']}_r{x['r']}_K{x['K']},{x['pairs']},{x['visibility_s']}\n")
-    fit = sh([a.plot, os.path.join(a.out, "scaling.csv"), os.path.join(a.out, "scaling.png")]).stdout
+
+
+def table_lines(rows, fit):
+    """scaling.md's lines: the table of every bake, the note on MPI rows, the fitted growth (from
+    plot_scaling's output `fit`) and the estimate."""
     lines = ["| world | map area m² | r m | K | backend | ranks | positions | cells | viewpoint×cell pairs | rays | "
              "visibility s | M rays/s | whole bake s | peak RSS MiB | V nnz | bundle MiB | tiles |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -215,7 +230,42 @@ def main():
         b, alpha, c, n = l.split()
         lines.append(f"- {b}: α = {float(alpha):.2f}, c = {float(c):.3g} s ({n} bakes)")
     lines += estimate(rows)
-    text = "\n".join(lines)
+    return lines
+
+
+def main():
+    a = parse_args()
+    ranks = [int(x) for x in a.ranks.split(",")] if a.ranks else ([1, 2] if shutil.which("mpirun") else [1])
+    mpi_env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    os.makedirs(a.out, exist_ok=True)
+    sem = os.path.join(ROOT, "maps", "semantics.yaml")
+    backends = available_backends(a, sem)
+    only = set(a.backends.split(",")) if a.backends else None
+    if only:
+        backends = [b for b in backends if b in only]
+    worlds = choose_worlds(a)
+    resolutions = [float(x) for x in a.resolutions.split(",")]
+    yaws = [8] if a.quick else [8, 16]
+    rows = []
+    if a.keep_from:
+        rows = [x for x in json.load(open(a.keep_from)) if only is None or x["backend"] not in only]
+    for name, src in worlds:
+        for r in resolutions:
+            mapped = map_at(a, name, src, r)
+            if mapped is None:
+                continue
+            bt, map_s = mapped
+            for K in yaws:
+                for b, n in bake_runs(name, K, backends, only, ranks):
+                    rows.append(bake_row(a, sem, mpi_env, name, r, K, b, n, bt, map_s))
+                    json.dump(rows, open(os.path.join(a.out, "scaling.json"), "w"), indent=1)
+    order = {n: i for i, (n, _) in enumerate(worlds)}
+    rank = {"embree": 0, "cpu-dda": 1, "cuda": 2, "reference": 3}
+    rows.sort(key=lambda x: (order.get(x["world"], 99), x["r"], x["K"], rank.get(x["backend"], 9),
+                             x.get("ranks", 1)))
+    write_csv(a, rows)
+    fit = sh([a.plot, os.path.join(a.out, "scaling.csv"), os.path.join(a.out, "scaling.png")]).stdout
+    text = "\n".join(table_lines(rows, fit))
     open(os.path.join(a.out, "scaling.md"), "w").write(text + "\n")
     print(text)
     print(f"\nplot: {os.path.join(a.out, 'scaling.png')}")

@@ -253,6 +253,111 @@ std::vector<int32_t> pclObserve(const PointCloud& cloud, const Eigen::Isometry3d
   return cells;
 }
 
+/// The bake's own Embree rates in this run, into *row: occlusion rays (the default backend, from
+/// the bake itself) and pixel rays on every 20th position.
+void bakeRates(const VoxelMap& vm, const BakeResult& br, const BakeOptions& bo, WorldRow* row) {
+  BakeOptions opt = bo;
+  opt.floor_height_m = br.floor_height_m;
+  row->bake_embree_rays_per_s = br.visibility_stats.rays / br.visibility_stats.ray_seconds;
+  std::vector<int64_t> sample;
+  for (int64_t p = 0; p < static_cast<int64_t>(br.viewpoints.positions.size());
+       p += std::max<int64_t>(1, br.viewpoints.positions.size() / 20))
+    sample.push_back(p);
+  BakeOptions pix = opt;
+  pix.backend = Backend::kEmbreePixel;
+  pix.pixel_step = 4;
+  VisibilityStats ps;
+  computeVisibility(vm, br.containers.targets, br.viewpoints, pix, &ps, {&sample});
+  row->bake_pixel_rays_per_s = ps.rays / ps.ray_seconds;
+}
+
+/// The views measured: every k-th viewpoint whose row of V is not empty, about `views` of them.
+std::vector<int64_t> chooseViews(const Bundle& b, const PackedRows& vis, int views) {
+  std::vector<int64_t> chosen;
+  int64_t nonempty = 0;
+  for (int64_t v = 0; v < b.viewpoints(); ++v) nonempty += vis.count(v) > 0;
+  const int64_t step = std::max<int64_t>(1, nonempty / views);
+  for (int64_t v = 0, k = 0; v < b.viewpoints(); ++v)
+    if (vis.count(v) > 0 && k++ % step == 0) chosen.push_back(v);
+  return chosen;
+}
+
+/// Renders view T `runs` times on one core and on all, appending the seconds of each;
+/// @return the last frame.
+RenderedFrame timeRender(const DepthRenderer& renderer, const kernels::PinholeCamera& cam,
+                         const Eigen::Isometry3d& T, int runs, std::vector<double>* one_core,
+                         std::vector<double>* all_cores) {
+  RenderedFrame f;
+  for (int r = 0; r < runs; ++r) {
+    auto t0 = Clock::now();
+    tbb::task_arena(1).execute([&] { f = renderer.render(cam, T, {}); });
+    one_core->push_back(seconds(t0, Clock::now()));
+    t0 = Clock::now();
+    f = renderer.render(cam, T, {});
+    all_cores->push_back(seconds(t0, Clock::now()));
+  }
+  return f;
+}
+
+/// Runs observe() and the PCL baseline on `cloud` `runs` times each, alternating, appending the
+/// seconds of each; @return observe()'s last answer.
+Observation timeObserve(const CloudObserver& obs, const PointCloud& cloud,
+                        const Eigen::Isometry3d& T, int runs, double leaf,
+                        std::vector<double>* observe_s, std::vector<double>* pcl_s) {
+  Observation o;
+  std::vector<int32_t> via_pcl;
+  for (int r = 0; r < runs; ++r) {
+    auto t0 = Clock::now();
+    o = obs.observe(cloud, T, {});
+    observe_s->push_back(seconds(t0, Clock::now()));
+    t0 = Clock::now();
+    via_pcl = pclObserve(cloud, T, obs, leaf);
+    pcl_s->push_back(seconds(t0, Clock::now()));
+  }
+  return o;
+}
+
+/// Adds view v's noise-free agreement of `seen` with V's row `baked` to *row, classifying each
+/// cell on which they differ. `tg`: the bundle's targets (x, y, z, _ per cell).
+void addAgreement(const Bundle& b, int64_t v, const std::vector<int32_t>& baked,
+                  const std::vector<int32_t>& seen, const float* tg,
+                  const std::vector<uint8_t>& border, WorldRow* row) {
+  std::vector<int32_t> both, v_only, seen_only;
+  std::set_intersection(baked.begin(), baked.end(), seen.begin(), seen.end(),
+                        std::back_inserter(both));
+  std::set_difference(baked.begin(), baked.end(), seen.begin(), seen.end(),
+                      std::back_inserter(v_only));
+  std::set_difference(seen.begin(), seen.end(), baked.begin(), baked.end(),
+                      std::back_inserter(seen_only));
+  row->v_cells += static_cast<int64_t>(baked.size());
+  row->seen_cells += static_cast<int64_t>(seen.size());
+  row->both += static_cast<int64_t>(both.size());
+  for (const int32_t c : v_only)
+    ++row->v_only[classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]})];
+  for (const int32_t c : seen_only) {
+    const Why w = classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]});
+    ++row->seen_only[w];
+    if (w == kEdgeOn && border[static_cast<size_t>(c)]) ++row->seen_only_edge_on_border;
+    if (w == kEdgeOn) {
+      const Eigen::Vector3d cc = b.cameraPose(v).translation();
+      const Eigen::Vector3d p(tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]);
+      if (std::asin((cc.z() - p.z()) / (cc - p).norm()) < 5.0 * M_PI / 180)
+        ++row->seen_only_below_5deg;
+    }
+  }
+}
+
+/// Adds the agreement of a noisy frame's `seen` cells with V's row `baked` to *row.
+void addNoisyAgreement(const std::vector<int32_t>& baked, const std::vector<int32_t>& seen,
+                       WorldRow* row) {
+  std::vector<int32_t> nb;
+  std::set_intersection(baked.begin(), baked.end(), seen.begin(), seen.end(),
+                        std::back_inserter(nb));
+  row->noisy_v_cells += static_cast<int64_t>(baked.size());
+  row->noisy_seen += static_cast<int64_t>(seen.size());
+  row->noisy_both += static_cast<int64_t>(nb.size());
+}
+
 WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs, int views) {
   WorldRow row;
   row.name = fs::path(world_path).stem().string();
@@ -270,29 +375,10 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
               bundle::provenanceFor(dir / "map.bt", sem_path, {"bench_sensor"}, "bench"), true);
   const Bundle b = Bundle::load(dir / "bundle");
   row.cells = b.cells();
-  // The bake's Embree rates in this run: occlusion rays (the default backend) and pixel rays.
-  BakeOptions opt = bo;
-  opt.floor_height_m = br.floor_height_m;
-  row.bake_embree_rays_per_s = br.visibility_stats.rays / br.visibility_stats.ray_seconds;
-  std::vector<int64_t> sample;
-  for (int64_t p = 0; p < static_cast<int64_t>(br.viewpoints.positions.size());
-       p += std::max<int64_t>(1, br.viewpoints.positions.size() / 20))
-    sample.push_back(p);
-  BakeOptions pix = opt;
-  pix.backend = Backend::kEmbreePixel;
-  pix.pixel_step = 4;
-  VisibilityStats ps;
-  computeVisibility(vm, br.containers.targets, br.viewpoints, pix, &ps, {&sample});
-  row.bake_pixel_rays_per_s = ps.rays / ps.ray_seconds;
+  bakeRates(vm, br, bo, &row);
 
-  // Views: every k-th viewpoint whose row of V is not empty.
   const PackedRows vis = b.visibility();
-  std::vector<int64_t> chosen;
-  int64_t nonempty = 0;
-  for (int64_t v = 0; v < b.viewpoints(); ++v) nonempty += vis.count(v) > 0;
-  const int64_t step = std::max<int64_t>(1, nonempty / views);
-  for (int64_t v = 0, k = 0; v < b.viewpoints(); ++v)
-    if (vis.count(v) > 0 && k++ % step == 0) chosen.push_back(v);
+  const std::vector<int64_t> chosen = chooseViews(b, vis, views);
   row.views = static_cast<int64_t>(chosen.size());
   const DepthRenderer renderer(world);
   const CloudObserver obs(b);
@@ -306,57 +392,13 @@ WorldRow benchWorld(const std::string& world_path, const fs::path& out, int runs
   for (size_t k = 0; k < chosen.size(); ++k) {
     const int64_t v = chosen[k];
     const Eigen::Isometry3d T = b.cameraPose(v);
-    RenderedFrame f;
-    for (int r = 0; r < runs; ++r) {
-      auto t0 = Clock::now();
-      tbb::task_arena(1).execute([&] { f = renderer.render(cam, T, {}); });
-      one_core.push_back(seconds(t0, Clock::now()));
-      t0 = Clock::now();
-      f = renderer.render(cam, T, {});
-      all_cores.push_back(seconds(t0, Clock::now()));
-    }
-    Observation o;
-    std::vector<int32_t> via_pcl;
-    for (int r = 0; r < runs; ++r) {
-      auto t0 = Clock::now();
-      o = obs.observe(f.cloud, T, {});
-      observe_s.push_back(seconds(t0, Clock::now()));
-      t0 = Clock::now();
-      via_pcl = pclObserve(f.cloud, T, obs, b.resolution_m);
-      pcl_s.push_back(seconds(t0, Clock::now()));
-    }
+    const RenderedFrame f = timeRender(renderer, cam, T, runs, &one_core, &all_cores);
+    const Observation o = timeObserve(obs, f.cloud, T, runs, b.resolution_m, &observe_s, &pcl_s);
     const std::vector<int32_t> baked = vis.row(v);
-    std::vector<int32_t> both, v_only, seen_only;
-    std::set_intersection(baked.begin(), baked.end(), o.seen_cells.begin(), o.seen_cells.end(),
-                          std::back_inserter(both));
-    std::set_difference(baked.begin(), baked.end(), o.seen_cells.begin(), o.seen_cells.end(),
-                        std::back_inserter(v_only));
-    std::set_difference(o.seen_cells.begin(), o.seen_cells.end(), baked.begin(), baked.end(),
-                        std::back_inserter(seen_only));
-    row.v_cells += static_cast<int64_t>(baked.size());
-    row.seen_cells += static_cast<int64_t>(o.seen_cells.size());
-    row.both += static_cast<int64_t>(both.size());
-    for (const int32_t c : v_only)
-      ++row.v_only[classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]})];
-    for (const int32_t c : seen_only) {
-      const Why w = classify(b, v, {tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]});
-      ++row.seen_only[w];
-      if (w == kEdgeOn && border[static_cast<size_t>(c)]) ++row.seen_only_edge_on_border;
-      if (w == kEdgeOn) {
-        const Eigen::Vector3d cc = b.cameraPose(v).translation();
-        const Eigen::Vector3d p(tg[4 * c], tg[4 * c + 1], tg[4 * c + 2]);
-        if (std::asin((cc.z() - p.z()) / (cc - p).norm()) < 5.0 * M_PI / 180)
-          ++row.seen_only_below_5deg;
-      }
-    }
+    addAgreement(b, v, baked, o.seen_cells, tg, border, &row);
     noisy.noise.seed = static_cast<uint64_t>(k + 1);
     const Observation on = obs.observe(renderer.render(cam, T, noisy).cloud, T, {});
-    std::vector<int32_t> nb;
-    std::set_intersection(baked.begin(), baked.end(), on.seen_cells.begin(), on.seen_cells.end(),
-                          std::back_inserter(nb));
-    row.noisy_v_cells += static_cast<int64_t>(baked.size());
-    row.noisy_seen += static_cast<int64_t>(on.seen_cells.size());
-    row.noisy_both += static_cast<int64_t>(nb.size());
+    addNoisyAgreement(baked, on.seen_cells, &row);
     std::cerr << "\r[bench_sensor] " << row.name << ": view " << k + 1 << "/" << chosen.size()
               << std::flush;
   }

@@ -94,21 +94,109 @@ Score score(const TabletopSegmentation& seg, const std::vector<uint32_t>& gt, in
   return s;
 }
 
-}  // namespace
+/// Command-line options: where to write the table and the folder of mOSD learn*.pcd frames.
+struct Options {
+  fs::path out = "out/segmentation";
+  fs::path data;
+};
 
-int main(int argc, char** argv) {
-  fs::path out = "out/segmentation", data;
+/// Reads `--out DIR` and the data folder; returns false (after printing usage) when it is missing.
+bool parseOptions(int argc, char** argv, Options* opt) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc)
-      out = argv[++i];
+      opt->out = argv[++i];
     else if (a.rfind("--", 0) != 0)
-      data = a;
+      opt->data = a;
   }
-  if (data.empty()) {
+  if (opt->data.empty()) {
     std::cerr << "usage: eval_segmentation [--out DIR] ../shared/data/pcd_tabletop/mosd\n";
-    return 2;
+    return false;
   }
+  return true;
+}
+
+/// Reads frame `p` as a cloud in the sensor frame and its per-pixel ground-truth labels.
+void loadLabelledFrame(const fs::path& p, PointCloud* cloud, std::vector<uint32_t>* gt) {
+  *cloud = readPcd(p);
+  cloud->sensor_pose = Eigen::Isometry3d::Identity();
+  pcl::PointCloud<pcl::PointXYZL> labelled;
+  if (pcl::io::loadPCDFile(p.string(), labelled) < 0 || labelled.size() != cloud->size())
+    throw Error(p.string() + ": labels cannot be read");
+  gt->resize(cloud->size());
+  for (size_t i = 0; i < gt->size(); ++i) (*gt)[i] = labelled.points[i].label;
+}
+
+/// The baseline's input: every second pixel of `cloud`, as an unorganized cloud, and its labels.
+void halfResolution(const PointCloud& cloud, const std::vector<uint32_t>& gt, PointCloud* half,
+                    std::vector<uint32_t>* gt_half) {
+  for (int v = 0; v < cloud.height; v += 2)
+    for (int u = 0; u < cloud.width; u += 2) {
+      half->points.push_back(cloud.points[static_cast<size_t>(v) * cloud.width + u]);
+      gt_half->push_back(gt[static_cast<size_t>(v) * cloud.width + u]);
+    }
+  half->width = static_cast<int32_t>(half->points.size());
+  half->height = 1;
+}
+
+/// The straightforward pipeline's options (see the header comment).
+SegmentOptions baselineOptions() {
+  SegmentOptions base;
+  base.plane_stride_px = 1;
+  base.min_height_m = 0.01;
+  base.organized = false;
+  base.hull_of_largest_piece = false;
+  base.merge_gap_m = 0;
+  base.min_cluster_points = 40;  // 150 at full resolution, a quarter of the pixels here
+  return base;
+}
+
+/// Segments one labelled frame with both pipelines and scores them: [0] baseline objects,
+/// [1] vantage objects, [2] baseline parts, [3] vantage parts; ms in [0] and [1].
+std::array<Score, 4> scoreFrame(const PointCloud& cloud, const std::vector<uint32_t>& gt) {
+  PointCloud half;
+  std::vector<uint32_t> gt_half;
+  halfResolution(cloud, gt, &half, &gt_half);
+  const SegmentOptions base = baselineOptions();
+  std::array<Score, 4> s;
+  auto t0 = std::chrono::steady_clock::now();
+  const TabletopSegmentation b = segmentTabletop(half, base);
+  const double base_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  s[0] = score(b, gt_half, 25, false);
+  s[2] = score(b, gt_half, 25, true);
+  s[0].ms = base_ms;
+  // vantage's time includes reading the overrides and scoring, as it always has.
+  t0 = std::chrono::steady_clock::now();
+  SegmentOptions ours;
+  if (const char* c = std::getenv("VANTAGE_MERGE")) ours.merge_gap_m = std::atof(c);
+  if (const char* c = std::getenv("VANTAGE_MERGE_H")) ours.merge_height_m = std::atof(c);
+  const TabletopSegmentation v = segmentTabletop(cloud, ours);
+  s[1] = score(v, gt, 100, false);
+  s[3] = score(v, gt, 100, true);
+  s[1].ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+/// Appends the per-scene-type and overall summary table to `md`.
+void writeSummary(const std::map<std::string, std::array<Score, 4>>& by_kind,
+                  const std::array<Score, 4>& total, std::ostringstream* md) {
+  *md << "\n| scene type | baseline recall | baseline precision | vantage recall | vantage "
+         "precision | parts: baseline recall | parts: baseline precision | parts: vantage recall | "
+         "parts: vantage precision |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [kind, s] : by_kind)
+    *md << "| " << kind << " | " << s[0].text() << " | " << s[1].text() << " | " << s[2].text()
+        << " | " << s[3].text() << " |\n";
+  *md << "| **all** | " << total[0].text() << " | " << total[1].text() << " | " << total[2].text()
+      << " | " << total[3].text() << " |\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parseOptions(argc, argv, &opt)) return 2;
   const std::vector<std::pair<std::string, std::string>> frames = {
       {"learn0", "boxes"},        {"learn17", "stacked"},     {"learn25", "occluded"},
       {"learn33", "cylindrical"}, {"learn35", "cylindrical"}, {"learn38", "cylindrical"},
@@ -124,52 +212,15 @@ int main(int argc, char** argv) {
   std::array<Score, 4> total;
   try {
     for (const auto& [name, kind] : frames) {
-      const fs::path p = data / (name + ".pcd");
+      const fs::path p = opt.data / (name + ".pcd");
       if (!fs::exists(p)) {
         std::cerr << p.string() << " not found; skipped\n";
         continue;
       }
-      PointCloud cloud = readPcd(p);
-      cloud.sensor_pose = Eigen::Isometry3d::Identity();
-      pcl::PointCloud<pcl::PointXYZL> labelled;
-      if (pcl::io::loadPCDFile(p.string(), labelled) < 0 || labelled.size() != cloud.size())
-        throw Error(p.string() + ": labels cannot be read");
-      std::vector<uint32_t> gt(cloud.size());
-      for (size_t i = 0; i < gt.size(); ++i) gt[i] = labelled.points[i].label;
-      // The baseline's input: every second pixel, as an unorganized cloud.
-      PointCloud half;
-      std::vector<uint32_t> gt_half;
-      for (int v = 0; v < cloud.height; v += 2)
-        for (int u = 0; u < cloud.width; u += 2) {
-          half.points.push_back(cloud.points[static_cast<size_t>(v) * cloud.width + u]);
-          gt_half.push_back(gt[static_cast<size_t>(v) * cloud.width + u]);
-        }
-      half.width = static_cast<int32_t>(half.points.size());
-      half.height = 1;
-      SegmentOptions base;
-      base.plane_stride_px = 1;
-      base.min_height_m = 0.01;
-      base.organized = false;
-      base.hull_of_largest_piece = false;
-      base.merge_gap_m = 0;
-      base.min_cluster_points = 40;  // 150 at full resolution, a quarter of the pixels here
-      std::array<Score, 4> s;
-      auto t0 = std::chrono::steady_clock::now();
-      const TabletopSegmentation b = segmentTabletop(half, base);
-      const double base_ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      s[0] = score(b, gt_half, 25, false);
-      s[2] = score(b, gt_half, 25, true);
-      s[0].ms = base_ms;
-      t0 = std::chrono::steady_clock::now();
-      SegmentOptions ours;
-      if (const char* c = std::getenv("VANTAGE_MERGE")) ours.merge_gap_m = std::atof(c);
-      if (const char* c = std::getenv("VANTAGE_MERGE_H")) ours.merge_height_m = std::atof(c);
-      const TabletopSegmentation v = segmentTabletop(cloud, ours);
-      s[1] = score(v, gt, 100, false);
-      s[3] = score(v, gt, 100, true);
-      s[1].ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      PointCloud cloud;
+      std::vector<uint32_t> gt;
+      loadLabelledFrame(p, &cloud, &gt);
+      const std::array<Score, 4> s = scoreFrame(cloud, gt);
       md << "| " << name << " | " << kind << " | " << s[0].text() << " | " << std::fixed
          << std::setprecision(0) << s[0].ms << " | " << s[1].text() << " | " << s[1].ms << " | "
          << s[2].text() << " | " << s[3].text() << " |\n";
@@ -182,16 +233,9 @@ int main(int argc, char** argv) {
     std::cerr << "eval_segmentation: error: " << e.what() << "\n";
     return 1;
   }
-  md << "\n| scene type | baseline recall | baseline precision | vantage recall | vantage "
-        "precision | parts: baseline recall | parts: baseline precision | parts: vantage recall | "
-        "parts: vantage precision |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [kind, s] : by_kind)
-    md << "| " << kind << " | " << s[0].text() << " | " << s[1].text() << " | " << s[2].text()
-       << " | " << s[3].text() << " |\n";
-  md << "| **all** | " << total[0].text() << " | " << total[1].text() << " | " << total[2].text()
-     << " | " << total[3].text() << " |\n";
-  fs::create_directories(out);
-  std::ofstream(out / "segmentation.md") << md.str();
+  writeSummary(by_kind, total, &md);
+  fs::create_directories(opt.out);
+  std::ofstream(opt.out / "segmentation.md") << md.str();
   std::cout << md.str();
   return 0;
 }

@@ -49,7 +49,8 @@ def snap(bundle, x, y):
     return float(vp[i, 0]), float(vp[i, 1])
 
 
-def main():
+def parse_args():
+    """The command line."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--vantage", default=os.path.join(ROOT, "build/tools/vantage"))
     ap.add_argument("--shared-data", default=os.path.join(ROOT, "..", "shared", "data"))
@@ -58,15 +59,12 @@ def main():
     ap.add_argument("--robots", default=",".join(ROBOTS))
     ap.add_argument("--worlds", default="", help="only these (comma-separated names)")
     ap.add_argument("--plot-only", action="store_true", help="redraw robots.png from robots.csv")
-    a = ap.parse_args()
-    robots = a.robots.split(",")
-    if a.plot_only:
-        with open(os.path.join(a.results, "robots.csv")) as f:
-            plot(list(csv.DictReader(f)), robots, os.path.join(a.results, "robots.png"))
-        return
-    os.makedirs(a.out, exist_ok=True)
-    os.makedirs(a.results, exist_ok=True)
-    sem = os.path.join(ROOT, "maps/semantics.yaml")
+    return ap.parse_args()
+
+
+def world_inputs(a):
+    """(name, world or map file, extra bake arguments): every built-in world, then the shared
+    worlds and maps that exist, as --worlds selects them."""
     inputs = [(n[:-5], os.path.join(ROOT, "maps", n), []) for n in sorted(os.listdir(os.path.join(ROOT, "maps")))
               if n.endswith(".yaml") and n not in ("semantics.yaml", "objects.yaml")]
     sd = a.shared_data
@@ -82,56 +80,70 @@ def main():
     if a.worlds:
         keep = set(a.worlds.split(","))
         inputs = [i for i in inputs if i[0] in keep]
-    rows = []
-    for name, path, extra in inputs:
-        bt = path
-        start = None
-        if not path.endswith(".bt"):
-            bt = os.path.join(a.out, name + ".bt")
-            print(f"robot_table: map {name}", file=sys.stderr)
-            run([a.vantage, "map", path, "-o", bt, "--force", "-q"])
-            _, info, _ = run([a.vantage, "info", path, "--json"])
-            starts = json.loads(info).get("start_poses", {})
-            if "A" in starts:
-                start = (starts["A"][0], starts["A"][1], "A")
-        for robot in robots:
-            bundle = os.path.join(a.out, f"{name}_{robot}")
-            print(f"robot_table: bake {name} --robot {robot}", file=sys.stderr)
-            row = {"world": name, "robot": robot}
-            try:
-                bake_s, _, _ = run([a.vantage, "bake", bt, "--semantics", sem, "-o", bundle, "--force",
-                                    "-q", "--robot", robot] + extra)
-            except RuntimeError as e:
-                row["note"] = str(e)
-                rows.append(row)
-                continue
-            m = json.load(open(os.path.join(bundle, "manifest.json")))
-            cov = m["coverage"]
-            unseen = sorted(((v["area_m2"], k) for k, v in cov["unseen"].items() if v["cells"]), reverse=True)
-            row.update(bake_s=bake_s, area_m2=cov["area_m2"], ceiling=cov["ceiling"],
-                       cause=f"{unseen[0][1]} {unseen[0][0]:.1f} m²" if unseen else "",
-                       orientations=m["sizes"]["orientations"], positions=m["sizes"]["positions"])
-            if start is None:
-                x, y = strongest_position(bundle)
-                start = (x, y, "strongest view")
-            sx, sy = snap(bundle, start[0], start[1])
-            row["start"] = start[2]
-            if cov["visible_cells"] == 0:
-                row.update(views=0, explore_s=0.0, coverage=0.0)
-                rows.append(row)
-                continue
-            _, out, _ = run([a.vantage, "sim", bundle, "--start", f"{sx},{sy},0", "--robot", robot])
-            mm = re.search(r": (\d+) views, ([\d.]+) s, ([\d.]+) m driven, ([\d.]+)% of container area", out)
-            row.update(views=int(mm.group(1)), explore_s=float(mm.group(2)), path_m=float(mm.group(3)),
-                       coverage=float(mm.group(4)) / 100)
-            rows.append(row)
+    return inputs
 
-    with open(os.path.join(a.results, "robots.csv"), "w", newline="") as f:
+
+def map_input(a, name, path):
+    """The map to bake for input `name` (a world is mapped into --out) and its start A as
+    (x, y, "A"), None where it has none (a map, or a world without one)."""
+    bt = path
+    start = None
+    if not path.endswith(".bt"):
+        bt = os.path.join(a.out, name + ".bt")
+        print(f"robot_table: map {name}", file=sys.stderr)
+        run([a.vantage, "map", path, "-o", bt, "--force", "-q"])
+        _, info, _ = run([a.vantage, "info", path, "--json"])
+        starts = json.loads(info).get("start_poses", {})
+        if "A" in starts:
+            start = (starts["A"][0], starts["A"][1], "A")
+    return bt, start
+
+
+def robot_row(a, sem, name, robot, bt, extra, start):
+    """Bakes map bt for `robot` and explores it from `start` (None: the bake's strongest view,
+    which then becomes the start); returns the row and the start, for the next profile."""
+    bundle = os.path.join(a.out, f"{name}_{robot}")
+    print(f"robot_table: bake {name} --robot {robot}", file=sys.stderr)
+    row = {"world": name, "robot": robot}
+    try:
+        bake_s, _, _ = run([a.vantage, "bake", bt, "--semantics", sem, "-o", bundle, "--force",
+                            "-q", "--robot", robot] + extra)
+    except RuntimeError as e:
+        row["note"] = str(e)
+        return row, start
+    m = json.load(open(os.path.join(bundle, "manifest.json")))
+    cov = m["coverage"]
+    unseen = sorted(((v["area_m2"], k) for k, v in cov["unseen"].items() if v["cells"]), reverse=True)
+    row.update(bake_s=bake_s, area_m2=cov["area_m2"], ceiling=cov["ceiling"],
+               cause=f"{unseen[0][1]} {unseen[0][0]:.1f} m²" if unseen else "",
+               orientations=m["sizes"]["orientations"], positions=m["sizes"]["positions"])
+    if start is None:
+        x, y = strongest_position(bundle)
+        start = (x, y, "strongest view")
+    sx, sy = snap(bundle, start[0], start[1])
+    row["start"] = start[2]
+    if cov["visible_cells"] == 0:
+        row.update(views=0, explore_s=0.0, coverage=0.0)
+        return row, start
+    _, out, _ = run([a.vantage, "sim", bundle, "--start", f"{sx},{sy},0", "--robot", robot])
+    mm = re.search(r": (\d+) views, ([\d.]+) s, ([\d.]+) m driven, ([\d.]+)% of container area", out)
+    row.update(views=int(mm.group(1)), explore_s=float(mm.group(2)), path_m=float(mm.group(3)),
+               coverage=float(mm.group(4)) / 100)
+    return row, start
+
+
+def write_csv(rows, path):
+    """robots.csv: one row per world and profile."""
+    with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["world", "robot", "area_m2", "ceiling", "cause", "start", "views",
                                           "explore_s", "path_m", "coverage", "positions", "orientations",
                                           "bake_s", "note"], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
+
+
+def table_md(rows, robots):
+    """robots.md's lines: a row per world, a cell per profile (ceiling / explore time (views))."""
     worlds = list(dict.fromkeys(r["world"] for r in rows))
     by = {(r["world"], r["robot"]): r for r in rows}
     md = ["Coverage ceiling (the share of the container area any reachable view sees) and time to "
@@ -152,6 +164,29 @@ def main():
                 c += f"<br>{x['cause']}"
             cells.append(c)
         md.append(f"| {wname} | {area:.1f} | " + " | ".join(cells) + " |")
+    return md
+
+
+def main():
+    a = parse_args()
+    robots = a.robots.split(",")
+    if a.plot_only:
+        with open(os.path.join(a.results, "robots.csv")) as f:
+            plot(list(csv.DictReader(f)), robots, os.path.join(a.results, "robots.png"))
+        return
+    os.makedirs(a.out, exist_ok=True)
+    os.makedirs(a.results, exist_ok=True)
+    sem = os.path.join(ROOT, "maps/semantics.yaml")
+    inputs = world_inputs(a)
+    rows = []
+    for name, path, extra in inputs:
+        bt, start = map_input(a, name, path)
+        for robot in robots:
+            row, start = robot_row(a, sem, name, robot, bt, extra, start)
+            rows.append(row)
+
+    write_csv(rows, os.path.join(a.results, "robots.csv"))
+    md = table_md(rows, robots)
     open(os.path.join(a.results, "robots.md"), "w").write("\n".join(md) + "\n")
     print("\n".join(md))
 

@@ -197,7 +197,10 @@ std::string toJson(const Manifest& m) {
   return sealed.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
-Manifest readManifest(const fs::path& dir) {
+namespace {
+
+/// The folder's manifest.json parsed: a vantage bundle manifest of this format version.
+json openManifest(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw Error(dir.string() + ": bundle folder does not exist" + kFix);
@@ -214,7 +217,11 @@ Manifest readManifest(const fs::path& dir) {
     throw Error(dir.string() + ": bundle format version " + std::to_string(version) +
                 ", this vantage reads version " + std::to_string(kFormatVersion) +
                 "; re-run vantage bake with this version");
-  Manifest m;
+  return root;
+}
+
+void readProvenance(const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
   auto& p = m.provenance;
   p.tool_version = r.text("vantage_version");
   p.created_utc = r.text("created_utc");
@@ -223,6 +230,11 @@ Manifest readManifest(const fs::path& dir) {
   p.map = {r.text("map.path"), r.text("map.sha256")};
   p.map_tree_type = r.text("map.tree_type");
   p.semantics = {r.text("semantics.path"), r.text("semantics.sha256")};
+}
+
+/// The 3D map's resolution and grid.
+void readMapGrid(const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
   m.map_resolution_m = r.number("map.resolution_m");
   m.map_grid_origin_m = r.numbers<3>("map.grid.origin_m");
   const auto size = r.numbers<3>("map.grid.size");
@@ -232,6 +244,11 @@ Manifest readManifest(const fs::path& dir) {
     m.map_grid_size[a] = static_cast<int32_t>(size[a]);
   }
   if (!(m.map_resolution_m > 0)) r.fail("map.resolution_m", "must be > 0");
+}
+
+/// The bake's options as a record, the coverage record, the object and robot they name.
+void readOptions(const json& root, const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
   const json& options = r.at("options", json::value_t::object);
   m.options_json = options.dump();
   if (root.contains("coverage")) m.coverage_json = r.at("coverage", json::value_t::object).dump();
@@ -241,6 +258,11 @@ Manifest readManifest(const fs::path& dir) {
   };
   m.object = optional_text("object");
   m.robot = optional_text("robot");
+}
+
+/// The camera and its mount (the floor comes with the sizes).
+void readCamera(const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
   auto& c = m.camera;
   c.camera.width_px = r.integer32("options.camera.width_px", 1, 16384);
   c.camera.height_px = r.integer32("options.camera.height_px", 1, 16384);
@@ -267,6 +289,11 @@ Manifest readManifest(const fs::path& dir) {
       r.fail("options.tilts_deg", "must hold numbers that keep the pitch within ±90°");
     c.tilts_deg.push_back(t.get<double>());
   }
+}
+
+/// The sizes, each in range and consistent with the map grid.
+void readSizes(const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
   auto& s = m.sizes;
   s.positions = r.integer("sizes.positions");
   s.orientations = r.integer("sizes.orientations");
@@ -289,12 +316,23 @@ Manifest readManifest(const fs::path& dir) {
     r.fail("map.grid.size", "is larger than any map vantage bakes");
   if (s.positions < 0 || s.viewpoints != s.positions * s.orientations)
     r.fail("sizes.viewpoints", "is not positions × orientations");
+}
+
+/// The bake's timings, the floor, and the tilts against the orientations.
+void readTimingsAndFloor(const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
+  auto& c = m.camera;
+  const auto& s = m.sizes;
   for (const auto& [phase, t] : r.at("timings_s", json::value_t::object).items())
     m.timings_s[phase] = t.is_number() ? t.get<double>() : 0.0;
   m.floor_height_m = r.number("floor_height_m");
   c.floor_height_m = m.floor_height_m;
   if (c.tilts_deg.empty() || static_cast<int64_t>(c.tilts_deg.size()) > s.orientations)
     r.fail("options.tilts_deg", "must list 1 to orientations tilts");
+}
+
+void readVisibilityStats(const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
   auto& v = m.visibility;
   v.backend = r.text("visibility_stats.backend");
   v.device = r.text("visibility_stats.device");
@@ -302,6 +340,11 @@ Manifest readManifest(const fs::path& dir) {
   v.rays = r.integer("visibility_stats.rays");
   v.pairs_in_range = r.integer("visibility_stats.pairs_in_range");
   v.seconds = r.number("visibility_stats.seconds");
+}
+
+/// The heatmaps and the hashed files: plain file names inside the bundle.
+void readFileLists(const Reader& r, Manifest* mp) {
+  Manifest& m = *mp;
   for (const auto& h : r.at("heatmaps", json::value_t::array)) {
     if (!h.is_string() || !plainName(h.get<std::string>()))
       r.fail("heatmaps", "must list file names inside the bundle");
@@ -314,6 +357,22 @@ Manifest readManifest(const fs::path& dir) {
       r.fail("files_sha256", "names a file outside the bundle ('" + printable(name) + "')");
     m.files_sha256[name] = hash.get<std::string>();
   }
+}
+
+}  // namespace
+
+Manifest readManifest(const fs::path& dir) {
+  const json root = openManifest(dir);
+  const Reader r(root, dir);
+  Manifest m;
+  readProvenance(r, &m);
+  readMapGrid(r, &m);
+  readOptions(root, r, &m);
+  readCamera(r, &m);
+  readSizes(r, &m);
+  readTimingsAndFloor(r, &m);
+  readVisibilityStats(r, &m);
+  readFileLists(r, &m);
   return m;
 }
 

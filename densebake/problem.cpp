@@ -517,33 +517,73 @@ CsrPattern runTileCpu(const Problem& tile, const WorkList& work, int threads, si
 
 }  // namespace detail
 
+namespace {
+
+/// A tile's positions and its rows of V (position q's orientation o at row q · O + o).
+struct TileResult {
+  std::vector<int32_t> positions;
+  CsrPattern csr;
+};
+
+/// The bytes a tile may take: the budget asked for, at most 80% of a GPU's free memory, 1 GiB
+/// on the CPU by default; names the device in `st`.
+size_t memoryBudget(const RunOptions& options, RunStats* st) {
+  size_t budget = options.memory_budget_bytes;
+  if (options.device == Device::kCuda) {
+    std::string no;
+    if (!cudaAvailable(&no)) throw Error(no, {"backend"});
+    const size_t free = detail::cudaFreeBytes(&st->device_name);
+    if (budget == 0 || budget > free) budget = free / 10 * 8;
+  } else {
+    st->device_name = "cpu (" +
+                      std::to_string(options.threads > 0
+                                         ? options.threads
+                                         : static_cast<int>(std::thread::hardware_concurrency())) +
+                      " threads)";
+    if (budget == 0) budget = size_t{1} << 30;  // 1 GiB a tile keeps big maps in RAM on the CPU
+  }
+  return budget;
+}
+
+/// The global CSR: tile rows go to rows position · O + o.
+CsrPattern assemble(const Problem& p, const std::vector<TileResult>& done) {
+  const int O = p.orientations();
+  const int64_t rows = static_cast<int64_t>(p.cameras.size()) * O;
+  CsrPattern out;
+  out.rows = rows;
+  out.cols = static_cast<int64_t>(p.targets.size());
+  out.indptr.assign(static_cast<size_t>(rows) + 1, 0);
+  for (const auto& d : done)
+    for (size_t q = 0; q < d.positions.size(); ++q)
+      for (int o = 0; o < O; ++o) {
+        const int64_t r = static_cast<int64_t>(q) * O + o;
+        out.indptr[static_cast<size_t>(d.positions[q]) * O + o + 1] =
+            d.csr.indptr[r + 1] - d.csr.indptr[r];
+      }
+  std::partial_sum(out.indptr.begin(), out.indptr.end(), out.indptr.begin());
+  out.indices.resize(static_cast<size_t>(out.nnz()));
+  for (const auto& d : done)
+    for (size_t q = 0; q < d.positions.size(); ++q)
+      for (int o = 0; o < O; ++o) {
+        const int64_t r = static_cast<int64_t>(q) * O + o;
+        std::copy(d.csr.indices.begin() + d.csr.indptr[r],
+                  d.csr.indices.begin() + d.csr.indptr[r + 1],
+                  out.indices.begin() + out.indptr[static_cast<size_t>(d.positions[q]) * O + o]);
+      }
+  return out;
+}
+
+}  // namespace
+
 CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunStats* stats) {
   const auto t0 = Clock::now();
   const std::string why = p.check();
   if (!why.empty()) throw Error("dense bake problem is inconsistent: " + why);
   RunStats st;
-  size_t budget = options.memory_budget_bytes;
-  if (options.device == Device::kCuda) {
-    std::string no;
-    if (!cudaAvailable(&no)) throw Error(no, {"backend"});
-    const size_t free = detail::cudaFreeBytes(&st.device_name);
-    if (budget == 0 || budget > free) budget = free / 10 * 8;
-  } else {
-    st.device_name = "cpu (" +
-                     std::to_string(options.threads > 0
-                                        ? options.threads
-                                        : static_cast<int>(std::thread::hardware_concurrency())) +
-                     " threads)";
-    if (budget == 0) budget = size_t{1} << 30;  // 1 GiB a tile keeps big maps in RAM on the CPU
-  }
-  const int O = p.orientations();
+  const size_t budget = memoryBudget(options, &st);
   std::deque<Tile> queue;
   for (auto& t : planTiles(p, budget)) queue.push_back(std::move(t));
-  struct Done {
-    std::vector<int32_t> positions;
-    CsrPattern csr;
-  };
-  std::vector<Done> done;
+  std::vector<TileResult> done;
   size_t positions_done = 0;
   while (!queue.empty()) {
     Tile t = std::move(queue.front());
@@ -581,29 +621,7 @@ CsrPattern computeVisibility(const Problem& p, const RunOptions& options, RunSta
     done.push_back({std::move(t.positions), std::move(csr)});
     if (options.progress) options.progress(static_cast<double>(positions_done) / p.cameras.size());
   }
-  // Assemble the global CSR: tile rows go to rows position · O + o.
-  const int64_t rows = static_cast<int64_t>(p.cameras.size()) * O;
-  CsrPattern out;
-  out.rows = rows;
-  out.cols = static_cast<int64_t>(p.targets.size());
-  out.indptr.assign(static_cast<size_t>(rows) + 1, 0);
-  for (const auto& d : done)
-    for (size_t q = 0; q < d.positions.size(); ++q)
-      for (int o = 0; o < O; ++o) {
-        const int64_t r = static_cast<int64_t>(q) * O + o;
-        out.indptr[static_cast<size_t>(d.positions[q]) * O + o + 1] =
-            d.csr.indptr[r + 1] - d.csr.indptr[r];
-      }
-  std::partial_sum(out.indptr.begin(), out.indptr.end(), out.indptr.begin());
-  out.indices.resize(static_cast<size_t>(out.nnz()));
-  for (const auto& d : done)
-    for (size_t q = 0; q < d.positions.size(); ++q)
-      for (int o = 0; o < O; ++o) {
-        const int64_t r = static_cast<int64_t>(q) * O + o;
-        std::copy(d.csr.indices.begin() + d.csr.indptr[r],
-                  d.csr.indices.begin() + d.csr.indptr[r + 1],
-                  out.indices.begin() + out.indptr[static_cast<size_t>(d.positions[q]) * O + o]);
-      }
+  CsrPattern out = assemble(p, done);
   st.seconds = since(t0);
   if (stats) *stats = st;
   return out;

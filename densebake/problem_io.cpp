@@ -93,7 +93,10 @@ std::vector<T> load(const fs::path& path, const char* dtype, int64_t columns, in
 
 }  // namespace
 
-Problem readProblem(const fs::path& dir, CsrPattern* expected) {
+namespace {
+
+/// problem.txt: its format line, then one key and its numbers a line.
+std::map<std::string, std::vector<double>> readKeyValues(const fs::path& dir) {
   std::ifstream f(dir / "problem.txt");
   if (!f)
     throw Error((dir / "problem.txt").string() + ": missing; this is not a dense problem export");
@@ -113,31 +116,12 @@ Problem readProblem(const fs::path& dir, CsrPattern* expected) {
     }
     for (double x; s >> x;) kv[key].push_back(x);
   }
-  auto get = [&](const std::string& key, size_t count) {
-    auto it = kv.find(key);
-    if (it == kv.end() || it->second.size() != count)
-      throw Error((dir / "problem.txt").string() + ": '" + key + "' needs " +
-                  std::to_string(count) + " values");
-    return it->second;
-  };
-  Problem p;
-  const auto o = get("grid_origin_m", 3), s = get("grid_size", 3), c = get("camera", 8);
-  for (int a = 0; a < 3; ++a) {
-    p.grid.origin_m[a] = o[a];
-    p.grid.size[a] = static_cast<int32_t>(s[a]);
-  }
-  p.grid.resolution_m = get("grid_resolution_m", 1)[0];
-  p.unknown_occludes = get("unknown_occludes", 1)[0] != 0;
-  p.camera.width_px = static_cast<int32_t>(c[0]);
-  p.camera.height_px = static_cast<int32_t>(c[1]);
-  p.camera.fx_px = c[2];
-  p.camera.fy_px = c[3];
-  p.camera.cx_px = c[4];
-  p.camera.cy_px = c[5];
-  p.camera.min_range_m = c[6];
-  p.camera.max_range_m = c[7];
-  p.sin_incidence = get("sin_incidence", 1)[0];
-  p.target_epsilon_m = get("target_epsilon_m", 1)[0];
+  return kv;
+}
+
+/// The grids' words, the orientations' axes, the cameras, targets and boxes.
+void readArrays(const fs::path& dir, Problem* pp) {
+  Problem& p = *pp;
   p.occupied = load<uint64_t>(dir / "occupied.npy", "<u8", 0, nullptr);
   p.unknown = load<uint64_t>(dir / "unknown.npy", "<u8", 0, nullptr);
   int64_t rows = 0;
@@ -163,6 +147,38 @@ Problem readProblem(const fs::path& dir, CsrPattern* expected) {
   for (int64_t r = 0; r < rows; ++r)
     p.boxes.push_back(
         {boxes[r * 2], boxes[r * 2 + 1], xy[r * 4], xy[r * 4 + 1], xy[r * 4 + 2], xy[r * 4 + 3]});
+}
+
+}  // namespace
+
+Problem readProblem(const fs::path& dir, CsrPattern* expected) {
+  const std::map<std::string, std::vector<double>> kv = readKeyValues(dir);
+  auto get = [&](const std::string& key, size_t count) {
+    auto it = kv.find(key);
+    if (it == kv.end() || it->second.size() != count)
+      throw Error((dir / "problem.txt").string() + ": '" + key + "' needs " +
+                  std::to_string(count) + " values");
+    return it->second;
+  };
+  Problem p;
+  const auto o = get("grid_origin_m", 3), s = get("grid_size", 3), c = get("camera", 8);
+  for (int a = 0; a < 3; ++a) {
+    p.grid.origin_m[a] = o[a];
+    p.grid.size[a] = static_cast<int32_t>(s[a]);
+  }
+  p.grid.resolution_m = get("grid_resolution_m", 1)[0];
+  p.unknown_occludes = get("unknown_occludes", 1)[0] != 0;
+  p.camera.width_px = static_cast<int32_t>(c[0]);
+  p.camera.height_px = static_cast<int32_t>(c[1]);
+  p.camera.fx_px = c[2];
+  p.camera.fy_px = c[3];
+  p.camera.cx_px = c[4];
+  p.camera.cy_px = c[5];
+  p.camera.min_range_m = c[6];
+  p.camera.max_range_m = c[7];
+  p.sin_incidence = get("sin_incidence", 1)[0];
+  p.target_epsilon_m = get("target_epsilon_m", 1)[0];
+  readArrays(dir, &p);
   const std::string why = p.check();
   if (!why.empty()) throw Error(dir.string() + ": inconsistent problem: " + why);
   if (expected) {

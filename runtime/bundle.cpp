@@ -105,35 +105,15 @@ void validateVisibility(const Bundle& b, const Fail& fail) {
 
 }  // namespace
 
-Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
+namespace {
+
+/// viewpoints.npy: the manifest's count, finite, each position's orientations in order, every
+/// position on its own cell of the viewpoint grid; fills the yaws, tilts and position tables.
+void readViewpoints(Bundle* bp, const Fail& fail) {
   namespace f = bundle::files;
-  const std::string fix = "; re-run vantage bake to make it";
-  const bundle::Manifest m = bundle::readManifest(dir);
-  if (opt.verify_hashes) {
-    const auto damaged = bundle::damagedFiles(dir, m);
-    if (!damaged.empty())
-      throw Error(dir.string() + ": bundle is damaged (" + damaged.front() + " since the bake)" +
-                  fix);
-  }
-  if (!opt.expected_map.empty() && sha256File(opt.expected_map) != m.provenance.map.sha256)
-    throw Error(dir.string() + ": bundle was baked for another map (" + m.provenance.map.path +
-                ", not " + opt.expected_map.string() + "); re-run vantage bake on " +
-                opt.expected_map.string());
-  Bundle b;
-  b.dir = dir;
-  b.manifest = m;
-  const auto& grid = m.sizes.viewpoint_grid;
-  b.grid_width = grid.width;
-  b.grid_height = grid.height;
-  b.stride_m = grid.cell_m;
-  b.origin_x_m = grid.origin_x_m;
-  b.origin_y_m = grid.origin_y_m;
-  b.resolution_m = m.map_resolution_m;
-  b.total_area_m2 = m.sizes.total_area_m2;
-  b.orientations = static_cast<int>(m.sizes.orientations);
-  const auto fail = [&](const std::string& file, const std::string& what) {
-    throw Error(dir.string() + ": " + file + " " + what + fix);
-  };
+  Bundle& b = *bp;
+  const fs::path& dir = b.dir;
+  const bundle::Manifest& m = b.manifest;
   const NpyArray vp = readNpy(dir / f::kViewpoints);
   if (vp.dtype != "<f4" || vp.shape.size() != 2 || vp.shape[1] < 3 || vp.shape[1] > 4 ||
       vp.shape[0] != m.sizes.viewpoints)
@@ -169,6 +149,52 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
     b.cell_of_position.push_back(cell);
     b.positions.push_back(p);
   }
+}
+
+/// The strength tensors (read by Python and the ROS node) must have the viewpoint grid's shape.
+void validateStrengths(const Bundle& b, const Fail& fail) {
+  namespace f = bundle::files;
+  const fs::path& dir = b.dir;
+  const MappedNpy strength(dir / f::kStrength, "<f4");
+  const MappedNpy fused(dir / f::kStrengthFused, "<f4");
+  if (strength.shape() != std::vector<int64_t>{b.orientations, b.grid_height, b.grid_width})
+    fail(f::kStrength, "is not orientations × grid height × grid width (float32)");
+  if (fused.shape() != std::vector<int64_t>{b.grid_height, b.grid_width})
+    fail(f::kStrengthFused, "is not grid height × grid width (float32)");
+}
+
+}  // namespace
+
+Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
+  namespace f = bundle::files;
+  const std::string fix = "; re-run vantage bake to make it";
+  const bundle::Manifest m = bundle::readManifest(dir);
+  if (opt.verify_hashes) {
+    const auto damaged = bundle::damagedFiles(dir, m);
+    if (!damaged.empty())
+      throw Error(dir.string() + ": bundle is damaged (" + damaged.front() + " since the bake)" +
+                  fix);
+  }
+  if (!opt.expected_map.empty() && sha256File(opt.expected_map) != m.provenance.map.sha256)
+    throw Error(dir.string() + ": bundle was baked for another map (" + m.provenance.map.path +
+                ", not " + opt.expected_map.string() + "); re-run vantage bake on " +
+                opt.expected_map.string());
+  Bundle b;
+  b.dir = dir;
+  b.manifest = m;
+  const auto& grid = m.sizes.viewpoint_grid;
+  b.grid_width = grid.width;
+  b.grid_height = grid.height;
+  b.stride_m = grid.cell_m;
+  b.origin_x_m = grid.origin_x_m;
+  b.origin_y_m = grid.origin_y_m;
+  b.resolution_m = m.map_resolution_m;
+  b.total_area_m2 = m.sizes.total_area_m2;
+  b.orientations = static_cast<int>(m.sizes.orientations);
+  const auto fail = [&](const std::string& file, const std::string& what) {
+    throw Error(dir.string() + ": " + file + " " + what + fix);
+  };
+  readViewpoints(&b, fail);
   b.targets = MappedNpy(dir / f::kTargets, "<f4");
   b.v_offsets = MappedNpy(dir / f::kVOffsets, "<i8");
   b.v_rows = MappedNpy(dir / f::kVRows, "|u1");
@@ -179,13 +205,7 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
                           " container cells (float32, 4 columns)");
   validateTargets(b, fail);
   validateVisibility(b, fail);
-  // The strength tensors (read by Python and the ROS node) must have the viewpoint grid's shape.
-  const MappedNpy strength(dir / f::kStrength, "<f4");
-  const MappedNpy fused(dir / f::kStrengthFused, "<f4");
-  if (strength.shape() != std::vector<int64_t>{b.orientations, b.grid_height, b.grid_width})
-    fail(f::kStrength, "is not orientations × grid height × grid width (float32)");
-  if (fused.shape() != std::vector<int64_t>{b.grid_height, b.grid_width})
-    fail(f::kStrengthFused, "is not grid height × grid width (float32)");
+  validateStrengths(b, fail);
   bundle::checkContainers(dir, m);
   b.potential = readMapServerYaml(dir / f::kPotentialYaml);
   const auto& pm = m.sizes.potential_map;

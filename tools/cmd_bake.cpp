@@ -34,8 +34,8 @@ struct BakeArgs {
   bool unknown_free = false, force = false, quiet = false, mpi = false;
 };
 
-int runBake(const BakeArgs& a, const MpiSession* mpi) {
-  const int rank = mpi ? mpi->rank() : 0;
+/// The bake's options: a robot profile first; a config file and the flags override it.
+BakeOptions bakeOptionsOf(const BakeArgs& a) {
   BakeOptions o;
   // A robot profile first; a config file and the flags override it.
   if (!a.robot.empty()) config::applyRobotProfile(loadRobotProfile(a.robot), &o);
@@ -53,65 +53,39 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
   }
   std::string why;
   if (!o.isValid(&why)) throw Error("invalid bake option: " + why);
-  // Check the outputs before the long work (bakeFiles checks the bundle's).
-  if (!a.export_grid.empty())
-    checkOutput(a.export_grid, a.force,
-                [](const fs::path& p) { return densebake::isProblemFolder(p); });
-  if (o.start_positions_m.empty() && rank == 0) {
-    const MapRecord record = readMapRecord(a.map);  // where the start poses come from
-    if (!record.problem.empty())
-      std::cerr << "[vantage] warning: " << record.problem
-                << "; the coverage ceiling is taken from the largest region instead of the "
-                   "world's start poses\n";
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
-  BakeShard shard;
-  if (mpi) {
-    shard = mpi->shard();
-    files.shard = &shard;
-  }
-  const bool quiet = a.quiet || rank != 0;  // one progress display: rank 0's
-  if (!quiet)
-    files.on_map_loaded = [&](const VoxelMap& map, double load_s) {
-      const auto& g = map.grid();
-      std::cerr << "[vantage] map " << a.map << ": " << g.size[0] << " x " << g.size[1] << " x "
-                << g.size[2] << " voxels at " << g.resolution_m << " m (" << std::fixed
-                << std::setprecision(2) << load_s << " s)\n";
-    };
-  const fs::path out(a.output);
-  BakeResult r = bakeFiles(files, config::readSemantics(a.semantics), o, progressPrinter(quiet));
-  if (!r.complete) return 0;  // a rank > 0: its rows went to rank 0
-  if (!a.export_grid.empty()) {
-    // The dense problem as the cpu-dda and cuda backends see it, with V from the CPU (the map is
-    // read again: this diagnostic is rare and the bake keeps no copy).
-    const VoxelMap map = VoxelMap::fromOcTree(*readOctoMap(a.map));
-    BakeOptions used = o;
-    used.floor_height_m = r.floor_height_m;
-    const densebake::Problem p = denseProblem(map, r.containers.targets, r.viewpoints, used);
-    CsrPattern expected;
-    densebake::RunStats st;
-    if (o.backend == Backend::kCpuDda) {
-      expected = r.visibility;
-    } else {
-      expected = densebake::computeVisibility(p, densebake::RunOptions{}, &st);
-    }
-    std::ostringstream prov;
-    prov << "command "
-         << nlohmann::json(commandLine())
-                .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
-         << "\nvantage_version " << VANTAGE_VERSION << "\nmap " << a.map << " sha256 "
-         << sha256File(a.map) << "\nsemantics " << a.semantics << " sha256 "
-         << sha256File(a.semantics) << "\nexpected V from cpu-dda on "
-         << (st.device_name.empty() ? "cpu" : st.device_name) << "\noptions "
-         << optionsRecord(used);
-    densebake::writeProblem(a.export_grid, p, expected, prov.str(), a.force);
-    std::cout << "exported the dense problem to " << a.export_grid << " ("
-              << p.occupied.size() * 16 / 1048576.0 << " MiB of brick words; V " << expected.nnz()
-              << " pairs); check a GPU with bench/gpu_check\n";
-  }
+  return o;
+}
 
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// --export-grid: the dense problem as the cpu-dda and cuda backends see it, with V from the CPU
+/// (the map is read again: this diagnostic is rare and the bake keeps no copy).
+void exportDenseProblem(const BakeArgs& a, const BakeOptions& o, const BakeResult& r) {
+  const VoxelMap map = VoxelMap::fromOcTree(*readOctoMap(a.map));
+  BakeOptions used = o;
+  used.floor_height_m = r.floor_height_m;
+  const densebake::Problem p = denseProblem(map, r.containers.targets, r.viewpoints, used);
+  CsrPattern expected;
+  densebake::RunStats st;
+  if (o.backend == Backend::kCpuDda) {
+    expected = r.visibility;
+  } else {
+    expected = densebake::computeVisibility(p, densebake::RunOptions{}, &st);
+  }
+  std::ostringstream prov;
+  prov << "command "
+       << nlohmann::json(commandLine())
+              .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+       << "\nvantage_version " << VANTAGE_VERSION << "\nmap " << a.map << " sha256 "
+       << sha256File(a.map) << "\nsemantics " << a.semantics << " sha256 "
+       << sha256File(a.semantics) << "\nexpected V from cpu-dda on "
+       << (st.device_name.empty() ? "cpu" : st.device_name) << "\noptions " << optionsRecord(used);
+  densebake::writeProblem(a.export_grid, p, expected, prov.str(), a.force);
+  std::cout << "exported the dense problem to " << a.export_grid << " ("
+            << p.occupied.size() * 16 / 1048576.0 << " MiB of brick words; V " << expected.nnz()
+            << " pairs); check a GPU with bench/gpu_check\n";
+}
+
+/// What the bake found and made: floor, containers, coverage ceiling and its causes, V, ranks.
+void printBakeReport(const BakeOptions& o, BakeResult& r, const MpiSession* mpi) {
   std::cout << std::fixed << std::setprecision(2);
   std::cout << "floor at z = " << r.floor_height_m << " m; containers ("
             << r.containers.containers.size() << ", " << r.containers.total_area_m2
@@ -151,6 +125,43 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
     std::cout << "sharded over " << mpi->ranks()
               << " MPI ranks (rank 0's share: " << std::setprecision(2) << r.seconds["visibility"]
               << " s of rays, merge " << r.seconds["merge"] << " s)\n";
+}
+
+int runBake(const BakeArgs& a, const MpiSession* mpi) {
+  const int rank = mpi ? mpi->rank() : 0;
+  const BakeOptions o = bakeOptionsOf(a);
+  // Check the outputs before the long work (bakeFiles checks the bundle's).
+  if (!a.export_grid.empty())
+    checkOutput(a.export_grid, a.force,
+                [](const fs::path& p) { return densebake::isProblemFolder(p); });
+  if (o.start_positions_m.empty() && rank == 0) {
+    const MapRecord record = readMapRecord(a.map);  // where the start poses come from
+    if (!record.problem.empty())
+      std::cerr << "[vantage] warning: " << record.problem
+                << "; the coverage ceiling is taken from the largest region instead of the "
+                   "world's start poses\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
+  BakeShard shard;
+  if (mpi) {
+    shard = mpi->shard();
+    files.shard = &shard;
+  }
+  const bool quiet = a.quiet || rank != 0;  // one progress display: rank 0's
+  if (!quiet)
+    files.on_map_loaded = [&](const VoxelMap& map, double load_s) {
+      const auto& g = map.grid();
+      std::cerr << "[vantage] map " << a.map << ": " << g.size[0] << " x " << g.size[1] << " x "
+                << g.size[2] << " voxels at " << g.resolution_m << " m (" << std::fixed
+                << std::setprecision(2) << load_s << " s)\n";
+    };
+  const fs::path out(a.output);
+  BakeResult r = bakeFiles(files, config::readSemantics(a.semantics), o, progressPrinter(quiet));
+  if (!r.complete) return 0;  // a rank > 0: its rows went to rank 0
+  if (!a.export_grid.empty()) exportDenseProblem(a, o, r);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  printBakeReport(o, r, mpi);
   std::cout << "wrote " << out.string() << " in " << total << " s; heatmaps: " << out.string()
             << "/heatmap_fused.png and heatmap_o*.png\n";
   return 0;

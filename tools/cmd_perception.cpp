@@ -101,9 +101,8 @@ struct RenderArgs {
   bool force = false;
 };
 
-int runRender(const RenderArgs& a) {
-  // Everything the command line says is checked before anything is loaded.
-  const Pose2 pose = parsePoseArg(a.pose, "--pose", false);
+/// The render options the flags ask for, checked.
+RenderOptions renderOptionsOf(const RenderArgs& a) {
   RenderOptions ro;
   ro.noise.model = parseNoiseModel(a.noise);
   ro.noise.seed = a.seed;
@@ -117,116 +116,115 @@ int runRender(const RenderArgs& a) {
   if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   if (a.frame != "camera" && a.frame != "map")
     throw Error("--frame must be camera (the optical frame, as a Kinect driver) or map");
-  std::vector<ObjectRequest> requests;
-  for (const auto& o : a.objects) requests.push_back(parseObjectRequest(o));
-  const fs::path out(a.out), sidecar(a.out + ".json");
-  checkFileOutput(out, a.force, file_kind::kPcd);
-  checkFileOutput(sidecar, a.force, file_kind::kRecord);
-  if (!a.depth_png.empty()) checkFileOutput(a.depth_png, a.force, file_kind::kPng);
-  if (!a.preview.empty()) checkFileOutput(a.preview, a.force, file_kind::kPng);
+  return ro;
+}
 
-  SdfOptions sdf;
-  for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
-  World world = loadWorld(a.world, sdf);
-  ViewRequest view;
-  view.pose = pose;
-  view.tilt_deg = a.tilt_deg;
-  view.render = ro;
-  CameraMount level;  // the pose checked before the objects are placed, the tilt on its mount
-  level.pitch_down_deg = 0;
-  checkViewRequest(world, level, view);
-  // The camera: the bundle's (what it was baked with), else the config's bake section.
-  CameraMount mount;
-  std::optional<Bundle> bundle;
+/// The camera: the bundle's (what it was baked with), else the config's bake section on the
+/// world's floor at the pose.
+CameraMount renderMount(const RenderArgs& a, const World& world, const Pose2& pose,
+                        std::optional<Bundle>* bundle) {
   if (!a.bundle.empty()) {
-    bundle.emplace(Bundle::load(a.bundle));
-    mount = bundle->manifest.camera;
-    warnIfOtherWorld(*bundle, a.world);
-  } else {
-    BakeOptions bo;
-    if (!a.config.empty()) config::applyBakeConfig(a.config, &bo);
-    mount = bo.mount();
-    mount.floor_height_m = worldFloorHeight(world, pose.x_m, pose.y_m);  // before the objects
+    bundle->emplace(Bundle::load(a.bundle));
+    warnIfOtherWorld(**bundle, a.world);
+    return (*bundle)->manifest.camera;
   }
+  BakeOptions bo;
+  if (!a.config.empty()) config::applyBakeConfig(a.config, &bo);
+  CameraMount mount = bo.mount();
+  mount.floor_height_m = worldFloorHeight(world, pose.x_m, pose.y_m);  // before the objects
+  return mount;
+}
+
+/// The --object requests placed in `world` (on a container cell of the bundle when given), as
+/// the record lists them.
+json placeObjects(const RenderArgs& a, const std::vector<ObjectRequest>& requests,
+                  const std::optional<Bundle>& bundle, const CameraMount& mount, World* world_) {
+  World& world = *world_;
   json placed = json::array();
-  if (!requests.empty()) {
-    const fs::path maps = fs::path(VANTAGE_SOURCE_DIR) / "maps";
-    const ObjectCatalog catalog = config::loadCatalog(a.catalog, a.objects_dir);
-    const Semantics sem = config::readSemantics(
-        a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
-    // The placer's scene holds the world as it is now, so placements do not stack; the objects
-    // added below only append to `world`.
-    const ObjectPlacer placer(world, sem, mount.floor_height_m);
-    std::optional<CloudObserver> cells;
-    if (bundle) cells.emplace(*bundle);
-    for (const auto& r : requests) {
-      const CatalogObject obj = catalog.find(r.name);
-      double x = r.x_m, y = r.y_m, z_expected = NAN;
-      if (r.by_cell) {
-        if (!bundle)
-          throw Error("--object " + r.name + "@#" + std::to_string(r.cell) +
-                      ": a container cell needs --bundle (the bake that numbered the cells)");
-        if (r.cell >= bundle->cells())
-          throw Error("--object " + r.name + "@#" + std::to_string(r.cell) + ": the bundle has " +
-                      std::to_string(bundle->cells()) + " container cells (0 to " +
-                      std::to_string(bundle->cells() - 1) + ")");
-        const float* t = bundle->targets.as<float>() + 4 * r.cell;
-        x = t[0];
-        y = t[1];
-        z_expected = t[2];
-      }
-      // A cell: its own surface, found from just above its top (a lower shelf board too).
-      const PlacedObject p = placer.place(&world, obj, x, y, r.yaw_rad,
-                                          std::isnan(z_expected) ? NAN : z_expected + 0.1);
-      if (bundle) {
-        const double z_top = std::isnan(z_expected) ? p.z_m : z_expected;
-        if (cells->cellAt(x, y, z_top) < 0 || std::abs(p.z_m - z_top) > 2 * bundle->resolution_m)
-          throw Error("--object " + r.name + " at (" + std::to_string(x) + ", " +
-                      std::to_string(y) + "): not on a container cell of " + a.bundle +
-                      " (the world's surface there is '" + p.support +
-                      "'); was the bundle baked from a map of this world?");
-      }
-      placed.push_back({{"name", p.name},
-                        {"class", p.cls},
-                        {"on", p.support},
-                        {"x_m", p.x_m},
-                        {"y_m", p.y_m},
-                        {"z_m", p.z_m},
-                        {"yaw_rad", p.yaw_rad},
-                        {"file", obj.file.empty() ? obj.primitive : obj.file.string()},
-                        {"sha256", obj.file.empty() ? "" : sha256File(obj.file)}});
+  const fs::path maps = fs::path(VANTAGE_SOURCE_DIR) / "maps";
+  const ObjectCatalog catalog = config::loadCatalog(a.catalog, a.objects_dir);
+  const Semantics sem =
+      config::readSemantics(a.semantics.empty() ? (maps / "semantics.yaml").string() : a.semantics);
+  // The placer's scene holds the world as it is now, so placements do not stack; the objects
+  // added below only append to `world`.
+  const ObjectPlacer placer(world, sem, mount.floor_height_m);
+  std::optional<CloudObserver> cells;
+  if (bundle) cells.emplace(*bundle);
+  for (const auto& r : requests) {
+    const CatalogObject obj = catalog.find(r.name);
+    double x = r.x_m, y = r.y_m, z_expected = NAN;
+    if (r.by_cell) {
+      if (!bundle)
+        throw Error("--object " + r.name + "@#" + std::to_string(r.cell) +
+                    ": a container cell needs --bundle (the bake that numbered the cells)");
+      if (r.cell >= bundle->cells())
+        throw Error("--object " + r.name + "@#" + std::to_string(r.cell) + ": the bundle has " +
+                    std::to_string(bundle->cells()) + " container cells (0 to " +
+                    std::to_string(bundle->cells() - 1) + ")");
+      const float* t = bundle->targets.as<float>() + 4 * r.cell;
+      x = t[0];
+      y = t[1];
+      z_expected = t[2];
     }
+    // A cell: its own surface, found from just above its top (a lower shelf board too).
+    const PlacedObject p =
+        placer.place(&world, obj, x, y, r.yaw_rad, std::isnan(z_expected) ? NAN : z_expected + 0.1);
+    if (bundle) {
+      const double z_top = std::isnan(z_expected) ? p.z_m : z_expected;
+      if (cells->cellAt(x, y, z_top) < 0 || std::abs(p.z_m - z_top) > 2 * bundle->resolution_m)
+        throw Error("--object " + r.name + " at (" + std::to_string(x) + ", " + std::to_string(y) +
+                    "): not on a container cell of " + a.bundle +
+                    " (the world's surface there is '" + p.support +
+                    "'); was the bundle baked from a map of this world?");
+    }
+    placed.push_back({{"name", p.name},
+                      {"class", p.cls},
+                      {"on", p.support},
+                      {"x_m", p.x_m},
+                      {"y_m", p.y_m},
+                      {"z_m", p.z_m},
+                      {"yaw_rad", p.yaw_rad},
+                      {"file", obj.file.empty() ? obj.primitive : obj.file.string()},
+                      {"sha256", obj.file.empty() ? "" : sha256File(obj.file)}});
   }
-  const DepthRenderer renderer(world);
-  const RenderedView rv = renderView(renderer, world, mount, view);
+  return placed;
+}
+
+/// The render's record (the .pcd.json beside the cloud): inputs, pose, camera, noise, objects.
+json renderRecord(const RenderArgs& a, const Pose2& pose, const CameraMount& mount,
+                  const RenderOptions& ro, const json& placed, const RenderedView& rv) {
   const Eigen::Isometry3d& T = rv.T_map_camera;
   const RenderedFrame& f = rv.frame;
-  const PointCloud cloud = a.frame == "map" ? toMapFrame(f.cloud, T) : f.cloud;
+  return {{"vantage_version", VANTAGE_VERSION},
+          {"command", commandLine()},
+          {"created_utc", utcNow()},
+          {"world", {{"path", a.world}, {"sha256", sha256File(a.world)}}},
+          {"bundle", a.bundle},
+          {"frame", a.frame},
+          {"robot_pose", {pose.x_m, pose.y_m, pose.yaw_rad}},
+          {"tilt_deg", a.tilt_deg},
+          {"camera_pose_in_map", poseJson(T)},
+          {"camera", cameraJson(mount)},
+          {"noise",
+           {{"model", noiseModelName(ro.noise.model)},
+            {"seed", ro.noise.seed},
+            {"disparity_quantization", ro.noise.quantization.enabled},
+            {"baseline_m", ro.noise.quantization.baseline_m},
+            {"focal_ir_px", ro.noise.quantization.focal_ir_px},
+            {"disparity_step_px", ro.noise.quantization.step_px}}},
+          {"max_incidence_deg", ro.max_incidence_deg},
+          {"objects", placed},
+          {"pixels",
+           {{"rays", f.rays},
+            {"returns", f.returns},
+            {"grazing", f.grazing},
+            {"out_of_range", f.out_of_range}}}};
+}
 
-  const json record = {{"vantage_version", VANTAGE_VERSION},
-                       {"command", commandLine()},
-                       {"created_utc", utcNow()},
-                       {"world", {{"path", a.world}, {"sha256", sha256File(a.world)}}},
-                       {"bundle", a.bundle},
-                       {"frame", a.frame},
-                       {"robot_pose", {pose.x_m, pose.y_m, pose.yaw_rad}},
-                       {"tilt_deg", a.tilt_deg},
-                       {"camera_pose_in_map", poseJson(T)},
-                       {"camera", cameraJson(mount)},
-                       {"noise",
-                        {{"model", noiseModelName(ro.noise.model)},
-                         {"seed", ro.noise.seed},
-                         {"disparity_quantization", ro.noise.quantization.enabled},
-                         {"baseline_m", ro.noise.quantization.baseline_m},
-                         {"focal_ir_px", ro.noise.quantization.focal_ir_px},
-                         {"disparity_step_px", ro.noise.quantization.step_px}}},
-                       {"max_incidence_deg", ro.max_incidence_deg},
-                       {"objects", placed},
-                       {"pixels",
-                        {{"rays", f.rays},
-                         {"returns", f.returns},
-                         {"grazing", f.grazing},
-                         {"out_of_range", f.out_of_range}}}};
+/// The cloud, its record, and the depth PNG and preview when asked for, all or none.
+void writeRenderOutputs(const RenderArgs& a, const PointCloud& cloud, const json& record,
+                        const RenderedFrame& f, const CameraMount& mount) {
+  const fs::path out(a.out), sidecar(a.out + ".json");
   AtomicOutputs outs(a.force);
   outs.file(
       out, [&](const fs::path& tmp) { writePcd(tmp, cloud); }, file_kind::kPcd);
@@ -258,6 +256,39 @@ int runRender(const RenderArgs& a) {
         },
         file_kind::kPng);
   outs.commit();
+}
+
+int runRender(const RenderArgs& a) {
+  // Everything the command line says is checked before anything is loaded.
+  const Pose2 pose = parsePoseArg(a.pose, "--pose", false);
+  const RenderOptions ro = renderOptionsOf(a);
+  std::vector<ObjectRequest> requests;
+  for (const auto& o : a.objects) requests.push_back(parseObjectRequest(o));
+  const fs::path out(a.out), sidecar(a.out + ".json");
+  checkFileOutput(out, a.force, file_kind::kPcd);
+  checkFileOutput(sidecar, a.force, file_kind::kRecord);
+  if (!a.depth_png.empty()) checkFileOutput(a.depth_png, a.force, file_kind::kPng);
+  if (!a.preview.empty()) checkFileOutput(a.preview, a.force, file_kind::kPng);
+
+  SdfOptions sdf;
+  for (const auto& p : a.model_path) sdf.model_path.emplace_back(p);
+  World world = loadWorld(a.world, sdf);
+  ViewRequest view;
+  view.pose = pose;
+  view.tilt_deg = a.tilt_deg;
+  view.render = ro;
+  CameraMount level;  // the pose checked before the objects are placed, the tilt on its mount
+  level.pitch_down_deg = 0;
+  checkViewRequest(world, level, view);
+  std::optional<Bundle> bundle;
+  const CameraMount mount = renderMount(a, world, pose, &bundle);
+  const json placed =
+      requests.empty() ? json::array() : placeObjects(a, requests, bundle, mount, &world);
+  const DepthRenderer renderer(world);
+  const RenderedView rv = renderView(renderer, world, mount, view);
+  const RenderedFrame& f = rv.frame;
+  const PointCloud cloud = a.frame == "map" ? toMapFrame(f.cloud, rv.T_map_camera) : f.cloud;
+  writeRenderOutputs(a, cloud, renderRecord(a, pose, mount, ro, placed, rv), f, mount);
   std::cout << "rendered " << f.returns << " of " << f.rays << " pixels (" << f.grazing
             << " grazing, " << f.out_of_range << " out of range), noise "
             << noiseModelName(ro.noise.model) << ", " << placed.size() << " objects; wrote "
@@ -271,6 +302,48 @@ struct ObserveArgs {
   int min_points = 1;
   bool all_depths = false, force = false;
 };
+
+/// The plot of what the frame showed (the robot as the camera's position and heading in the map,
+/// S = T_map_cloud), to be written with the other outputs.
+void addObservationPlot(const ObserveArgs& a, const Bundle& b, const Eigen::Isometry3d& S,
+                        const std::optional<Pose2>& pose, const Observation& o,
+                        const std::vector<uint8_t>& before, AtomicOutputs* outs) {
+  const Eigen::Vector3d f = S.linear().col(2);
+  const Pose2 robot =
+      pose ? *pose : Pose2{S.translation().x(), S.translation().y(), std::atan2(f.y(), f.x())};
+  std::ostringstream title;
+  title << fs::path(a.cloud).filename().string() << ": " << o.new_cells.size() << " new cells ("
+        << o.new_area_m2 << " m2)";
+  outs->file(
+      a.plot,
+      [&b, &o, before, robot, t = title.str()](const fs::path& tmp) {
+        sim::plotObservation(b, before, o.seen_cells, robot, t, tmp.string());
+      },
+      file_kind::kPng);
+}
+
+/// What `vantage observe` prints: the new and seen cells, the mask's area after the frame, why
+/// points were not used.
+json observationJson(const Observation& o, const std::vector<uint8_t>& explored, const Bundle& b,
+                     double tolerance_m, bool camera_frame) {
+  int64_t explored_count = 0;
+  for (const uint8_t e : explored) explored_count += e;
+  return {{"new_area_m2", o.new_area_m2},
+          {"new_cells", o.new_cells.size()},
+          {"seen_cells", o.seen_cells.size()},
+          {"explored_m2", explored_count * b.cellArea()},
+          {"total_m2", b.cells() * b.cellArea()},
+          {"height_tolerance_m", tolerance_m},
+          {"points",
+           {{"total", o.points},
+            {"used", o.used},
+            {"non_finite", o.non_finite},
+            {"out_of_range", o.out_of_range},
+            {"off_map", o.off_map},
+            {"off_container", o.off_container}}},
+          {"cloud_frame", camera_frame ? "camera" : "map"},
+          {"warnings", o.warnings}};
+}
 
 int runObserve(const ObserveArgs& a) {
   std::optional<Pose2> pose;
@@ -316,41 +389,9 @@ int runObserve(const ObserveArgs& a) {
   if (!o.problem.empty()) throw Error(a.cloud + ": " + o.problem);
   o.warnings.insert(o.warnings.begin(), notes.begin(), notes.end());
   AtomicOutputs outs(true);  // the mask and the plot appear together or not at all
-  if (!a.plot.empty()) {
-    // The robot as the camera's position and heading in the map.
-    const Eigen::Isometry3d S = T * cloud.sensor_pose;
-    const Eigen::Vector3d f = S.linear().col(2);
-    const Pose2 robot =
-        pose ? *pose : Pose2{S.translation().x(), S.translation().y(), std::atan2(f.y(), f.x())};
-    std::ostringstream title;
-    title << fs::path(a.cloud).filename().string() << ": " << o.new_cells.size() << " new cells ("
-          << o.new_area_m2 << " m2)";
-    const std::vector<uint8_t> before = explored;
-    outs.file(
-        a.plot,
-        [&, before, robot, t = title.str()](const fs::path& tmp) {
-          sim::plotObservation(b, before, o.seen_cells, robot, t, tmp.string());
-        },
-        file_kind::kPng);
-  }
+  if (!a.plot.empty()) addObservationPlot(a, b, T * cloud.sensor_pose, pose, o, explored, &outs);
   for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
-  int64_t explored_count = 0;
-  for (const uint8_t e : explored) explored_count += e;
-  json j = {{"new_area_m2", o.new_area_m2},
-            {"new_cells", o.new_cells.size()},
-            {"seen_cells", o.seen_cells.size()},
-            {"explored_m2", explored_count * b.cellArea()},
-            {"total_m2", b.cells() * b.cellArea()},
-            {"height_tolerance_m", observer.toleranceM()},
-            {"points",
-             {{"total", o.points},
-              {"used", o.used},
-              {"non_finite", o.non_finite},
-              {"out_of_range", o.out_of_range},
-              {"off_map", o.off_map},
-              {"off_container", o.off_container}}},
-            {"cloud_frame", pose ? "camera" : "map"},
-            {"warnings", o.warnings}};
+  json j = observationJson(o, explored, b, observer.toleranceM(), pose.has_value());
   if (!a.write_explored.empty()) {
     outs.file(
         a.write_explored, [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); },
@@ -372,16 +413,14 @@ struct RecognizeArgs {
   bool force = false;
 };
 
-int runRecognize(const RecognizeArgs& a) {
+/// The segmentation the flags ask for, checked with the other flags before anything is read.
+SegmentOptions recognizeOptionsOf(const RecognizeArgs& a) {
   if (a.pose.empty() != a.bundle.empty())
     throw Error("--pose and --bundle go together: the pose puts the camera in the bundle's map");
   if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   if (a.k < 0 || a.k > 1000) throw Error("-k must be in 1..1000 (0: the store's K)");
   if (a.accumulate != "pixel" && a.accumulate != "voxel")
     throw Error("--accumulate must be pixel (per-pixel mean) or voxel (voxel-downsampled)");
-  std::optional<Pose2> pose;
-  if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
-  if (!a.labels.empty()) checkFileOutput(a.labels, a.force, file_kind::kPcd);
   SegmentOptions so;
   so.plane_threshold_m = a.plane_threshold_m;
   so.cluster_tolerance_m = a.cluster_tolerance_m;
@@ -389,6 +428,79 @@ int runRecognize(const RecognizeArgs& a) {
   so.max_supports = a.supports;
   std::string why;
   if (!so.isValid(&why)) throw Error(why);
+  return so;
+}
+
+/// The clouds read, checked, and merged into one when there are several (from one pose).
+PointCloud recognizeInput(const RecognizeArgs& a, bool known_pose) {
+  std::vector<PointCloud> frames;
+  for (const auto& path : a.clouds) {
+    PointCloud cloud = readPcd(path);
+    if (cloud.size() == 0) throw Error(path + ": the cloud is empty");
+    if (cloud.finiteCount() == 0) throw Error(path + ": every point of the cloud is NaN");
+    if (known_pose && !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity()))
+      cloud.sensor_pose = Eigen::Isometry3d::Identity();  // --pose: the camera frame (see observe)
+    if (!frames.empty() && !cloud.sensor_pose.isApprox(frames.front().sensor_pose, 1e-6))
+      throw Error(path + ": its VIEWPOINT differs from " + a.clouds.front() +
+                  "'s; frames are merged only when taken from one pose");
+    frames.push_back(std::move(cloud));
+  }
+  if (frames.size() > 1 && !a.labels.empty())
+    throw Error("--labels labels the points of one cloud; give one cloud, or no --labels");
+  return frames.size() == 1 ? std::move(frames.front())
+                            : accumulateFrames(frames,
+                                               a.accumulate == "pixel" ? Accumulation::kPixelMean
+                                                                       : Accumulation::kVoxel,
+                                               a.accumulate_voxel_m);
+}
+
+/// Cluster i as `vantage recognize` prints it; `found` set when it is the wanted class.
+json clusterJson(const MapRecognition& r, size_t i, bool known_pose, bool with_store,
+                 const std::optional<int32_t>& wanted, bool* found) {
+  const TabletopSegmentation& s = r.segmentation;
+  const Eigen::Vector3d& c = r.centroids[i];
+  json j = {{"id", i + 1},
+            {"points", s.clusters[i].size()},
+            {"support", s.cluster_support.empty() ? 0 : s.cluster_support[i]},
+            {"class", nullptr},
+            {"centroid_camera_m", {c.x(), c.y(), c.z()}}};
+  if (known_pose) {
+    const Eigen::Vector3d& m = r.centroids_map[i];
+    j["centroid_map_m"] = {m.x(), m.y(), m.z()};
+  }
+  if (!with_store) return j;
+  const RecognizedCluster& rc = r.clusters[i];
+  if (!rc.has_signature) {
+    j["class"] = "unknown";
+    j["why"] = "too few points for a signature";
+    return j;
+  }
+  const Classification& cl = rc.classification;
+  json votes = json::object();
+  for (const auto& [cls, n] : cl.votes_by_class) votes[cls] = n;
+  j["class"] = cl.cls;
+  j["votes"] = votes;
+  j["nearest_distance"] = cl.nearest_distance;
+  if (cl.unknown) j["nearest_class"] = cl.votes_by_class.empty() ? "" : cl.votes_by_class[0].first;
+  *found |= wanted && !cl.unknown && cl.label == *wanted;
+  return j;
+}
+
+void writeLabels(const RecognizeArgs& a, const PointCloud& cloud, const TabletopSegmentation& s) {
+  std::vector<uint32_t> labels(cloud.size(), 0);
+  for (size_t i = 0; i < labels.size(); ++i)
+    labels[i] = s.label[i] > 0 ? static_cast<uint32_t>(s.label[i]) : 0;
+  writeAtomically(
+      a.labels,
+      [&](const fs::path& tmp) { writePcd(tmp, cloud, PcdEncoding::kBinaryCompressed, &labels); },
+      a.force, file_kind::kPcd);
+}
+
+int runRecognize(const RecognizeArgs& a) {
+  const SegmentOptions so = recognizeOptionsOf(a);
+  std::optional<Pose2> pose;
+  if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
+  if (!a.labels.empty()) checkFileOutput(a.labels, a.force, file_kind::kPcd);
   std::optional<ModelStore> store;
   if (!a.models.empty()) store.emplace(ModelStore::load(a.models));
   std::optional<int32_t> wanted;
@@ -402,26 +514,7 @@ int runRecognize(const RecognizeArgs& a) {
     bundle.emplace(Bundle::load(a.bundle));
     T = bundle->manifest.camera.cameraInMap(*pose, a.tilt_deg);
   }
-  std::vector<PointCloud> frames;
-  for (const auto& path : a.clouds) {
-    PointCloud cloud = readPcd(path);
-    if (cloud.size() == 0) throw Error(path + ": the cloud is empty");
-    if (cloud.finiteCount() == 0) throw Error(path + ": every point of the cloud is NaN");
-    if (pose && !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity()))
-      cloud.sensor_pose = Eigen::Isometry3d::Identity();  // --pose: the camera frame (see observe)
-    if (!frames.empty() && !cloud.sensor_pose.isApprox(frames.front().sensor_pose, 1e-6))
-      throw Error(path + ": its VIEWPOINT differs from " + a.clouds.front() +
-                  "'s; frames are merged only when taken from one pose");
-    frames.push_back(std::move(cloud));
-  }
-  if (frames.size() > 1 && !a.labels.empty())
-    throw Error("--labels labels the points of one cloud; give one cloud, or no --labels");
-  const PointCloud cloud =
-      frames.size() == 1
-          ? std::move(frames.front())
-          : accumulateFrames(
-                frames, a.accumulate == "pixel" ? Accumulation::kPixelMean : Accumulation::kVoxel,
-                a.accumulate_voxel_m);
+  const PointCloud cloud = recognizeInput(a, pose.has_value());
   const std::string& name = a.clouds.front();
   const auto t0 = std::chrono::steady_clock::now();
   MapRecognitionOptions mo;
@@ -433,44 +526,13 @@ int runRecognize(const RecognizeArgs& a) {
   const TabletopSegmentation& s = r.segmentation;
   if (!s.plane_found)
     throw Error(name + ": " + s.problem + "; recognition needs the support (a table top) in view");
-  const int k = mo.k;
   json clusters = json::array();
-  std::map<std::string, double>& times = r.seconds;
-  const std::vector<RecognizedCluster>& recognized = r.clusters;
   bool found = false;
-  for (size_t i = 0; i < s.clusters.size(); ++i) {
-    const Eigen::Vector3d& c = r.centroids[i];
-    json j = {{"id", i + 1},
-              {"points", s.clusters[i].size()},
-              {"support", s.cluster_support.empty() ? 0 : s.cluster_support[i]},
-              {"class", nullptr},
-              {"centroid_camera_m", {c.x(), c.y(), c.z()}}};
-    if (pose) {
-      const Eigen::Vector3d& m = r.centroids_map[i];
-      j["centroid_map_m"] = {m.x(), m.y(), m.z()};
-    }
-    if (store) {
-      const RecognizedCluster& rc = recognized[i];
-      if (!rc.has_signature) {
-        j["class"] = "unknown";
-        j["why"] = "too few points for a signature";
-      } else {
-        const Classification& r = rc.classification;
-        json votes = json::object();
-        for (const auto& [cls, n] : r.votes_by_class) votes[cls] = n;
-        j["class"] = r.cls;
-        j["votes"] = votes;
-        j["nearest_distance"] = r.nearest_distance;
-        if (r.unknown)
-          j["nearest_class"] = r.votes_by_class.empty() ? "" : r.votes_by_class[0].first;
-        found |= wanted && !r.unknown && r.label == *wanted;
-      }
-    }
-    clusters.push_back(j);
-  }
+  for (size_t i = 0; i < s.clusters.size(); ++i)
+    clusters.push_back(clusterJson(r, i, pose.has_value(), store.has_value(), wanted, &found));
   json seconds = s.seconds;
-  seconds["describe"] = times["describe"];
-  seconds["match"] = times["match"];
+  seconds["describe"] = r.seconds["describe"];
+  seconds["match"] = r.seconds["match"];
   seconds["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json out = {{"cloud", a.clouds.size() == 1 ? json(name) : json(a.clouds)},
               {"frames", a.clouds.size()},
@@ -485,22 +547,14 @@ int runRecognize(const RecognizeArgs& a) {
               {"clusters", clusters},
               {"seconds", seconds}};
   if (store) {
-    out["k"] = k;
+    out["k"] = mo.k;
     out["unknown_distance"] =
         a.unknown_distance >= 0 ? a.unknown_distance : store->info().unknown_distance;
   } else {
     out["note"] = "segmentation only: no model store given, so no cluster has a class";
   }
   if (wanted) out["found"] = {{"class", a.find}, {"found", found}};
-  if (!a.labels.empty()) {
-    std::vector<uint32_t> labels(cloud.size(), 0);
-    for (size_t i = 0; i < labels.size(); ++i)
-      labels[i] = s.label[i] > 0 ? static_cast<uint32_t>(s.label[i]) : 0;
-    writeAtomically(
-        a.labels,
-        [&](const fs::path& tmp) { writePcd(tmp, cloud, PcdEncoding::kBinaryCompressed, &labels); },
-        a.force, file_kind::kPcd);
-  }
+  if (!a.labels.empty()) writeLabels(a, cloud, s);
   std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return wanted && !found ? 4 : 0;
 }

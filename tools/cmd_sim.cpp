@@ -135,6 +135,50 @@ sim::FindOptions findOptions(const std::string& cls, int distractors, int frames
 
 /// One world of `experiment --find`: placements × policies, each a search with recognition in
 /// the loop, beside the ideal sensor's first sight of the same cell.
+/// One policy's searches with recognition in the loop on one world, added up.
+struct FindSums {
+  int n = 0, found = 0, false_stops = 0, both = 0;
+  double t_found = 0, t_ideal_all = 0, t_rec_both = 0, t_ideal_both = 0;
+  int64_t views = 0, visible = 0, misses = 0, candidates = 0;
+  int64_t far = 0, unsegmented = 0, misclassified = 0;
+  double recog_s = 0;
+
+  void add(const sim::FindTrial& t) {
+    ++n;
+    const bool ok = t.result.stopped && t.result.correct;
+    found += ok;
+    false_stops += t.result.stopped && !t.result.correct;
+    if (ok) t_found += t.episode.time_s;
+    if (std::isfinite(t.ideal_find_s)) t_ideal_all += t.ideal_find_s;
+    if (ok && std::isfinite(t.ideal_find_s)) {
+      ++both;
+      t_rec_both += t.episode.time_s;
+      t_ideal_both += t.ideal_find_s;
+    }
+    views += t.result.views;
+    visible += t.result.views_target_visible;
+    misses += t.result.misses;
+    candidates += t.result.candidates;
+    recog_s += t.result.recognition_s;
+    far += t.result.missed_beyond_range;
+    unsegmented += t.result.missed_unsegmented;
+    for (const auto& [cls, k] : t.result.missed_as) misclassified += k;
+  }
+
+  /// Its row of results_find.md.
+  void row(std::ostream& md, const std::string& name, Policy p) const {
+    auto pct = [&](int k) { return n ? 100.0 * k / n : 0.0; };
+    md << "| " << name << " | " << policyName(p) << " | " << std::fixed << std::setprecision(0)
+       << pct(found) << "% | " << pct(false_stops) << "% | " << pct(n - found - false_stops)
+       << "% | " << (both ? t_rec_both / both : NAN) << " | " << (both ? t_ideal_both / both : NAN)
+       << " | " << std::setprecision(1) << (n ? double(views) / n : 0) << " | "
+       << (n ? double(misses) / n : 0) << " | "
+       << (visible ? 100.0 * (visible - misses) / visible : NAN) << "% | " << std::setprecision(0)
+       << far << " / " << unsegmented << " / " << misclassified << " | "
+       << (views ? 1000 * recog_s / views : 0) << " ms |\n";
+  }
+};
+
 void findExperimentWorld(const std::string& name, const Bundle& b, const World& w,
                          const std::vector<std::pair<std::string, Pose2>>& starts,
                          const std::vector<Policy>& policies, const ModelStore& store,
@@ -146,14 +190,7 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
   std::map<std::pair<size_t, Policy>, sim::Episode> ideal;
   for (size_t si = 0; si < starts.size(); ++si)
     for (Policy p : policies) ideal[{si, p}] = sim::runEpisode(b, starts[si].second, p, robot);
-  struct Sum {
-    int n = 0, found = 0, false_stops = 0, both = 0;
-    double t_found = 0, t_ideal_all = 0, t_rec_both = 0, t_ideal_both = 0;
-    int64_t views = 0, visible = 0, misses = 0, candidates = 0;
-    int64_t far = 0, unsegmented = 0, misclassified = 0;
-    double recog_s = 0;
-  };
-  std::map<Policy, Sum> sums;
+  std::map<Policy, FindSums> sums;
   for (int i = 0; i < a.find_placements; ++i) {
     const sim::FindScene scene =
         sim::placeFindScene(b, w, catalog, sem, fo, mixSeed(a.seed, static_cast<uint64_t>(i)));
@@ -161,26 +198,8 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
     for (Policy p : policies) {
       const sim::FindTrial t =
           sim::runFindTrial(b, scene, store, starts[si].second, p, robot, ro, fo, ideal[{si, p}]);
-      Sum& s = sums[p];
-      ++s.n;
+      sums[p].add(t);
       const bool found = t.result.stopped && t.result.correct;
-      s.found += found;
-      s.false_stops += t.result.stopped && !t.result.correct;
-      if (found) s.t_found += t.episode.time_s;
-      if (std::isfinite(t.ideal_find_s)) s.t_ideal_all += t.ideal_find_s;
-      if (found && std::isfinite(t.ideal_find_s)) {
-        ++s.both;
-        s.t_rec_both += t.episode.time_s;
-        s.t_ideal_both += t.ideal_find_s;
-      }
-      s.views += t.result.views;
-      s.visible += t.result.views_target_visible;
-      s.misses += t.result.misses;
-      s.candidates += t.result.candidates;
-      s.recog_s += t.result.recognition_s;
-      s.far += t.result.missed_beyond_range;
-      s.unsegmented += t.result.missed_unsegmented;
-      for (const auto& [cls, n] : t.result.missed_as) s.misclassified += n;
       csv << name << "," << i << "," << starts[si].first << "," << policyName(p) << ","
           << scene.objects.front().name << "," << scene.objects.front().x_m << ","
           << scene.objects.front().y_m << "," << scene.objects.size() - 1 << ","
@@ -199,16 +218,8 @@ void findExperimentWorld(const std::string& name, const Bundle& b, const World& 
   std::vector<std::vector<double>> bars;
   std::vector<std::string> groups;
   for (Policy p : policies) {
-    const Sum& s = sums[p];
-    auto pct = [&](int k) { return s.n ? 100.0 * k / s.n : 0.0; };
-    md << "| " << name << " | " << policyName(p) << " | " << std::fixed << std::setprecision(0)
-       << pct(s.found) << "% | " << pct(s.false_stops) << "% | "
-       << pct(s.n - s.found - s.false_stops) << "% | " << (s.both ? s.t_rec_both / s.both : NAN)
-       << " | " << (s.both ? s.t_ideal_both / s.both : NAN) << " | " << std::setprecision(1)
-       << (s.n ? double(s.views) / s.n : 0) << " | " << (s.n ? double(s.misses) / s.n : 0) << " | "
-       << (s.visible ? 100.0 * (s.visible - s.misses) / s.visible : NAN) << "% | "
-       << std::setprecision(0) << s.far << " / " << s.unsegmented << " / " << s.misclassified
-       << " | " << (s.views ? 1000 * s.recog_s / s.views : 0) << " ms |\n";
+    const FindSums& s = sums[p];
+    s.row(md, name, p);
     groups.push_back(policyName(p));
     bars.push_back({s.both ? s.t_rec_both / s.both : NAN, s.both ? s.t_ideal_both / s.both : NAN});
   }
@@ -268,6 +279,135 @@ RenderOptions renderedSensorOptions(const std::string& noise, uint64_t seed) {
   return ro;
 }
 
+/// A world mapped and baked as the user would (the same library calls as vantage map / bake),
+/// into out/maps and out/bundles.
+fs::path mapAndBakeWorld(const std::string& name, const World& w,
+                         const std::optional<RobotProfile>& profile, const Semantics& sem,
+                         const fs::path& out, const fs::path& maps_dir) {
+  MapOptions mo;
+  if (profile) config::applyRobotProfile(*profile, &mo);
+  const MapResult m = buildMap(w, mo);
+  const fs::path bt = out / "maps" / (name + ".bt");
+  writeOctoMap(*m.tree, bt, true);
+  const VoxelMap vm = VoxelMap::fromOcTree(*m.tree);
+  BakeOptions bo;
+  if (profile) config::applyRobotProfile(*profile, &bo);
+  for (const auto& [sn, p] : w.start_poses) bo.start_positions_m.push_back({p.x_m, p.y_m});
+  const BakeResult br = bake(vm, sem, bo);
+  const fs::path bdir = out / "bundles" / name;
+  const std::string sem_path = (maps_dir / "semantics.yaml").string();
+  writeBundle(bdir, br, bo, bundle::provenanceFor(bt, sem_path, commandLine(), VANTAGE_VERSION),
+              true);
+  return bdir;
+}
+
+/// The ideal or rendered experiment on one world: every policy from every start, the rows of
+/// results.md and results.csv, the path and bar plots.
+void exploreWorld(const std::string& name, const Bundle& b, const World& w,
+                  const std::vector<std::pair<std::string, Pose2>>& starts,
+                  const std::vector<Policy>& policies, const std::vector<std::string>& series,
+                  const RobotOptions& robot, const RenderOptions& ro, const ExperimentArgs& a,
+                  std::ostream& md, std::ostream& csv) {
+  const fs::path out(a.out);
+  std::mt19937_64 rng(a.seed);
+  std::uniform_int_distribution<int64_t> cell(0, b.cells() - 1);
+  std::vector<int64_t> placements(static_cast<size_t>(a.placements));
+  for (auto& c : placements) c = cell(rng);
+  std::vector<std::vector<double>> explore_bars, find_bars;
+  std::vector<std::string> start_names;
+  std::unique_ptr<sim::RenderedSensor> rendered;
+  if (a.sensor == "rendered") rendered = std::make_unique<sim::RenderedSensor>(b, w, ro);
+  for (const auto& [sn, sp] : starts) {
+    std::vector<sim::Episode> eps;
+    for (Policy p : policies)
+      eps.push_back(
+          sim::runEpisode(b, sp, p, robot, 5000, rendered ? rendered->sensor() : sim::Sensor{}));
+    std::vector<double> ex, fi;
+    md << "| " << name << " | " << sn << " | " << std::fixed << std::setprecision(0)
+       << 100 * b.coverageCeiling() << "% |";
+    for (const auto& e : eps)
+      md << " " << std::fixed << std::setprecision(0) << e.time_s << " (" << std::setprecision(0)
+         << 100 * e.coverage << "%) |";
+    for (const auto& e : eps) {
+      const auto f = findTimes(e, placements);
+      md << " " << std::setprecision(0) << f[0] << " |";
+      csv << name << "," << sn << "," << sp.x_m << "," << sp.y_m << "," << e.policy << ","
+          << e.steps.size() << "," << e.time_s << "," << e.path_m << "," << e.coverage << ","
+          << b.coverageCeiling() << "," << f[0] << "," << f[1] << "," << f[2] << "," << e.given_up
+          << ",\"" << e.end_reason << "\"\n";
+      ex.push_back(e.time_s);
+      fi.push_back(f[0]);
+    }
+    md << "\n";
+    explore_bars.push_back(ex);
+    find_bars.push_back(fi);
+    start_names.push_back(sn);
+    std::vector<const sim::Episode*> plotted;
+    for (const auto& e : eps) plotted.push_back(&e);
+    sim::plotPaths(b, plotted, name + " from " + sn,
+                   (out / "plots" / (name + "_paths_" + sn + ".png")).string());
+  }
+  sim::plotBars(name + ": time to explore all container area", start_names, series, explore_bars,
+                "seconds", (out / "plots" / (name + "_explore.png")).string());
+  sim::plotBars(name + ": mean time to find an object", start_names, series, find_bars, "seconds",
+                (out / "plots" / (name + "_find.png")).string());
+}
+
+constexpr const char* kFindTableHeader =
+    "| world | policy | found | false stops | not found | time to find s (recognition) "
+    "| time to find s (ideal, same searches) | views | misses per search | "
+    "recognised when visible | misses: beyond the trained range / not segmented / "
+    "taken for another class | recognition per view |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+/// results.md's table head: per policy its time to explore and its mean time to find.
+std::string exploreTableHeader(const std::vector<std::string>& series) {
+  std::ostringstream md;
+  md << "| world | start | coverage ceiling |";
+  for (const auto& n : series) md << " " << n << " explore s |";
+  for (const auto& n : series) md << " " << n << " find s |";
+  md << "\n|---|---|---|";
+  for (size_t k = 0; k < 2 * series.size(); ++k) md << "---|";
+  md << "\n";
+  return md.str();
+}
+
+/// results_find.md: what the searches with recognition in the loop were, then their table.
+void writeFindSummary(const ExperimentArgs& a, const RenderOptions& ro, const ModelStore& store,
+                      const std::string& table) {
+  const fs::path out(a.out);
+  std::ofstream(out / "results_find.md")
+      << "Searches for a " << a.f.find << " with recognition in the loop: rendered frames (noise "
+      << noiseModelName(ro.noise.model)
+      << "), observe, segmentation + VFH + K-NN (K = " << store.info().k << ", " << a.f.models
+      << ") on " << a.f.frames_per_view << " frames merged per pixel at each view; "
+      << a.find_placements << " placements per world (the "
+      << "target and " << a.f.distractors << " distractors on random container cells, seed "
+      << a.seed << "), starts in turn. Time to find: mean over the searches that found it, "
+      << "next to the ideal sensor's first sight of the same cell under the same policy.\n\n"
+      << table;
+  std::cout << table << "wrote " << (out / "results_find.csv").string()
+            << ", results_find.md and plots/\n";
+}
+
+/// results.md: the robot, the sensor and what explore and find mean, then the table.
+void writeExploreSummary(const ExperimentArgs& a, const std::optional<RobotProfile>& profile,
+                         const RenderOptions& ro, const std::string& table) {
+  const fs::path out(a.out);
+  std::ofstream(out / "results.md")
+      << "Robot: "
+      << (profile ? profile->name + " (" + profile->file + ")" : std::string("defaults"))
+      << ". Sensor: " << a.sensor
+      << (a.sensor == "rendered" ? std::string(" (noise ") + noiseModelName(ro.noise.model) + ")"
+                                 : std::string(" (each view explores its row of V)"))
+      << ". Explore: time until nothing reachable adds area (final coverage of the container "
+         "area; the coverage ceiling is the share any reachable view sees, from the bake); "
+         "find: mean over "
+      << a.placements << " random object cells (seed " << a.seed << ").\n\n"
+      << table;
+  std::cout << table << "wrote " << (out / "results.csv").string() << ", results.md and plots/\n";
+}
+
 int runExperiment(const ExperimentArgs& a) {
   if (a.sensor != "ideal" && a.sensor != "rendered")
     throw Error("--sensor must be ideal (the bake's V) or rendered (depth frames + observe)");
@@ -287,11 +427,7 @@ int runExperiment(const ExperimentArgs& a) {
     catalog.emplace(config::loadCatalog(a.f.catalog, a.f.objects_dir));
   }
   std::ostringstream find_md;
-  find_md << "| world | policy | found | false stops | not found | time to find s (recognition) "
-             "| time to find s (ideal, same searches) | views | misses per search | "
-             "recognised when visible | misses: beyond the trained range / not segmented / "
-             "taken for another class | recognition per view |\n"
-             "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  find_md << kFindTableHeader;
   const fs::path out(a.out);
   fs::create_directories(out / "maps");
   fs::create_directories(out / "bundles");
@@ -313,30 +449,11 @@ int runExperiment(const ExperimentArgs& a) {
                                         Policy::kFrontier, Policy::kFrontierClusters};
   std::vector<std::string> series;
   for (Policy p : policies) series.push_back(policyName(p));
-  md << "| world | start | coverage ceiling |";
-  for (const auto& n : series) md << " " << n << " explore s |";
-  for (const auto& n : series) md << " " << n << " find s |";
-  md << "\n|---|---|---|";
-  for (size_t k = 0; k < 2 * series.size(); ++k) md << "---|";
-  md << "\n";
+  md << exploreTableHeader(series);
   for (const auto& [name, path] : worlds) {
     const auto t0 = std::chrono::steady_clock::now();
-    // Map and bake as the user would (the same library calls as vantage map / bake).
     const World w = loadWorld(path);
-    MapOptions mo;
-    if (profile) config::applyRobotProfile(*profile, &mo);
-    const MapResult m = buildMap(w, mo);
-    const fs::path bt = out / "maps" / (name + ".bt");
-    writeOctoMap(*m.tree, bt, true);
-    const VoxelMap vm = VoxelMap::fromOcTree(*m.tree);
-    BakeOptions bo;
-    if (profile) config::applyRobotProfile(*profile, &bo);
-    for (const auto& [sn, p] : w.start_poses) bo.start_positions_m.push_back({p.x_m, p.y_m});
-    const BakeResult br = bake(vm, sem, bo);
-    const fs::path bdir = out / "bundles" / name;
-    const std::string sem_path = (maps_dir / "semantics.yaml").string();
-    writeBundle(bdir, br, bo, bundle::provenanceFor(bt, sem_path, commandLine(), VANTAGE_VERSION),
-                true);
+    const fs::path bdir = mapAndBakeWorld(name, w, profile, sem, out, maps_dir);
     BundleLoadOptions lo;
     lo.verify_hashes = false;
     const Bundle b = Bundle::load(bdir, lo);
@@ -354,48 +471,7 @@ int runExperiment(const ExperimentArgs& a) {
                           find_csv, out / "plots");
       continue;
     }
-    std::mt19937_64 rng(a.seed);
-    std::uniform_int_distribution<int64_t> cell(0, b.cells() - 1);
-    std::vector<int64_t> placements(static_cast<size_t>(a.placements));
-    for (auto& c : placements) c = cell(rng);
-    std::vector<std::vector<double>> explore_bars, find_bars;
-    std::vector<std::string> start_names;
-    std::unique_ptr<sim::RenderedSensor> rendered;
-    if (a.sensor == "rendered") rendered = std::make_unique<sim::RenderedSensor>(b, w, ro);
-    for (const auto& [sn, sp] : starts) {
-      std::vector<sim::Episode> eps;
-      for (Policy p : policies)
-        eps.push_back(
-            sim::runEpisode(b, sp, p, robot, 5000, rendered ? rendered->sensor() : sim::Sensor{}));
-      std::vector<double> ex, fi;
-      md << "| " << name << " | " << sn << " | " << std::fixed << std::setprecision(0)
-         << 100 * b.coverageCeiling() << "% |";
-      for (const auto& e : eps)
-        md << " " << std::fixed << std::setprecision(0) << e.time_s << " (" << std::setprecision(0)
-           << 100 * e.coverage << "%) |";
-      for (const auto& e : eps) {
-        const auto f = findTimes(e, placements);
-        md << " " << std::setprecision(0) << f[0] << " |";
-        csv << name << "," << sn << "," << sp.x_m << "," << sp.y_m << "," << e.policy << ","
-            << e.steps.size() << "," << e.time_s << "," << e.path_m << "," << e.coverage << ","
-            << b.coverageCeiling() << "," << f[0] << "," << f[1] << "," << f[2] << "," << e.given_up
-            << ",\"" << e.end_reason << "\"\n";
-        ex.push_back(e.time_s);
-        fi.push_back(f[0]);
-      }
-      md << "\n";
-      explore_bars.push_back(ex);
-      find_bars.push_back(fi);
-      start_names.push_back(sn);
-      std::vector<const sim::Episode*> plotted;
-      for (const auto& e : eps) plotted.push_back(&e);
-      sim::plotPaths(b, plotted, name + " from " + sn,
-                     (out / "plots" / (name + "_paths_" + sn + ".png")).string());
-    }
-    sim::plotBars(name + ": time to explore all container area", start_names, series, explore_bars,
-                  "seconds", (out / "plots" / (name + "_explore.png")).string());
-    sim::plotBars(name + ": mean time to find an object", start_names, series, find_bars, "seconds",
-                  (out / "plots" / (name + "_find.png")).string());
+    exploreWorld(name, b, w, starts, policies, series, robot, ro, a, md, csv);
     if (!a.quiet)
       std::cerr << "[vantage] experiment: " << name << " done in " << std::fixed
                 << std::setprecision(1)
@@ -403,33 +479,10 @@ int runExperiment(const ExperimentArgs& a) {
                 << " s\n";
   }
   if (finding) {
-    std::ofstream(out / "results_find.md")
-        << "Searches for a " << a.f.find << " with recognition in the loop: rendered frames (noise "
-        << noiseModelName(ro.noise.model)
-        << "), observe, segmentation + VFH + K-NN (K = " << store->info().k << ", " << a.f.models
-        << ") on " << a.f.frames_per_view << " frames merged per pixel at each view; "
-        << a.find_placements << " placements per world (the "
-        << "target and " << a.f.distractors << " distractors on random container cells, seed "
-        << a.seed << "), starts in turn. Time to find: mean over the searches that found it, "
-        << "next to the ideal sensor's first sight of the same cell under the same policy.\n\n"
-        << find_md.str();
-    std::cout << find_md.str() << "wrote " << (out / "results_find.csv").string()
-              << ", results_find.md and plots/\n";
+    writeFindSummary(a, ro, *store, find_md.str());
     return 0;
   }
-  std::ofstream(out / "results.md")
-      << "Robot: "
-      << (profile ? profile->name + " (" + profile->file + ")" : std::string("defaults"))
-      << ". Sensor: " << a.sensor
-      << (a.sensor == "rendered" ? std::string(" (noise ") + noiseModelName(ro.noise.model) + ")"
-                                 : std::string(" (each view explores its row of V)"))
-      << ". Explore: time until nothing reachable adds area (final coverage of the container "
-         "area; the coverage ceiling is the share any reachable view sees, from the bake); "
-         "find: mean over "
-      << a.placements << " random object cells (seed " << a.seed << ").\n\n"
-      << md.str();
-  std::cout << md.str() << "wrote " << (out / "results.csv").string()
-            << ", results.md and plots/\n";
+  writeExploreSummary(a, profile, ro, md.str());
   return 0;
 }
 

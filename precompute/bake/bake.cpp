@@ -102,21 +102,25 @@ namespace {
 /// packTransposed's passes with per-chunk counts and cursors of type Int: 32-bit ones (16-byte
 /// slots, 0.073 s against 0.084 s with 64-bit ones on the small house's V) when every byte
 /// offset fits.
+/// One chunk's state of one column, together in memory: an entry touches one cache line.
 template <typename Int>
-PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<int64_t>& first) {
-  const int64_t nnz = a.nnz();
+struct ChunkSlot {
+  Int count = 0;
+  Int bytes = 0;  ///< pass 1: the gaps' bytes after the first entry; pass 2: the cursor
+  int32_t first = -1;
+  int32_t last = -1;  ///< pass 1: the last row; pass 2: the row before the next entry
+};
+
+/// Pass 1 of packInChunks: per chunk of rows and column, the entries, the first and last row
+/// and the gaps' bytes. @throws Error for a column out of range or repeated in a row.
+template <typename Int>
+std::vector<ChunkSlot<Int>> countChunks(const CsrPattern& a, int chunks,
+                                        const std::vector<int64_t>& first) {
   const auto cols = static_cast<size_t>(a.cols);
-  // One chunk's state of one column, together in memory: an entry touches one cache line.
-  struct Slot {
-    Int count = 0;
-    Int bytes = 0;  ///< pass 1: the gaps' bytes after the first entry; pass 2: the cursor
-    int32_t first = -1;
-    int32_t last = -1;  ///< pass 1: the last row; pass 2: the row before the next entry
-  };
-  std::vector<Slot> slots(static_cast<size_t>(chunks) * cols);
+  std::vector<ChunkSlot<Int>> slots(static_cast<size_t>(chunks) * cols);
   std::atomic<int> bad{0};  // 1: a column out of range, 2: a repeated entry
   tbb::parallel_for(0, chunks, [&](int k) {
-    Slot* const slot = slots.data() + static_cast<size_t>(k) * cols;
+    ChunkSlot<Int>* const slot = slots.data() + static_cast<size_t>(k) * cols;
     for (int64_t r = first[k]; r < first[k + 1]; ++r)
       for (int64_t n = a.indptr[r]; n < a.indptr[r + 1]; ++n) {
         const int32_t j = a.indices[n];
@@ -124,7 +128,7 @@ PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<in
           bad = 1;
           return;
         }
-        Slot& s = slot[j];
+        ChunkSlot<Int>& s = slot[j];
         if (s.last < 0) {
           s.first = static_cast<int32_t>(r);
         } else if (s.last == r) {
@@ -139,6 +143,14 @@ PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<in
   });
   if (bad == 1) throw Error("sparse matrix: a column index is out of range");
   if (bad == 2) throw Error("sparse matrix: a row holds the same column twice");
+  return slots;
+}
+
+template <typename Int>
+PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<int64_t>& first) {
+  const int64_t nnz = a.nnz();
+  const auto cols = static_cast<size_t>(a.cols);
+  std::vector<ChunkSlot<Int>> slots = countChunks<Int>(a, chunks, first);
   PackedPattern t;
   t.rows = a.cols;
   t.cols = a.rows;
@@ -148,7 +160,7 @@ PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<in
   tbb::parallel_for(size_t{0}, cols, [&](size_t j) {
     int64_t n = 0, b = 0;
     for (int k = 0, prev = -1; k < chunks; ++k) {
-      const Slot& s = slots[static_cast<size_t>(k) * cols + j];
+      const ChunkSlot<Int>& s = slots[static_cast<size_t>(k) * cols + j];
       if (!s.count) continue;
       n += s.count;
       b += varintBytes(static_cast<uint32_t>(s.first - prev - 1)) + s.bytes;
@@ -163,7 +175,7 @@ PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<in
   tbb::parallel_for(size_t{0}, cols, [&](size_t j) {
     int64_t p = writeVarint(out + t.offsets[j], static_cast<uint32_t>(entries[j])) - out;
     for (int k = 0, prev = -1; k < chunks; ++k) {
-      Slot& s = slots[static_cast<size_t>(k) * cols + j];
+      ChunkSlot<Int>& s = slots[static_cast<size_t>(k) * cols + j];
       if (!s.count) continue;
       const int64_t chunk_bytes = varintBytes(static_cast<uint32_t>(s.first - prev - 1)) + s.bytes;
       const int32_t last = s.last;
@@ -174,10 +186,10 @@ PackedPattern packInChunks(const CsrPattern& a, int chunks, const std::vector<in
     }
   });
   tbb::parallel_for(0, chunks, [&](int k) {
-    Slot* const slot = slots.data() + static_cast<size_t>(k) * cols;
+    ChunkSlot<Int>* const slot = slots.data() + static_cast<size_t>(k) * cols;
     for (int64_t r = first[k]; r < first[k + 1]; ++r)
       for (int64_t n = a.indptr[r]; n < a.indptr[r + 1]; ++n) {
-        Slot& s = slot[a.indices[n]];
+        ChunkSlot<Int>& s = slot[a.indices[n]];
         s.bytes = static_cast<Int>(
             writeVarint(out + s.bytes, static_cast<uint32_t>(r - s.last - 1)) - out);
         s.last = static_cast<int32_t>(r);

@@ -113,6 +113,41 @@ std::string metres(double m, int digits = 2) {
 
 }  // namespace
 
+namespace {
+
+/// Each container's visible cells and its unseen ones by cause, and the totals.
+void tallyByContainer(const ContainerResult& cr, const std::vector<int8_t>& cause,
+                      const BakeOptions& opt, CoverageReport* rp) {
+  CoverageReport& r = *rp;
+  const Targets& t = cr.targets;
+  const auto n = static_cast<int64_t>(t.points.size());
+  r.cell_area_m2 = cr.containers.empty() || cr.total_area_m2 <= 0 || n == 0
+                       ? 0.0
+                       : cr.total_area_m2 / static_cast<double>(n);
+  for (const auto& k : cr.containers) {
+    ContainerCoverage cc;
+    cc.id = k.id;
+    cc.name = k.name;
+    cc.cls = k.cls;
+    cc.cells = k.target_count;
+    for (int64_t c = k.first_target; c < k.first_target + k.target_count && c < n; ++c) {
+      if (cause[c] < 0) {
+        ++cc.visible;
+      } else {
+        ++cc.unseen[cause[c]];
+        if (cause[c] == static_cast<int8_t>(Unseen::kAboveCamera))
+          r.highest_unseen_top_m =
+              std::max(r.highest_unseen_top_m, static_cast<double>(t.points[c][2]) - opt.floor());
+      }
+    }
+    r.visible += cc.visible;
+    for (int i = 0; i < kUnseenCauses; ++i) r.unseen[i] += cc.unseen[i];
+    r.containers.push_back(std::move(cc));
+  }
+}
+
+}  // namespace
+
 CoverageReport coverageCeiling(const ContainerResult& cr, const Viewpoints& vps,
                                const PackedRows& vt, const BakeOptions& opt,
                                const std::vector<std::array<double, 2>>& starts) {
@@ -182,29 +217,7 @@ CoverageReport coverageCeiling(const ContainerResult& cr, const Viewpoints& vps,
     }
   });
 
-  r.cell_area_m2 = cr.containers.empty() || cr.total_area_m2 <= 0 || n == 0
-                       ? 0.0
-                       : cr.total_area_m2 / static_cast<double>(n);
-  for (const auto& k : cr.containers) {
-    ContainerCoverage cc;
-    cc.id = k.id;
-    cc.name = k.name;
-    cc.cls = k.cls;
-    cc.cells = k.target_count;
-    for (int64_t c = k.first_target; c < k.first_target + k.target_count && c < n; ++c) {
-      if (cause[c] < 0) {
-        ++cc.visible;
-      } else {
-        ++cc.unseen[cause[c]];
-        if (cause[c] == static_cast<int8_t>(Unseen::kAboveCamera))
-          r.highest_unseen_top_m =
-              std::max(r.highest_unseen_top_m, static_cast<double>(t.points[c][2]) - opt.floor());
-      }
-    }
-    r.visible += cc.visible;
-    for (int i = 0; i < kUnseenCauses; ++i) r.unseen[i] += cc.unseen[i];
-    r.containers.push_back(std::move(cc));
-  }
+  tallyByContainer(cr, cause, opt, &r);
   return r;
 }
 

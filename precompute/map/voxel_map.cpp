@@ -146,17 +146,11 @@ void setBitRange(std::vector<uint64_t>& bits, int64_t first, int64_t count) {
 
 }  // namespace
 
-VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
-  const double res = tree.getResolution();
-  const unsigned depth = tree.getTreeDepth();
-  // The tree cut into subtrees 16 voxels wide (and the coarser leaves above them), walked in
-  // parallel: the leaf iterator alone took most of this function's time on a real map.
-  constexpr unsigned kSlabLevels = 4;  // subtrees of 2^4 voxels per axis
-  const unsigned cut = depth > kSlabLevels ? depth - kSlabLevels : 0;
-  std::vector<Subtree> parts;
-  auto keep = [&](const Subtree& part) { parts.push_back(part); };
-  if (tree.getRoot()) forEachLeaf(tree, Subtree{tree.getRoot(), {0, 0, 0}, 0}, cut, depth, keep);
-  // Key bounds of the known leaves.
+namespace {
+
+/// Key bounds of the known leaves of the subtrees (lo > hi when there are none).
+void knownKeyBounds(const octomap::OcTree& tree, const std::vector<Subtree>& parts, unsigned depth,
+                    uint32_t lo[3], uint32_t hi[3]) {
   struct Bounds {
     uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0};
   };
@@ -172,14 +166,21 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
     };
     forEachLeaf(tree, parts[n], depth, depth, grow);
   });
-  uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = UINT32_MAX;
+    hi[a] = 0;
+  }
   part_bounds.combine_each([&](const Bounds& b) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], b.lo[a]);
       hi[a] = std::max(hi[a], b.hi[a]);
     }
   });
-  if (lo[0] > hi[0]) throw Error("the map has no known voxels");
+}
+
+/// The dense grid over the key bounds and a margin, refused when no bake could hold it.
+kernels::GridGeometry denseGridOf(const uint32_t lo[3], const uint32_t hi[3], double res,
+                                  unsigned depth, int margin_voxels) {
   kernels::GridGeometry g;
   g.resolution_m = res;
   const uint32_t half = 1u << (depth - 1);  // key of coordinate 0
@@ -202,6 +203,25 @@ VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
   checkMemory(static_cast<double>(g.size[0]) * g.size[1] * g.size[2] * 1.25, what.str(),
               "the map spans more space than its content needs (stray voxels far from the rest?); "
               "crop it, or re-map at a coarser resolution");
+  return g;
+}
+
+}  // namespace
+
+VoxelMap VoxelMap::fromOcTree(const octomap::OcTree& tree, int margin_voxels) {
+  const double res = tree.getResolution();
+  const unsigned depth = tree.getTreeDepth();
+  // The tree cut into subtrees 16 voxels wide (and the coarser leaves above them), walked in
+  // parallel: the leaf iterator alone took most of this function's time on a real map.
+  constexpr unsigned kSlabLevels = 4;  // subtrees of 2^4 voxels per axis
+  const unsigned cut = depth > kSlabLevels ? depth - kSlabLevels : 0;
+  std::vector<Subtree> parts;
+  auto keep = [&](const Subtree& part) { parts.push_back(part); };
+  if (tree.getRoot()) forEachLeaf(tree, Subtree{tree.getRoot(), {0, 0, 0}, 0}, cut, depth, keep);
+  uint32_t lo[3], hi[3];
+  knownKeyBounds(tree, parts, depth, lo, hi);
+  if (lo[0] > hi[0]) throw Error("the map has no known voxels");
+  const kernels::GridGeometry g = denseGridOf(lo, hi, res, depth, margin_voxels);
   VoxelMap m(g);
   const int64_t base[3] = {static_cast<int64_t>(lo[0]) - margin_voxels,
                            static_cast<int64_t>(lo[1]) - margin_voxels,

@@ -72,9 +72,9 @@ DepthRenderer::DepthRenderer(const World& world) {
 
 DepthRenderer::~DepthRenderer() = default;
 
-RenderedFrame DepthRenderer::render(const kernels::PinholeCamera& cam,
-                                    const Eigen::Isometry3d& T_map_camera,
-                                    const RenderOptions& options) const {
+namespace {
+
+void checkCameraAndPose(const kernels::PinholeCamera& cam, const Eigen::Isometry3d& T_map_camera) {
   const int w = cam.width_px, h = cam.height_px;
   if (w < 1 || h < 1 || w > 16384 || h > 16384 || !(cam.fx_px > 0) || !(cam.fy_px > 0))
     throw Error("the camera's image size must be 1 to 16384 pixels and its focal lengths > 0");
@@ -82,6 +82,69 @@ RenderedFrame DepthRenderer::render(const kernels::PinholeCamera& cam,
       T_map_camera.translation().cwiseAbs().maxCoeff() > 1e6 ||
       !T_map_camera.linear().isUnitary(1e-6))
     throw Error("the camera pose must be a finite rigid transform within 1000 km of the origin");
+}
+
+/// The depth a Kinect reports for a hit at optical depth z_true, at incidence cos_inc: the noise
+/// model's axial error and its lateral offsets (lx, ly, metres), drawn in that order, then the
+/// disparity quantization.
+double noisyDepth(const DepthNoise& noise, const kernels::PinholeCamera& cam, double z_true,
+                  double cos_inc, SplitMix64* rng, double* lx, double* ly) {
+  double z = z_true;
+  if (noise.model != NoiseModel::kNone) {
+    const double theta = std::acos(std::min(1.0, cos_inc));
+    z += rng->normal() * axialSigmaM(noise.model, z_true, theta);
+    const double sl = lateralSigmaPx(noise.model, theta);
+    if (sl > 0) {
+      *lx = rng->normal() * sl * z_true / cam.fx_px;
+      *ly = rng->normal() * sl * z_true / cam.fy_px;
+    }
+  }
+  return noise.quantization.quantize(z);
+}
+
+/// One tile's rays: per pixel inside the image its origin, direction, unnormalised camera ray
+/// (x/z, y/z, 1) and pixel index.
+struct TileRays {
+  float origins[3 * 16], dirs[3 * 16];
+  double camdir[3 * 16];
+  int pixel[16];
+};
+
+/// The rays of tile (tx, ty); returns how many.
+int tileRays(const kernels::PinholeCamera& cam, const Eigen::Matrix3d& R, const float origin[3],
+             int tx, int ty, TileRays* r) {
+  const int w = cam.width_px, h = cam.height_px;
+  float* const origins = r->origins;
+  float* const dirs = r->dirs;
+  double* const camdir = r->camdir;
+  int* const pixel = r->pixel;
+  int m = 0;
+  for (int dv = 0; dv < kTile; ++dv)
+    for (int du = 0; du < kTile; ++du) {
+      const int u = tx * kTile + du, v = ty * kTile + dv;
+      if (u >= w || v >= h) continue;
+      const double x = (u - cam.cx_px) / cam.fx_px, y = (v - cam.cy_px) / cam.fy_px;
+      const Eigen::Vector3d d = (R * Eigen::Vector3d(x, y, 1.0)).normalized();
+      for (int k = 0; k < 3; ++k) {
+        origins[3 * m + k] = origin[k];
+        dirs[3 * m + k] = static_cast<float>(d[k]);
+      }
+      camdir[3 * m] = x;
+      camdir[3 * m + 1] = y;
+      camdir[3 * m + 2] = 1.0;
+      pixel[m] = v * w + u;
+      ++m;
+    }
+  return m;
+}
+
+}  // namespace
+
+RenderedFrame DepthRenderer::render(const kernels::PinholeCamera& cam,
+                                    const Eigen::Isometry3d& T_map_camera,
+                                    const RenderOptions& options) const {
+  const int w = cam.width_px, h = cam.height_px;
+  checkCameraAndPose(cam, T_map_camera);
   RenderedFrame f;
   f.cloud.width = w;
   f.cloud.height = h;
@@ -104,31 +167,17 @@ RenderedFrame DepthRenderer::render(const kernels::PinholeCamera& cam,
   std::vector<Counts> counts(static_cast<size_t>(tiles_y));
 
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y), [&](const tbb::blocked_range<int>& rows) {
-    float origins[3 * 16], dirs[3 * 16];
-    double camdir[3 * 16];  // unnormalised (x/z, y/z, 1) per ray
-    int pixel[16];
+    TileRays r;
+    float* const origins = r.origins;
+    float* const dirs = r.dirs;
+    double* const camdir = r.camdir;
+    int* const pixel = r.pixel;
     RayScene::Hit hits[16];
     for (int ty = rows.begin(); ty != rows.end(); ++ty) {
       SplitMix64 rng{noise.seed * 0x2545F4914F6CDD1Dull + static_cast<uint64_t>(ty) + 1};
       Counts& n = counts[static_cast<size_t>(ty)];
       for (int tx = 0; tx < tiles_x; ++tx) {
-        int m = 0;
-        for (int dv = 0; dv < kTile; ++dv)
-          for (int du = 0; du < kTile; ++du) {
-            const int u = tx * kTile + du, v = ty * kTile + dv;
-            if (u >= w || v >= h) continue;
-            const double x = (u - cam.cx_px) / cam.fx_px, y = (v - cam.cy_px) / cam.fy_px;
-            const Eigen::Vector3d d = (R * Eigen::Vector3d(x, y, 1.0)).normalized();
-            for (int k = 0; k < 3; ++k) {
-              origins[3 * m + k] = origin[k];
-              dirs[3 * m + k] = static_cast<float>(d[k]);
-            }
-            camdir[3 * m] = x;
-            camdir[3 * m + 1] = y;
-            camdir[3 * m + 2] = 1.0;
-            pixel[m] = v * w + u;
-            ++m;
-          }
+        const int m = tileRays(cam, R, origin, tx, ty, &r);
         impl_->scene.intersect(origins, dirs, m, t_max, hits);
         for (int i = 0; i < m; ++i) {
           const RayScene::Hit& hit = hits[i];
@@ -142,17 +191,8 @@ RenderedFrame DepthRenderer::render(const kernels::PinholeCamera& cam,
           }
           const double x = camdir[3 * i], y = camdir[3 * i + 1];
           const double z_true = hit.t / std::sqrt(x * x + y * y + 1.0);  // optical depth
-          double z = z_true, lx = 0, ly = 0;
-          if (noise.model != NoiseModel::kNone) {
-            const double theta = std::acos(std::min(1.0, cos_inc));
-            z += rng.normal() * axialSigmaM(noise.model, z_true, theta);
-            const double sl = lateralSigmaPx(noise.model, theta);
-            if (sl > 0) {
-              lx = rng.normal() * sl * z_true / cam.fx_px;
-              ly = rng.normal() * sl * z_true / cam.fy_px;
-            }
-          }
-          z = noise.quantization.quantize(z);
+          double lx = 0, ly = 0;
+          const double z = noisyDepth(noise, cam, z_true, cos_inc, &rng, &lx, &ly);
           if (!(z >= cam.min_range_m && z <= cam.max_range_m)) {
             ++n.out_of_range;
             continue;

@@ -141,27 +141,8 @@ class SceneReader {
     return T;
   }
 
-  void element(const YAML::Node& e, const Eigen::Affine3d& T_parent, const std::string& parent_cls,
-               int depth) {
-    if (!e.IsMap()) fail(e, "an element must be a mapping (see maps/FORMAT.md)");
-    // Templates and YAML aliases multiply: ten uses of a template of ten uses of ... is a short
-    // file that expands without end. Count every element expanded, not only those written.
-    if (++elements_ > kMaxElements)
-      fail(e, "the world expands to more than " + std::to_string(kMaxElements) +
-                  " elements (templates or YAML aliases used many times over?)");
-    if (depth > 16)
-      fail(e, "templates or groups nest more than 16 deep (a template using itself?)");
-    const std::string what =
-        e["name"] ? "element '" + text(e["name"], "name") + "'" : std::string("an element");
-    checkKeys(e,
-              {"name", "class", "pose", "scale", "box", "cylinder", "sphere", "mesh", "wall",
-               "template", "group"},
-              what);
-    int kinds = 0;
-    for (const char* k : {"box", "cylinder", "sphere", "mesh", "wall", "template", "group"})
-      kinds += e[k] ? 1 : 0;
-    if (kinds != 1)
-      fail(e, what + " needs exactly one of box, cylinder, sphere, mesh, wall, template, group");
+  /// The element's class: its own (checked), else its template's or group's.
+  std::string elementClass(const YAML::Node& e, const std::string& parent_cls) {
     std::string cls = parent_cls;
     if (e["class"]) {
       cls = text(e["class"], "class");
@@ -171,45 +152,34 @@ class SceneReader {
         fail(e["class"], "unknown class '" + cls + "' (use one of " + list + ", object:<name>)");
       }
     }
-    std::string name;
-    if (e["name"]) {
-      name = text(e["name"], "name");
-      // Names inside templates repeat with every instance; only top-level names must be unique.
-      if (template_depth_ == 0 && !names_.insert(name).second)
-        fail(e["name"], "duplicate element name '" + name + "'");
-    }
-    const Eigen::Affine3d T = T_parent * localTransform(e, what);
+    return cls;
+  }
 
-    if (const YAML::Node t = e["template"]) {
-      const std::string tname = text(t, "template");
-      auto it = templates_.find(tname);
-      if (it == templates_.end()) fail(t, "unknown template '" + tname + "'");
-      const YAML::Node& tpl = it->second;
-      if (!tpl.IsMap()) fail(tpl, "template '" + tname + "' must be a mapping {class, parts}");
-      checkKeys(tpl, {"class", "parts"}, "template '" + tname + "'");
-      std::string tcls = cls;
-      if (!e["class"] && tpl["class"]) {
-        tcls = text(tpl["class"], "class");
-        if (!isValidClass(tcls)) fail(tpl["class"], "unknown class '" + tcls + "'");
-      }
-      const YAML::Node parts = require(tpl, "parts", "template '" + tname + "'");
-      if (!parts.IsSequence()) fail(parts, "template parts must be a list of elements");
-      ++template_depth_;
-      group(parts, T, tcls, depth, name);
-      --template_depth_;
-      return;
+  /// A template's parts, placed at T as one object named `name`.
+  void instantiate(const YAML::Node& t, const YAML::Node& e, const Eigen::Affine3d& T,
+                   const std::string& cls, int depth, const std::string& name) {
+    const std::string tname = text(t, "template");
+    auto it = templates_.find(tname);
+    if (it == templates_.end()) fail(t, "unknown template '" + tname + "'");
+    const YAML::Node& tpl = it->second;
+    if (!tpl.IsMap()) fail(tpl, "template '" + tname + "' must be a mapping {class, parts}");
+    checkKeys(tpl, {"class", "parts"}, "template '" + tname + "'");
+    std::string tcls = cls;
+    if (!e["class"] && tpl["class"]) {
+      tcls = text(tpl["class"], "class");
+      if (!isValidClass(tcls)) fail(tpl["class"], "unknown class '" + tcls + "'");
     }
-    if (const YAML::Node g = e["group"]) {
-      if (!g.IsSequence()) fail(g, "'group' must be a list of elements");
-      group(g, T, cls, depth, name);
-      return;
-    }
-    if (cls.empty())
-      fail(e, what +
-                  " has no class (give 'class', or use it inside a template "
-                  "with one)");
+    const YAML::Node parts = require(tpl, "parts", "template '" + tname + "'");
+    if (!parts.IsSequence()) fail(parts, "template parts must be a list of elements");
+    ++template_depth_;
+    group(parts, T, tcls, depth, name);
+    --template_depth_;
+  }
+
+  /// The mesh of a box, cylinder, sphere, wall or mesh file; a wall places itself (T_geom).
+  TriangleMesh shape(const YAML::Node& e, const std::string& what, const Eigen::Affine3d& T,
+                     Eigen::Affine3d* T_geom) {
     TriangleMesh mesh;
-    Eigen::Affine3d T_geom = T;
     if (const YAML::Node b = e["box"]) {
       checkKeys(b, {"size"}, "box");
       const auto s = numbers(require(b, "size", "box"), "box size", 3);
@@ -233,7 +203,7 @@ class SceneReader {
       mesh = makeBox(Eigen::Vector3d(len + t, t, h));
       Pose6 p{
           (a[0] + b[0]) / 2, (a[1] + b[1]) / 2, h / 2, 0, 0, std::atan2(b[1] - a[1], b[0] - a[0])};
-      T_geom = T * poseToTransform(p);
+      *T_geom = T * poseToTransform(p);
     } else if (const YAML::Node m = e["mesh"]) {
       checkKeys(m, {"path"}, "mesh");
       fs::path p = text(require(m, "path", "mesh"), "mesh path");
@@ -245,6 +215,55 @@ class SceneReader {
       }
       world_.input_files.push_back(p);
     }
+    return mesh;
+  }
+
+  void element(const YAML::Node& e, const Eigen::Affine3d& T_parent, const std::string& parent_cls,
+               int depth) {
+    if (!e.IsMap()) fail(e, "an element must be a mapping (see maps/FORMAT.md)");
+    // Templates and YAML aliases multiply: ten uses of a template of ten uses of ... is a short
+    // file that expands without end. Count every element expanded, not only those written.
+    if (++elements_ > kMaxElements)
+      fail(e, "the world expands to more than " + std::to_string(kMaxElements) +
+                  " elements (templates or YAML aliases used many times over?)");
+    if (depth > 16)
+      fail(e, "templates or groups nest more than 16 deep (a template using itself?)");
+    const std::string what =
+        e["name"] ? "element '" + text(e["name"], "name") + "'" : std::string("an element");
+    checkKeys(e,
+              {"name", "class", "pose", "scale", "box", "cylinder", "sphere", "mesh", "wall",
+               "template", "group"},
+              what);
+    int kinds = 0;
+    for (const char* k : {"box", "cylinder", "sphere", "mesh", "wall", "template", "group"})
+      kinds += e[k] ? 1 : 0;
+    if (kinds != 1)
+      fail(e, what + " needs exactly one of box, cylinder, sphere, mesh, wall, template, group");
+    const std::string cls = elementClass(e, parent_cls);
+    std::string name;
+    if (e["name"]) {
+      name = text(e["name"], "name");
+      // Names inside templates repeat with every instance; only top-level names must be unique.
+      if (template_depth_ == 0 && !names_.insert(name).second)
+        fail(e["name"], "duplicate element name '" + name + "'");
+    }
+    const Eigen::Affine3d T = T_parent * localTransform(e, what);
+
+    if (const YAML::Node t = e["template"]) {
+      instantiate(t, e, T, cls, depth, name);
+      return;
+    }
+    if (const YAML::Node g = e["group"]) {
+      if (!g.IsSequence()) fail(g, "'group' must be a list of elements");
+      group(g, T, cls, depth, name);
+      return;
+    }
+    if (cls.empty())
+      fail(e, what +
+                  " has no class (give 'class', or use it inside a template "
+                  "with one)");
+    Eigen::Affine3d T_geom = T;
+    const TriangleMesh mesh = shape(e, what, T, &T_geom);
     world_.addObject(name.empty() ? generatedName(cls) : uniqueName(name), cls, mesh, T_geom);
   }
 

@@ -550,6 +550,31 @@ class SdfReader {
     return "";
   }
 
+  /// The SDF file a model folder's model.config names: of several <sdf version=...> entries the
+  /// newest one that exists (`sdf_file` unchanged when none does).
+  /// @return false, with why, when model.config cannot be parsed.
+  bool configuredSdf(const fs::path& dir, fs::path* sdf_file, std::string* broken) {
+    std::error_code ec;
+    tinyxml2::XMLDocument cfg;
+    try {
+      parse(dir / "model.config", &cfg);
+    } catch (const Error& e) {
+      *broken = e.what();
+      return false;
+    }
+    double best = -1;
+    if (const XMLElement* m = cfg.FirstChildElement("model"))
+      for (const XMLElement* s = m->FirstChildElement("sdf"); s; s = s->NextSiblingElement("sdf")) {
+        if (!s->GetText() || !fs::exists(dir / trim(s->GetText()), ec)) continue;
+        const double version = s->DoubleAttribute("version", 0.0);
+        if (version > best) {
+          best = version;
+          *sdf_file = dir / trim(s->GetText());
+        }
+      }
+    return true;
+  }
+
   void include(const XMLElement* inc, const Eigen::Affine3d& T, const fs::path& f,
                const std::string& scope) {
     const std::string uri = childText(inc, "uri");
@@ -586,24 +611,9 @@ class SdfReader {
     const fs::path model_dir = fs::is_directory(dir, ec) ? dir : dir.parent_path();
     bool urdf = lower(sdf_file.extension().string()) == ".urdf";
     if (fs::is_directory(dir, ec) && fs::exists(dir / "model.config", ec)) {
-      tinyxml2::XMLDocument cfg;
-      try {
-        parse(dir / "model.config", &cfg);
-      } catch (const Error& e) {
-        return skip(where(f, inc), label, std::string("broken model: ") + e.what());
-      }
-      // Several <sdf version=...> entries may be listed: take the newest one that exists.
-      double best = -1;
-      if (const XMLElement* m = cfg.FirstChildElement("model"))
-        for (const XMLElement* s = m->FirstChildElement("sdf"); s;
-             s = s->NextSiblingElement("sdf")) {
-          if (!s->GetText() || !fs::exists(dir / trim(s->GetText()), ec)) continue;
-          const double version = s->DoubleAttribute("version", 0.0);
-          if (version > best) {
-            best = version;
-            sdf_file = dir / trim(s->GetText());
-          }
-        }
+      std::string broken;
+      if (!configuredSdf(dir, &sdf_file, &broken))
+        return skip(where(f, inc), label, "broken model: " + broken);
       urdf = lower(sdf_file.extension().string()) == ".urdf";
     }
     if (urdf)

@@ -233,14 +233,8 @@ struct PyRenderer {
   }
 };
 
-}  // namespace vantage::python
-
-NB_MODULE(_vantage, m) {
-  using namespace vantage;
-  using namespace vantage::python;
-  m.doc() = "vantage: next best views for object search (native part; use the vantage package)";
-  nb::exception<Error>(m, "Error", PyExc_RuntimeError);
-
+/// vantage.Bundle: the bundle and its arrays as read-only views of the mapped files.
+void bindBundle(nb::module_& m) {
   nb::class_<PyBundle>(m, "Bundle")
       .def(nb::init<const std::string&, bool, const std::string&>(), "path"_a,
            "verify_hashes"_a = true, "expected_map"_a = "")
@@ -309,7 +303,10 @@ NB_MODULE(_vantage, m) {
             return matrix(b.b.cameraPose(v));
           },
           "viewpoint"_a);
+}
 
+/// vantage.Robot and vantage.Search: the robot's motion and one SearchSession.
+void bindSearch(nb::module_& m) {
   nb::class_<RobotOptions>(m, "Robot")
       .def(nb::init<>())
       .def_rw("v_lin_mps", &RobotOptions::v_lin_mps)
@@ -377,7 +374,10 @@ NB_MODULE(_vantage, m) {
       .def_prop_ro("explored_m2", [](const PySearch& s) { return s.session.search().prevAreaM2(); })
       .def_prop_ro("total_m2", [](const PySearch& s) { return s.session.search().totalAreaM2(); })
       .def_prop_ro("coverage", [](const PySearch& s) { return s.session.coverage(); });
+}
 
+/// vantage._bake, vantage.Renderer and vantage.read_pcd: the bake, the depth camera, PCD files.
+void bindBakeAndSensor(nb::module_& m) {
   m.def(
       "_bake",
       [](const std::string& map, const std::string& semantics, const std::string& out,
@@ -440,4 +440,16 @@ NB_MODULE(_vantage, m) {
         return d;
       },
       "path"_a, "An organized (H×W×3) or unorganized (N×3) float32 cloud and its VIEWPOINT.");
+}
+
+}  // namespace vantage::python
+
+NB_MODULE(_vantage, m) {
+  using namespace vantage;
+  using namespace vantage::python;
+  m.doc() = "vantage: next best views for object search (native part; use the vantage package)";
+  nb::exception<Error>(m, "Error", PyExc_RuntimeError);
+  bindBundle(m);
+  bindSearch(m);
+  bindBakeAndSensor(m);
 }

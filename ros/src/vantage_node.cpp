@@ -146,15 +146,7 @@ class Node {
         throw Error("~mode '" + mode_ + "': expected move_base or publish_only");
       so.policy = parsePolicy(policy_name_);
       bundle_ = std::make_unique<Bundle>(Bundle::load(bundle_path));
-      if (!robot_name_.empty() && bundle_->manifest.robot != robot_name_)
-        ROS_WARN(
-            "vantage_node: %s was baked %s; ~robot %s sets only the speeds and dwell here (bake "
-            "with --robot for its camera)",
-            bundle_path.c_str(),
-            bundle_->manifest.robot.empty()
-                ? "without a robot profile"
-                : ("for robot '" + bundle_->manifest.robot + "'").c_str(),
-            robot_name_.c_str());
+      warnIfOtherRobot();
       observer_ = std::make_unique<CloudObserver>(*bundle_);
       session_ = std::make_unique<SearchSession>(*bundle_, so);
       session_->setRegion(regionParam());
@@ -178,25 +170,7 @@ class Node {
       ros::WallDuration(0.5).sleep();
       return false;
     }
-    auto latched = [&](auto type, const std::string& topic) {
-      return pnh_.advertise<decltype(type)>(topic, 1, true);
-    };
-    potential_pub_ = latched(nav_msgs::OccupancyGrid{}, "potential_map");
-    strength_pub_ = latched(nav_msgs::OccupancyGrid{}, "strength");
-    explored_pub_ = latched(visualization_msgs::MarkerArray{}, "explored");
-    viewpoints_pub_ = latched(visualization_msgs::MarkerArray{}, "viewpoints");
-    next_view_pub_ = latched(geometry_msgs::PoseStamped{}, "next_view");
-    // For bundles baked with tilts (a pan/tilt unit, a head): the next view's camera tilt,
-    // radians beyond the mount's pitch, for the unit's controller.
-    next_tilt_pub_ = latched(std_msgs::Float64{}, "next_tilt");
-    path_pub_ = latched(nav_msgs::Path{}, "path");
-    detections_pub_ = latched(vantage_ros::DetectionArray{}, "detections");
-    status_pub_ = latched(vantage_ros::Status{}, "status");
-    decision_pub_ = latched(std_msgs::String{}, "decision");
-    cloud_sub_ = nh_.subscribe("cloud", 2, &Node::onCloud, this);
-    reset_srv_ = pnh_.advertiseService("reset", &Node::onReset, this);
-    plan_srv_ = pnh_.advertiseService("plan_once", &Node::onPlanOnce, this);
-    blacklist_srv_ = pnh_.advertiseService("blacklist", &Node::onBlacklist, this);
+    advertise();
     if (mode_ == "move_base")
       move_base_ = std::make_unique<MoveBase>(
           nh_, pnh_.param<std::string>("move_base_action", "move_base"), false);
@@ -232,6 +206,40 @@ class Node {
     robot.t_dwell_s = pnh_.param("t_dwell_s", robot.t_dwell_s);
     robot.tilt_radps = pnh_.param("tilt_radps", robot.tilt_radps);
     return so;
+  }
+
+  /// The node's latched topics, its cloud subscription and its services.
+  void advertise() {
+    auto latched = [&](auto type, const std::string& topic) {
+      return pnh_.advertise<decltype(type)>(topic, 1, true);
+    };
+    potential_pub_ = latched(nav_msgs::OccupancyGrid{}, "potential_map");
+    strength_pub_ = latched(nav_msgs::OccupancyGrid{}, "strength");
+    explored_pub_ = latched(visualization_msgs::MarkerArray{}, "explored");
+    viewpoints_pub_ = latched(visualization_msgs::MarkerArray{}, "viewpoints");
+    next_view_pub_ = latched(geometry_msgs::PoseStamped{}, "next_view");
+    // For bundles baked with tilts (a pan/tilt unit, a head): the next view's camera tilt,
+    // radians beyond the mount's pitch, for the unit's controller.
+    next_tilt_pub_ = latched(std_msgs::Float64{}, "next_tilt");
+    path_pub_ = latched(nav_msgs::Path{}, "path");
+    detections_pub_ = latched(vantage_ros::DetectionArray{}, "detections");
+    status_pub_ = latched(vantage_ros::Status{}, "status");
+    decision_pub_ = latched(std_msgs::String{}, "decision");
+    cloud_sub_ = nh_.subscribe("cloud", 2, &Node::onCloud, this);
+    reset_srv_ = pnh_.advertiseService("reset", &Node::onReset, this);
+    plan_srv_ = pnh_.advertiseService("plan_once", &Node::onPlanOnce, this);
+    blacklist_srv_ = pnh_.advertiseService("blacklist", &Node::onBlacklist, this);
+  }
+
+  /// A bundle baked for another robot than ~robot: its views assume that robot's camera.
+  void warnIfOtherRobot() const {
+    const std::string& baked = bundle_->manifest.robot;
+    if (robot_name_.empty() || baked == robot_name_) return;
+    const std::string how = baked.empty() ? "without a robot profile" : "for robot '" + baked + "'";
+    ROS_WARN(
+        "vantage_node: %s was baked %s; ~robot %s sets only the speeds and dwell here (bake with "
+        "--robot for its camera)",
+        bundle_->dir.string().c_str(), how.c_str(), robot_name_.c_str());
   }
 
   /// ~region: [[x, y], ...] (metres, at least 3 corners), or none; a malformed one is an error.

@@ -37,6 +37,10 @@ struct ModelStore::Impl {
   std::vector<float> signatures;
   std::vector<int32_t> labels;
   std::unique_ptr<flann::Index<Chi2>> index;
+  /// @throws Error naming the file when the arrays are not n signatures and labels.
+  void readSignatures(int64_t n);
+  /// @throws Error when the index rebuilt from the signatures is not index.flann.
+  void rebuildIndex(int64_t n);
 };
 
 ModelStore::ModelStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -154,126 +158,165 @@ void ModelStore::write(const fs::path& dir, const ModelStoreInfo& info, const Mo
     throw Error((dir / "manifest.json").string() + ": cannot be written (disk full?)");
 }
 
-ModelStore ModelStore::load(const fs::path& dir) {
-  auto impl = std::make_unique<Impl>();
-  impl->dir = dir;
+namespace {
+
+std::string dumped(const json& v) {
+  return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+/// manifest.json of a store folder: there, not huge, JSON, of this store format.
+json readStoreManifest(const fs::path& dir, const fs::path& mpath) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw Error(dir.string() + ": no such model store folder; make one with vantage train");
-  const fs::path mpath = dir / "manifest.json";
   if (!fs::is_regular_file(mpath, ec))
     throw Error(dir.string() + " is not a model store (no manifest.json)" + fixHint(dir));
   if (fs::file_size(mpath, ec) > (16u << 20))
     throw Error(mpath.string() + " is larger than 16 MB: not a model store manifest");
-  const json m = json::parse(std::ifstream(mpath), nullptr, false);
+  json m = json::parse(std::ifstream(mpath), nullptr, false);
   if (!m.is_object()) throw Error(mpath.string() + ": not valid JSON" + fixHint(dir));
   if (!m.contains("vantage_model_store"))
     throw Error(mpath.string() + " is not a model store manifest" + fixHint(dir));
   const json& ver = m["vantage_model_store"];
   if (!ver.is_number_integer() || ver.get<int64_t>() != kStoreFormat)
-    throw Error(dir.string() + ": model store format " +
-                ver.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                ", this vantage reads " + std::to_string(kStoreFormat) + fixHint(dir));
-  // Every field as the writer wrote it; anything else is a damaged or foreign manifest.
-  auto field = [&](const json& j, const char* key, auto check, const char* what) -> const json& {
+    throw Error(dir.string() + ": model store format " + dumped(ver) + ", this vantage reads " +
+                std::to_string(kStoreFormat) + fixHint(dir));
+  return m;
+}
+
+/// The manifest's fields, each checked as the writer wrote it; anything else is a damaged or
+/// foreign manifest, and the error names the field.
+struct ManifestFields {
+  const fs::path& dir;
+  fs::path mpath;
+
+  template <typename Check>
+  const json& field(const json& j, const char* key, Check check, const char* what) const {
     if (!j.is_object() || !j.contains(key) || !check(j[key]))
       throw Error(mpath.string() + ": '" + key + "' must be " + what + fixHint(dir));
     return j[key];
-  };
-  const auto is_num = [](const json& v) { return v.is_number(); };
-  const auto is_int = [](const json& v) { return v.is_number_integer(); };
-  const auto is_str = [](const json& v) { return v.is_string(); };
-  const auto is_obj = [](const json& v) { return v.is_object(); };
-  const json& d = field(m, "descriptor", is_obj, "an object");
-  if (field(d, "name", is_str, "a string").get<std::string>() != "vfh" ||
-      field(d, "bins", is_int, "an integer").get<int64_t>() != kVfhBins)
-    throw Error(mpath.string() + ": the descriptor is " +
-                d["name"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                " with " +
-                d["bins"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                " bins; this vantage matches VFH (308)" + fixHint(dir));
-  ModelStoreInfo& info = impl->info;
-  info.descriptor.voxel_m = field(d, "voxel_m", is_num, "a number").get<double>();
-  info.descriptor.normal_radius_m = field(d, "normal_radius_m", is_num, "a number").get<double>();
-  info.descriptor.size_component =
-      field(
-          d, "size_component", [](const json& v) { return v.is_boolean(); }, "true or false")
-          .get<bool>();
-  const int64_t min_points = field(d, "min_points", is_int, "an integer").get<int64_t>();
-  info.descriptor.min_points = static_cast<int>(std::clamp<int64_t>(min_points, 0, 1 << 20));
-  std::string why;
-  if (!info.descriptor.isValid(&why)) throw Error(mpath.string() + ": " + why + fixHint(dir));
-  if (field(m, "metric", is_str, "a string").get<std::string>() != "chi_square")
-    throw Error(mpath.string() + ": metric " +
-                m["metric"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                ", this vantage matches by chi_square" + fixHint(dir));
-  const json& ix = field(m, "index", is_obj, "an object");
-  if (field(ix, "type", is_str, "a string").get<std::string>() != "flann_kdtree_single")
-    throw Error(mpath.string() + ": index type " +
-                ix["type"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                ", this vantage reads flann_kdtree_single" + fixHint(dir));
-  const int64_t leaf = field(ix, "leaf_max_size", is_int, "an integer").get<int64_t>();
-  if (leaf < 1 || leaf > 100000)
-    throw Error(mpath.string() + ": leaf_max_size " + std::to_string(leaf) +
-                " is out of range (1 to 100000)" + fixHint(dir));
-  info.index_leaf_size = static_cast<int>(leaf);
-  const json& classes = field(
-      m, "classes", [](const json& v) { return v.is_array() && !v.empty() && v.size() < 100000; },
-      "a non-empty list of class names");
-  std::set<std::string> seen;
-  for (const auto& c : classes) {
-    if (!c.is_string() || c.get<std::string>().empty() || !seen.insert(c.get<std::string>()).second)
-      throw Error(mpath.string() + ": 'classes' must hold distinct, non-empty names" +
-                  fixHint(dir));
-    info.classes.push_back(c.get<std::string>());
   }
-  const json& objects = field(
-      m, "objects", [](const json& v) { return v.is_array(); }, "a list");
-  for (const auto& o : objects) {
-    if (!o.is_object())
-      throw Error(mpath.string() + ": 'objects' must hold objects" + fixHint(dir));
-    ModelObject mo;
-    mo.name = field(o, "name", is_str, "a string");
-    mo.cls = field(o, "class", is_str, "a string");
-    mo.file = field(o, "file", is_str, "a string");
-    mo.sha256 = field(o, "sha256", is_str, "a string");
-    mo.views = field(o, "views", is_int, "an integer");
-    info.objects.push_back(mo);
+  const json& num(const json& j, const char* key) const {
+    return field(
+        j, key, [](const json& v) { return v.is_number(); }, "a number");
   }
-  const int64_t n = field(m, "signatures", is_int, "an integer").get<int64_t>();
-  if (n < 1 || n > kMaxSignatures)
-    throw Error(mpath.string() + ": " + std::to_string(n) + " signatures is out of range (1 to " +
-                std::to_string(kMaxSignatures) + ")" + fixHint(dir));
-  const int64_t k = field(m, "k", is_int, "an integer").get<int64_t>();
-  if (k < 1 || k > n)
-    throw Error(mpath.string() + ": k = " + std::to_string(k) + " must be in [1, " +
-                std::to_string(n) + "]" + fixHint(dir));
-  info.k = static_cast<int>(k);
-  info.k_source = field(m, "k_source", is_str, "a string");
-  info.unknown_distance = field(m, "unknown_distance", is_num, "a number").get<double>();
-  if (!(info.unknown_distance >= 0) || !std::isfinite(info.unknown_distance))
-    throw Error(mpath.string() + ": unknown_distance must be a finite number ≥ 0" + fixHint(dir));
-  info.unknown_rule = field(m, "unknown_rule", is_str, "a string");
-  if (m.contains("training") && m["training"].is_object() &&
-      m["training"].contains("distances_m") && m["training"]["distances_m"].is_array())
-    for (const auto& d : m["training"]["distances_m"])
-      if (d.is_number() && std::isfinite(d.get<double>()))
-        info.max_training_distance_m = std::max(info.max_training_distance_m, d.get<double>());
-  // The files: present, plain files (not FIFOs or devices), and what the manifest hashed.
-  const json& files = field(m, "files_sha256", is_obj, "an object");
-  for (const char* f : kFiles) {
-    const fs::path p = dir / f;
-    if (!fs::exists(p, ec)) throw Error(dir.string() + ": " + f + " is missing" + fixHint(dir));
-    if (!fs::is_regular_file(p, ec))
-      throw Error(p.string() + " is not a regular file" + fixHint(dir));
-    if (fs::file_size(p, ec) > static_cast<uintmax_t>(n) * kVfhBins * 8 + (64u << 20))
-      throw Error(p.string() + " is far larger than " + std::to_string(n) + " signatures need" +
-                  fixHint(dir));
-    const std::string want = field(files, f, is_str, "a SHA-256");
-    if (sha256File(p) != want)
-      throw Error(p.string() + " does not match its hash in manifest.json (changed or damaged)" +
-                  fixHint(dir));
+  const json& integer(const json& j, const char* key) const {
+    return field(
+        j, key, [](const json& v) { return v.is_number_integer(); }, "an integer");
   }
+  const json& str(const json& j, const char* key, const char* what = "a string") const {
+    return field(
+        j, key, [](const json& v) { return v.is_string(); }, what);
+  }
+  const json& object(const json& j, const char* key) const {
+    return field(
+        j, key, [](const json& v) { return v.is_object(); }, "an object");
+  }
+  Error error(const std::string& what) const { return Error(mpath.string() + what + fixHint(dir)); }
+
+  /// The descriptor (VFH, 308 bins, its options) and the metric.
+  void descriptor(const json& m, ModelStoreInfo* info) const {
+    const json& d = object(m, "descriptor");
+    if (str(d, "name").get<std::string>() != "vfh" || integer(d, "bins").get<int64_t>() != kVfhBins)
+      throw error(": the descriptor is " + dumped(d["name"]) + " with " + dumped(d["bins"]) +
+                  " bins; this vantage matches VFH (308)");
+    info->descriptor.voxel_m = num(d, "voxel_m").get<double>();
+    info->descriptor.normal_radius_m = num(d, "normal_radius_m").get<double>();
+    info->descriptor.size_component =
+        field(
+            d, "size_component", [](const json& v) { return v.is_boolean(); }, "true or false")
+            .get<bool>();
+    const int64_t min_points = integer(d, "min_points").get<int64_t>();
+    info->descriptor.min_points = static_cast<int>(std::clamp<int64_t>(min_points, 0, 1 << 20));
+    std::string why;
+    if (!info->descriptor.isValid(&why)) throw error(": " + why);
+    if (str(m, "metric").get<std::string>() != "chi_square")
+      throw error(": metric " + dumped(m["metric"]) + ", this vantage matches by chi_square");
+  }
+
+  /// The index's type and leaf size, the class names and the objects trained.
+  void indexClassesObjects(const json& m, ModelStoreInfo* info) const {
+    const json& ix = object(m, "index");
+    if (str(ix, "type").get<std::string>() != "flann_kdtree_single")
+      throw error(": index type " + dumped(ix["type"]) +
+                  ", this vantage reads flann_kdtree_single");
+    const int64_t leaf = integer(ix, "leaf_max_size").get<int64_t>();
+    if (leaf < 1 || leaf > 100000)
+      throw error(": leaf_max_size " + std::to_string(leaf) + " is out of range (1 to 100000)");
+    info->index_leaf_size = static_cast<int>(leaf);
+    const json& classes = field(
+        m, "classes", [](const json& v) { return v.is_array() && !v.empty() && v.size() < 100000; },
+        "a non-empty list of class names");
+    std::set<std::string> seen;
+    for (const auto& c : classes) {
+      if (!c.is_string() || c.get<std::string>().empty() ||
+          !seen.insert(c.get<std::string>()).second)
+        throw error(": 'classes' must hold distinct, non-empty names");
+      info->classes.push_back(c.get<std::string>());
+    }
+    const json& objects = field(
+        m, "objects", [](const json& v) { return v.is_array(); }, "a list");
+    for (const auto& o : objects) {
+      if (!o.is_object()) throw error(": 'objects' must hold objects");
+      ModelObject mo;
+      mo.name = str(o, "name");
+      mo.cls = str(o, "class");
+      mo.file = str(o, "file");
+      mo.sha256 = str(o, "sha256");
+      mo.views = integer(o, "views");
+      info->objects.push_back(mo);
+    }
+  }
+
+  /// The signature count, K, the unknown distance and its rule, the training distances.
+  /// @return the signature count.
+  int64_t countsAndRules(const json& m, ModelStoreInfo* info) const {
+    const int64_t n = integer(m, "signatures").get<int64_t>();
+    if (n < 1 || n > kMaxSignatures)
+      throw error(": " + std::to_string(n) + " signatures is out of range (1 to " +
+                  std::to_string(kMaxSignatures) + ")");
+    const int64_t k = integer(m, "k").get<int64_t>();
+    if (k < 1 || k > n)
+      throw error(": k = " + std::to_string(k) + " must be in [1, " + std::to_string(n) + "]");
+    info->k = static_cast<int>(k);
+    info->k_source = str(m, "k_source");
+    info->unknown_distance = num(m, "unknown_distance").get<double>();
+    if (!(info->unknown_distance >= 0) || !std::isfinite(info->unknown_distance))
+      throw error(": unknown_distance must be a finite number ≥ 0");
+    info->unknown_rule = str(m, "unknown_rule");
+    if (m.contains("training") && m["training"].is_object() &&
+        m["training"].contains("distances_m") && m["training"]["distances_m"].is_array())
+      for (const auto& d : m["training"]["distances_m"])
+        if (d.is_number() && std::isfinite(d.get<double>()))
+          info->max_training_distance_m = std::max(info->max_training_distance_m, d.get<double>());
+    return n;
+  }
+
+  /// The files: present, plain files (not FIFOs or devices), not far larger than n signatures
+  /// need, and what the manifest hashed.
+  void files(const json& m, int64_t n) const {
+    std::error_code ec;
+    const json& hashes = object(m, "files_sha256");
+    for (const char* f : kFiles) {
+      const fs::path p = dir / f;
+      if (!fs::exists(p, ec)) throw Error(dir.string() + ": " + f + " is missing" + fixHint(dir));
+      if (!fs::is_regular_file(p, ec))
+        throw Error(p.string() + " is not a regular file" + fixHint(dir));
+      if (fs::file_size(p, ec) > static_cast<uintmax_t>(n) * kVfhBins * 8 + (64u << 20))
+        throw Error(p.string() + " is far larger than " + std::to_string(n) + " signatures need" +
+                    fixHint(dir));
+      const std::string want = str(hashes, f, "a SHA-256");
+      if (sha256File(p) != want)
+        throw Error(p.string() + " does not match its hash in manifest.json (changed or damaged)" +
+                    fixHint(dir));
+    }
+  }
+};
+
+}  // namespace
+
+/// signatures.npy and labels.npy: n rows of finite, non-negative bins; a class index each.
+void ModelStore::Impl::readSignatures(int64_t n) {
   const NpyArray sig = readNpy(dir / "signatures.npy");
   if (sig.dtype != "<f4" || sig.shape != std::vector<int64_t>{n, kVfhBins})
     throw Error((dir / "signatures.npy").string() + ": must be float32 of shape (" +
@@ -282,29 +325,33 @@ ModelStore ModelStore::load(const fs::path& dir) {
   if (lab.dtype != "<i4" || lab.shape != std::vector<int64_t>{n})
     throw Error((dir / "labels.npy").string() + ": must be int32 of shape (" + std::to_string(n) +
                 ")" + fixHint(dir));
-  impl->signatures.assign(sig.as<float>(), sig.as<float>() + n * kVfhBins);
-  for (const float v : impl->signatures)
+  signatures.assign(sig.as<float>(), sig.as<float>() + n * kVfhBins);
+  for (const float v : signatures)
     if (!std::isfinite(v) || v < 0)
       throw Error((dir / "signatures.npy").string() +
                   ": holds a negative or non-finite value; VFH bins are ≥ 0" + fixHint(dir));
-  impl->labels.assign(lab.as<int32_t>(), lab.as<int32_t>() + n);
-  for (const int32_t l : impl->labels)
+  labels.assign(lab.as<int32_t>(), lab.as<int32_t>() + n);
+  for (const int32_t l : labels)
     if (l < 0 || static_cast<size_t>(l) >= info.classes.size())
       throw Error((dir / "labels.npy").string() + ": label " + std::to_string(l) +
                   " is not a class index (0 to " + std::to_string(info.classes.size() - 1) + ")" +
                   fixHint(dir));
-  // FLANN's reader trusts its file (a damaged one ends in std::terminate from a destructor), so
-  // vantage never parses index.flann: the single kd-tree is built without randomness, so it is
-  // built again from the signatures and must save to the very bytes stored.
-  flann::Matrix<float> mat(impl->signatures.data(), static_cast<size_t>(n), kVfhBins);
-  impl->index = std::make_unique<flann::Index<Chi2>>(
+}
+
+/// FLANN's reader trusts its file (a damaged one ends in std::terminate from a destructor), so
+/// vantage never parses index.flann: the single kd-tree is built without randomness, so it is
+/// built again from the signatures and must save to the very bytes stored.
+void ModelStore::Impl::rebuildIndex(int64_t n) {
+  std::error_code ec;
+  flann::Matrix<float> mat(signatures.data(), static_cast<size_t>(n), kVfhBins);
+  index = std::make_unique<flann::Index<Chi2>>(
       mat, flann::KDTreeSingleIndexParams(info.index_leaf_size));
-  impl->index->buildIndex();
+  index->buildIndex();
   // The scratch copy goes to the temporary folder: a store may be read-only (installed models).
   const fs::path check =
       temporarySibling(fs::temp_directory_path(ec) / "vantage-index-check.flann");
   try {
-    impl->index->save(check.string());
+    index->save(check.string());
   } catch (const std::exception&) {
     fs::remove(check, ec);
     throw Error(check.string() + ": cannot be written to check " + (dir / "index.flann").string() +
@@ -315,6 +362,19 @@ ModelStore ModelStore::load(const fs::path& dir) {
   if (!same)
     throw Error((dir / "index.flann").string() +
                 ": not the index of these signatures (rebuilt, it differs)" + fixHint(dir));
+}
+
+ModelStore ModelStore::load(const fs::path& dir) {
+  auto impl = std::make_unique<Impl>();
+  impl->dir = dir;
+  const ManifestFields fields{dir, dir / "manifest.json"};
+  const json m = readStoreManifest(dir, fields.mpath);
+  fields.descriptor(m, &impl->info);
+  fields.indexClassesObjects(m, &impl->info);
+  const int64_t n = fields.countsAndRules(m, &impl->info);
+  fields.files(m, n);
+  impl->readSignatures(n);
+  impl->rebuildIndex(n);
   return ModelStore(std::move(impl));
 }
 

@@ -10,6 +10,7 @@
 #include <pcl/point_types.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cstring>
 #include <fstream>
@@ -83,11 +84,16 @@ std::string asciiBodyProblem(const fs::path& path, int64_t n, size_t values) {
   return "";
 }
 
-/// The header's sizes, read before PCL sees the file: PCL's readHeader allocates the body at the
-/// POINTS line (POINTS × the point size, zero-filled) from whatever numbers the header holds, so
-/// a 200-byte file declaring 10¹⁰ points would take 120 GiB before anything could check it.
-/// Refuses what no real cloud has; leaves the finer checks to the ones after PCL's parse.
-void checkHeaderSizes(const fs::path& path, int64_t file_size) {
+/// What a PCD header declares of its sizes, read as PCL reads it.
+struct HeaderSizes {
+  std::vector<uint64_t> sizes, counts;
+  uint64_t points = 0, width = 0, height = 1;
+  std::string data;  ///< ascii, binary, binary_compressed ("?" when DATA has no value)
+  int64_t header_bytes = 0;
+};
+
+/// The header's lines up to DATA, each count checked as a number no real cloud exceeds.
+HeaderSizes scanHeader(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   const auto refuse = [&](const std::string& why) {
     return Error(path.string() + ": not a readable PCD file (" + why + ")");
@@ -99,11 +105,13 @@ void checkHeaderSizes(const fs::path& path, int64_t file_size) {
       throw refuse(key + " holds '" + token.substr(0, 20) + "', not a count");
     return v;
   };
-  std::vector<uint64_t> sizes, counts;
-  uint64_t points = 0, width = 0, height = 1, values = 0;
-  std::string data;
+  HeaderSizes h;
+  std::vector<uint64_t>& sizes = h.sizes;
+  std::vector<uint64_t>& counts = h.counts;
+  uint64_t &points = h.points, &width = h.width, &height = h.height;
+  std::string& data = h.data;
+  int64_t& header_bytes = h.header_bytes;
   std::string line;
-  int64_t header_bytes = 0;
   while (data.empty() && std::getline(in, line)) {
     header_bytes += static_cast<int64_t>(line.size()) + 1;
     if (header_bytes > (1 << 20)) throw refuse("its header is longer than 1 MiB");
@@ -140,7 +148,21 @@ void checkHeaderSizes(const fs::path& path, int64_t file_size) {
       data = rest.empty() ? "?" : rest[0];
     }
   }
-  uint64_t step = 0;
+  return h;
+}
+
+/// The header's sizes, read before PCL sees the file: PCL's readHeader allocates the body at the
+/// POINTS line (POINTS × the point size, zero-filled) from whatever numbers the header holds, so
+/// a 200-byte file declaring 10¹⁰ points would take 120 GiB before anything could check it.
+/// Refuses what no real cloud has; leaves the finer checks to the ones after PCL's parse.
+void checkHeaderSizes(const fs::path& path, int64_t file_size) {
+  const HeaderSizes h = scanHeader(path);
+  const std::vector<uint64_t>& sizes = h.sizes;
+  const std::vector<uint64_t>& counts = h.counts;
+  const uint64_t points = h.points, width = h.width, height = h.height;
+  const std::string& data = h.data;
+  const int64_t header_bytes = h.header_bytes;
+  uint64_t step = 0, values = 0;
   for (size_t i = 0; i < sizes.size(); ++i) {
     const uint64_t c = i < counts.size() ? counts[i] : 1;
     step += sizes[i] * c;
@@ -171,6 +193,72 @@ void checkHeaderSizes(const fs::path& path, int64_t file_size) {
   // PCL's body, vantage's copy of it.
   checkMemory(body + 12.0 * static_cast<double>(n),
               path.string() + "'s " + std::to_string(n) + " points", "use a smaller cloud");
+}
+
+}  // namespace
+
+namespace {
+
+/// The point layout, recomputed in 64 bits (PCL sums sizes × counts in 32 and can wrap); then
+/// the body must be as large as the header says before anything is allocated for it.
+void checkBody(const fs::path& path, const pcl::PCLPointCloud2& header, int64_t n, int data_type,
+               unsigned int data_idx, int64_t file_size) {
+  int64_t step = 0;
+  size_t values = 0;
+  for (const auto& f : header.fields) {
+    const int64_t size = pcl::getFieldSize(f.datatype);
+    if (size == 0 || f.count < 1 || f.count > 65536 || f.offset != step)
+      throw Error(path.string() + ": field '" + f.name.substr(0, 40) +
+                  "' has an unknown type, a COUNT outside 1 to 65536 or an inconsistent offset");
+    step += size * f.count;
+    values += f.count;
+  }
+  if (step != header.point_step)
+    throw Error(path.string() + ": the fields' sizes do not add up to the point size");
+  const int64_t body_bytes = n * step;
+  if (body_bytes > (int64_t{4} << 30))
+    throw Error(path.string() + ": the header declares " + std::to_string(body_bytes >> 20) +
+                " MiB of points, more than vantage reads (4 GiB)");
+  if (data_type == 0)
+    if (const std::string why = asciiBodyProblem(path, n, values); !why.empty())
+      throw Error(path.string() + ": " + why);
+  if (data_type == 1 && data_idx + n * static_cast<int64_t>(header.point_step) > file_size)
+    throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
+                " binary points (truncated?)");
+  if (data_type == 2) {
+    uint32_t sizes[2] = {0, 0};
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(data_idx);
+    in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
+    if (!in || data_idx + 8 + static_cast<int64_t>(sizes[0]) > file_size ||
+        static_cast<int64_t>(sizes[1]) != n * static_cast<int64_t>(header.point_step))
+      throw Error(path.string() + ": the compressed body does not match its header (truncated?)");
+  }
+}
+
+/// The x, y, z fields (float32 or float64 at their offsets) of every point of the body.
+PointCloud xyzOf(const pcl::PCLPointCloud2& blob, int64_t n, const std::array<uint32_t, 3>& off,
+                 const std::array<uint8_t, 3>& type) {
+  PointCloud out;
+  out.width = static_cast<int32_t>(blob.width);
+  out.height = static_cast<int32_t>(blob.height);
+  out.points.resize(static_cast<size_t>(n));
+  auto value = [&](const uint8_t* p, uint32_t off, uint8_t type) {
+    if (type == pcl::PCLPointField::FLOAT32) {
+      float f;
+      std::memcpy(&f, p + off, sizeof f);
+      return f;
+    }
+    double d;
+    std::memcpy(&d, p + off, sizeof d);
+    return static_cast<float>(d);
+  };
+  for (int64_t i = 0; i < n; ++i) {
+    const uint8_t* p = blob.data.data() + static_cast<size_t>(i) * blob.point_step;
+    out.points[static_cast<size_t>(i)] = {value(p, off[0], type[0]), value(p, off[1], type[1]),
+                                          value(p, off[2], type[2])};
+  }
+  return out;
 }
 
 }  // namespace
@@ -210,39 +298,7 @@ PointCloud readPcd(const fs::path& path) {
     throw Error(path.string() + ": the cloud has no float x, y, z fields (fields: " +
                 (names.empty() ? "none" : names) + "); vantage needs 3D points in metres");
   }
-  // The point layout, recomputed in 64 bits (PCL sums sizes × counts in 32 and can wrap), then
-  // the body must be as large as the header says before anything is allocated for it.
-  int64_t step = 0;
-  size_t values = 0;
-  for (const auto& f : header.fields) {
-    const int64_t size = pcl::getFieldSize(f.datatype);
-    if (size == 0 || f.count < 1 || f.count > 65536 || f.offset != step)
-      throw Error(path.string() + ": field '" + f.name.substr(0, 40) +
-                  "' has an unknown type, a COUNT outside 1 to 65536 or an inconsistent offset");
-    step += size * f.count;
-    values += f.count;
-  }
-  if (step != header.point_step)
-    throw Error(path.string() + ": the fields' sizes do not add up to the point size");
-  const int64_t body_bytes = n * step;
-  if (body_bytes > (int64_t{4} << 30))
-    throw Error(path.string() + ": the header declares " + std::to_string(body_bytes >> 20) +
-                " MiB of points, more than vantage reads (4 GiB)");
-  if (data_type == 0)
-    if (const std::string why = asciiBodyProblem(path, n, values); !why.empty())
-      throw Error(path.string() + ": " + why);
-  if (data_type == 1 && data_idx + n * static_cast<int64_t>(header.point_step) > file_size)
-    throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
-                " binary points (truncated?)");
-  if (data_type == 2) {
-    uint32_t sizes[2] = {0, 0};
-    std::ifstream in(path, std::ios::binary);
-    in.seekg(data_idx);
-    in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
-    if (!in || data_idx + 8 + static_cast<int64_t>(sizes[0]) > file_size ||
-        static_cast<int64_t>(sizes[1]) != n * static_cast<int64_t>(header.point_step))
-      throw Error(path.string() + ": the compressed body does not match its header (truncated?)");
-  }
+  checkBody(path, header, n, data_type, data_idx, file_size);
   pcl::PCLPointCloud2 blob;
   int rc = -1;
   try {
@@ -253,24 +309,7 @@ PointCloud readPcd(const fs::path& path) {
   if (rc < 0 || static_cast<int64_t>(blob.width) * blob.height != n ||
       blob.data.size() < static_cast<size_t>(n) * blob.point_step)
     throw Error(path.string() + ": the PCD body cannot be read (corrupt or truncated)");
-  PointCloud out;
-  out.width = static_cast<int32_t>(blob.width);
-  out.height = static_cast<int32_t>(blob.height);
-  out.points.resize(static_cast<size_t>(n));
-  auto value = [&](const uint8_t* p, uint32_t off, uint8_t type) {
-    if (type == pcl::PCLPointField::FLOAT32) {
-      float f;
-      std::memcpy(&f, p + off, sizeof f);
-      return f;
-    }
-    double d;
-    std::memcpy(&d, p + off, sizeof d);
-    return static_cast<float>(d);
-  };
-  for (int64_t i = 0; i < n; ++i) {
-    const uint8_t* p = blob.data.data() + static_cast<size_t>(i) * blob.point_step;
-    out.points[static_cast<size_t>(i)] = {value(p, ox, tx), value(p, oy, ty), value(p, oz, tz)};
-  }
+  PointCloud out = xyzOf(blob, n, {ox, oy, oz}, {tx, ty, tz});
   out.sensor_pose = Eigen::Isometry3d::Identity();
   out.sensor_pose.linear() = orientation.cast<double>().normalized().toRotationMatrix();
   out.sensor_pose.translation() = origin.head<3>().cast<double>();

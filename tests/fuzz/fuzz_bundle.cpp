@@ -46,9 +46,8 @@ Work& work() {
     std::error_code ec;
     for (fs::directory_iterator it(seed, ec), end; !ec && it != end; it.increment(ec)) {
       const fs::path name = it->path().filename();
-      fs::copy_file(it->path(), w.base / name, fs::copy_options::overwrite_existing, ec);
-      if (!ec) fs::copy_file(it->path(), w.dir / name, fs::copy_options::overwrite_existing, ec);
-      if (ec) break;
+      vantage::fuzz::copyFile(it->path(), w.base / name);
+      vantage::fuzz::copyFile(it->path(), w.dir / name);
     }
     if (ec)
       vantage::fuzz::fail("base bundle " + seed.string() + ": cannot be copied: " + ec.message() +
@@ -73,8 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   Work& w = work();
   if (w.replaced < kFileCount)
-    fs::copy_file(w.base / kFiles[w.replaced], w.dir / kFiles[w.replaced],
-                  fs::copy_options::overwrite_existing);
+    fuzz::copyFile(w.base / kFiles[w.replaced], w.dir / kFiles[w.replaced]);
   w.replaced = data[0] % kFileCount;
   const auto policy = static_cast<Policy>((data[0] / kFileCount) % 4);
   fuzz::writeFile(w.dir / kFiles[w.replaced], data + 1, size - 1);

@@ -22,6 +22,7 @@ const char* const kFiles[] = {"manifest.json", "signatures.npy", "labels.npy", "
 struct Work {
   fs::path base, dir;
   nlohmann::json manifest;
+  std::vector<std::string> files;  ///< kFiles' seed contents, written anew before each input
 };
 
 Work& work() {
@@ -49,7 +50,8 @@ Work& work() {
     try {
       ModelStore::write(w.base, info, data);
       for (const auto& e : fs::directory_iterator(w.base))
-        fs::copy_file(e.path(), w.dir / e.path().filename(), fs::copy_options::overwrite_existing);
+        fuzz::copyFile(e.path(), w.dir / e.path().filename());
+      for (const char* f : kFiles) w.files.push_back(fuzz::readFile(w.base / f));
       (void)ModelStore::load(w.dir);
     } catch (const std::exception& e) {
       fuzz::fail(std::string("the seed model store does not write and load: ") + e.what());
@@ -77,8 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace vantage;
   if (size < 1) return 0;
   Work& w = work();
-  for (const char* f : kFiles)
-    fs::copy_file(w.base / f, w.dir / f, fs::copy_options::overwrite_existing);
+  for (size_t i = 0; i < std::size(kFiles); ++i) fuzz::writeFile(w.dir / kFiles[i], w.files[i]);
   const size_t pick = data[0] % std::size(kFiles);
   fuzz::writeFile(w.dir / kFiles[pick], data + 1, size - 1);
   if (pick > 0) {

@@ -11,6 +11,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <typeinfo>
@@ -59,6 +60,17 @@ inline void writeFile(const fs::path& path, const uint8_t* data, size_t size) {
 inline void writeFile(const fs::path& path, std::string_view text) {
   writeFile(path, reinterpret_cast<const uint8_t*>(text.data()), text.size());
 }
+
+/// A file's bytes ("" when it cannot be read).
+inline std::string readFile(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+/// Copies through streams, not fs::copy_file: libstdc++'s copy_file does not restart its
+/// sendfile when libFuzzer's timer signal interrupts it (EINTR, "Interrupted system call", seen
+/// in CI); the streams' reads and writes are restarted.
+inline void copyFile(const fs::path& from, const fs::path& to) { writeFile(to, readFile(from)); }
 
 inline std::string typeName(const std::type_info& t) {
   int status = 0;
