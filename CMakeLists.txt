@@ -74,6 +74,7 @@ add_subdirectory(runtime)
 add_subdirectory(precompute)
 add_subdirectory(config)
 add_subdirectory(training)
+add_subdirectory(sim)
 add_subdirectory(tools)
 vantage_check_layers()
 
@@ -85,11 +86,11 @@ endif()
 include(cmake/VantageFrontEnds.cmake)
 
 # The installed package: find_package(vantage) gives vantage::core, vantage::runtime,
-# vantage::perception, vantage::precompute, vantage::config, vantage::training (and
+# vantage::perception, vantage::precompute, vantage::config, vantage::training, vantage::sim (and
 # vantage::kernels, vantage::densebake beneath them).
 include(CMakePackageConfigHelpers)
 install(TARGETS vantage_kernels vantage_core vantage_densebake vantage_runtime vantage_perception
-                vantage_precompute vantage_config vantage_training
+                vantage_precompute vantage_config vantage_training vantage_sim
         EXPORT vantageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -9,6 +9,8 @@
 #               CLI11 or tools/ (the command line)
 #   training    precompute, perception (+ runtime, core, kernels, densebake), TBB; never config,
 #               CLI11 or tools/
+#   sim         training, precompute, perception, runtime (+ core, kernels, densebake), TBB; never
+#               config, CLI11 or tools/
 #   python      the libraries (config, precompute, runtime, perception); never tools/ or CLI11
 #               (checked in python/CMakeLists.txt, where the module is defined)
 # Includes are checked by the `layering` test (cmake/check_includes.cmake).
@@ -94,5 +96,7 @@ function(vantage_check_layers)
   _vantage_forbid(vantage_precompute "^vantage_(runtime|perception|config|training)$")
   _vantage_forbid(vantage_config "[Pp][Cc][Ll]" "^CLI11" "^vantage$" "^vantage_cli"
                   "^vantage_(perception|training)$")
-  _vantage_forbid(vantage_training "^CLI11" "^vantage$" "^vantage_cli" "^vantage_config$")
+  _vantage_forbid(vantage_training "^CLI11" "^vantage$" "^vantage_cli" "^vantage_config$"
+                  "^vantage_sim$")
+  _vantage_forbid(vantage_sim "^CLI11" "^vantage$" "^vantage_cli" "^vantage_config$")
 endfunction()

@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 # The layering test: every #include in a layer's folder points down the table of
 # cmake/VantageLayers.cmake. Run as cmake -DROOT=<source dir> -P check_includes.cmake; fails
 # naming each file, line and include that points up or sideways.
-set(layers kernels core densebake runtime perception precompute config training ros python)
+set(layers kernels core densebake runtime perception precompute config training sim ros python)
 # Where each layer's files are (perception is the runtime's own part, a folder inside it).
 foreach(layer ${layers})
   set(dir_${layer} ${layer})
@@ -16,6 +16,7 @@ set(allow_perception kernels core runtime perception)
 set(allow_precompute kernels core densebake precompute)
 set(allow_config kernels core densebake runtime precompute config)
 set(allow_training kernels core densebake runtime perception precompute training)
+set(allow_sim kernels core densebake runtime perception precompute training sim)
 # The ROS node is a thin layer over the runtime (a ROS 2 node can follow).
 set(allow_ros kernels core runtime perception)
 # The Python module: the libraries, never the command line's headers (tools/).
@@ -30,11 +31,12 @@ set(forbid_perception "embree3/|octomap/|cuda|cub/|assimp/|tbb/")
 set(forbid_precompute "pcl/")
 set(forbid_config "pcl/|CLI/")
 set(forbid_training "pcl/|CLI/")
+set(forbid_sim "pcl/|CLI/")
 set(forbid_ros "${heavy}")
 set(forbid_python "CLI/")
 # Layers whose files may include no header of the project by a path of its own ("commands.h"):
 # only the libraries' vantage/... headers (tools/ is no library).
-set(vantage_headers_only config training python)
+set(vantage_headers_only config training sim python)
 
 set(problems "")
 set(checked 0)

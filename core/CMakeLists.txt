@@ -31,6 +31,6 @@ vantage_library(core
   yaml_section.cpp
 )
 target_link_libraries(vantage_core
-  PUBLIC Eigen3::Eigen vantage::kernels
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ${CHOLMOD_LIBRARY}
+  PUBLIC Eigen3::Eigen vantage::kernels nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp OpenSSL::Crypto PNG::PNG ${CHOLMOD_LIBRARY}
           ${SUITESPARSE_CONFIG_LIBRARY} $<BUILD_INTERFACE:vantage_warnings>)

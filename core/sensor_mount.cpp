@@ -6,6 +6,17 @@
 
 namespace vantage {
 
+nlohmann::json cameraJson(const kernels::PinholeCamera& c) {
+  return {{"width_px", c.width_px},
+          {"height_px", c.height_px},
+          {"fx_px", c.fx_px},
+          {"fy_px", c.fy_px},
+          {"cx_px", c.cx_px},
+          {"cy_px", c.cy_px},
+          {"min_range_m", c.min_range_m},
+          {"max_range_m", c.max_range_m}};
+}
+
 Eigen::Isometry3d CameraMount::cameraInMap(const Pose2& robot, double tilt_deg) const {
   const kernels::CameraAxes a =
       kernels::cameraAxes(robot.yaw_rad, (pitch_down_deg + tilt_deg) * M_PI / 180.0);

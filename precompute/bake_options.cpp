@@ -58,15 +58,7 @@ bool BakeOptions::isValid(std::string* error) const {
 std::string optionsRecord(const BakeOptions& o) {
   const auto& c = o.camera;
   const nlohmann::json j = {
-      {"camera",
-       {{"width_px", c.width_px},
-        {"height_px", c.height_px},
-        {"fx_px", c.fx_px},
-        {"fy_px", c.fy_px},
-        {"cx_px", c.cx_px},
-        {"cy_px", c.cy_px},
-        {"min_range_m", c.min_range_m},
-        {"max_range_m", c.max_range_m}}},
+      {"camera", cameraJson(c)},
       {"camera_height_m", o.camera_height_m},
       {"floor_height_m",
        std::isnan(o.floor_height_m) ? nlohmann::json("auto") : nlohmann::json(o.floor_height_m)},

@@ -50,7 +50,8 @@ add_custom_command(
 add_custom_target(vantage_ros_messages DEPENDS ${cpp_headers} ${gen_py}/__init__.py)
 
 find_package(nlohmann_json REQUIRED)
-add_executable(vantage_node src/vantage_node.cpp)
+add_executable(vantage_node src/main.cpp src/node.cpp src/node_search.cpp src/node_publish.cpp
+               src/node_util.cpp)
 add_dependencies(vantage_node vantage_ros_messages)
 target_include_directories(vantage_node SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include
                            ${VANTAGE_ROS_INCLUDE_DIRS})
@@ -61,7 +62,8 @@ set_target_properties(vantage_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${pkg_dir
 # ROS 1's message headers use std::allocator<void>::rebind, which C++20 removed: the node is
 # C++17. The libraries ask for C++20 in their interface; a source's own options come after the
 # target's on the command line, and the public headers the node includes are C++17.
-set_source_files_properties(src/vantage_node.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
+set_source_files_properties(src/main.cpp src/node.cpp src/node_search.cpp src/node_publish.cpp
+                            src/node_util.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
 
 # The package as ROS tools look for it.
 foreach(f package.xml launch/vantage.launch rviz/vantage.rviz)

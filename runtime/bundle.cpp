@@ -236,10 +236,7 @@ size_t Bundle::mappedBytes() const {
 }
 
 Eigen::Isometry3d Bundle::cameraPose(int64_t viewpoint) const {
-  const int64_t p = viewpoint / orientations;
-  const int o = static_cast<int>(viewpoint % orientations);
-  return manifest.camera.cameraInMap(Pose2{positions[p][0], positions[p][1], yaw_rad[o]},
-                                     tilt_rad[o] * 180.0 / M_PI);
+  return manifest.camera.cameraInMap(viewPose(viewpoint), viewTilt(viewpoint) * 180.0 / M_PI);
 }
 
 void Bundle::checkViewpoint(int64_t viewpoint) const {

@@ -149,8 +149,8 @@ TravelTimes travelTimes(const Bundle& b, const Pose2& robot) {
 
 double viewpointTime(const Bundle& b, const TravelTimes& tt, const Pose2& robot, int64_t vp,
                      const RobotOptions& r, double camera_tilt_rad) {
-  const int64_t p = vp / b.orientations;
-  const int o = static_cast<int>(vp % b.orientations);
+  const int64_t p = b.positionOf(vp);
+  const int o = b.orientationOf(vp);
   const double d = tt.distance_m[b.cell_of_position[p]];
   const double turn = std::abs(std::remainder(b.yaw_rad[o] - robot.yaw_rad, 2 * M_PI));
   const double tilt = std::abs(b.tilt_rad[o] - camera_tilt_rad);
@@ -315,7 +315,7 @@ Decision decideFrontierClusters(const Bundle& b, const SearchState& s, const Tra
                                 const FrontierOptions& fo, const std::vector<uint8_t>& eligible) {
   const CellIndex idx(b);
   const PackedRows vt = b.visibilityT();
-  auto path_m = [&](int64_t v) { return tt.distance_m[b.cell_of_position[v / b.orientations]]; };
+  auto path_m = [&](int64_t v) { return tt.distance_m[b.cell_of_position[b.positionOf(v)]]; };
   std::vector<std::vector<int32_t>> clusters = clusterCells(frontierCells(b, s, idx), idx);
   // Safety net, not in explore_lite: an unexplored cell that a reachable view sees can be walled
   // in by cells that none sees, and so never become a frontier cell. When no frontier is left in
@@ -433,7 +433,7 @@ class Scorer {
     const int K = b_.orientations;
     const double drive = path / r_.v_lin_mps;
     for (int o = 0; o < K; ++o) {
-      const int64_t v = p * K + o;
+      const int64_t v = b_.viewIndex(p, o);
       if (banned_[v]) continue;
       any_reachable_ = true;
       if (!eligible_.empty()) eligible_[v] = 1;
@@ -489,7 +489,7 @@ class Scorer {
     best.score = best_score_;
     best.new_area_m2 = s_.newArea(best_) * b_.cellArea();
     best.time_s = best_time_;
-    best.path_m = tt.distance_m[b_.cell_of_position[best_ / b_.orientations]];
+    best.path_m = tt.distance_m[b_.cell_of_position[b_.positionOf(best_)]];
     return best;
   }
 

@@ -1,5 +1,5 @@
-# The vantage command line: option registration and printing over the libraries (config,
-# training, precompute, runtime, perception), the simulator and the experiment runner.
+# The vantage command line: option registration and printing over the libraries (config, sim,
+# training, precompute, runtime, perception) and the experiment runner.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
@@ -11,16 +11,13 @@ add_executable(vantage
   cli_support.cpp
   mpi_shard.cpp
   cmd_train.cpp
-  find_search.cpp
   cmd_bake.cpp
   cmd_info.cpp
   cmd_map.cpp
   cmd_perception.cpp
   cmd_sim.cpp
-  rendered_sensor.cpp
-  sim.cpp
 )
-target_link_libraries(vantage PRIVATE vantage::config vantage::training vantage::precompute
+target_link_libraries(vantage PRIVATE vantage::config vantage::sim vantage::training vantage::precompute
                       vantage::runtime vantage::perception CLI11::CLI11
                       nlohmann_json::nlohmann_json TBB::tbb vantage_warnings)
 target_include_directories(vantage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "commands.h"
-#include "sim.h"
 #include "vantage/config/catalog.h"
 #include "vantage/config/config.h"
 #include "vantage/config/explored_mask.h"
@@ -29,6 +28,7 @@
 #include "vantage/precompute/render_view.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/runtime/bundle.h"
+#include "vantage/sim/sim.h"
 
 namespace vantage::cli {
 
@@ -44,19 +44,13 @@ json poseJson(const Eigen::Isometry3d& T) {
           {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
-json cameraJson(const CameraMount& m) {
-  const auto& c = m.camera;
-  return {{"width_px", c.width_px},
-          {"height_px", c.height_px},
-          {"fx_px", c.fx_px},
-          {"fy_px", c.fy_px},
-          {"cx_px", c.cx_px},
-          {"cy_px", c.cy_px},
-          {"min_range_m", c.min_range_m},
-          {"max_range_m", c.max_range_m},
-          {"height_m", m.height_m},
-          {"pitch_down_deg", m.pitch_down_deg},
-          {"floor_height_m", m.floor_height_m}};
+/// The camera and its mount, as a render's record gives them (one object).
+json mountJson(const CameraMount& m) {
+  json j = cameraJson(m.camera);
+  j["height_m"] = m.height_m;
+  j["pitch_down_deg"] = m.pitch_down_deg;
+  j["floor_height_m"] = m.floor_height_m;
+  return j;
 }
 
 /// A false-colour preview of a camera-frame cloud: depth through the colour map, black where
@@ -204,7 +198,7 @@ json renderRecord(const RenderArgs& a, const Pose2& pose, const CameraMount& mou
           {"robot_pose", {pose.x_m, pose.y_m, pose.yaw_rad}},
           {"tilt_deg", a.tilt_deg},
           {"camera_pose_in_map", poseJson(T)},
-          {"camera", cameraJson(mount)},
+          {"camera", mountJson(mount)},
           {"noise",
            {{"model", noiseModelName(ro.noise.model)},
             {"seed", ro.noise.seed},

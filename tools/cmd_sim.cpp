@@ -15,9 +15,6 @@
 #include <sstream>
 
 #include "commands.h"
-#include "find_search.h"
-#include "rendered_sensor.h"
-#include "sim.h"
 #include "vantage/config/catalog.h"
 #include "vantage/config/config.h"
 #include "vantage/config/explored_mask.h"
@@ -30,6 +27,9 @@
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/runtime/plan.h"
 #include "vantage/runtime/session.h"
+#include "vantage/sim/find_search.h"
+#include "vantage/sim/rendered_sensor.h"
+#include "vantage/sim/sim.h"
 
 namespace vantage::cli {
 

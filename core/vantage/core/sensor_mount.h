@@ -5,6 +5,7 @@
 /// pan/tilt unit). One definition of the camera pose for the bake, the renderer and the runtime:
 /// they must agree on it, or the observed cells would not be the baked ones.
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,10 @@
 #include "vantage/kernels/camera.h"
 
 namespace vantage {
+
+/// A pinhole camera as every record spells it (the bake's options, a robot profile, a render):
+/// width_px, height_px, fx_px, fy_px, cx_px, cy_px, min_range_m, max_range_m.
+nlohmann::json cameraJson(const kernels::PinholeCamera& c);
 
 struct CameraMount {
   kernels::PinholeCamera camera;       ///< Kinect v1 defaults

@@ -1,5 +1,5 @@
 // Searches with recognition in the loop (find_search.h).
-#include "find_search.h"
+#include "vantage/sim/find_search.h"
 
 #include <algorithm>
 #include <chrono>

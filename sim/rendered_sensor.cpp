@@ -1,4 +1,4 @@
-#include "rendered_sensor.h"
+#include "vantage/sim/rendered_sensor.h"
 
 #include <chrono>
 

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim.h"
 #include "vantage/perception/observe.h"
 #include "vantage/precompute/depth_camera.h"
+#include "vantage/sim/sim.h"
 
 namespace vantage::sim {
 

@@ -1,4 +1,4 @@
-#include "sim.h"
+#include "vantage/sim/sim.h"
 
 #include <algorithm>
 #include <cmath>

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "rendered_sensor.h"
-#include "sim.h"
 #include "vantage/perception/recognize.h"
 #include "vantage/precompute/scene_objects.h"
+#include "vantage/sim/rendered_sensor.h"
+#include "vantage/sim/sim.h"
 
 namespace vantage::sim {
 

@@ -1,0 +1,303 @@
+// vantage_node: parameters, start-up, the timer, the search's end, and the services.
+#include "node.h"
+
+namespace vantage::ros_node {
+
+bool Node::start() {
+  const std::string bundle_path = pnh_.param<std::string>("bundle", "");
+  policy_name_ = pnh_.param<std::string>("policy", "viewpoint_time");
+  object_ = pnh_.param<std::string>("object", "");
+  const std::string models = pnh_.param<std::string>("models", "");
+  map_frame_ = pnh_.param<std::string>("map_frame", "map");
+  robot_frame_ = pnh_.param<std::string>("robot_frame", "base_link");
+  mode_ = pnh_.param<std::string>("mode", "move_base");
+  return_home_ = pnh_.param("return_home", false);
+  goal_timeout_s_ = pnh_.param("goal_timeout", 120.0);
+  cloud_timeout_s_ = pnh_.param("cloud_timeout", 5.0);
+  tf_timeout_s_ = pnh_.param("tf_timeout", 0.2);
+  xy_tolerance_m_ = pnh_.param("xy_goal_tolerance", 0.25);
+  yaw_tolerance_rad_ = pnh_.param("yaw_goal_tolerance", 0.2);
+  k_ = pnh_.param("k", 0);
+  try {
+    SessionOptions so = sessionParams();
+    if (bundle_path.empty())
+      throw Error("~bundle is not set: give the bake bundle folder (vantage bake ... -o DIR)");
+    if (mode_ != "move_base" && mode_ != "publish_only")
+      throw Error("~mode '" + mode_ + "': expected move_base or publish_only");
+    so.policy = parsePolicy(policy_name_);
+    bundle_ = std::make_unique<Bundle>(Bundle::load(bundle_path));
+    warnIfOtherRobot();
+    observer_ = std::make_unique<CloudObserver>(*bundle_);
+    session_ = std::make_unique<SearchSession>(*bundle_, so);
+    session_->setRegion(regionParam());
+    session_->setCameraTilt(pnh_.param("camera_tilt_deg", 0.0) * M_PI / 180.0);
+    if (!object_.empty()) {
+      if (models.empty())
+        throw Error("~object " + object_ + " needs ~models (a model store: vantage train)");
+      store_ = std::make_unique<ModelStore>(ModelStore::load(models));
+      if (store_->classIndex(object_) < 0)
+        throw Error("~object " + object_ + " is not a class of the model store " + models);
+    }
+  } catch (const std::exception& e) {
+    // What is logged before a listener has connected to this node's /rosout is lost: wait (up
+    // to 5 s) until every subscriber the master lists for /rosout (the rosout node, and anyone
+    // listening directly) is connected to the publication rosconsole shares, then say it once.
+    const ros::Publisher rosout = nh_.advertise<rosgraph_msgs::Log>("/rosout", 1);
+    for (int i = 0; i < 50 && rosout.getNumSubscribers() < std::max<size_t>(1, rosoutListeners());
+         ++i)
+      ros::WallDuration(0.1).sleep();
+    ROS_FATAL("vantage_node: %s", forNode(e).c_str());
+    ros::WallDuration(0.5).sleep();
+    return false;
+  }
+  advertise();
+  if (mode_ == "move_base")
+    move_base_ = std::make_unique<MoveBase>(
+        nh_, pnh_.param<std::string>("move_base_action", "move_base"), false);
+  publishMaps();
+  publishExplored();
+  timer_ = nh_.createTimer(ros::Duration(0.1), &Node::onTimer, this);
+  ROS_INFO(
+      "vantage_node: bundle %s (%lld viewpoints, %lld container cells, %.2f m2), policy %s,"
+      " mode %s%s",
+      bundle_path.c_str(), static_cast<long long>(bundle_->viewpoints()),
+      static_cast<long long>(bundle_->cells()), session_->search().totalAreaM2(),
+      policy_name_.c_str(), mode_.c_str(),
+      object_.empty() ? "" : (", looking for " + object_).c_str());
+  return true;
+}
+
+SessionOptions Node::sessionParams() {
+  SessionOptions so;
+  so.give_up_after = pnh_.param("give_up_after", 3);
+  RobotOptions& robot = so.robot;
+  if (const std::string name = pnh_.param<std::string>("robot", ""); !name.empty()) {
+    const RobotProfile profile = loadRobotProfile(name);
+    robot = profile.motion;
+    robot_name_ = profile.name;
+  }
+  robot.v_lin_mps = pnh_.param("v_lin_mps", robot.v_lin_mps);
+  robot.omega_radps = pnh_.param("omega_radps", robot.omega_radps);
+  robot.t_dwell_s = pnh_.param("t_dwell_s", robot.t_dwell_s);
+  robot.tilt_radps = pnh_.param("tilt_radps", robot.tilt_radps);
+  return so;
+}
+
+void Node::advertise() {
+  auto latched = [&](auto type, const std::string& topic) {
+    return pnh_.advertise<decltype(type)>(topic, 1, true);
+  };
+  potential_pub_ = latched(nav_msgs::OccupancyGrid{}, "potential_map");
+  strength_pub_ = latched(nav_msgs::OccupancyGrid{}, "strength");
+  explored_pub_ = latched(visualization_msgs::MarkerArray{}, "explored");
+  viewpoints_pub_ = latched(visualization_msgs::MarkerArray{}, "viewpoints");
+  next_view_pub_ = latched(geometry_msgs::PoseStamped{}, "next_view");
+  // For bundles baked with tilts (a pan/tilt unit, a head): the next view's camera tilt,
+  // radians beyond the mount's pitch, for the unit's controller.
+  next_tilt_pub_ = latched(std_msgs::Float64{}, "next_tilt");
+  path_pub_ = latched(nav_msgs::Path{}, "path");
+  detections_pub_ = latched(vantage_ros::DetectionArray{}, "detections");
+  status_pub_ = latched(vantage_ros::Status{}, "status");
+  decision_pub_ = latched(std_msgs::String{}, "decision");
+  cloud_sub_ = nh_.subscribe("cloud", 2, &Node::onCloud, this);
+  reset_srv_ = pnh_.advertiseService("reset", &Node::onReset, this);
+  plan_srv_ = pnh_.advertiseService("plan_once", &Node::onPlanOnce, this);
+  blacklist_srv_ = pnh_.advertiseService("blacklist", &Node::onBlacklist, this);
+}
+
+void Node::warnIfOtherRobot() const {
+  const std::string& baked = bundle_->manifest.robot;
+  if (robot_name_.empty() || baked == robot_name_) return;
+  const std::string how = baked.empty() ? "without a robot profile" : "for robot '" + baked + "'";
+  ROS_WARN(
+      "vantage_node: %s was baked %s; ~robot %s sets only the speeds and dwell here (bake with "
+      "--robot for its camera)",
+      bundle_->dir.string().c_str(), how.c_str(), robot_name_.c_str());
+}
+
+std::vector<std::array<double, 2>> Node::regionParam() const {
+  XmlRpc::XmlRpcValue v;
+  if (!pnh_.getParam("region", v)) return {};
+  const std::string expected = "~region: expected a list of [x, y] corners in metres";
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeArray) throw Error(expected);
+  std::vector<std::array<double, 2>> region;
+  auto number = [&](XmlRpc::XmlRpcValue& x) {
+    if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(x);
+    if (x.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<double>(int(x));
+    throw Error(expected);
+  };
+  for (int i = 0; i < v.size(); ++i) {
+    if (v[i].getType() != XmlRpc::XmlRpcValue::TypeArray || v[i].size() != 2)
+      throw Error(expected);
+    region.push_back({number(v[i][0]), number(v[i][1])});
+  }
+  return region;
+}
+
+const char* Node::stateName(State s) {
+  switch (s) {
+    case State::kWaitingForPose:
+      return "waiting_for_pose";
+    case State::kMoving:
+      return "moving";
+    case State::kAwaitingCloud:
+      return "awaiting_cloud";
+    case State::kPublished:
+      return "published";
+    case State::kReturningHome:
+      return "returning_home";
+    case State::kEnded:
+      return "ended";
+  }
+  return "";
+}
+
+Pose2 Node::robotPoseAt(const ros::Time& stamp) const {
+  const Eigen::Isometry3d T =
+      toEigen(tf_.lookupTransform(map_frame_, robot_frame_, stamp).transform);
+  const Eigen::Vector3d x = T.linear().col(0);
+  return Pose2{T.translation().x(), T.translation().y(), std::atan2(x.y(), x.x())};
+}
+
+std::optional<Pose2> Node::robotPose() {
+  try {
+    return robotPoseAt(ros::Time(0));
+  } catch (const tf2::TransformException& e) {
+    ROS_WARN_THROTTLE(5, "vantage_node: no robot pose (%s -> %s): %s", map_frame_.c_str(),
+                      robot_frame_.c_str(), e.what());
+    return std::nullopt;
+  }
+}
+
+void Node::onTimer(const ros::TimerEvent&) {
+  const ros::Time now = ros::Time::now();
+  if (!failed_goal_.empty()) {
+    const std::string why = failed_goal_;
+    failed_goal_.clear();
+    goalFailed(why);
+  }
+  if (state_name_ == State::kWaitingForPose) {
+    if (move_base_ && !move_base_->isServerConnected()) {
+      ROS_WARN_THROTTLE(5, "vantage_node: waiting for the move_base action server");
+      return;
+    }
+    if (const auto pose = robotPose()) {
+      // The robot looks before it moves: the first cloud at the start pose is the first view.
+      if (!home_) home_ = *pose;
+      if (started_.isZero()) started_ = now;
+      arrived_ = now;
+      goal_viewpoint_ = -1;
+      goal_pose_ = home_;
+      setState(State::kAwaitingCloud, "the first cloud at the start pose");
+    }
+  } else if (state_name_ == State::kMoving && goal_timeout_s_ > 0 &&
+             (now - goal_sent_).toSec() > goal_timeout_s_) {
+    ROS_WARN(
+        "vantage_node: goal to viewpoint %lld not reached in %.0f s: cancelled and "
+        "blacklisted",
+        static_cast<long long>(goal_viewpoint_), goal_timeout_s_);
+    move_base_->cancelGoal();
+    goalFailed("timed out");
+  } else if (state_name_ == State::kAwaitingCloud &&
+             (now - arrived_).toSec() > cloud_timeout_s_) {
+    ROS_WARN(
+        "vantage_node: no cloud in %.1f s at viewpoint %lld (is the camera publishing on "
+        "%s?): planning without it",
+        cloud_timeout_s_, static_cast<long long>(goal_viewpoint_), cloud_sub_.getTopic().c_str());
+    decide("cloud_timeout", std::nullopt);
+  }
+  if ((now - last_status_).toSec() > 1.0) publishStatus();
+}
+
+void Node::setState(State s, const std::string& reason) {
+  state_name_ = s;
+  status_reason_ = reason;
+  publishStatus();
+}
+
+void Node::finish(const std::string& reason) {
+  end_reason_ = reason;
+  ROS_INFO("vantage_node: search over: %s (%.1f%% of %.2f m2 seen in %d views)", reason.c_str(),
+           100 * session_->coverage(), session_->search().totalAreaM2(), views_);
+  if (return_home_ && move_base_ && home_) {
+    sendGoal(poseInMap(*home_), State::kReturningHome);
+    status_reason_ = reason;
+    publishStatus();
+    return;
+  }
+  setState(State::kEnded, reason);
+}
+
+bool Node::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  if (move_base_ && (state_name_ == State::kMoving || state_name_ == State::kReturningHome))
+    move_base_->cancelGoal();
+  ++goal_seq_;
+  session_->reset();
+  home_.reset();
+  applied_.clear();
+  latencies_ms_.clear();
+  recognize_ms_.clear();
+  found_ = false;
+  views_ = goals_sent_ = goals_failed_ = decisions_ = 0;
+  end_reason_.clear();
+  started_ = ros::Time();
+  publishExplored();
+  setState(State::kWaitingForPose, "reset");
+  res.success = true;
+  res.message = "search reset: nothing explored, no blacklist";
+  return true;
+}
+
+bool Node::onPlanOnce(vantage_ros::PlanOnce::Request& req, vantage_ros::PlanOnce::Response& res) {
+  const auto pose = robotPose();
+  if (!pose) {
+    res.ok = false;
+    res.message = "no robot pose: no transform from " + map_frame_ + " to " + robot_frame_;
+    return true;
+  }
+  try {
+    const Plan plan = req.policy.empty() ? session_->plan(*pose)
+                                         : session_->plan(*pose, parsePolicy(req.policy));
+    res.ok = true;
+    res.done = plan.done();
+    res.message = noneReasonText(plan.decision.why_none);
+    res.viewpoint = plan.decision.viewpoint;
+    res.view = poseInMap(plan.view);
+    res.score = plan.decision.score;
+    res.new_area_m2 = plan.decision.new_area_m2;
+    res.time_s = plan.decision.time_s;
+    res.path_length_m = plan.decision.path_m;
+    res.path = pathInMap(plan, res.view.header);
+    res.json = planJson(plan);
+  } catch (const Error& e) {
+    res.ok = false;
+    res.message = e.what();
+  }
+  return true;
+}
+
+bool Node::onBlacklist(vantage_ros::Blacklist::Request& req, vantage_ros::Blacklist::Response& res) {
+  const int64_t v = req.viewpoint < 0 ? goal_viewpoint_ : req.viewpoint;
+  if (v < 0) {
+    res.ok = false;
+    res.message = "there is no current goal";
+    return true;
+  }
+  try {
+    session_->blacklist(v);
+  } catch (const Error& e) {
+    res.ok = false;
+    res.message = forNode(e);
+    return true;
+  }
+  res.ok = true;
+  res.message = "viewpoint " + std::to_string(v) + " blacklisted";
+  if (v == goal_viewpoint_ && state_name_ == State::kMoving) {
+    move_base_->cancelGoal();
+    ++goal_seq_;
+    decide("blacklist", std::nullopt);
+  }
+  return true;
+}
+
+}  // namespace vantage::ros_node
