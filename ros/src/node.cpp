@@ -127,8 +127,7 @@ std::vector<std::array<double, 2>> Node::regionParam() const {
     throw Error(expected);
   };
   for (int i = 0; i < v.size(); ++i) {
-    if (v[i].getType() != XmlRpc::XmlRpcValue::TypeArray || v[i].size() != 2)
-      throw Error(expected);
+    if (v[i].getType() != XmlRpc::XmlRpcValue::TypeArray || v[i].size() != 2) throw Error(expected);
     region.push_back({number(v[i][0]), number(v[i][1])});
   }
   return region;
@@ -198,8 +197,7 @@ void Node::onTimer(const ros::TimerEvent&) {
         static_cast<long long>(goal_viewpoint_), goal_timeout_s_);
     move_base_->cancelGoal();
     goalFailed("timed out");
-  } else if (state_name_ == State::kAwaitingCloud &&
-             (now - arrived_).toSec() > cloud_timeout_s_) {
+  } else if (state_name_ == State::kAwaitingCloud && (now - arrived_).toSec() > cloud_timeout_s_) {
     ROS_WARN(
         "vantage_node: no cloud in %.1f s at viewpoint %lld (is the camera publishing on "
         "%s?): planning without it",
@@ -256,8 +254,8 @@ bool Node::onPlanOnce(vantage_ros::PlanOnce::Request& req, vantage_ros::PlanOnce
     return true;
   }
   try {
-    const Plan plan = req.policy.empty() ? session_->plan(*pose)
-                                         : session_->plan(*pose, parsePolicy(req.policy));
+    const Plan plan =
+        req.policy.empty() ? session_->plan(*pose) : session_->plan(*pose, parsePolicy(req.policy));
     res.ok = true;
     res.done = plan.done();
     res.message = noneReasonText(plan.decision.why_none);
@@ -276,7 +274,8 @@ bool Node::onPlanOnce(vantage_ros::PlanOnce::Request& req, vantage_ros::PlanOnce
   return true;
 }
 
-bool Node::onBlacklist(vantage_ros::Blacklist::Request& req, vantage_ros::Blacklist::Response& res) {
+bool Node::onBlacklist(vantage_ros::Blacklist::Request& req,
+                       vantage_ros::Blacklist::Response& res) {
   const int64_t v = req.viewpoint < 0 ? goal_viewpoint_ : req.viewpoint;
   if (v < 0) {
     res.ok = false;

@@ -1,8 +1,9 @@
 #pragma once
-// vantage_node (node.h, node*.cpp, main.cpp): the runtime on a ROS 1 robot. Clouds and tf in; the next best view out, as a
-// move_base goal (actionlib) or only published; the potential map, strengths, explored cells and
-// viewpoints for RViz; detections of the searched object; the search's status. A thin layer over
-// the library (vantage/runtime, vantage/perception), so that a ROS 2 node can follow.
+// vantage_node (node.h, node*.cpp, main.cpp): the runtime on a ROS 1 robot. Clouds and tf in; the
+// next best view out, as a move_base goal (actionlib) or only published; the potential map,
+// strengths, explored cells and viewpoints for RViz; detections of the searched object; the
+// search's status. A thin layer over the library (vantage/runtime, vantage/perception), so that a
+// ROS 2 node can follow.
 #include <actionlib/client/simple_action_client.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <move_base_msgs/MoveBaseAction.h>

@@ -162,8 +162,7 @@ void Node::publishViewpoints(const Plan& plan) {
   };
   arrow(0, plan.decision.viewpoint, 0.1f, 0.9f);
   const std::vector<int64_t>& failed = session_->failed();
-  for (size_t i = 0; i < failed.size(); ++i)
-    arrow(static_cast<int>(i) + 1, failed[i], 0.9f, 0.1f);
+  for (size_t i = 0; i < failed.size(); ++i) arrow(static_cast<int>(i) + 1, failed[i], 0.9f, 0.1f);
   viewpoints_pub_.publish(a);
 }
 

@@ -234,10 +234,9 @@ void Node::sendGoal(const geometry_msgs::PoseStamped& target, State next) {
 void Node::onGoalDone(int64_t seq, const actionlib::SimpleClientGoalState& s) {
   if (seq != goal_seq_) return;  // an older goal, replaced or cancelled by us
   if (state_name_ == State::kReturningHome) {
-    setState(State::kEnded,
-             end_reason_ + (s == actionlib::SimpleClientGoalState::SUCCEEDED
-                                ? "; back home"
-                                : "; could not return home (" + s.toString() + ")"));
+    setState(State::kEnded, end_reason_ + (s == actionlib::SimpleClientGoalState::SUCCEEDED
+                                               ? "; back home"
+                                               : "; could not return home (" + s.toString() + ")"));
     return;
   }
   if (state_name_ != State::kMoving) return;
