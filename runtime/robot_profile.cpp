@@ -9,6 +9,7 @@
 #include "vantage/core/hash.h"
 #include "vantage/core/sensor_mount.h"
 #include "vantage/core/yaml_section.h"
+#include "vantage/runtime/bundle.h"
 
 namespace vantage {
 
@@ -137,6 +138,15 @@ std::string RobotProfile::record() const {
         {"angular_speed_radps", motion.omega_radps}}},
       {"dwell_s", motion.t_dwell_s}};
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::string otherRobotWarning(const Bundle& b, const std::string& profile_name) {
+  const std::string& baked = b.manifest.robot;
+  if (baked == profile_name) return "";
+  return b.dir.string() + " was baked " +
+         (baked.empty() ? std::string("without a robot profile") : "for robot '" + baked + "'") +
+         "; robot_profile " + profile_name +
+         " sets only the speeds and dwell here (bake with it for its camera)";
 }
 
 }  // namespace vantage

@@ -182,7 +182,9 @@ void SearchSession::restore(const SessionState& st) {
   checkIndices(st.failed, st.viewpoints, "failed viewpoint");
   std::vector<uint8_t> misses(static_cast<size_t>(st.cells), 0);
   for (const auto& [cell, count] : st.misses) {
-    checkIndices(std::vector<int32_t>{cell}, st.cells, "missed cell");
+    if (cell < 0 || cell >= st.cells)
+      throw Error("session state: missed cell " + std::to_string(cell) + " is out of range (0 to " +
+                  std::to_string(st.cells - 1) + ")");
     if (count < 1 || count > 255)
       throw Error("session state: a miss count of " + std::to_string(count) + " (1 to 255)");
     misses[static_cast<size_t>(cell)] = static_cast<uint8_t>(count);

@@ -50,13 +50,8 @@ RobotOptions robotFor(const std::string& robot, const Bundle& b,
                       std::optional<RobotProfile>* profile) {
   if (robot.empty()) return RobotOptions{};
   profile->emplace(loadRobotProfile(robot));
-  const std::string& baked = b.manifest.robot;
-  if (baked != (*profile)->name)
-    std::cerr << "[vantage] warning: " << b.dir.string() << " was baked "
-              << (baked.empty() ? std::string("without a robot profile")
-                                : "for robot '" + baked + "'")
-              << "; --robot " << (*profile)->name
-              << " sets only the speeds and dwell here (bake with --robot for its camera)\n";
+  if (const std::string w = otherRobotWarning(b, (*profile)->name); !w.empty())
+    std::cerr << "[vantage] warning: " << forCommandLine(Error(w, {"robot_profile"})) << "\n";
   return (*profile)->motion;
 }
 

@@ -106,13 +106,9 @@ void Node::advertise() {
 }
 
 void Node::warnIfOtherRobot() const {
-  const std::string& baked = bundle_->manifest.robot;
-  if (robot_name_.empty() || baked == robot_name_) return;
-  const std::string how = baked.empty() ? "without a robot profile" : "for robot '" + baked + "'";
-  ROS_WARN(
-      "vantage_node: %s was baked %s; ~robot %s sets only the speeds and dwell here (bake with "
-      "--robot for its camera)",
-      bundle_->dir.string().c_str(), how.c_str(), robot_name_.c_str());
+  if (robot_name_.empty()) return;
+  if (const std::string w = otherRobotWarning(*bundle_, robot_name_); !w.empty())
+    ROS_WARN("vantage_node: %s", forNode(Error(w, {"robot_profile"})).c_str());
 }
 
 std::vector<std::array<double, 2>> Node::regionParam() const {

@@ -41,4 +41,10 @@ RobotProfile loadRobotProfile(const std::string& name_or_file);
 /// The built-in profiles' names (maps/robots/*.yaml), sorted.
 std::vector<std::string> builtinRobots();
 
+/// What a front end warns when it drives bundle `b` with robot profile `profile_name` but the
+/// bundle was baked for another robot (or without a profile): the profile sets only the motion,
+/// V assumed the other camera. The option field `robot_profile` is named in it (Error's
+/// convention: each front end spells it its own way). "" when the bundle was baked for it.
+std::string otherRobotWarning(const Bundle& b, const std::string& profile_name);
+
 }  // namespace vantage
