@@ -53,8 +53,34 @@ void readContainerClasses(const std::string& path, const YAML::Node& n, Semantic
 void readObjects(const std::string& path, const YAML::Node& n, Semantics* s) {
   if (!n.IsMap())
     throw Error(where(path, n) + ": 'objects' must map object names to container classes");
-  for (const auto& kv : n)
-    s->objects[kv.first.as<std::string>()] = kv.second.as<std::vector<std::string>>();
+  for (const auto& kv : n) {
+    const auto object = kv.first.as<std::string>();
+    std::vector<std::string>& classes = s->objects[object];
+    std::map<std::string, double>& weights = s->object_weights[object];
+    if (kv.second.IsSequence()) {  // [table, counter]: each the same weight
+      classes = kv.second.as<std::vector<std::string>>();
+      for (const auto& c : classes) weights[c] = 1.0;
+    } else if (kv.second.IsMap()) {  // {table: 0.6, counter: 0.3}: the weight of each
+      for (const auto& w : kv.second) {
+        const auto c = w.first.as<std::string>();
+        if (!w.second.IsScalar())
+          throw Error(where(path, w.second) + ": objects." + object + "." + c +
+                      " must be a weight (a number >= 0)");
+        double v = 0;
+        try {
+          v = w.second.as<double>();
+        } catch (const YAML::Exception&) {
+          throw Error(where(path, w.second) + ": objects." + object + "." + c +
+                      " must be a weight (a number >= 0)");
+        }
+        classes.push_back(c);
+        weights[c] = v;
+      }
+    } else {
+      throw Error(where(path, kv.second) + ": objects." + object +
+                  " must list container classes or map them to weights");
+    }
+  }
 }
 
 /// One entry of `hand_containers:`.

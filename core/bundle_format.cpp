@@ -402,7 +402,7 @@ std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
   return problems;
 }
 
-void checkContainers(const fs::path& dir, const Manifest& m) {
+std::vector<std::string> checkContainers(const fs::path& dir, const Manifest& m) {
   const fs::path path = dir / files::kContainers;
   const auto fail = [&](const std::string& what) {
     throw Error(path.string() + ": " + what + kFix);
@@ -416,6 +416,7 @@ void checkContainers(const fs::path& dir, const Manifest& m) {
     fail("lists " + std::to_string(list.size()) + " containers, the manifest " +
          std::to_string(m.sizes.containers));
   std::vector<bool> seen(list.size() + 1, false);
+  std::vector<std::string> classes(list.size());
   for (size_t k = 0; k < list.size(); ++k) {
     const json& c = list[k];
     const std::string where = "container " + std::to_string(k + 1);
@@ -440,7 +441,12 @@ void checkContainers(const fs::path& dir, const Manifest& m) {
     finite("area_m2");
     finite("height_m");
     if (!c.contains("name") || !c["name"].is_string()) fail(where + ": 'name' must be text");
+    if (c.contains("class")) {
+      if (!c["class"].is_string()) fail(where + ": 'class' must be text");
+      classes[static_cast<size_t>(id - 1)] = c["class"].get<std::string>();
+    }
   }
+  return classes;
 }
 
 bool isBundle(const fs::path& dir) {

@@ -12,10 +12,15 @@ containers:
   table:        {height_m: [0.60, 0.85], area_m2: [0.20, 12.0]}
   counter:      {height_m: [0.85, 1.00], area_m2: [0.30, 15.0]}
   high_table:   {height_m: [1.00, 1.15], area_m2: [0.15, 4.0]}
+# Each object: the container classes it is found on, as a list (each class as likely) or as
+# weights (how likely the object is on a container of that class; relative, spread evenly over
+# the class's cells). The weights are what `--object NAME` makes the expected_time policy's prior
+# and what every result's expected time to find is over. They are set by hand, as the paper's
+# object -> container table was (its Fig. 2), not measured.
 objects:
-  coffee_mug:   [table, counter, coffee_table]
-  mug:          [table, counter, coffee_table]
-  water_bottle: [table, counter, high_table]
+  coffee_mug:   {table: 0.5, counter: 0.35, coffee_table: 0.15}
+  mug:          {table: 0.5, counter: 0.35, coffee_table: 0.15}
+  water_bottle: {table: 0.45, counter: 0.35, high_table: 0.2}
   glue_bottle:  [table]
   soda_can:     [table, counter, coffee_table, high_table]
   tetrapack:    [counter, table]

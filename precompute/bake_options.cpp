@@ -75,6 +75,7 @@ std::string optionsRecord(const BakeOptions& o) {
       {"pixel_step", o.pixel_step},
       {"device_memory_mb", o.device_memory_mb},
       {"object", o.object},
+      {"prior_weights", o.prior_weights},
       {"robot", o.robot},
       {"robot_sha256", o.robot_sha256},
       {"start_positions_m", o.start_positions_m},

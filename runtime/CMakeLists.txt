@@ -4,7 +4,10 @@
 # small.
 vantage_library(runtime
   bundle.cpp
+  expected_time.cpp
+  latency.cpp
   plan.cpp
+  prior.cpp
   robot_profile.cpp
   search.cpp
   session.cpp

@@ -206,7 +206,7 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   validateTargets(b, fail);
   validateVisibility(b, fail);
   validateStrengths(b, fail);
-  bundle::checkContainers(dir, m);
+  b.container_class = bundle::checkContainers(dir, m);
   b.potential = readMapServerYaml(dir / f::kPotentialYaml);
   const auto& pm = m.sizes.potential_map;
   if (b.potential.width != pm.width || b.potential.height != pm.height ||

@@ -1,5 +1,7 @@
 #include "vantage/runtime/plan.h"
 
+#include <cmath>
+
 #include "vantage/core/error.h"
 
 namespace vantage {
@@ -18,21 +20,30 @@ Plan nextView(const Bundle& b, const SearchState& s, const Pose2& robot, Policy 
   }
   p.explored_m2 = s.prevAreaM2();
   p.total_m2 = s.totalAreaM2();
-  if (p.done()) return p;
-  p.view = b.viewPose(p.decision.viewpoint);
-  const int64_t position = b.positionOf(p.decision.viewpoint);
-  p.path_cells = tt.path(b.cell_of_position[static_cast<size_t>(position)]);
-  for (const int32_t c : p.path_cells) p.path_m.push_back(b.gridCellCentre(c));
+  fillPath(b, tt, &p);
   return p;
+}
+
+void fillPath(const Bundle& b, const TravelTimes& tt, Plan* p) {
+  if (p->done()) return;
+  p->view = b.viewPose(p->decision.viewpoint);
+  const int64_t position = b.positionOf(p->decision.viewpoint);
+  p->path_cells = tt.path(b.cell_of_position[static_cast<size_t>(position)]);
+  p->path_m.clear();
+  for (const int32_t c : p->path_cells) p->path_m.push_back(b.gridCellCentre(c));
+}
+
+void refuseBoxedIn(const Bundle& b, const SearchState& s, const Pose2& robot, const Plan& p) {
+  if (p.decision.why_none == NoneReason::kNoViewpointReachable && s.exploredCount() < b.cells())
+    throw Error(b.dir.string() + ": " + noneReasonText(p.decision.why_none) + " at pose " +
+                std::to_string(robot.x_m) + "," + std::to_string(robot.y_m) + "," +
+                std::to_string(robot.yaw_rad));
 }
 
 Plan planNextView(const Bundle& b, const SearchState& s, const Pose2& robot, Policy policy,
                   const RobotOptions& r, const DecideOptions& d) {
   Plan p = nextView(b, s, robot, policy, r, d);
-  if (p.decision.why_none == NoneReason::kNoViewpointReachable && s.exploredCount() < b.cells())
-    throw Error(b.dir.string() + ": " + noneReasonText(p.decision.why_none) + " at pose " +
-                std::to_string(robot.x_m) + "," + std::to_string(robot.y_m) + "," +
-                std::to_string(robot.yaw_rad));
+  refuseBoxedIn(b, s, robot, p);
   return p;
 }
 
@@ -56,6 +67,12 @@ nlohmann::json planToJson(const Plan& p) {
   nlohmann::json path = nlohmann::json::array();
   for (const auto& xy : p.path_m) path.push_back({xy[0], xy[1]});
   j["path_m"] = path;
+  if (p.policy == Policy::kExpectedTime) {
+    j["expected_time_s"] = std::isfinite(p.expected_time_s) ? nlohmann::json(p.expected_time_s)
+                                                            : nlohmann::json(nullptr);
+    j["plan"] = p.sequence;
+    j["fallback"] = p.fallback;
+  }
   return j;
 }
 

@@ -203,8 +203,10 @@ Policy parsePolicy(const std::string& name) {
   if (name == "viewpoint_only") return Policy::kViewpointOnly;
   if (name == "frontier") return Policy::kFrontier;
   if (name == "frontier_clusters") return Policy::kFrontierClusters;
+  if (name == "expected_time") return Policy::kExpectedTime;
   throw Error("unknown policy '" + name +
-              "' (use viewpoint_time, viewpoint_only, frontier or frontier_clusters)");
+              "' (use viewpoint_time, viewpoint_only, frontier, frontier_clusters or "
+              "expected_time)");
 }
 
 const char* policyName(Policy p) {
@@ -215,6 +217,8 @@ const char* policyName(Policy p) {
       return "viewpoint_only";
     case Policy::kFrontierClusters:
       return "frontier_clusters";
+    case Policy::kExpectedTime:
+      return "expected_time";
     default:
       return "frontier";
   }
@@ -455,6 +459,8 @@ class Scorer {
           break;
         case Policy::kFrontierClusters:
           continue;  // chosen by cluster, in decide
+        case Policy::kExpectedTime:
+          continue;  // planned by a SearchSession (refused by decide)
       }
       // Ties: the quicker view, then the lower index (what a scan in index order keeps).
       if (score > best_score_ ||
@@ -515,6 +521,10 @@ class Scorer {
 
 Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
                 Policy policy, const RobotOptions& r, const DecideOptions& d) {
+  if (policy == Policy::kExpectedTime)
+    throw Error(
+        "expected_time plans over key views it keeps between decisions: ask a "
+        "SearchSession (vantage plan, sim, the node and Python do)");
   if (b.cells() - s.exploredCount() == 0) {
     Decision none;
     none.why_none = NoneReason::kAllExplored;

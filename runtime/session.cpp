@@ -19,6 +19,10 @@ bool SessionOptions::isValid(std::string* error) const {
     if (error) *error = "frontier: " + why;
     return false;
   }
+  if (!expected_time.isValid(&why)) {
+    if (error) *error = why;
+    return false;
+  }
   if (give_up_after < 1 || give_up_after > 255) {
     if (error)
       *error = "give_up_after " + std::to_string(give_up_after) + ": expected 1 to 255 views";
@@ -26,6 +30,12 @@ bool SessionOptions::isValid(std::string* error) const {
   }
   if (error) error->clear();
   return true;
+}
+
+nlohmann::json planToJson(const Plan& p, const SearchSession& s) {
+  nlohmann::json j = planToJson(p);
+  j["prior"] = s.prior().source;
+  return j;
 }
 
 std::string bundleIdentity(const Bundle& b) { return sha256File(b.dir / bundle::files::kManifest); }
@@ -36,6 +46,37 @@ SearchSession::SearchSession(const Bundle& b, SessionOptions options)
   if (!options_.isValid(&why))
     throw Error(why, why.rfind("give_up_after", 0) == 0 ? std::vector<std::string>{"give_up_after"}
                                                         : std::vector<std::string>{});
+  if (options_.prior.mass.empty()) {
+    prior_ = bundlePrior(b);
+  } else {
+    why = checkPrior(b, options_.prior.mass);
+    if (!why.empty()) throw Error("prior " + why, {"prior"});
+    prior_ = options_.prior;
+  }
+}
+
+const ExpectedTimePlanner& SearchSession::expectedTimePlanner() const {
+  if (!planner_)
+    planner_ = std::make_shared<const ExpectedTimePlanner>(*b_, prior_.mass, options_.robot,
+                                                           options_.expected_time);
+  return *planner_;
+}
+
+Plan SearchSession::nextExpectedTime(const Pose2& robot) const {
+  const TravelTimes tt = travelTimes(*b_, robot);
+  const DecideOptions d = decideOptions();
+  const ExpectedTimePlan e = expectedTimePlanner().plan(state_, tt, robot, d, last_sequence_);
+  Plan p;
+  p.policy = Policy::kExpectedTime;
+  p.decision = e.decision;
+  p.sequence = e.sequence;
+  p.expected_time_s = e.expected_time_s;
+  p.fallback = e.fallback;
+  p.explored_m2 = state_.prevAreaM2();
+  p.total_m2 = state_.totalAreaM2();
+  fillPath(*b_, tt, &p);
+  last_sequence_ = e.sequence;
+  return p;
 }
 
 DecideOptions SearchSession::decideOptions() const {
@@ -54,11 +95,14 @@ std::vector<int64_t> SearchSession::excluded() const {
 }
 
 Plan SearchSession::next(const Pose2& robot, Policy policy) const {
+  if (policy == Policy::kExpectedTime) return nextExpectedTime(robot);
   return nextView(*b_, state_, robot, policy, options_.robot, decideOptions());
 }
 
 Plan SearchSession::plan(const Pose2& robot, Policy policy) const {
-  return planNextView(*b_, state_, robot, policy, options_.robot, decideOptions());
+  const Plan p = next(robot, policy);
+  refuseBoxedIn(*b_, state_, robot, p);
+  return p;
 }
 
 void SearchSession::checkCell(int32_t cell) const {
@@ -134,6 +178,7 @@ void SearchSession::reset() {
   failed_.clear();
   given_up_.clear();
   camera_tilt_rad_ = 0;
+  last_sequence_.clear();
 }
 
 double SearchSession::coverage() const {
@@ -199,6 +244,7 @@ void SearchSession::restore(const SessionState& st) {
   s.views_ = st.views;
   s.failed_ = st.failed;
   s.given_up_ = st.given_up;
+  s.planner_ = planner_;  // the same bundle, prior and robot: the key views stay valid
   *this = std::move(s);
 }
 

@@ -15,14 +15,19 @@ Sensor idealSensor(const Bundle& b) {
 
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
                    int max_steps, const Sensor& sensor, int give_up_after, const StopFn& stop) {
-  Episode e;
-  e.policy = policyName(policy);
-  e.start = start;
-  e.first_seen_s.assign(static_cast<size_t>(b.cells()), std::numeric_limits<double>::infinity());
   SessionOptions so;
   so.policy = policy;
   so.robot = r;
   so.give_up_after = give_up_after;
+  return runEpisode(b, start, so, max_steps, sensor, stop);
+}
+
+Episode runEpisode(const Bundle& b, const Pose2& start, const SessionOptions& so, int max_steps,
+                   const Sensor& sensor, const StopFn& stop) {
+  Episode e;
+  e.policy = policyName(so.policy);
+  e.start = start;
+  e.first_seen_s.assign(static_cast<size_t>(b.cells()), std::numeric_limits<double>::infinity());
   SearchSession session(b, so);
   Pose2 pose = start;
   const Sensor see = sensor ? sensor : idealSensor(b);
@@ -54,6 +59,65 @@ Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const Rob
   if (e.end_reason.empty()) e.end_reason = "stopped after " + std::to_string(max_steps) + " views";
   e.coverage = static_cast<double>(seen) / b.cells();
   return e;
+}
+
+FindStats findStats(const std::vector<double>& times, const std::vector<double>& prior,
+                    double horizon_s) {
+  FindStats f;
+  f.horizon_s = horizon_s;
+  std::vector<std::pair<double, double>> seen;  // (time, mass)
+  double mass = 0, weighted = 0, total = 0;
+  for (size_t c = 0; c < times.size() && c < prior.size(); ++c) {
+    total += prior[c];
+    if (prior[c] <= 0) continue;
+    if (!std::isfinite(times[c])) {
+      f.unseen_mass += prior[c];
+      continue;
+    }
+    seen.push_back({times[c], prior[c]});
+    mass += prior[c];
+    weighted += prior[c] * times[c];
+    if (times[c] <= horizon_s) f.found_within_horizon += prior[c];
+  }
+  if (total > 0) {
+    f.unseen_mass /= total;
+    f.found_within_horizon /= total;
+  }
+  if (mass <= 0) return f;
+  f.expected_s = weighted / mass;
+  std::sort(seen.begin(), seen.end());
+  const auto quantile = [&](double q) {
+    double acc = 0;
+    for (const auto& [t, m] : seen) {
+      acc += m;
+      if (acc >= q * mass * (1 - 1e-12)) return t;
+    }
+    return seen.back().first;
+  };
+  f.median_s = quantile(0.5);
+  f.p90_s = quantile(0.9);
+  return f;
+}
+
+std::vector<double> clairvoyantTimes(const Bundle& b, const Pose2& start, const RobotOptions& r) {
+  const TravelTimes tt = travelTimes(b, start);
+  std::vector<double> best(static_cast<size_t>(b.cells()), std::numeric_limits<double>::infinity());
+  const PackedRows v = b.visibility();
+  for (int64_t vp = 0; vp < b.viewpoints(); ++vp) {
+    if (!std::isfinite(tt.distance_m[b.cell_of_position[b.positionOf(vp)]])) continue;
+    const double t = viewpointTime(b, tt, start, vp, r, 0.0);
+    v.forEach(vp, [&](int32_t c) { best[c] = std::min(best[c], t); });
+  }
+  return best;
+}
+
+std::vector<double> findCurve(const std::vector<double>& times, const std::vector<double>& prior,
+                              const std::vector<double>& at) {
+  std::vector<double> p(at.size(), 0.0);
+  for (size_t c = 0; c < times.size() && c < prior.size(); ++c)
+    for (size_t k = 0; k < at.size(); ++k)
+      if (times[c] <= at[k]) p[k] += prior[c];
+  return p;
 }
 
 std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b) {

@@ -24,7 +24,7 @@ find_package(PNG REQUIRED)
 add_vantage_test(test_core SOURCES test_geometry.cpp test_occupancy_grid.cpp test_bundle_format.cpp test_packed_rows.cpp test_grid2d.cpp
   test_image.cpp
   LIBS vantage::core nlohmann_json::nlohmann_json PNG::PNG)
-add_vantage_test(test_runtime SOURCES test_search.cpp test_session.cpp test_hostile.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
+add_vantage_test(test_runtime SOURCES test_search.cpp test_session.cpp test_expected_time.cpp test_hostile.cpp LIBS vantage::runtime nlohmann_json::nlohmann_json)
 add_vantage_test(test_precompute
   SOURCES test_world_yaml.cpp test_mesh.cpp test_sdf.cpp test_sdf_conventions.cpp test_coverage.cpp test_octomap_io.cpp test_map_builder.cpp test_bake.cpp test_lockstep_walk.cpp test_pair_frusta.cpp test_free_space.cpp
   LIBS vantage::precompute TBB::tbb)

@@ -34,6 +34,8 @@ struct HandBundle {
   std::vector<std::array<float, 4>> targets = {};
   /// When set, O = yaws × tilts: orientation o has yaw 2π (o / T) / (O / T), tilt tilts[o % T].
   std::vector<double> tilts_deg = {};
+  /// The class of each container (id − 1); "table" for those not named.
+  std::vector<std::string> classes = {};
 
   fs::path write(const fs::path& dir) const {
     fs::create_directories(dir);
@@ -115,6 +117,9 @@ struct HandBundle {
         }
       list.push_back({{"id", id},
                       {"name", "container_" + std::to_string(id)},
+                      {"class", static_cast<size_t>(id) <= classes.size()
+                                    ? classes[static_cast<size_t>(id - 1)]
+                                    : std::string("table")},
                       {"area_m2", count * 0.0025},
                       {"height_m", 0.75},
                       {"cells", count},

@@ -6,7 +6,10 @@
 #include <sstream>
 
 #include "commands.h"
+#include "vantage/config/semantics.h"
 #include "vantage/core/error.h"
+#include "vantage/core/hash.h"
+#include "vantage/runtime/bundle.h"
 
 namespace vantage::cli {
 
@@ -117,6 +120,7 @@ constexpr FlagOf kFlags[] = {
     {"pose", "--pose", false},
     {"max_incidence_deg", "--max-incidence", false},
     {"tilt_deg", "--tilt", false},
+    {"prior", "--prior", false},
 };
 
 /// Replaces `from` where it stands as a whole word.
@@ -153,6 +157,38 @@ std::string forCommandLine(const Error& e) {
       replaceAll(&m, field, f.flag);
     }
   return m;
+}
+
+void addPriorOptions(CLI::App* c, PriorArgs* a) {
+  c->add_option("--object", a->object,
+                "plan and measure for this object: its weights per container class in "
+                "--semantics (default: the bundle's prior, uniform unless baked --object)");
+  c->add_option("--prior", a->prior,
+                "prior over container cells: .npy float32/float64, one weight per cell");
+  c->add_option("--semantics", a->semantics,
+                "semantics.yaml for --object (default maps/semantics.yaml)");
+}
+
+Prior priorFor(const Bundle& b, const PriorArgs& a) {
+  if (!a.object.empty() && !a.prior.empty())
+    throw Error("--object and --prior both give the prior; give one");
+  if (!a.prior.empty()) return readPrior(b, a.prior);
+  if (a.object.empty()) return Prior{{}, nullptr};
+  const std::string path =
+      a.semantics.empty()
+          ? (std::filesystem::path(VANTAGE_SOURCE_DIR) / "maps" / "semantics.yaml").string()
+          : a.semantics;
+  const Semantics sem = config::readSemantics(path);
+  const auto w = sem.object_weights.find(a.object);
+  if (w == sem.object_weights.end()) {
+    std::string names;
+    for (const auto& [o, _] : sem.object_weights) names += (names.empty() ? "" : ", ") + o;
+    throw Error("--object " + a.object + ": not an object of " + path + " (" + names + ")");
+  }
+  Prior p = objectPrior(b, a.object, w->second);
+  p.source["semantics"] = path;
+  p.source["semantics_sha256"] = sha256File(path);
+  return p;
 }
 
 }  // namespace vantage::cli

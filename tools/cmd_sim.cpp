@@ -42,6 +42,7 @@ struct PlanArgs {
   double camera_tilt_deg = 0.0;
   std::vector<int64_t> blacklist;
   bool force = false;
+  PriorArgs prior;
 };
 
 /// The motion of --robot (defaults when none), with a warning when the bundle was baked for
@@ -65,13 +66,14 @@ int runPlan(const PlanArgs& a) {
   SessionOptions so;
   so.policy = parsePolicy(a.policy);
   so.robot = robotFor(a.robot, b, &profile);
+  so.prior = priorFor(b, a.prior);
   SearchSession session(b, so);
   if (!a.explored.empty()) session.setExploredMask(config::readExploredMask(a.explored, b.cells()));
   for (const int64_t v : a.blacklist) session.blacklist(v);
   session.setCameraTilt(a.camera_tilt_deg * M_PI / 180.0);
   if (!a.region.empty()) session.setRegion(parsePolygonArg(a.region, "--region"));
   const Plan plan = session.plan(pose);
-  nlohmann::json j = planToJson(plan);
+  nlohmann::json j = planToJson(plan, session);
   if (profile) j["robot"] = config::toJson(*profile);
   if (!plan.done() && !a.write_explored.empty()) {
     session.taken(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
@@ -488,6 +490,7 @@ struct SimArgs {
   uint64_t seed = 1;
   FindArgs f;
   bool force = false, json = false;
+  PriorArgs prior;
 };
 
 /// An episode as `vantage sim --json` prints it: its totals and every view, in order.
@@ -510,6 +513,18 @@ nlohmann::json episodeJson(const sim::Episode& e, const std::optional<RobotProfi
           {"given_up", e.given_up},
           {"end_reason", e.end_reason},
           {"steps", steps}};
+}
+
+/// The exact find-time statistics of an episode and the clairvoyant bound, as sim --json and the
+/// experiment print them.
+void addFindStats(nlohmann::json* j, const sim::FindStats& f, const sim::FindStats& bound) {
+  (*j)["expected_time_to_find_s"] = f.expected_s;
+  (*j)["median_time_to_find_s"] = f.median_s;
+  (*j)["p90_time_to_find_s"] = f.p90_s;
+  (*j)["found_within_600_s"] = f.found_within_horizon;
+  (*j)["unseen_prior_mass"] = f.unseen_mass;
+  (*j)["oracle_expected_time_to_find_s"] = bound.expected_s;
+  (*j)["expected_over_oracle"] = bound.expected_s > 0 ? f.expected_s / bound.expected_s : 0.0;
 }
 
 /// sim --find: one search that ends when the target is recognised.
@@ -603,13 +618,23 @@ int runSim(const SimArgs& a) {
     if (!a.f.find.empty()) return runFindSim(a, b, *world, ro, policy, start, robot, profile);
     rendered = std::make_unique<sim::RenderedSensor>(b, *world, ro);
   }
+  SessionOptions so;
+  so.policy = policy;
+  so.robot = robot;
+  so.prior = priorFor(b, a.prior);
+  const Prior prior = so.prior.mass.empty() ? bundlePrior(b) : so.prior;
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Episode e =
-      sim::runEpisode(b, start, policy, robot, 5000, rendered ? rendered->sensor() : sim::Sensor{});
+      sim::runEpisode(b, start, so, 5000, rendered ? rendered->sensor() : sim::Sensor{});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const sim::FindStats found = sim::findStats(e.first_seen_s, prior.mass);
+  const sim::FindStats bound = sim::findStats(sim::clairvoyantTimes(b, start, robot), prior.mass);
   if (a.json) {
     if (!a.plot.empty()) writePathPlot(b, e, a);
-    std::cout << dumpJson(episodeJson(e, profile)) << "\n";
+    nlohmann::json j = episodeJson(e, profile);
+    j["prior"] = prior.source;
+    addFindStats(&j, found, bound);
+    std::cout << dumpJson(j) << "\n";
     return 0;
   }
   std::cout << std::fixed << std::setprecision(1) << e.policy << " (" << a.sensor << " sensor"
@@ -629,7 +654,17 @@ int runSim(const SimArgs& a) {
                                  " cells given up (V said seen, "
                                  "the sensor never saw them)"
                            : std::string())
-            << "; ended: " << e.end_reason << "\n";
+            << "; ended: " << e.end_reason << "\n"
+            << "expected time to find " << found.expected_s << " s (median " << found.median_s
+            << ", p90 " << found.p90_s << "; clairvoyant bound " << bound.expected_s
+            << " s), found within 600 s: " << std::setprecision(0)
+            << 100 * found.found_within_horizon << "% of the prior"
+            << (found.unseen_mass > 0
+                    ? ", never seen: " +
+                          std::to_string(static_cast<int>(std::lround(100 * found.unseen_mass))) +
+                          "%"
+                    : std::string())
+            << "\n";
   if (rendered)
     std::cout << std::setprecision(1) << "rendered " << rendered->frames() << " frames: "
               << 1000 * rendered->renderSeconds() / std::max<int64_t>(1, rendered->frames())
@@ -653,7 +688,9 @@ Run addPlanCommand(CLI::App& app) {
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
   c->add_option("--pose", a->pose, "robot pose X,Y,YAW (m, m, rad)")->required();
   c->add_option("--policy", a->policy,
-                "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
+                "viewpoint_time (default), viewpoint_only, frontier, frontier_clusters or "
+                "expected_time");
+  addPriorOptions(c, &a->prior);
   c->add_option("--explored", a->explored, "explored mask (.npy uint8, one per container cell)");
   c->add_option("--write-explored", a->write_explored,
                 "write the mask after taking the chosen view (replaces a mask of this bundle)");
@@ -677,7 +714,9 @@ Run addSimCommand(CLI::App& app) {
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
   c->add_option("--start", a->start, "start pose X,Y,YAW")->required();
   c->add_option("--policy", a->policy,
-                "viewpoint_time (default), viewpoint_only, frontier or frontier_clusters");
+                "viewpoint_time (default), viewpoint_only, frontier, frontier_clusters or "
+                "expected_time");
+  addPriorOptions(c, &a->prior);
   c->add_option("--plot", a->plot, "write the path over the potential location map (PNG)");
   c->add_flag("--force", a->force, "replace an existing --plot file");
   c->add_flag("--json", a->json,

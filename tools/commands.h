@@ -14,6 +14,7 @@
 #include "vantage/precompute/map_builder.h"
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/precompute/scene_objects.h"
+#include "vantage/runtime/prior.h"
 #include "vantage/runtime/search.h"
 
 namespace vantage {
@@ -58,6 +59,16 @@ Aabb parseBounds(const std::string& text);
 /// from another world than `world` (config::otherWorldWarning; silent where the record cannot be
 /// found).
 void warnIfOtherWorld(const Bundle& b, const std::string& world);
+/// Where the object is believed to be: --object NAME (its weights in --semantics), --prior
+/// FILE.npy (one weight per container cell), or neither (the bundle's own prior).
+struct PriorArgs {
+  std::string object, prior, semantics;
+};
+void addPriorOptions(CLI::App* c, PriorArgs* a);
+/// The prior the args ask for; an empty mass (the bundle's) when they ask for none.
+/// @throws Error naming the flag (both given, an unknown object, a file that does not fit).
+Prior priorFor(const Bundle& b, const PriorArgs& a);
+
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();
 void setCommandLine(int argc, char** argv);

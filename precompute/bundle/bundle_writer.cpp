@@ -213,6 +213,8 @@ BakeResult bakeFiles(const BakeFiles& f, const Semantics& sem, const BakeOptions
   if (f.on_map_loaded) f.on_map_loaded(map, load_s);
   BakeOptions opt = o;
   if (opt.start_positions_m.empty()) opt.start_positions_m = mapStartPositions(f.map);
+  if (!opt.object.empty() && opt.prior_weights.empty() && sem.object_weights.count(opt.object))
+    opt.prior_weights = sem.object_weights.at(opt.object);
   BakeResult r = bake(map, sem, opt, progress, f.shard);
   r.seconds["load_map"] = load_s;
   if (!r.complete || !writes) return r;

@@ -24,6 +24,18 @@ bool Semantics::isValid(std::string* error) const {
       if (!names.count(c))
         e << "object '" << object << "' names unknown container class '" << c << "'; ";
   }
+  for (const auto& [object, weights] : object_weights) {
+    double sum = 0;
+    for (const auto& [c, w] : weights) {
+      if (!names.count(c))
+        e << "object '" << object << "' weighs unknown container class '" << c << "'; ";
+      if (!std::isfinite(w) || w < 0)
+        e << "object '" << object << "': the weight of '" << c << "' must be a number >= 0; ";
+      else
+        sum += w;
+    }
+    if (!(sum > 0)) e << "object '" << object << "': its weights sum to no positive mass; ";
+  }
   for (const auto& h : hand_containers) {
     if (!names.count(h.cls))
       e << "hand container '" << h.name << "' has unknown class '" << h.cls << "'; ";

@@ -106,15 +106,20 @@ struct PySearch {
   CloudObserver observer;
 
   PySearch(const PyBundle& pb, const RobotOptions& r, const std::string& policy_name,
-           int give_up_after)
-      : bundle(&pb), session(pb.b, options(r, policy_name, give_up_after)), observer(pb.b) {}
+           int give_up_after, const std::optional<std::vector<double>>& prior)
+      : bundle(&pb), session(pb.b, options(r, policy_name, give_up_after, prior)), observer(pb.b) {}
 
   static SessionOptions options(const RobotOptions& r, const std::string& policy_name,
-                                int give_up_after) {
+                                int give_up_after,
+                                const std::optional<std::vector<double>>& prior) {
     SessionOptions o;
     o.policy = parsePolicy(policy_name);
     o.robot = r;
     o.give_up_after = give_up_after;
+    if (prior) {
+      o.prior.mass = *prior;
+      o.prior.source = {{"kind", "python"}};
+    }
     return o;
   }
 
@@ -125,7 +130,8 @@ struct PySearch {
     for (const int64_t v : blacklist) session.blacklist(v);
     if (region) session.setRegion(*region);
     const Pose2 p{pose[0], pose[1], pose[2]};
-    return planJson(policy_name ? session.plan(p, parsePolicy(*policy_name)) : session.plan(p));
+    return dumpJson(planToJson(
+        policy_name ? session.plan(p, parsePolicy(*policy_name)) : session.plan(p), session));
   }
 
   nb::dict take(int64_t viewpoint, const std::optional<std::vector<int32_t>>& cells) {
@@ -319,8 +325,10 @@ void bindSearch(nb::module_& m) {
           "the speeds, tilt speed and dwell of a robot profile (maps/robots NAME or a file)");
 
   nb::class_<PySearch>(m, "Search")
-      .def(nb::init<const PyBundle&, const RobotOptions&, const std::string&, int>(), "bundle"_a,
-           "robot"_a, "policy"_a = "viewpoint_time", "give_up_after"_a = 3, nb::keep_alive<1, 2>())
+      .def(nb::init<const PyBundle&, const RobotOptions&, const std::string&, int,
+                    const std::optional<std::vector<double>>&>(),
+           "bundle"_a, "robot"_a, "policy"_a = "viewpoint_time", "give_up_after"_a = 3,
+           "prior"_a = nb::none(), nb::keep_alive<1, 2>())
       .def("_next_view", &PySearch::nextView, "pose"_a, "policy"_a = nb::none(),
            "blacklist"_a = std::vector<int64_t>{}, "region"_a = nb::none())
       .def("_take", &PySearch::take, "viewpoint"_a, "cells"_a = nb::none())

@@ -117,7 +117,7 @@ def test_visibility_is_the_packed_rows_as_a_csr_matrix(bundle):
 
 @pytest.mark.parametrize("start", sorted(STARTS))
 @pytest.mark.parametrize("policy", ["viewpoint_time", "viewpoint_only", "frontier",
-                                    "frontier_clusters"])
+                                    "frontier_clusters", "expected_time"])
 def test_next_view_is_what_vantage_plan_prints(bundle, start, policy):
     pose = STARTS[start]
     search = vantage.Search(bundle, policy=policy)

@@ -81,11 +81,13 @@ class Search(_vantage.Search):
 
     robot: a ``vantage.Robot`` (``Robot.profile(name)`` for a robot profile) or a dict with
     v_lin_mps, omega_radps, t_dwell_s, tilt_radps (default: the command line's). policy:
-    viewpoint_time (the paper's), viewpoint_only, frontier, frontier_clusters. give_up_after:
-    views of a cell V promised but the sensor never showed before it is given up (1 to 255).
+    viewpoint_time (the paper's), viewpoint_only, frontier, frontier_clusters, expected_time
+    (the least expected time to find under the prior). give_up_after: views of a cell V
+    promised but the sensor never showed before it is given up (1 to 255). prior: one weight
+    per container cell (finite, >= 0; normalised), or None for the bundle's own prior.
     """
 
-    def __init__(self, bundle, robot=None, policy="viewpoint_time", give_up_after=3):
+    def __init__(self, bundle, robot=None, policy="viewpoint_time", give_up_after=3, prior=None):
         if not isinstance(bundle, _vantage.Bundle):
             raise TypeError(f"bundle: expected a vantage.Bundle, got {type(bundle).__name__}")
         r = Robot()
@@ -96,7 +98,9 @@ class Search(_vantage.Search):
                 if not hasattr(r, key):
                     raise ValueError(f"robot: unknown field '{key}' (v_lin_mps, omega_radps, t_dwell_s, tilt_radps)")
                 setattr(r, key, float(value))
-        super().__init__(bundle, r, policy, int(give_up_after))
+        if prior is not None:
+            prior = [float(w) for w in prior]
+        super().__init__(bundle, r, policy, int(give_up_after), prior)
         self.bundle = bundle
 
     def next_view(self, pose, policy=None, blacklist=(), region=None):

@@ -184,7 +184,7 @@ void Node::decide(const std::string& trigger, std::optional<ros::WallTime> recei
                   {"latency_ms", latency_ms},
                   {"observe_ms", received ? observe_ms_ : -1.0},
                   {"plan_ms", plan_ms},
-                  {"plan", planToJson(plan)}}
+                  {"plan", planToJson(plan, *session_)}}
                  .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   decision_pub_.publish(rec);
   publishViewpoints(plan);

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "vantage/core/error.h"
-#include "vantage/runtime/plan.h"
+#include "vantage/runtime/session.h"
 
 int main(int argc, char** argv) {
   if (argc != 5) {
@@ -12,12 +12,13 @@ int main(int argc, char** argv) {
   }
   try {
     const vantage::Bundle b = vantage::Bundle::load(argv[1]);  // validated; arrays mmapped
-    vantage::SearchState s(b);                                 // nothing explored yet
+    vantage::SearchSession session(b);  // nothing explored yet, the bundle's prior
     const vantage::Pose2 robot{std::atof(argv[2]), std::atof(argv[3]), std::atof(argv[4])};
-    const vantage::Plan p = vantage::planNextView(b, s, robot, vantage::Policy::kViewpointTime);
-    std::cout << vantage::planJson(p) << "\n";  // what `vantage plan` prints
-    // The ideal sensor (the view's row of V); on a robot, applyObservation() of a real cloud.
-    if (!p.done()) s.observe(p.decision.viewpoint);
+    const vantage::Plan p = session.plan(robot);
+    std::cout << vantage::dumpJson(vantage::planToJson(p, session)) << "\n";  // = vantage plan
+    // The ideal sensor (the view's row of V); on a robot, the cells observe() found in a cloud.
+    if (!p.done()) session.taken(p.decision.viewpoint);
+    const vantage::SearchState& s = session.search();
     std::cout << "explored " << s.prevAreaM2() << " of " << s.totalAreaM2() << " m²\n";
     return 0;
   } catch (const vantage::Error& e) {

@@ -128,8 +128,9 @@ std::vector<std::string> damagedFiles(const std::filesystem::path& dir, const Ma
 /// Checks `dir`/containers.json against the manifest: an object whose "containers" list holds
 /// sizes.containers records with distinct ids 1..containers, finite areas and heights, and target
 /// ranges [first_target, first_target + cells) inside sizes.targets.
+/// @return each container's class by id − 1 ("" where the record has none).
 /// @throws Error naming the file, the record and what is wrong.
-void checkContainers(const std::filesystem::path& dir, const Manifest& m);
+std::vector<std::string> checkContainers(const std::filesystem::path& dir, const Manifest& m);
 
 /// Whether `dir` holds a vantage bundle's manifest (so a bake may replace it).
 bool isBundle(const std::filesystem::path& dir);

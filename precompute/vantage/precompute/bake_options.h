@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ struct BakeOptions {
   double device_memory_mb = 0;
   int pixel_step = 1;  ///< embree-pixel: cast every n-th pixel in u and v
   std::string object;  ///< when set, only its container classes count
+  /// The object's weights per container class (semantics.yaml), recorded in the manifest as the
+  /// bundle's prior (bakeFiles fills them in from the semantics when object is set).
+  std::map<std::string, double> prior_weights;
   /// The robot profile the camera and radius came from (name and SHA-256 of its file), recorded
   /// in the manifest; empty when the options were set one by one.
   std::string robot, robot_sha256;

@@ -28,6 +28,10 @@ struct HandContainer {
 struct Semantics {
   std::vector<ContainerClass> classes;                      ///< in file order (first match wins)
   std::map<std::string, std::vector<std::string>> objects;  ///< object → container classes
+  /// object → container class → weight: how likely the object is on a container of that class
+  /// (the paper's object→container table; relative, normalised where used). An object given as a
+  /// list of classes weighs each the same.
+  std::map<std::string, std::map<std::string, double>> object_weights;
   std::vector<HandContainer> hand_containers;
   double clearance_m = 0.30;          ///< free space needed above a surface cell
   double max_object_height_m = 0.25;  ///< objects up to this tall standing on a surface do not

@@ -44,7 +44,8 @@ class Bundle {
   MappedNpy v_offsets, v_rows;    ///< V: viewpoints × cells, packed (sparse.h's PackedPattern)
   MappedNpy vt_offsets, vt_rows;  ///< Vᵀ: cells × viewpoints, packed
   OccupancyGrid2D potential;      ///< for plots
-  bundle::Manifest manifest;      ///< manifest.json, validated
+  std::vector<std::string> container_class;  ///< per container id − 1 (containers.json)
+  bundle::Manifest manifest;                 ///< manifest.json, validated
   std::filesystem::path dir;
 
   int64_t viewpoints() const { return static_cast<int64_t>(positions.size()) * orientations; }
@@ -58,6 +59,10 @@ class Bundle {
     return {cells(), viewpoints(), vt_offsets.as<int64_t>(), vt_rows.as<uint8_t>()};
   }
   double cellArea() const { return resolution_m * resolution_m; }
+  /// The container (id from 1) that container cell `cell` lies on (targets' 4th column).
+  int32_t containerOf(int64_t cell) const {
+    return static_cast<int32_t>(targets.as<float>()[4 * cell + 3]);
+  }
   /// The grid cell holding (x, y), or -1 outside the grid.
   int32_t cellAt(double x, double y) const;
   // Viewpoints: row v of V is position v / orientations seen at orientation v % orientations.

@@ -95,8 +95,13 @@ enum class Policy {
   /// frontier cell but some see unexplored cells, those cells are clustered instead, so that the
   /// search ends, as the others do, only when no reachable view adds area.
   kFrontierClusters,
+  /// The least expected time to find under a prior (issue 31): a sequence over key views planned
+  /// on E[T] = Σ Q_{k−1}·τ_k, its first view taken, planned again on arrival (expected_time.h).
+  /// It keeps key views and the last plan between decisions, so only a SearchSession plans with
+  /// it; decide() refuses it.
+  kExpectedTime,
 };
-/// "viewpoint_time", "viewpoint_only", "frontier", "frontier_clusters".
+/// "viewpoint_time", "viewpoint_only", "frontier", "frontier_clusters", "expected_time".
 /// @throws Error for anything else, listing the names.
 Policy parsePolicy(const std::string& name);
 /// The name parsePolicy() reads.
@@ -148,7 +153,8 @@ struct DecideOptions {
 std::vector<std::vector<int32_t>> frontierClusters(const Bundle& b, const SearchState& s);
 
 /// The next viewpoint under a policy. Unreachable and blacklisted viewpoints are never returned.
-/// @throws Error when the policy is kFrontierClusters and d.frontier is not valid.
+/// @throws Error when the policy is kFrontierClusters and d.frontier is not valid, or
+///         kExpectedTime (a SearchSession's policy).
 Decision decide(const Bundle& b, const SearchState& s, const TravelTimes& tt, const Pose2& robot,
                 Policy policy, const RobotOptions& r, const DecideOptions& d = {});
 

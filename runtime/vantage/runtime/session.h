@@ -9,10 +9,13 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "vantage/runtime/expected_time.h"
 #include "vantage/runtime/plan.h"
+#include "vantage/runtime/prior.h"
 #include "vantage/runtime/search.h"
 
 namespace vantage {
@@ -25,6 +28,11 @@ struct SessionOptions {
   /// A cell V promised, never seen from this many views that should have shown it, is given up
   /// (marked explored, never "seen"), as a robot stops chasing a cell it cannot make out.
   int give_up_after = 3;
+  /// Where the object is believed to be (per container cell); empty: the bundle's own
+  /// (bundlePrior: its object's weights, or uniform). expected_time plans with it; every
+  /// policy's expected time to find is measured against it.
+  Prior prior{{}, nullptr};
+  ExpectedTimeOptions expected_time;  ///< for Policy::kExpectedTime
   /// @param[out] error why not (naming the field), when given.
   bool isValid(std::string* error) const;
 };
@@ -109,12 +117,17 @@ class SearchSession {
   const std::vector<std::array<double, 2>>& region() const { return region_; }
   /// The viewpoints next() never chooses: the failed ones, then the views taken.
   std::vector<int64_t> excluded() const;
+  /// The prior the session measures and plans with (the options', or the bundle's).
+  const Prior& prior() const { return prior_; }
+  /// expected_time's key views and travel table, made on first use (seconds on a big bundle).
+  const ExpectedTimePlanner& expectedTimePlanner() const;
   /// Explored share of the container area (0 for a bundle without any).
   double coverage() const;
 
  private:
   DecideOptions decideOptions() const;
   void checkCell(int32_t cell) const;
+  Plan nextExpectedTime(const Pose2& robot) const;
 
   const Bundle* b_;
   SessionOptions options_;
@@ -124,7 +137,15 @@ class SearchSession {
   std::vector<int32_t> given_up_;
   double camera_tilt_rad_ = 0;
   std::vector<std::array<double, 2>> region_;
+  Prior prior_;
+  // expected_time's planner (built once) and its last plan, which seeds the next one: caches,
+  // not state (a plan from any state needs neither).
+  mutable std::shared_ptr<const ExpectedTimePlanner> planner_;
+  mutable std::vector<int64_t> last_sequence_;
 };
+
+/// planToJson(p) with the session's prior (its source: "prior"), what every front end prints.
+nlohmann::json planToJson(const Plan& p, const SearchSession& s);
 
 /// The sha256 of a bundle's manifest.json, which names every other file's hash: what a session
 /// state records to tell its bundle.

@@ -43,6 +43,30 @@ Sensor idealSensor(const Bundle& b);
 Episode runEpisode(const Bundle& b, const Pose2& start, Policy policy, const RobotOptions& r,
                    int max_steps = 5000, const Sensor& sensor = {}, int give_up_after = 3,
                    const StopFn& stop = {});
+/// runEpisode() with a session's options in full (policy, robot, prior, planner options).
+Episode runEpisode(const Bundle& b, const Pose2& start, const SessionOptions& options,
+                   int max_steps = 5000, const Sensor& sensor = {}, const StopFn& stop = {});
+
+/// The time to find of an episode under a prior, exact (issue 31): with the object on cell c
+/// (probability prior[c]) it is found when c is first seen, so every statistic is over the
+/// prior mass, with no placements drawn. Mass the search never saw is apart (unseen_mass).
+struct FindStats {
+  double expected_s = 0;  ///< E[T] over the mass seen: Σ p·t_first / Σ p
+  double median_s = 0, p90_s = 0;
+  double found_within_horizon = 0;  ///< share of all the mass seen by horizon_s
+  double horizon_s = 600;
+  double unseen_mass = 0;  ///< share of the mass never seen (no reachable view sees it, or the
+                           ///< search stopped first)
+};
+/// @param times per container cell its time (inf: never); prior per cell, summing to 1.
+FindStats findStats(const std::vector<double>& times, const std::vector<double>& prior,
+                    double horizon_s = 600);
+/// The clairvoyant bound: per container cell, the earliest any view that sees it can be reached
+/// and taken from `start` (+inf where none can). Σ p·T* is a lower bound on any policy's E[T].
+std::vector<double> clairvoyantTimes(const Bundle& b, const Pose2& start, const RobotOptions& r);
+/// P(found by t) at each of `at` seconds: the prior mass whose time is ≤ t.
+std::vector<double> findCurve(const std::vector<double>& times, const std::vector<double>& prior,
+                              const std::vector<double>& at);
 
 /// Three start poses far apart on the navigable grid (for worlds without named ones): A the
 /// navigable cell nearest the grid's lower-left corner, B the farthest from A by path, C the
