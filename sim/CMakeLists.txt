@@ -6,6 +6,7 @@
 # line's `vantage sim` and `vantage experiment` use it.
 find_package(TBB REQUIRED)
 vantage_library(sim
+  evaluate.cpp
   find_search.cpp
   rendered_sensor.cpp
   sim.cpp

@@ -27,6 +27,7 @@
 #include "vantage/precompute/octomap_io.h"
 #include "vantage/runtime/plan.h"
 #include "vantage/runtime/session.h"
+#include "vantage/sim/evaluate.h"
 #include "vantage/sim/find_search.h"
 #include "vantage/sim/rendered_sensor.h"
 #include "vantage/sim/sim.h"
@@ -112,6 +113,8 @@ struct ExperimentArgs {
   std::string sensor = "ideal", noise = "auto", robot;
   FindArgs f;  ///< recognition in the loop (--find)
   int find_placements = 12;
+  int starts = 20;  ///< stratified starts per world for the expected-time comparison
+  PriorArgs prior;
 };
 
 /// The noise of a rendered sensor: "auto" is none, or nguyen2012 when recognition runs (the
@@ -350,6 +353,94 @@ void exploreWorld(const std::string& name, const Bundle& b, const World& w,
                 (out / "plots" / (name + "_find.png")).string());
 }
 
+/// The expected time to find (issue 31), exact under the prior with the ideal sensor: the named
+/// starts and a.starts stratified ones, expected_time against viewpoint_time and
+/// frontier_clusters paired per start (ratios with a bootstrap 95% interval over starts), each
+/// against the clairvoyant bound; rows of find_time.csv, a line of find_time.md and the
+/// P(found by t) plot.
+void findTimeWorld(const std::string& name, const Bundle& b,
+                   const std::vector<std::pair<std::string, Pose2>>& named,
+                   const RobotOptions& robot, const ExperimentArgs& a, std::ostream& md,
+                   std::ostream& csv) {
+  Prior prior = priorFor(b, a.prior);
+  if (prior.mass.empty()) prior = bundlePrior(b);
+  std::vector<std::pair<std::string, Pose2>> starts = named;
+  const auto spread = sim::stratifiedStarts(b, named.front().second, a.starts, a.seed);
+  for (size_t k = 0; k < spread.size(); ++k)
+    starts.emplace_back("S" + std::to_string(k + 1), spread[k]);
+  const std::vector<Policy> policies = {Policy::kExpectedTime, Policy::kViewpointTime,
+                                        Policy::kFrontierClusters};
+  std::vector<std::vector<double>> expected(policies.size()), over_oracle(policies.size());
+  std::vector<std::vector<std::vector<double>>> firsts(policies.size());
+  std::vector<double> vs_time, vs_clusters, vs_best;
+  double longest = 0;
+  for (size_t si = 0; si < starts.size(); ++si) {
+    const auto& [sn, sp] = starts[si];
+    const sim::FindStats bound = sim::findStats(sim::clairvoyantTimes(b, sp, robot), prior.mass);
+    std::vector<double> e_of(policies.size());
+    for (size_t pi = 0; pi < policies.size(); ++pi) {
+      SessionOptions so;
+      so.policy = policies[pi];
+      so.robot = robot;
+      so.prior = prior;
+      const sim::Episode e = sim::runEpisode(b, sp, so);
+      const sim::FindStats f = sim::findStats(e.first_seen_s, prior.mass);
+      e_of[pi] = f.expected_s;
+      expected[pi].push_back(f.expected_s);
+      over_oracle[pi].push_back(bound.expected_s > 0 ? f.expected_s / bound.expected_s : NAN);
+      longest = std::max(longest, e.time_s);
+      firsts[pi].push_back(e.first_seen_s);
+      csv << name << "," << sn << "," << sp.x_m << "," << sp.y_m << "," << sp.yaw_rad << ","
+          << e.policy << "," << e.steps.size() << "," << e.time_s << "," << f.expected_s << ","
+          << f.median_s << "," << f.p90_s << "," << f.found_within_horizon << "," << f.unseen_mass
+          << "," << bound.expected_s << "\n";
+    }
+    vs_time.push_back(e_of[0] / e_of[1]);
+    vs_clusters.push_back(e_of[0] / e_of[2]);
+    vs_best.push_back(e_of[0] / std::min(e_of[1], e_of[2]));
+    if (!a.quiet)
+      std::cerr << "[vantage] experiment: " << name << " find time, start " << si + 1 << "/"
+                << starts.size() << "\r" << std::flush;
+  }
+  if (!a.quiet) std::cerr << "\n";
+  const auto mean = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / std::max<size_t>(1, v.size());
+  };
+  const auto ci = [&](const std::vector<double>& v) {
+    const auto m = sim::bootstrapMean(v, a.seed);
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(3) << m[0] << " [" << m[1] << ", " << m[2] << "]";
+    return o.str();
+  };
+  md << "| " << name << " | " << starts.size() << " | " << std::fixed << std::setprecision(1);
+  for (size_t pi = 0; pi < policies.size(); ++pi) md << mean(expected[pi]) << " | ";
+  md << std::setprecision(2);
+  for (size_t pi = 0; pi < policies.size(); ++pi) md << mean(over_oracle[pi]) << " | ";
+  md << ci(vs_time) << " | " << ci(vs_clusters) << " | " << ci(vs_best) << " |\n";
+  // P(found by t), averaged over the starts.
+  std::vector<double> t(121);
+  for (size_t k = 0; k < t.size(); ++k) t[k] = std::max(1.0, longest) * k / (t.size() - 1);
+  std::vector<std::pair<std::string, std::vector<double>>> curves;
+  for (size_t pi = 0; pi < policies.size(); ++pi) {
+    std::vector<double> avg(t.size(), 0.0);
+    for (const auto& first : firsts[pi]) {
+      const auto c = sim::findCurve(first, prior.mass, t);
+      for (size_t k = 0; k < t.size(); ++k) avg[k] += c[k] / firsts[pi].size();
+    }
+    curves.emplace_back(policyName(policies[pi]), avg);
+  }
+  sim::plotFindCurves(
+      name + ": P(found by t), mean over " + std::to_string(starts.size()) + " starts", t, curves,
+      (fs::path(a.out) / "plots" / (name + "_find_curve.png")).string());
+}
+
+constexpr const char* kFindTimeHeader =
+    "| world | starts | expected_time E[T] s | viewpoint_time E[T] s | frontier_clusters E[T] s "
+    "| expected_time E/E_oracle | viewpoint_time E/E_oracle | frontier_clusters E/E_oracle "
+    "| expected_time / viewpoint_time (mean ratio [95% CI]) | expected_time / frontier_clusters "
+    "| expected_time / the better of the two |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|\n";
+
 constexpr const char* kFindTableHeader =
     "| world | policy | found | false stops | not found | time to find s (recognition) "
     "| time to find s (ideal, same searches) | views | misses per search | "
@@ -437,6 +528,8 @@ int runExperiment(const ExperimentArgs& a) {
   const RobotOptions robot = profile ? profile->motion : RobotOptions{};
   std::ofstream find_csv;
   std::ofstream csv;
+  std::ofstream find_time_csv;
+  std::ostringstream find_time_md;
   if (!finding) csv.open(out / "results.csv");
   csv << "world,start,start_x_m,start_y_m,policy,views,explore_time_s,path_m,coverage,"
          "coverage_ceiling,"
@@ -469,6 +562,16 @@ int runExperiment(const ExperimentArgs& a) {
       continue;
     }
     exploreWorld(name, b, w, starts, policies, series, robot, ro, a, md, csv);
+    if (a.starts > 0 && a.sensor == "ideal") {
+      if (!find_time_csv.is_open()) {
+        find_time_csv.open(out / "find_time.csv");
+        find_time_csv << "world,start,x_m,y_m,yaw_rad,policy,views,explore_time_s,"
+                         "expected_time_to_find_s,median_time_to_find_s,p90_time_to_find_s,"
+                         "found_within_600_s,unseen_prior_mass,oracle_expected_time_to_find_s\n";
+        find_time_md << kFindTimeHeader;
+      }
+      findTimeWorld(name, b, starts, robot, a, find_time_md, find_time_csv);
+    }
     if (!a.quiet)
       std::cerr << "[vantage] experiment: " << name << " done in " << std::fixed
                 << std::setprecision(1)
@@ -480,6 +583,22 @@ int runExperiment(const ExperimentArgs& a) {
     return 0;
   }
   writeExploreSummary(a, profile, ro, md.str());
+  if (find_time_csv.is_open()) {
+    std::ofstream(out / "find_time.md")
+        << "Expected time to find under the prior ("
+        << (a.prior.object.empty() ? std::string("the bundle's: uniform over the container area")
+                                   : "object " + a.prior.object)
+        << "), exact: the ideal sensor, every container cell's first sight weighted by its prior "
+           "mass (no placements drawn). Starts: the world's named ones and "
+        << a.starts << " stratified ones (seed " << a.seed
+        << "). E_oracle: the clairvoyant bound (each cell's earliest view from the start). "
+           "Ratios are per start, paired, then averaged; the interval is a bootstrap over "
+           "starts. Robot: "
+        << (profile ? profile->name : std::string("defaults")) << ".\n\n"
+        << find_time_md.str();
+    std::cout << find_time_md.str() << "wrote " << (out / "find_time.csv").string()
+              << ", find_time.md and plots/*_find_curve.png\n";
+  }
   return 0;
 }
 
@@ -763,6 +882,11 @@ Run addExperimentCommand(CLI::App& app) {
                 "noise model of the rendered sensor (default none; nguyen2012 with --find)");
   addFindOptions(c, &a->f,
                  "searches with recognition in the loop for this class instead (needs --models)");
+  c->add_option("--starts", a->starts,
+                "stratified starts per world (seeded) besides the named ones, for the expected "
+                "time to find (default 20; 0: none)")
+      ->check(CLI::Range(0, 1000));
+  addPriorOptions(c, &a->prior);
   c->add_option("--find-placements", a->find_placements,
                 "placements of target and distractors per world for --find (default 12)");
   return [a]() { return runExperiment(*a); };
