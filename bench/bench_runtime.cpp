@@ -17,6 +17,7 @@
 #include "vantage/core/error.h"
 #include "vantage/core/sparse.h"
 #include "vantage/runtime/search.h"
+#include "vantage/runtime/session.h"
 
 using namespace vantage;
 using Clock = std::chrono::steady_clock;
@@ -296,6 +297,37 @@ bool benchBundle(const char* path) {
             << " |\n";
   return true;
 }
+/// expected_time's replans (issue 31) along its own search with the ideal sensor, and at each
+/// of the same states the viewpoint_time decision (the paper's, SearchSession::next): one core.
+bool benchReplan(const char* path) {
+  const Bundle b = Bundle::load(path);
+  SessionOptions o;
+  o.policy = Policy::kExpectedTime;
+  SearchSession session(b, o);
+  const auto t0 = Clock::now();
+  const KeyViews& keys = session.expectedTimePlanner().keyViews();
+  const double build_s = ms(t0, Clock::now()) / 1000;
+  std::vector<double> replan_ms, greedy_ms;
+  Pose2 pose = startPose(b);
+  for (int step = 0; step < 300; ++step) {
+    auto a = Clock::now();
+    const Plan p = session.next(pose);
+    replan_ms.push_back(ms(a, Clock::now()));
+    a = Clock::now();
+    const Plan g = session.next(pose, Policy::kViewpointTime);
+    greedy_ms.push_back(ms(a, Clock::now()));
+    if (p.done()) break;
+    session.taken(p.decision.viewpoint);
+    pose = p.view;
+  }
+  std::cout << std::fixed << std::setprecision(2) << "| "
+            << std::filesystem::path(path).filename().string() << " | " << b.viewpoints() << " | "
+            << keys.views.size() << " (" << keys.spread << " spread) | " << build_s << " | "
+            << pct(replan_ms, 0.5) << " / " << pct(replan_ms, 0.99) << " | " << pct(greedy_ms, 0.5)
+            << " / " << pct(greedy_ms, 0.99) << " | " << pct(replan_ms, 0.5) / pct(greedy_ms, 0.5)
+            << "x | " << replan_ms.size() << " |\n";
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -314,6 +346,11 @@ int main(int argc, char** argv) {
   try {
     for (int i = 1; i < argc; ++i)
       if (!benchBundle(argv[i])) return 1;
+    std::cout << "\n| bundle | viewpoints | key views | key views + travel table s | "
+                 "expected_time replan p50 / p99 ms | viewpoint_time decision p50 / p99 ms (same "
+                 "states) | ratio p50 | decisions |\n|---|---|---|---|---|---|---|---|\n";
+    for (int i = 1; i < argc; ++i)
+      if (!benchReplan(argv[i])) return 1;
   } catch (const Error& e) {
     std::cerr << "bench_runtime: " << e.what() << "\n";
     return 1;

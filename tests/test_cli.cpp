@@ -274,6 +274,53 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --explored short.npy", dir), "explored mask");
 }
 
+TEST(Cli, ExpectedTimePlansUnderAPriorAndSimMeasuresIt) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
+  const CliRun p = vantage("plan b --pose 2.5,1.5,0 --policy expected_time", dir);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto j = nlohmann::json::parse(p.out);
+  EXPECT_EQ(j["policy"], "expected_time");
+  ASSERT_FALSE(j["viewpoint"].is_null()) << p.out;
+  EXPECT_EQ(j["plan"][0], j["viewpoint"]["index"]);
+  EXPECT_GT(j["expected_time_s"].get<double>(), 0.0);
+  EXPECT_EQ(j["prior"]["kind"], "uniform");
+  const CliRun o = vantage("plan b --pose 2.5,1.5,0 --policy expected_time --object mug", dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto k = nlohmann::json::parse(o.out);
+  EXPECT_EQ(k["prior"]["kind"], "object");
+  EXPECT_EQ(k["prior"]["object"], "mug");
+  // A bundle baked for the object carries its weights: its own prior is the object's.
+  ASSERT_EQ(
+      vantage("bake room.bt --semantics '" + kSemantics + "' --object mug -o bm -q", dir).code, 0);
+  const auto m = nlohmann::json::parse(vantage("plan bm --pose 2.5,1.5,0", dir).out);
+  EXPECT_EQ(m["prior"]["kind"], "object");
+  // sim measures the expected time to find exactly, never under the clairvoyant bound.
+  for (const char* policy : {"expected_time", "viewpoint_time", "frontier_clusters"}) {
+    const CliRun s = vantage(std::string("sim b --start 2.5,1.5,0 --json --policy ") + policy, dir);
+    ASSERT_EQ(s.code, 0) << s.err;
+    const auto e = nlohmann::json::parse(s.out);
+    EXPECT_GT(e["oracle_expected_time_to_find_s"].get<double>(), 0.0);
+    EXPECT_GE(e["expected_time_to_find_s"].get<double>(),
+              e["oracle_expected_time_to_find_s"].get<double>() - 1e-9)
+        << policy;
+    EXPECT_GE(e["p90_time_to_find_s"].get<double>(), e["median_time_to_find_s"].get<double>());
+  }
+  // Bad priors: one line each.
+  writeNpy(dir / "short.npy", {5}, std::vector<float>(5, 1.0f));
+  expectOneLineError(
+      vantage("plan b --pose 2.5,1.5,0 --policy expected_time --prior short.npy", dir),
+      "--prior short.npy");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --object teapot", dir), "not an object");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --object mug --prior short.npy", dir),
+                     "give one");
+  test::writeText(dir / "weights.yaml",
+                  "vantage_semantics: 1\ncontainers:\n  table: {height_m: [0.6, 0.9], "
+                  "area_m2: [0.1, 5]}\nobjects:\n  mug: {table: 0.7, shelf: 0.3}\n");
+  expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --object mug --semantics weights.yaml", dir),
+                     "unknown container class 'shelf'");
+}
+
 TEST(Cli, ExperimentWritesTablesAndPlots) {
   const fs::path dir = test::scratchDir();
   const CliRun r = vantage("experiment -o exp --worlds meeting_rooms --placements 50 -q", dir);
@@ -285,8 +332,15 @@ TEST(Cli, ExperimentWritesTablesAndPlots) {
   int rows = 0;
   while (std::getline(csv, line)) rows += !line.empty();
   EXPECT_EQ(rows, 12);  // 3 starts × 4 policies
+  std::ifstream find_csv(dir / "exp/find_time.csv");
+  std::getline(find_csv, header);
+  EXPECT_NE(header.find("expected_time_to_find_s"), std::string::npos);
+  rows = 0;
+  while (std::getline(find_csv, line)) rows += !line.empty();
+  EXPECT_EQ(rows, (3 + 20) * 3);  // (A, B, C + 20 stratified starts) × 3 policies
   for (const char* f :
-       {"exp/results.md", "exp/plots/meeting_rooms_explore.png", "exp/plots/meeting_rooms_find.png",
+       {"exp/results.md", "exp/find_time.md", "exp/plots/meeting_rooms_find_curve.png",
+        "exp/plots/meeting_rooms_explore.png", "exp/plots/meeting_rooms_find.png",
         "exp/plots/meeting_rooms_paths_A.png", "exp/bundles/meeting_rooms/manifest.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   expectOneLineError(vantage("plan exp/bundles/meeting_rooms --pose 1,1,0 --policy nope", dir),
