@@ -49,6 +49,8 @@ bool LatencyOptions::isValid(std::string* error) const {
   std::string e;
   if (max_evaluations < 0 || max_evaluations > 1'000'000'000)
     e = "max_evaluations must be in 0..1e9";
+  else if (max_work < 0 || max_work > 1'000'000'000'000)
+    e = "max_work must be in 0..1e12";
   else if (rollouts < 0 || rollouts > 10000)
     e = "rollouts must be in 0..10000";
   else if (!(time_budget_s >= 0 && time_budget_s <= 3600))
@@ -72,6 +74,7 @@ class Instance {
   }
 
   const LatencyProblem& problem() const { return p_; }
+  int64_t work() const { return work_; }
   const std::vector<int32_t>& viewsOf(int32_t atom) const {
     return atom_views_[static_cast<size_t>(atom)];
   }
@@ -96,6 +99,7 @@ class Instance {
       view_stamp_[static_cast<size_t>(v)] = generation_;
       sum += q * (previous < 0 ? p_.start_time[static_cast<size_t>(v)] : p_.time(previous, v));
       if (!(sum < bound)) return kInfCost;
+      work_ += 1 + static_cast<int64_t>(p_.view_atoms[static_cast<size_t>(v)].size());
       for (const int32_t a : p_.view_atoms[static_cast<size_t>(v)])
         if (stamp_[static_cast<size_t>(a)] != generation_ &&
             !(from && before(first_seen_[static_cast<size_t>(a)]))) {
@@ -148,6 +152,7 @@ class Instance {
   std::vector<int32_t> ref_order_, first_seen_, ref_position_;
   std::vector<double> ref_q_, ref_sum_;
   std::vector<int64_t> ref_covered_;
+  int64_t work_ = 0;  ///< views and atoms walked by cost()
 };
 
 /// A sequence built view by view, with each view's unseen atoms (count and mass) kept up to date.
@@ -267,9 +272,11 @@ std::vector<int32_t> tourSeed(const Instance& in) {
 /// First-improvement local search on the cost itself from `order`.
 class LocalSearch {
  public:
-  LocalSearch(Instance* in, const LatencyOptions& o) : in_(*in), p_(in->problem()), o_(o) {
+  LocalSearch(Instance* in, const LatencyOptions& o)
+      : in_(*in), p_(in->problem()), o_(o), work_start_(in->work()) {
     start_ = std::chrono::steady_clock::now();
   }
+  int64_t work() const { return in_.work() - work_start_; }
 
   /// Improves *order (cost *cost): descent to a local optimum, then, while budget is left,
   /// iterated local search (a random double bridge or swap of the best order, descent again,
@@ -353,7 +360,7 @@ class LocalSearch {
     std::swap((*order)[at(*rng)], (*order)[at(*rng)]);
   }
   bool spent() {
-    if (evaluations_ >= o_.max_evaluations) return true;
+    if (evaluations_ >= o_.max_evaluations || in_.work() - work_start_ >= o_.max_work) return true;
     if (o_.time_budget_s > 0 && (evaluations_ & 255) == 0)
       timed_out_ =
           timed_out_ ||
@@ -450,6 +457,7 @@ class LocalSearch {
   double cost_ = kInfCost;
   int64_t evaluations_ = 0;
   bool timed_out_ = false;
+  int64_t work_start_ = 0;
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -518,6 +526,7 @@ LatencyPlan planLatency(const LatencyProblem& p, const LatencyOptions& o,
     LocalSearch ls(&in, o);
     plan.local_optimum = ls.run(&plan.order, &plan.cost);
     plan.evaluations = ls.evaluations();
+    plan.work = ls.work();
   }
   return plan;
 }

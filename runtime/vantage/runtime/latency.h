@@ -45,6 +45,9 @@ struct LatencyOptions {
   /// Sequences evaluated by the local search at most (deterministic: the same plan on any
   /// machine). The seeds and rollouts are not counted.
   int64_t max_evaluations = 60000;
+  /// Work of the local search at most, in views and atoms walked (deterministic as
+  /// max_evaluations, and proportional to time: long plans over many atoms get fewer moves).
+  int64_t max_work = 4'000'000;
   int rollouts = 6;  ///< first views tried with a greedy completion (the best by gain per second)
   /// Wall-clock cap on the local search, seconds; 0: none (only max_evaluations bounds it). A cap
   /// makes plans depend on the machine's speed.
@@ -64,7 +67,7 @@ struct LatencyPlan {
   std::vector<int32_t> order;  ///< views to take, first to last (empty: nothing left to see)
   double cost = std::numeric_limits<double>::infinity();  ///< latencyCost(order)
   std::vector<LatencySeed> seeds;                         ///< every seed, before local search
-  int64_t evaluations = 0;
+  int64_t evaluations = 0, work = 0;
   bool local_optimum = false;  ///< no or-opt, 2-opt, swap, insert, replace or drop move improves
 };
 
