@@ -115,6 +115,7 @@ struct ExperimentArgs {
   int find_placements = 12;
   int starts = 20;  ///< stratified starts per world for the expected-time comparison
   PriorArgs prior;
+  std::vector<std::string> bundles;  ///< baked already (real OctoMaps): the find-time comparison
 };
 
 /// The noise of a rendered sensor: "auto" is none, or nguyen2012 when recognition runs (the
@@ -434,6 +435,11 @@ void findTimeWorld(const std::string& name, const Bundle& b,
       (fs::path(a.out) / "plots" / (name + "_find_curve.png")).string());
 }
 
+constexpr const char* kFindTimeCsvHeader =
+    "world,start,x_m,y_m,yaw_rad,policy,views,explore_time_s,expected_time_to_find_s,"
+    "median_time_to_find_s,p90_time_to_find_s,found_within_600_s,unseen_prior_mass,"
+    "oracle_expected_time_to_find_s\n";
+
 constexpr const char* kFindTimeHeader =
     "| world | starts | expected_time E[T] s | viewpoint_time E[T] s | frontier_clusters E[T] s "
     "| expected_time E/E_oracle | viewpoint_time E/E_oracle | frontier_clusters E/E_oracle "
@@ -521,7 +527,13 @@ int runExperiment(const ExperimentArgs& a) {
   fs::create_directories(out / "bundles");
   fs::create_directories(out / "plots");
   const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
-  const auto worlds = experimentWorlds(a, maps_dir);
+  const auto worlds = a.bundles.empty() || !a.worlds.empty()
+                          ? experimentWorlds(a, maps_dir)
+                          : std::vector<std::pair<std::string, std::string>>{};
+  if (!a.bundles.empty() && (finding || a.sensor != "ideal" || a.starts < 1))
+    throw Error(
+        "--bundles compares the expected time to find: the ideal sensor, --starts >= 1, "
+        "no --find");
   const Semantics sem = config::readSemantics((maps_dir / "semantics.yaml").string());
   std::optional<RobotProfile> profile;
   if (!a.robot.empty()) profile = loadRobotProfile(a.robot);
@@ -565,9 +577,7 @@ int runExperiment(const ExperimentArgs& a) {
     if (a.starts > 0 && a.sensor == "ideal") {
       if (!find_time_csv.is_open()) {
         find_time_csv.open(out / "find_time.csv");
-        find_time_csv << "world,start,x_m,y_m,yaw_rad,policy,views,explore_time_s,"
-                         "expected_time_to_find_s,median_time_to_find_s,p90_time_to_find_s,"
-                         "found_within_600_s,unseen_prior_mass,oracle_expected_time_to_find_s\n";
+        find_time_csv << kFindTimeCsvHeader;
         find_time_md << kFindTimeHeader;
       }
       findTimeWorld(name, b, starts, robot, a, find_time_md, find_time_csv);
@@ -582,14 +592,28 @@ int runExperiment(const ExperimentArgs& a) {
     writeFindSummary(a, ro, *store, find_md.str());
     return 0;
   }
-  writeExploreSummary(a, profile, ro, md.str());
+  for (const std::string& dir : a.bundles) {
+    const Bundle b = Bundle::load(dir);
+    if (profile)
+      if (const std::string w = otherRobotWarning(b, profile->name); !w.empty())
+        std::cerr << "[vantage] warning: " << forCommandLine(Error(w, {"robot_profile"})) << "\n";
+    if (!find_time_csv.is_open()) {
+      find_time_csv.open(out / "find_time.csv");
+      find_time_csv << kFindTimeCsvHeader;
+      find_time_md << kFindTimeHeader;
+    }
+    findTimeWorld(fs::path(dir).filename().string(), b, sim::farApartStarts(b), robot, a,
+                  find_time_md, find_time_csv);
+  }
+  if (!worlds.empty()) writeExploreSummary(a, profile, ro, md.str());
   if (find_time_csv.is_open()) {
     std::ofstream(out / "find_time.md")
         << "Expected time to find under the prior ("
         << (a.prior.object.empty() ? std::string("the bundle's: uniform over the container area")
                                    : "object " + a.prior.object)
         << "), exact: the ideal sensor, every container cell's first sight weighted by its prior "
-           "mass (no placements drawn). Starts: the world's named ones and "
+           "mass (no placements drawn). Starts: the world's named ones (far-apart A, B, C for "
+           "worlds and bundles without) and "
         << a.starts << " stratified ones (seed " << a.seed
         << "). E_oracle: the clairvoyant bound (each cell's earliest view from the start). "
            "Ratios are per start, paired, then averaged; the interval is a bootstrap over "
@@ -887,6 +911,10 @@ Run addExperimentCommand(CLI::App& app) {
                 "time to find (default 20; 0: none)")
       ->check(CLI::Range(0, 1000));
   addPriorOptions(c, &a->prior);
+  c->add_option("--bundles", a->bundles,
+                "bundles baked already (e.g. of real OctoMaps): the expected-time comparison on "
+                "each, from far-apart and stratified starts (only these unless --worlds)")
+      ->delimiter(',');
   c->add_option("--find-placements", a->find_placements,
                 "placements of target and distractors per world for --find (default 12)");
   return [a]() { return runExperiment(*a); };

@@ -47,7 +47,7 @@ struct LatencyOptions {
   int64_t max_evaluations = 60000;
   /// Work of the local search at most, in views and atoms walked (deterministic as
   /// max_evaluations, and proportional to time: long plans over many atoms get fewer moves).
-  int64_t max_work = 4'000'000;
+  int64_t max_work = 2'000'000;
   int rollouts = 6;  ///< first views tried with a greedy completion (the best by gain per second)
   /// Wall-clock cap on the local search, seconds; 0: none (only max_evaluations bounds it). A cap
   /// makes plans depend on the machine's speed.
