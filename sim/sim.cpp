@@ -120,14 +120,33 @@ std::vector<double> findCurve(const std::vector<double>& times, const std::vecto
   return p;
 }
 
-std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b) {
+std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b, bool largest_region) {
   auto pose_of = [&](int32_t cell) {
     const int32_t p = b.position_of_cell[cell];
     return Pose2{b.positions[p][0], b.positions[p][1], 0.0};
   };
+  // The largest region: travel times from each position not reached yet, the most reached kept.
+  std::vector<uint8_t> in_largest;
+  if (largest_region) {
+    std::vector<uint8_t> done(b.positions.size(), 0);
+    size_t most = 0;
+    for (size_t p = 0; p < b.positions.size(); ++p) {
+      if (done[p]) continue;
+      const TravelTimes t = travelTimes(b, pose_of(b.cell_of_position[p]));
+      std::vector<uint8_t> here(b.positions.size(), 0);
+      size_t n = 0;
+      for (size_t q = 0; q < b.positions.size(); ++q)
+        if (std::isfinite(t.distance_m[b.cell_of_position[q]])) here[q] = done[q] = 1, ++n;
+      if (n > most) {
+        most = n;
+        in_largest = here;
+      }
+    }
+  }
   int32_t a = -1;
   double best = 1e300;
   for (size_t p = 0; p < b.positions.size(); ++p) {
+    if (!in_largest.empty() && !in_largest[p]) continue;
     const double d = (b.positions[p][0] - b.origin_x_m) + (b.positions[p][1] - b.origin_y_m);
     if (d < best) {
       best = d;

@@ -331,7 +331,7 @@ TEST(Cli, ExperimentWritesTablesAndPlots) {
   EXPECT_EQ(header.rfind("world,start,", 0), 0u);
   int rows = 0;
   while (std::getline(csv, line)) rows += !line.empty();
-  EXPECT_EQ(rows, 12);  // 3 starts × 4 policies
+  EXPECT_EQ(rows, 15);  // 3 starts × 5 policies
   std::ifstream find_csv(dir / "exp/find_time.csv");
   std::getline(find_csv, header);
   EXPECT_NE(header.find("expected_time_to_find_s"), std::string::npos);

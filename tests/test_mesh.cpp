@@ -118,6 +118,32 @@ TEST(Mesh, AnImporterCrashIsOneMessageNamingTheFile) {
   EXPECT_EQ(loadMeshFile(test::sourceDir() / "tests/data/cube.obj").triangles.size(), 12u);
 }
 
+// A <p> index list with a stray byte in it (found by fuzz_mesh): assimp sized an array by the
+// number it made of it and asked for 1.6 GB. The indices are checked before assimp reads the
+// file, against the count of the file's values.
+TEST(Mesh, ADamagedColladaIndexIsRefusedBeforeTheImporterAllocates) {
+  const auto dir = test::scratchDir();
+  std::ifstream in(test::sourceDir() / "tests/fuzz/regressions/mesh/dae_garbage_index_oom",
+                   std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1u);
+  std::string dae = bytes.substr(1);  // byte 0 is the fuzz target's choice of extension
+  std::ofstream(dir / "garbage.dae", std::ios::binary) << dae;
+  try {
+    loadMeshFile(dir / "garbage.dae");
+    ADD_FAILURE() << "the damaged COLLADA file loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a <p> holds"), std::string::npos) << e.what();
+  }
+  // The same index too large, in digits: refused; the file with its bytes fixed: loads.
+  const size_t p = dae.find("<p>0") + 4, end = dae.find(' ', p);
+  std::ofstream(dir / "huge.dae", std::ios::binary)
+      << dae.substr(0, p) << "99999999" << dae.substr(end);
+  EXPECT_THROW(loadMeshFile(dir / "huge.dae"), Error);
+  std::ofstream(dir / "fixed.dae", std::ios::binary) << dae.substr(0, p) << " 1" << dae.substr(end);
+  EXPECT_GT(loadMeshFile(dir / "fixed.dae").triangles.size(), 0u);
+}
+
 TEST(Mesh, ColladaInchUnitsAndInstanceNodes) {
   VANTAGE_REQUIRE_SHARED_DATA();
   // cafe_table.dae: inch units and <instance_node>; 0.913 m square top at 0.775 m.

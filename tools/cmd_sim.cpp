@@ -115,7 +115,8 @@ struct ExperimentArgs {
   int find_placements = 12;
   int starts = 20;  ///< stratified starts per world for the expected-time comparison
   PriorArgs prior;
-  std::vector<std::string> bundles;  ///< baked already (real OctoMaps): the find-time comparison
+  std::vector<std::string> bundles;   ///< baked already (real OctoMaps): the find-time comparison
+  std::vector<std::string> policies;  ///< the explore and --find tables' policies (all when empty)
 };
 
 /// The noise of a rendered sensor: "auto" is none, or nguyen2012 when recognition runs (the
@@ -523,9 +524,6 @@ int runExperiment(const ExperimentArgs& a) {
   std::ostringstream find_md;
   find_md << kFindTableHeader;
   const fs::path out(a.out);
-  fs::create_directories(out / "maps");
-  fs::create_directories(out / "bundles");
-  fs::create_directories(out / "plots");
   const fs::path maps_dir = fs::path(VANTAGE_SOURCE_DIR) / "maps";
   const auto worlds = a.bundles.empty() || !a.worlds.empty()
                           ? experimentWorlds(a, maps_dir)
@@ -534,6 +532,11 @@ int runExperiment(const ExperimentArgs& a) {
     throw Error(
         "--bundles compares the expected time to find: the ideal sensor, --starts >= 1, "
         "no --find");
+  if (!worlds.empty()) {
+    fs::create_directories(out / "maps");
+    fs::create_directories(out / "bundles");
+  }
+  fs::create_directories(out / "plots");
   const Semantics sem = config::readSemantics((maps_dir / "semantics.yaml").string());
   std::optional<RobotProfile> profile;
   if (!a.robot.empty()) profile = loadRobotProfile(a.robot);
@@ -542,13 +545,17 @@ int runExperiment(const ExperimentArgs& a) {
   std::ofstream csv;
   std::ofstream find_time_csv;
   std::ostringstream find_time_md;
-  if (!finding) csv.open(out / "results.csv");
+  if (!finding && !worlds.empty()) csv.open(out / "results.csv");
   csv << "world,start,start_x_m,start_y_m,policy,views,explore_time_s,path_m,coverage,"
          "coverage_ceiling,"
          "mean_find_s,median_find_s,found_fraction,given_up_cells,end_reason\n";
   std::ostringstream md;
-  const std::vector<Policy> policies = {Policy::kViewpointTime, Policy::kViewpointOnly,
-                                        Policy::kFrontier, Policy::kFrontierClusters};
+  std::vector<Policy> policies = {Policy::kViewpointTime, Policy::kViewpointOnly, Policy::kFrontier,
+                                  Policy::kFrontierClusters, Policy::kExpectedTime};
+  if (!a.policies.empty()) {
+    policies.clear();
+    for (const std::string& n : a.policies) policies.push_back(parsePolicy(n));
+  }
   std::vector<std::string> series;
   for (Policy p : policies) series.push_back(policyName(p));
   md << exploreTableHeader(series);
@@ -602,7 +609,7 @@ int runExperiment(const ExperimentArgs& a) {
       find_time_csv << kFindTimeCsvHeader;
       find_time_md << kFindTimeHeader;
     }
-    findTimeWorld(fs::path(dir).filename().string(), b, sim::farApartStarts(b), robot, a,
+    findTimeWorld(fs::path(dir).filename().string(), b, sim::farApartStarts(b, true), robot, a,
                   find_time_md, find_time_csv);
   }
   if (!worlds.empty()) writeExploreSummary(a, profile, ro, md.str());
@@ -890,7 +897,7 @@ Run addExperimentCommand(CLI::App& app) {
   CLI::App* c =
       app.add_subcommand("experiment",
                          "The paper's experiment: every built-in world and the "
-                         "shared small house and cafe, starts A/B/C, four policies: time to "
+                         "shared small house and cafe, starts A/B/C, five policies: time to "
                          "explore, time to find random objects; CSV, Markdown, bar charts, paths.");
   c->add_option("-o,--output", a->out, "output folder (default out/experiment)");
   c->add_option("--shared-data", a->shared, "folder of the shared data (default ../shared/data)");
@@ -911,6 +918,9 @@ Run addExperimentCommand(CLI::App& app) {
                 "time to find (default 20; 0: none)")
       ->check(CLI::Range(0, 1000));
   addPriorOptions(c, &a->prior);
+  c->add_option("--policies", a->policies,
+                "policies of the explore and --find tables (default all five)")
+      ->delimiter(',');
   c->add_option("--bundles", a->bundles,
                 "bundles baked already (e.g. of real OctoMaps): the expected-time comparison on "
                 "each, from far-apart and stratified starts (only these unless --worlds)")

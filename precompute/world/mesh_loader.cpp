@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <string_view>
 
 #include "vantage/core/error.h"
 #include "vantage/core/file_check.h"
@@ -119,9 +121,63 @@ TriangleMesh deserialise(const std::string& bytes, const fs::path& path) {
   return m;
 }
 
+/// COLLADA's index lists (<p>, <vcount>) checked before assimp sees them: its importer sizes
+/// arrays by the indices it reads, so a damaged one (a stray byte parsed as a huge number) asks
+/// for gigabytes. Every index must be digits, below the count of all the file's <float_array>
+/// values (no source holds more), and a <vcount> at most the indices there are.
+void checkColladaIndices(const fs::path& path, uint64_t bytes) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".dae") return;
+  const std::string text = readSmallFile(path, bytes, "mesh file");
+  const auto contents = [&](const std::string& tag, const auto& each) {
+    for (size_t at = text.find("<" + tag); at != std::string::npos;
+         at = text.find("<" + tag, at + 1)) {
+      const size_t after = at + 1 + tag.size();
+      if (after >= text.size() || (text[after] != '>' && text[after] != ' ')) continue;
+      const size_t open = text.find('>', after), close = text.find("</" + tag, after);
+      if (open == std::string::npos || close == std::string::npos || close < open) continue;
+      each(std::string_view(text).substr(open + 1, close - open - 1));
+    }
+  };
+  uint64_t values = 0, indices = 0;
+  const auto tokens = [](std::string_view v, const auto& each) {
+    size_t i = 0;
+    while (i < v.size()) {
+      while (i < v.size() && std::isspace(static_cast<unsigned char>(v[i]))) ++i;
+      const size_t start = i;
+      while (i < v.size() && !std::isspace(static_cast<unsigned char>(v[i]))) ++i;
+      if (i > start) each(v.substr(start, i - start));
+    }
+  };
+  for (const char* array : {"float_array", "int_array"})
+    contents(array, [&](std::string_view v) { tokens(v, [&](std::string_view) { ++values; }); });
+  const auto index = [&](const char* tag, uint64_t bound) {
+    contents(tag, [&](std::string_view v) {
+      tokens(v, [&](std::string_view t) {
+        ++indices;
+        uint64_t n = 0;
+        bool digits = t.size() <= 19;
+        for (const char c : t) {
+          digits = digits && c >= '0' && c <= '9';
+          if (digits) n = 10 * n + static_cast<uint64_t>(c - '0');
+        }
+        if (!digits || n >= bound)
+          throw Error(path.string() + ": mesh could not be loaded: a <" + tag + "> holds '" +
+                      printable(std::string(t), 40) + "', not an index below " +
+                      std::to_string(bound) + " (the file is damaged)");
+      });
+    });
+  };
+  index("p", std::max<uint64_t>(values, 1));
+  index("vcount", indices + 1);
+}
+
 TriangleMesh readMesh(const fs::path& path) {
   // A FIFO or device would block Assimp's reader forever; a folder reads as garbage.
-  regularFileSize(path, "mesh file");
+  const uint64_t bytes = regularFileSize(path, "mesh file");
+  checkColladaIndices(path, bytes);
   const uint64_t limit = std::min<uint64_t>(uint64_t{4} << 30, availableMemoryBytes() / 2);
   TriangleMesh out = deserialise(runIsolated(
                                      path.string() + ": the mesh importer (assimp)",

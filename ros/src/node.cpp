@@ -26,6 +26,9 @@ bool Node::start() {
       throw Error("~mode '" + mode_ + "': expected move_base or publish_only");
     so.policy = parsePolicy(policy_name_);
     bundle_ = std::make_unique<Bundle>(Bundle::load(bundle_path));
+    // ~prior: one weight per container cell (.npy); without it, the bundle's own prior.
+    if (const std::string prior = pnh_.param<std::string>("prior", ""); !prior.empty())
+      so.prior = readPrior(*bundle_, prior);
     warnIfOtherRobot();
     observer_ = std::make_unique<CloudObserver>(*bundle_);
     session_ = std::make_unique<SearchSession>(*bundle_, so);

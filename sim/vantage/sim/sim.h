@@ -70,8 +70,10 @@ std::vector<double> findCurve(const std::vector<double>& times, const std::vecto
 
 /// Three start poses far apart on the navigable grid (for worlds without named ones): A the
 /// navigable cell nearest the grid's lower-left corner, B the farthest from A by path, C the
-/// farthest from both.
-std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b);
+/// farthest from both. With `largest_region`, A is the cell nearest that corner within the
+/// largest connected navigable region (real maps have islands).
+std::vector<std::pair<std::string, Pose2>> farApartStarts(const Bundle& b,
+                                                          bool largest_region = false);
 
 /// Paths of episodes over the potential location map (paper Fig. 10), one colour per episode.
 void plotPaths(const Bundle& b, const std::vector<const Episode*>& episodes,
