@@ -224,8 +224,8 @@ ExpectedTimePlanner::ExpectedTimePlanner(const Bundle& b, std::vector<double> pr
 
 LatencyProblem ExpectedTimePlanner::problem(const SearchState& s, const TravelTimes& tt,
                                             const Pose2& robot, const DecideOptions& d,
-                                            std::vector<int64_t>* views,
-                                            double* reachable_mass) const {
+                                            std::vector<int64_t>* views, double* reachable_mass,
+                                            int64_t extra, const TravelTimes* extra_tt) const {
   const Bundle& b = *b_;
   std::vector<uint8_t> banned(static_cast<size_t>(b.viewpoints()), 0);
   for (const int64_t v : d.blacklist)
@@ -252,6 +252,31 @@ LatencyProblem ExpectedTimePlanner::problem(const SearchState& s, const TravelTi
     });
     if (any) keys.push_back(j);  // else nothing was pushed under its index
   }
+  // A view that is not a key view (today's greedy choice), last, with its own travel times.
+  const size_t kExtra = keys_.views.size();
+  if (extra >= 0 && extra_tt && allowed(extra)) {
+    const auto index = static_cast<int32_t>(keys.size());
+    bool any = false;
+    v.forEach(extra, [&](int32_t c) {
+      if (s.explored(c) || prior_[c] <= 0) return;
+      seen_by[c].push_back(index);
+      any = true;
+    });
+    if (any) keys.push_back(kExtra);
+  }
+  const auto viewOf = [&](size_t key) { return key == kExtra ? extra : keys_.views[key]; };
+  // τ(a → b) when one of them is the extra view: its travel times give the (symmetric) path.
+  const auto leg = [&](size_t a, size_t bk) {
+    if (a != kExtra && bk != kExtra) return keys_.time(a, bk);
+    const int64_t from = viewOf(a), to = viewOf(bk);
+    const int64_t other = a == kExtra ? to : from;
+    const double dist = extra_tt->distance_m[b.cell_of_position[b.positionOf(other)]];
+    const double turn =
+        std::abs(std::remainder(b.viewPose(to).yaw_rad - b.viewPose(from).yaw_rad, 2 * M_PI));
+    const double tilt = std::abs(b.viewTilt(to) - b.viewTilt(from));
+    return dist / r_.v_lin_mps + std::max(turn / r_.omega_radps, tilt / r_.tilt_radps) +
+           r_.t_dwell_s;
+  };
   LatencyProblem p;
   const size_t n = keys.size();
   p.view_atoms.resize(n);
@@ -279,13 +304,12 @@ LatencyProblem ExpectedTimePlanner::problem(const SearchState& s, const TravelTi
   p.start_time.resize(n);
   p.travel.resize(n * n);
   for (size_t j = 0; j < n; ++j) {
-    const int64_t vp = keys_.views[keys[j]];
-    p.start_time[j] = viewpointTime(b, tt, robot, vp, r_, d.camera_tilt_rad);
-    for (size_t m = 0; m < n; ++m) p.travel[j * n + m] = keys_.time(keys[j], keys[m]);
+    p.start_time[j] = viewpointTime(b, tt, robot, viewOf(keys[j]), r_, d.camera_tilt_rad);
+    for (size_t m = 0; m < n; ++m) p.travel[j * n + m] = leg(keys[j], keys[m]);
   }
   if (views) {
     views->clear();
-    for (const size_t j : keys) views->push_back(keys_.views[j]);
+    for (const size_t j : keys) views->push_back(viewOf(j));
   }
   if (reachable_mass) *reachable_mass = reachable;
   return p;
@@ -298,8 +322,17 @@ ExpectedTimePlan ExpectedTimePlanner::plan(const SearchState& s, const TravelTim
   ExpectedTimePlan out;
   for (int64_t c = 0; c < b.cells(); ++c)
     if (!s.explored(c)) out.unseen_mass += prior_[c];
+  // Today's greedy choice (viewpoint_time) joins the key views when it is not one, so that a
+  // first view the key views lack can still be taken (and the plan is never blind to it).
+  const Decision greedy = decide(b, s, tt, robot, Policy::kViewpointTime, r_, d);
+  TravelTimes greedy_tt;
+  int64_t extra = -1;
+  if (greedy.viewpoint >= 0 && key_of_[static_cast<size_t>(greedy.viewpoint)] < 0) {
+    extra = greedy.viewpoint;
+    greedy_tt = travelTimes(b, b.viewPose(extra));
+  }
   std::vector<int64_t> views;
-  const LatencyProblem p = problem(s, tt, robot, d, &views, &out.reachable_mass);
+  const LatencyProblem p = problem(s, tt, robot, d, &views, &out.reachable_mass, extra, &greedy_tt);
   // The previous plan in this instance's indices.
   std::vector<int32_t> warm;
   for (const int64_t vp : previous) {
@@ -310,7 +343,7 @@ ExpectedTimePlan ExpectedTimePlanner::plan(const SearchState& s, const TravelTim
   if (out.search.order.empty() || !std::isfinite(out.search.cost)) {
     // No key view sees unexplored mass: the rest of the area by the paper's rule.
     out.fallback = true;
-    out.decision = decide(b, s, tt, robot, Policy::kViewpointTime, r_, d);
+    out.decision = greedy;
     return out;
   }
   for (const int32_t k : out.search.order) out.sequence.push_back(views[k]);

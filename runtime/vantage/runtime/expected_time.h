@@ -5,7 +5,8 @@
 /// reduced set of key views (orientations whose cells another orientation of the same position
 /// sees pruned; a greedy weighted set cover of the prior mass and randomised covers, merged) and
 /// their travel-time table. At each decision: the key views' unseen mass from the search state,
-/// grouped into atoms, and latency.h's planner over them.
+/// grouped into atoms, with today's greedy choice (viewpoint_time's) among them when it is not a
+/// key view, and latency.h's planner over them.
 
 #include <cstdint>
 #include <limits>
@@ -80,10 +81,12 @@ class ExpectedTimePlanner {
   const std::vector<double>& prior() const { return prior_; }
 
   /// The instance at this state: the allowed, reachable key views that see unexplored mass and
-  /// their atoms (`views` gets their bundle viewpoints).
+  /// their atoms (`views` gets their bundle viewpoints), and `extra` (a viewpoint that is not a
+  /// key view, with its travel times extra_tt) last when it sees unexplored mass.
   LatencyProblem problem(const SearchState& s, const TravelTimes& tt, const Pose2& robot,
                          const DecideOptions& d, std::vector<int64_t>* views,
-                         double* reachable_mass) const;
+                         double* reachable_mass, int64_t extra = -1,
+                         const TravelTimes* extra_tt = nullptr) const;
   /// The decision from `robot` (tt: its full travel times). `previous`: the last plan's
   /// sequence, which seeds this one.
   ExpectedTimePlan plan(const SearchState& s, const TravelTimes& tt, const Pose2& robot,
