@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "vantage/core/error.h"
@@ -15,14 +17,19 @@ namespace fs = std::filesystem;
 namespace {
 
 // Reads a binary (P5) or ASCII (P2) PGM with maxval ≤ 255; returns image rows top to bottom.
+// The declared size is checked against the file's length before the pixels are allocated: a
+// P5 body holds one byte a pixel, a P2 body at least a digit and a separator a pixel.
 std::vector<uint8_t> readPgm(const fs::path& path, int* width, int* height) {
+  const uint64_t file_bytes = regularFileSize(path, "map image");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open the map image");
-  std::string magic;
-  in >> magic;
-  if (magic != "P5" && magic != "P2")
-    throw Error(path.string() + ": not a PGM image (magic '" + magic + "', expected P5 or P2)");
-  auto next_int = [&]() {
+  char magic[2] = {0, 0};
+  in.read(magic, 2);
+  const bool p5 = in.gcount() == 2 && magic[0] == 'P' && magic[1] == '5';
+  const bool p2 = in.gcount() == 2 && magic[0] == 'P' && magic[1] == '2';
+  // Only the two bytes that decide it are looked at; nothing of another file is echoed.
+  if (!p5 && !p2) throw Error(path.string() + ": not a PGM image (it must begin with P5 or P2)");
+  auto next_int = [&](const char* what) {
     while (true) {
       in >> std::ws;
       if (in.peek() == '#') {
@@ -30,39 +37,55 @@ std::vector<uint8_t> readPgm(const fs::path& path, int* width, int* height) {
         std::getline(in, comment);
         continue;
       }
-      int v = -1;
-      if (!(in >> v)) throw Error(path.string() + ": truncated PGM header");
-      return v;
+      long long v = -1;
+      if (!(in >> v)) throw Error(path.string() + ": truncated PGM header (no " + what + ")");
+      if (v < 0 || v > std::numeric_limits<int>::max())
+        throw Error(path.string() + ": PGM " + what + " " + std::to_string(v) + " is out of range");
+      return static_cast<int>(v);
     }
   };
-  *width = next_int();
-  *height = next_int();
-  const int maxval = next_int();
+  *width = next_int("width");
+  *height = next_int("height");
+  const int maxval = next_int("maxval");
   if (*width <= 0 || *height <= 0 || maxval <= 0 || maxval > 255)
     throw Error(path.string() + ": unsupported PGM (size " + std::to_string(*width) + "x" +
-                std::to_string(*height) + ", maxval " + std::to_string(maxval) + ")");
-  std::vector<uint8_t> px(static_cast<size_t>(*width) * *height);
-  if (magic == "P5") {
-    in.get();  // the single whitespace after maxval
+                std::to_string(*height) + ", maxval " + std::to_string(maxval) +
+                "; vantage reads 8-bit PGMs)");
+  const uint64_t pixels = static_cast<uint64_t>(*width) * static_cast<uint64_t>(*height);
+  if (p5) in.get();  // the single whitespace after maxval
+  const auto header = static_cast<uint64_t>(std::max<std::streamoff>(0, in.tellg()));
+  const uint64_t body = file_bytes > header ? file_bytes - header : 0;
+  const uint64_t needed = p5 ? pixels : 2 * pixels;  // P2: a separator before each pixel
+  if (body < needed)
+    throw Error(path.string() + ": PGM declares " + std::to_string(*width) + " x " +
+                std::to_string(*height) + " pixels but holds " + std::to_string(body) +
+                " bytes after its header (a truncated or damaged image)");
+  std::vector<uint8_t> px(pixels);
+  if (p5) {
     in.read(reinterpret_cast<char*>(px.data()), static_cast<std::streamsize>(px.size()));
     if (in.gcount() != static_cast<std::streamsize>(px.size()))
       throw Error(path.string() + ": truncated PGM data");
   } else {
-    for (auto& p : px) p = static_cast<uint8_t>(next_int());
+    for (auto& p : px) {
+      const int v = next_int("pixel");
+      if (v > maxval)
+        throw Error(path.string() + ": PGM pixel " + std::to_string(v) + " above maxval " +
+                    std::to_string(maxval));
+      p = static_cast<uint8_t>(v);
+    }
   }
   if (maxval != 255)
-    for (auto& p : px) p = static_cast<uint8_t>(p * 255 / maxval);
+    for (auto& p : px) p = static_cast<uint8_t>(std::min(255, p * 255 / maxval));
   return px;
 }
 
 }  // namespace
 
-OccupancyGrid2D readMapServerYaml(const fs::path& yaml_path) {
+OccupancyGrid2D readMapServerYaml(const fs::path& yaml_path, const std::string& required_image) {
   YAML::Node y;
+  const std::string text = readSmallFile(yaml_path, 1 << 20, "map YAML");
   try {
-    y = YAML::LoadFile(yaml_path.string());
-  } catch (const YAML::BadFile&) {
-    throw Error(yaml_path.string() + ": cannot open the map YAML");
+    y = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(yaml_path.string() + ": invalid YAML: " + e.what());
   }
@@ -84,6 +107,12 @@ OccupancyGrid2D readMapServerYaml(const fs::path& yaml_path) {
   } catch (const YAML::Exception& e) {
     throw Error(yaml_path.string() +
                 ": not a map_server YAML (needs image, resolution, origin): " + e.what());
+  }
+  if (!required_image.empty()) {
+    if (image.string() != required_image)
+      throw Error(yaml_path.string() + ": its image must be " + required_image +
+                  " beside it, not '" + printable(image.string()) +
+                  "' (a bundle reads no file outside itself)");
   }
   if (image.is_relative()) image = yaml_path.parent_path() / image;
   std::vector<uint8_t> px = readPgm(image, &g.width, &g.height);

@@ -207,7 +207,11 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   validateVisibility(b, fail);
   validateStrengths(b, fail);
   b.container_class = bundle::checkContainers(dir, m);
-  b.potential = readMapServerYaml(dir / f::kPotentialYaml);
+  try {
+    b.potential = readMapServerYaml(dir / f::kPotentialYaml, f::kPotentialPgm);
+  } catch (const Error& e) {
+    throw Error(e.what() + fix);
+  }
   const auto& pm = m.sizes.potential_map;
   if (b.potential.width != pm.width || b.potential.height != pm.height ||
       std::abs(b.potential.resolution_m - pm.cell_m) > 1e-9 ||

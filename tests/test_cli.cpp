@@ -274,6 +274,52 @@ TEST(Cli, PlansTheNextViewAndRefusesBadPoses) {
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --explored short.npy", dir), "explored mask");
 }
 
+// Issue 34, class 2: --write-explored replaces only a mask vantage wrote (its record names it),
+// and only with --force or in place; a mask of another bundle is never read as this one's.
+TEST(Cli, AnExploredMaskReplacesOnlyAMaskAndIsReadOnlyByItsBundle) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
+  const std::string plan = "plan b --pose 2.5,1.5,0 ";
+  // A copy of the bundle's own array (uint8 or not) is another file's data: never replaced.
+  fs::copy_file(dir / "b/viewpoints.npy", dir / "vp.npy");
+  writeNpy(dir / "user.npy", {5}, std::vector<uint8_t>(5, 7));
+  const std::string vp_hash = sha256File(dir / "vp.npy");
+  for (const char* f : {"vp.npy", "user.npy"})
+    expectOneLineError(vantage(plan + "--write-explored " + f + " --force", dir),
+                       "is not an explored mask vantage wrote");
+  EXPECT_EQ(sha256File(dir / "vp.npy"), vp_hash);
+  // A new mask comes with its record: the bundle's identity, the command.
+  ASSERT_EQ(vantage(plan + "--write-explored m.npy", dir).code, 0);
+  const auto record = nlohmann::json::parse(std::ifstream(dir / "m.npy.json"));
+  EXPECT_EQ(record["bundle_manifest_sha256"], sha256File(dir / "b/manifest.json"));
+  EXPECT_GT(record["explored"].get<int64_t>(), 0);
+  EXPECT_EQ(record["cells"].get<int64_t>(), readNpy(dir / "m.npy").count());
+  // An existing mask: replaced with --force, or updated in place when it is the input too.
+  expectOneLineError(vantage(plan + "--write-explored m.npy", dir), "--force");
+  EXPECT_EQ(vantage(plan + "--write-explored m.npy --force", dir).code, 0);
+  EXPECT_EQ(vantage(plan + "--explored m.npy --write-explored m.npy", dir).code, 0);
+  // A numpy-made mask (no record) is read on its size, and may be updated in place.
+  writeNpy(dir / "np.npy", {readNpy(dir / "m.npy").count()},
+           std::vector<uint8_t>(static_cast<size_t>(readNpy(dir / "m.npy").count()), 0));
+  EXPECT_EQ(vantage(plan + "--explored np.npy --write-explored np.npy", dir).code, 0);
+  // A record vantage did not write is not replaced either.
+  test::writeText(dir / "n.npy.json", "{\"mine\": 1}");
+  expectOneLineError(vantage(plan + "--write-explored n.npy --force", dir),
+                     "n.npy.json: exists and is not a mask record vantage wrote");
+  EXPECT_FALSE(fs::exists(dir / "n.npy"));
+  // The same room baked again with other options is another bundle: its mask is refused here.
+  ASSERT_EQ(vantage("bake room.bt --semantics '" + kSemantics + "' -o b4 --yaws 4 -q", dir).code,
+            0);
+  ASSERT_EQ(vantage("plan b4 --pose 2.5,1.5,0 --write-explored m4.npy", dir).code, 0);
+  ASSERT_EQ(readNpy(dir / "m4.npy").count(), readNpy(dir / "m.npy").count());
+  expectOneLineError(vantage(plan + "--explored m4.npy", dir),
+                     "is the explored mask of another bundle");
+  // A mask holds 0 and 1.
+  writeNpy(dir / "bad.npy", {readNpy(dir / "m.npy").count()},
+           std::vector<uint8_t>(static_cast<size_t>(readNpy(dir / "m.npy").count()), 2));
+  expectOneLineError(vantage(plan + "--explored bad.npy", dir), "a mask holds 0 and 1 only");
+}
+
 TEST(Cli, ExpectedTimePlansUnderAPriorAndSimMeasuresIt) {
   const fs::path dir = test::scratchDir();
   ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
@@ -536,7 +582,8 @@ TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
   expectOneLineError(vantage("recognize x.pcd --models m", dir), "no such model store folder");
   expectOneLineError(vantage("recognize x.pcd --pose 2.3,1.6,2.6", dir), "--bundle");
   test::writeText(dir / "precious.npy", "not a mask");
-  expectOneLineError(vantage(obs + "x.pcd --write-explored precious.npy", dir), "--force");
+  expectOneLineError(vantage(obs + "x.pcd --write-explored precious.npy", dir),
+                     "precious.npy: exists and is not an explored mask vantage wrote");
 }
 
 TEST(Cli, TrainsAStoreRecognisesWithItAndSearchesUntilFound) {
@@ -780,7 +827,7 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
   expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot essay.txt --force", dir),
                      "is not a PNG image");
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --write-explored essay.txt --force", dir),
-                     "is not an .npy array");
+                     "is not an explored mask vantage wrote");
   if (VANTAGE_HAVE_PCL) {
     expectOneLineError(
         vantage("render '" + kRoom + "' --pose 2.5,1.5,0 -o f.pcd --depth-png essay.txt --force",

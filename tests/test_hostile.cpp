@@ -275,6 +275,21 @@ TEST(BundleReader, RefusesEditedArraysWhoseHashesWereUpdated) {
          reseal(d, "", [](nlohmann::json& m) { m["sizes"]["total_area_m2"] = -1; });
        },
        "sizes.total_area_m2"},
+      {"a potential map whose image lies outside the bundle",
+       [](const fs::path& d) {
+         const fs::path elsewhere = d.parent_path() / "elsewhere.pgm";
+         fs::copy_file(d / "potential.pgm", elsewhere, fs::copy_options::overwrite_existing);
+         std::ofstream(d / "potential.yaml")
+             << "image: " << elsewhere.string() << "\nresolution: 0.1\norigin: [0, 0, 0]\n";
+         reseal(d, "potential.yaml");
+       },
+       "its image must be potential.pgm beside it"},
+      {"a potential map that declares more pixels than it holds",
+       [](const fs::path& d) {
+         std::ofstream(d / "potential.pgm") << "P5\n99999 99999\n255\n" << std::string(12, 'x');
+         reseal(d, "potential.pgm");
+       },
+       "potential.pgm: PGM declares 99999 x 99999 pixels but holds 12 bytes"},
       {"a 3D map grid no bake makes",
        [](const fs::path& d) {
          reseal(d, "", [](nlohmann::json& m) { m["map"]["grid"]["size"] = {65536, 65537, 44}; });

@@ -41,6 +41,68 @@ TEST(MapServer, RejectsMissingAndBrokenFiles) {
   }
 }
 
+TEST(MapServer, ABundlesPotentialMapReadsNothingOutsideTheBundle) {
+  const auto dir = test::scratchDir();
+  const auto outside = dir / "elsewhere";
+  std::filesystem::create_directories(outside);
+  // A valid PGM elsewhere, and a text file whose first line must not reach any message.
+  test::writeText(outside / "m.pgm", std::string("P5\n1 1\n255\n") + '\xfe');
+  test::writeText(outside / "secret.txt", "root:x:0:0:secret line\n");
+  const std::string rest = "\nresolution: 0.1\norigin: [0, 0, 0]\n";
+  for (const std::string& image :
+       {(outside / "m.pgm").string(), std::string("../m.pgm"), std::string("sub/potential.pgm"),
+        (outside / "secret.txt").string(), std::string("/dev/zero")}) {
+    test::writeText(dir / "potential.yaml", "image: " + image + rest);
+    try {
+      readMapServerYaml(dir / "potential.yaml", "potential.pgm");
+      FAIL() << image << " was read";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("a bundle reads no file outside itself"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // Read as a plain map_server map, the text file is no PGM, and its content is not echoed.
+  test::writeText(dir / "plain.yaml", "image: " + (outside / "secret.txt").string() + rest);
+  try {
+    readMapServerYaml(dir / "plain.yaml");
+    FAIL() << "a text file read as a PGM";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find("root:x"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not a PGM"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MapServer, DeclaredSizeIsCheckedAgainstTheFileBeforeAllocating) {
+  const auto dir = test::scratchDir();
+  test::writeText(dir / "m.yaml", "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  // 99999 x 99999 would be 9.3 GiB; the file holds a few bytes.
+  for (const std::string& header :
+       {"P5\n99999 99999\n255\n", "P2\n99999 99999\n255\n", "P5\n3000000000 2\n255\n"}) {
+    test::writeText(dir / "m.pgm", header + "abc");
+    try {
+      readMapServerYaml(dir / "m.yaml");
+      FAIL() << header << " was accepted";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("bytes after its header") != std::string::npos ||
+                  what.find("out of range") != std::string::npos)
+          << what;
+    }
+  }
+  // A folder or a FIFO in place of the image is refused before it is opened.
+  std::filesystem::create_directories(dir / "folder.pgm");
+  test::writeText(dir / "f.yaml", "image: folder.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  EXPECT_THROW(readMapServerYaml(dir / "f.yaml"), Error);
+  // An ASCII pixel above maxval is no pixel of this image.
+  test::writeText(dir / "m.pgm", "P2\n2 1\n15\n3 99\n");
+  EXPECT_THROW(readMapServerYaml(dir / "m.yaml"), Error);
+  test::writeText(dir / "m.pgm", "P2\n2 1\n15\n3 15\n");
+  const OccupancyGrid2D g = readMapServerYaml(dir / "m.yaml");
+  EXPECT_EQ(g.cells.size(), 2u);
+  EXPECT_EQ(g.at(1, 0), OccupancyGrid2D::Cell::kFree);  // 15 of 15: white
+}
+
 TEST(MapServer, ReadsTheSmallHouseMap) {
   VANTAGE_REQUIRE_SHARED_DATA();
   const auto g = readMapServerYaml(test::sharedData() / "env_small_house/maps/map.yaml");

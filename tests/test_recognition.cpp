@@ -424,9 +424,15 @@ TEST(Store, TheRulesByHand) {
   pr.chosen_k = 7;
   pr.k_rule = "the rule";
   ModelStoreInfo info;
-  training::chooseK(pr, 5, &info);
+  training::chooseK(pr, 5, 100, &info);
   EXPECT_EQ(info.k, 7);
   EXPECT_EQ(info.k_source, "the rule, on 5 rendered test scenes disjoint from training");
+  // Never more neighbours than the store holds (K = 25 chosen with 22 signatures made a store
+  // every reader refused).
+  pr.chosen_k = 25;
+  training::chooseK(pr, 5, 22, &info);
+  EXPECT_EQ(info.k, 22);
+  EXPECT_NE(info.k_source.find("at most the store's 22 signatures"), std::string::npos);
 }
 
 TEST(Train, RenderedViewsOfUnseenPosesAreRecognised) {

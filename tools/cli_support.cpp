@@ -37,6 +37,11 @@ bool parseNumberList(const std::string& text, std::vector<double>* v) {
 
 const std::vector<std::string>& commandLine() { return g_command_line; }
 
+nlohmann::json outputRecord() {
+  return {
+      {"vantage_version", VANTAGE_VERSION}, {"command", commandLine()}, {"created_utc", utcNow()}};
+}
+
 Pose2 parsePoseArg(const std::string& text, const std::string& flag, bool yaw_optional) {
   std::vector<double> v;
   const bool ok = parseNumberList(text, &v);

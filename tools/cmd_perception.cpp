@@ -357,8 +357,8 @@ int runObserve(const ObserveArgs& a) {
   oo.clip_to_depth_range = !a.all_depths;
   const CloudObserver observer(b, oo);
   std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
-  if (!a.explored.empty()) explored = config::readExploredMask(a.explored, b.cells());
-  config::checkMaskOutput(a.write_explored, b.cells(), a.force);
+  if (!a.explored.empty()) explored = config::readExploredMask(a.explored, b);
+  config::checkMaskOutput(a.write_explored, b, a.force, a.explored);
   if (!a.plot.empty()) checkFileOutput(a.plot, a.force, file_kind::kPng);
   PointCloud cloud = readPcd(a.cloud);
   const bool registered = !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity());
@@ -387,9 +387,7 @@ int runObserve(const ObserveArgs& a) {
   for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
   json j = observationJson(o, explored, b, observer.toleranceM(), pose.has_value());
   if (!a.write_explored.empty()) {
-    outs.file(
-        a.write_explored, [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, explored); },
-        file_kind::kNpy);
+    config::stageExploredMask(&outs, a.write_explored, b, explored, outputRecord());
     j["wrote_explored"] = a.write_explored;
   }
   outs.commit();

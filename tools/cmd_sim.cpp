@@ -62,14 +62,14 @@ int runPlan(const PlanArgs& a) {
   BundleLoadOptions lo;
   lo.expected_map = a.map;
   const Bundle b = Bundle::load(a.bundle, lo);
-  config::checkMaskOutput(a.write_explored, b.cells(), a.force);
+  config::checkMaskOutput(a.write_explored, b, a.force, a.explored);
   std::optional<RobotProfile> profile;
   SessionOptions so;
   so.policy = parsePolicy(a.policy);
   so.robot = robotFor(a.robot, b, &profile);
   so.prior = priorFor(b, a.prior);
   SearchSession session(b, so);
-  if (!a.explored.empty()) session.setExploredMask(config::readExploredMask(a.explored, b.cells()));
+  if (!a.explored.empty()) session.setExploredMask(config::readExploredMask(a.explored, b));
   for (const int64_t v : a.blacklist) session.blacklist(v);
   session.setCameraTilt(a.camera_tilt_deg * M_PI / 180.0);
   if (!a.region.empty()) session.setRegion(parsePolygonArg(a.region, "--region"));
@@ -78,10 +78,10 @@ int runPlan(const PlanArgs& a) {
   if (profile) j["robot"] = config::toJson(*profile);
   if (!plan.done() && !a.write_explored.empty()) {
     session.taken(plan.decision.viewpoint);  // the ideal sensor: the view's cells become explored
-    writeAtomically(
-        a.write_explored,
-        [&](const fs::path& tmp) { writeNpy(tmp, {b.cells()}, session.search().exploredMask()); },
-        true, file_kind::kNpy);
+    AtomicOutputs outs(true);                // checked by checkMaskOutput
+    config::stageExploredMask(&outs, a.write_explored, b, session.search().exploredMask(),
+                              outputRecord());
+    outs.commit();
     j["wrote_explored"] = a.write_explored;
   }
   std::cout << dumpJson(j) << "\n";

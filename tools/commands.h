@@ -71,6 +71,8 @@ Prior priorFor(const Bundle& b, const PriorArgs& a);
 
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();
+/// What every output's record starts with: vantage's version, the command line, the time (UTC).
+nlohmann::json outputRecord();
 void setCommandLine(int argc, char** argv);
 
 }  // namespace vantage::cli

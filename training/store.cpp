@@ -118,7 +118,7 @@ json testStore(const fs::path& folder, const std::vector<CatalogObject>& objects
   if (progress) scenes_done = [&](int64_t d, int64_t t) { progress("test scenes", d, t); };
   const TestSet test = renderTestSet(objects, store, o.train, to, scenes_done);
   const PrCurves single = prCurves(test, info.classes, 0, info.unknown_distance);
-  chooseK(single, test.scenes, &info);
+  chooseK(single, test.scenes, store.size(), &info);
   plotPrCurves(single,
                "precision and recall against K (" + std::to_string(test.scenes) +
                    " test scenes, single frames)",
@@ -184,10 +184,12 @@ void chooseUnknownDistance(const ModelStore& store, ModelStoreInfo* info) {
       ") of the training signatures' χ² distance to their nearest other training signature";
 }
 
-void chooseK(const PrCurves& pr, int64_t scenes, ModelStoreInfo* info) {
-  info->k = pr.chosen_k;
+void chooseK(const PrCurves& pr, int64_t scenes, int64_t signatures, ModelStoreInfo* info) {
+  info->k = static_cast<int>(std::clamp<int64_t>(pr.chosen_k, 1, std::max<int64_t>(1, signatures)));
   info->k_source =
       pr.k_rule + ", on " + std::to_string(scenes) + " rendered test scenes disjoint from training";
+  if (info->k < pr.chosen_k)
+    info->k_source += "; at most the store's " + std::to_string(signatures) + " signatures";
 }
 
 TrainedStore writeStore(const fs::path& folder, const std::vector<CatalogObject>& objects,
@@ -213,6 +215,13 @@ TrainedStore writeStore(const fs::path& folder, const std::vector<CatalogObject>
   if (!evaluation.is_null()) extra["evaluation"] = evaluation;
   info.extra_json = extra.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   ModelStore::write(folder, info, ts.data, true);
+  // The writer never leaves what the reader refuses: read back before the caller renames it in.
+  try {
+    ModelStore::load(folder);
+  } catch (const Error& e) {
+    throw Error(std::string("the model store just trained does not read back (") + e.what() +
+                "); nothing was written: please report this with the command line");
+  }
   return made;
 }
 

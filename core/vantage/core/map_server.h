@@ -23,9 +23,16 @@ struct OccupancyGrid2D {
 };
 
 /// Reads a map_server YAML (image, resolution, origin, negate, occupied_thresh, free_thresh;
-/// mode trinary) and its PGM, classifying pixels as map_server does.
+/// mode trinary) and its PGM, classifying pixels as map_server does. Both must be regular files
+/// (a FIFO or device is refused before it is opened); the PGM's declared size is checked against
+/// its length before its pixels are allocated.
+/// @param[in] required_image when not empty, the YAML's `image:` must be exactly this plain file
+///            name, read beside the YAML (a bake bundle's potential map: nothing outside the
+///            bundle, nothing its manifest does not hash); otherwise any path, relative to the
+///            YAML's folder, as map_server takes it.
 /// @throws Error naming the file and the problem.
-OccupancyGrid2D readMapServerYaml(const std::filesystem::path& yaml_path);
+OccupancyGrid2D readMapServerYaml(const std::filesystem::path& yaml_path,
+                                  const std::string& required_image = {});
 
 /// Writes a map_server pair: `yaml_path` and, beside it, the PGM `image_name` (P5). `pixels` are
 /// grey values, row 0 = the bottom row of the map (y = origin), as in OccupancyGrid2D; map_server

@@ -44,9 +44,10 @@ void checkTrainingSet(const TrainingSet& ts);
 /// info->unknown_distance and info->unknown_rule.
 void chooseUnknownDistance(const ModelStore& store, ModelStoreInfo* info);
 
-/// K from the single-frame curves of `scenes` test scenes (pr.chosen_k, by prCurves' rule): sets
-/// info->k and info->k_source.
-void chooseK(const PrCurves& pr, int64_t scenes, ModelStoreInfo* info);
+/// K from the single-frame curves of `scenes` test scenes (pr.chosen_k, by prCurves' rule), at
+/// most the store's `signatures` (a vote over more neighbours than the store holds is the same
+/// vote, and the reader refuses such a K): sets info->k and info->k_source.
+void chooseK(const PrCurves& pr, int64_t scenes, int64_t signatures, ModelStoreInfo* info);
 
 /// What writeStore made, for the caller to report.
 struct TrainedStore {
