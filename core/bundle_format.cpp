@@ -1,5 +1,6 @@
 #include "vantage/core/bundle_format.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -243,7 +244,9 @@ void readMapGrid(const Reader& r, Manifest* mp) {
       r.fail("map.grid.size", "must hold three whole numbers 0 to 2^20");
     m.map_grid_size[a] = static_cast<int32_t>(size[a]);
   }
-  if (!(m.map_resolution_m > 0)) r.fail("map.resolution_m", "must be > 0");
+  // The bake's voxels: a millimetre to a metre (OctoMaps are 1-20 cm).
+  if (!(m.map_resolution_m >= 1e-3 && m.map_resolution_m <= 1))
+    r.fail("map.resolution_m", "must be 0.001 to 1 m");
 }
 
 /// The bake's options as a record, the coverage record, the object and robot they name.
@@ -329,6 +332,7 @@ void readTimingsAndFloor(const Reader& r, Manifest* mp) {
   c.floor_height_m = m.floor_height_m;
   if (c.tilts_deg.empty() || static_cast<int64_t>(c.tilts_deg.size()) > s.orientations)
     r.fail("options.tilts_deg", "must list 1 to orientations tilts");
+  m.yaws = r.integer32("options.yaws", 1, 64);
 }
 
 void readVisibilityStats(const Reader& r, Manifest* mp) {
@@ -376,6 +380,34 @@ Manifest readManifest(const fs::path& dir) {
   return m;
 }
 
+void checkDerived(const fs::path& dir, const Manifest& m) {
+  const auto fail = [&](const std::string& key, const std::string& what) {
+    throw Error(dir.string() + ": manifest.json: '" + key + "' " + what + kFix);
+  };
+  const auto& s = m.sizes;
+  // Derived sizes agree with what they derive from: the area is the cells' (each r × r), the
+  // viewpoint grid a whole multiple of the map's cells, the potential map on the map's cells.
+  const double cell_m2 = m.map_resolution_m * m.map_resolution_m;
+  if (std::abs(s.total_area_m2 - static_cast<double>(s.targets) * cell_m2) >
+      1e-6 * std::max(1.0, s.total_area_m2))
+    fail("sizes.total_area_m2", "is not sizes.targets × map.resolution_m² (" +
+                                    std::to_string(static_cast<double>(s.targets) * cell_m2) +
+                                    " m²)");
+  const double stride = s.viewpoint_grid.cell_m / m.map_resolution_m;
+  if (!(stride >= 1 - 1e-6 && std::abs(stride - std::round(stride)) < 1e-6))
+    fail("sizes.viewpoint_grid.stride_m", "must be a whole multiple of map.resolution_m");
+  if (!(s.potential_map.cell_m > 0 && s.potential_map.cell_m <= s.viewpoint_grid.cell_m + 1e-9))
+    fail("sizes.potential_map.resolution_m", "must be > 0 and at most the viewpoint stride");
+  const double z0 = m.map_grid_origin_m[2] - m.map_resolution_m;
+  const double z1 = m.map_grid_origin_m[2] + (m.map_grid_size[2] + 1) * m.map_resolution_m;
+  if (!(m.floor_height_m >= z0 && m.floor_height_m <= z1))
+    fail("floor_height_m", "must lie within the map's heights (" + std::to_string(z0) + " to " +
+                               std::to_string(z1) + " m)");
+  if (static_cast<int64_t>(m.yaws) * static_cast<int64_t>(m.camera.tilts_deg.size()) !=
+      s.orientations)
+    fail("sizes.orientations", "is not options.yaws × the number of options.tilts_deg");
+}
+
 std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
   std::vector<std::string> problems;
   std::error_code ec;
@@ -402,7 +434,30 @@ std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
   return problems;
 }
 
-std::vector<std::string> checkContainers(const fs::path& dir, const Manifest& m) {
+namespace {
+
+/// Whether (x, y) lies inside the polygon or within `slack` of its edges.
+bool nearPolygon(const std::vector<std::array<double, 2>>& poly, double x, double y, double slack) {
+  bool inside = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const auto& a = poly[i];
+    const auto& b = poly[j];
+    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0])
+      inside = !inside;
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double len2 = dx * dx + dy * dy;
+    const double t =
+        len2 > 0 ? std::clamp(((x - a[0]) * dx + (y - a[1]) * dy) / len2, 0.0, 1.0) : 0.0;
+    const double ex = a[0] + t * dx - x, ey = a[1] + t * dy - y;
+    if (ex * ex + ey * ey <= slack * slack) return true;
+  }
+  return inside;
+}
+
+}  // namespace
+
+std::vector<std::string> checkContainers(const fs::path& dir, const Manifest& m,
+                                         const float* targets) {
   const fs::path path = dir / files::kContainers;
   const auto fail = [&](const std::string& what) {
     throw Error(path.string() + ": " + what + kFix);
@@ -417,6 +472,8 @@ std::vector<std::string> checkContainers(const fs::path& dir, const Manifest& m)
          std::to_string(m.sizes.containers));
   std::vector<bool> seen(list.size() + 1, false);
   std::vector<std::string> classes(list.size());
+  double area_sum = 0;
+  std::vector<std::vector<std::array<double, 2>>> outlines(list.size() + 1);
   for (size_t k = 0; k < list.size(); ++k) {
     const json& c = list[k];
     const std::string where = "container " + std::to_string(k + 1);
@@ -437,15 +494,45 @@ std::vector<std::string> checkContainers(const fs::path& dir, const Manifest& m)
       fail(where + ": id " + std::to_string(id) + " is used twice");
     seen[static_cast<size_t>(id)] = true;
     const int64_t first = whole("first_target", 0, m.sizes.targets);
-    whole("cells", 0, m.sizes.targets - first);
+    const int64_t cells = whole("cells", 0, m.sizes.targets - first);
     finite("area_m2");
     finite("height_m");
+    // Derived from the cells: the area is their count × r², each lies inside the outline.
+    const double cell_m2 = m.map_resolution_m * m.map_resolution_m;
+    const double area = c["area_m2"].get<double>();
+    area_sum += area;
+    if (std::abs(area - static_cast<double>(cells) * cell_m2) > 1e-6 * std::max(1.0, area))
+      fail(where + ": 'area_m2' " + std::to_string(area) + " is not its " + std::to_string(cells) +
+           " cells × map.resolution_m²");
+    if (c.contains("outline_m")) {
+      std::vector<std::array<double, 2>>& poly = outlines[static_cast<size_t>(id)];
+      const json& o = c["outline_m"];
+      if (o.is_array())
+        for (const json& q : o)
+          if (q.is_array() && q.size() == 2 && q[0].is_number() && q[1].is_number() &&
+              std::isfinite(q[0].get<double>()) && std::isfinite(q[1].get<double>()))
+            poly.push_back({q[0].get<double>(), q[1].get<double>()});
+      if (!o.is_array() || poly.size() != o.size() || (cells > 0 && poly.size() < 3))
+        fail(where + ": 'outline_m' must be a list of [x, y] points (3 or more)");
+    }
     if (!c.contains("name") || !c["name"].is_string()) fail(where + ": 'name' must be text");
     if (c.contains("class")) {
       if (!c["class"].is_string()) fail(where + ": 'class' must be text");
       classes[static_cast<size_t>(id - 1)] = c["class"].get<std::string>();
     }
   }
+  // Each cell (targets' rows: x, y, z, container id, ids checked already) inside its outline.
+  for (int64_t t = 0; targets && t < m.sizes.targets; ++t) {
+    const float* row = targets + 4 * t;
+    const auto id = static_cast<size_t>(row[3]);
+    if (id < outlines.size() && !outlines[id].empty() &&
+        !nearPolygon(outlines[id], row[0], row[1], 1.5 * m.map_resolution_m))
+      fail("container " + std::to_string(id) + ": cell " + std::to_string(t) +
+           " lies outside its outline");
+  }
+  if (std::abs(area_sum - m.sizes.total_area_m2) > 1e-6 * std::max(1.0, area_sum))
+    fail("its areas add up to " + std::to_string(area_sum) + " m², not the manifest's " +
+         std::to_string(m.sizes.total_area_m2));
   return classes;
 }
 

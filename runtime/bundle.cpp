@@ -1,5 +1,6 @@
 #include "vantage/runtime/bundle.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -128,7 +129,16 @@ void readViewpoints(Bundle* bp, const Fail& fail) {
   const int64_t cols = vp.shape[1];
   for (int64_t row = 0; row < vp.shape[0] * cols; ++row)
     if (!std::isfinite(v[row])) fail(f::kViewpoints, "holds a NaN or infinite value");
+  // Orientation o is yaw 2π (o / T) / yaws and tilt tilts_deg[o % T], as the bake makes them.
+  const auto T = static_cast<int>(m.camera.tilts_deg.size());
+  if (T > 1 && cols < 4) fail(f::kViewpoints, "has no tilt column, though the bake had tilts");
   for (int o = 0; o < b.orientations && o < vp.shape[0]; ++o) {
+    const double yaw = 2 * M_PI * (o / T) / m.yaws;
+    const double tilt = cols >= 4 ? m.camera.tilts_deg[static_cast<size_t>(o % T)] * M_PI / 180 : 0;
+    if (std::abs(v[o * cols + 2] - yaw) > 1e-5 ||
+        (cols >= 4 && std::abs(v[o * cols + 3] - tilt) > 1e-5))
+      fail(f::kViewpoints, "orientation " + std::to_string(o) +
+                               " is not the manifest's (yaw 2πk/options.yaws, options.tilts_deg)");
     b.yaw_rad.push_back(v[o * cols + 2]);
     b.tilt_rad.push_back(cols >= 4 ? v[o * cols + 3] : 0.0);
   }
@@ -145,6 +155,15 @@ void readViewpoints(Bundle* bp, const Fail& fail) {
     const int32_t cell = b.cellAt(p[0], p[1]);
     if (cell < 0) fail(f::kViewpoints, "holds a viewpoint off the viewpoint grid");
     if (b.position_of_cell[cell] >= 0) fail(f::kViewpoints, "holds two positions in one grid cell");
+    // At its cell's centre, cells in row-major order (as the bake walks the grid).
+    const double cx = b.origin_x_m + (cell % b.grid_width + 0.5) * b.stride_m;
+    const double cy = b.origin_y_m + (cell / b.grid_width + 0.5) * b.stride_m;
+    if (std::abs(p[0] - cx) > 1e-3 * b.stride_m + 1e-5 * std::abs(cx) ||
+        std::abs(p[1] - cy) > 1e-3 * b.stride_m + 1e-5 * std::abs(cy))
+      fail(f::kViewpoints, "row " + std::to_string(row) + " is not at its grid cell's centre");
+    if (!b.cell_of_position.empty() && cell < b.cell_of_position.back())
+      fail(f::kViewpoints, "row " + std::to_string(row) +
+                               " breaks the order (positions in the grid's row-major order)");
     b.position_of_cell[cell] = static_cast<int32_t>(b.positions.size());
     b.cell_of_position.push_back(cell);
     b.positions.push_back(p);
@@ -152,7 +171,9 @@ void readViewpoints(Bundle* bp, const Fail& fail) {
 }
 
 /// The strength tensors (read by Python and the ROS node) must have the viewpoint grid's shape.
-void validateStrengths(const Bundle& b, const Fail& fail) {
+/// Checked before anything grid-sized is allocated: the files' lengths (checked against their
+/// shapes by MappedNpy) vouch for the manifest's grid.
+void validateStrengthShapes(const Bundle& b, const Fail& fail) {
   namespace f = bundle::files;
   const fs::path& dir = b.dir;
   const MappedNpy strength(dir / f::kStrength, "<f4");
@@ -161,6 +182,56 @@ void validateStrengths(const Bundle& b, const Fail& fail) {
     fail(f::kStrength, "is not orientations × grid height × grid width (float32)");
   if (fused.shape() != std::vector<int64_t>{b.grid_height, b.grid_width})
     fail(f::kStrengthFused, "is not grid height × grid width (float32)");
+}
+
+/// The strengths are what V gives (paper Fig. 4): at each viewpoint its cells' area over the
+/// total container area, in [0, 1]; the fused map the largest over orientations; NaN off the
+/// viewpoints.
+void validateStrengthValues(const Bundle& b, const Fail& fail) {
+  namespace f = bundle::files;
+  const MappedNpy strength(b.dir / f::kStrength, "<f4");
+  const MappedNpy fused(b.dir / f::kStrengthFused, "<f4");
+  const float* s = strength.as<float>();
+  const float* fu = fused.as<float>();
+  const size_t plane = static_cast<size_t>(b.grid_width) * b.grid_height;
+  const double cell_m2 = b.resolution_m * b.resolution_m;
+  std::vector<bool> on(plane, false);
+  const PackedRows v = b.visibility();
+  for (size_t p = 0; p < b.positions.size(); ++p) {
+    const auto cell = static_cast<size_t>(b.cell_of_position[p]);
+    on[cell] = true;
+    float best = 0;
+    for (int o = 0; o < b.orientations; ++o) {
+      const int64_t vp = static_cast<int64_t>(p) * b.orientations + o;
+      const double want = b.total_area_m2 > 0 ? v.count(vp) * cell_m2 / b.total_area_m2 : 0.0;
+      const float got = s[o * plane + cell];
+      if (!(got >= 0 && got <= 1 && std::abs(got - want) <= 1e-5 * std::max(1.0, want)))
+        fail(f::kStrength, "at viewpoint " + std::to_string(vp) +
+                               " is not what V gives (its cells' area over the total)");
+      best = std::max(best, got);
+    }
+    if (!(fu[cell] == best))
+      fail(f::kStrengthFused, "is not the largest strength over orientations");
+  }
+  for (size_t cell = 0; cell < plane; ++cell) {
+    if (on[cell]) continue;
+    bool nan = std::isnan(fu[cell]);
+    for (int o = 0; o < b.orientations && nan; ++o) nan = std::isnan(s[o * plane + cell]);
+    if (!nan) fail(f::kStrength, "holds a value where the grid has no viewpoint");
+  }
+}
+
+/// Every position on a free cell of the potential map (the bake places them on navigable ones).
+void validatePositionsFree(const Bundle& b, const Fail& fail) {
+  const OccupancyGrid2D& g = b.potential;
+  for (size_t p = 0; p < b.positions.size(); ++p) {
+    const double fx = std::floor((b.positions[p][0] - g.origin_x_m) / g.resolution_m);
+    const double fy = std::floor((b.positions[p][1] - g.origin_y_m) / g.resolution_m);
+    if (!(fx >= 0 && fy >= 0 && fx < g.width && fy < g.height) ||
+        g.at(static_cast<int>(fx), static_cast<int>(fy)) != OccupancyGrid2D::Cell::kFree)
+      fail(bundle::files::kViewpoints,
+           "holds position " + std::to_string(p) + " on no free cell of the potential map");
+  }
 }
 
 }  // namespace
@@ -175,6 +246,7 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
       throw Error(dir.string() + ": bundle is damaged (" + damaged.front() + " since the bake)" +
                   fix);
   }
+  bundle::checkDerived(dir, m);
   if (!opt.expected_map.empty() && sha256File(opt.expected_map) != m.provenance.map.sha256)
     throw Error(dir.string() + ": bundle was baked for another map (" + m.provenance.map.path +
                 ", not " + opt.expected_map.string() + "); re-run vantage bake on " +
@@ -194,6 +266,7 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   const auto fail = [&](const std::string& file, const std::string& what) {
     throw Error(dir.string() + ": " + file + " " + what + fix);
   };
+  validateStrengthShapes(b, fail);  // the files vouch for the grid before it is allocated
   readViewpoints(&b, fail);
   b.targets = MappedNpy(dir / f::kTargets, "<f4");
   b.v_offsets = MappedNpy(dir / f::kVOffsets, "<i8");
@@ -205,8 +278,7 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
                           " container cells (float32, 4 columns)");
   validateTargets(b, fail);
   validateVisibility(b, fail);
-  validateStrengths(b, fail);
-  b.container_class = bundle::checkContainers(dir, m);
+  b.container_class = bundle::checkContainers(dir, m, b.targets.as<float>());
   try {
     b.potential = readMapServerYaml(dir / f::kPotentialYaml, f::kPotentialPgm);
   } catch (const Error& e) {
@@ -219,6 +291,8 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
       std::abs(b.potential.origin_y_m - pm.origin_y_m) > 1e-6)
     throw Error(dir.string() + ": potential.yaml/.pgm does not match the manifest's potential map" +
                 fix);
+  validatePositionsFree(b, fail);
+  validateStrengthValues(b, fail);
   b.coverage_ceiling_ = ceilingOf(b.manifest);
   return b;
 }

@@ -8,6 +8,7 @@
 #include <map>
 #include <queue>
 #include <random>
+#include <unordered_map>
 
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
@@ -227,14 +228,21 @@ LatencyProblem ExpectedTimePlanner::problem(const SearchState& s, const TravelTi
                                             std::vector<int64_t>* views, double* reachable_mass,
                                             int64_t extra, const TravelTimes* extra_tt) const {
   const Bundle& b = *b_;
-  std::vector<uint8_t> banned(static_cast<size_t>(b.viewpoints()), 0);
-  for (const int64_t v : d.blacklist)
-    if (v >= 0 && v < b.viewpoints()) banned[v] = 1;
+  std::vector<int64_t> banned(d.blacklist.begin(), d.blacklist.end());
+  std::sort(banned.begin(), banned.end());
+  // Positions reachable from the robot and inside the region; their hash with the blacklist's.
+  std::vector<uint8_t> position_ok(b.positions.size(), 0);
+  uint64_t key = 1469598103934665603ull;
+  const auto mix = [&](uint64_t x) { key = (key ^ x) * 1099511628211ull; };
+  for (size_t p = 0; p < b.positions.size(); ++p) {
+    position_ok[p] =
+        std::isfinite(tt.distance_m[b.cell_of_position[p]]) &&
+        (d.region.size() < 3 || insidePolygon(d.region, b.positions[p][0], b.positions[p][1]));
+    if (position_ok[p]) mix(p);
+  }
   const auto allowed = [&](int64_t v) {
-    if (banned[v]) return false;
-    const int64_t p = b.positionOf(v);
-    if (!std::isfinite(tt.distance_m[b.cell_of_position[p]])) return false;
-    return d.region.size() < 3 || insidePolygon(d.region, b.positions[p][0], b.positions[p][1]);
+    return position_ok[static_cast<size_t>(b.positionOf(v))] &&
+           !std::binary_search(banned.begin(), banned.end(), v);
   };
   // The allowed key views that see unexplored mass; each cell's list of them (atoms: equal lists).
   const PackedRows v = b.visibility();
@@ -281,13 +289,35 @@ LatencyProblem ExpectedTimePlanner::problem(const SearchState& s, const TravelTi
   const size_t n = keys.size();
   p.view_atoms.resize(n);
   std::map<std::vector<int32_t>, int32_t> atom_of;
-  const PackedRows vt = b.visibilityT();
+  if (reach_count_.empty() || key != reach_key_) {
+    // V's rows of the reachable positions' views (on a map of many rooms, a fraction of V).
+    reach_count_.assign(static_cast<size_t>(b.cells()), 0);
+    for (size_t pos = 0; pos < b.positions.size(); ++pos)
+      if (position_ok[pos])
+        for (int o = 0; o < b.orientations; ++o)
+          v.forEach(static_cast<int64_t>(pos) * b.orientations + o,
+                    [&](int32_t c) { ++reach_count_[c]; });
+    reach_key_ = key;
+  }
+  // The blacklisted views among them (the blacklist grows as views are given up): their cells.
+  std::unordered_map<int32_t, int32_t> banned_seeing;
+  for (size_t k = 0; k < banned.size(); ++k) {
+    const int64_t vp = banned[k];
+    if (vp < 0 || vp >= b.viewpoints() || (k > 0 && banned[k - 1] == vp) ||
+        !position_ok[static_cast<size_t>(b.positionOf(vp))])
+      continue;
+    v.forEach(vp, [&](int32_t c) { ++banned_seeing[c]; });
+  }
+  const auto seenReachable = [&](int32_t c) {
+    const auto it = banned_seeing.find(c);
+    return reach_count_[c] - (it == banned_seeing.end() ? 0 : it->second) > 0;
+  };
   double reachable = 0;
   for (int64_t c = 0; c < b.cells(); ++c) {
     if (s.explored(c) || prior_[c] <= 0) continue;
     if (seen_by[c].empty()) {
       // Mass no key view sees: in the instance as residual when some allowed viewpoint sees it.
-      if (vt.any(c, [&](int32_t vp) { return allowed(vp); })) {
+      if (seenReachable(static_cast<int32_t>(c))) {
         p.residual_mass += prior_[c];
         reachable += prior_[c];
       }

@@ -103,33 +103,58 @@ struct HandBundle {
     for (int a = 0; a < 3; ++a)
       m.map_grid_size[a] = static_cast<int32_t>(std::ceil((hi[a] - lo[a]) / m.map_resolution_m));
     m.sizes.containers = containers;
-    // Every other file of a bundle: strengths (zeros), the container list, the labels picture.
-    writeNpy(dir / "strength.npy", {O, H, W}, std::vector<float>(static_cast<size_t>(O * H * W)));
-    writeNpy(dir / "strength_fused.npy", {H, W}, std::vector<float>(static_cast<size_t>(H * W)));
+    // Every other file of a bundle: the strengths V gives (paper Fig. 4, NaN off the viewpoints),
+    // the container list, the labels picture.
+    const size_t plane = static_cast<size_t>(W) * H;
+    std::vector<float> strength(plane * O, NAN), fused(plane, NAN);
+    for (int64_t r = 0; r < n; r += O) {
+      const auto x = static_cast<size_t>(vp[static_cast<size_t>(r * cols)]);
+      const auto y = static_cast<size_t>(vp[static_cast<size_t>(r * cols + 1)]);
+      const size_t cell = y * W + x;
+      float best = 0;
+      for (int o = 0; o < O; ++o) {
+        const auto seen = static_cast<double>(V.indptr[r + o + 1] - V.indptr[r + o]);
+        const auto value = static_cast<float>(cells ? seen * 0.0025 / (cells * 0.0025) : 0.0);
+        strength[o * plane + cell] = value;
+        best = std::max(best, value);
+      }
+      fused[cell] = best;
+    }
+    writeNpy(dir / "strength.npy", {O, H, W}, strength);
+    writeNpy(dir / "strength_fused.npy", {H, W}, fused);
     writeGrayPng(dir / "labels.png", W, H, std::vector<uint16_t>(static_cast<size_t>(W * H)), true);
     nlohmann::json list = nlohmann::json::array();
     for (int64_t id = 1; id <= containers; ++id) {
       int64_t first = -1, count = 0;
+      double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the outline: the cells' bounding box
       for (int64_t c = 0; c < cells; ++c)
         if (static_cast<int64_t>(tg[4 * c + 3]) == id) {
-          if (first < 0) first = c;
+          const double x = tg[4 * c], y = tg[4 * c + 1];
+          if (first < 0) first = c, x0 = x1 = x, y0 = y1 = y;
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
           ++count;
         }
-      list.push_back({{"id", id},
-                      {"name", "container_" + std::to_string(id)},
-                      {"class", static_cast<size_t>(id) <= classes.size()
-                                    ? classes[static_cast<size_t>(id - 1)]
-                                    : std::string("table")},
-                      {"area_m2", count * 0.0025},
-                      {"height_m", 0.75},
-                      {"cells", count},
-                      {"first_target", std::max<int64_t>(first, 0)}});
+      const double e = 0.025;
+      list.push_back(
+          {{"id", id},
+           {"name", "container_" + std::to_string(id)},
+           {"class", static_cast<size_t>(id) <= classes.size()
+                         ? classes[static_cast<size_t>(id - 1)]
+                         : std::string("table")},
+           {"area_m2", count * 0.0025},
+           {"height_m", 0.75},
+           {"outline_m", {{x0 - e, y0 - e}, {x1 + e, y0 - e}, {x1 + e, y1 + e}, {x0 - e, y1 + e}}},
+           {"cells", count},
+           {"first_target", std::max<int64_t>(first, 0)}});
     }
     std::ofstream(dir / "containers.json")
         << nlohmann::json{{"total_area_m2", cells * 0.0025}, {"containers", list}}.dump(2);
-    m.options_json = R"({"camera":{"width_px":640,"height_px":480,"fx_px":525.0,"fy_px":525.0,
+    m.options_json =
+        R"({"camera":{"width_px":640,"height_px":480,"fx_px":525.0,"fy_px":525.0,
         "cx_px":319.5,"cy_px":239.5,"min_range_m":0.5,"max_range_m":4.0},
-        "camera_height_m":1.0,"camera_pitch_down_deg":20.0,"tilts_deg":[0.0]})";
+        "camera_height_m":1.0,"camera_pitch_down_deg":20.0,"tilts_deg":)" +
+        nlohmann::json(tilts_deg.empty() ? std::vector<double>{0.0} : tilts_deg).dump() +
+        ",\"yaws\":" + std::to_string(O / std::max<int>(1, tilts_deg.size())) + "}";
     m.sizes.positions = n / O;
     m.sizes.orientations = O;
     m.sizes.viewpoints = n;

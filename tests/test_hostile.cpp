@@ -290,6 +290,101 @@ TEST(BundleReader, RefusesEditedArraysWhoseHashesWereUpdated) {
          reseal(d, "potential.pgm");
        },
        "potential.pgm: PGM declares 99999 x 99999 pixels but holds 12 bytes"},
+      // Forged but consistent (issue 34, class 4): every hash and the seal recomputed, so only
+      // the checks of derived quantities against what they derive from stand in the way.
+      {"viewpoints reversed",
+       [](const fs::path& d) {
+         const NpyArray a = readNpy(d / "viewpoints.npy");
+         std::vector<float> v(a.as<float>(), a.as<float>() + a.count());
+         const size_t cols = static_cast<size_t>(a.shape[1]), rows = v.size() / cols;
+         std::vector<float> r(v.size());
+         for (size_t i = 0; i < rows; ++i)
+           std::copy_n(v.begin() + static_cast<std::ptrdiff_t>((rows - 1 - i) * cols), cols,
+                       r.begin() + static_cast<std::ptrdiff_t>(i * cols));
+         writeNpy(d / "viewpoints.npy", a.shape, r);
+         reseal(d, "viewpoints.npy");
+       },
+       "viewpoints.npy orientation 0 is not the manifest's"},
+      {"every yaw set to 0",
+       [](const fs::path& d) {
+         editArray<float>(d, "viewpoints.npy", [](float* v) {
+           for (int i = 0; i < 22; ++i) v[3 * i + 2] = 0;
+         });
+       },
+       "orientation 1 is not the manifest's"},
+      {"positions in reverse row order",
+       [](const fs::path& d) {
+         // Positions 0 and 1 (cells (0,0) and (1,0)) swapped, each with its two orientations.
+         editArray<float>(d, "viewpoints.npy", [](float* v) {
+           for (int k = 0; k < 6; ++k) std::swap(v[k], v[6 + k]);
+         });
+       },
+       "breaks the order"},
+      {"a position moved off its cell's centre",
+       [](const fs::path& d) {
+         editArray<float>(d, "viewpoints.npy", [](float* v) { v[0] = v[3] = 0.9f; });
+       },
+       "is not at its grid cell's centre"},
+      {"a position on a blocked cell of the potential map",
+       [](const fs::path& d) {
+         std::string pgm = "P5\n4 3\n255\n" + std::string(12, '\xfe');
+         pgm[pgm.size() - 4] = 0;  // the bottom row's first pixel (x 0, y 0): occupied
+         std::ofstream(d / "potential.pgm", std::ios::binary) << pgm;
+         reseal(d, "potential.pgm");
+       },
+       "holds position 0 on no free cell of the potential map"},
+      {"a map resolution of 1e300",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["map"]["resolution_m"] = 1e300; });
+       },
+       "'map.resolution_m' must be 0.001 to 1 m"},
+      {"a floor 1e9 m up",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["floor_height_m"] = 1e9; });
+       },
+       "'floor_height_m' must lie within the map's heights"},
+      {"a total area of 0",
+       [](const fs::path& d) {
+         reseal(d, "", [](nlohmann::json& m) { m["sizes"]["total_area_m2"] = 0; });
+       },
+       "'sizes.total_area_m2' is not sizes.targets × map.resolution_m²"},
+      {"container areas × 100",
+       [](const fs::path& d) {
+         nlohmann::json c = nlohmann::json::parse(std::ifstream(d / "containers.json"));
+         for (auto& k : c["containers"]) k["area_m2"] = k["area_m2"].get<double>() * 100;
+         std::ofstream(d / "containers.json") << c.dump();
+         reseal(d, "containers.json");
+       },
+       "container 1: 'area_m2' 0.750000 is not its 3 cells × map.resolution_m²"},
+      {"outlines 50 m away",
+       [](const fs::path& d) {
+         nlohmann::json c = nlohmann::json::parse(std::ifstream(d / "containers.json"));
+         for (auto& k : c["containers"])
+           for (auto& q : k["outline_m"]) q[0] = q[0].get<double>() + 50;
+         std::ofstream(d / "containers.json") << c.dump();
+         reseal(d, "containers.json");
+       },
+       "container 1: cell 0 lies outside its outline"},
+      {"targets moved off their containers",
+       [](const fs::path& d) {
+         editArray<float>(d, "targets.npy", [](float* t) { t[4 * 3 + 1] += 1.0f; });
+       },
+       "container 2: cell 3 lies outside its outline"},
+      {"strengths of +inf",
+       [](const fs::path& d) {
+         editArray<float>(d, "strength.npy", [](float* s) { s[0] = INFINITY; });
+       },
+       "strength.npy at viewpoint 0 is not what V gives"},
+      {"strengths that are not V's",
+       [](const fs::path& d) {
+         editArray<float>(d, "strength.npy", [](float* s) { s[0] = 0.5f; });
+       },
+       "strength.npy at viewpoint 0 is not what V gives"},
+      {"a fused strength that is not the largest",
+       [](const fs::path& d) {
+         editArray<float>(d, "strength_fused.npy", [](float* s) { s[0] = 0.0f; });
+       },
+       "strength_fused.npy is not the largest strength over orientations"},
       {"a 3D map grid no bake makes",
        [](const fs::path& d) {
          reseal(d, "", [](nlohmann::json& m) { m["map"]["grid"]["size"] = {65536, 65537, 44}; });
@@ -330,11 +425,16 @@ TEST(BundleReader, AGridSizedToExhaustMemoryIsRefusedWithItsSize) {
   std::ofstream(dir / "manifest.json") << m.dump(2);
   BundleLoadOptions unchecked;
   unchecked.verify_hashes = false;  // as if the hash had been updated too
-  setMemoryLimitBytes(uint64_t{1} << 30);
-  const std::string why = refusal([&] { Bundle::load(dir, unchecked); });
+  // The files' lengths refuse it before anything grid-sized is allocated, whatever memory the
+  // machine has (it cost 16.8 GB and 18-31 s before the strengths' shapes vouched for the grid).
+  for (const uint64_t limit : {uint64_t{1} << 30, uint64_t{0}}) {
+    setMemoryLimitBytes(limit);
+    const std::string why = refusal([&] { Bundle::load(dir, unchecked); });
+    EXPECT_NE(why.find("strength.npy is not orientations × grid height × grid width"),
+              std::string::npos)
+        << why;
+  }
   setMemoryLimitBytes(0);
-  EXPECT_NE(why.find("viewpoint grid (65536 × 65537 cells"), std::string::npos) << why;
-  EXPECT_NE(why.find("needs 20.0 GiB, more than the 1.0 GiB"), std::string::npos) << why;
 }
 
 TEST(BundleReader, FifosAndFoldersInPlaceOfFilesAreRefusedNotWaitedOn) {

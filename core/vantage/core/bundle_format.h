@@ -109,6 +109,7 @@ struct Manifest {
   Sizes sizes;
   std::map<std::string, double> timings_s;  ///< per bake phase
   double floor_height_m = 0;
+  int32_t yaws = 1;  ///< options.yaws: orientations = yaws × tilts, yaw k = 2πk / yaws
   VisibilityRecord visibility;
   std::vector<std::string> heatmaps;
   std::map<std::string, std::string> files_sha256;  ///< every other file of the folder
@@ -122,15 +123,26 @@ std::string toJson(const Manifest& m);
 /// @throws Error naming the folder and what is wrong, with the fix (re-run vantage bake).
 Manifest readManifest(const std::filesystem::path& dir);
 
+/// Checks what the manifest derives from other fields against them (a careful forger keeps the
+/// seal): the total area is sizes.targets × r², the viewpoint stride a whole multiple of r, the
+/// potential map no coarser than the stride, the floor within the map's heights, the
+/// orientations options.yaws × tilts. Run after the hashes are checked (an edit by hand is then
+/// "manifest.json was modified", not one of these).
+/// @throws Error naming the field, with the fix (re-run vantage bake).
+void checkDerived(const std::filesystem::path& dir, const Manifest& m);
+
 /// The files that are missing or differ from their hash ("x is missing", "y was modified").
 std::vector<std::string> damagedFiles(const std::filesystem::path& dir, const Manifest& m);
 
 /// Checks `dir`/containers.json against the manifest: an object whose "containers" list holds
 /// sizes.containers records with distinct ids 1..containers, finite areas and heights, and target
-/// ranges [first_target, first_target + cells) inside sizes.targets.
+/// ranges [first_target, first_target + cells) inside sizes.targets, areas that are their cells ×
+/// r² and add up to sizes.total_area_m2. With `targets` (sizes.targets rows of x, y, z, id, the
+/// ids checked already), each cell lies inside its container's outline (within 1.5 r).
 /// @return each container's class by id − 1 ("" where the record has none).
 /// @throws Error naming the file, the record and what is wrong.
-std::vector<std::string> checkContainers(const std::filesystem::path& dir, const Manifest& m);
+std::vector<std::string> checkContainers(const std::filesystem::path& dir, const Manifest& m,
+                                         const float* targets = nullptr);
 
 /// Whether `dir` holds a vantage bundle's manifest (so a bake may replace it).
 bool isBundle(const std::filesystem::path& dir);

@@ -99,6 +99,12 @@ class ExpectedTimePlanner {
   ExpectedTimeOptions o_;
   KeyViews keys_;
   std::vector<int32_t> key_of_;  ///< bundle viewpoint → key view index, or −1
+  /// Per cell: how many viewpoints at reachable positions inside the region see it (the
+  /// blacklist is taken off at each decision, from its views' rows); kept while the reachable
+  /// positions stay the same (their hash `reach_key_`), made again from those positions' rows
+  /// of V otherwise (all of V, 0.15 G entries, on the tiled 60 × 64 m world were it one room).
+  mutable std::vector<int32_t> reach_count_;
+  mutable uint64_t reach_key_ = 0;
 };
 
 }  // namespace vantage
