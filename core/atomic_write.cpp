@@ -53,11 +53,13 @@ const FileKind kOctoMap{"an OctoMap file",
                         [](const fs::path& p) { return startsWith(p, "# Octomap OcTree"); }};
 const FileKind kRecord{"a record vantage wrote (JSON with vantage_version)", isRecord};
 const FileKind kPng{"a PNG image",
-                    [](const fs::path& p) { return startsWith(p, "\x89PNG\r\n\x1a\n"); }};
-const FileKind kPcd{"a PCD point cloud", [](const fs::path& p) {
+                    [](const fs::path& p) { return startsWith(p, "\x89PNG\r\n\x1a\n"); }, ".png"};
+const FileKind kPcd{"a PCD point cloud",
+                    [](const fs::path& p) {
                       const std::string h = head(p, 64);
                       return h.rfind("# .PCD", 0) == 0 || h.rfind("VERSION", 0) == 0;
-                    }};
+                    },
+                    ".pcd"};
 const FileKind kNpy{"an .npy array", [](const fs::path& p) { return startsWith(p, "\x93NUMPY"); }};
 }  // namespace file_kind
 
@@ -115,6 +117,9 @@ void checkFileOutput(const fs::path& target, bool overwrite, const FileKind& kin
   std::error_code ec;
   if (fs::is_directory(target, ec))
     throw Error(target.string() + ": is a folder; choose a file name for this output");
+  if (kind.extension && target.extension() != kind.extension)
+    throw Error(target.string() + ": " + kind.name + " is written here; name it with " +
+                kind.extension);
   checkOutput(target, overwrite);
   if (kind.looks_like && fs::exists(target, ec) && !kind.looks_like(target))
     throw Error(target.string() + ": exists and is not " + kind.name +

@@ -586,6 +586,36 @@ TEST(Cli, RenderAndObserveBadInputIsOneLineNonZeroAndLeavesNothing) {
                      "precious.npy: exists and is not an explored mask vantage wrote");
 }
 
+// Issue 34, class 7: commands that accepted wrong input now refuse it, one line each.
+TEST(Cli, WrongInputOfTheSecondCampaignIsRefused) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no PCD files";
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
+  ASSERT_EQ(vantage("render '" + kRoom + "' --pose 2.3,1.6,2.6 -o x.pcd", dir).code, 0);
+  const auto before = filesIn(dir);
+  expectOneLineError(vantage("recognize x.pcd --pose 40,40,0 --bundle b", dir), "off the map");
+  expectOneLineError(vantage("recognize x.pcd --unknown-distance nan", dir),
+                     "--unknown-distance: must be a finite distance >= 0");
+  expectOneLineError(vantage("recognize x.pcd --unknown-distance -1", dir),
+                     "--unknown-distance: must be a finite distance >= 0");
+  expectOneLineError(vantage("recognize x.pcd -k 3", dir), "-k needs --models");
+  expectOneLineError(vantage("recognize x.pcd --unknown-distance 5", dir),
+                     "--unknown-distance needs --models");
+  const std::string render = "render '" + kRoom + "' --pose 2.3,1.6,2.6 ";
+  expectOneLineError(vantage(render + "-o y.pcd --seed 18446744073709551616", dir),
+                     "--seed: must be a whole number 0 to 18446744073709551615");
+  expectOneLineError(vantage(render + "-o y.pcd --seed -1", dir),
+                     "--seed: must be a whole number 0 to 18446744073709551615");
+  expectOneLineError(vantage(render + "-o y.txt", dir), "name it with .pcd");
+  expectOneLineError(vantage(render + "-o y.pcd --preview y.jpg", dir), "name it with .png");
+  expectOneLineError(vantage("plan b --pose 0x1,1,0", dir), "expected X,Y,YAW");
+  expectOneLineError(vantage("plan b --pose inf,1,0", dir), "expected X,Y,YAW");
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot p.jpg", dir), "name it with .png");
+  EXPECT_EQ(filesIn(dir), before);  // nothing written
+  // The largest seed is a seed.
+  EXPECT_EQ(vantage(render + "-o y.pcd --seed 18446744073709551615", dir).code, 0);
+}
+
 TEST(Cli, TrainsAStoreRecognisesWithItAndSearchesUntilFound) {
   if (!VANTAGE_HAVE_PCL)
     GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no recognition";
@@ -814,9 +844,10 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
   test::writeText(dir / "notes.bt", "my notes\n");
   test::writeText(dir / "j.bt.json", "{\"mine\": 1}\n");
   test::writeText(dir / "essay.txt", "an essay\n");
+  test::writeText(dir / "essay.png", "an essay named .png\n");
   const auto kept = [&] {
     return sha256File(dir / "notes.bt") + sha256File(dir / "j.bt.json") +
-           sha256File(dir / "essay.txt");
+           sha256File(dir / "essay.txt") + sha256File(dir / "essay.png");
   };
   const std::string before = kept();
   expectOneLineError(vantage("map '" + kRoom + "' -o notes.bt -q --force", dir),
@@ -824,16 +855,24 @@ TEST(Cli, ForceReplacesOnlyFilesOfItsOwnKindAndAFullDiskLeavesNothing) {
   expectOneLineError(vantage("map '" + kRoom + "' -o j.bt -q --force", dir),
                      "j.bt.json: exists and is not a record vantage wrote");
   EXPECT_FALSE(fs::exists(dir / "j.bt"));
-  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot essay.txt --force", dir),
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot essay.png --force", dir),
                      "is not a PNG image");
+  // What is written is what the name says (issue 34): a PNG is not named .jpg or .txt.
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot essay.txt --force", dir),
+                     "essay.txt: a PNG image is written here; name it with .png");
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot p.jpg", dir), "name it with .png");
+  EXPECT_FALSE(fs::exists(dir / "p.jpg"));
   expectOneLineError(vantage("plan b --pose 2.5,1.5,0 --write-explored essay.txt --force", dir),
                      "is not an explored mask vantage wrote");
   if (VANTAGE_HAVE_PCL) {
     expectOneLineError(
-        vantage("render '" + kRoom + "' --pose 2.5,1.5,0 -o f.pcd --depth-png essay.txt --force",
+        vantage("render '" + kRoom + "' --pose 2.5,1.5,0 -o f.pcd --depth-png essay.png --force",
                 dir),
         "is not a PNG image");
     EXPECT_FALSE(fs::exists(dir / "f.pcd"));
+    expectOneLineError(vantage("render '" + kRoom + "' --pose 2.5,1.5,0 -o f.txt", dir),
+                       "f.txt: a PCD point cloud is written here; name it with .pcd");
+    EXPECT_FALSE(fs::exists(dir / "f.txt"));
   }
   // A folder that is not a bundle is never replaced by a bake, nor a file by a bundle.
   fs::create_directory(dir / "photos");

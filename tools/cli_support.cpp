@@ -22,6 +22,9 @@ bool parseNumberList(const std::string& text, std::vector<double>* v) {
   std::string item;
   if (text.empty() || text.back() == ',') return false;
   while (std::getline(ss, item, ',')) {
+    // Decimal numbers only: strtod's hex floats (0x1), leading blanks and "inf" are no pose.
+    if (item.empty() || item.find_first_not_of("0123456789+-.eE") != std::string::npos)
+      return false;
     try {
       size_t used = 0;
       v->push_back(std::stod(item, &used));
@@ -36,6 +39,21 @@ bool parseNumberList(const std::string& text, std::vector<double>* v) {
 }  // namespace
 
 const std::vector<std::string>& commandLine() { return g_command_line; }
+
+CLI::Validator seedValidator() {
+  return CLI::Validator(
+      [](std::string& v) {
+        const std::string max = "18446744073709551615";  // 2^64 − 1
+        const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+        const std::string trimmed =
+            digits ? v.substr(std::min(v.find_first_not_of('0'), v.size() - 1)) : v;
+        if (!digits || trimmed.size() > max.size() ||
+            (trimmed.size() == max.size() && trimmed > max))
+          return std::string("must be a whole number 0 to 18446744073709551615");
+        return std::string();
+      },
+      "SEED");
+}
 
 nlohmann::json outputRecord() {
   return {

@@ -339,18 +339,23 @@ json observationJson(const Observation& o, const std::vector<uint8_t>& explored,
           {"warnings", o.warnings}};
 }
 
+/// A robot pose given with a bundle must lie on its map.
+void checkPoseOnMap(const Pose2& pose, const std::string& text, const Bundle& b,
+                    const std::string& bundle) {
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || b.cellAt(pose.x_m, pose.y_m) < 0)
+    throw Error("--pose " + text + " is off the map of " + bundle + " (x " +
+                std::to_string(b.origin_x_m) + " to " +
+                std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
+                std::to_string(b.origin_y_m) + " to " +
+                std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
+}
+
 int runObserve(const ObserveArgs& a) {
   std::optional<Pose2> pose;
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
   if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   const Bundle b = Bundle::load(a.bundle);
-  if (pose && (!std::isfinite(pose->x_m) || !std::isfinite(pose->y_m) ||
-               b.cellAt(pose->x_m, pose->y_m) < 0))
-    throw Error("--pose " + a.pose + " is off the map of " + a.bundle + " (x " +
-                std::to_string(b.origin_x_m) + " to " +
-                std::to_string(b.origin_x_m + b.grid_width * b.stride_m) + ", y " +
-                std::to_string(b.origin_y_m) + " to " +
-                std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
+  if (pose) checkPoseOnMap(*pose, a.pose, b, a.bundle);
   ObserveOptions oo;
   oo.height_tolerance_m = a.tolerance_m;
   oo.min_points_per_cell = a.min_points;
@@ -493,6 +498,10 @@ int runRecognize(const RecognizeArgs& a) {
   std::optional<Pose2> pose;
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
   if (!a.labels.empty()) checkFileOutput(a.labels, a.force, file_kind::kPcd);
+  if (a.models.empty() && (a.k != 0 || a.unknown_distance >= 0))
+    throw Error(std::string(a.k != 0 ? "-k" : "--unknown-distance") +
+                " needs --models (the store whose signatures vote); without it recognize only "
+                "segments");
   std::optional<ModelStore> store;
   if (!a.models.empty()) store.emplace(ModelStore::load(a.models));
   std::optional<int32_t> wanted;
@@ -504,6 +513,7 @@ int runRecognize(const RecognizeArgs& a) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (pose) {
     bundle.emplace(Bundle::load(a.bundle));
+    checkPoseOnMap(*pose, a.pose, *bundle, a.bundle);
     T = bundle->manifest.camera.cameraInMap(*pose, a.tilt_deg);
   }
   const PointCloud cloud = recognizeInput(a, pose.has_value());
@@ -569,7 +579,7 @@ Run addRenderCommand(CLI::App& app) {
   c->add_option("--noise", a->noise, "none (default), nguyen2012 or khoshelham2012");
   c->add_option("--quantize", a->quantize,
                 "Kinect disparity quantisation: auto (on with noise, default), on, off");
-  c->add_option("--seed", a->seed, "noise seed (default 1)")->check(CLI::NonNegativeNumber);
+  c->add_option("--seed", a->seed, "noise seed (default 1)")->check(seedValidator());
   c->add_option("--frame", a->frame,
                 "camera (optical frame, VIEWPOINT identity; default) or map (VIEWPOINT = pose)");
   c->add_option("--depth-png", a->depth_png, "also write a 16-bit depth PNG in mm (0 = none)");
@@ -600,9 +610,23 @@ Run addRecognizeCommand(CLI::App& app) {
                 "point cloud (PCD), camera frame; several: frames from one pose, merged")
       ->required();
   c->add_option("--models", a->models, "model store (vantage train); without: segment only");
-  c->add_option("-k", a->k, "neighbours that vote (default: the store's K)");
+  c->add_option("-k", a->k, "neighbours that vote (default: the store's K)")
+      ->check(CLI::Range(1, 1 << 20));
   c->add_option("--unknown-distance", a->unknown_distance,
-                "nearest χ² distance beyond which a cluster is unknown (default: the store's)");
+                "nearest χ² distance beyond which a cluster is unknown (default: the store's)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double d = NAN;
+            try {
+              size_t used = 0;
+              d = std::stod(v, &used);
+              if (used != v.size()) d = NAN;
+            } catch (const std::exception&) {
+            }
+            return std::isfinite(d) && d >= 0 ? std::string()
+                                              : std::string("must be a finite distance >= 0");
+          },
+          "DISTANCE"));
   c->add_option("--find", a->find,
                 "the class searched for: exit status 4 when no cluster is recognised as it");
   c->add_option("--pose", a->pose,

@@ -883,7 +883,7 @@ Run addSimCommand(CLI::App& app) {
   c->add_option(
        "--seed", a->seed,
        "noise seed; each viewpoint's frame is seeded from it and the viewpoint (default 1)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(seedValidator());
   c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
       ->delimiter(',');
   addFindOptions(c, &a->f,
@@ -904,7 +904,7 @@ Run addExperimentCommand(CLI::App& app) {
   c->add_option("--worlds", a->worlds, "only these worlds (office, lab, ..., small_house, cafe)")
       ->delimiter(',');
   c->add_option("--placements", a->placements, "random object placements per world (default 500)");
-  c->add_option("--seed", a->seed, "random seed (default 1)")->check(CLI::NonNegativeNumber);
+  c->add_option("--seed", a->seed, "random seed (default 1)")->check(seedValidator());
   c->add_flag("-q,--quiet", a->quiet, "no progress");
   c->add_option("--robot", a->robot,
                 "robot profile (maps/robots NAME or a file) for the maps, bakes and searches");

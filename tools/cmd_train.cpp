@@ -135,8 +135,7 @@ Run addTrainCommand(CLI::App& app) {
   c->add_option("--only", a->only, "train only these objects or classes (comma-separated)")
       ->delimiter(',');
   c->add_option("--noise", a->noise, "nguyen2012 (default), khoshelham2012 or none");
-  c->add_option("--seed", a->seed, "noise and test-scene seed (default 1)")
-      ->check(CLI::NonNegativeNumber);
+  c->add_option("--seed", a->seed, "noise and test-scene seed (default 1)")->check(seedValidator());
   c->add_option("--azimuths", a->azimuths, "views around each object (default 24: every 15°)");
   c->add_option("--distances", a->distances,
                 "camera distances (m, default 0.7,1.0,1.4,1.9,2.6,3.4)")

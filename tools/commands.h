@@ -69,6 +69,10 @@ void addPriorOptions(CLI::App* c, PriorArgs* a);
 /// @throws Error naming the flag (both given, an unknown object, a file that does not fit).
 Prior priorFor(const Bundle& b, const PriorArgs& a);
 
+/// The check of a --seed flag: a whole number 0 to 2^64 − 1, in decimal (CLI11's own number
+/// checks let 2^64 wrap and name a 309-digit range for -1).
+CLI::Validator seedValidator();
+
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();
 /// What every output's record starts with: vantage's version, the command line, the time (UTC).

@@ -22,6 +22,9 @@ using IsOursFn = std::function<bool(const std::filesystem::path& existing)>;
 struct FileKind {
   const char* name = nullptr;  ///< "an OctoMap file", for the message
   bool (*looks_like)(const std::filesystem::path&) = nullptr;  ///< null: any file
+  /// The extension an output of this kind must have (".png"), so that what is written is what
+  /// the name says (a PNG named p.jpg opens nowhere); null: any name.
+  const char* extension = nullptr;
 };
 namespace file_kind {
 extern const FileKind kAny;      ///< no check (outputs whose earlier versions only vantage made)
@@ -38,9 +41,10 @@ extern const FileKind kNpy;      ///< the .npy magic
 /// @throws Error naming the target and the fix; a fix that needs `overwrite` lists it in options().
 void checkOutput(const std::filesystem::path& target, bool overwrite, const IsOursFn& is_ours = {});
 
-/// checkOutput for a file output of `kind`: an existing file is replaced (with overwrite) only
-/// when it looks like one of that kind.
-/// @throws Error as checkOutput, and "<target>: exists and is not a <kind>, so it is not replaced".
+/// checkOutput for a file output of `kind`: its name has the kind's extension, and an existing
+/// file is replaced (with overwrite) only when it looks like one of that kind.
+/// @throws Error as checkOutput, "<target>: ... name it with .png", and "<target>: exists and is
+///         not a <kind>, so it is not replaced".
 void checkFileOutput(const std::filesystem::path& target, bool overwrite, const FileKind& kind);
 
 /// A set of outputs that appear together (a map and its provenance record; a bundle folder).
