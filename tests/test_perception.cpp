@@ -248,6 +248,15 @@ TEST(Pcd, HostileFilesGetOneClearMessage) {
                      "d.pcd")
                 .find("10000000000 points, more than the 50 million"),  // before PCL allocates
             std::string::npos);                                         // 120 GB for it
+  // PCL allocates at every POINTS line: a later, smaller one does not undo a huge one (fuzz_pcd
+  // in CI, 700 GB); and a header without DATA is refused before PCL reads it at all.
+  EXPECT_NE(pcdError(head + "WIDTH 1\nHEIGHT 1\nPOINTS 44278190080\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                     "d4.pcd")
+                .find("44278190080 points, more than the 50 million"),
+            std::string::npos);
+  EXPECT_NE(pcdError(head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\n1 2 3\n", "d5.pcd")
+                .find("its header has no DATA line"),
+            std::string::npos);
   // PCL reads "-1" into its unsigned point count as 2^32 - 1.
   EXPECT_NE(
       pcdError(head + "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS -1\nDATA ascii\n1 2 3\n",

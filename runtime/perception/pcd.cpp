@@ -87,8 +87,9 @@ std::string asciiBodyProblem(const fs::path& path, int64_t n, size_t values) {
 /// What a PCD header declares of its sizes, read as PCL reads it.
 struct HeaderSizes {
   std::vector<uint64_t> sizes, counts;
-  uint64_t points = 0, width = 0, height = 1;
-  std::string data;  ///< ascii, binary, binary_compressed ("?" when DATA has no value)
+  uint64_t points = 0, width = 0, height = 1;  ///< points: the largest POINTS line's
+  uint64_t max_step = 0;  ///< the widest point the SIZE and COUNT lines described at any line
+  std::string data;       ///< ascii, binary, binary_compressed ("?" when DATA has no value)
   int64_t header_bytes = 0;
 };
 
@@ -143,11 +144,22 @@ HeaderSizes scanHeader(const fs::path& path) {
     } else if (is("WIDTH") || is("HEIGHT") || is("POINTS")) {
       if (rest.empty()) throw refuse(key.substr(0, 20) + " has no value");
       const uint64_t v = count(key.substr(0, 6), rest[0]);
-      (is("WIDTH") ? width : is("HEIGHT") ? height : points) = v;
+      // PCL allocates the body at every POINTS line, so a later, smaller one does not undo an
+      // earlier one: the largest counts.
+      if (is("POINTS"))
+        points = std::max(points, v);
+      else
+        (is("WIDTH") ? width : height) = v;
     } else if (is("DATA")) {
       data = rest.empty() ? "?" : rest[0];
     }
+    // The widest point any SIZE and COUNT lines so far describe (PCL's step at a POINTS line).
+    uint64_t step = 0;
+    for (size_t i = 0; i < sizes.size(); ++i)
+      step += sizes[i] * (i < counts.size() ? counts[i] : 1);
+    h.max_step = std::max(h.max_step, step);
   }
+  if (data.empty()) throw refuse("its header has no DATA line");
   return h;
 }
 
@@ -176,7 +188,7 @@ void checkHeaderSizes(const fs::path& path, int64_t file_size) {
                 std::to_string(static_cast<int64_t>(declared)) +
                 " points, more than the 50 million vantage reads");
   const auto n = static_cast<uint64_t>(declared);
-  const double body = static_cast<double>(n) * static_cast<double>(step);
+  const double body = static_cast<double>(n) * static_cast<double>(std::max(step, h.max_step));
   if (body > static_cast<double>(int64_t{4} << 30))
     throw Error(path.string() + ": the header declares " + bytesText(body) +
                 " of points, more than vantage reads (4 GiB)");
