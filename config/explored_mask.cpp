@@ -72,12 +72,9 @@ void checkMaskOutput(const std::string& path, const Bundle& b, bool overwrite,
     throw Error(record.string() +
                 ": exists and is not a mask record vantage wrote, so it is not replaced, even "
                 "with --force; choose another --write-explored path or remove it yourself");
-  // The mask this command reads, updated in place: it is a mask of this bundle (numpy's, or one
-  // whose record names this bundle), as its reading checked.
-  if (!input.empty() && fs::equivalent(path, input, ec)) {
-    readExploredMask(path, b);
-    return;
-  }
+  // The mask this command reads, updated in place: the command reads it as --explored with
+  // readExploredMask, which refuses it unless it is a mask of this bundle.
+  if (!input.empty() && fs::equivalent(path, input, ec)) return;
   if (r.is_null())
     throw Error(path + ": exists and is not an explored mask vantage wrote (no record " +
                 record.filename().string() +

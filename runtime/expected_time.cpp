@@ -248,9 +248,9 @@ LatencyProblem ExpectedTimePlanner::problem(const SearchState& s, const TravelTi
   const PackedRows v = b.visibility();
   std::vector<size_t> keys;
   std::vector<std::vector<int32_t>> seen_by(static_cast<size_t>(b.cells()));
-  for (size_t j = 0; j < keys_.views.size(); ++j) {
-    const int64_t vp = keys_.views[j];
-    if (!allowed(vp)) continue;
+  // View vp joins the instance as `key` when it sees unexplored mass (else nothing was pushed
+  // under its index).
+  const auto add = [&](int64_t vp, size_t key) {
     const auto index = static_cast<int32_t>(keys.size());
     bool any = false;
     v.forEach(vp, [&](int32_t c) {
@@ -258,20 +258,13 @@ LatencyProblem ExpectedTimePlanner::problem(const SearchState& s, const TravelTi
       seen_by[c].push_back(index);
       any = true;
     });
-    if (any) keys.push_back(j);  // else nothing was pushed under its index
-  }
+    if (any) keys.push_back(key);
+  };
+  for (size_t j = 0; j < keys_.views.size(); ++j)
+    if (allowed(keys_.views[j])) add(keys_.views[j], j);
   // A view that is not a key view (today's greedy choice), last, with its own travel times.
   const size_t kExtra = keys_.views.size();
-  if (extra >= 0 && extra_tt && allowed(extra)) {
-    const auto index = static_cast<int32_t>(keys.size());
-    bool any = false;
-    v.forEach(extra, [&](int32_t c) {
-      if (s.explored(c) || prior_[c] <= 0) return;
-      seen_by[c].push_back(index);
-      any = true;
-    });
-    if (any) keys.push_back(kExtra);
-  }
+  if (extra >= 0 && extra_tt && allowed(extra)) add(extra, kExtra);
   const auto viewOf = [&](size_t key) { return key == kExtra ? extra : keys_.views[key]; };
   // τ(a → b) when one of them is the extra view: its travel times give the (symmetric) path.
   const auto leg = [&](size_t a, size_t bk) {

@@ -28,8 +28,9 @@ std::filesystem::path maskRecordPath(const std::string& path);
 std::vector<uint8_t> readExploredMask(const std::string& path, const Bundle& b);
 
 /// Checks, before the work, that an explored mask may be written to `path` (when not empty): a
-/// new file may; an existing one when it is `input`, the mask this command reads, a mask of
-/// this bundle (the loop plan/observe --explored M --write-explored M updates it in place), or
+/// new file may; an existing one when it is `input`, the mask this command reads (with
+/// readExploredMask, which checks it is this bundle's: the loop plan/observe --explored M
+/// --write-explored M updates it in place), or
 /// else only when it is a mask vantage wrote (its record says so) and `overwrite` is set. Any
 /// other file, a copy of a bundle's array among them, is never replaced; nor is a record
 /// (MASK.npy.json) vantage did not write.
