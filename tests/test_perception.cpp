@@ -282,7 +282,7 @@ TEST(Pcd, HostileFilesGetOneClearMessage) {
       head + "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
   EXPECT_NE(pcdError(three + "1 2 3\n1 2 3\n1 2\n", "i.pcd").find("row 3 has 2 values"),
             std::string::npos);
-  EXPECT_NE(pcdError(three + "1 2 3\nabc def ghi\n1 2 3\n", "j.pcd").find("not a number"),
+  EXPECT_NE(pcdError(three + "1 2 3\nabc def ghi\n1 2 3\n", "j.pcd").find("not a decimal number"),
             std::string::npos);
   EXPECT_NE(pcdError(three + "1 2 3\n", "k.pcd").find("the body has 1 rows"), std::string::npos);
   EXPECT_EQ(pcdError(three + "1 2 3\nnan nan nan\n-1e-3 2.5 3\n", "l.pcd"), "");
@@ -291,6 +291,50 @@ TEST(Pcd, HostileFilesGetOneClearMessage) {
                      "g.pcd")
                 .find("rows, the header 5000000 (truncated?)"),
             std::string::npos);
+  // The second campaign's: more ASCII rows than declared (PCL ignores the rest), hexadecimal
+  // floats (strtod reads them, no PCD writer writes them), a binary body longer than declared.
+  EXPECT_NE(pcdError(three + "1 2 3\n1 2 3\n1 2 3\n4 5 6\n", "m.pcd")
+                .find("more rows than the header's 3"),
+            std::string::npos);
+  EXPECT_EQ(pcdError(three + "1 2 3\n1 2 3\n1 2 3\n\n# a comment\n", "m2.pcd"), "");
+  EXPECT_NE(pcdError(three + "1 2 3\n0x1p3 2 3\n1 2 3\n", "n.pcd")
+                .find("row 2 holds '0x1p3', not a decimal number"),
+            std::string::npos);
+  const std::string bin =
+      head + "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+  EXPECT_EQ(pcdError(bin + std::string(24, '\0'), "o.pcd"), "");
+  EXPECT_NE(pcdError(bin + std::string(36, '\0'), "p.pcd")
+                .find("12 bytes longer than its header's 2 binary points"),
+            std::string::npos);
+  // Header lines that disagree are named (PCL's reader only says it failed).
+  const std::string tail = "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(pcdError("VERSION 0.7\nSIZE 4 4 4\nTYPE F F F\n" + tail, "q1.pcd")
+                .find("its header has no FIELDS line"),
+            std::string::npos);
+  EXPECT_NE(pcdError("FIELDS x y z\nSIZE 4 4\nTYPE F F F\n" + tail, "q2.pcd")
+                .find("SIZE lists 2 values for 3 FIELDS"),
+            std::string::npos);
+  EXPECT_NE(
+      pcdError("FIELDS x y z\nSIZE 4 4 4\n" + tail, "q3.pcd").find("its header has no TYPE line"),
+      std::string::npos);
+  EXPECT_NE(pcdError("FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\n" + tail, "q4.pcd")
+                .find("TYPE 'Q' is not F, I or U"),
+            std::string::npos);
+  EXPECT_NE(pcdError("FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\n" + tail, "q5.pcd")
+                .find("a TYPE F field of SIZE 2"),
+            std::string::npos);
+  EXPECT_NE(pcdError("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1\n" + tail, "q6.pcd")
+                .find("COUNT lists 2 values for 3 FIELDS"),
+            std::string::npos);
+  EXPECT_NE(
+      pcdError("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n", "q7.pcd")
+          .find("its header has no WIDTH line"),
+      std::string::npos);
+  EXPECT_NE(pcdError("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA text\n1 2 3\n",
+                     "q8.pcd")
+                .find("DATA 'text' is not ascii, binary or binary_compressed"),
+            std::string::npos);
+  EXPECT_EQ(pcdError("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n" + tail, "q9.pcd"), "");
   // An empty but well-formed cloud reads (observe() says what is wrong with it).
   EXPECT_EQ(pcdError(head + "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n",
                      "f.pcd"),
@@ -307,6 +351,14 @@ TEST(Pcd, ReadsTheRealKinectFrames) {
   const PointCloud t =
       readPcd(test::sharedData() / "pcd_tabletop/pcl_test/table_scene_mug_stereo_textured.pcd");
   EXPECT_EQ(t.finiteCount(), 209280u);  // SOURCES.md
+  // Every real cloud in the shared data reads: the checks refuse damage, not real files.
+  int read = 0;
+  for (const auto& e : fs::recursive_directory_iterator(test::sharedData()))
+    if (e.path().extension() == ".pcd") {
+      EXPECT_NO_THROW(readPcd(e.path())) << e.path();
+      ++read;
+    }
+  EXPECT_GE(read, 20);
 }
 
 /// The test room mapped and baked once (the real pipeline), with its world.

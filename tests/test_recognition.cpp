@@ -198,13 +198,18 @@ ModelStoreData randomStore(int n, int classes, uint64_t seed) {
   for (int i = 0; i < n; ++i) {
     for (int b = 0; b < kVfhBins; ++b) d.signatures.push_back(g(rng));
     d.labels.push_back(i % classes);
-    d.views.insert(d.views.end(), {0, 0, 1, 1, 100});
+    d.views.insert(d.views.end(), {static_cast<float>(i % classes), 0, 1, 1, 100});
   }
   return d;
 }
-ModelStoreInfo infoFor(int classes) {
+/// The manifest of randomStore(n, classes): one object per class, which gave its signatures.
+ModelStoreInfo infoFor(int classes, const ModelStoreData& d) {
   ModelStoreInfo info;
-  for (int c = 0; c < classes; ++c) info.classes.push_back("class" + std::to_string(c));
+  for (int c = 0; c < classes; ++c) {
+    info.classes.push_back("class" + std::to_string(c));
+    info.objects.push_back({"object" + std::to_string(c), info.classes.back(), "", "",
+                            std::count(d.labels.begin(), d.labels.end(), c)});
+  }
   info.unknown_distance = 1e9;
   return info;
 }
@@ -212,7 +217,7 @@ ModelStoreInfo infoFor(int classes) {
 TEST(ModelStore, TheIndexFindsWhatBruteForceFinds) {
   const fs::path dir = test::scratchDir();
   const ModelStoreData d = randomStore(1600, 4, 1);
-  ModelStore::write(dir, infoFor(4), d);
+  ModelStore::write(dir, infoFor(4, d), d);
   const ModelStore s = ModelStore::load(dir);
   ASSERT_EQ(s.size(), 1600);
   EXPECT_TRUE(ModelStore::isStore(dir));
@@ -242,7 +247,7 @@ TEST(ModelStore, HostileStoresGetOneClearMessage) {
   auto fresh = [&](const std::string& name) {
     const fs::path p = dir / name;
     fs::create_directories(p);
-    ModelStore::write(p, infoFor(2), d);
+    ModelStore::write(p, infoFor(2, d), d);
     return p;
   };
   auto expectError = [](const fs::path& p, const std::string& what) {
@@ -303,11 +308,66 @@ TEST(ModelStore, HostileStoresGetOneClearMessage) {
     std::ofstream(p / "manifest.json") << m.dump();
     expectError(p, "label 5 is not a class index");
   }
+  // The second campaign's stores: files_sha256 naming paths outside the store, zero hashes, no
+  // objects, counts that contradict the arrays.
+  expectError(editManifest("devzero",
+                           [](auto& m) { m["files_sha256"]["/dev/zero"] = std::string(64, '0'); }),
+              "names '/dev/zero', which is not a model store file");
+  expectError(
+      editManifest("dotdot",
+                   [](auto& m) { m["files_sha256"]["../labels.npy"] = std::string(64, '0'); }),
+      "names '../labels.npy'");
+  expectError(editManifest("zerohash",
+                           [](auto& m) { m["files_sha256"]["views.npy"] = std::string(64, '0'); }),
+              "views.npy does not match its hash");
+  expectError(editManifest("shorthash", [](auto& m) { m["files_sha256"]["views.npy"] = "0"; }),
+              "'files_sha256' of views.npy is not a SHA-256");
+  expectError(editManifest("noobjects", [](auto& m) { m["objects"] = nlohmann::json::array(); }),
+              "'objects' must be a non-empty list");
+  expectError(editManifest("counts", [](auto& m) { m["objects"][0]["views"] = 20; }),
+              "its objects gave 45 views, but it holds 50 signatures");
+  expectError(editManifest("swapped",
+                           [](auto& m) {
+                             m["objects"][0]["views"] = 20;
+                             m["objects"][1]["views"] = 30;
+                           }),
+              "views of object0, but the manifest says it gave 20");
+  expectError(editManifest("stranger", [](auto& m) { m["objects"][1]["class"] = "teapot"; }),
+              "has class 'teapot', not in 'classes'");
+  auto rehashed = [&](const std::string& name, const std::string& file,
+                      const std::function<void(const fs::path&)>& write) {
+    const fs::path p = fresh(name);
+    write(p / file);
+    nlohmann::json m = nlohmann::json::parse(std::ifstream(p / "manifest.json"));
+    m["files_sha256"][file] = sha256File(p / file);
+    std::ofstream(p / "manifest.json") << m.dump();
+    return p;
+  };
+  expectError(rehashed("shortviews", "views.npy",
+                       [](const fs::path& f) {
+                         writeNpy(f, {49, 5}, std::vector<float>(49 * 5, 0.0f));
+                       }),
+              "views.npy: must be float32 of shape (50, 5)");
+  expectError(rehashed("viewobject", "views.npy",
+                       [&](const fs::path& f) {
+                         std::vector<float> v = d.views;
+                         v[5 * 3] = 7;  // an object the manifest does not have
+                         writeNpy(f, {50, 5}, v);
+                       }),
+              "row 3 does not name one of the manifest's objects");
+  expectError(rehashed("relabelled", "labels.npy",
+                       [&](const fs::path& f) {
+                         std::vector<int32_t> l = d.labels;
+                         std::swap(l[0], l[1]);  // counts per class kept, objects contradicted
+                         writeNpy(f, {50}, l);
+                       }),
+              "signature 0 is labelled class1, but it came from object0");
   {
     // An index of other signatures, its hash updated: vantage rebuilds it and compares.
     const fs::path p = fresh("index");
     const fs::path q = fresh("other");
-    ModelStore::write(q, infoFor(2), randomStore(60, 2, 4));
+    const ModelStoreData other = randomStore(60, 2, 4);
+    ModelStore::write(q, infoFor(2, other), other);
     fs::copy_file(q / "index.flann", p / "index.flann", fs::copy_options::overwrite_existing);
     nlohmann::json m = nlohmann::json::parse(std::ifstream(p / "manifest.json"));
     m["files_sha256"]["index.flann"] = sha256File(p / "index.flann");

@@ -39,6 +39,9 @@ struct ModelStore::Impl {
   std::unique_ptr<flann::Index<Chi2>> index;
   /// @throws Error naming the file when the arrays are not n signatures and labels.
   void readSignatures(int64_t n);
+  /// @throws Error when views.npy does not name each signature's object as the labels and the
+  /// manifest's counts say.
+  void readViews(int64_t n);
   /// @throws Error when the index rebuilt from the signatures is not index.flann.
   void rebuildIndex(int64_t n);
 };
@@ -255,7 +258,9 @@ struct ManifestFields {
       info->classes.push_back(c.get<std::string>());
     }
     const json& objects = field(
-        m, "objects", [](const json& v) { return v.is_array(); }, "a list");
+        m, "objects", [](const json& v) { return v.is_array() && !v.empty() && v.size() < 100000; },
+        "a non-empty list of the objects trained");
+    std::vector<bool> has_object(info->classes.size(), false);
     for (const auto& o : objects) {
       if (!o.is_object()) throw error(": 'objects' must hold objects");
       ModelObject mo;
@@ -264,8 +269,18 @@ struct ManifestFields {
       mo.file = str(o, "file");
       mo.sha256 = str(o, "sha256");
       mo.views = integer(o, "views");
+      const auto c = std::find(info->classes.begin(), info->classes.end(), mo.cls);
+      if (c == info->classes.end())
+        throw error(": object '" + mo.name + "' has class '" + mo.cls + "', not in 'classes'");
+      has_object[static_cast<size_t>(c - info->classes.begin())] = true;
+      if (mo.views < 1 || mo.views > kMaxSignatures)
+        throw error(": object '" + mo.name + "' gave " + std::to_string(mo.views) +
+                    " views; a trained object gives at least 1");
       info->objects.push_back(mo);
     }
+    for (size_t c = 0; c < has_object.size(); ++c)
+      if (!has_object[c])
+        throw error(": class '" + info->classes[c] + "' has no object in 'objects'");
   }
 
   /// The signature count, K, the unknown distance and its rule, the training distances.
@@ -279,6 +294,11 @@ struct ManifestFields {
     if (k < 1 || k > n)
       throw error(": k = " + std::to_string(k) + " must be in [1, " + std::to_string(n) + "]");
     info->k = static_cast<int>(k);
+    int64_t views = 0;
+    for (const ModelObject& o : info->objects) views += o.views;
+    if (views != n)
+      throw error(": its objects gave " + std::to_string(views) + " views, but it holds " +
+                  std::to_string(n) + " signatures");
     info->k_source = str(m, "k_source");
     info->unknown_distance = num(m, "unknown_distance").get<double>();
     if (!(info->unknown_distance >= 0) || !std::isfinite(info->unknown_distance))
@@ -297,6 +317,15 @@ struct ManifestFields {
   void files(const json& m, int64_t n) const {
     std::error_code ec;
     const json& hashes = object(m, "files_sha256");
+    // Exactly the store's own files, each by its plain name: a manifest never points elsewhere.
+    for (const auto& [name, hash] : hashes.items()) {
+      if (std::find(std::begin(kFiles), std::end(kFiles), name) == std::end(kFiles))
+        throw error(": 'files_sha256' names '" + name +
+                    "', which is not a model store file (signatures.npy, labels.npy, views.npy, "
+                    "index.flann)");
+      if (!hash.is_string() || !isSha256Hex(hash.get<std::string>()))
+        throw error(": 'files_sha256' of " + name + " is not a SHA-256 (64 hex digits)");
+    }
     for (const char* f : kFiles) {
       const fs::path p = dir / f;
       if (!fs::exists(p, ec)) throw Error(dir.string() + ": " + f + " is missing" + fixHint(dir));
@@ -336,6 +365,45 @@ void ModelStore::Impl::readSignatures(int64_t n) {
       throw Error((dir / "labels.npy").string() + ": label " + std::to_string(l) +
                   " is not a class index (0 to " + std::to_string(info.classes.size() - 1) + ")" +
                   fixHint(dir));
+  readViews(n);
+}
+
+/// views.npy: a row per signature naming the object it came from, whose class is the label, and
+/// as many rows per object as the manifest says it gave.
+void ModelStore::Impl::readViews(int64_t n) {
+  const fs::path p = dir / "views.npy";
+  const NpyArray v = readNpy(p);
+  if (v.dtype != "<f4" || v.shape != std::vector<int64_t>{n, 5})
+    throw Error(p.string() + ": must be float32 of shape (" + std::to_string(n) + ", 5)" +
+                fixHint(dir));
+  const float* row = v.as<float>();
+  std::vector<int32_t> object_class;
+  for (const ModelObject& o : info.objects)
+    object_class.push_back(static_cast<int32_t>(
+        std::find(info.classes.begin(), info.classes.end(), o.cls) - info.classes.begin()));
+  std::vector<int64_t> count(info.objects.size(), 0);
+  for (int64_t i = 0; i < n; ++i, row += 5) {
+    const float o = row[0];
+    if (!(o >= 0) || o >= static_cast<float>(info.objects.size()) || o != std::floor(o))
+      throw Error(p.string() + ": row " + std::to_string(i) +
+                  " does not name one of the manifest's objects" + fixHint(dir));
+    for (int c = 1; c < 5; ++c)
+      if (!std::isfinite(row[c]))
+        throw Error(p.string() + ": row " + std::to_string(i) + " holds a non-finite value" +
+                    fixHint(dir));
+    const auto oi = static_cast<size_t>(o);
+    ++count[oi];
+    if (labels[static_cast<size_t>(i)] != object_class[oi])
+      throw Error((dir / "labels.npy").string() + ": signature " + std::to_string(i) +
+                  " is labelled " + info.classes[static_cast<size_t>(labels[i])] +
+                  ", but it came from " + info.objects[oi].name + " (" + info.objects[oi].cls +
+                  ")" + fixHint(dir));
+  }
+  for (size_t oi = 0; oi < count.size(); ++oi)
+    if (count[oi] != info.objects[oi].views)
+      throw Error(p.string() + ": " + std::to_string(count[oi]) + " views of " +
+                  info.objects[oi].name + ", but the manifest says it gave " +
+                  std::to_string(info.objects[oi].views) + fixHint(dir));
 }
 
 /// FLANN's reader trusts its file (a damaged one ends in std::terminate from a destructor), so

@@ -52,27 +52,31 @@ bool field(const pcl::PCLPointCloud2& c, const char* name, uint32_t* offset, uin
   return false;
 }
 
+/// Whether an ASCII value is a decimal number or nan/inf as PCL writes them (strtod would also
+/// take hexadecimal, "0x1p3", which no PCD writer emits).
+bool isDecimalValue(const std::string& t) {
+  if (t.find_first_of("xXpP") != std::string::npos) return false;
+  char* end = nullptr;
+  std::strtod(t.c_str(), &end);
+  return end != t.c_str() && *end == '\0';
+}
+
 /// Whether the ASCII body after the DATA line has `n` rows of `values` numbers each (PCL's own
 /// reader fills a short or non-numeric row with zeros and says nothing).
 std::string asciiBodyProblem(const fs::path& path, int64_t n, size_t values) {
   std::ifstream in(path);
   std::string line;
-  bool body = false;
+  while (std::getline(in, line) && line.rfind("DATA", 0) != 0) {
+  }
   int64_t rows = 0;
   while (rows < n && std::getline(in, line)) {
-    if (!body) {
-      body = line.rfind("DATA", 0) == 0;
-      continue;
-    }
     if (line.empty() || line[0] == '#') continue;
     std::istringstream tokens(line);
     size_t count = 0;
-    for (std::string t; tokens >> t; ++count) {
-      char* end = nullptr;
-      std::strtod(t.c_str(), &end);
-      if (end == t.c_str() || *end != '\0')
-        return "row " + std::to_string(rows + 1) + " holds '" + t.substr(0, 20) + "', not a number";
-    }
+    for (std::string t; tokens >> t; ++count)
+      if (!isDecimalValue(t))
+        return "row " + std::to_string(rows + 1) + " holds '" + t.substr(0, 20) +
+               "', not a decimal number";
     if (count != values)
       return "row " + std::to_string(rows + 1) + " has " + std::to_string(count) +
              " values, the header " + std::to_string(values);
@@ -81,6 +85,12 @@ std::string asciiBodyProblem(const fs::path& path, int64_t n, size_t values) {
   if (rows < n)
     return "the body has " + std::to_string(rows) + " rows, the header " + std::to_string(n) +
            " (truncated?)";
+  // PCL stops at n rows and ignores the rest: more rows than declared are a damaged file.
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    return "the body has more rows than the header's " + std::to_string(n) +
+           " (set WIDTH, HEIGHT and POINTS to the rows it holds)";
+  }
   return "";
 }
 
@@ -91,7 +101,38 @@ struct HeaderSizes {
   uint64_t max_step = 0;  ///< the widest point the SIZE and COUNT lines described at any line
   std::string data;       ///< ascii, binary, binary_compressed ("?" when DATA has no value)
   int64_t header_bytes = 0;
+  int64_t fields = -1;             ///< FIELDS' names (-1: no FIELDS line)
+  std::vector<std::string> types;  ///< TYPE's letters
+  bool has_size = false, has_type = false, has_count = false, has_width = false;
 };
+
+/// The header's field lines agree: FIELDS, SIZE, TYPE (and COUNT when given) list one value per
+/// field, the types are PCL's, WIDTH is there and DATA names an encoding. (PCL's readHeader
+/// refuses most of these with no word of which line.)
+template <typename Refuse>
+void checkHeaderFields(const HeaderSizes& h, const Refuse& refuse) {
+  if (h.fields < 0) throw refuse("its header has no FIELDS line");
+  const auto n = static_cast<size_t>(h.fields);
+  const auto per_field = [&](const char* key, bool present, size_t values) {
+    if (!present) throw refuse(std::string("its header has no ") + key + " line");
+    if (values != n)
+      throw refuse(std::string(key) + " lists " + std::to_string(values) + " values for " +
+                   std::to_string(n) + " FIELDS");
+  };
+  per_field("SIZE", h.has_size, h.sizes.size());
+  per_field("TYPE", h.has_type, h.types.size());
+  if (h.has_count) per_field("COUNT", true, h.counts.size());
+  for (size_t i = 0; i < n; ++i) {
+    const std::string& t = h.types[i];
+    if (t != "F" && t != "I" && t != "U")
+      throw refuse("TYPE '" + t.substr(0, 20) + "' is not F, I or U");
+    if (t == "F" && h.sizes[i] != 4 && h.sizes[i] != 8)
+      throw refuse("a TYPE F field of SIZE " + std::to_string(h.sizes[i]) + " (floats are 4 or 8)");
+  }
+  if (!h.has_width) throw refuse("its header has no WIDTH line");
+  if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
+    throw refuse("DATA '" + h.data.substr(0, 20) + "' is not ascii, binary or binary_compressed");
+}
 
 /// The header's lines up to DATA, each count checked as a number no real cloud exceeds.
 HeaderSizes scanHeader(const fs::path& path) {
@@ -124,8 +165,13 @@ HeaderSizes scanHeader(const fs::path& path) {
     if (rest.size() > 4096) throw refuse(key.substr(0, 20) + " lists more than 4096 values");
     // PCL matches each key as a prefix of the line's first word, in this order.
     const auto is = [&](const char* k) { return key.rfind(k, 0) == 0; };
-    if (is("VERSION") || is("FIELDS") || is("COLUMNS")) continue;
+    if (is("VERSION")) continue;
+    if (is("FIELDS") || is("COLUMNS")) {
+      h.fields = static_cast<int64_t>(rest.size());
+      continue;
+    }
     if (is("SIZE")) {
+      h.has_size = true;
       sizes.clear();
       for (const auto& t : rest) {
         const uint64_t v = count("SIZE", t);
@@ -133,8 +179,11 @@ HeaderSizes scanHeader(const fs::path& path) {
         sizes.push_back(v);
       }
     } else if (is("TYPE")) {
+      h.types = rest;
+      h.has_type = true;
       continue;
     } else if (is("COUNT")) {
+      h.has_count = true;
       counts.clear();
       for (const auto& t : rest) {
         const uint64_t v = count("COUNT", t);
@@ -150,6 +199,7 @@ HeaderSizes scanHeader(const fs::path& path) {
         points = std::max(points, v);
       else
         (is("WIDTH") ? width : height) = v;
+      h.has_width |= is("WIDTH");
     } else if (is("DATA")) {
       data = rest.empty() ? "?" : rest[0];
     }
@@ -160,6 +210,7 @@ HeaderSizes scanHeader(const fs::path& path) {
     h.max_step = std::max(h.max_step, step);
   }
   if (data.empty()) throw refuse("its header has no DATA line");
+  checkHeaderFields(h, refuse);
   return h;
 }
 
@@ -237,6 +288,11 @@ void checkBody(const fs::path& path, const pcl::PCLPointCloud2& header, int64_t 
   if (data_type == 1 && data_idx + n * static_cast<int64_t>(header.point_step) > file_size)
     throw Error(path.string() + ": the file is shorter than its header's " + std::to_string(n) +
                 " binary points (truncated?)");
+  if (data_type == 1 && data_idx + n * static_cast<int64_t>(header.point_step) < file_size)
+    throw Error(path.string() + ": the file is " +
+                std::to_string(file_size - data_idx - n * static_cast<int64_t>(header.point_step)) +
+                " bytes longer than its header's " + std::to_string(n) +
+                " binary points (damaged, or WIDTH, HEIGHT and POINTS are wrong)");
   if (data_type == 2) {
     uint32_t sizes[2] = {0, 0};
     std::ifstream in(path, std::ios::binary);

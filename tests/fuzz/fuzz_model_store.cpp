@@ -43,7 +43,7 @@ Work& work() {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < kVfhBins; ++j)
         data.signatures.push_back(static_cast<float>((i * 7 + j) % 13) / 13.0f);
-      data.labels.push_back(i % 2);
+      data.labels.push_back(i / 2);  // views' object i / 2 is of class i / 2
       for (float v : {static_cast<float>(i / 2), 45.0f * i, 1.5f, 1.0f, 500.0f})
         data.views.push_back(v);
     }

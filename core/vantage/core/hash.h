@@ -10,6 +10,8 @@
 namespace vantage {
 
 std::string sha256Hex(std::string_view data);
+/// Whether `text` is a SHA-256 as sha256Hex writes it: 64 lowercase hex digits.
+bool isSha256Hex(std::string_view text);
 /// @throws Error when the file cannot be read.
 std::string sha256File(const std::filesystem::path& path);
 /// The current time, UTC, ISO 8601 (2026-12-15T10:40:00Z).
