@@ -106,6 +106,11 @@ void stageExploredMask(AtomicOutputs* outs, const std::string& path, const Bundl
     std::ofstream f(tmp);
     f << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     finishWrite(f, tmp);
+    // The record's reader takes what was written (it is what lets the mask be replaced later).
+    const auto back =
+        nlohmann::json::parse(readSmallFile(tmp, 1 << 16, "mask record"), nullptr, false);
+    if (!back.is_object() || back.value(kBundleKey, std::string()) != j[kBundleKey])
+      throw Error(maskRecordPath(path).string() + ": the record written does not read back");
   });
 }
 

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "vantage/core/hash.h"
 #include "vantage/precompute/octomap_io.h"
@@ -14,9 +15,22 @@ std::string otherWorldWarning(const Bundle& b, const std::string& world) {
   using nlohmann::json;
   // The bundle names its map; `vantage map` wrote the map's record beside it, with the world's
   // hash first among its inputs. Where either is gone, there is nothing to compare.
+  // A relative path (bundles baked before maps were recorded absolute) is tried from here and
+  // from the bundle's folder; only the very map baked counts (its hash).
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(b.manifest.provenance.map.path, ec)) return "";
-  const json r = json::parse(readMapRecord(b.manifest.provenance.map.path).json, nullptr, false);
+  const fs::path recorded = b.manifest.provenance.map.path;
+  std::vector<fs::path> candidates = {recorded};
+  if (recorded.is_relative())
+    candidates.insert(candidates.end(), {b.dir.parent_path() / recorded, b.dir / recorded});
+  fs::path map;
+  for (const fs::path& c : candidates)
+    if (fs::is_regular_file(c, ec) && sha256File(c) == b.manifest.provenance.map.sha256) {
+      map = c;
+      break;
+    }
+  if (map.empty()) return "";
+  const json r = json::parse(readMapRecord(map).json, nullptr, false);
   if (r.is_discarded() || !r.contains("inputs") || !r["inputs"].is_array() || r["inputs"].empty() ||
       !r["inputs"][0].is_object() || !r["inputs"][0].contains("sha256") ||
       !r["inputs"][0]["sha256"].is_string())

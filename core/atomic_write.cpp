@@ -45,6 +45,16 @@ bool isRecord(const fs::path& path) {
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   return j.is_object() && j.contains("vantage_version");
 }
+/// "; the disk is full (12 KiB free) ..." when the folder of `target` has (almost) no space
+/// left, taken before the failed output is removed; "" otherwise.
+std::string fullDiskNote(const fs::path& target) {
+  std::error_code ec;
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::space_info s = fs::space(folder, ec);
+  if (ec || s.available >= (uintmax_t{1} << 20)) return "";
+  return "; the disk holding " + fs::absolute(folder, ec).string() + " is full (" +
+         std::to_string(s.available >> 10) + " KiB free): free some space or write elsewhere";
+}
 }  // namespace
 
 namespace file_kind {
@@ -142,8 +152,18 @@ void AtomicOutputs::stage(const fs::path& target, bool folder, const WriteFn& wr
                   (ec ? ec.message() : std::string("exists")) + "); is its folder writable?");
     write(tmp);
   } catch (const fs::filesystem_error& e) {
+    const std::string full = fullDiskNote(target);
     fs::remove_all(tmp, ec);
-    throw Error(target.string() + ": could not be written: " + e.code().message());
+    throw Error(target.string() + ": could not be written: " + e.code().message() + full);
+  } catch (const Error& e) {
+    // A writer names the file it was writing, the temporary one; the user asked for the target.
+    const std::string full = fullDiskNote(target);
+    fs::remove_all(tmp, ec);
+    std::string what = e.what();
+    const std::string from = tmp.string(), to = target.string();
+    for (size_t at = what.find(from); at != std::string::npos; at = what.find(from, at + to.size()))
+      what.replace(at, from.size(), to);
+    throw Error(what + full, e.options());
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;

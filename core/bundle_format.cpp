@@ -138,7 +138,10 @@ Provenance provenanceFor(const fs::path& map, const fs::path& semantics,
   p.tool_version = std::move(tool_version);
   p.command = std::move(command);
   p.created_utc = utcNow();
-  p.map = {map.string(), sha256File(map)};
+  // Absolute, so that a reader in another folder can still find the map (and its record).
+  std::error_code ec;
+  const fs::path where = fs::absolute(map, ec);
+  p.map = {(ec ? map : where.lexically_normal()).string(), sha256File(map)};
   p.semantics = {semantics.string(), sha256File(semantics)};
   return p;
 }
@@ -209,6 +212,12 @@ json openManifest(const fs::path& dir) {
   if (!fs::exists(dir / files::kManifest, exists))
     throw Error(dir.string() + ": not a bake bundle (no manifest.json)" + kFix);
   const json root = parseManifest(dir);
+  // A model store (vantage train's folder, damaged or not) is not a bundle to re-bake.
+  if ((root.is_object() && root.contains("vantage_model_store")) ||
+      fs::exists(dir / "index.flann", exists) || fs::exists(dir / "signatures.npy", exists))
+    throw Error(dir.string() +
+                ": is a model store (vantage train's output), not a bake bundle; give the bundle "
+                "vantage bake wrote, and the store to --models");
   if (root.is_discarded() || !root.is_object() || !root.contains("format") ||
       root["format"] != kFormatName)
     throw Error(dir.string() + ": manifest.json is not a vantage bundle manifest" + kFix);
@@ -426,7 +435,12 @@ std::vector<std::string> damagedFiles(const fs::path& dir, const Manifest& m) {
   for (const auto& name : m.heatmaps)
     if (!m.files_sha256.count(name)) problems.push_back(name + " has no hash in manifest.json");
   for (const auto& [name, hash] : m.files_sha256) {
-    if (!fs::is_regular_file(dir / name, ec))
+    const fs::file_status st = fs::symlink_status(dir / name, ec);
+    if (fs::is_directory(st))
+      problems.push_back(name + " is a folder, not a file");
+    else if (fs::exists(st) && !fs::is_regular_file(fs::status(dir / name, ec)))
+      problems.push_back(name + " is not a regular file (a FIFO, device or dangling link)");
+    else if (!fs::exists(st))
       problems.push_back(name + " is missing");
     else if (sha256File(dir / name) != hash)
       problems.push_back(name + " was modified");

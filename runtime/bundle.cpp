@@ -243,7 +243,7 @@ Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   if (opt.verify_hashes) {
     const auto damaged = bundle::damagedFiles(dir, m);
     if (!damaged.empty())
-      throw Error(dir.string() + ": bundle is damaged (" + damaged.front() + " since the bake)" +
+      throw Error(dir.string() + ": bundle is damaged since the bake (" + damaged.front() + ")" +
                   fix);
   }
   bundle::checkDerived(dir, m);

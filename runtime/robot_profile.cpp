@@ -2,8 +2,10 @@
 #include "vantage/runtime/robot_profile.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
@@ -75,6 +77,55 @@ std::string readProfile(const std::string& path, const YAML::Node& root, RobotPr
   return version;
 }
 
+/// Each value against its range, named by the profile's own key and line ("base.dwell_s" at
+/// line 12), not by the option it sets. RobotProfile::isValid stays the backstop.
+void checkProfileKeys(const std::string& path, const YAML::Node& root, const RobotProfile& r) {
+  const auto& c = r.camera;
+  const auto& m = r.motion;
+  const auto check = [&](const char* section, const char* key, double value, bool ok,
+                         const std::string& range) {
+    if (ok) return;
+    const YAML::Node n = section[0] ? root[section][key] : root[key];
+    const std::string name = section[0] ? std::string(section) + "." + key : std::string(key);
+    std::ostringstream v;
+    v << value;
+    throw Error((n ? yaml::where(path, n) : path) + ": " + name + " = " + v.str() + " " + range,
+                {name});
+  };
+  check("camera", "width_px", c.width_px, c.width_px > 0 && c.width_px <= 16384,
+        "must be 1 to 16384 px");
+  check("camera", "height_px", c.height_px, c.height_px > 0 && c.height_px <= 16384,
+        "must be 1 to 16384 px");
+  check("camera", "fx_px", c.fx_px, c.fx_px > 0 && c.fx_px < 1e6, "must be in (0, 1e6) px");
+  check("camera", "fy_px", c.fy_px, c.fy_px > 0 && c.fy_px < 1e6, "must be in (0, 1e6) px");
+  check("camera", "cx_px", c.cx_px, std::isfinite(c.cx_px), "must be finite");
+  check("camera", "cy_px", c.cy_px, std::isfinite(c.cy_px), "must be finite");
+  check("camera", "max_range_m", c.max_range_m, c.max_range_m > 0 && c.max_range_m < 1000,
+        "must be in (0, 1000) m");
+  check("camera", "min_range_m", c.min_range_m, c.min_range_m >= 0 && c.min_range_m < c.max_range_m,
+        "must be >= 0 and below max_range_m");
+  check("mount", "height_m", r.camera_height_m, r.camera_height_m > 0 && r.camera_height_m < 3,
+        "must be in (0, 3) m");
+  check("mount", "pitch_down_deg", r.camera_pitch_down_deg, std::abs(r.camera_pitch_down_deg) < 90,
+        "must be in (-90, 90) deg");
+  check("mount", "tilts_deg", static_cast<double>(r.tilts_deg.size()),
+        !r.tilts_deg.empty() && r.tilts_deg.size() <= 8,
+        "values: give 1 to 8 tilts (a bake's 8 yaws × tilts fit 64 orientations)");
+  for (const double t : r.tilts_deg)
+    check("mount", "tilts_deg", t, std::abs(r.camera_pitch_down_deg + t) < 90,
+          "takes the pitch (pitch_down_deg + tilt) outside (-90, 90) deg");
+  check("mount", "tilt_speed_radps", m.tilt_radps, m.tilt_radps > 0 && m.tilt_radps <= 100,
+        "must be in (0, 100] rad/s");
+  check("base", "radius_m", r.robot_radius_m, r.robot_radius_m >= 0 && r.robot_radius_m < 2,
+        "must be in [0, 2) m");
+  check("base", "linear_speed_mps", m.v_lin_mps, m.v_lin_mps > 0 && m.v_lin_mps <= 100,
+        "must be in (0, 100] m/s");
+  check("base", "angular_speed_radps", m.omega_radps, m.omega_radps > 0 && m.omega_radps <= 100,
+        "must be in (0, 100] rad/s");
+  check("", "dwell_s", m.t_dwell_s, m.t_dwell_s > 0 && m.t_dwell_s <= 3600,
+        "must be in (0, 3600] s");
+}
+
 }  // namespace
 
 std::vector<std::string> builtinRobots() {
@@ -98,8 +149,20 @@ RobotProfile loadRobotProfile(const std::string& name_or_file) {
   const std::string version = readProfile(path, root, &r);
   if (version != "1")
     throw Error(path + ": 'vantage_robot: 1' must name the profile format (got '" + version + "')");
-  for (const char* key : {"mount", "base"})
-    if (!root[key]) throw Error(path + ": the profile has no '" + key + ":' section");
+  for (const char* key : {"camera", "mount", "base"})
+    if (!root[key])
+      throw Error(path + ": the profile has no '" + key + ":' section" +
+                  (std::string(key) == "camera"
+                       ? " (a bake would use the default Kinect; copy one from maps/robots/)"
+                       : ""));
+  // The camera whole: a profile that leaves out fx_px would bake the Kinect's in silence.
+  for (const char* key :
+       {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "min_range_m", "max_range_m"})
+    if (!root["camera"][key])
+      throw Error(yaml::where(path, root["camera"]) + ": camera: has no '" + key +
+                  "' (a profile gives its camera whole: width_px, height_px, fx_px, fy_px, cx_px, "
+                  "cy_px, min_range_m, max_range_m)");
+  checkProfileKeys(path, root, r);
   std::string why;
   if (!r.isValid(&why)) throw Error(path + ": " + why);
   return r;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -616,6 +617,129 @@ TEST(Cli, WrongInputOfTheSecondCampaignIsRefused) {
   EXPECT_EQ(vantage(render + "-o y.pcd --seed 18446744073709551615", dir).code, 0);
 }
 
+/// An ASCII PCD of a 1 m × 1 m patch of points `scale` units from the camera (1: metres).
+std::string patchPcd(double scale, int n = 40) {
+  std::ostringstream pts;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      pts << (i * 0.025 - 0.5) * scale << " " << (j * 0.025 - 0.5) * scale << " " << 1.0 * scale
+          << "\n";
+  const std::string count = std::to_string(n * n);
+  return "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + count +
+         "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + count + "\nDATA ascii\n" + pts.str();
+}
+
+// The rest of the second campaign's classes 7 and 8: each input once accepted in silence, or
+// refused with a message naming the wrong thing.
+TEST(Cli, TheSecondCampaignsOtherInputsAreRefusedByName) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
+  const std::string sem =
+      "--semantics '" + (test::sourceDir() / "maps/semantics.yaml").string() + "'";
+  // An OctoMap whose tree type OctoMap does not have.
+  {
+    std::ifstream in(dir / "room.bt", std::ios::binary);
+    std::string bt((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    bt.replace(bt.find("id OcTree"), 9, "id FooTree");
+    test::writeText(dir / "foo.bt", bt);
+  }
+  expectOneLineError(vantage("bake foo.bt " + sem + " -o f -q", dir),
+                     "OctoMap tree type 'FooTree' is not one vantage reads");
+  // A mesh with a NaN corner, and one with an infinite corner (1e999 reads as inf).
+  for (const char* bad : {"nan", "1e999"}) {
+    test::writeText(dir / "bad.obj", std::string("v 0 0 0\nv 1 0 0\nv ") + bad + " 1 0\nf 1 2 3\n");
+    test::writeText(dir / "bad.yaml",
+                    "vantage_world: 1\nname: t\nobjects:\n  - {name: thing, class: table, mesh: "
+                    "{path: bad.obj}}\n");
+    expectOneLineError(vantage("map bad.yaml -o bad.bt -q", dir),
+                       "a face uses vertex 2, which is not a finite point");
+  }
+  expectOneLineError(
+      vantage("render '" + kRoom + "' --pose 2.3,1.6,2.6 -o y.pcd --model-path /nonexistent", dir),
+      "--model-path: '/nonexistent' does not exist");
+  expectOneLineError(vantage("map '" + kRoom + "' -o r2.bt --model-path room.bt", dir),
+                     "--model-path: 'room.bt' is not a folder");
+  // Empty values are refused before any work (once: a bake computed, then ": could not be
+  // written").
+  expectOneLineError(vantage("bake room.bt " + sem + " -o '' -q", dir),
+                     "--output: needs a value, got ''");
+  expectOneLineError(vantage("sim b --start 2.5,1.5,0 --plot ''", dir),
+                     "--plot: needs a value, got ''");
+  expectOneLineError(vantage("plan '' --pose 2.5,1.5,0", dir), "bundle: needs a value, got ''");
+  // A folder or a FIFO where a bundle file should be is not "missing".
+  fs::copy(dir / "b", dir / "bf", fs::copy_options::recursive);
+  fs::remove(dir / "bf/potential.pgm");
+  fs::create_directory(dir / "bf/potential.pgm");
+  expectOneLineError(vantage("plan bf --pose 2.5,1.5,0", dir),
+                     "potential.pgm is a folder, not a file");
+  fs::copy(dir / "b", dir / "bq", fs::copy_options::recursive);
+  fs::remove(dir / "bq/strength.npy");
+  ASSERT_EQ(::mkfifo((dir / "bq/strength.npy").c_str(), 0600), 0);
+  expectOneLineError(vantage("plan bq --pose 2.5,1.5,0", dir),
+                     "strength.npy is not a regular file (a FIFO, device or dangling link)");
+  // A model store with a damaged manifest is a store to retrain, not a bundle to re-bake.
+  fs::create_directories(dir / "store");
+  test::writeText(dir / "store/manifest.json", "{bad");
+  test::writeText(dir / "store/index.flann", "x");
+  expectOneLineError(vantage("info store", dir), "make the store again with vantage train");
+  expectOneLineError(vantage("plan store --pose 2.5,1.5,0", dir),
+                     "is a model store (vantage train's output), not a bake bundle");
+  // The bundle records its map's absolute path: the other-world warning holds from any folder.
+  fs::create_directories(dir / "elsewhere");
+  const std::string office = (test::sourceDir() / "maps/office.yaml").string();
+  const CliRun other =
+      vantage("render '" + office + "' --pose 2,2,0 --bundle ../b -o o.pcd", dir / "elsewhere");
+  if (VANTAGE_HAVE_PCL) {
+    EXPECT_EQ(other.code, 0) << other.err;
+    EXPECT_NE(other.err.find("mapped from another world than"), std::string::npos) << other.err;
+  }
+  EXPECT_TRUE(fs::path(nlohmann::json::parse(std::ifstream(dir / "b/manifest.json"))["map"]["path"]
+                           .get<std::string>())
+                  .is_absolute());
+  if (VANTAGE_HAVE_PCL) {
+    // A catalogue naming one object twice (yaml-cpp keeps both: both were trained).
+    test::writeText(dir / "twice.yaml",
+                    "vantage_objects: 1\nobjects:\n  beer: {class: water_bottle, primitive: "
+                    "cylinder:0.055x0.23}\n  beer: {class: cube, primitive: box:0.05x0.05x0.05}\n");
+    expectOneLineError(vantage("train twice.yaml -o m -q", dir),
+                       "twice.yaml:4: object 'beer' is listed twice (first at line 3)");
+    ASSERT_EQ(vantage("render '" + kRoom + "' --pose 2.3,1.6,2.6 -o x.pcd", dir).code, 0);
+    // A cloud in millimetres: observe asked "millimetres?", recognize said nothing.
+    test::writeText(dir / "mm.pcd", patchPcd(1000));
+    expectOneLineError(vantage("recognize mm.pcd", dir),
+                       "is the cloud in millimetres? PCD is in metres");
+    // Clouds of different sizes are not merged "per pixel".
+    test::writeText(dir / "patch.pcd", patchPcd(1));
+    expectOneLineError(
+        vantage("recognize x.pcd patch.pcd", dir),
+        "a per-pixel mean needs organized frames of one size; give --accumulate voxel");
+  }
+  EXPECT_FALSE(fs::exists(dir / "f"));
+  EXPECT_FALSE(fs::exists(dir / "bad.bt"));
+  EXPECT_FALSE(fs::exists(dir / "m"));
+}
+
+// A full disk names the output asked for and the reason, not the temporary file beside it.
+TEST(Cli, AFullDiskNamesTheOutputAndTheReason) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_EQ(vantage("map '" + kRoom + "' -o room.bt -q", dir).code, 0);
+  const fs::path full = dir / "full";
+  fs::create_directories(full);
+  if (std::system(
+          ("mount -t tmpfs -o size=160k tmpfs '" + full.string() + "' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs here (not root, or in a container without it)";
+  fs::copy_file(dir / "room.bt", full / "room.bt");
+  const CliRun r = vantage("bake room.bt --semantics '" +
+                               (test::sourceDir() / "maps/semantics.yaml").string() + "' -o b -q",
+                           full);
+  const std::vector<std::string> left = filesIn(full);
+  std::system(("umount '" + full.string() + "'").c_str());
+  expectOneLineError(r, "b/");
+  EXPECT_EQ(r.err.find(".tmp-"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is full"), std::string::npos) << r.err;
+  EXPECT_EQ(left, (std::vector<std::string>{"room.bt"}));  // nothing half-written stays
+}
+
 TEST(Cli, TrainsAStoreRecognisesWithItAndSearchesUntilFound) {
   if (!VANTAGE_HAVE_PCL)
     GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no recognition";
@@ -770,11 +894,36 @@ TEST(Cli, BadRobotProfilesAreOneLineErrors) {
                      "typo.yaml:4: unknown key 'mount.pich_down_deg'");
   test::writeText(dir / "version.yaml", "vantage_robot: 1.5\nmount: {height_m: 1}\nbase: {}\n");
   expectOneLineError(vantage(bake + "version.yaml", dir), "'vantage_robot: 1'");
-  test::writeText(dir / "nobase.yaml", "vantage_robot: 1\nmount: {height_m: 1}\n");
+  // No camera, or half of one: once the default Kinect was baked without a word.
+  test::writeText(dir / "nocamera.yaml",
+                  "vantage_robot: 1\nmount: {height_m: 1}\nbase: {linear_speed_mps: 0.3}\n");
+  expectOneLineError(vantage(bake + "nocamera.yaml", dir),
+                     "nocamera.yaml: the profile has no 'camera:' section");
+  test::writeText(dir / "halfcamera.yaml",
+                  "vantage_robot: 1\ncamera:\n  width_px: 320\n  height_px: 240\n"
+                  "mount: {height_m: 1}\nbase: {}\n");
+  expectOneLineError(vantage(bake + "halfcamera.yaml", dir),
+                     "halfcamera.yaml:3: camera: has no 'fx_px'");
+  const std::string camera =
+      "camera: {width_px: 640, height_px: 480, fx_px: 525, fy_px: 525, cx_px: 319.5, "
+      "cy_px: 239.5, min_range_m: 0.5, max_range_m: 4}\n";
+  test::writeText(dir / "nobase.yaml", "vantage_robot: 1\n" + camera + "mount: {height_m: 1}\n");
   expectOneLineError(vantage(bake + "nobase.yaml", dir), "no 'base:' section");
-  test::writeText(dir / "slow.yaml",
-                  "vantage_robot: 1\nmount: {height_m: 1}\nbase: {linear_speed_mps: 0}\n");
-  expectOneLineError(vantage(bake + "slow.yaml", dir), "v_lin_mps must be in (0, 100] m/s");
+  // A value out of range is named by the profile's key, at its line (not by the option it sets).
+  test::writeText(dir / "slow.yaml", "vantage_robot: 1\n" + camera +
+                                         "mount: {height_m: 1}\nbase:\n  linear_speed_mps: 0\n");
+  expectOneLineError(vantage(bake + "slow.yaml", dir),
+                     "slow.yaml:5: base.linear_speed_mps = 0 must be in (0, 100] m/s");
+  test::writeText(dir / "dwell.yaml",
+                  "vantage_robot: 1\n" + camera + "mount: {height_m: 1}\nbase: {}\ndwell_s: -2\n");
+  expectOneLineError(vantage(bake + "dwell.yaml", dir),
+                     "dwell.yaml:5: dwell_s = -2 must be in (0, 3600] s");
+  test::writeText(dir / "range.yaml",
+                  "vantage_robot: 1\ncamera:\n  min_range_m: 5\n  max_range_m: 4\n"
+                  "  width_px: 640\n  height_px: 480\n  fx_px: 525\n  fy_px: 525\n"
+                  "  cx_px: 319.5\n  cy_px: 239.5\nmount: {height_m: 1}\nbase: {}\n");
+  expectOneLineError(vantage(bake + "range.yaml", dir),
+                     "range.yaml:3: camera.min_range_m = 5 must be >= 0 and below max_range_m");
   EXPECT_FALSE(fs::exists(dir / "b"));
 }
 
@@ -998,17 +1147,17 @@ TEST(Cli, OutOfRangeNumbersMalformedArgumentsAndSpecialFilesAreOneLine) {
   };
   expectOneLineError(
       vantage(plan + "--robot " + profile("r1.yaml", "dwell_s: 1.0", "dwell_s: .inf"), dir),
-      "t_dwell_s must be in (0, 3600] s");
+      "r1.yaml:32: dwell_s = inf must be in (0, 3600] s");
   expectOneLineError(
       vantage(plan + "--robot " + profile("r2.yaml", "width_px: 640", "width_px: 2000000000"), dir),
-      "width_px and height_px must be 1 to 16384");
+      "camera.width_px = 2e+09 must be 1 to 16384 px");
   expectOneLineError(
       vantage(plan + "--robot " + profile("r3.yaml", "max_range_m: 4.0", "max_range_m: 1e300"),
               dir),
-      "below 1000 m");
+      "camera.max_range_m = 1e+300 must be in (0, 1000) m");
   expectOneLineError(
       vantage(plan + "--robot " + profile("r4.yaml", "tilts_deg: [0.0]", "tilts_deg: [.nan]"), dir),
-      "every tilt must be a number");
+      "mount.tilts_deg = nan takes the pitch (pitch_down_deg + tilt) outside");
   // FIFOs where a map or a mesh belongs are refused, not read forever.
   ASSERT_EQ(::mkfifo((dir / "fifo.bt").c_str(), 0600), 0);
   ASSERT_EQ(::mkfifo((dir / "fifo.obj").c_str(), 0600), 0);

@@ -2,6 +2,7 @@
 // library errors in this command line's words.
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -53,6 +54,18 @@ CLI::Validator seedValidator() {
         return std::string();
       },
       "SEED");
+}
+
+CLI::Validator folderValidator() {
+  return CLI::Validator(
+      [](std::string& v) {
+        std::error_code ec;
+        if (v.empty()) return std::string("needs a folder, got ''");
+        if (!std::filesystem::exists(v, ec)) return "'" + v + "' does not exist";
+        if (!std::filesystem::is_directory(v, ec)) return "'" + v + "' is not a folder";
+        return std::string();
+      },
+      "DIR");
 }
 
 nlohmann::json outputRecord() {

@@ -18,6 +18,7 @@
 #include "vantage/densebake/problem_io.h"
 #include "vantage/precompute/bundle_writer.h"
 #include "vantage/precompute/octomap_io.h"
+#include "vantage/runtime/bundle.h"
 
 namespace vantage::cli {
 
@@ -143,6 +144,7 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
+  files.read_back = [](const fs::path& staged) { (void)Bundle::load(staged); };
   BakeShard shard;
   if (mpi) {
     shard = mpi->shard();

@@ -258,12 +258,16 @@ Run addInfoCommand(CLI::App& app) {
       "bake bundle (folder: sizes, timings; checks every file against its hash) or a model "
       "store (folder: classes, signatures, K, test accuracy; checked the same way).");
   c->add_option("file", a->file, "world, map, bundle or model store")->required();
-  c->add_option("--model-path", a->model_path, "folder holding Gazebo models (repeatable)");
+  c->add_option("--model-path", a->model_path, "folder holding Gazebo models (repeatable)")
+      ->check(folderValidator());
   c->add_flag("--json", a->json, "print JSON instead of text");
   return [a]() {
     std::error_code ec;
     if (fs::is_directory(a->file, ec))
-      return ModelStore::isStore(a->file) ? storeInfo(*a) : bundleInfo(*a);
+      // A store's files with a damaged manifest are still a store: its reader says what is wrong.
+      return ModelStore::isStore(a->file) || fs::exists(fs::path(a->file) / "index.flann", ec)
+                 ? storeInfo(*a)
+                 : bundleInfo(*a);
     std::string ext = fs::path(a->file).extension().string();
     if (ext == ".bt" || ext == ".ot") return mapInfo(*a);
     if (ext == ".yaml" || ext == ".yml" || ext == ".world" || ext == ".sdf") return worldInfo(*a);

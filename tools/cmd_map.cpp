@@ -205,11 +205,12 @@ Run addMapCommand(CLI::App& app) {
                 "X,Y[,YAW]: also map the floor region around "
                 "this pose, and start searches there (recorded as a start pose; repeatable)");
   c->add_option(
-      "--model-path", a->model_path,
-      "folder holding Gazebo models for model:// "
-      "(repeatable; then GAZEBO_MODEL_PATH, GZ_SIM_RESOURCE_PATH, the world's ../models and "
-      "models/; relative URIs also GAZEBO_RESOURCE_PATH, the world's folder and its "
-      "parent)");
+       "--model-path", a->model_path,
+       "folder holding Gazebo models for model:// "
+       "(repeatable; then GAZEBO_MODEL_PATH, GZ_SIM_RESOURCE_PATH, the world's ../models and "
+       "models/; relative URIs also GAZEBO_RESOURCE_PATH, the world's folder and its "
+       "parent)")
+      ->check(folderValidator());
   c->add_option("--geometry", a->geometry, "Gazebo geometry to map: visual or collision")
       ->check(CLI::IsMember({"visual", "collision"}));
   c->add_option("--robot", a->robot,

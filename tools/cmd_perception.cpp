@@ -428,6 +428,28 @@ SegmentOptions recognizeOptionsOf(const RecognizeArgs& a) {
   return so;
 }
 
+/// A cloud's size as a person reads it: 640 × 480 (organized) or 1234 points.
+std::string sizeText(const PointCloud& c) {
+  return c.organized() ? std::to_string(c.width) + " × " + std::to_string(c.height) + " (organized)"
+                       : std::to_string(c.size()) + " points (unorganized)";
+}
+
+/// Refuses a cloud whose points lie, at the median, farther from its sensor than any depth camera
+/// sees (50 m): a cloud written in millimetres. (observe says the same against its camera's range.)
+void checkMetres(const PointCloud& cloud, const std::string& path) {
+  std::vector<double> d;
+  const Eigen::Vector3d o = cloud.sensor_pose.translation();
+  for (size_t i = 0; i < cloud.points.size(); i += std::max<size_t>(1, cloud.points.size() / 4096))
+    if (const auto& p = cloud.points[i]; isFinitePoint(p))
+      d.push_back((Eigen::Vector3d(p[0], p[1], p[2]) - o).norm());
+  if (d.empty()) return;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  const double median = d[d.size() / 2];
+  if (median > 50)
+    throw Error(path + ": its points lie a median " + std::to_string(static_cast<int64_t>(median)) +
+                " m from the camera; is the cloud in millimetres? PCD is in metres");
+}
+
 /// The clouds read, checked, and merged into one when there are several (from one pose).
 PointCloud recognizeInput(const RecognizeArgs& a, bool known_pose) {
   std::vector<PointCloud> frames;
@@ -440,6 +462,14 @@ PointCloud recognizeInput(const RecognizeArgs& a, bool known_pose) {
     if (!frames.empty() && !cloud.sensor_pose.isApprox(frames.front().sensor_pose, 1e-6))
       throw Error(path + ": its VIEWPOINT differs from " + a.clouds.front() +
                   "'s; frames are merged only when taken from one pose");
+    checkMetres(cloud, path);
+    if (!frames.empty() && a.accumulate == "pixel" &&
+        (cloud.width != frames.front().width || cloud.height != frames.front().height ||
+         !cloud.organized()))
+      throw Error(path + " is " + sizeText(cloud) + ", " + a.clouds.front() + " " +
+                  sizeText(frames.front()) +
+                  ": a per-pixel mean needs organized frames of one size; give --accumulate voxel "
+                  "to merge other clouds");
     frames.push_back(std::move(cloud));
   }
   if (frames.size() > 1 && !a.labels.empty())
@@ -595,7 +625,8 @@ Run addRenderCommand(CLI::App& app) {
                 "no return beyond this angle from the surface normal (deg, default 85)");
   c->add_option("--tilt", a->tilt_deg, "extra camera tilt down (deg, default 0)");
   c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(folderValidator());
   c->add_flag("--force", a->force, "replace existing outputs");
   return [a]() { return runRender(*a); };
 }

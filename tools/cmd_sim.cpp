@@ -299,7 +299,7 @@ fs::path mapAndBakeWorld(const std::string& name, const World& w,
   const fs::path bdir = out / "bundles" / name;
   const std::string sem_path = (maps_dir / "semantics.yaml").string();
   writeBundle(bdir, br, bo, bundle::provenanceFor(bt, sem_path, commandLine(), VANTAGE_VERSION),
-              true);
+              true, [](const fs::path& staged) { (void)Bundle::load(staged); });
   return bdir;
 }
 
@@ -885,7 +885,8 @@ Run addSimCommand(CLI::App& app) {
        "noise seed; each viewpoint's frame is seeded from it and the viewpoint (default 1)")
       ->check(seedValidator());
   c->add_option("--model-path", a->model_path, "folders with Gazebo models (model://NAME)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(folderValidator());
   addFindOptions(c, &a->f,
                  "place an object of this class (and distractors) on random container cells and "
                  "search until recognition finds it (needs --models, --sensor rendered)");

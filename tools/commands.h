@@ -72,6 +72,8 @@ Prior priorFor(const Bundle& b, const PriorArgs& a);
 /// The check of a --seed flag: a whole number 0 to 2^64 − 1, in decimal (CLI11's own number
 /// checks let 2^64 wrap and name a 309-digit range for -1).
 CLI::Validator seedValidator();
+/// An option naming a folder that must exist (--model-path DIR): "'DIR' does not exist".
+CLI::Validator folderValidator();
 
 /// The command line as typed, for provenance records.
 const std::vector<std::string>& commandLine();

@@ -46,6 +46,16 @@ int main(int argc, char** argv) {
               << " --help')\n";
     return 2;
   }
+  // An empty value ('' from a script's unset variable) names no file, class or number: say so
+  // before any work, not after it (`-o ''` once computed a bake, then could not write it).
+  for (const CLI::App* sub : app.get_subcommands())
+    for (const CLI::Option* opt : sub->get_options())
+      for (const std::string& value : opt->results())
+        if (value.empty()) {
+          std::cerr << "vantage: error: " << opt->get_name()
+                    << ": needs a value, got '' (see 'vantage " << sub->get_name() << " --help')\n";
+          return 2;
+        }
   if (max_memory_mb > 0)
     vantage::setMemoryLimitBytes(static_cast<uint64_t>(max_memory_mb * 1048576.0));
   try {

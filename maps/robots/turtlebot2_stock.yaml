@@ -7,6 +7,12 @@ name: turtlebot2_stock
 description: TurtleBot 2 (Kobuki) with its Kinect v1 as shipped, 0.3 m high, level
 camera:
   model: Microsoft Kinect v1
+  width_px: 640
+  height_px: 480
+  fx_px: 525.0
+  fy_px: 525.0
+  cx_px: 319.5
+  cy_px: 239.5
   min_range_m: 0.5
   max_range_m: 4.0
 mount:

@@ -155,8 +155,25 @@ std::vector<std::array<double, 2>> mapStartPositions(const fs::path& map) {
   return starts;
 }
 
+namespace {
+/// The staged bundle `tmp` read as its readers read it; any refusal keeps it from landing.
+void readBack(const fs::path& dir, const fs::path& tmp, const StagedCheck& read_back) {
+  try {
+    const bundle::Manifest back = bundle::readManifest(tmp);
+    if (const auto damaged = bundle::damagedFiles(tmp, back); !damaged.empty())
+      throw Error(damaged.front());
+    bundle::checkDerived(tmp, back);
+    if (read_back) read_back(tmp);
+  } catch (const Error& e) {
+    throw Error(dir.string() + ": the bundle written does not read back, so it is not kept (" +
+                e.what() + "); this is a bug in vantage bake: please report it");
+  }
+}
+}  // namespace
+
 void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& opt,
-                 const bundle::Provenance& provenance, bool overwrite) {
+                 const bundle::Provenance& provenance, bool overwrite,
+                 const StagedCheck& read_back) {
   if (provenance.map.sha256.empty())
     throw Error(dir.string() +
                 ": the bundle's provenance must name the baked map and its SHA-256 (a bundle "
@@ -189,6 +206,7 @@ void writeBundle(const fs::path& dir, const BakeResult& r, const BakeOptions& op
         std::ofstream f(tmp / files::kManifest);
         f << bundle::toJson(m);
         finishWrite(f, tmp / files::kManifest);
+        readBack(dir, tmp, read_back);
       },
       [](const fs::path& existing) { return bundle::isBundle(existing); });
   out.commit();
@@ -221,7 +239,7 @@ BakeResult bakeFiles(const BakeFiles& f, const Semantics& sem, const BakeOptions
   bundle::Provenance provenance =
       bundle::provenanceFor(f.map, f.semantics, f.command, VANTAGE_VERSION);
   provenance.map_tree_type = tree_type;
-  writeBundle(f.out, r, opt, provenance, f.overwrite);
+  writeBundle(f.out, r, opt, provenance, f.overwrite, f.read_back);
   return r;
 }
 

@@ -181,6 +181,12 @@ std::unique_ptr<octomap::OcTree> readBinaryStream(std::istringstream& in, const 
                                                   std::string* tree_type) {
   const Header h = readHeader(in, where);
   if (tree_type) *tree_type = h.id;
+  // The binary encoding holds occupancy only, so it reads the same for every occupancy tree; a
+  // type OctoMap does not have is a damaged or foreign file, not an OcTree.
+  if (h.id != "OcTree" && h.id != "ColorOcTree" && h.id != "OcTreeStamped")
+    throw Error(
+        where + ": OctoMap tree type '" + printable(h.id, 40) +
+        "' is not one vantage reads (OcTree, ColorOcTree, OcTreeStamped); re-export the map");
   checkEncodedTree(in, h, true, where);
   auto tree = std::make_unique<octomap::OcTree>(h.res);
   if (h.size > 0) tree->readBinaryData(in);
@@ -288,6 +294,18 @@ void writeOctoMapFile(const octomap::OcTree& tree, const fs::path& path,
   const bool ok = full ? tree.write(out) : writeBinaryStream(tree, out);
   out.close();
   if (!ok || !out) throw Error(format_path.string() + ": write failed (disk full?)");
+  // Read back by the reader every command uses, before the caller renames it into place.
+  std::unique_ptr<octomap::OcTree> back;
+  try {
+    back = readOctoMap(path);
+  } catch (const Error& e) {
+    throw Error(format_path.string() + ": the map written does not read back, so it is not kept (" +
+                e.what() + "); this is a bug in vantage: please report it");
+  }
+  if (back->size() != tree.size() || back->getResolution() != tree.getResolution())
+    throw Error(format_path.string() + ": the map written reads back with " +
+                std::to_string(back->size()) + " nodes, not " + std::to_string(tree.size()) +
+                ", so it is not kept; this is a bug in vantage: please report it");
 }
 
 void writeOctoMap(const octomap::OcTree& tree, const fs::path& path, bool overwrite) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -62,13 +63,22 @@ ObjectCatalog loadObjectCatalog(const fs::path& yaml, const fs::path& objects_di
   try {
     if (root["vantage_objects"].as<int>() != 1)
       fail(root["vantage_objects"], "unsupported vantage_objects version (this vantage reads 1)");
+    // yaml-cpp keeps a key given twice as two entries: each would be trained (and placed).
+    std::map<std::string, int> first_line;
     for (const auto& kv : root["objects"]) {
       CatalogObject o;
       o.name = kv.first.as<std::string>();
+      const auto [at, fresh] = first_line.emplace(o.name, kv.first.Mark().line + 1);
+      if (!fresh)
+        fail(kv.first, "object '" + o.name + "' is listed twice (first at line " +
+                           std::to_string(at->second) + "); give each object one name");
       const YAML::Node& e = kv.second;
       if (!e.IsMap()) fail(e, "object '" + o.name + "' must be a mapping");
+      std::set<std::string> keys;
       for (const auto& f : e) {
         const auto key = f.first.as<std::string>();
+        if (!keys.insert(key).second)
+          fail(f.first, "object '" + o.name + "': key '" + key + "' is given twice");
         if (key != "class" && key != "file" && key != "scale" && key != "up" && key != "primitive")
           fail(f.first, "object '" + o.name + "': unknown key '" + key +
                             "' (class, file, scale, up, primitive)");

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -48,10 +49,17 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
-      for (int k = 0; k < 3; ++k)
+      for (int k = 0; k < 3; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices)
           throw Error("a face names vertex " + std::to_string(face.mIndices[k]) + " of " +
                       std::to_string(mesh->mNumVertices));
+        // A NaN or infinite corner (in the file, or from its node's transform) would poison the
+        // bounds, the voxels and every ray through the triangle.
+        const auto& p = out->vertices[base + face.mIndices[k]];
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+          throw Error("a face uses vertex " + std::to_string(face.mIndices[k]) +
+                      ", which is not a finite point (NaN or infinite coordinates)");
+      }
       out->triangles.push_back(
           {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }

@@ -20,9 +20,15 @@ namespace vantage {
 /// @param[in] provenance must name the map and its SHA-256 (bundle::provenanceFor).
 /// @param[in] overwrite  whether an existing bundle at `dir` may be replaced (a folder that is not
 ///                       a bundle never is).
-/// @throws Error when `dir` exists and may not be replaced, or its folder is not writable.
+/// Before the rename the staged folder is read back: its manifest, every hash and every derived
+/// quantity (bundle::readManifest, damagedFiles, checkDerived), then `read_back` when given (the
+/// runtime's Bundle::load, which precompute cannot call), so a bundle no reader takes never lands.
+/// @throws Error when `dir` exists and may not be replaced, or its folder is not writable, or the
+///         staged bundle does not read back.
+using StagedCheck = std::function<void(const std::filesystem::path& staged)>;
 void writeBundle(const std::filesystem::path& dir, const BakeResult& result,
-                 const BakeOptions& options, const bundle::Provenance& provenance, bool overwrite);
+                 const BakeOptions& options, const bundle::Provenance& provenance, bool overwrite,
+                 const StagedCheck& read_back = {});
 
 /// The start poses (x, y) that `vantage map` recorded beside `map` (MAP.bt.json), or none when
 /// there is no such record or it has none.
@@ -40,6 +46,8 @@ struct BakeFiles {
   /// A bake sharded over ranks (bake --mpi): only rank 0 checks and writes the bundle; the other
   /// ranks compute their rows of V, send them and return an incomplete result.
   const BakeShard* shard = nullptr;
+  /// The bundle's own reader, run on the staged folder before it lands (writeBundle).
+  StagedCheck read_back;
 };
 
 /// The whole of `vantage bake`, as the command line and the Python module run it: checks the

@@ -7,6 +7,12 @@ name: pan_tilt_kinect
 description: Kinect v1 on a pan/tilt unit at 1.0 m, tilts 10-50 deg down
 camera:
   model: Microsoft Kinect v1
+  width_px: 640
+  height_px: 480
+  fx_px: 525.0
+  fy_px: 525.0
+  cx_px: 319.5
+  cy_px: 239.5
   min_range_m: 0.5
   max_range_m: 4.0
 mount:
