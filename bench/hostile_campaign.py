@@ -165,8 +165,8 @@ def cases():
 
     # 3. A writer leaves what its reader refuses (train: fewer signatures than K's range).
     c.append(Case(3, "train_few_signatures",
-                  f"train {CATALOG} --only beer --azimuths 2 --distances 1.0 --heights 1.0 "
-                  "--test-scenes 2 --accumulate 1 -q -o few",
+                  f"train {CATALOG} --only wood_cube_7_5cm,beer --azimuths 11 --distances 1.0 "
+                  "--heights 1.0 --test-scenes 4 --accumulate 1 -q -o few",
                   kind="roundtrip", check="info few", limit_s=180))
     c.append(Case(3, "bake_reads_back", f"bake room.bt --semantics {SEM} -o nb -q",
                   kind="roundtrip", check=f"plan nb {POSE}", needs=("room.bt",)))
@@ -185,7 +185,7 @@ def cases():
                   lambda a: np.concatenate([a[:, :2], np.zeros_like(a[:, 2:3]), a[:, 3:]], 1)
                   if a.ndim == 2 and a.shape[1] > 2 else a), needs=B))
     c.append(Case(4, "targets_raised_1m", f"plan b {POSE}", npy_forge("targets.npy",
-                  lambda a: a + np.array([0, 0, 1], a.dtype)), needs=B))
+                  lambda a: a + np.eye(a.shape[1], dtype=a.dtype)[2]), needs=B))
     c.append(Case(4, "strength_inf", f"plan b {POSE}", npy_forge("strength.npy",
                   lambda a: np.full_like(a, np.inf)), needs=B))
     for name, f in [("resolution_1e300", lambda m: m["map"].__setitem__("resolution_m", 1e300)),
@@ -215,8 +215,8 @@ def cases():
         m["sizes"]["viewpoint_grid"]["width"] = 65536
         m["sizes"]["viewpoint_grid"]["height"] = 65537
     c.append(Case(5, "viewpoint_grid_65536x65537", f"plan b {POSE}",
-                  lambda d: edit_manifest(d / "b", big_grid), needs=B, limit_s=10,
-                  max_rss_mb=512))
+                  lambda d: edit_manifest(d / "b", big_grid), "strength.npy", needs=B,
+                  limit_s=10, max_rss_mb=512))
 
     def big_pgm(d):
         p = d / "b/potential.pgm"
@@ -224,8 +224,8 @@ def cases():
         head_end = body.index(b"255\n") + 4
         p.write_bytes(b"P5\n99999 99999\n255\n" + body[head_end:])
         reseal(d / "b")
-    c.append(Case(5, "pgm_99999x99999", f"plan b {POSE}", big_pgm, needs=B, limit_s=10,
-                  max_rss_mb=512))
+    c.append(Case(5, "pgm_99999x99999", f"plan b {POSE}", big_pgm, "99999", needs=B,
+                  limit_s=10, max_rss_mb=512))
 
     # 6. Model stores and PCDs that lie.
     S = ("store",)
@@ -421,6 +421,9 @@ def run_case(case, base, work):
         case.prep(d)
     before = {p.relative_to(d) for p in d.rglob("*")}
     cmd = case.cmd if case.cmd.startswith("cd ") else f"{VANTAGE} {case.cmd}"
+    # A cap on address space, so that a reader that follows /dev/zero fails instead of taking
+    # the machine (the first campaign saw 24 GB); the cases' own limits are far below it.
+    cmd = f"ulimit -v {6 << 20}; {cmd}"
     full = None
     if case.kind == "fulldisk":
         full = d / "full"

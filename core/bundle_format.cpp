@@ -535,7 +535,9 @@ std::vector<std::string> checkContainers(const fs::path& dir, const Manifest& m,
       classes[static_cast<size_t>(id - 1)] = c["class"].get<std::string>();
     }
   }
-  // Each cell (targets' rows: x, y, z, container id, ids checked already) inside its outline.
+  // Each cell (targets' rows: x, y, z, container id, ids checked already) inside its outline,
+  // and a container's height its cells' median top above the floor (the bake's definition).
+  std::vector<std::vector<double>> tops(list.size() + 1);
   for (int64_t t = 0; targets && t < m.sizes.targets; ++t) {
     const float* row = targets + 4 * t;
     const auto id = static_cast<size_t>(row[3]);
@@ -543,6 +545,17 @@ std::vector<std::string> checkContainers(const fs::path& dir, const Manifest& m,
         !nearPolygon(outlines[id], row[0], row[1], 1.5 * m.map_resolution_m))
       fail("container " + std::to_string(id) + ": cell " + std::to_string(t) +
            " lies outside its outline");
+    if (id < tops.size()) tops[id].push_back(static_cast<double>(row[2]) - m.floor_height_m);
+  }
+  for (size_t k = 0; targets && k < list.size(); ++k) {
+    const auto id = static_cast<size_t>(list[k]["id"].get<int64_t>());
+    std::vector<double>& z = tops[id];
+    if (z.empty()) continue;
+    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+    const double median = z[z.size() / 2], height = list[k]["height_m"].get<double>();
+    if (!(std::abs(median - height) <= 1e-3))
+      fail("container " + std::to_string(id) + ": its cells' median height above the floor is " +
+           std::to_string(median) + " m, not its 'height_m' " + std::to_string(height) + " m");
   }
   if (std::abs(area_sum - m.sizes.total_area_m2) > 1e-6 * std::max(1.0, area_sum))
     fail("its areas add up to " + std::to_string(area_sum) + " m², not the manifest's " +

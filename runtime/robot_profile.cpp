@@ -89,8 +89,7 @@ void checkProfileKeys(const std::string& path, const YAML::Node& root, const Rob
     const std::string name = section[0] ? std::string(section) + "." + key : std::string(key);
     std::ostringstream v;
     v << value;
-    throw Error((n ? yaml::where(path, n) : path) + ": " + name + " = " + v.str() + " " + range,
-                {name});
+    throw Error((n ? yaml::where(path, n) : path) + ": " + name + " = " + v.str() + " " + range);
   };
   check("camera", "width_px", c.width_px, c.width_px > 0 && c.width_px <= 16384,
         "must be 1 to 16384 px");

@@ -127,13 +127,17 @@ struct HandBundle {
     for (int64_t id = 1; id <= containers; ++id) {
       int64_t first = -1, count = 0;
       double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the outline: the cells' bounding box
+      std::vector<double> tops;               // the height: the cells' (upper) median top
       for (int64_t c = 0; c < cells; ++c)
         if (static_cast<int64_t>(tg[4 * c + 3]) == id) {
           const double x = tg[4 * c], y = tg[4 * c + 1];
           if (first < 0) first = c, x0 = x1 = x, y0 = y1 = y;
           x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+          tops.push_back(static_cast<double>(tg[4 * c + 2]) - m.floor_height_m);
           ++count;
         }
+      std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(tops.size() / 2),
+                       tops.end());
       const double e = 0.025;
       list.push_back(
           {{"id", id},
@@ -142,7 +146,7 @@ struct HandBundle {
                          ? classes[static_cast<size_t>(id - 1)]
                          : std::string("table")},
            {"area_m2", count * 0.0025},
-           {"height_m", 0.75},
+           {"height_m", tops.empty() ? 0.75 : tops[tops.size() / 2]},
            {"outline_m", {{x0 - e, y0 - e}, {x1 + e, y0 - e}, {x1 + e, y1 + e}, {x0 - e, y1 + e}}},
            {"cells", count},
            {"first_target", std::max<int64_t>(first, 0)}});

@@ -16,6 +16,12 @@
 #include "vantage/core/hash.h"
 #include "vantage/core/npy.h"
 #include "vantage/densebake/problem_io.h"
+#include "vantage/precompute/bake.h"
+#include "vantage/precompute/bundle_writer.h"
+#include "vantage/precompute/map_builder.h"
+#include "vantage/precompute/octomap_io.h"
+#include "vantage/precompute/world.h"
+#include "vantage/runtime/bundle.h"
 #include "vantage/runtime/session.h"
 
 namespace vantage {
@@ -717,6 +723,44 @@ TEST(Cli, TheSecondCampaignsOtherInputsAreRefusedByName) {
   EXPECT_FALSE(fs::exists(dir / "f"));
   EXPECT_FALSE(fs::exists(dir / "bad.bt"));
   EXPECT_FALSE(fs::exists(dir / "m"));
+}
+
+// Issue 34, class 3: a bundle is read back by its readers before it lands; one a reader refuses
+// never appears, and the error names the bundle asked for, not its temporary folder.
+TEST(BundleWriter, ABundleThatDoesNotReadBackNeverLands) {
+  const fs::path dir = test::scratchDir();
+  const World world = loadWorld(test::sourceDir() / "tests/data/room.yaml");
+  const MapResult m = buildMap(world, MapOptions{});
+  writeOctoMap(*m.tree, dir / "room.bt", true);
+  EXPECT_EQ(readOctoMap(dir / "room.bt")->size(), m.tree->size());  // the map read back too
+  Semantics sem;
+  sem.classes.push_back({"table", 0.6, 0.9, 0.05, 10.0});
+  test::writeText(dir / "sem.yaml", "semantics for the test\n");
+  BakeOptions bo;
+  const BakeResult br = bake(VoxelMap::fromOcTree(*m.tree), sem, bo);
+  const auto provenance = bundle::provenanceFor(dir / "room.bt", dir / "sem.yaml", {"test"}, "t");
+  fs::path staged;
+  try {
+    writeBundle(dir / "b", br, bo, provenance, false, [&](const fs::path& p) {
+      staged = p;
+      (void)Bundle::load(p);  // the staged folder is a whole bundle already
+      throw Error(p.string() + "/strength.npy: refused by a stricter reader");
+    });
+    ADD_FAILURE() << "a bundle its reader refused was written";
+  } catch (const Error& e) {
+    const std::string why = e.what();
+    EXPECT_NE(why.find("b: the bundle written does not read back, so it is not kept"),
+              std::string::npos)
+        << why;
+    EXPECT_NE(why.find((dir / "b/strength.npy").string()), std::string::npos) << why;
+    EXPECT_EQ(why.find(".tmp-"), std::string::npos) << why;
+  }
+  EXPECT_FALSE(staged.empty());
+  EXPECT_FALSE(fs::exists(dir / "b"));
+  EXPECT_FALSE(fs::exists(staged));
+  writeBundle(dir / "b", br, bo, provenance, false,
+              [](const fs::path& p) { (void)Bundle::load(p); });
+  EXPECT_NO_THROW(Bundle::load(dir / "b"));
 }
 
 // A full disk names the output asked for and the reason, not the temporary file beside it.

@@ -370,6 +370,13 @@ TEST(BundleReader, RefusesEditedArraysWhoseHashesWereUpdated) {
          editArray<float>(d, "targets.npy", [](float* t) { t[4 * 3 + 1] += 1.0f; });
        },
        "container 2: cell 3 lies outside its outline"},
+      {"every target raised by 1 m",
+       [](const fs::path& d) {
+         editArray<float>(d, "targets.npy", [](float* t) {
+           for (int i = 0; i < 6; ++i) t[4 * i + 2] += 1.0f;
+         });
+       },
+       "container 1: its cells' median height above the floor is"},
       {"strengths of +inf",
        [](const fs::path& d) {
          editArray<float>(d, "strength.npy", [](float* s) { s[0] = INFINITY; });

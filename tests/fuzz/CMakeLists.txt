@@ -44,6 +44,8 @@ add_vantage_fuzz(octomap LIBS vantage::precompute)
 add_vantage_fuzz(mesh LIBS vantage::precompute)
 add_vantage_fuzz(semantics LIBS vantage::config)
 add_vantage_fuzz(robot_profile LIBS vantage::config)
+add_vantage_fuzz(explored_mask LIBS vantage::config nlohmann_json::nlohmann_json
+  DEFINITIONS VANTAGE_FUZZ_SEED_BUNDLE="${CMAKE_CURRENT_SOURCE_DIR}/seed_bundle")
 if(VANTAGE_WITH_PCL)
   add_vantage_fuzz(pcd LIBS vantage::perception)
   add_vantage_fuzz(model_store LIBS vantage::perception nlohmann_json::nlohmann_json)
