@@ -1,6 +1,7 @@
 // The vantage command line end to end: bad input gives one clear line, a non-zero exit and no
 // output; good input gives a map whose record matches independent hashes.
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
