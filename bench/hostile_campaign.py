@@ -364,6 +364,46 @@ def cases():
     c.append(Case(8, "full_disk_names_output", f"bake room.bt --semantics {SEM} -o b -q",
                   kind="fulldisk", expect=("is full",), needs=("room.bt",)))
 
+    # Variants: inputs of the same kinds that no fix was written against (added after the
+    # fixes, to see whether they generalise; reported apart).
+    def link(name, target, seal=True):
+        def prep(d):
+            (d / "b" / name).unlink()
+            os.symlink(target, d / "b" / name)
+            if seal:
+                reseal(d / "b")
+        return prep
+    c.append(Case(1, "variant_pgm_symlink_to_passwd", f"plan b {POSE}",
+                  link("potential.pgm", "/etc/passwd"), "potential.pgm", needs=B))
+    c.append(Case(8, "variant_strength_symlink_to_dev_zero", f"plan b {POSE}",
+                  link("strength.npy", "/dev/zero", seal=False), "not a regular file", needs=B,
+                  limit_s=10))
+    c.append(Case(6, "variant_store_labels_symlink_to_dev_zero", rec,
+                  store(lambda s: ((s / "labels.npy").unlink(),
+                                   os.symlink("/dev/zero", s / "labels.npy"))),
+                  "labels.npy", needs=S + ("x.pcd",), limit_s=10))
+    c.append(Case(6, "variant_store_object_of_unknown_class", rec, store(lambda s: edit_store(
+        s, lambda m: m["objects"][0].__setitem__("class", "teapot"))), "teapot",
+        needs=S + ("x.pcd",)))
+    c.append(Case(7, "variant_recognize_centimetres", "recognize cm.pcd",
+                  lambda d: (d / "cm.pcd").write_text(pcd_ascii(patch(100))), "millimetres"))
+    c.append(Case(7, "variant_catalogue_key_twice_in_an_object", "train cat.yaml -o m -q",
+                  lambda d: (d / "cat.yaml").write_text(
+                      "vantage_objects: 1\nobjects:\n  beer: {class: water_bottle, class: cube, "
+                      "primitive: cylinder:0.055x0.23}\n"), "twice", limit_s=120))
+    c.append(Case(8, "variant_robot_profile_nine_tilts",
+                  f"bake room.bt --semantics {SEM} -o nb -q --robot r.yaml",
+                  lambda d: (d / "r.yaml").write_text(
+                      "vantage_robot: 1\n" + CAMERA + "mount: {height_m: 1, tilts_deg: "
+                      "[0, 1, 2, 3, 4, 5, 6, 7, 8]}\nbase: {}\n"), ("r.yaml:", "tilts_deg"),
+                  needs=("room.bt",)))
+    c.append(Case(8, "variant_pcd_type_count", "recognize c.pcd",
+                  lambda d: (d / "c.pcd").write_text(
+                      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\n"
+                      "POINTS 1\nDATA ascii\n1 2 3\n"), "TYPE"))
+    c.append(Case(8, "variant_plot_empty", "sim b --start 2.5,1.5,0 --plot ''", expect="''",
+                  needs=B))
+
     # Controls: valid input must still be taken (a campaign can also break what works).
     c.append(Case(0, "control_plan", f"plan b {POSE}", kind="accept", needs=B))
     c.append(Case(0, "control_recognize", "recognize x.pcd --models store", kind="accept",
@@ -465,6 +505,8 @@ def run_case(case, base, work):
         return "defect", "accepted (exit 0)", secs, rss_mb
     if len(lines) != 1 or not lines[0].startswith("vantage: error:"):
         return "defect", f"not one error line: {err[:200]!r}", secs, rss_mb
+    if "root:x:" in lines[0]:
+        return "defect", f"echoes another file's content: {lines[0][:160]}", secs, rss_mb
     missing = [e for e in case.expect if e not in lines[0]]
     if missing:
         return "defect", f"message lacks {missing}: {lines[0][:200]}", secs, rss_mb
@@ -500,14 +542,15 @@ def main():
               flush=True)
     by = {}
     for r in rows:
-        k = by.setdefault(r["class"], [0, 0, 0])
+        k = by.setdefault(("variant " if r["case"].startswith("variant_") else "") +
+                          str(r["class"]), [0, 0, 0])
         k[0] += 1
         k[1] += r["outcome"] == "defect"
         k[2] += r["outcome"] == "skipped"
-    print("class  cases  defects  skipped")
-    for k in sorted(by):
-        print(f"{k:>5}  {by[k][0]:>5}  {by[k][1]:>7}  {by[k][2]:>7}")
-    print(f"total  {len(rows):>5}  {sum(v[1] for v in by.values()):>7}")
+    print("        class  cases  defects  skipped")
+    for k in sorted(by, key=lambda k: (k.startswith("variant"), k)):
+        print(f"{k:>13}  {by[k][0]:>5}  {by[k][1]:>7}  {by[k][2]:>7}")
+    print(f"{'total':>13}  {len(rows):>5}  {sum(v[1] for v in by.values()):>7}")
     if a.out:
         with open(a.out, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))

@@ -16,13 +16,16 @@ std::string otherWorldWarning(const Bundle& b, const std::string& world) {
   // The bundle names its map; `vantage map` wrote the map's record beside it, with the world's
   // hash first among its inputs. Where either is gone, there is nothing to compare.
   // A relative path (bundles baked before maps were recorded absolute) is tried from here and
-  // from the bundle's folder; only the very map baked counts (its hash).
+  // from the bundle's folder, and any map of that name beside the bundle; only the very map
+  // baked counts (its hash).
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path recorded = b.manifest.provenance.map.path;
   std::vector<fs::path> candidates = {recorded};
   if (recorded.is_relative())
     candidates.insert(candidates.end(), {b.dir.parent_path() / recorded, b.dir / recorded});
+  // A bundle moved with its map (to another machine, another folder): the map beside it.
+  candidates.push_back(b.dir.parent_path() / recorded.filename());
   fs::path map;
   for (const fs::path& c : candidates)
     if (fs::is_regular_file(c, ec) && sha256File(c) == b.manifest.provenance.map.sha256) {

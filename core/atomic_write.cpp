@@ -52,8 +52,10 @@ std::string fullDiskNote(const fs::path& target) {
   const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
   const fs::space_info s = fs::space(folder, ec);
   if (ec || s.available >= (uintmax_t{1} << 20)) return "";
-  return "; the disk holding " + fs::absolute(folder, ec).string() + " is full (" +
-         std::to_string(s.available >> 10) + " KiB free): free some space or write elsewhere";
+  fs::path shown = fs::absolute(folder, ec).lexically_normal();
+  if (shown.filename().empty()) shown = shown.parent_path();  // "/data/." → "/data"
+  return "; the disk holding " + shown.string() + " is full (" + std::to_string(s.available >> 10) +
+         " KiB free): free some space or write elsewhere";
 }
 }  // namespace
 

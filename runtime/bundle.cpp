@@ -236,6 +236,12 @@ void validatePositionsFree(const Bundle& b, const Fail& fail) {
 
 }  // namespace
 
+void Bundle::readBack(const fs::path& staged) {
+  BundleLoadOptions o;
+  o.verify_hashes = false;
+  (void)load(staged, o);
+}
+
 Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   namespace f = bundle::files;
   const std::string fix = "; re-run vantage bake to make it";

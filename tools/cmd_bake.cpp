@@ -144,7 +144,7 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
-  files.read_back = [](const fs::path& staged) { (void)Bundle::load(staged); };
+  files.read_back = Bundle::readBack;
   BakeShard shard;
   if (mpi) {
     shard = mpi->shard();

@@ -299,7 +299,7 @@ fs::path mapAndBakeWorld(const std::string& name, const World& w,
   const fs::path bdir = out / "bundles" / name;
   const std::string sem_path = (maps_dir / "semantics.yaml").string();
   writeBundle(bdir, br, bo, bundle::provenanceFor(bt, sem_path, commandLine(), VANTAGE_VERSION),
-              true, [](const fs::path& staged) { (void)Bundle::load(staged); });
+              true, Bundle::readBack);
   return bdir;
 }
 

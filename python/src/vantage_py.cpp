@@ -402,7 +402,7 @@ void bindBakeAndSensor(nb::module_& m) {
         if (unknown_free) o.unknown_occludes = false;
         BakeFiles files{map, semantics, out, force, {"python: vantage.bake", map, semantics, out},
                         {}};
-        files.read_back = [](const std::filesystem::path& staged) { (void)Bundle::load(staged); };
+        files.read_back = Bundle::readBack;
         BakeResult r;
         {
           nb::gil_scoped_release release;

@@ -28,6 +28,10 @@ class Bundle {
   ///         version is not bundle::kFormatVersion, a file is missing or modified, or it was baked
   ///         for another map.
   static Bundle load(const std::filesystem::path& dir, const BundleLoadOptions& options = {});
+  /// A writer's read-back of the bundle it staged (writeBundle's read_back): load() without the
+  /// hashes, which the writer's own read-back (bundle::damagedFiles) checked just before.
+  /// @throws Error as load() does.
+  static void readBack(const std::filesystem::path& staged);
 
   // Viewpoint grid (the travel-time grid): cell (u, v) centre = origin + (u + 0.5, v + 0.5)·stride.
   int grid_width = 0, grid_height = 0;
