@@ -95,7 +95,9 @@ set_tests_properties(office_bundle PROPERTIES FIXTURES_SETUP office TIMEOUT 600)
 if(VANTAGE_HAS_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME mpi_bake_two_ranks
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi_bake.sh" "${MPIEXEC_EXECUTABLE}" "$<TARGET_FILE:vantage>"
-            "${VANTAGE_TEST_OFFICE}/office.bt" "${PROJECT_SOURCE_DIR}/maps/semantics.yaml")
+            "${VANTAGE_TEST_OFFICE}/office.bt" "${PROJECT_SOURCE_DIR}/maps/semantics.yaml"
+            "${VANTAGE_SHARED_DATA}/env_small_house/worlds/small_house.world"
+            "${VANTAGE_SHARED_DATA}/octomap/freiburg1_360.bt")
   set_tests_properties(mpi_bake_two_ranks PROPERTIES FIXTURES_REQUIRED office TIMEOUT 300)
 endif()
 add_subdirectory(fuzz)

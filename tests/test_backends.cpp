@@ -14,6 +14,7 @@
 #include "vantage/densebake/lockstep_walk.h"
 #include "vantage/densebake/problem.h"
 #include "vantage/precompute/shard.h"
+#include "vantage/precompute/world.h"
 
 namespace vantage {
 namespace {
@@ -302,6 +303,55 @@ TEST_P(Sharded, RanksRowsMergeIntoTheSingleProcessV) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, Sharded, ::testing::Values("embree", "cpu-dda", "cuda"),
                          paramName);
+
+/// A shared map's bake problem: the small house mapped from its Gazebo world, or a real OctoMap.
+WorldCase sharedCase(const std::string& name) {
+  WorldCase w;
+  const std::filesystem::path data = test::sharedData();
+  if (name == "small_house")
+    w.map = VoxelMap::fromOcTree(
+        *buildMap(loadWorld(data / "env_small_house/worlds/small_house.world"), MapOptions{}).tree);
+  else
+    w.map = VoxelMap::fromOcTree(*readOctoMap(data / "octomap" / (name + ".bt")));
+  const BakeOptions opt;
+  Semantics sem = builtInSemantics();
+  w.c = extractContainers(w.map, sem, opt);
+  w.vps = makeViewpoints(buildPotentialMap(w.map, w.c, opt), opt);
+  return w;
+}
+
+// Issue 33: the sharded bake's V is the single process's byte for byte on the shared small house
+// and on a real OctoMap too (each rank's scene once held its own positions' faces only, and 85 of
+// the small house's rows differed with 2 ranks).
+TEST_P(Sharded, RanksGiveTheSingleProcessVOnSharedMaps) {
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const BakeOptions opt = options();
+  const double reach = kernels::maxSeeingDistance(opt.camera);
+  for (const char* name : {"small_house", "freiburg1_360"}) {
+    const WorldCase w = sharedCase(name);
+    const CsrPattern whole = computeVisibility(w.map, w.c.targets, w.vps, opt);
+    ASSERT_GT(whole.nnz(), 100000) << name;
+    for (const int ranks : {2, 3}) {
+      const ShardPlan plan = planShards(w.vps, w.c.targets, reach, ranks);
+      std::vector<ShardRows> parts;
+      for (int r = 0; r < ranks; ++r) {
+        const std::vector<int64_t> mine = plan.positions(r);
+        parts.push_back(shardRows(
+            computeVisibility(w.map, w.c.targets, w.vps, opt, nullptr, {&mine}), plan, r));
+      }
+      const CsrPattern merged = mergeShards(parts, plan, whole.rows, whole.cols);
+      int64_t differ = 0;
+      for (int64_t row = 0; row < whole.rows; ++row)
+        differ += !std::equal(whole.indices.begin() + whole.indptr[row],
+                              whole.indices.begin() + whole.indptr[row + 1],
+                              merged.indices.begin() + merged.indptr[row],
+                              merged.indices.begin() + merged.indptr[row + 1]);
+      EXPECT_EQ(differ, 0) << name << ", " << ranks << " ranks: rows of V that differ";
+      EXPECT_TRUE(merged.indptr == whole.indptr && merged.indices == whole.indices)
+          << name << ", " << ranks << " ranks: V is not the single process's byte for byte";
+    }
+  }
+}
 
 }  // namespace
 }  // namespace vantage

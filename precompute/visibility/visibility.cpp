@@ -50,11 +50,15 @@ std::unique_ptr<RayScene> faceScene(const Job& job, double* setup_s, int64_t* fa
 std::vector<VoxelBox> segmentRegions(const Job& job) {
   if (job.work.empty()) return {};
   const auto& g = job.map.grid();
+  // The bounds of every position, not only job.work's: a sharded bake's ranks then build the
+  // very scene the single process builds. A scene of other faces answers a few rays that graze
+  // face edges otherwise (each rank's own regions changed 85 of the small house's 94,232 rows of
+  // V; the whole map's faces change 183), so V would depend on how positions were shared out.
   double pmin[2] = {INFINITY, INFINITY}, pmax[2] = {-INFINITY, -INFINITY};
-  for (int64_t p : job.work)
+  for (const auto& p : job.vps.positions)
     for (int a = 0; a < 2; ++a) {
-      pmin[a] = std::min(pmin[a], static_cast<double>(job.vps.positions[p][a]));
-      pmax[a] = std::max(pmax[a], static_cast<double>(job.vps.positions[p][a]));
+      pmin[a] = std::min(pmin[a], static_cast<double>(p[a]));
+      pmax[a] = std::max(pmax[a], static_cast<double>(p[a]));
     }
   const double reach = job.test.reach_m;
   const double zc = job.options.floor() + job.options.camera_height_m;
