@@ -200,4 +200,62 @@ void writeGrayPng(const std::filesystem::path& path, int width, int height,
                [&rows](int y) { return rows[y].data(); });
 }
 
+GrayImage readGrayPng(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error(path.string() + ": no such PNG file (or not a regular file)");
+  FILE* fp = std::fopen(path.c_str(), "rb");
+  if (!fp) throw Error(path.string() + ": cannot be opened");
+  unsigned char magic[8] = {0};
+  if (std::fread(magic, 1, 8, fp) != 8 || png_sig_cmp(magic, 0, 8) != 0) {
+    std::fclose(fp);
+    throw Error(path.string() + ": not a PNG image");
+  }
+  std::string why;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &why, pngError, pngWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  GrayImage img;
+  std::vector<png_bytep> rows;
+  std::vector<uint8_t> bytes;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::fclose(fp);
+    throw Error(path.string() + ": not a readable PNG image" +
+                (why.empty() ? std::string() : " (" + printable(why, 60) + ")"));
+  }
+  png_init_io(png, fp);
+  png_set_sig_bytes(png, 8);
+  // libpng refuses larger images before allocating (a 16384 × 16384 frame is 512 MB of depth).
+  png_set_user_limits(png, 16384, 16384);
+  png_read_info(png, info);
+  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+  const int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
+  if (type != PNG_COLOR_TYPE_GRAY || (depth != 8 && depth != 16) ||
+      png_get_interlace_type(png, info) != PNG_INTERLACE_NONE) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::fclose(fp);
+    throw Error(path.string() + ": a " + std::to_string(depth) + "-bit PNG of colour type " +
+                std::to_string(type) +
+                "; a depth image is one greyscale channel of 8 or 16 bits, not interlaced");
+  }
+  if (depth == 16) png_set_swap(png);  // PNG is big-endian; the values are read as they lie
+  png_read_update_info(png, info);
+  img.width = static_cast<int>(w);
+  img.height = static_cast<int>(h);
+  img.bits = depth;
+  const size_t row_bytes = static_cast<size_t>(w) * (depth == 16 ? 2 : 1);
+  bytes.resize(row_bytes * h);
+  rows.resize(h);
+  for (png_uint_32 y = 0; y < h; ++y) rows[y] = bytes.data() + y * row_bytes;
+  png_read_image(png, rows.data());
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  std::fclose(fp);
+  img.values.resize(static_cast<size_t>(w) * h);
+  for (size_t i = 0; i < img.values.size(); ++i)
+    img.values[i] =
+        depth == 16 ? static_cast<uint16_t>(bytes[2 * i] | (bytes[2 * i + 1] << 8)) : bytes[i];
+  return img;
+}
+
 }  // namespace vantage

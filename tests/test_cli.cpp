@@ -5,16 +5,19 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "test_support.h"
 #include "vantage/core/error.h"
 #include "vantage/core/hash.h"
+#include "vantage/core/image.h"
 #include "vantage/core/npy.h"
 #include "vantage/densebake/problem_io.h"
 #include "vantage/precompute/bake.h"
@@ -762,6 +765,138 @@ TEST(BundleWriter, ABundleThatDoesNotReadBackNeverLands) {
   writeBundle(dir / "b", br, bo, provenance, false,
               [](const fs::path& p) { (void)Bundle::load(p); });
   EXPECT_NO_THROW(Bundle::load(dir / "b"));
+}
+
+// Issue 33: observe takes a depth image (16-bit PNG, intrinsics, scale, the optical frame's pose
+// in the map) as well as a cloud: a frame rendered both ways explores the same cells.
+TEST(Cli, ObserveTakesADepthImageAsWellAsACloud) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no observe";
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(mapAndBakeRoom(dir));
+  ASSERT_EQ(
+      vantage("render '" + kRoom + "' --pose 2.3,1.6,2.6 --bundle b -o d.pcd --depth-png d.png",
+              dir)
+          .code,
+      0);
+  const auto record = nlohmann::json::parse(std::ifstream(dir / "d.pcd.json"));
+  const auto& t = record["camera_pose_in_map"]["translation_m"];
+  const auto& q = record["camera_pose_in_map"]["quaternion_wxyz"];
+  std::ostringstream pose;
+  pose.precision(17);
+  pose << t[0].get<double>() << "," << t[1].get<double>() << "," << t[2].get<double>() << ","
+       << q[1].get<double>() << "," << q[2].get<double>() << "," << q[3].get<double>() << ","
+       << q[0].get<double>();
+  const std::string depth =
+      "observe b --depth d.png --intrinsics 525,525,319.5,239.5 --depth-scale 1000 --camera-pose " +
+      pose.str();
+  const CliRun cloud = vantage("observe b --cloud d.pcd --pose 2.3,1.6,2.6", dir);
+  const CliRun image = vantage(depth, dir);
+  ASSERT_EQ(cloud.code, 0) << cloud.err;
+  ASSERT_EQ(image.code, 0) << image.err;
+  const auto jc = nlohmann::json::parse(cloud.out), jd = nlohmann::json::parse(image.out);
+  const int64_t nc = jc["new_cells"].get<int64_t>(), nd = jd["new_cells"].get<int64_t>();
+  EXPECT_GT(nc, 200);
+  EXPECT_LE(std::abs(nc - nd), 3) << "the PNG's millimetres move a few edge cells, no more";
+  EXPECT_EQ(jd["cloud_frame"], "camera");
+  EXPECT_EQ(jd["depth"]["depth_scale"], 1000.0);
+  // Wrong or missing pieces: one line each, before any work.
+  writeGrayPng(dir / "eight.png", 4, 3, std::vector<uint16_t>(12, 9), false);
+  test::writeText(dir / "text.png", "not an image");
+  const std::string k = " --intrinsics 525,525,319.5,239.5 --depth-scale 1000 --camera-pose ";
+  expectOneLineError(vantage("observe b --cloud d.pcd --depth d.png", dir), "one of them");
+  expectOneLineError(vantage("observe b", dir), "--cloud FRAME.pcd or --depth FRAME.png");
+  expectOneLineError(vantage("observe b --depth d.png --camera-pose 1,1,1,0,0,0,1", dir),
+                     "--depth needs --intrinsics FX,FY,CX,CY");
+  expectOneLineError(vantage("observe b --depth d.png --intrinsics 525,525,319.5,239.5 "
+                             "--camera-pose 1,1,1,0,0,0,1",
+                             dir),
+                     "--depth needs --depth-scale");
+  expectOneLineError(vantage("observe b --depth d.png" + k + "1,1,1,0,0,0,2", dir),
+                     "has norm 2.000000, not 1");
+  expectOneLineError(vantage("observe b --depth d.png" + k + "1,1,1", dir),
+                     "--depth needs --camera-pose TX,TY,TZ,QX,QY,QZ,QW");
+  expectOneLineError(vantage("observe b --depth d.png --pose 2,2,0" + k + "1,1,1,0,0,0,1", dir),
+                     "--pose is for a camera-frame --cloud");
+  expectOneLineError(vantage("observe b --depth eight.png" + k + "1,1,1,0,0,0,1", dir),
+                     "eight.png: an 8-bit image");
+  expectOneLineError(vantage("observe b --depth text.png" + k + "1,1,1,0,0,0,1", dir),
+                     "text.png: not a PNG image");
+  expectOneLineError(
+      vantage("observe b --depth d.png --intrinsics 525,525,900,239.5 "
+              "--depth-scale 1000 --camera-pose 1,1,1,0,0,0,1",
+              dir),
+      "the principal point (900.000000, 239.500000) lies outside the 640 × 480 image");
+  expectOneLineError(vantage("observe b --cloud d.pcd --pose 2.3,1.6,2.6 --depth-scale 5000", dir),
+                     "go with --depth");
+}
+
+// A real Kinect frame of TUM fr1/rpy with its motion-capture pose, on a bundle of
+// freiburg1_360.bt (the same motion-capture frame): the cells observe marks are those the test's
+// own back-projection of the image lands on.
+TEST(Cli, ObserveARealDepthFrameOnTheOctoMapOfItsRoom) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no observe";
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const fs::path dir = test::scratchDir();
+  const fs::path tum = test::sharedData() / "tum_fr1_rpy";
+  ASSERT_EQ(vantage("bake '" + (test::sharedData() / "octomap/freiburg1_360.bt").string() +
+                        "' --semantics '" + kSemantics + "' -o b -q",
+                    dir)
+                .code,
+            0);
+  // Frame 1305031233.534161 and the ground truth nearest it (1.1 ms away).
+  const std::string frame = (tum / "depth/1305031233.534161.png").string();
+  const std::array<double, 7> p = {1.2789, 0.6188, 1.5224, 0.6940, 0.6299, -0.1974, -0.2874};
+  std::ostringstream pose;
+  for (size_t i = 0; i < p.size(); ++i) pose << (i ? "," : "") << p[i];
+  const CliRun r = vantage("observe b --depth '" + frame +
+                               "' --intrinsics 517.3,516.5,318.6,255.3 --depth-scale 5000 "
+                               "--camera-pose " +
+                               pose.str() + " --write-explored m.npy",
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const NpyArray mask = readNpy(dir / "m.npy");
+  // The back-projection, independently: each return through the pinhole, into the map by the
+  // pose; a cell is seen when a return within the camera's 0.5-4 m lies in its square column
+  // within one voxel of its top.
+  const GrayImage img = readGrayPng(frame);
+  const Eigen::Quaterniond rot(p[6], p[3], p[4], p[5]);
+  const Eigen::Matrix3d R = rot.normalized().toRotationMatrix();
+  const Eigen::Vector3d c(p[0], p[1], p[2]);
+  const NpyArray targets = readNpy(dir / "b/targets.npy");
+  const double res =
+      nlohmann::json::parse(std::ifstream(dir / "b/manifest.json"))["map"]["resolution_m"]
+          .get<double>();
+  std::map<std::pair<int64_t, int64_t>, std::vector<int64_t>> column;
+  const float* tg = targets.as<float>();
+  for (int64_t i = 0; i < targets.shape[0]; ++i)
+    column[{static_cast<int64_t>(std::floor(tg[4 * i] / res)),
+            static_cast<int64_t>(std::floor(tg[4 * i + 1] / res))}]
+        .push_back(i);
+  std::vector<uint8_t> seen(static_cast<size_t>(targets.shape[0]), 0);
+  for (int v = 0; v < img.height; ++v)
+    for (int u = 0; u < img.width; ++u) {
+      const double d = img.values[static_cast<size_t>(v) * img.width + u] / 5000.0;
+      if (!(d >= 0.5 && d <= 4.0)) continue;
+      const Eigen::Vector3d w =
+          R * Eigen::Vector3d((u - 318.6) * d / 517.3, (v - 255.3) * d / 516.5, d) + c;
+      const auto it = column.find({static_cast<int64_t>(std::floor(w.x() / res)),
+                                   static_cast<int64_t>(std::floor(w.y() / res))});
+      if (it == column.end()) continue;
+      for (const int64_t t : it->second)
+        if (std::abs(w.z() - tg[4 * t + 2]) <= res) seen[static_cast<size_t>(t)] = 1;
+    }
+  int64_t both = 0, either = 0, mine = 0;
+  for (int64_t i = 0; i < targets.shape[0]; ++i) {
+    const bool a = mask.as<uint8_t>()[i] != 0, b = seen[static_cast<size_t>(i)] != 0;
+    both += a && b;
+    either += a || b;
+    mine += b;
+  }
+  std::cout << "observe marked " << both + (either - both - (mine - both)) << " cells, the test's "
+            << "back-projection " << mine << ", both " << both << " of " << either << "\n";
+  EXPECT_GT(mine, 500) << "the frame shows the room's tables";
+  EXPECT_GE(static_cast<double>(both), 0.98 * static_cast<double>(either))
+      << both << " cells both ways, " << either << " either way";
 }
 
 // A full disk names the output asked for and the reason, not the temporary file beside it.

@@ -292,6 +292,8 @@ int runRender(const RenderArgs& a) {
 
 struct ObserveArgs {
   std::string bundle, cloud, pose, explored, write_explored, plot;
+  std::string depth, intrinsics, camera_pose;  ///< a depth image instead of a cloud
+  double depth_scale = 0;
   double tolerance_m = 0, tilt_deg = 0;
   int min_points = 1;
   bool all_depths = false, force = false;
@@ -306,8 +308,8 @@ void addObservationPlot(const ObserveArgs& a, const Bundle& b, const Eigen::Isom
   const Pose2 robot =
       pose ? *pose : Pose2{S.translation().x(), S.translation().y(), std::atan2(f.y(), f.x())};
   std::ostringstream title;
-  title << fs::path(a.cloud).filename().string() << ": " << o.new_cells.size() << " new cells ("
-        << o.new_area_m2 << " m2)";
+  title << fs::path(a.cloud.empty() ? a.depth : a.cloud).filename().string() << ": "
+        << o.new_cells.size() << " new cells (" << o.new_area_m2 << " m2)";
   outs->file(
       a.plot,
       [&b, &o, before, robot, t = title.str()](const fs::path& tmp) {
@@ -350,8 +352,75 @@ void checkPoseOnMap(const Pose2& pose, const std::string& text, const Bundle& b,
                 std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
 }
 
+/// A depth image back-projected through pinhole intrinsics: an organized cloud in the camera's
+/// optical frame (x right, y down, z forward), NaN where the image has no return (0).
+PointCloud depthCloud(const GrayImage& img, const std::array<double, 4>& k, double scale) {
+  PointCloud c;
+  c.width = img.width;
+  c.height = img.height;
+  c.points.resize(img.values.size());
+  for (int v = 0; v < img.height; ++v)
+    for (int u = 0; u < img.width; ++u) {
+      const size_t i = static_cast<size_t>(v) * img.width + u;
+      const double d = img.values[i] / scale;
+      c.points[i] = img.values[i] == 0
+                        ? std::array<float, 3>{NAN, NAN, NAN}
+                        : std::array<float, 3>{static_cast<float>((u - k[2]) * d / k[0]),
+                                               static_cast<float>((v - k[3]) * d / k[1]),
+                                               static_cast<float>(d)};
+    }
+  c.sensor_pose = Eigen::Isometry3d::Identity();
+  return c;
+}
+
+/// --depth with its --intrinsics, --depth-scale and --camera-pose, each checked: the cloud the
+/// image gives, in the camera frame, and the camera's pose in the map (*T_map_camera).
+PointCloud observeDepthInput(const ObserveArgs& a, Eigen::Isometry3d* T_map_camera) {
+  std::vector<double> k, q;
+  if (a.intrinsics.empty() || !parseNumberList(a.intrinsics, &k) || k.size() != 4 ||
+      !(k[0] > 0 && k[1] > 0 && k[0] < 1e6 && k[1] < 1e6) || !std::isfinite(k[2]) ||
+      !std::isfinite(k[3]))
+    throw Error("--depth needs --intrinsics FX,FY,CX,CY (pixels; fx, fy > 0), got '" +
+                a.intrinsics + "'");
+  if (!(a.depth_scale > 0 && a.depth_scale < 1e7))
+    throw Error(
+        "--depth needs --depth-scale, the image's units per metre (5000 for TUM, 1000 "
+        "for millimetres as ROS and vantage render --depth-png write)");
+  if (a.camera_pose.empty() || !parseNumberList(a.camera_pose, &q) || q.size() != 7)
+    throw Error(
+        "--depth needs --camera-pose TX,TY,TZ,QX,QY,QZ,QW (the optical frame in the map, "
+        "TUM's convention), got '" +
+        a.camera_pose + "'");
+  const Eigen::Quaterniond rot(q[6], q[3], q[4], q[5]);
+  if (!(std::abs(rot.norm() - 1) < 1e-3))
+    throw Error("--camera-pose: the quaternion QX,QY,QZ,QW has norm " + std::to_string(rot.norm()) +
+                ", not 1 (a rotation)");
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rot.normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(q[0], q[1], q[2]);
+  const GrayImage img = readGrayPng(a.depth);
+  if (img.bits != 16)
+    throw Error(a.depth + ": an 8-bit image; a depth image is 16-bit (one value per pixel)");
+  if (k[2] < 0 || k[2] > img.width || k[3] < 0 || k[3] > img.height)
+    throw Error("--intrinsics: the principal point (" + std::to_string(k[2]) + ", " +
+                std::to_string(k[3]) + ") lies outside the " + std::to_string(img.width) + " × " +
+                std::to_string(img.height) + " image");
+  *T_map_camera = T;
+  return depthCloud(img, {k[0], k[1], k[2], k[3]}, a.depth_scale);
+}
+
 int runObserve(const ObserveArgs& a) {
   std::optional<Pose2> pose;
+  if (a.cloud.empty() == a.depth.empty())
+    throw Error("observe needs --cloud FRAME.pcd or --depth FRAME.png (one of them)");
+  if (!a.depth.empty() && !a.pose.empty())
+    throw Error(
+        "--depth places the camera with --camera-pose (the optical frame in the map); "
+        "--pose is for a camera-frame --cloud");
+  if (a.depth.empty() && (!a.intrinsics.empty() || !a.camera_pose.empty() || a.depth_scale != 0))
+    throw Error("--intrinsics, --depth-scale and --camera-pose go with --depth");
+  if (!a.depth.empty() && a.tilt_deg != 0)
+    throw Error("--tilt goes with --pose; --camera-pose gives the camera's whole orientation");
   if (!a.pose.empty()) pose = parsePoseArg(a.pose, "--pose", false);
   if (!(std::abs(a.tilt_deg) < 90)) throw Error("--tilt must be a finite angle within ±90°");
   const Bundle b = Bundle::load(a.bundle);
@@ -365,7 +434,9 @@ int runObserve(const ObserveArgs& a) {
   if (!a.explored.empty()) explored = config::readExploredMask(a.explored, b);
   config::checkMaskOutput(a.write_explored, b, a.force, a.explored);
   if (!a.plot.empty()) checkFileOutput(a.plot, a.force, file_kind::kPng);
-  PointCloud cloud = readPcd(a.cloud);
+  Eigen::Isometry3d T_depth = Eigen::Isometry3d::Identity();
+  PointCloud cloud = a.depth.empty() ? readPcd(a.cloud) : observeDepthInput(a, &T_depth);
+  const std::string& input = a.depth.empty() ? a.cloud : a.depth;
   const bool registered = !cloud.sensor_pose.isApprox(Eigen::Isometry3d::Identity());
   std::vector<std::string> notes;
   if (pose && registered) {
@@ -376,21 +447,27 @@ int runObserve(const ObserveArgs& a) {
         "is in the camera frame");
     cloud.sensor_pose = Eigen::Isometry3d::Identity();
   }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T = T_depth;
   if (pose)
     T = b.manifest.camera.cameraInMap(*pose, a.tilt_deg);
-  else if (!registered)
+  else if (!registered && a.depth.empty())
     throw Error(a.cloud +
                     ": the cloud is in the camera frame (VIEWPOINT is identity); give the robot's "
                     "--pose X,Y,YAW so it can be put into the map",
                 {});
   Observation o = observer.observe(cloud, T, explored);
-  if (!o.problem.empty()) throw Error(a.cloud + ": " + o.problem);
+  if (!o.problem.empty()) throw Error(input + ": " + o.problem);
   o.warnings.insert(o.warnings.begin(), notes.begin(), notes.end());
   AtomicOutputs outs(true);  // the mask and the plot appear together or not at all
   if (!a.plot.empty()) addObservationPlot(a, b, T * cloud.sensor_pose, pose, o, explored, &outs);
   for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
-  json j = observationJson(o, explored, b, observer.toleranceM(), pose.has_value());
+  json j =
+      observationJson(o, explored, b, observer.toleranceM(), pose.has_value() || !a.depth.empty());
+  if (!a.depth.empty())
+    j["depth"] = {{"image", a.depth},
+                  {"intrinsics", a.intrinsics},
+                  {"depth_scale", a.depth_scale},
+                  {"camera_pose", a.camera_pose}};
   if (!a.write_explored.empty()) {
     config::stageExploredMask(&outs, a.write_explored, b, explored, outputRecord());
     j["wrote_explored"] = a.write_explored;
@@ -690,8 +767,15 @@ Run addObserveCommand(CLI::App& app) {
       "Mark the container cells a point cloud shows as explored (paper §4.3) and print the newly "
       "explored area as JSON.");
   c->add_option("bundle", a->bundle, "bake bundle folder")->required();
-  c->add_option("--cloud", a->cloud, "point cloud (PCD: ascii, binary or binary_compressed)")
-      ->required();
+  c->add_option("--cloud", a->cloud, "point cloud (PCD: ascii, binary or binary_compressed)");
+  c->add_option("--depth", a->depth,
+                "a depth image instead (16-bit PNG, 0 = no return), with the three options below");
+  c->add_option("--intrinsics", a->intrinsics, "of --depth: FX,FY,CX,CY (pixels)");
+  c->add_option("--depth-scale", a->depth_scale,
+                "of --depth: image units per metre (5000 TUM, 1000 millimetres)");
+  c->add_option("--camera-pose", a->camera_pose,
+                "of --depth: TX,TY,TZ,QX,QY,QZ,QW, the camera's optical frame in the map (TUM's "
+                "ground truth)");
   c->add_option("--pose", a->pose,
                 "robot pose X,Y,YAW of a camera-frame cloud (omit for a cloud in the map frame)");
   c->add_option("--tilt", a->tilt_deg, "extra camera tilt down (deg, default 0)");

@@ -36,6 +36,7 @@ add_vantage_fuzz(npy LIBS vantage::core)
 add_vantage_fuzz(mapped_npy LIBS vantage::core)
 add_vantage_fuzz(bundle_manifest LIBS vantage::core)
 add_vantage_fuzz(map_server LIBS vantage::core)
+add_vantage_fuzz(depth_png LIBS vantage::core)
 add_vantage_fuzz(bundle LIBS vantage::runtime
   DEFINITIONS VANTAGE_FUZZ_SEED_BUNDLE="${CMAKE_CURRENT_SOURCE_DIR}/seed_bundle")
 add_vantage_fuzz(world_yaml LIBS vantage::precompute)

@@ -47,4 +47,14 @@ Rgb colormap(double t);
 void writeGrayPng(const std::filesystem::path& path, int width, int height,
                   const std::vector<uint16_t>& values, bool sixteen_bit);
 
+/// A greyscale image read back: width × height values, row-major (a depth frame in sensor units).
+struct GrayImage {
+  int width = 0, height = 0, bits = 0;
+  std::vector<uint16_t> values;
+};
+/// Reads an 8- or 16-bit greyscale PNG (a depth image: TUM's, ROS's, `vantage render
+/// --depth-png`), at most 16384 pixels a side, checked before anything is allocated.
+/// @throws Error naming the file when it is not one.
+GrayImage readGrayPng(const std::filesystem::path& path);
+
 }  // namespace vantage
