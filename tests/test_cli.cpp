@@ -821,50 +821,27 @@ TEST(Cli, ObserveTakesADepthImageAsWellAsACloud) {
                      "eight.png: an 8-bit image");
   expectOneLineError(vantage("observe b --depth text.png" + k + "1,1,1,0,0,0,1", dir),
                      "text.png: not a PNG image");
-  expectOneLineError(
-      vantage("observe b --depth d.png --intrinsics 525,525,900,239.5 "
-              "--depth-scale 1000 --camera-pose 1,1,1,0,0,0,1",
-              dir),
-      "the principal point (900.000000, 239.500000) lies outside the 640 × 480 image");
+  expectOneLineError(vantage("observe b --depth d.png --intrinsics 525,525,900,239.5 "
+                             "--depth-scale 1000 --camera-pose 1,1,1,0,0,0,1",
+                             dir),
+                     "the principal point (900, 239.5) lies outside the 640 × 480 image");
   expectOneLineError(vantage("observe b --cloud d.pcd --pose 2.3,1.6,2.6 --depth-scale 5000", dir),
                      "go with --depth");
 }
 
-// A real Kinect frame of TUM fr1/rpy with its motion-capture pose, on a bundle of
-// freiburg1_360.bt (the same motion-capture frame): the cells observe marks are those the test's
-// own back-projection of the image lands on.
-TEST(Cli, ObserveARealDepthFrameOnTheOctoMapOfItsRoom) {
-  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no observe";
-  VANTAGE_REQUIRE_SHARED_DATA();
-  const fs::path dir = test::scratchDir();
-  const fs::path tum = test::sharedData() / "tum_fr1_rpy";
-  ASSERT_EQ(vantage("bake '" + (test::sharedData() / "octomap/freiburg1_360.bt").string() +
-                        "' --semantics '" + kSemantics + "' -o b -q",
-                    dir)
-                .code,
-            0);
-  // Frame 1305031233.534161 and the ground truth nearest it (1.1 ms away).
-  const std::string frame = (tum / "depth/1305031233.534161.png").string();
-  const std::array<double, 7> p = {1.2789, 0.6188, 1.5224, 0.6940, 0.6299, -0.1974, -0.2874};
-  std::ostringstream pose;
-  for (size_t i = 0; i < p.size(); ++i) pose << (i ? "," : "") << p[i];
-  const CliRun r = vantage("observe b --depth '" + frame +
-                               "' --intrinsics 517.3,516.5,318.6,255.3 --depth-scale 5000 "
-                               "--camera-pose " +
-                               pose.str() + " --write-explored m.npy",
-                           dir);
-  ASSERT_EQ(r.code, 0) << r.err;
-  const NpyArray mask = readNpy(dir / "m.npy");
-  // The back-projection, independently: each return through the pinhole, into the map by the
-  // pose; a cell is seen when a return within the camera's 0.5-4 m lies in its square column
-  // within one voxel of its top.
+/// The container cells of bundle `b` (in `dir`) that a TUM depth frame lands on, computed here
+/// on its own: each return through the pinhole (TUM fr1's intrinsics, 5000 units a metre), into
+/// the map by the pose (tx ty tz qx qy qz qw); a cell is seen when a return within the camera's
+/// 0.5-4 m lies in its square column within one voxel of its top.
+std::vector<uint8_t> backProjectedCells(const fs::path& bundle, const fs::path& frame,
+                                        const std::array<double, 7>& p) {
   const GrayImage img = readGrayPng(frame);
   const Eigen::Quaterniond rot(p[6], p[3], p[4], p[5]);
   const Eigen::Matrix3d R = rot.normalized().toRotationMatrix();
   const Eigen::Vector3d c(p[0], p[1], p[2]);
-  const NpyArray targets = readNpy(dir / "b/targets.npy");
+  const NpyArray targets = readNpy(bundle / "targets.npy");
   const double res =
-      nlohmann::json::parse(std::ifstream(dir / "b/manifest.json"))["map"]["resolution_m"]
+      nlohmann::json::parse(std::ifstream(bundle / "manifest.json"))["map"]["resolution_m"]
           .get<double>();
   std::map<std::pair<int64_t, int64_t>, std::vector<int64_t>> column;
   const float* tg = targets.as<float>();
@@ -885,18 +862,140 @@ TEST(Cli, ObserveARealDepthFrameOnTheOctoMapOfItsRoom) {
       for (const int64_t t : it->second)
         if (std::abs(w.z() - tg[4 * t + 2]) <= res) seen[static_cast<size_t>(t)] = 1;
     }
-  int64_t both = 0, either = 0, mine = 0;
-  for (int64_t i = 0; i < targets.shape[0]; ++i) {
-    const bool a = mask.as<uint8_t>()[i] != 0, b = seen[static_cast<size_t>(i)] != 0;
-    both += a && b;
-    either += a || b;
-    mine += b;
+  return seen;
+}
+
+/// How two masks agree: {cells in both, cells in either, cells in `b`}.
+std::array<int64_t, 3> agreement(const uint8_t* a, const std::vector<uint8_t>& b) {
+  std::array<int64_t, 3> n{0, 0, 0};
+  for (size_t i = 0; i < b.size(); ++i) {
+    n[0] += a[i] && b[i];
+    n[1] += a[i] || b[i];
+    n[2] += b[i] != 0;
   }
-  std::cout << "observe marked " << both + (either - both - (mine - both)) << " cells, the test's "
-            << "back-projection " << mine << ", both " << both << " of " << either << "\n";
+  return n;
+}
+
+/// freiburg1_360.bt baked into dir/b (TUM's fr1 sequences share its frame).
+void bakeFreiburg(const fs::path& dir) {
+  ASSERT_EQ(vantage("bake '" + (test::sharedData() / "octomap/freiburg1_360.bt").string() +
+                        "' --semantics '" + kSemantics + "' -o b -q",
+                    dir)
+                .code,
+            0);
+}
+
+// A real Kinect frame of TUM fr1/rpy with its motion-capture pose, on a bundle of
+// freiburg1_360.bt (the same motion-capture frame): the cells observe marks are those the test's
+// own back-projection of the image lands on.
+TEST(Cli, ObserveARealDepthFrameOnTheOctoMapOfItsRoom) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no observe";
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(bakeFreiburg(dir));
+  // Frame 1305031233.534161 and the ground truth nearest it (1.1 ms away).
+  const fs::path frame = test::sharedData() / "tum_fr1_rpy/depth/1305031233.534161.png";
+  const std::array<double, 7> p = {1.2789, 0.6188, 1.5224, 0.6940, 0.6299, -0.1974, -0.2874};
+  std::ostringstream pose;
+  for (size_t i = 0; i < p.size(); ++i) pose << (i ? "," : "") << p[i];
+  const CliRun r = vantage("observe b --depth '" + frame.string() +
+                               "' --intrinsics 517.3,516.5,318.6,255.3 --depth-scale 5000 "
+                               "--camera-pose " +
+                               pose.str() + " --write-explored m.npy",
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto [both, either, mine] =
+      agreement(readNpy(dir / "m.npy").as<uint8_t>(), backProjectedCells(dir / "b", frame, p));
+  std::cout << "the test's back-projection " << mine << " cells, both " << both << " of " << either
+            << "\n";
   EXPECT_GT(mine, 500) << "the frame shows the room's tables";
   EXPECT_GE(static_cast<double>(both), 0.98 * static_cast<double>(either))
       << both << " cells both ways, " << either << " either way";
+}
+
+// Issue 33: vantage replay walks the recorded sequence (every 24th frame here), each frame with
+// its nearest ground-truth pose; its explored cells are the union of the test's own
+// back-projections of the same frames, with the poses the test matched itself.
+TEST(Cli, ReplayOfARecordedSequenceExploresWhatItsFramesShow) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no replay";
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const fs::path dir = test::scratchDir();
+  const fs::path tum = test::sharedData() / "tum_fr1_rpy";
+  ASSERT_NO_FATAL_FAILURE(bakeFreiburg(dir));
+  const CliRun r = vantage(
+      "replay b --tum '" + tum.string() + "' --every 24 --json --plot r.png --write-explored r.npy",
+      dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(fs::exists(dir / "r.png"));
+  // The lists, read here: frames and poses, the nearest pose of each frame.
+  std::vector<std::pair<double, std::string>> frames;
+  std::vector<std::pair<double, std::array<double, 7>>> poses;
+  {
+    std::ifstream d(tum / "depth.txt"), g(tum / "groundtruth.txt");
+    for (std::string line; std::getline(d, line);)
+      if (!line.empty() && line[0] != '#') {
+        std::istringstream w(line);
+        double t;
+        std::string f;
+        w >> t >> f;
+        frames.emplace_back(t, f);
+      }
+    for (std::string line; std::getline(g, line);)
+      if (!line.empty() && line[0] != '#') {
+        std::istringstream w(line);
+        double t;
+        std::array<double, 7> p;
+        w >> t;
+        for (double& x : p) w >> x;
+        poses.emplace_back(t, p);
+      }
+  }
+  std::vector<uint8_t> expected;
+  int used = 0;
+  for (size_t f = 0; f < frames.size(); f += 24) {
+    size_t best = 0;
+    for (size_t i = 1; i < poses.size(); ++i)
+      if (std::abs(poses[i].first - frames[f].first) <
+          std::abs(poses[best].first - frames[f].first))
+        best = i;
+    if (std::abs(poses[best].first - frames[f].first) > 0.02) continue;
+    const std::vector<uint8_t> seen =
+        backProjectedCells(dir / "b", tum / frames[f].second, poses[best].second);
+    if (expected.empty()) expected.assign(seen.size(), 0);
+    for (size_t i = 0; i < seen.size(); ++i) expected[i] |= seen[i];
+    ++used;
+  }
+  EXPECT_EQ(j["frames_used"].get<int>(), used);
+  EXPECT_LE(j["largest_pose_dt_s"].get<double>(), 0.02);
+  std::vector<uint8_t> replayed(expected.size(), 0);
+  for (const auto& c : j["explored_cells"]) replayed[c.get<size_t>()] = 1;
+  const auto [both, either, mine] = agreement(replayed.data(), expected);
+  std::cout << "replay: " << j["explored_cells"].size() << " cells over " << used
+            << " frames; the test's back-projection " << mine << ", both " << both << " of "
+            << either << "\n";
+  EXPECT_GT(mine, 1000);
+  EXPECT_GE(static_cast<double>(both), 0.98 * static_cast<double>(either));
+  const NpyArray mask = readNpy(dir / "r.npy");
+  EXPECT_EQ(std::count(mask.as<uint8_t>(), mask.as<uint8_t>() + mask.count(), 1),
+            static_cast<int64_t>(j["explored_cells"].size()));
+  // A broken sequence: one line naming the file and line.
+  fs::create_directories(dir / "bad/depth");
+  test::writeText(dir / "bad/depth.txt", "# frames\n1.0 ../escape.png\n");
+  test::writeText(dir / "bad/groundtruth.txt", "1.0 0 0 1 0 0 0 1\n");
+  expectOneLineError(vantage("replay b --tum bad", dir),
+                     "depth.txt:2: the image '../escape.png' must lie inside the sequence folder");
+  test::writeText(dir / "bad/depth.txt", "1.0 depth/a.png\n");
+  fs::copy_file(tum / frames[0].second, dir / "bad/depth/a.png");
+  test::writeText(dir / "bad/groundtruth.txt", "1.0 0 0 1 0 0 0 1\n0.5 0 0 1 0 0 0 1\n");
+  expectOneLineError(vantage("replay b --tum bad", dir),
+                     "groundtruth.txt:2: timestamps must increase");
+  test::writeText(dir / "bad/groundtruth.txt", "1.0 0 0 1 0 0 0 2\n");
+  expectOneLineError(vantage("replay b --tum bad", dir), "groundtruth.txt:1: the quaternion");
+  test::writeText(dir / "bad/groundtruth.txt", "9.0 0 0 1 0 0 0 1\n");
+  expectOneLineError(vantage("replay b --tum bad", dir),
+                     "no frame has a ground-truth pose within --max-dt");
+  expectOneLineError(vantage("replay b --tum nowhere", dir), "--tum: 'nowhere' does not exist");
 }
 
 // A full disk names the output asked for and the reason, not the temporary file beside it.

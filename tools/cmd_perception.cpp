@@ -18,6 +18,7 @@
 #include "vantage/core/hash.h"
 #include "vantage/core/image.h"
 #include "vantage/core/npy.h"
+#include "vantage/perception/depth_image.h"
 #include "vantage/perception/observe.h"
 #include "vantage/perception/pcd.h"
 #include "vantage/perception/recognize.h"
@@ -28,6 +29,7 @@
 #include "vantage/precompute/render_view.h"
 #include "vantage/precompute/scene_objects.h"
 #include "vantage/runtime/bundle.h"
+#include "vantage/sim/evaluate.h"
 #include "vantage/sim/sim.h"
 
 namespace vantage::cli {
@@ -352,34 +354,11 @@ void checkPoseOnMap(const Pose2& pose, const std::string& text, const Bundle& b,
                 std::to_string(b.origin_y_m + b.grid_height * b.stride_m) + " m)");
 }
 
-/// A depth image back-projected through pinhole intrinsics: an organized cloud in the camera's
-/// optical frame (x right, y down, z forward), NaN where the image has no return (0).
-PointCloud depthCloud(const GrayImage& img, const std::array<double, 4>& k, double scale) {
-  PointCloud c;
-  c.width = img.width;
-  c.height = img.height;
-  c.points.resize(img.values.size());
-  for (int v = 0; v < img.height; ++v)
-    for (int u = 0; u < img.width; ++u) {
-      const size_t i = static_cast<size_t>(v) * img.width + u;
-      const double d = img.values[i] / scale;
-      c.points[i] = img.values[i] == 0
-                        ? std::array<float, 3>{NAN, NAN, NAN}
-                        : std::array<float, 3>{static_cast<float>((u - k[2]) * d / k[0]),
-                                               static_cast<float>((v - k[3]) * d / k[1]),
-                                               static_cast<float>(d)};
-    }
-  c.sensor_pose = Eigen::Isometry3d::Identity();
-  return c;
-}
-
 /// --depth with its --intrinsics, --depth-scale and --camera-pose, each checked: the cloud the
 /// image gives, in the camera frame, and the camera's pose in the map (*T_map_camera).
 PointCloud observeDepthInput(const ObserveArgs& a, Eigen::Isometry3d* T_map_camera) {
   std::vector<double> k, q;
-  if (a.intrinsics.empty() || !parseNumberList(a.intrinsics, &k) || k.size() != 4 ||
-      !(k[0] > 0 && k[1] > 0 && k[0] < 1e6 && k[1] < 1e6) || !std::isfinite(k[2]) ||
-      !std::isfinite(k[3]))
+  if (a.intrinsics.empty() || !parseNumberList(a.intrinsics, &k) || k.size() != 4)
     throw Error("--depth needs --intrinsics FX,FY,CX,CY (pixels; fx, fy > 0), got '" +
                 a.intrinsics + "'");
   if (!(a.depth_scale > 0 && a.depth_scale < 1e7))
@@ -391,22 +370,18 @@ PointCloud observeDepthInput(const ObserveArgs& a, Eigen::Isometry3d* T_map_came
         "--depth needs --camera-pose TX,TY,TZ,QX,QY,QZ,QW (the optical frame in the map, "
         "TUM's convention), got '" +
         a.camera_pose + "'");
-  const Eigen::Quaterniond rot(q[6], q[3], q[4], q[5]);
-  if (!(std::abs(rot.norm() - 1) < 1e-3))
-    throw Error("--camera-pose: the quaternion QX,QY,QZ,QW has norm " + std::to_string(rot.norm()) +
-                ", not 1 (a rotation)");
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = rot.normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(q[0], q[1], q[2]);
+  try {
+    *T_map_camera = poseFromTum({q[0], q[1], q[2], q[3], q[4], q[5], q[6]});
+  } catch (const Error& e) {
+    throw Error(std::string("--camera-pose: ") + e.what());
+  }
   const GrayImage img = readGrayPng(a.depth);
   if (img.bits != 16)
     throw Error(a.depth + ": an 8-bit image; a depth image is 16-bit (one value per pixel)");
-  if (k[2] < 0 || k[2] > img.width || k[3] < 0 || k[3] > img.height)
-    throw Error("--intrinsics: the principal point (" + std::to_string(k[2]) + ", " +
-                std::to_string(k[3]) + ") lies outside the " + std::to_string(img.width) + " × " +
-                std::to_string(img.height) + " image");
-  *T_map_camera = T;
-  return depthCloud(img, {k[0], k[1], k[2], k[3]}, a.depth_scale);
+  const PinholeIntrinsics in{k[0], k[1], k[2], k[3]};
+  if (const std::string why = in.problem(img.width, img.height); !why.empty())
+    throw Error("--intrinsics: " + why);
+  return depthToCloud(img, in, a.depth_scale);
 }
 
 int runObserve(const ObserveArgs& a) {
@@ -758,6 +733,148 @@ Run addRecognizeCommand(CLI::App& app) {
                 "voxel of merged frames (m, default 0.003)");
   c->add_flag("--force", a->force, "replace an existing --labels file");
   return [a]() { return runRecognize(*a); };
+}
+
+struct ReplayArgs {
+  std::string bundle, tum, intrinsics = "517.3,516.5,318.6,255.3", plot, write_explored;
+  double depth_scale = 5000, max_dt_s = 0.02;
+  int every = 1;
+  bool json = false, force = false;
+};
+
+/// Explored area over the replay, as the fraction of the container area it covers.
+void addReplayPlot(const ReplayArgs& a, const Bundle& b, const std::vector<double>& t_s,
+                   const std::vector<double>& explored_m2, AtomicOutputs* outs) {
+  std::vector<double> fraction;
+  for (const double m2 : explored_m2) fraction.push_back(m2 / (b.cells() * b.cellArea()));
+  std::ostringstream title;
+  title << "replay " << fs::path(a.tum).filename().string() << ": "
+        << (explored_m2.empty() ? 0.0 : explored_m2.back()) << " of " << b.cells() * b.cellArea()
+        << " m2 explored";
+  outs->file(
+      a.plot,
+      [t = title.str(), t_s, fraction](const fs::path& tmp) {
+        sim::plotFindCurves(t, t_s, {{"explored fraction of the container area", fraction}},
+                            tmp.string());
+      },
+      file_kind::kPng);
+}
+
+int runReplay(const ReplayArgs& a) {
+  std::vector<double> k;
+  if (!parseNumberList(a.intrinsics, &k) || k.size() != 4)
+    throw Error("--intrinsics must be FX,FY,CX,CY (pixels), got '" + a.intrinsics + "'");
+  const PinholeIntrinsics in{k[0], k[1], k[2], k[3]};
+  if (!(a.depth_scale > 0 && a.depth_scale < 1e7))
+    throw Error("--depth-scale must be the images' units per metre (TUM: 5000)");
+  if (!(a.max_dt_s > 0 && a.max_dt_s <= 1))
+    throw Error("--max-dt must be in (0, 1] s: how far a pose may lie from its frame in time");
+  if (a.every < 1) throw Error("--every must be a whole number >= 1");
+  const Bundle b = Bundle::load(a.bundle);
+  config::checkMaskOutput(a.write_explored, b, a.force);
+  if (!a.plot.empty()) checkFileOutput(a.plot, a.force, file_kind::kPng);
+  const TumSequence seq = readTumSequence(a.tum);
+  const CloudObserver observer(b, ObserveOptions{});
+  std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
+  json frames = json::array();
+  std::vector<double> t_s, explored_m2;
+  int64_t used = 0, skipped = 0, count = 0;
+  double worst_dt = 0;
+  const auto t0 = seq.frames.front().t;
+  for (size_t f = 0; f < seq.frames.size(); f += static_cast<size_t>(a.every)) {
+    const TumSequence::Frame& frame = seq.frames[f];
+    double dt = 0;
+    const TumSequence::Pose& pose = seq.nearest(frame.t, &dt);
+    json r = {{"timestamp", frame.t},
+              {"depth", fs::relative(frame.depth, a.tum).string()},
+              {"pose", pose.tum},
+              {"pose_dt_s", dt}};
+    if (dt > a.max_dt_s) {  // no pose near enough: the frame is not used, and says so
+      r["skipped"] = "no ground-truth pose within --max-dt";
+      ++skipped;
+      frames.push_back(r);
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const GrayImage img = readGrayPng(frame.depth);
+    if (img.bits != 16)
+      throw Error(frame.depth.string() + ": an 8-bit image; TUM depth images are 16-bit");
+    if (const std::string why = in.problem(img.width, img.height); !why.empty())
+      throw Error("--intrinsics: " + why + " (" + frame.depth.string() + ")");
+    const Observation o = observer.observe(depthToCloud(img, in, a.depth_scale), pose.T, explored);
+    for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
+    count += static_cast<int64_t>(o.new_cells.size());
+    ++used;
+    worst_dt = std::max(worst_dt, dt);
+    r["new_cells"] = o.new_cells.size();
+    r["points_on_containers"] = o.used;
+    if (!o.problem.empty()) r["problem"] = o.problem;
+    r["ms"] =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    frames.push_back(r);
+    t_s.push_back(frame.t - t0);
+    explored_m2.push_back(static_cast<double>(count) * b.cellArea());
+    if (!a.json && (used % 20 == 0))
+      std::cerr << "replay: " << f + 1 << " of " << seq.frames.size() << " frames, "
+                << explored_m2.back() << " m2 explored\n";
+  }
+  if (used == 0)
+    throw Error(a.tum + ": no frame has a ground-truth pose within --max-dt " +
+                std::to_string(a.max_dt_s) + " s (are the two lists of one recording?)");
+  AtomicOutputs outs(true);
+  if (!a.plot.empty()) addReplayPlot(a, b, t_s, explored_m2, &outs);
+  if (!a.write_explored.empty())
+    config::stageExploredMask(&outs, a.write_explored, b, explored, outputRecord());
+  outs.commit();
+  std::vector<int32_t> cells;
+  for (size_t c = 0; c < explored.size(); ++c)
+    if (explored[c]) cells.push_back(static_cast<int32_t>(c));
+  if (a.json) {
+    json j = outputRecord();
+    j["bundle"] = a.bundle;
+    j["tum"] = a.tum;
+    j["intrinsics"] = a.intrinsics;
+    j["depth_scale"] = a.depth_scale;
+    j["max_dt_s"] = a.max_dt_s;
+    j["frames"] = frames;
+    j["frames_used"] = used;
+    j["frames_skipped"] = skipped;
+    j["largest_pose_dt_s"] = worst_dt;
+    j["explored_cells"] = cells;
+    j["explored_m2"] = static_cast<double>(cells.size()) * b.cellArea();
+    j["total_m2"] = b.cells() * b.cellArea();
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  } else {
+    std::cout << "replayed " << used << " of " << seq.frames.size() << " frames of " << a.tum
+              << " (" << skipped << " without a pose within " << a.max_dt_s
+              << " s; the largest offset used " << worst_dt << " s): " << cells.size()
+              << " container cells explored, " << cells.size() * b.cellArea() << " of "
+              << b.cells() * b.cellArea() << " m2\n";
+  }
+  return 0;
+}
+
+Run addReplayCommand(CLI::App& app) {
+  auto a = std::make_shared<ReplayArgs>();
+  CLI::App* c = app.add_subcommand(
+      "replay",
+      "Observe every frame of a recorded depth sequence (TUM RGB-D format: depth.txt, "
+      "groundtruth.txt, 16-bit depth PNGs) on a bundle of the same map frame: the explored area "
+      "over time.");
+  c->add_option("bundle", a->bundle, "bake bundle folder (of a map in the sequence's frame)")
+      ->required();
+  c->add_option("--tum", a->tum, "the sequence's folder")->required()->check(folderValidator());
+  c->add_option("--intrinsics", a->intrinsics, "FX,FY,CX,CY (default TUM fr1's Kinect)");
+  c->add_option("--depth-scale", a->depth_scale, "image units per metre (default 5000, TUM's)");
+  c->add_option("--max-dt", a->max_dt_s,
+                "the largest time between a frame and its nearest pose (s, default 0.02)");
+  c->add_option("--every", a->every, "observe every Nth frame (default 1)");
+  c->add_option("--plot", a->plot, "the explored area over time (PNG)");
+  c->add_option("--write-explored", a->write_explored, "write the mask after the last frame");
+  c->add_flag("--json", a->json,
+              "print one JSON object: a record per frame and the explored cells' indices");
+  c->add_flag("--force", a->force, "replace an existing --plot or mask");
+  return [a]() { return runReplay(*a); };
 }
 
 Run addObserveCommand(CLI::App& app) {

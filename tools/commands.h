@@ -33,6 +33,7 @@ Run addSimCommand(CLI::App& app);
 Run addExperimentCommand(CLI::App& app);
 Run addRenderCommand(CLI::App& app);
 Run addObserveCommand(CLI::App& app);
+Run addReplayCommand(CLI::App& app);
 Run addRecognizeCommand(CLI::App& app);
 Run addTrainCommand(CLI::App& app);
 

@@ -14,8 +14,9 @@ int main(int argc, char** argv) {
       "search),\n"
       "experiment (the paper's comparison), render (a depth frame), observe (explored cells from a "
       "cloud),\n"
-      "train (a recognition model store), recognize (objects in a cloud), info (describe a world, "
-      "map, bundle or model store)."};
+      "replay (a recorded depth sequence), train (a recognition model store), recognize (objects "
+      "in "
+      "a cloud), info (describe a world, map, bundle or model store)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(VANTAGE_VERSION));
   const vantage::cli::Run run_map = vantage::cli::addMapCommand(app);
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   const vantage::cli::Run run_experiment = vantage::cli::addExperimentCommand(app);
   const vantage::cli::Run run_render = vantage::cli::addRenderCommand(app);
   const vantage::cli::Run run_observe = vantage::cli::addObserveCommand(app);
+  const vantage::cli::Run run_replay = vantage::cli::addReplayCommand(app);
   const vantage::cli::Run run_recognize = vantage::cli::addRecognizeCommand(app);
   const vantage::cli::Run run_train = vantage::cli::addTrainCommand(app);
   double max_memory_mb = 0;
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("experiment")) return run_experiment();
     if (app.got_subcommand("render")) return run_render();
     if (app.got_subcommand("observe")) return run_observe();
+    if (app.got_subcommand("replay")) return run_replay();
     if (app.got_subcommand("recognize")) return run_recognize();
     if (app.got_subcommand("train")) return run_train();
   } catch (const vantage::Error& e) {
