@@ -12,13 +12,18 @@ bool Node::start() {
   robot_frame_ = pnh_.param<std::string>("robot_frame", "base_link");
   mode_ = pnh_.param<std::string>("mode", "move_base");
   return_home_ = pnh_.param("return_home", false);
-  goal_timeout_s_ = pnh_.param("goal_timeout", 120.0);
-  cloud_timeout_s_ = pnh_.param("cloud_timeout", 5.0);
-  tf_timeout_s_ = pnh_.param("tf_timeout", 0.2);
-  xy_tolerance_m_ = pnh_.param("xy_goal_tolerance", 0.25);
-  yaw_tolerance_rad_ = pnh_.param("yaw_goal_tolerance", 0.2);
-  k_ = pnh_.param("k", 0);
   try {
+    // Every number checked at start, named as the launch file names it: a negative timeout, a
+    // tolerance of a kilometre or a string where a number belongs is one FATAL line, not a
+    // default taken in silence (roscpp's param() returns the default on a wrong type).
+    goal_timeout_s_ = numberParam("goal_timeout", 120.0, 0, 3600, "s");
+    cloud_timeout_s_ = numberParam("cloud_timeout", 5.0, 0, 3600, "s");
+    tf_timeout_s_ = numberParam("tf_timeout", 0.2, 0, 60, "s");
+    xy_tolerance_m_ = numberParam("xy_goal_tolerance", 0.25, 0, 5, "m");
+    yaw_tolerance_rad_ = numberParam("yaw_goal_tolerance", 0.2, 0, M_PI, "rad");
+    const double k = numberParam("k", 0, -1, 1000, "(0: the store's K)");
+    if (k != std::floor(k)) throw Error("~k " + std::to_string(k) + ": must be a whole number");
+    k_ = static_cast<int>(k);
     SessionOptions so = sessionParams();
     if (bundle_path.empty())
       throw Error("~bundle is not set: give the bake bundle folder (vantage bake ... -o DIR)");
@@ -33,7 +38,7 @@ bool Node::start() {
     observer_ = std::make_unique<CloudObserver>(*bundle_);
     session_ = std::make_unique<SearchSession>(*bundle_, so);
     session_->setRegion(regionParam());
-    session_->setCameraTilt(pnh_.param("camera_tilt_deg", 0.0) * M_PI / 180.0);
+    session_->setCameraTilt(numberParam("camera_tilt_deg", 0.0, -1e9, 1e9, "deg") * M_PI / 180.0);
     if (!object_.empty()) {
       if (models.empty())
         throw Error("~object " + object_ + " needs ~models (a model store: vantage train)");
@@ -70,19 +75,42 @@ bool Node::start() {
   return true;
 }
 
+double Node::numberParam(const std::string& name, double fallback, double lo, double hi,
+                         const std::string& unit) const {
+  XmlRpc::XmlRpcValue v;
+  if (!pnh_.getParam(name, v)) return fallback;
+  double x = 0;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+    x = static_cast<double>(v);
+  else if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+    x = static_cast<int>(v);
+  else
+    throw Error("~" + name + ": must be a number (" + unit + "), got " +
+                (v.getType() == XmlRpc::XmlRpcValue::TypeString
+                     ? "'" + printable(static_cast<std::string&>(v), 60) + "'"
+                     : printable(v.toXml(), 60)));
+  if (!(x > lo && x <= hi))
+    throw Error("~" + name + " " + std::to_string(x) + ": must be in (" + std::to_string(lo) +
+                ", " + std::to_string(hi) + "] " + unit);
+  return x;
+}
+
 SessionOptions Node::sessionParams() {
   SessionOptions so;
-  so.give_up_after = pnh_.param("give_up_after", 3);
+  const double give_up = numberParam("give_up_after", 3, 0, 255, "views");
+  if (give_up != std::floor(give_up))
+    throw Error("~give_up_after " + std::to_string(give_up) + ": must be a whole number of views");
+  so.give_up_after = static_cast<int>(give_up);
   RobotOptions& robot = so.robot;
   if (const std::string name = pnh_.param<std::string>("robot", ""); !name.empty()) {
     const RobotProfile profile = loadRobotProfile(name);
     robot = profile.motion;
     robot_name_ = profile.name;
   }
-  robot.v_lin_mps = pnh_.param("v_lin_mps", robot.v_lin_mps);
-  robot.omega_radps = pnh_.param("omega_radps", robot.omega_radps);
-  robot.t_dwell_s = pnh_.param("t_dwell_s", robot.t_dwell_s);
-  robot.tilt_radps = pnh_.param("tilt_radps", robot.tilt_radps);
+  robot.v_lin_mps = numberParam("v_lin_mps", robot.v_lin_mps, 0, 100, "m/s");
+  robot.omega_radps = numberParam("omega_radps", robot.omega_radps, 0, 100, "rad/s");
+  robot.t_dwell_s = numberParam("t_dwell_s", robot.t_dwell_s, 0, 3600, "s");
+  robot.tilt_radps = numberParam("tilt_radps", robot.tilt_radps, 0, 100, "rad/s");
   return so;
 }
 

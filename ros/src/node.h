@@ -76,6 +76,10 @@ class Node {
   /// ~v_lin_mps, ~omega_radps, ~t_dwell_s, ~tilt_radps set overrides its value.
   /// @throws Error for a profile that cannot be read.
   SessionOptions sessionParams();
+  /// The number parameter ~name (an int or a double; `fallback` when unset), in (lo, hi].
+  /// @throws Error naming ~name, what it holds and its range.
+  double numberParam(const std::string& name, double fallback, double lo, double hi,
+                     const std::string& unit) const;
 
   /// The node's latched topics, its cloud subscription and its services.
   void advertise();

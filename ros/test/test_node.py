@@ -148,15 +148,21 @@ class TestSearch(unittest.TestCase):
         self.assertIn("~blacklist %d: not a viewpoint of " % 10 ** 12, b.message)
 
         # The nodes given a bundle that does not exist, a region of two corners, a camera tilted
-        # past straight down and an unknown robot profile said so in one FATAL line each, the
-        # last three in the library's words (as the command line and Python refuse them).
+        # past straight down, an unknown robot profile (in the library's words, as the command
+        # line and Python refuse them), a negative ~goal_timeout, a string for
+        # ~xy_goal_tolerance and a ~v_lin_mps of 0 said so in one FATAL line each.
         # They start 4 s after the others and a short search may be over before then: wait.
         def fatal_lines(name):
             return [m for m in list(self.rosout) if m.name == name and m.level == Log.FATAL]
         expected = {"/vantage_bad": "/nonexistent/bundle",
                     "/vantage_bad_region": "~region: 2 corners; at least 3 are needed",
                     "/vantage_bad_tilt": "~camera_tilt_deg 95.000000: must be in [-90, 90] degrees",
-                    "/vantage_bad_robot": "~robot no_such_robot: no such built-in robot profile"}
+                    "/vantage_bad_robot": "~robot no_such_robot: no such built-in robot profile",
+                    "/vantage_bad_timeout": "~goal_timeout -5.000000: must be in (0.000000, "
+                                            "3600.000000] s",
+                    "/vantage_bad_type": "~xy_goal_tolerance: must be a number (m)",
+                    "/vantage_bad_speed": "~v_lin_mps 0.000000: must be in (0.000000, "
+                                          "100.000000] m/s"}
         for name, words in expected.items():
             try:
                 wait_for(lambda: fatal_lines(name), 30, name + "'s FATAL line")

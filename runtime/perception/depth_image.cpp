@@ -32,11 +32,11 @@ PointCloud depthToCloud(const GrayImage& img, const PinholeIntrinsics& k, double
     for (int u = 0; u < img.width; ++u) {
       const size_t i = static_cast<size_t>(v) * img.width + u;
       const double d = img.values[i] / units_per_m;
-      c.points[i] = img.values[i] == 0 ? std::array<float, 3>{NAN, NAN, NAN}
-                                       : std::array<float, 3>{
-                                             static_cast<float>((u - k.cx) * d / k.fx),
-                                             static_cast<float>((v - k.cy) * d / k.fy),
-                                             static_cast<float>(d)};
+      c.points[i] = img.values[i] == 0
+                        ? std::array<float, 3>{NAN, NAN, NAN}
+                        : std::array<float, 3>{static_cast<float>((u - k.cx) * d / k.fx),
+                                               static_cast<float>((v - k.cy) * d / k.fy),
+                                               static_cast<float>(d)};
     }
   c.sensor_pose = Eigen::Isometry3d::Identity();
   return c;
@@ -71,8 +71,9 @@ template <typename Line>
 void readTumList(const fs::path& path, const Line& line) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
-    throw Error(path.string() + ": missing (a TUM RGB-D sequence folder holds depth.txt and "
-                                "groundtruth.txt)");
+    throw Error(path.string() +
+                ": missing (a TUM RGB-D sequence folder holds depth.txt and "
+                "groundtruth.txt)");
   std::istringstream in(readSmallFile(path, uint64_t{1} << 30, "TUM list"));
   std::string text;
   int64_t n = 0;
@@ -92,7 +93,8 @@ void readTumList(const fs::path& path, const Line& line) {
 double number(const std::string& s, const std::string& where) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v) || s.find_first_of("xXpP") != std::string::npos)
+  if (s.empty() || *end != '\0' || !std::isfinite(v) ||
+      s.find_first_of("xXpP") != std::string::npos)
     throw Error(where + ": '" + printable(s, 30) + "' is not a finite decimal number");
   return v;
 }
@@ -102,8 +104,9 @@ double number(const std::string& s, const std::string& where) {
 TumSequence readTumSequence(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
-    throw Error(dir.string() + ": no such folder (a TUM RGB-D sequence: depth.txt, "
-                               "groundtruth.txt, depth/)");
+    throw Error(dir.string() +
+                ": no such folder (a TUM RGB-D sequence: depth.txt, "
+                "groundtruth.txt, depth/)");
   TumSequence s;
   const fs::path depth = dir / "depth.txt", truth = dir / "groundtruth.txt";
   readTumList(depth, [&](int64_t n, const std::vector<std::string>& w) {
