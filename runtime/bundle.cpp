@@ -236,11 +236,7 @@ void validatePositionsFree(const Bundle& b, const Fail& fail) {
 
 }  // namespace
 
-void Bundle::readBack(const fs::path& staged) {
-  BundleLoadOptions o;
-  o.verify_hashes = false;
-  (void)load(staged, o);
-}
+void Bundle::readBack(const fs::path& staged) { (void)load(staged); }
 
 Bundle Bundle::load(const fs::path& dir, const BundleLoadOptions& opt) {
   namespace f = bundle::files;

@@ -157,6 +157,9 @@ constexpr FlagOf kFlags[] = {
     {"max_incidence_deg", "--max-incidence", false},
     {"tilt_deg", "--tilt", false},
     {"prior", "--prior", false},
+    {"max_dt_s", "--max-dt", false},
+    {"units_per_m", "--depth-scale", false},
+    {"every", "--every", false},
 };
 
 /// Replaces `from` where it stands as a whole word.

@@ -23,6 +23,7 @@
 #include "vantage/perception/pcd.h"
 #include "vantage/perception/recognize.h"
 #include "vantage/perception/recognize_in_map.h"
+#include "vantage/perception/replay.h"
 #include "vantage/perception/segment.h"
 #include "vantage/precompute/depth_camera.h"
 #include "vantage/precompute/octomap_io.h"
@@ -375,13 +376,7 @@ PointCloud observeDepthInput(const ObserveArgs& a, Eigen::Isometry3d* T_map_came
   } catch (const Error& e) {
     throw Error(std::string("--camera-pose: ") + e.what());
   }
-  const GrayImage img = readGrayPng(a.depth);
-  if (img.bits != 16)
-    throw Error(a.depth + ": an 8-bit image; a depth image is 16-bit (one value per pixel)");
-  const PinholeIntrinsics in{k[0], k[1], k[2], k[3]};
-  if (const std::string why = in.problem(img.width, img.height); !why.empty())
-    throw Error("--intrinsics: " + why);
-  return depthToCloud(img, in, a.depth_scale);
+  return readDepthCloud(a.depth, {k[0], k[1], k[2], k[3]}, a.depth_scale);
 }
 
 int runObserve(const ObserveArgs& a) {
@@ -764,71 +759,49 @@ int runReplay(const ReplayArgs& a) {
   std::vector<double> k;
   if (!parseNumberList(a.intrinsics, &k) || k.size() != 4)
     throw Error("--intrinsics must be FX,FY,CX,CY (pixels), got '" + a.intrinsics + "'");
-  const PinholeIntrinsics in{k[0], k[1], k[2], k[3]};
-  if (!(a.depth_scale > 0 && a.depth_scale < 1e7))
-    throw Error("--depth-scale must be the images' units per metre (TUM: 5000)");
-  if (!(a.max_dt_s > 0 && a.max_dt_s <= 1))
-    throw Error("--max-dt must be in (0, 1] s: how far a pose may lie from its frame in time");
-  if (a.every < 1) throw Error("--every must be a whole number >= 1");
+  ReplayOptions ro;
+  ro.intrinsics = {k[0], k[1], k[2], k[3]};
+  ro.units_per_m = a.depth_scale;
+  ro.max_dt_s = a.max_dt_s;
+  ro.every = a.every;
+  if (const std::string why = ro.problem(); !why.empty())
+    throw Error(why, {"units_per_m", "max_dt_s", "every"});
   const Bundle b = Bundle::load(a.bundle);
   config::checkMaskOutput(a.write_explored, b, a.force);
   if (!a.plot.empty()) checkFileOutput(a.plot, a.force, file_kind::kPng);
   const TumSequence seq = readTumSequence(a.tum);
-  const CloudObserver observer(b, ObserveOptions{});
-  std::vector<uint8_t> explored(static_cast<size_t>(b.cells()), 0);
-  json frames = json::array();
+  int64_t shown = 0;
+  const ReplayResult r = replayTum(b, seq, ro, [&](size_t done, size_t total, double m2) {
+    if (!a.json && ++shown % 20 == 0)
+      std::cerr << "replay: " << done << " of " << total << " frames, " << m2 << " m2 explored\n";
+  });
   std::vector<double> t_s, explored_m2;
-  int64_t used = 0, skipped = 0, count = 0;
-  double worst_dt = 0;
-  const auto t0 = seq.frames.front().t;
-  for (size_t f = 0; f < seq.frames.size(); f += static_cast<size_t>(a.every)) {
-    const TumSequence::Frame& frame = seq.frames[f];
-    double dt = 0;
-    const TumSequence::Pose& pose = seq.nearest(frame.t, &dt);
-    json r = {{"timestamp", frame.t},
-              {"depth", fs::relative(frame.depth, a.tum).string()},
-              {"pose", pose.tum},
-              {"pose_dt_s", dt}};
-    if (dt > a.max_dt_s) {  // no pose near enough: the frame is not used, and says so
-      r["skipped"] = "no ground-truth pose within --max-dt";
-      ++skipped;
-      frames.push_back(r);
-      continue;
+  json frames = json::array();
+  for (const ReplayFrame& f : r.frames) {
+    json j = {{"timestamp", f.t},
+              {"depth", fs::relative(f.depth, a.tum).string()},
+              {"pose", f.pose},
+              {"pose_dt_s", f.pose_dt_s}};
+    if (!f.used) {
+      j["skipped"] = "no ground-truth pose within --max-dt";
+    } else {
+      j["new_cells"] = f.new_cells;
+      j["points_on_containers"] = f.points_on_containers;
+      if (!f.problem.empty()) j["problem"] = f.problem;
+      j["ms"] = f.ms;
+      t_s.push_back(f.t - seq.frames.front().t);
+      explored_m2.push_back(f.explored_m2);
     }
-    const auto start = std::chrono::steady_clock::now();
-    const GrayImage img = readGrayPng(frame.depth);
-    if (img.bits != 16)
-      throw Error(frame.depth.string() + ": an 8-bit image; TUM depth images are 16-bit");
-    if (const std::string why = in.problem(img.width, img.height); !why.empty())
-      throw Error("--intrinsics: " + why + " (" + frame.depth.string() + ")");
-    const Observation o = observer.observe(depthToCloud(img, in, a.depth_scale), pose.T, explored);
-    for (const int32_t c : o.new_cells) explored[static_cast<size_t>(c)] = 1;
-    count += static_cast<int64_t>(o.new_cells.size());
-    ++used;
-    worst_dt = std::max(worst_dt, dt);
-    r["new_cells"] = o.new_cells.size();
-    r["points_on_containers"] = o.used;
-    if (!o.problem.empty()) r["problem"] = o.problem;
-    r["ms"] =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    frames.push_back(r);
-    t_s.push_back(frame.t - t0);
-    explored_m2.push_back(static_cast<double>(count) * b.cellArea());
-    if (!a.json && (used % 20 == 0))
-      std::cerr << "replay: " << f + 1 << " of " << seq.frames.size() << " frames, "
-                << explored_m2.back() << " m2 explored\n";
+    frames.push_back(j);
   }
-  if (used == 0)
-    throw Error(a.tum + ": no frame has a ground-truth pose within --max-dt " +
-                std::to_string(a.max_dt_s) + " s (are the two lists of one recording?)");
   AtomicOutputs outs(true);
   if (!a.plot.empty()) addReplayPlot(a, b, t_s, explored_m2, &outs);
   if (!a.write_explored.empty())
-    config::stageExploredMask(&outs, a.write_explored, b, explored, outputRecord());
+    config::stageExploredMask(&outs, a.write_explored, b, r.explored, outputRecord());
   outs.commit();
   std::vector<int32_t> cells;
-  for (size_t c = 0; c < explored.size(); ++c)
-    if (explored[c]) cells.push_back(static_cast<int32_t>(c));
+  for (size_t c = 0; c < r.explored.size(); ++c)
+    if (r.explored[c]) cells.push_back(static_cast<int32_t>(c));
   if (a.json) {
     json j = outputRecord();
     j["bundle"] = a.bundle;
@@ -837,17 +810,17 @@ int runReplay(const ReplayArgs& a) {
     j["depth_scale"] = a.depth_scale;
     j["max_dt_s"] = a.max_dt_s;
     j["frames"] = frames;
-    j["frames_used"] = used;
-    j["frames_skipped"] = skipped;
-    j["largest_pose_dt_s"] = worst_dt;
+    j["frames_used"] = r.used;
+    j["frames_skipped"] = r.skipped;
+    j["largest_pose_dt_s"] = r.largest_dt_s;
     j["explored_cells"] = cells;
     j["explored_m2"] = static_cast<double>(cells.size()) * b.cellArea();
     j["total_m2"] = b.cells() * b.cellArea();
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
-    std::cout << "replayed " << used << " of " << seq.frames.size() << " frames of " << a.tum
-              << " (" << skipped << " without a pose within " << a.max_dt_s
-              << " s; the largest offset used " << worst_dt << " s): " << cells.size()
+    std::cout << "replayed " << r.used << " of " << seq.frames.size() << " frames of " << a.tum
+              << " (" << r.skipped << " without a pose within " << a.max_dt_s
+              << " s; the largest offset used " << r.largest_dt_s << " s): " << cells.size()
               << " container cells explored, " << cells.size() * b.cellArea() << " of "
               << b.cells() * b.cellArea() << " m2\n";
   }

@@ -159,11 +159,14 @@ namespace {
 /// The staged bundle `tmp` read as its readers read it; any refusal keeps it from landing.
 void readBack(const fs::path& dir, const fs::path& tmp, const StagedCheck& read_back) {
   try {
-    const bundle::Manifest back = bundle::readManifest(tmp);
-    if (const auto damaged = bundle::damagedFiles(tmp, back); !damaged.empty())
-      throw Error(damaged.front());
-    bundle::checkDerived(tmp, back);
-    if (read_back) read_back(tmp);
+    if (read_back) {
+      read_back(tmp);  // the whole reader: these checks and every other
+    } else {
+      const bundle::Manifest back = bundle::readManifest(tmp);
+      if (const auto damaged = bundle::damagedFiles(tmp, back); !damaged.empty())
+        throw Error(damaged.front());
+      bundle::checkDerived(tmp, back);
+    }
   } catch (const Error& e) {
     throw Error(dir.string() + ": the bundle written does not read back, so it is not kept (" +
                 e.what() + "); this is a bug in vantage bake: please report it");

@@ -11,7 +11,7 @@ else()
   set(perception_pcl_sources without_pcl.cpp)
 endif()
 find_package(nlohmann_json REQUIRED)
-vantage_library(perception observe.cpp depth_image.cpp segment_options.cpp knn_vote.cpp model_store_manifest.cpp
+vantage_library(perception observe.cpp depth_image.cpp replay.cpp segment_options.cpp knn_vote.cpp model_store_manifest.cpp
                 recognize_in_map.cpp ${perception_pcl_sources})
 target_link_libraries(vantage_perception PUBLIC vantage::runtime
                       PRIVATE $<BUILD_INTERFACE:vantage_warnings>

@@ -42,6 +42,15 @@ PointCloud depthToCloud(const GrayImage& img, const PinholeIntrinsics& k, double
   return c;
 }
 
+PointCloud readDepthCloud(const fs::path& png, const PinholeIntrinsics& k, double units_per_m) {
+  const GrayImage img = readGrayPng(png);
+  if (img.bits != 16)
+    throw Error(png.string() + ": an 8-bit image; a depth image is 16-bit (one value per pixel)");
+  if (const std::string why = k.problem(img.width, img.height); !why.empty())
+    throw Error(png.string() + ": the intrinsics do not fit it: " + why);
+  return depthToCloud(img, k, units_per_m);
+}
+
 Eigen::Isometry3d poseFromTum(const std::array<double, 7>& v) {
   for (const double x : v)
     if (!std::isfinite(x)) throw Error("a pose holds a value that is not a finite number");

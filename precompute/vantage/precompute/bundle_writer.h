@@ -20,9 +20,10 @@ namespace vantage {
 /// @param[in] provenance must name the map and its SHA-256 (bundle::provenanceFor).
 /// @param[in] overwrite  whether an existing bundle at `dir` may be replaced (a folder that is not
 ///                       a bundle never is).
-/// Before the rename the staged folder is read back: its manifest, every hash and every derived
-/// quantity (bundle::readManifest, damagedFiles, checkDerived), then `read_back` when given (the
-/// runtime's Bundle::load, which precompute cannot call), so a bundle no reader takes never lands.
+/// Before the rename the staged folder is read back: by `read_back` when given (the runtime's
+/// Bundle::load, which precompute cannot call), else by the format's own checks (its manifest,
+/// every hash, every derived quantity: bundle::readManifest, damagedFiles, checkDerived), so a
+/// bundle no reader takes never lands.
 /// @throws Error when `dir` exists and may not be replaced, or its folder is not writable, or the
 ///         staged bundle does not read back.
 using StagedCheck = std::function<void(const std::filesystem::path& staged)>;

@@ -28,8 +28,8 @@ class Bundle {
   ///         version is not bundle::kFormatVersion, a file is missing or modified, or it was baked
   ///         for another map.
   static Bundle load(const std::filesystem::path& dir, const BundleLoadOptions& options = {});
-  /// A writer's read-back of the bundle it staged (writeBundle's read_back): load() without the
-  /// hashes, which the writer's own read-back (bundle::damagedFiles) checked just before.
+  /// A writer's read-back of the bundle it staged (writeBundle's read_back): load() with every
+  /// check, the hashes included, the Bundle itself dropped.
   /// @throws Error as load() does.
   static void readBack(const std::filesystem::path& staged);
 

@@ -25,6 +25,11 @@ struct PinholeIntrinsics {
 /// forward), NaN where a pixel is 0 (no return); depth = value / units_per_m. VIEWPOINT identity.
 PointCloud depthToCloud(const GrayImage& depth, const PinholeIntrinsics& k, double units_per_m);
 
+/// A depth frame from a 16-bit PNG, checked against the intrinsics, back-projected
+/// (depthToCloud). @throws Error naming the file (8 bits, not a PNG, intrinsics that do not fit).
+PointCloud readDepthCloud(const std::filesystem::path& png, const PinholeIntrinsics& k,
+                          double units_per_m);
+
 /// A pose from TX,TY,TZ,QX,QY,QZ,QW (TUM's order). @throws Error when the quaternion is not a
 /// rotation (norm off 1 by more than 1e-3) or a value is not finite.
 Eigen::Isometry3d poseFromTum(const std::array<double, 7>& v);
