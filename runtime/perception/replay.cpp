@@ -56,8 +56,8 @@ ReplayResult replayTum(const Bundle& b, const TumSequence& seq, const ReplayOpti
     if (progress) progress(f + 1, seq.frames.size(), out.explored_m2);
   }
   if (r.used == 0)
-    throw Error("no frame has a ground-truth pose within max_dt_s (" +
-                    std::to_string(o.max_dt_s) + " s; are the two lists of one recording?)",
+    throw Error("no frame has a ground-truth pose within max_dt_s (" + std::to_string(o.max_dt_s) +
+                    " s; are the two lists of one recording?)",
                 {"max_dt_s"});
   return r;
 }

@@ -17,7 +17,7 @@ namespace vantage {
 
 struct ReplayOptions {
   PinholeIntrinsics intrinsics{517.3, 516.5, 318.6, 255.3};  ///< TUM fr1's Kinect
-  double units_per_m = 5000;                                  ///< TUM's depth PNGs
+  double units_per_m = 5000;                                 ///< TUM's depth PNGs
   double max_dt_s = 0.02;  ///< a frame with no pose this near in time is skipped
   int every = 1;           ///< observe every Nth frame
   ObserveOptions observe;
