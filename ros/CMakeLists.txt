@@ -51,7 +51,7 @@ add_custom_target(vantage_ros_messages DEPENDS ${cpp_headers} ${gen_py}/__init__
 
 find_package(nlohmann_json REQUIRED)
 add_executable(vantage_node src/main.cpp src/node.cpp src/node_search.cpp src/node_publish.cpp
-               src/node_util.cpp)
+               src/node_state.cpp src/node_util.cpp)
 add_dependencies(vantage_node vantage_ros_messages)
 target_include_directories(vantage_node SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include
                            ${VANTAGE_ROS_INCLUDE_DIRS})
@@ -63,7 +63,7 @@ set_target_properties(vantage_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${pkg_dir
 # C++17. The libraries ask for C++20 in their interface; a source's own options come after the
 # target's on the command line, and the public headers the node includes are C++17.
 set_source_files_properties(src/main.cpp src/node.cpp src/node_search.cpp src/node_publish.cpp
-                            src/node_util.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
+                            src/node_state.cpp src/node_util.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
 
 # The package as ROS tools look for it.
 foreach(f package.xml launch/vantage.launch rviz/vantage.rviz)
@@ -108,6 +108,28 @@ if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
             world:=${PROJECT_SOURCE_DIR}/maps/office.yaml)
   set_tests_properties(ros_node_publish_only PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 300
                        FIXTURES_REQUIRED office RESOURCE_LOCK roscore)
+  # Faults in one search: a stalled goal, the node killed and restarted (it resumes from its
+  # state file), tf withheld for 10 s, move_base killed and restarted; then its bag replayed.
+  add_test(NAME ros_node_faults
+    COMMAND sh -c "rm -f '${ros_out}/faults_state.json'; exec rostest vantage_ros faults.test bundle:='${office}/office_bundle' world:='${PROJECT_SOURCE_DIR}/maps/office.yaml' state_file:='${ros_out}/faults_state.json' bag:='${ros_out}/faults.bag' results:='${ros_out}/faults_results.json'")
+  set_tests_properties(ros_node_faults PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 400
+                       FIXTURES_REQUIRED "office;ros_data" FIXTURES_SETUP ros_faults_bag
+                       RESOURCE_LOCK roscore)
+  add_test(NAME ros_replay_faults
+    COMMAND ${VANTAGE_ROS_PYTHON} ${pkg_dir}/test/test_replay.py ${ros_out}/faults.bag
+            ${office}/office_bundle $<TARGET_FILE:vantage>)
+  set_tests_properties(ros_replay_faults PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 300
+                       FIXTURES_REQUIRED "office;ros_faults_bag")
+  # A 30 Hz flood of Kinect-sized clouds for 5 minutes (VANTAGE_ROS_FLOOD_S): the newest kept,
+  # none older than ~max_cloud_age used, recognition off the callback thread, memory flat.
+  set(VANTAGE_ROS_FLOOD_S 300 CACHE STRING "How long the ROS cloud-flood test floods (s)")
+  add_test(NAME ros_node_flood
+    COMMAND rostest vantage_ros flood.test bundle:=${office}/office_bundle
+            world:=${ros_out}/office_with_cube.yaml models:=${ros_out}/models
+            state_file:=${ros_out}/flood_state.json results:=${ros_out}/flood_results.json
+            duration_s:=${VANTAGE_ROS_FLOOD_S})
+  set_tests_properties(ros_node_flood PROPERTIES ENVIRONMENT "${ros_env}"
+                       TIMEOUT 900 FIXTURES_REQUIRED "office;ros_data" RESOURCE_LOCK roscore)
   add_test(NAME ros_replay_matches_plan
     COMMAND ${VANTAGE_ROS_PYTHON} ${pkg_dir}/test/test_replay.py ${ros_out}/search.bag
             ${office}/office_bundle $<TARGET_FILE:vantage>)

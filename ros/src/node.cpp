@@ -1,7 +1,41 @@
 // vantage_node: parameters, start-up, the timer, the search's end, and the services.
 #include "node.h"
 
+#include <cstdlib>
+
+#include "vantage/core/hash.h"
+
 namespace vantage::ros_node {
+
+namespace {
+
+/// ~state_file's default: $ROS_HOME (or ~/.ros)/vantage/NODE.state.json, NODE the node's name.
+std::filesystem::path defaultStateFile() {
+  std::filesystem::path home;
+  if (const char* r = std::getenv("ROS_HOME"); r && *r)
+    home = r;
+  else if (const char* h = std::getenv("HOME"); h && *h)
+    home = std::filesystem::path(h) / ".ros";
+  else
+    return {};
+  std::string name = ros::this_node::getName();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  if (!name.empty() && name[0] == '_') name.erase(0, 1);
+  return home / "vantage" / (name + ".state.json");
+}
+
+}  // namespace
+
+Node::~Node() {
+  {
+    std::lock_guard<std::mutex> lock(recognition_mutex_);
+    stopping_ = true;
+  }
+  recognition_cv_.notify_all();
+  if (recognition_thread_.joinable()) recognition_thread_.join();
+  if (cloud_spinner_) cloud_spinner_->stop();
+}
 
 bool Node::start() {
   const std::string bundle_path = pnh_.param<std::string>("bundle", "");
@@ -18,7 +52,9 @@ bool Node::start() {
     // default taken in silence (roscpp's param() returns the default on a wrong type).
     goal_timeout_s_ = numberParam("goal_timeout", 120.0, 0, 3600, "s");
     cloud_timeout_s_ = numberParam("cloud_timeout", 5.0, 0, 3600, "s");
-    tf_timeout_s_ = numberParam("tf_timeout", 0.2, 0, 60, "s");
+    tf_timeout_s_ = numberParam("tf_timeout", 1.0, 0, 60, "s");
+    max_cloud_age_s_ = numberParam("max_cloud_age", 1.0, 0, 3600, "s");
+    progress_timeout_s_ = numberParam("progress_timeout", 30.0, 0, 3600, "s");
     xy_tolerance_m_ = numberParam("xy_goal_tolerance", 0.25, 0, 5, "m");
     yaw_tolerance_rad_ = numberParam("yaw_goal_tolerance", 0.2, 0, M_PI, "rad");
     const double k = numberParam("k", 0, -1, 1000, "(0: the store's K)");
@@ -45,7 +81,12 @@ bool Node::start() {
       store_ = std::make_unique<ModelStore>(ModelStore::load(models));
       if (store_->classIndex(object_) < 0)
         throw Error("~object " + object_ + " is not a class of the model store " + models);
+      store_identity_ = sha256File(store_->dir() / "manifest.json");
     }
+    // The search so far, saved after every view: "" turns it off.
+    const std::string state = pnh_.param<std::string>("state_file", "~");
+    state_file_ = state == "~" ? defaultStateFile() : std::filesystem::path(state);
+    resumeFromState();
   } catch (const std::exception& e) {
     // What is logged before a listener has connected to this node's /rosout is lost: wait (up
     // to 5 s) until every subscriber the master lists for /rosout (the rosout node, and anyone
@@ -59,12 +100,14 @@ bool Node::start() {
     return false;
   }
   advertise();
+  if (store_) recognition_thread_ = std::thread([this] { recognitionLoop(); });
   if (mode_ == "move_base")
     move_base_ = std::make_unique<MoveBase>(
         nh_, pnh_.param<std::string>("move_base_action", "move_base"), false);
   publishMaps();
   publishExplored();
   timer_ = nh_.createTimer(ros::Duration(0.1), &Node::onTimer, this);
+  cloud_timer_ = nh_.createTimer(ros::Duration(0.01), &Node::takeCloud, this);
   ROS_INFO(
       "vantage_node: bundle %s (%lld viewpoints, %lld container cells, %.2f m2), policy %s,"
       " mode %s%s",
@@ -130,7 +173,13 @@ void Node::advertise() {
   detections_pub_ = latched(vantage_ros::DetectionArray{}, "detections");
   status_pub_ = latched(vantage_ros::Status{}, "status");
   decision_pub_ = latched(std_msgs::String{}, "decision");
-  cloud_sub_ = nh_.subscribe("cloud", 2, &Node::onCloud, this);
+  // Clouds on their own queue and thread, which only keeps the newest: a 30 Hz driver never
+  // waits behind a decision, and nothing queues up while the main thread works.
+  ros::NodeHandle cloud_nh;
+  cloud_nh.setCallbackQueue(&cloud_queue_);
+  cloud_sub_ = cloud_nh.subscribe("cloud", 1, &Node::onCloud, this);
+  cloud_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &cloud_queue_);
+  cloud_spinner_->start();
   reset_srv_ = pnh_.advertiseService("reset", &Node::onReset, this);
   plan_srv_ = pnh_.advertiseService("plan_once", &Node::onPlanOnce, this);
   blacklist_srv_ = pnh_.advertiseService("blacklist", &Node::onBlacklist, this);
@@ -174,6 +223,10 @@ const char* Node::stateName(State s) {
       return "returning_home";
     case State::kEnded:
       return "ended";
+    case State::kPaused:
+      return "paused";
+    case State::kWaitingForMoveBase:
+      return "waiting_for_move_base";
   }
   return "";
 }
@@ -197,6 +250,9 @@ std::optional<Pose2> Node::robotPose() {
 
 void Node::onTimer(const ros::TimerEvent&) {
   const ros::Time now = ros::Time::now();
+  if ((now - last_status_).toSec() > 1.0) publishStatus();
+  if (state_name_ == State::kEnded) return;
+  if (watchMoveBase() || watchTf(now)) return;
   if (!failed_goal_.empty()) {
     const std::string why = failed_goal_;
     failed_goal_.clear();
@@ -208,6 +264,15 @@ void Node::onTimer(const ros::TimerEvent&) {
       return;
     }
     if (const auto pose = robotPose()) {
+      if (resume_pending_) {  // the goal in flight when the node stopped, or the next one
+        resume_pending_ = false;
+        if (started_.isZero()) started_ = now;
+        if (!last_decision_.empty())
+          resendGoal();
+        else
+          decide("resume", std::nullopt);
+        return;
+      }
       // The robot looks before it moves: the first cloud at the start pose is the first view.
       if (!home_) home_ = *pose;
       if (started_.isZero()) started_ = now;
@@ -224,6 +289,8 @@ void Node::onTimer(const ros::TimerEvent&) {
         static_cast<long long>(goal_viewpoint_), goal_timeout_s_);
     move_base_->cancelGoal();
     goalFailed("timed out");
+  } else if (state_name_ == State::kMoving) {
+    watchProgress(now);
   } else if (state_name_ == State::kAwaitingCloud && (now - arrived_).toSec() > cloud_timeout_s_) {
     ROS_WARN(
         "vantage_node: no cloud in %.1f s at viewpoint %lld (is the camera publishing on "
@@ -231,7 +298,101 @@ void Node::onTimer(const ros::TimerEvent&) {
         cloud_timeout_s_, static_cast<long long>(goal_viewpoint_), cloud_sub_.getTopic().c_str());
     decide("cloud_timeout", std::nullopt);
   }
-  if ((now - last_status_).toSec() > 1.0) publishStatus();
+}
+
+bool Node::watchTf(const ros::Time& now) {
+  double age = -1;
+  try {
+    const ros::Time stamp =
+        tf_.lookupTransform(map_frame_, robot_frame_, ros::Time(0)).header.stamp;
+    age = stamp.isZero() ? 0 : (now - stamp).toSec();  // a static transform never ages
+    tf_seen_ = true;
+  } catch (const tf2::TransformException&) {
+    age = std::numeric_limits<double>::infinity();
+  }
+  // Before the first transform the node waits for a pose (kWaitingForPose says so).
+  if (!tf_seen_) return false;
+  if (state_name_ == State::kPaused) {
+    if (age > tf_timeout_s_) return true;
+    // tf is back: the search goes on where it paused; the clocks of its timeouts skip the pause.
+    const ros::Duration paused = now - paused_at_;
+    goal_sent_ += paused;
+    arrived_ = now;
+    last_progress_ = now;
+    ROS_INFO("vantage_node: tf from %s to %s is back after %.1f s: the search goes on",
+             map_frame_.c_str(), robot_frame_.c_str(), paused.toSec());
+    setState(paused_from_, "resumed after tf was missing for " +
+                               std::to_string(static_cast<int>(std::lround(paused.toSec()))) +
+                               " s");
+    return false;
+  }
+  if (age <= tf_timeout_s_ || state_name_ == State::kWaitingForMoveBase) return false;
+  paused_from_ = state_name_;
+  paused_at_ = now;
+  ++pauses_;
+  char why[160];
+  std::snprintf(why, sizeof why, "no tf from %s to %s for %s (~tf_timeout %.1f s): paused",
+                map_frame_.c_str(), robot_frame_.c_str(),
+                std::isfinite(age) ? (std::to_string(age).substr(0, 4) + " s").c_str() : "ever",
+                tf_timeout_s_);
+  ROS_WARN("vantage_node: %s", why);
+  setState(State::kPaused, why);
+  return true;
+}
+
+bool Node::watchMoveBase() {
+  if (!move_base_) return false;
+  // Debounced both ways: actionlib's connection flickers for a moment when a server comes back
+  // under the name of the one that died (the dead one's links close late).
+  const bool now_connected = move_base_->isServerConnected();
+  const ros::WallTime wall = ros::WallTime::now();
+  if (now_connected != move_base_seen_connected_) {
+    move_base_seen_connected_ = now_connected;
+    move_base_since_ = wall;
+  }
+  const bool settled = (wall - move_base_since_).toSec() >= 1.0;
+  const bool connected = now_connected || !settled;  // gone only after a second without it
+  if (state_name_ == State::kWaitingForMoveBase) {
+    if (!(now_connected && settled)) return true;
+    // Back: plan again from where the robot is now; the goal it lost is not a failed one.
+    ROS_INFO("vantage_node: move_base's action server is back: planning again");
+    setState(State::kWaitingForPose, "");
+    decide("move_base_back", std::nullopt);
+    return true;
+  }
+  if (connected || (state_name_ != State::kMoving && state_name_ != State::kReturningHome))
+    return false;
+  ++move_base_losses_;
+  ++goal_seq_;  // what the lost goal reports, if anything, is stale
+  ROS_WARN(
+      "vantage_node: move_base's action server is gone with the goal to viewpoint %lld: "
+      "waiting for it to come back",
+      static_cast<long long>(goal_viewpoint_));
+  setState(State::kWaitingForMoveBase, "move_base's action server is gone: waiting for it");
+  return true;
+}
+
+void Node::watchProgress(const ros::Time& now) {
+  if (progress_timeout_s_ <= 0 || !goal_pose_) return;
+  const auto pose = robotPose();
+  if (!pose) return;
+  // Progress as explore_lite measures it: the distance to the goal shrinks (a turn on the spot
+  // counts, at 0.5 m a radian).
+  const double d = std::hypot(pose->x_m - goal_pose_->x_m, pose->y_m - goal_pose_->y_m) +
+                   0.5 * std::abs(std::remainder(pose->yaw_rad - goal_pose_->yaw_rad, 2 * M_PI));
+  if (last_progress_ < goal_sent_ || d < best_goal_distance_ - 0.05) {
+    best_goal_distance_ = last_progress_ < goal_sent_ ? d : std::min(d, best_goal_distance_);
+    last_progress_ = now;
+    return;
+  }
+  if ((now - last_progress_).toSec() <= progress_timeout_s_) return;
+  ++no_progress_;
+  ROS_WARN(
+      "vantage_node: no progress toward viewpoint %lld in %.0f s (~progress_timeout): "
+      "cancelled and blacklisted",
+      static_cast<long long>(goal_viewpoint_), progress_timeout_s_);
+  move_base_->cancelGoal();
+  goalFailed("no_progress");
 }
 
 void Node::setState(State s, const std::string& reason) {
@@ -242,6 +403,9 @@ void Node::setState(State s, const std::string& reason) {
 
 void Node::finish(const std::string& reason) {
   end_reason_ = reason;
+  last_decision_.clear();
+  ++state_version_;
+  saveState();
   ROS_INFO("vantage_node: search over: %s (%.1f%% of %.2f m2 seen in %d views)", reason.c_str(),
            100 * session_->coverage(), session_->search().totalAreaM2(), views_);
   if (return_home_ && move_base_ && home_) {
@@ -260,6 +424,10 @@ bool Node::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res
   session_->reset();
   home_.reset();
   applied_.clear();
+  targets_ = json::array();
+  last_decision_.clear();
+  resume_pending_ = false;
+  resumed_views_ = 0;
   latencies_ms_.clear();
   recognize_ms_.clear();
   found_ = false;
@@ -267,6 +435,8 @@ bool Node::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res
   end_reason_.clear();
   started_ = ros::Time();
   publishExplored();
+  ++state_version_;
+  saveState();  // the saved search is the new, empty one
   setState(State::kWaitingForPose, "reset");
   res.success = true;
   res.message = "search reset: nothing explored, no blacklist";

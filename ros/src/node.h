@@ -9,6 +9,7 @@
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -22,9 +23,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <thread>
 
 #include "vantage/core/error.h"
 #include "vantage/core/npy.h"
@@ -63,9 +69,36 @@ size_t rosoutListeners();
 /// ("region" → "~region"), as the command line shows its flags.
 std::string forNode(const std::exception& e);
 
+/// The last `n` values of a series (latencies, recognition times): percentiles over hours of
+/// clouds without the memory growing.
+class Recent {
+ public:
+  explicit Recent(size_t n = 4096) : n_(n) {}
+  void push(double v) {
+    if (v_.size() == n_) v_.pop_front();
+    v_.push_back(v);
+  }
+  void clear() { v_.clear(); }
+  double percentile(double q) const { return ros_node::percentile({v_.begin(), v_.end()}, q); }
+
+ private:
+  size_t n_;
+  std::deque<double> v_;
+};
+
+/// A cloud for recognition, on the worker thread: recognition (200-500 ms on a Kinect frame)
+/// never holds up the clouds, the timers and the decisions.
+struct RecognitionJob {
+  PointCloud cloud;
+  Eigen::Isometry3d T;
+  ros::Time stamp;
+  bool view = false;  ///< a view's cloud: never dropped for a newer one
+};
+
 class Node {
  public:
   Node() : pnh_("~"), listener_(tf_) {}
+  ~Node();
 
   /// @return false when the node cannot run (the reason was logged as FATAL, one line).
   bool start();
@@ -90,7 +123,16 @@ class Node {
   /// ~region: [[x, y], ...] (metres, at least 3 corners), or none; a malformed one is an error.
   std::vector<std::array<double, 2>> regionParam() const;
 
-  enum class State { kWaitingForPose, kMoving, kAwaitingCloud, kPublished, kReturningHome, kEnded };
+  enum class State {
+    kWaitingForPose,
+    kMoving,
+    kAwaitingCloud,
+    kPublished,
+    kReturningHome,
+    kEnded,
+    kPaused,             ///< tf from the map to the robot is older than ~tf_timeout
+    kWaitingForMoveBase  ///< move_base's action server is gone
+  };
   static const char* stateName(State s);
 
   /// The robot's pose on the map at `stamp` (0: the latest); throws tf2::TransformException.
@@ -100,7 +142,35 @@ class Node {
 
   void onTimer(const ros::TimerEvent&);
 
+  /// On the cloud thread: keeps only the newest cloud (an older one not yet used is dropped and
+  /// counted, with its age).
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg);
+  /// On the main thread: the newest cloud, unless it is older than ~max_cloud_age.
+  void takeCloud(const ros::TimerEvent&);
+  void useCloud(const sensor_msgs::PointCloud2ConstPtr& msg, ros::WallTime received);
+  void dropCloud(const char* why, double age_s);
+
+  /// The recognition worker's loop, and what it found, handled on the main thread.
+  void recognitionLoop();
+  void queueRecognition(RecognitionJob job);
+  void handleRecognitions();
+
+  /// Faults the timer watches: tf gone stale (pause and resume), move_base's server gone
+  /// (wait, then replan), a goal the robot makes no progress toward (blacklist, replan).
+  /// @return true when the timer should do nothing else this tick.
+  bool watchTf(const ros::Time& now);
+  bool watchMoveBase();
+  void watchProgress(const ros::Time& now);
+
+  /// The search so far, written atomically to ~state_file after every view and decision, and
+  /// read at start: a node killed or rebooted mid-search goes on where it was.
+  nlohmann::json stateRecord() const;
+  void saveState();
+  /// Restores ~state_file when it is of this bundle, store and object; sets another one aside.
+  /// @throws Error when ~state_file names a file that is not a vantage node state.
+  void resumeFromState();
+  /// The decision in flight when the node stopped, sent again on resume (no goal lost).
+  void resendGoal();
 
   /// Whether the robot stood at the current goal (within move_base's tolerances) at `stamp`:
   /// a frame taken there shows the view even when it was stamped before move_base said so.
@@ -108,7 +178,7 @@ class Node {
 
   void checkCameraHeight(const Eigen::Isometry3d& T);
 
-  void recognise(const PointCloud& cloud, const Eigen::Isometry3d& T, const ros::Time& stamp);
+  void recognised(const MapRecognition& r, const ros::Time& stamp);
 
   /// Plans from the robot's pose and acts on it (goal or publish); the search ends when nothing
   /// reachable adds area.
@@ -120,6 +190,7 @@ class Node {
   static nav_msgs::Path pathInMap(const Plan& plan, const std_msgs::Header& header);
 
   void sendGoal(const geometry_msgs::PoseStamped& target, State next);
+  void publishDecision(const std::string& record);
 
   void onGoalDone(int64_t seq, const actionlib::SimpleClientGoalState& s);
 
@@ -152,11 +223,28 @@ class Node {
       path_pub_, detections_pub_, status_pub_, decision_pub_;
   ros::Subscriber cloud_sub_;
   ros::ServiceServer reset_srv_, plan_srv_, blacklist_srv_;
-  ros::Timer timer_;
+  ros::Timer timer_, cloud_timer_;
+  // Clouds arrive on their own queue and thread; the main thread takes the newest.
+  ros::CallbackQueue cloud_queue_;
+  std::unique_ptr<ros::AsyncSpinner> cloud_spinner_;
+  std::mutex cloud_mutex_;
+  sensor_msgs::PointCloud2ConstPtr pending_cloud_;
+  ros::WallTime pending_received_;
+  // Recognition's worker thread, its jobs (newest first kept) and results.
+  std::thread recognition_thread_;
+  std::mutex recognition_mutex_;
+  std::condition_variable recognition_cv_;
+  std::deque<RecognitionJob> recognition_jobs_;
+  std::deque<std::pair<MapRecognition, ros::Time>> recognition_results_;
+  std::deque<double> recognition_times_ms_;
+  bool stopping_ = false;
 
   std::string policy_name_, object_, map_frame_, robot_frame_, mode_, robot_name_;
   bool return_home_ = false;
-  double goal_timeout_s_ = 120, cloud_timeout_s_ = 5, tf_timeout_s_ = 0.2;
+  double goal_timeout_s_ = 120, cloud_timeout_s_ = 5, tf_timeout_s_ = 1.0;
+  double max_cloud_age_s_ = 1.0, progress_timeout_s_ = 30;
+  std::filesystem::path state_file_;
+  std::string store_identity_;
   double xy_tolerance_m_ = 0.25, yaw_tolerance_rad_ = 0.2;
   int k_ = 0;
 
@@ -172,12 +260,26 @@ class Node {
   ros::Time started_, goal_sent_, arrived_, last_status_;
   int64_t goal_viewpoint_ = -1, goal_seq_ = 0;
   double observe_ms_ = 0;
-  std::vector<double> recognize_ms_;  ///< per recognised cloud, after its decision
+  Recent recognize_ms_;  ///< per recognised cloud, on the worker
+  /// Clouds that changed the search since the last decision (each decision lists them).
   std::vector<ros::Time> applied_;
-  std::vector<double> latencies_ms_;
+  Recent latencies_ms_;
   bool found_ = false, camera_checked_ = false, positions_published_ = false;
-  int views_ = 0, goals_sent_ = 0, goals_failed_ = 0, decisions_ = 0;
-  int clouds_received_ = 0, clouds_dropped_ = 0;
+  int views_ = 0, goals_sent_ = 0, goals_failed_ = 0, decisions_ = 0, resumed_views_ = 0;
+  int clouds_received_ = 0, clouds_dropped_ = 0, clouds_superseded_ = 0, clouds_stale_ = 0;
+  int recognitions_skipped_ = 0, pauses_ = 0, move_base_losses_ = 0, no_progress_ = 0;
+  double max_dropped_age_s_ = 0, last_cloud_age_s_ = -1;
+  nlohmann::json targets_ = nlohmann::json::array();  ///< detections of the object so far
+  std::string last_decision_;  ///< the record of the goal in flight ("" when none)
+  int64_t state_version_ = 1, saved_version_ = 0;
+  bool resume_pending_ = false, tf_seen_ = false;
+  bool move_base_seen_connected_ = true;
+  ros::WallTime move_base_since_;  ///< restored: the first pose resends the goal or replans  ///<
+                                   ///< saveState writes when they differ
+  // Faults: what the robot was doing when paused; progress toward the goal.
+  State paused_from_ = State::kWaitingForPose;
+  ros::Time paused_at_, last_progress_;
+  double best_goal_distance_ = 0;
 };
 
 }  // namespace vantage::ros_node

@@ -20,13 +20,27 @@ void Node::publishStatus() {
   st.goals_sent = goals_sent_;
   st.goals_failed = goals_failed_;
   st.blacklist = session_->failed();
-  st.clouds_received = clouds_received_;
-  st.clouds_dropped = clouds_dropped_;
+  {
+    std::lock_guard<std::mutex> lock(cloud_mutex_);
+    st.clouds_received = clouds_received_;
+    st.clouds_dropped = clouds_dropped_;
+    st.clouds_superseded = clouds_superseded_;
+    st.clouds_stale = clouds_stale_;
+    st.max_dropped_age_s = max_dropped_age_s_;
+  }
+  {
+    std::lock_guard<std::mutex> lock(recognition_mutex_);
+    st.recognitions_skipped = recognitions_skipped_;
+  }
+  st.resumed_views = resumed_views_;
+  st.pauses = pauses_;
+  st.move_base_losses = move_base_losses_;
+  st.no_progress = no_progress_;
   st.elapsed_s = started_.isZero() ? 0 : (last_status_ - started_).toSec();
-  st.latency_p50_ms = percentile(latencies_ms_, 0.5);
-  st.latency_p99_ms = percentile(latencies_ms_, 0.99);
-  st.recognition_p50_ms = percentile(recognize_ms_, 0.5);
-  st.recognition_p99_ms = percentile(recognize_ms_, 0.99);
+  st.latency_p50_ms = latencies_ms_.percentile(0.5);
+  st.latency_p99_ms = latencies_ms_.percentile(0.99);
+  st.recognition_p50_ms = recognize_ms_.percentile(0.5);
+  st.recognition_p99_ms = recognize_ms_.percentile(0.99);
   st.decisions = decisions_;
   status_pub_.publish(st);
 }

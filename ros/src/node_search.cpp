@@ -5,24 +5,72 @@ namespace vantage::ros_node {
 
 void Node::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   const ros::WallTime received = ros::WallTime::now();
+  std::lock_guard<std::mutex> lock(cloud_mutex_);
   ++clouds_received_;
-  if (!bundle_ || state_name_ == State::kEnded) return;
+  if (pending_cloud_) {  // not taken yet: a newer one replaces it
+    ++clouds_superseded_;
+    ++clouds_dropped_;
+    max_dropped_age_s_ =
+        std::max(max_dropped_age_s_, (ros::Time::now() - pending_cloud_->header.stamp).toSec());
+  }
+  pending_cloud_ = msg;
+  pending_received_ = received;
+}
+
+void Node::dropCloud(const char* why, double age_s) {
+  std::lock_guard<std::mutex> lock(cloud_mutex_);
+  ++clouds_dropped_;
+  if (age_s >= 0) max_dropped_age_s_ = std::max(max_dropped_age_s_, age_s);
+  (void)why;
+}
+
+void Node::takeCloud(const ros::TimerEvent&) {
+  handleRecognitions();
+  sensor_msgs::PointCloud2ConstPtr msg;
+  ros::WallTime received;
+  {
+    std::lock_guard<std::mutex> lock(cloud_mutex_);
+    msg.swap(pending_cloud_);
+    received = pending_received_;
+  }
+  if (!msg || !bundle_ || state_name_ == State::kEnded) return;
+  const double age_s = (ros::Time::now() - msg->header.stamp).toSec();
+  if (state_name_ == State::kPaused || state_name_ == State::kWaitingForMoveBase) {
+    dropCloud("paused", age_s);
+    return;
+  }
+  if (age_s > max_cloud_age_s_) {
+    // A frame this old shows where the robot was, not where it is: never a decision's input.
+    {
+      std::lock_guard<std::mutex> lock(cloud_mutex_);
+      ++clouds_stale_;
+    }
+    dropCloud("stale", age_s);
+    ROS_WARN_THROTTLE(2, "vantage_node: a cloud %.2f s old dropped (~max_cloud_age %.2f s)", age_s,
+                      max_cloud_age_s_);
+    return;
+  }
+  last_cloud_age_s_ = age_s;
+  useCloud(msg, received);
+}
+
+void Node::useCloud(const sensor_msgs::PointCloud2ConstPtr& msg, ros::WallTime received) {
   Eigen::Isometry3d T;
   PointCloud cloud;
   try {
     const auto t = tf_.lookupTransform(map_frame_, msg->header.frame_id, msg->header.stamp,
-                                       ros::Duration(tf_timeout_s_));
+                                       ros::Duration(std::min(tf_timeout_s_, 0.25)));
     T = toEigen(t.transform);
     cloud = fromMessage(*msg);
   } catch (const tf2::TransformException& e) {
-    ++clouds_dropped_;
+    dropCloud("tf", -1);
     ROS_WARN_THROTTLE(2,
                       "vantage_node: cloud in frame '%s' dropped: no transform to '%s' at "
                       "its stamp (%s)",
                       msg->header.frame_id.c_str(), map_frame_.c_str(), e.what());
     return;
   } catch (const Error& e) {
-    ++clouds_dropped_;
+    dropCloud("fields", -1);
     ROS_WARN_THROTTLE(2, "vantage_node: cloud dropped: %s", e.what());
     return;
   }
@@ -30,11 +78,10 @@ void Node::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   const ros::WallTime t_observe = ros::WallTime::now();
   const Observation o = observer_->observe(cloud, T, session_->search().exploredMask());
   if (!o.problem.empty()) {
-    ++clouds_dropped_;
+    dropCloud("empty", -1);
     ROS_WARN_THROTTLE(2, "vantage_node: cloud dropped: %s", o.problem.c_str());
     return;
   }
-  applied_.push_back(msg->header.stamp);
   // The view's cloud: at the goal move_base reached, or (publish_only, where whoever drives the
   // robot does not tell) taken within the tolerances of the published view.
   const bool published = mode_ == "publish_only" && state_name_ == State::kPublished;
@@ -46,21 +93,80 @@ void Node::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
                         atGoal(msg->header.stamp));
   // As the simulator does: a view taken is not taken again, and cells it should have shown but
   // did not, give_up_after views running, are given up. A frame away from a view only explores.
+  bool changed = at_view;
   if (at_view && goal_viewpoint_ >= 0)
     session_->taken(goal_viewpoint_, o.seen_cells);
   else
-    session_->explore(o.new_cells);
+    changed = session_->explore(o.new_cells) > 0 || at_view;
   observe_ms_ = (ros::WallTime::now() - t_observe).toSec() * 1000;
-  publishExplored();
+  // Only the clouds that changed the search are listed (a robot standing still at 30 Hz adds
+  // nothing), so that the records stay small over hours.
+  if (changed) {
+    applied_.push_back(msg->header.stamp);
+    publishExplored();
+    ++state_version_;
+  }
   views_ += at_view;
+  if (at_view) last_decision_.clear();  // the goal in flight is done
   // The next view first, so that the robot is on its way while recognition looks at this
   // cloud; when it finds the object, the goal is cancelled.
   if (at_view || published) decide("cloud", received);
-  if (store_ && (at_view || mode_ == "publish_only")) {
-    const ros::WallTime t_recognise = ros::WallTime::now();
-    recognise(cloud, T, msg->header.stamp);
-    recognize_ms_.push_back((ros::WallTime::now() - t_recognise).toSec() * 1000);
+  if (store_ && (at_view || mode_ == "publish_only"))
+    queueRecognition({std::move(cloud), T, msg->header.stamp, at_view});
+}
+
+void Node::queueRecognition(RecognitionJob job) {
+  {
+    std::lock_guard<std::mutex> lock(recognition_mutex_);
+    // Bounded: a newer frame replaces the waiting ones that were not views.
+    for (auto it = recognition_jobs_.begin(); it != recognition_jobs_.end();)
+      if (!it->view || recognition_jobs_.size() >= 4) {
+        it = recognition_jobs_.erase(it);
+        ++recognitions_skipped_;
+      } else {
+        ++it;
+      }
+    recognition_jobs_.push_back(std::move(job));
   }
+  recognition_cv_.notify_one();
+}
+
+void Node::recognitionLoop() {
+  for (;;) {
+    RecognitionJob job;
+    {
+      std::unique_lock<std::mutex> lock(recognition_mutex_);
+      recognition_cv_.wait(lock, [&] { return stopping_ || !recognition_jobs_.empty(); });
+      if (stopping_) return;
+      job = std::move(recognition_jobs_.front());
+      recognition_jobs_.pop_front();
+    }
+    const ros::WallTime t0 = ros::WallTime::now();
+    try {
+      MapRecognitionOptions mo;
+      mo.segment.organized = job.cloud.organized();
+      mo.k = k_;
+      MapRecognition r = recognizeInMap(job.cloud, job.T, bundle_.get(), store_.get(), mo);
+      std::lock_guard<std::mutex> lock(recognition_mutex_);
+      recognition_results_.emplace_back(std::move(r), job.stamp);
+      recognition_times_ms_.push_back((ros::WallTime::now() - t0).toSec() * 1000);
+      while (recognition_results_.size() > 8) recognition_results_.pop_front();
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5, "vantage_node: recognition failed on this cloud: %s", e.what());
+    }
+  }
+}
+
+void Node::handleRecognitions() {
+  std::deque<std::pair<MapRecognition, ros::Time>> results;
+  std::deque<double> times;
+  {
+    std::lock_guard<std::mutex> lock(recognition_mutex_);
+    results.swap(recognition_results_);
+    times.swap(recognition_times_ms_);
+  }
+  for (const double ms : times) recognize_ms_.push(ms);
+  for (const auto& [r, stamp] : results) recognised(r, stamp);
 }
 
 bool Node::atGoal(const ros::Time& stamp) {
@@ -88,12 +194,8 @@ void Node::checkCameraHeight(const Eigen::Isometry3d& T) {
         T.translation().z(), map_frame_.c_str(), baked);
 }
 
-void Node::recognise(const PointCloud& cloud, const Eigen::Isometry3d& T, const ros::Time& stamp) {
-  try {
-    MapRecognitionOptions mo;
-    mo.segment.organized = cloud.organized();
-    mo.k = k_;
-    const MapRecognition r = recognizeInMap(cloud, T, bundle_.get(), store_.get(), mo);
+void Node::recognised(const MapRecognition& r, const ros::Time& stamp) {
+  {
     vantage_ros::DetectionArray out;
     out.header.stamp = stamp;
     out.header.frame_id = map_frame_;
@@ -114,6 +216,12 @@ void Node::recognise(const PointCloud& cloud, const Eigen::Isometry3d& T, const 
       d.points = static_cast<int32_t>(rc.points);
       d.is_target = !rc.classification.unknown && rc.classification.cls == object_;
       if (d.is_target && !target) target = p;
+      if (d.is_target)
+        targets_.push_back({{"class", d.class_name},
+                            {"position", {p.x(), p.y(), p.z()}},
+                            {"votes", d.votes},
+                            {"k", d.k},
+                            {"stamp", {stamp.sec, stamp.nsec}}});
       out.detections.push_back(d);
     }
     detections_pub_.publish(out);
@@ -131,9 +239,9 @@ void Node::recognise(const PointCloud& cloud, const Eigen::Isometry3d& T, const 
         ++goal_seq_;  // what the cancelled goal reports is stale
         finish(reason);
       }
+      ++state_version_;
+      saveState();
     }
-  } catch (const std::exception& e) {
-    ROS_WARN_THROTTLE(5, "vantage_node: recognition failed on this cloud: %s", e.what());
   }
 }
 
@@ -158,6 +266,7 @@ void Node::decide(const std::string& trigger, std::optional<ros::WallTime> recei
     finish(noneReasonText(plan.decision.why_none));
     return;
   }
+  if (goal_viewpoint_ != plan.decision.viewpoint) ++state_version_;
   goal_viewpoint_ = plan.decision.viewpoint;
   goal_pose_ = plan.view;
   const geometry_msgs::PoseStamped view = poseInMap(plan.view);
@@ -168,7 +277,7 @@ void Node::decide(const std::string& trigger, std::optional<ros::WallTime> recei
   double latency_ms = -1;
   if (received) {
     latency_ms = (ros::WallTime::now() - *received).toSec() * 1000;
-    latencies_ms_.push_back(latency_ms);
+    latencies_ms_.push(latency_ms);
   }
   path_pub_.publish(pathInMap(plan, view.header));
   json applied = json::array();
@@ -182,17 +291,27 @@ void Node::decide(const std::string& trigger, std::optional<ros::WallTime> recei
                   {"given_up_cells", session_->givenUp()},
                   {"applied_clouds", applied},
                   {"latency_ms", latency_ms},
+                  {"cloud_age_s", received ? last_cloud_age_s_ : -1.0},
                   {"observe_ms", received ? observe_ms_ : -1.0},
                   {"plan_ms", plan_ms},
                   {"plan", planToJson(plan, *session_)}}
                  .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  decision_pub_.publish(rec);
+  applied_.clear();
+  publishDecision(rec.data);
   publishViewpoints(plan);
   if (mode_ == "publish_only") {
     setState(State::kPublished, "");
-    return;
+  } else {
+    sendGoal(view, State::kMoving);
   }
-  sendGoal(view, State::kMoving);
+  saveState();
+}
+
+void Node::publishDecision(const std::string& record) {
+  std_msgs::String rec;
+  rec.data = record;
+  decision_pub_.publish(rec);
+  last_decision_ = record;
 }
 
 geometry_msgs::PoseStamped Node::poseInMap(const Pose2& pose) const {
@@ -233,16 +352,23 @@ void Node::sendGoal(const geometry_msgs::PoseStamped& target, State next) {
 
 void Node::onGoalDone(int64_t seq, const actionlib::SimpleClientGoalState& s) {
   if (seq != goal_seq_) return;  // an older goal, replaced or cancelled by us
-  if (state_name_ == State::kReturningHome) {
+  // While tf is missing the search is paused, but move_base's answer still counts: it is
+  // applied to the state the search resumes in.
+  const bool paused = state_name_ == State::kPaused;
+  const State current = paused ? paused_from_ : state_name_;
+  if (current == State::kReturningHome) {
     setState(State::kEnded, end_reason_ + (s == actionlib::SimpleClientGoalState::SUCCEEDED
                                                ? "; back home"
                                                : "; could not return home (" + s.toString() + ")"));
     return;
   }
-  if (state_name_ != State::kMoving) return;
+  if (current != State::kMoving) return;
   if (s == actionlib::SimpleClientGoalState::SUCCEEDED) {
     arrived_ = ros::Time::now();
-    setState(State::kAwaitingCloud, "");
+    if (paused)
+      paused_from_ = State::kAwaitingCloud;
+    else
+      setState(State::kAwaitingCloud, "");
     return;
   }
   ROS_WARN("vantage_node: move_base %s the goal to viewpoint %lld: blacklisted",
@@ -254,6 +380,7 @@ void Node::onGoalDone(int64_t seq, const actionlib::SimpleClientGoalState& s) {
 
 void Node::goalFailed(const std::string& why) {
   ++goals_failed_;
+  ++state_version_;
   if (goal_viewpoint_ >= 0) session_->blacklist(goal_viewpoint_);
   ++goal_seq_;  // whatever the cancelled goal reports later is stale
   decide("goal_" + why, std::nullopt);

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The rostest run's bag, replayed offline: for every decision the node published, the explored
-mask is rebuilt from the clouds the node had applied (vantage's observe through the Python
+mask is rebuilt from the clouds the node had applied (each decision lists those since the one
+before; vantage's observe through the Python
 module, each cloud's camera pose from the bag's own tf at its stamp), and `vantage plan` on the
 bundle with the node's robot pose, that mask, its blacklist and policy must print exactly the
 node's decision (viewpoint, score, NewA, time, path).
@@ -72,8 +73,8 @@ def main(bag_path, bundle_path, binary, every="1"):
     with tempfile.TemporaryDirectory() as tmp:
         mask = os.path.join(tmp, "explored.npy")
         for i, d in enumerate(decisions):
-            stamps = [tuple(s) for s in d["applied_clouds"]]
-            for s in stamps[applied:]:
+            # The clouds that changed the search since the node's previous decision.
+            for s in [tuple(s) for s in d["applied_clouds"]]:
                 if s not in clouds:
                     sys.exit("replay: decision %d names cloud %s, which is not in the bag" % (i, s))
                 m = clouds[s]
@@ -81,7 +82,9 @@ def main(bag_path, bundle_path, binary, every="1"):
                 pts = np.frombuffer(m.data, dtype=np.float32).reshape(
                     m.height, m.width, m.point_step // 4)[..., :3]
                 search.observe(pts, T)
-            applied = len(stamps)
+                applied += 1
+            if d.get("resent"):  # a goal decided before the node was restarted, sent again
+                continue
             if i % every and i != len(decisions) - 1:
                 continue
             compared += 1
