@@ -65,7 +65,11 @@ bool Node::start() {
       throw Error("~bundle is not set: give the bake bundle folder (vantage bake ... -o DIR)");
     if (mode_ != "move_base" && mode_ != "publish_only")
       throw Error("~mode '" + mode_ + "': expected move_base or publish_only");
-    so.policy = parsePolicy(policy_name_);
+    try {
+      so.policy = parsePolicy(policy_name_);
+    } catch (const Error& e) {
+      throw Error(std::string("~policy: ") + e.what());
+    }
     bundle_ = std::make_unique<Bundle>(Bundle::load(bundle_path));
     // ~prior: one weight per container cell (.npy); without it, the bundle's own prior.
     if (const std::string prior = pnh_.param<std::string>("prior", ""); !prior.empty())

@@ -3,6 +3,7 @@
 camera. It records what crossed the wire in a bag (~bag) for the replay test, and the decision
 latency and the run's figures in ~results (JSON)."""
 import json
+import os
 import threading
 import time
 import unittest
@@ -162,7 +163,11 @@ class TestSearch(unittest.TestCase):
                                             "3600.000000] s",
                     "/vantage_bad_type": "~xy_goal_tolerance: must be a number (m)",
                     "/vantage_bad_speed": "~v_lin_mps 0.000000: must be in (0.000000, "
-                                          "100.000000] m/s"}
+                                          "100.000000] m/s",
+                    "/vantage_bad_policy": "~policy: unknown policy 'greedy'",
+                    "/vantage_bad_age": "~max_cloud_age -1.000000: must be in (0.000000, ",
+                    "/vantage_bad_state": "manifest.json exists and is not a vantage node state, "
+                                          "so it is neither used nor replaced"}
         for name, words in expected.items():
             try:
                 wait_for(lambda: fatal_lines(name), 30, name + "'s FATAL line")
@@ -174,6 +179,8 @@ class TestSearch(unittest.TestCase):
             self.assertIn(words, lines[0].msg)
             self.assertEqual(len(lines[0].msg.splitlines()), 1)
         fatal = fatal_lines("/vantage_bad")
+        with open(os.path.join(rospy.get_param("~bundle"), "manifest.json")) as f:
+            self.assertIn("vantage", f.read(), "the bundle's manifest was replaced")
 
         with self.lock:
             self.bag.close()
