@@ -136,6 +136,28 @@ if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
   set_tests_properties(ros_replay_matches_plan PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 300
                        FIXTURES_REQUIRED "office;ros_bag")
 
+  # A real Kinect stream (TUM RGB-D fr1/rpy, every 2nd of the shared frames) as a bag, played
+  # on sim time into the node in publish_only mode on a bundle of freiburg1_360.bt: its explored
+  # cells against `vantage replay`'s. The bag (about 450 MB) is removed afterwards.
+  set(tum_dir "${VANTAGE_SHARED_DATA}/tum_fr1_rpy")
+  if(EXISTS "${tum_dir}/depth.txt")
+    set(fr1 "${CMAKE_CURRENT_BINARY_DIR}/test_tum")
+    add_test(NAME ros_prepare_tum
+      COMMAND sh -c "set -e; mkdir -p '${fr1}'; '$<TARGET_FILE:vantage>' bake '${VANTAGE_SHARED_DATA}/octomap/freiburg1_360.bt' --semantics '${PROJECT_SOURCE_DIR}/maps/semantics.yaml' -o '${fr1}/bundle' -q --force > /dev/null; rm -f '${fr1}/tum.bag'; exec ${VANTAGE_ROS_PYTHON} '${pkg_dir}/test/tum_to_bag.py' '${tum_dir}' '${fr1}/bundle' '$<TARGET_FILE:vantage>' '${fr1}/tum.bag' 2")
+    set_tests_properties(ros_prepare_tum PROPERTIES ENVIRONMENT "${ros_env}" FIXTURES_SETUP ros_tum
+                         TIMEOUT 600)
+    add_test(NAME ros_node_tum_replay
+      COMMAND rostest vantage_ros tum_replay.test bundle:=${fr1}/bundle bag:=${fr1}/tum.bag
+              state_file:=${fr1}/state.json results:=${fr1}/tum_results.json)
+    set_tests_properties(ros_node_tum_replay PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 400
+                         FIXTURES_REQUIRED ros_tum RESOURCE_LOCK roscore)
+    add_test(NAME ros_cleanup_tum COMMAND ${CMAKE_COMMAND} -E rm -f ${fr1}/tum.bag)
+    set_tests_properties(ros_cleanup_tum PROPERTIES FIXTURES_CLEANUP ros_tum)
+  else()
+    message(STATUS "vantage: ${tum_dir} not found: the ROS test on a real Kinect stream is left "
+                   "out (-DVANTAGE_SHARED_DATA=...)")
+  endif()
+
   # The same on the shared AWS small house, a whole exploration without recognition (with the
   # two-class test store, its decor is now and then taken for a cube), where the decision
   # latency is measured; skipped without the shared data.

@@ -7,7 +7,7 @@ pkgs=(
   libassimp-dev libtinyxml2-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   libpcl-dev libflann-dev liblz4-dev libopenmpi-dev openmpi-bin
-  python3 python3-numpy python3-scipy python3-matplotlib python3-pytest python3-venv time
+  python3 python3-numpy python3-scipy python3-matplotlib python3-pil python3-pytest python3-venv time
   # The sanitizer build and the fuzz targets (scripts/sanitize.sh, tests/fuzz): clang with its
   # ASan/UBSan/libFuzzer runtimes; ninja builds it a little faster than make
   clang libclang-rt-14-dev ninja-build

@@ -181,7 +181,8 @@ void Node::advertise() {
   // waits behind a decision, and nothing queues up while the main thread works.
   ros::NodeHandle cloud_nh;
   cloud_nh.setCallbackQueue(&cloud_queue_);
-  cloud_sub_ = cloud_nh.subscribe("cloud", 1, &Node::onCloud, this);
+  // roscpp's own queue holds a few, which the thread takes at once: none is lost uncounted.
+  cloud_sub_ = cloud_nh.subscribe("cloud", 4, &Node::onCloud, this);
   cloud_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &cloud_queue_);
   cloud_spinner_->start();
   reset_srv_ = pnh_.advertiseService("reset", &Node::onReset, this);
