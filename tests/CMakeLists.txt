@@ -97,7 +97,8 @@ if(VANTAGE_HAS_MPI AND MPIEXEC_EXECUTABLE)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi_bake.sh" "${MPIEXEC_EXECUTABLE}" "$<TARGET_FILE:vantage>"
             "${VANTAGE_TEST_OFFICE}/office.bt" "${PROJECT_SOURCE_DIR}/maps/semantics.yaml"
             "${VANTAGE_SHARED_DATA}/env_small_house/worlds/small_house.world"
-            "${VANTAGE_SHARED_DATA}/octomap/freiburg1_360.bt")
+            "${VANTAGE_SHARED_DATA}/octomap/freiburg1_360.bt"
+            "${VANTAGE_SHARED_DATA}/octomap/fr_079.bt")
   set_tests_properties(mpi_bake_two_ranks PROPERTIES FIXTURES_REQUIRED office TIMEOUT 300)
 endif()
 add_subdirectory(fuzz)

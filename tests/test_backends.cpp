@@ -321,13 +321,13 @@ WorldCase sharedCase(const std::string& name) {
 }
 
 // Issue 33: the sharded bake's V is the single process's byte for byte on the shared small house
-// and on a real OctoMap too (each rank's scene once held its own positions' faces only, and 85 of
+// and on real OctoMaps too (each rank's scene once held its own positions' faces only, and 85 of
 // the small house's rows differed with 2 ranks).
 TEST_P(Sharded, RanksGiveTheSingleProcessVOnSharedMaps) {
   VANTAGE_REQUIRE_SHARED_DATA();
   const BakeOptions opt = options();
   const double reach = kernels::maxSeeingDistance(opt.camera);
-  for (const char* name : {"small_house", "freiburg1_360"}) {
+  for (const char* name : {"small_house", "freiburg1_360", "fr_079"}) {
     const WorldCase w = sharedCase(name);
     const CsrPattern whole = computeVisibility(w.map, w.c.targets, w.vps, opt);
     ASSERT_GT(whole.nnz(), 100000) << name;
