@@ -85,6 +85,11 @@ if(VANTAGE_BUILD_TESTS)
 endif()
 include(cmake/VantageFrontEnds.cmake)
 
+# A catkin workspace that holds this repository must not find the package assembled in the
+# build tree (build/ros/vantage_ros) as a second vantage_ros.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/CATKIN_IGNORE "")
+
+if(PROJECT_IS_TOP_LEVEL)  # not when vantage_ros's catkin build builds the libraries
 # The installed package: find_package(vantage) gives vantage::core, vantage::runtime,
 # vantage::perception, vantage::precompute, vantage::config, vantage::training, vantage::sim (and
 # vantage::kernels, vantage::densebake beneath them).
@@ -104,6 +109,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vantageConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+endif()
 
 if(VANTAGE_BUILD_TESTS)
   enable_testing()

@@ -1,9 +1,17 @@
-# vantage_ros: the ROS 1 node, on Debian 12's own ROS packages (scripts/install-deps.sh). Built
-# by the main build when roscpp and the message packages are found; no catkin workspace is
-# needed: the messages are generated with gencpp/genpy as catkin would, and the package is
-# assembled in the build tree (build/ros/vantage_ros: package.xml, launch, rviz, test, the node),
-# so ROS_PACKAGE_PATH=build/ros makes `rosrun vantage_ros vantage_node`, roslaunch and rostest
-# find it.
+# vantage_ros: the ROS 1 node, on Debian 12's own ROS packages (scripts/install-deps.sh). Two
+# ways to build it:
+# - Inside vantage's own build (the default): built when roscpp and the message packages are
+#   found; no catkin workspace is needed: the messages are generated with gencpp/genpy as catkin
+#   would, and the package is assembled in the build tree (build/ros/vantage_ros: package.xml,
+#   launch, rviz, test, the node), so ROS_PACKAGE_PATH=build/ros makes `rosrun vantage_ros
+#   vantage_node`, roslaunch and rostest find it.
+# - As a catkin package: the repository cloned into a workspace's src/, `catkin_make` (or
+#   `catkin build`) finds this package.xml and builds this file on its own; it then builds the
+#   libraries the node needs from the repository around it (catkin_ws.cmake).
+if(NOT TARGET vantage_runtime)
+  include(${CMAKE_CURRENT_LIST_DIR}/catkin_ws.cmake)
+  return()
+endif()
 set(pkg vantage_ros)
 set(pkg_dir "${CMAKE_CURRENT_BINARY_DIR}/${pkg}")
 set(gen_cpp "${CMAKE_CURRENT_BINARY_DIR}/include/${pkg}")
@@ -130,6 +138,17 @@ if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
             duration_s:=${VANTAGE_ROS_FLOOD_S})
   set_tests_properties(ros_node_flood PROPERTIES ENVIRONMENT "${ros_env}"
                        TIMEOUT 900 FIXTURES_REQUIRED "office;ros_data" RESOURCE_LOCK roscore)
+  # Installed as ROS users install packages: a catkin workspace holding a copy of this
+  # repository, catkin_make and catkin_make install, then roslaunch from devel/ and install/.
+  if(EXISTS /usr/bin/catkin_make)
+    add_test(NAME ros_catkin_workspace
+      COMMAND ${pkg_dir}/test/catkin_ws.sh ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/test_catkin ${office}/office_bundle)
+    set_tests_properties(ros_catkin_workspace PROPERTIES TIMEOUT 1200 FIXTURES_REQUIRED office)
+  else()
+    message(STATUS "vantage: no /usr/bin/catkin_make (Debian's catkin): the catkin workspace "
+                   "test is left out")
+  endif()
   add_test(NAME ros_replay_matches_plan
     COMMAND ${VANTAGE_ROS_PYTHON} ${pkg_dir}/test/test_replay.py ${ros_out}/search.bag
             ${office}/office_bundle $<TARGET_FILE:vantage>)

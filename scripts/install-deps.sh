@@ -12,7 +12,7 @@ pkgs=(
   # ASan/UBSan/libFuzzer runtimes; ninja builds it a little faster than make
   clang libclang-rt-14-dev ninja-build
   # ROS 1 from Debian's own archive (the node in ros/ and its rostest; PLATFORM-NOTES.md)
-  ros-core-dev rosbash python3-rostest python3-rosbag librosbag-dev
+  ros-core-dev rosbash catkin python3-rostest python3-rosbag librosbag-dev
   libactionlib-dev python3-actionlib libmove-base-msgs-dev python3-move-base-msgs
   libnav-msgs-dev python3-nav-msgs libsensor-msgs-dev python3-sensor-msgs
   libgeometry-msgs-dev python3-geometry-msgs libvisualization-msgs-dev

@@ -998,6 +998,67 @@ TEST(Cli, ReplayOfARecordedSequenceExploresWhatItsFramesShow) {
   expectOneLineError(vantage("replay b --tum nowhere", dir), "--tum: 'nowhere' does not exist");
 }
 
+// replay --models: every frame recognised, each cluster's class and map position recorded;
+// --find stops at the first frame that shows the class, the frame the test finds itself in the
+// records of a replay without --find.
+TEST(Cli, ReplayWithModelsRecognisesAndFindStopsAtTheFirstSighting) {
+  if (!VANTAGE_HAVE_PCL) GTEST_SKIP() << "built without PCL (-DVANTAGE_WITH_PCL=OFF): no replay";
+  VANTAGE_REQUIRE_SHARED_DATA();
+  const fs::path dir = test::scratchDir();
+  const std::string tum = (test::sharedData() / "tum_fr1_rpy").string();
+  ASSERT_NO_FATAL_FAILURE(bakeFreiburg(dir));
+  expectOneLineError(vantage("replay b --tum '" + tum + "' --find mug", dir),
+                     "--find mug needs --models");
+  expectOneLineError(vantage("replay b --tum '" + tum + "' -k 3", dir), "-k needs --models");
+  const CliRun t = vantage("train '" + (test::sourceDir() / "maps/objects.yaml").string() +
+                               "' --only wood_cube_7_5cm,beer --azimuths 8 --distances 1.0,1.4 "
+                               "--heights 1.0 --test-scenes 2 -q -o models",
+                           dir);
+  ASSERT_EQ(t.code, 0) << t.err;
+  expectOneLineError(vantage("replay b --tum '" + tum + "' --models models --find mug", dir),
+                     "unknown class 'mug': the model store models knows cube, water_bottle");
+  const CliRun all = vantage("replay b --tum '" + tum + "' --every 40 --models models --json", dir);
+  ASSERT_EQ(all.code, 0) << all.err;
+  const auto j = nlohmann::json::parse(all.out);
+  const Bundle b = Bundle::load(dir / "b");
+  const auto& p = b.potential;
+  const double x0 = p.origin_x_m, y0 = p.origin_y_m, x1 = x0 + p.width * p.resolution_m,
+               y1 = y0 + p.height * p.resolution_m, floor = b.manifest.floor_height_m;
+  int64_t first_bottle = -1, detections = 0;
+  for (size_t f = 0; f < j["frames"].size(); ++f) {
+    const auto& frame = j["frames"][f];
+    if (frame.contains("skipped")) continue;
+    ASSERT_TRUE(frame.contains("detections")) << f;
+    for (const auto& d : frame["detections"]) {
+      ++detections;
+      // A cluster on a support in the room: within the map's walls, above its floor and below
+      // the hand-held camera (about 1.6 m).
+      const double x = d["position"][0], y = d["position"][1], z = d["position"][2];
+      EXPECT_TRUE(x >= x0 && x <= x1 && y >= y0 && y <= y1 && z > floor && z < 2.0)
+          << "frame " << f << ": a cluster at (" << x << ", " << y << ", " << z << ")";
+      if (first_bottle < 0 && d["class"] == "water_bottle" && !d["unknown"].get<bool>())
+        first_bottle = static_cast<int64_t>(f);
+    }
+  }
+  EXPECT_GT(detections, 10);
+  EXPECT_TRUE(j["found"].is_null());
+  const CliRun find = vantage(
+      "replay b --tum '" + tum + "' --every 40 --models models --find water_bottle --json", dir);
+  ASSERT_EQ(find.code, 0) << find.err;
+  const auto k = nlohmann::json::parse(find.out);
+  if (first_bottle < 0) {
+    EXPECT_TRUE(k["found"].is_null());
+    EXPECT_EQ(k["frames"].size(), j["frames"].size());
+  } else {
+    ASSERT_FALSE(k["found"].is_null());
+    EXPECT_EQ(k["found"]["frame"].get<int64_t>(), first_bottle);
+    EXPECT_EQ(k["frames"].size(), static_cast<size_t>(first_bottle + 1));  // stopped there
+    // Its explored cells are a part of the whole replay's.
+    std::set<int64_t> whole(j["explored_cells"].begin(), j["explored_cells"].end());
+    for (const auto& c : k["explored_cells"]) EXPECT_TRUE(whole.count(c.get<int64_t>()));
+  }
+}
+
 // A full disk names the output asked for and the reason, not the temporary file beside it.
 TEST(Cli, AFullDiskNamesTheOutputAndTheReason) {
   const fs::path dir = test::scratchDir();

@@ -143,7 +143,12 @@ int runBake(const BakeArgs& a, const MpiSession* mpi) {
                    "world's start poses\n";
   }
   const auto t0 = std::chrono::steady_clock::now();
-  BakeFiles files{a.map, a.semantics, a.output, a.force, commandLine(), {}};
+  BakeFiles files;
+  files.map = a.map;
+  files.semantics = a.semantics;
+  files.out = a.output;
+  files.overwrite = a.force;
+  files.command = commandLine();
   files.read_back = Bundle::readBack;
   BakeShard shard;
   if (mpi) {

@@ -732,8 +732,9 @@ Run addRecognizeCommand(CLI::App& app) {
 
 struct ReplayArgs {
   std::string bundle, tum, intrinsics = "517.3,516.5,318.6,255.3", plot, write_explored;
+  std::string models, find;
   double depth_scale = 5000, max_dt_s = 0.02;
-  int every = 1;
+  int every = 1, k = 0;
   bool json = false, force = false;
 };
 
@@ -764,9 +765,20 @@ int runReplay(const ReplayArgs& a) {
   ro.units_per_m = a.depth_scale;
   ro.max_dt_s = a.max_dt_s;
   ro.every = a.every;
+  if (a.models.empty() && (!a.find.empty() || a.k != 0))
+    throw Error(std::string(a.k != 0 ? "-k" : "--find " + a.find) +
+                " needs --models (the model store that recognises the frames: vantage train)");
   if (const std::string why = ro.problem(); !why.empty())
     throw Error(why, {"units_per_m", "max_dt_s", "every"});
   const Bundle b = Bundle::load(a.bundle);
+  std::optional<ModelStore> store;
+  if (!a.models.empty()) {
+    store.emplace(ModelStore::load(a.models));
+    if (!a.find.empty()) store->classIndex(a.find);  // a class it knows, before the frames
+    ro.store = &*store;
+    ro.find = a.find;
+    ro.recognition.k = a.k;
+  }
   config::checkMaskOutput(a.write_explored, b, a.force);
   if (!a.plot.empty()) checkFileOutput(a.plot, a.force, file_kind::kPng);
   const TumSequence seq = readTumSequence(a.tum);
@@ -789,6 +801,19 @@ int runReplay(const ReplayArgs& a) {
       j["points_on_containers"] = f.points_on_containers;
       if (!f.problem.empty()) j["problem"] = f.problem;
       j["ms"] = f.ms;
+      if (store) {
+        json d = json::array();
+        for (const ReplayFrame::Detection& x : f.detections)
+          d.push_back({{"class", x.classification.cls},
+                       {"unknown", x.classification.unknown},
+                       {"votes", x.classification.votes},
+                       {"k", x.classification.k},
+                       {"nearest_distance", x.classification.nearest_distance},
+                       {"position", {x.position_map.x(), x.position_map.y(), x.position_map.z()}},
+                       {"points", x.points}});
+        j["detections"] = d;
+        j["recognition_ms"] = f.recognition_ms;
+      }
       t_s.push_back(f.t - seq.frames.front().t);
       explored_m2.push_back(f.explored_m2);
     }
@@ -802,6 +827,31 @@ int runReplay(const ReplayArgs& a) {
   std::vector<int32_t> cells;
   for (size_t c = 0; c < r.explored.size(); ++c)
     if (r.explored[c]) cells.push_back(static_cast<int32_t>(c));
+  // --find: where and when the class was first recognised (the replay stopped there).
+  json found = nullptr;
+  std::string found_text;
+  if (r.found_frame >= 0) {
+    const ReplayFrame& f = r.frames[static_cast<size_t>(r.found_frame)];
+    const int32_t label = store->classIndex(a.find);
+    for (const ReplayFrame::Detection& x : f.detections)
+      if (!x.classification.unknown && x.classification.label == label) {
+        const double t = f.t - seq.frames.front().t;
+        found = {{"class", a.find},
+                 {"frame", r.found_frame},
+                 {"timestamp", f.t},
+                 {"t_s", t},
+                 {"position", {x.position_map.x(), x.position_map.y(), x.position_map.z()}},
+                 {"votes", x.classification.votes}};
+        std::ostringstream o;
+        o << "; found the " << a.find << " at (" << x.position_map.x() << ", " << x.position_map.y()
+          << ", " << x.position_map.z() << ") in frame " << r.found_frame << ", " << t
+          << " s into the sequence (the replay stopped there)";
+        found_text = o.str();
+        break;
+      }
+  } else if (!a.find.empty()) {
+    found_text = "; no " + a.find + " recognised in any frame";
+  }
   if (a.json) {
     json j = outputRecord();
     j["bundle"] = a.bundle;
@@ -813,6 +863,11 @@ int runReplay(const ReplayArgs& a) {
     j["frames_used"] = r.used;
     j["frames_skipped"] = r.skipped;
     j["largest_pose_dt_s"] = r.largest_dt_s;
+    if (store) {
+      j["models"] = a.models;
+      j["find"] = a.find.empty() ? json(nullptr) : json(a.find);
+      j["found"] = found;
+    }
     j["explored_cells"] = cells;
     j["explored_m2"] = static_cast<double>(cells.size()) * b.cellArea();
     j["total_m2"] = b.cells() * b.cellArea();
@@ -822,7 +877,7 @@ int runReplay(const ReplayArgs& a) {
               << " (" << r.skipped << " without a pose within " << a.max_dt_s
               << " s; the largest offset used " << r.largest_dt_s << " s): " << cells.size()
               << " container cells explored, " << cells.size() * b.cellArea() << " of "
-              << b.cells() * b.cellArea() << " m2\n";
+              << b.cells() * b.cellArea() << " m2" << found_text << "\n";
   }
   return 0;
 }
@@ -846,6 +901,13 @@ Run addReplayCommand(CLI::App& app) {
   c->add_option("--write-explored", a->write_explored, "write the mask after the last frame");
   c->add_flag("--json", a->json,
               "print one JSON object: a record per frame and the explored cells' indices");
+  c->add_option("--models", a->models,
+                "model store (vantage train): every frame recognised too, detections recorded")
+      ->check(folderValidator());
+  c->add_option("--find", a->find,
+                "a class of --models: stop at the first frame that shows it, and say where");
+  c->add_option("-k", a->k, "neighbours that vote (default: the store's K)")
+      ->check(CLI::Range(1, 1 << 20));
   c->add_flag("--force", a->force, "replace an existing --plot or mask");
   return [a]() { return runReplay(*a); };
 }

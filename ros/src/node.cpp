@@ -114,10 +114,11 @@ bool Node::start() {
   cloud_timer_ = nh_.createTimer(ros::Duration(0.01), &Node::takeCloud, this);
   ROS_INFO(
       "vantage_node: bundle %s (%lld viewpoints, %lld container cells, %.2f m2), policy %s,"
-      " mode %s%s",
+      " mode %s, robot %s%s",
       bundle_path.c_str(), static_cast<long long>(bundle_->viewpoints()),
       static_cast<long long>(bundle_->cells()), session_->search().totalAreaM2(),
       policy_name_.c_str(), mode_.c_str(),
+      robot_name_.empty() ? "(no profile: the default speeds)" : robot_name_.c_str(),
       object_.empty() ? "" : (", looking for " + object_).c_str());
   return true;
 }

@@ -12,6 +12,7 @@
 
 #include "vantage/perception/depth_image.h"
 #include "vantage/perception/observe.h"
+#include "vantage/perception/recognize_in_map.h"
 
 namespace vantage {
 
@@ -21,6 +22,12 @@ struct ReplayOptions {
   double max_dt_s = 0.02;  ///< a frame with no pose this near in time is skipped
   int every = 1;           ///< observe every Nth frame
   ObserveOptions observe;
+  /// With a model store: every frame used is recognised too (recognizeInMap), each cluster's
+  /// class and map position recorded; `find` (a class of the store, or ""): the replay stops at
+  /// the first frame that shows it, as a search does.
+  const ModelStore* store = nullptr;
+  std::string find;
+  MapRecognitionOptions recognition;
   /// @return "" when usable, else what is wrong (named as the options' fields).
   std::string problem() const;
 };
@@ -36,6 +43,14 @@ struct ReplayFrame {
   std::string problem;     ///< observe()'s, when the frame cannot be right
   double ms = 0;           ///< reading and observing it
   double explored_m2 = 0;  ///< the explored container area after it
+  /// With a store: what each cluster was taken for, in the map frame.
+  struct Detection {
+    Classification classification;
+    Eigen::Vector3d position_map = Eigen::Vector3d::Zero();
+    int64_t points = 0;
+  };
+  std::vector<Detection> detections;
+  double recognition_ms = 0;
 };
 
 struct ReplayResult {
@@ -43,10 +58,13 @@ struct ReplayResult {
   std::vector<uint8_t> explored;  ///< the mask after the last frame
   int64_t used = 0, skipped = 0;
   double largest_dt_s = 0;  ///< of the frames used
+  /// With options.find: the frame (index into frames) that first showed the class, or −1.
+  int64_t found_frame = -1;
 };
 
 /// Replays `seq` on `b`; `progress(frames done, frames, explored m²)` after each used frame.
-/// @throws Error for bad options, an unreadable frame, or when no frame has a pose near enough.
+/// @throws Error for bad options (a `find` that is not a class of the store), an unreadable
+///         frame, or when no frame has a pose near enough.
 ReplayResult replayTum(const Bundle& b, const TumSequence& seq, const ReplayOptions& options,
                        const std::function<void(size_t, size_t, double)>& progress = {});
 
