@@ -428,6 +428,11 @@ bool Node::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res
     move_base_->cancelGoal();
   ++goal_seq_;
   session_->reset();
+  {
+    std::lock_guard<std::mutex> lock(recognition_mutex_);  // nothing of the old search
+    recognition_jobs_.clear();
+    recognition_results_.clear();
+  }
   home_.reset();
   applied_.clear();
   targets_ = json::array();

@@ -148,7 +148,8 @@ class Node {
   /// On the main thread: the newest cloud, unless it is older than ~max_cloud_age.
   void takeCloud(const ros::TimerEvent&);
   void useCloud(const sensor_msgs::PointCloud2ConstPtr& msg, ros::WallTime received);
-  void dropCloud(const char* why, double age_s);
+  /// Counts a cloud not used (its age, when known: < 0 when not).
+  void dropCloud(double age_s);
 
   /// The recognition worker's loop, and what it found, handled on the main thread.
   void recognitionLoop();

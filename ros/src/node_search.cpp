@@ -17,11 +17,10 @@ void Node::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   pending_received_ = received;
 }
 
-void Node::dropCloud(const char* why, double age_s) {
+void Node::dropCloud(double age_s) {
   std::lock_guard<std::mutex> lock(cloud_mutex_);
   ++clouds_dropped_;
   if (age_s >= 0) max_dropped_age_s_ = std::max(max_dropped_age_s_, age_s);
-  (void)why;
 }
 
 void Node::takeCloud(const ros::TimerEvent&) {
@@ -36,7 +35,7 @@ void Node::takeCloud(const ros::TimerEvent&) {
   if (!msg || !bundle_ || state_name_ == State::kEnded) return;
   const double age_s = (ros::Time::now() - msg->header.stamp).toSec();
   if (state_name_ == State::kPaused || state_name_ == State::kWaitingForMoveBase) {
-    dropCloud("paused", age_s);
+    dropCloud(age_s);
     return;
   }
   if (age_s > max_cloud_age_s_) {
@@ -45,7 +44,7 @@ void Node::takeCloud(const ros::TimerEvent&) {
       std::lock_guard<std::mutex> lock(cloud_mutex_);
       ++clouds_stale_;
     }
-    dropCloud("stale", age_s);
+    dropCloud(age_s);
     ROS_WARN_THROTTLE(2, "vantage_node: a cloud %.2f s old dropped (~max_cloud_age %.2f s)", age_s,
                       max_cloud_age_s_);
     return;
@@ -63,14 +62,14 @@ void Node::useCloud(const sensor_msgs::PointCloud2ConstPtr& msg, ros::WallTime r
     T = toEigen(t.transform);
     cloud = fromMessage(*msg);
   } catch (const tf2::TransformException& e) {
-    dropCloud("tf", -1);
+    dropCloud(-1);
     ROS_WARN_THROTTLE(2,
                       "vantage_node: cloud in frame '%s' dropped: no transform to '%s' at "
                       "its stamp (%s)",
                       msg->header.frame_id.c_str(), map_frame_.c_str(), e.what());
     return;
   } catch (const Error& e) {
-    dropCloud("fields", -1);
+    dropCloud(-1);
     ROS_WARN_THROTTLE(2, "vantage_node: cloud dropped: %s", e.what());
     return;
   }
@@ -78,7 +77,7 @@ void Node::useCloud(const sensor_msgs::PointCloud2ConstPtr& msg, ros::WallTime r
   const ros::WallTime t_observe = ros::WallTime::now();
   const Observation o = observer_->observe(cloud, T, session_->search().exploredMask());
   if (!o.problem.empty()) {
-    dropCloud("empty", -1);
+    dropCloud(-1);
     ROS_WARN_THROTTLE(2, "vantage_node: cloud dropped: %s", o.problem.c_str());
     return;
   }

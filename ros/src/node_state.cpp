@@ -42,7 +42,11 @@ std::filesystem::path setAside(const std::filesystem::path& file) {
   std::strftime(when, sizeof when, "%Y%m%d-%H%M%S", std::gmtime(&now));
   std::filesystem::path aside = file;
   aside += std::string(".set-aside-") + when;
-  std::filesystem::rename(file, aside);
+  std::error_code ec;
+  std::filesystem::rename(file, aside, ec);
+  if (ec)
+    throw Error("~state_file " + file.string() + " cannot be set aside as " + aside.string() +
+                " (" + ec.message() + "): move it away, or set ~reset");
   return aside;
 }
 
@@ -80,7 +84,9 @@ void Node::saveState() {
   try {
     const std::string text =
         stateRecord().dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
-    std::filesystem::create_directories(state_file_.parent_path());
+    std::error_code ec;
+    std::filesystem::create_directories(state_file_.parent_path(), ec);
+    if (ec) throw Error("its folder cannot be made (" + ec.message() + ")");
     writeAtomically(
         state_file_,
         [&](const std::filesystem::path& tmp) {
@@ -112,14 +118,22 @@ void Node::resumeFromState() {
     throw Error(name +
                 " exists and is not a vantage node state, so it is neither used nor replaced: "
                 "name another file (or remove it)");
+  auto removeOurs = [&] {
+    std::error_code ec;
+    std::filesystem::remove(state_file_, ec);
+    if (ec)
+      throw Error(name + " cannot be removed (" + ec.message() +
+                  "): make its folder writable, or name another ~state_file");
+  };
   if (pnh_.param("reset", false)) {
-    std::filesystem::remove(state_file_);
+    removeOurs();
     ROS_INFO("vantage_node: ~reset: the saved search in %s cleared; a new search starts",
              state_file_.c_str());
     return;
   }
+
   if (j.contains("ended") && j["ended"].is_string() && !j["ended"].get<std::string>().empty()) {
-    std::filesystem::remove(state_file_);  // ours, and finished: nothing to resume
+    removeOurs();  // ours, and finished: nothing to resume
     ROS_INFO("vantage_node: the search saved in %s had ended: a new search starts",
              state_file_.c_str());
     return;
@@ -179,8 +193,11 @@ void Node::resumeFromState() {
                     .c_str());
       return;
     } catch (const std::exception& e) {
-      // Nothing of it is kept: the search starts from nothing.
-      why = std::string("not consistent with the bundle (") + forNode(e) + ")";
+      // Nothing of it is kept: the search starts from nothing. (json's own text is not for the
+      // user.)
+      why = dynamic_cast<const nlohmann::json::exception*>(&e)
+                ? std::string("missing fields a node state has, or holds values of another type")
+                : std::string("not consistent with the bundle (") + forNode(e) + ")";
       session_->reset();
       views_ = goals_sent_ = goals_failed_ = decisions_ = resumed_views_ = 0;
       found_ = false;

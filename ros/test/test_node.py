@@ -179,6 +179,18 @@ class TestSearch(unittest.TestCase):
             self.assertIn(words, lines[0].msg)
             self.assertEqual(len(lines[0].msg.splitlines()), 1)
         fatal = fatal_lines("/vantage_bad")
+        # The state of another bundle was set aside (kept, renamed) with a warning.
+        def set_aside():
+            return [m for m in list(self.rosout) if m.name == "/vantage_other_state"
+                    and m.level == Log.WARN and "set aside as" in m.msg]
+        wait_for(set_aside, 30, "the other bundle's state to be set aside")
+        self.assertIn("is of another bundle than", set_aside()[0].msg)
+        state = rospy.get_param("~results") + ".state.json"
+        aside = [f for f in os.listdir(os.path.dirname(state))
+                 if f.startswith(os.path.basename(state) + ".set-aside-")]
+        self.assertTrue(aside, "the other bundle's state is gone")
+        with open(os.path.join(os.path.dirname(state), sorted(aside)[-1])) as f:
+            self.assertEqual(json.load(f)["bundle"], "/elsewhere/bundle")
         with open(os.path.join(rospy.get_param("~bundle"), "manifest.json")) as f:
             self.assertIn("vantage", f.read(), "the bundle's manifest was replaced")
 
