@@ -813,6 +813,8 @@ TEST(Cli, ObserveTakesADepthImageAsWellAsACloud) {
                      "--depth needs --depth-scale");
   expectOneLineError(vantage("observe b --depth d.png" + k + "1,1,1,0,0,0,2", dir),
                      "has norm 2.000000, not 1");
+  expectOneLineError(vantage("observe b --depth d.png" + k + "1,1,1,0,0,0,0", dir),
+                     "has norm 0.000000, not 1");
   expectOneLineError(vantage("observe b --depth d.png" + k + "1,1,1", dir),
                      "--depth needs --camera-pose TX,TY,TZ,QX,QY,QZ,QW");
   expectOneLineError(vantage("observe b --depth d.png --pose 2,2,0" + k + "1,1,1,0,0,0,1", dir),
@@ -922,9 +924,13 @@ TEST(Cli, ReplayOfARecordedSequenceExploresWhatItsFramesShow) {
   const fs::path dir = test::scratchDir();
   const fs::path tum = test::sharedData() / "tum_fr1_rpy";
   ASSERT_NO_FATAL_FAILURE(bakeFreiburg(dir));
-  const CliRun r = vantage(
-      "replay b --tum '" + tum.string() + "' --every 24 --json --plot r.png --write-explored r.npy",
-      dir);
+  // Every 24th frame here; VANTAGE_REPLAY_EVERY=1 compares the whole sequence (a minute).
+  const char* every_env = std::getenv("VANTAGE_REPLAY_EVERY");
+  const size_t every = every_env ? std::max(1, std::atoi(every_env)) : 24;
+  const CliRun r =
+      vantage("replay b --tum '" + tum.string() + "' --every " + std::to_string(every) +
+                  " --json --plot r.png --write-explored r.npy",
+              dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(fs::exists(dir / "r.png"));
@@ -953,7 +959,7 @@ TEST(Cli, ReplayOfARecordedSequenceExploresWhatItsFramesShow) {
   }
   std::vector<uint8_t> expected;
   int used = 0;
-  for (size_t f = 0; f < frames.size(); f += 24) {
+  for (size_t f = 0; f < frames.size(); f += every) {
     size_t best = 0;
     for (size_t i = 1; i < poses.size(); ++i)
       if (std::abs(poses[i].first - frames[f].first) <
@@ -996,6 +1002,15 @@ TEST(Cli, ReplayOfARecordedSequenceExploresWhatItsFramesShow) {
   expectOneLineError(vantage("replay b --tum bad", dir),
                      "no frame has a ground-truth pose within --max-dt");
   expectOneLineError(vantage("replay b --tum nowhere", dir), "--tum: 'nowhere' does not exist");
+  // A quaternion of norm 0, a folder without depth.txt: one line each, and nothing written.
+  test::writeText(dir / "bad/groundtruth.txt", "1.0 0 0 1 0 0 0 0\n");
+  expectOneLineError(vantage("replay b --tum bad --plot p.png --write-explored m.npy", dir),
+                     "groundtruth.txt:1: the quaternion QX,QY,QZ,QW has norm 0.000000, not 1");
+  fs::remove(dir / "bad/depth.txt");
+  expectOneLineError(vantage("replay b --tum bad --plot p.png --write-explored m.npy", dir),
+                     "depth.txt");
+  EXPECT_FALSE(fs::exists(dir / "p.png"));
+  EXPECT_FALSE(fs::exists(dir / "m.npy"));
 }
 
 // replay --models: every frame recognised, each cluster's class and map position recorded;
