@@ -48,7 +48,8 @@ class TestFlood(unittest.TestCase):
     def on_decision(self, m):
         d = json.loads(m.data)
         with self.lock:
-            self.decisions.append((time.time(), d["latency_ms"], d["cloud_age_s"]))
+            self.decisions.append((time.time(), d["latency_ms"], d["cloud_age_s"],
+                                   d["observe_ms"], d["plan_ms"]))
 
     def on_status(self, m):
         with self.lock:
@@ -114,8 +115,10 @@ class TestFlood(unittest.TestCase):
             status = list(self.status)
         final = status[-1][1]
         self.assertNotEqual(final.state, "ended", "the search ended: %s" % final.reason)
-        lat = np.array([l for t, l, _ in decisions if t >= t0 and l >= 0])
-        ages = np.array([a for t, _, a in decisions if t >= t0 and a >= 0])
+        lat = np.array([d[1] for d in decisions if d[0] >= t0 and d[1] >= 0])
+        ages = np.array([d[2] for d in decisions if d[0] >= t0 and d[2] >= 0])
+        observe = np.array([d[3] for d in decisions if d[0] >= t0 and d[3] >= 0])
+        plan = np.array([d[4] for d in decisions if d[0] >= t0])
         gaps = np.diff([t for t, _ in status if t >= t0])
         # RSS once the node has settled (its first minute: the bundle's pages, the index) to the
         # end: flat within 5% and 16 MiB.
@@ -130,6 +133,10 @@ class TestFlood(unittest.TestCase):
             "latency_p50_ms": float(np.percentile(lat, 50)),
             "latency_p99_ms": float(np.percentile(lat, 99)),
             "max_cloud_age_used_s": float(ages.max()),
+            # The latency is the tf wait (a cloud stamped now waits for the next transform, tf at
+            # 20 Hz here), observe and plan.
+            "observe_p50_ms": float(np.percentile(observe, 50)),
+            "plan_p50_ms": float(np.percentile(plan, 50)),
             "recognition_p50_ms": final.recognition_p50_ms,
             "recognition_p99_ms": final.recognition_p99_ms,
             "recognitions_skipped": final.recognitions_skipped,
