@@ -4,7 +4,8 @@ module's Renderer: the renderer `vantage render` uses) at the robot's tf pose, p
 organized sensor_msgs/PointCloud2 in the camera's optical frame, with the static transform
 base_link -> camera from the bundle's camera mount. A frame when the robot has moved, one right
 after each move_base result (a streaming camera's next frame at the goal), and one every
-~heartbeat_s while it stands."""
+~heartbeat_s while it stands; each stamped with its transform's stamp (one frame per stamp), or
+with the time now while tf is missing."""
 import math
 
 import numpy as np
@@ -59,7 +60,7 @@ def main():
     buf = tf2_ros.Buffer()
     tf2_ros.TransformListener(buf)
     pub = rospy.Publisher("cloud", PointCloud2, queue_size=2)
-    last, last_t, seed = None, rospy.Time(0), 1
+    last, last_t, last_stamp, seed = None, rospy.Time(0), None, 1
     rate = rospy.Rate(10)
     while not rospy.is_shutdown():
         try:
@@ -68,17 +69,25 @@ def main():
                 tf2_ros.ConnectivityException):
             rate.sleep()
             continue
+        now = rospy.Time.now()
+        stamp = t.header.stamp  # the pose the frame is rendered at
+        if (now - stamp).to_sec() > 0.5:
+            # tf is missing: a camera's own clock runs on, its frames stamped when no transform
+            # places them (the node must drop them).
+            stamp = now
+        elif stamp == last_stamp:  # one frame per transform: a stamp names one frame
+            rate.sleep()
+            continue
         q = t.transform.rotation
         pose = (t.transform.translation.x, t.transform.translation.y,
                 2 * math.atan2(q.z, q.w))
-        now = rospy.Time.now()
         if pose != last or results or (now - last_t).to_sec() > heartbeat:
             del results[:]
             frame = renderer.render(pose, noise=noise, seed=seed)
             seed += 1
             pts = np.ascontiguousarray(frame["points"], dtype=np.float32)
             msg = PointCloud2()
-            msg.header.stamp = t.header.stamp  # the pose the frame was rendered at
+            msg.header.stamp = stamp
             msg.header.frame_id = camera_frame
             msg.height, msg.width = pts.shape[0], pts.shape[1]
             msg.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate("xyz")]
@@ -88,7 +97,7 @@ def main():
             msg.is_dense = False
             msg.data = pts.tobytes()
             pub.publish(msg)
-            last, last_t = pose, now
+            last, last_t, last_stamp = pose, now, stamp
         rate.sleep()
 
 

@@ -51,7 +51,7 @@ def camera_pose(buf, cloud, first_tf):
 def main(bag_path, bundle_path, binary, every="1"):
     every = int(every)
     buf = tf2_py.BufferCore(rospy.Duration(3600))
-    clouds, decisions = {}, []
+    clouds, decisions, ambiguous = {}, [], set()
     first_tf = {}  # child frame: the stamp of its first transform in the bag
     with rosbag.Bag(bag_path) as bag:
         for topic, msg, _ in bag.read_messages():
@@ -63,7 +63,10 @@ def main(bag_path, bundle_path, binary, every="1"):
                 for t in msg.transforms:
                     buf.set_transform_static(t, "bag")
             elif topic == CLOUD and msg.header.frame_id != "nowhere":
-                clouds[(msg.header.stamp.secs, msg.header.stamp.nsecs)] = msg
+                key = (msg.header.stamp.secs, msg.header.stamp.nsecs)
+                if key in clouds and clouds[key].data != msg.data:
+                    ambiguous.add(key)  # which of them the node used, its record cannot say
+                clouds[key] = msg
             elif topic == "/vantage/decision":
                 decisions.append(json.loads(msg.data))
     if not decisions:
@@ -77,6 +80,10 @@ def main(bag_path, bundle_path, binary, every="1"):
             for s in [tuple(s) for s in d["applied_clouds"]]:
                 if s not in clouds:
                     sys.exit("replay: decision %d names cloud %s, which is not in the bag" % (i, s))
+                if s in ambiguous:
+                    sys.exit("replay: decision %d names cloud %s, and the bag holds two different "
+                             "clouds of that stamp (the camera must stamp each frame apart)"
+                             % (i, s))
                 m = clouds[s]
                 T = matrix(camera_pose(buf, m, first_tf))
                 pts = np.frombuffer(m.data, dtype=np.float32).reshape(
