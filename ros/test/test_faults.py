@@ -12,16 +12,15 @@ is replayed against `vantage plan` by test_replay.py, decision by decision."""
 import json
 import os
 import signal
-import threading
 import time
 import unittest
 import xmlrpc.client
 
-import rosbag
 import rosgraph
 import rosnode
 import rospy
 import rostest
+from recorder import Recorder
 from move_base_msgs.msg import MoveBaseActionGoal, MoveBaseActionResult
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float64, String
@@ -38,25 +37,14 @@ def pid_of(name):
 
 class TestFaults(unittest.TestCase):
     def setUp(self):
-        self.lock = threading.Lock()
-        self.bag = rosbag.Bag(rospy.get_param("~bag"), "w", compression="lz4")
-        self.seen = {}
-        for topic, kind in [(CLOUD, PointCloud2), ("/tf", TFMessage), ("/tf_static", TFMessage),
-                            ("/vantage/decision", String), ("/vantage/status", Status),
-                            ("/move_base/goal", MoveBaseActionGoal),
-                            ("/move_base/result", MoveBaseActionResult)]:
-            rospy.Subscriber(topic, kind, self.record, callback_args=topic, queue_size=100)
+        self.rec = Recorder(rospy.get_param("~bag"), [
+            (CLOUD, PointCloud2), ("/tf", TFMessage), ("/tf_static", TFMessage),
+            ("/vantage/decision", String), ("/vantage/status", Status),
+            ("/move_base/goal", MoveBaseActionGoal), ("/move_base/result", MoveBaseActionResult)])
         self.withhold = rospy.Publisher("/test/withhold_tf", Float64, queue_size=1, latch=True)
 
-    def record(self, msg, topic):
-        with self.lock:
-            self.seen.setdefault(topic, []).append((time.time(), msg))
-            if self.bag is not None:
-                self.bag.write(topic, msg)
-
     def messages(self, topic, since=0.0):
-        with self.lock:
-            return [m for t, m in self.seen.get(topic, []) if t >= since]
+        return self.rec.messages(topic, since)
 
     def status(self):
         st = self.messages("/vantage/status")
@@ -113,7 +101,7 @@ class TestFaults(unittest.TestCase):
                          "the goal in flight at the kill was not sent again")
         figures["resumed_views"] = resumed.resumed_views
         figures["restart_to_goal_s"] = min(
-            t for t, _ in self.seen["/vantage/decision"] if t >= killed) - killed
+            t for t, _ in self.rec.timed("/vantage/decision") if t >= killed) - killed
 
         # 3. tf withheld for 10 s: paused, clouds dropped, then the search goes on.
         self.wait_for(lambda: self.status().views >= resumed.resumed_views + 1, 60,
@@ -126,7 +114,7 @@ class TestFaults(unittest.TestCase):
         self.wait_for(lambda: time.time() > withheld + 9 and self.status().state != "paused", 20,
                       "the search to go on after tf is back")
         paused = [s for s in self.messages("/vantage/status", withheld) if s.state == "paused"]
-        back = [t for t, s in self.seen["/vantage/status"] if t > withheld and s.state != "paused"
+        back = [t for t, s in self.rec.timed("/vantage/status") if t > withheld and s.state != "paused"
                 and s.pauses > pauses]
         figures["paused_s"] = back[0] - withheld
         self.assertGreater(figures["paused_s"], 9.0)
@@ -161,9 +149,7 @@ class TestFaults(unittest.TestCase):
         self.assertFalse(set(after) & set(before), "a view taken before the kill was chosen again")
         self.assertTrue(last["ended"])
 
-        with self.lock:
-            self.bag.close()
-            self.bag = None
+        self.rec.close()
         figures.update({"reason": final.reason, "views": len(views), "coverage": final.coverage,
                         "goals_failed": final.goals_failed,
                         "move_base_losses": final.move_base_losses,
@@ -173,10 +159,7 @@ class TestFaults(unittest.TestCase):
         print("faults: %s" % json.dumps(figures))
 
     def tearDown(self):
-        with self.lock:
-            if self.bag is not None:
-                self.bag.close()
-                self.bag = None
+        self.rec.close()
 
 
 if __name__ == "__main__":

@@ -4,13 +4,12 @@ camera. It records what crossed the wire in a bag (~bag) for the replay test, an
 latency and the run's figures in ~results (JSON)."""
 import json
 import os
-import threading
 import time
 import unittest
 
-import rosbag
 import rospy
 import rostest
+from recorder import Recorder
 from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseActionGoal, MoveBaseActionResult
 from nav_msgs.msg import OccupancyGrid
@@ -36,30 +35,19 @@ def wait_for(predicate, timeout, what):
 
 class TestSearch(unittest.TestCase):
     def setUp(self):
-        self.lock = threading.Lock()
-        self.bag = rosbag.Bag(rospy.get_param("~bag"), "w", compression="lz4")
-        self.seen = {}
-        self.rosout = []
         recorded = [(CLOUD, PointCloud2), ("/tf", TFMessage), ("/tf_static", TFMessage),
                     ("/vantage/decision", String), ("/vantage/status", Status),
                     ("/vantage/next_view", PoseStamped), ("/vantage/explored", MarkerArray),
                     ("/vantage/detections", DetectionArray), ("/move_base/goal", MoveBaseActionGoal),
                     ("/move_base/result", MoveBaseActionResult),
                     ("/vantage/potential_map", OccupancyGrid)]
-        for topic, kind in recorded:
-            rospy.Subscriber(topic, kind, self.record, callback_args=topic, queue_size=50)
+        self.rec = Recorder(rospy.get_param("~bag"), recorded, queue_size=50)
+        self.rosout = []
         rospy.Subscriber("/rosout", Log, lambda m: self.rosout.append(m))
         self.bad_cloud = rospy.Publisher(CLOUD, PointCloud2, queue_size=1)
 
-    def record(self, msg, topic):
-        with self.lock:
-            self.seen.setdefault(topic, []).append((time.time(), msg))
-            if self.bag is not None:
-                self.bag.write(topic, msg)
-
-    def messages(self, topic):
-        with self.lock:
-            return [m for _, m in self.seen.get(topic, [])]
+    def messages(self, topic, since=0.0):
+        return self.rec.messages(topic, since)
 
     def test_search(self):
         t0 = time.time()
@@ -70,7 +58,7 @@ class TestSearch(unittest.TestCase):
         self.assertIn(50, grid.data, "no container cell in the potential map")
 
         wait_for(lambda: self.messages("/move_base/goal"), 30, "the first goal")
-        first_goal_s = self.seen["/move_base/goal"][0][0] - t0
+        first_goal_s = self.rec.timed("/move_base/goal")[0][0] - t0
 
         # A cloud in a frame nobody publishes: dropped with a warning, the node goes on.
         bad = PointCloud2()
@@ -104,7 +92,7 @@ class TestSearch(unittest.TestCase):
         final = self.messages("/vantage/status")[-1]
         self.assertTrue(final.reason, "the status does not say why the search ended")
         self.assertGreaterEqual(final.clouds_dropped, 1, "the cloud in frame 'nowhere' was used")
-        self.assertTrue(any(t > bad_sent for t, _ in self.seen["/vantage/status"]),
+        self.assertTrue(any(t > bad_sent for t, _ in self.rec.timed("/vantage/status")),
                         "no status after the bad cloud: the node stopped")
 
         # The explored markers grow with the clouds.
@@ -194,9 +182,7 @@ class TestSearch(unittest.TestCase):
         with open(os.path.join(rospy.get_param("~bundle"), "manifest.json")) as f:
             self.assertIn("vantage", f.read(), "the bundle's manifest was replaced")
 
-        with self.lock:
-            self.bag.close()
-            self.bag = None
+        self.rec.close()
         figures = {
             "reason": final.reason, "found": final.found, "coverage": final.coverage,
             "views": final.views, "decisions": final.decisions, "goals_sent": final.goals_sent,
@@ -217,10 +203,7 @@ class TestSearch(unittest.TestCase):
                  final.latency_p99_ms))
 
     def tearDown(self):
-        with self.lock:
-            if self.bag is not None:
-                self.bag.close()
-                self.bag = None
+        self.rec.close()
 
 
 if __name__ == "__main__":
