@@ -77,7 +77,7 @@ set_source_files_properties(src/main.cpp src/node.cpp src/node_search.cpp src/no
 foreach(f package.xml launch/vantage.launch rviz/vantage.rviz)
   configure_file(${f} ${pkg_dir}/${f} COPYONLY)
 endforeach()
-file(GLOB test_files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/*)
+file(GLOB test_files LIST_DIRECTORIES false RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/*)
 foreach(f ${test_files})
   configure_file(${f} ${pkg_dir}/${f} COPYONLY)
   file(CHMOD ${pkg_dir}/${f} PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
@@ -107,7 +107,7 @@ if(VANTAGE_BUILD_TESTS AND VANTAGE_HAVE_PYTHON)
     COMMAND rostest vantage_ros node.test bundle:=${office}/office_bundle
             models:=${ros_out}/models object:=cube world:=${ros_out}/office_with_cube.yaml
             "start:=[1.0, 1.0, 0.0]" bag:=${ros_out}/search.bag
-            results:=${ros_out}/search_results.json)
+            results:=${ros_out}/search_results.json save_clusters:=${ros_out}/clusters)
   set_tests_properties(ros_node_search PROPERTIES ENVIRONMENT "${ros_env}" TIMEOUT 400
                        FIXTURES_REQUIRED "office;ros_data" FIXTURES_SETUP ros_bag
                        RESOURCE_LOCK roscore)

@@ -87,6 +87,20 @@ bool Node::start() {
         throw Error("~object " + object_ + " is not a class of the model store " + models);
       store_identity_ = sha256File(store_->dir() / "manifest.json");
     }
+    if (const std::string dir = pnh_.param<std::string>("save_clusters", ""); !dir.empty()) {
+      if (!store_)
+        throw Error("~save_clusters " + dir +
+                    " needs ~object and ~models (recognition segments "
+                    "the clusters it saves)");
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      if (ec || !std::filesystem::is_directory(dir, ec))
+        throw Error("~save_clusters " + dir + ": not a folder that can be made (" +
+                    (ec ? ec.message() : std::string("a file is there")) + ")");
+      save_clusters_ = dir;
+      save_clusters_max_ =
+          static_cast<int>(numberParam("save_clusters_max", 10000, 0, 1e7, "files"));
+    }
     // The search so far, saved after every view: "" turns it off.
     const std::string state = pnh_.param<std::string>("state_file", "~");
     state_file_ = state == "~" ? defaultStateFile() : std::filesystem::path(state);

@@ -35,6 +35,7 @@
 #include "vantage/core/error.h"
 #include "vantage/core/npy.h"
 #include "vantage/perception/observe.h"
+#include "vantage/perception/pcd.h"
 #include "vantage/perception/recognize.h"
 #include "vantage/perception/recognize_in_map.h"
 #include "vantage/perception/segment.h"
@@ -155,6 +156,10 @@ class Node {
   void recognitionLoop();
   void queueRecognition(RecognitionJob job);
   void handleRecognitions();
+  /// ~save_clusters: each cluster recognition segmented, as a PCD in the camera frame (its
+  /// VIEWPOINT the camera's pose in the map), with a line in DIR/clusters.csv: captures a user can
+  /// train on. At most ~save_clusters_max files. On the worker thread.
+  void saveClusters(const RecognitionJob& job, const MapRecognition& r);
 
   /// Faults the timer watches: tf gone stale (pause and resume), move_base's server gone
   /// (wait, then replan), a goal the robot makes no progress toward (blacklist, replan).
@@ -244,7 +249,8 @@ class Node {
   bool return_home_ = false;
   double goal_timeout_s_ = 120, cloud_timeout_s_ = 5, tf_timeout_s_ = 1.0;
   double max_cloud_age_s_ = 1.0, progress_timeout_s_ = 30;
-  std::filesystem::path state_file_;
+  std::filesystem::path state_file_, save_clusters_;
+  int save_clusters_max_ = 10000, clusters_saved_ = 0;
   std::string store_identity_;
   double xy_tolerance_m_ = 0.25, yaw_tolerance_rad_ = 0.2;
   int k_ = 0;

@@ -1,5 +1,7 @@
 // vantage_node: clouds in, recognition, decisions and move_base goals out.
 #include "node.h"
+#include "vantage/core/atomic_write.h"
+#include "vantage/core/file_check.h"
 
 namespace vantage::ros_node {
 
@@ -146,12 +148,53 @@ void Node::recognitionLoop() {
       mo.segment.organized = job.cloud.organized();
       mo.k = k_;
       MapRecognition r = recognizeInMap(job.cloud, job.T, bundle_.get(), store_.get(), mo);
+      if (!save_clusters_.empty()) saveClusters(job, r);
       std::lock_guard<std::mutex> lock(recognition_mutex_);
       recognition_results_.emplace_back(std::move(r), job.stamp);
       recognition_times_ms_.push_back((ros::WallTime::now() - t0).toSec() * 1000);
       while (recognition_results_.size() > 8) recognition_results_.pop_front();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5, "vantage_node: recognition failed on this cloud: %s", e.what());
+    }
+  }
+}
+
+void Node::saveClusters(const RecognitionJob& job, const MapRecognition& r) {
+  const std::filesystem::path index = save_clusters_ / "clusters.csv";
+  for (size_t i = 0; i < r.clusters.size() && i < r.segmentation.clusters.size(); ++i) {
+    if (clusters_saved_ >= save_clusters_max_) {
+      ROS_WARN_ONCE("vantage_node: ~save_clusters: %d clusters saved, ~save_clusters_max: no more",
+                    clusters_saved_);
+      return;
+    }
+    PointCloud c;
+    for (const int32_t k : r.segmentation.clusters[i])
+      if (k >= 0 && static_cast<size_t>(k) < job.cloud.points.size())
+        c.points.push_back(job.cloud.points[static_cast<size_t>(k)]);
+    c.width = static_cast<int32_t>(c.points.size());
+    c.height = 1;
+    c.sensor_pose = job.T;
+    const Classification& cl = r.clusters[i].classification;
+    char stamp[32], name[128];
+    std::snprintf(stamp, sizeof stamp, "%u.%09u", job.stamp.sec, job.stamp.nsec);
+    std::snprintf(name, sizeof name, "%s_%02zu_%s.pcd", stamp, i, cl.cls.c_str());
+    try {
+      const std::filesystem::path file = save_clusters_ / name;
+      writeAtomically(
+          file, [&](const std::filesystem::path& tmp) { writePcd(tmp, c); }, true, file_kind::kPcd);
+      const bool header = !std::filesystem::exists(index);
+      std::ofstream csv(index, std::ios::app);
+      if (header)
+        csv << "file,stamp,class,unknown,votes,k,nearest_distance,map_x,map_y,map_z,points,view\n";
+      const Eigen::Vector3d& p = r.centroids_map[i];
+      csv << name << ',' << stamp << ',' << cl.cls << ',' << cl.unknown << ',' << cl.votes << ','
+          << cl.k << ',' << cl.nearest_distance << ',' << p.x() << ',' << p.y() << ',' << p.z()
+          << ',' << c.points.size() << ',' << job.view << '\n';
+      finishWrite(csv, index);
+      ++clusters_saved_;
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(10, "vantage_node: ~save_clusters: %s", e.what());
+      return;
     }
   }
 }

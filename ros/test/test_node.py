@@ -155,7 +155,8 @@ class TestSearch(unittest.TestCase):
                     "/vantage_bad_policy": "~policy: unknown policy 'greedy'",
                     "/vantage_bad_age": "~max_cloud_age -1.000000: must be in (0.000000, ",
                     "/vantage_bad_state": "manifest.json exists and is not a vantage node state, "
-                                          "so it is neither used nor replaced"}
+                                          "so it is neither used nor replaced",
+                    "/vantage_bad_save": "~save_clusters /tmp/clusters needs ~object and ~models"}
         for name, words in expected.items():
             try:
                 wait_for(lambda: fatal_lines(name), 30, name + "'s FATAL line")
@@ -167,6 +168,20 @@ class TestSearch(unittest.TestCase):
             self.assertIn(words, lines[0].msg)
             self.assertEqual(len(lines[0].msg.splitlines()), 1)
         fatal = fatal_lines("/vantage_bad")
+        # ~save_clusters: each cluster recognition segmented, a PCD with points, a CSV line each.
+        saved = rospy.get_param("~save_clusters", "")
+        if saved:
+            pcds = sorted(f for f in os.listdir(saved) if f.endswith(".pcd"))
+            self.assertTrue(pcds, "no cluster saved in %s" % saved)
+            with open(os.path.join(saved, "clusters.csv")) as f:
+                rows = f.read().splitlines()[1:]
+            self.assertEqual(sorted(r.split(",")[0] for r in rows), pcds)
+            for name in pcds:
+                with open(os.path.join(saved, name), "rb") as f:
+                    header = f.read(400).decode("ascii", "replace")
+                points = [int(l.split()[1]) for l in header.splitlines() if l.startswith("POINTS")]
+                self.assertTrue(points and points[0] > 0, "%s holds no point" % name)
+
         # The state of another bundle was set aside (kept, renamed) with a warning.
         def set_aside():
             return [m for m in list(self.rosout) if m.name == "/vantage_other_state"
