@@ -28,13 +28,13 @@ std::filesystem::path defaultStateFile() {
 }  // namespace
 
 Node::~Node() {
+  if (cloud_spinner_) cloud_spinner_->stop();
   {
     std::lock_guard<std::mutex> lock(recognition_mutex_);
     stopping_ = true;
   }
   recognition_cv_.notify_all();
   if (recognition_thread_.joinable()) recognition_thread_.join();
-  if (cloud_spinner_) cloud_spinner_->stop();
 }
 
 bool Node::start() {
@@ -350,11 +350,10 @@ bool Node::watchTf(const ros::Time& now) {
   paused_from_ = state_name_;
   paused_at_ = now;
   ++pauses_;
-  char why[160];
+  char how_long[32] = "ever", why[192];
+  if (std::isfinite(age)) std::snprintf(how_long, sizeof how_long, "%.1f s", age);
   std::snprintf(why, sizeof why, "no tf from %s to %s for %s (~tf_timeout %.1f s): paused",
-                map_frame_.c_str(), robot_frame_.c_str(),
-                std::isfinite(age) ? (std::to_string(age).substr(0, 4) + " s").c_str() : "ever",
-                tf_timeout_s_);
+                map_frame_.c_str(), robot_frame_.c_str(), how_long, tf_timeout_s_);
   ROS_WARN("vantage_node: %s", why);
   setState(State::kPaused, why);
   return true;
