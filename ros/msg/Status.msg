@@ -20,9 +20,9 @@ int32 clouds_stale        # older than ~max_cloud_age when their turn came
 float64 max_dropped_age_s # the oldest a dropped cloud was
 int32 recognitions_skipped  # frames (not views) whose recognition a newer frame replaced
 float64 elapsed_s         # since the search started
-float64 latency_p50_ms    # cloud receipt to published next view (observe + plan)
+float64 latency_p50_ms    # cloud receipt to published next view (tf wait + observe + plan), the last 4,096
 float64 latency_p99_ms
-float64 recognition_p50_ms  # recognition of a view's cloud, after its decision is out
+float64 recognition_p50_ms  # recognition of a cloud on the worker thread, after its decision is out
 float64 recognition_p99_ms
 int32 decisions
 int32 resumed_views       # views restored from ~state_file at start (0: a new search)
